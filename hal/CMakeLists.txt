@@ -1,0 +1,1 @@
+gw_add_subdirectories()
