@@ -1,0 +1,25 @@
+// Loads and validates a scenario TOML file. Every problem is reported before anything runs,
+// as "<file>:<line>: <key>: <what is wrong>", by throwing ScenarioError.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "sim_host/scenario/scenario.hpp"
+
+namespace gw::sim {
+
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// `name_or_path` is either a path to a .toml file or the name of a bundled scenario
+// (e.g. "paper-II" → <scenario dir>/paper-II.toml).
+Scenario load_scenario(const std::string& name_or_path);
+// Parses TOML text; `source_name` is used in messages.
+Scenario parse_scenario(const std::string& toml_text, const std::string& source_name);
+// Directory of the bundled scenarios (GREENWAVE_SCENARIO_DIR, else the source tree's).
+std::string scenario_directory();
+
+}  // namespace gw::sim
