@@ -73,7 +73,7 @@ endfunction()
 # Adds every immediate subdirectory of the current one that has a CMakeLists.txt, so each
 # module (and each module's tests) is owned by one file and parents need no edits.
 macro(gw_add_subdirectories)
-  file(GLOB _gw_children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+  file(GLOB _gw_children LIST_DIRECTORIES true CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
   list(SORT _gw_children)
   foreach(_gw_child ${_gw_children})
     if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${_gw_child} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_gw_child}/CMakeLists.txt)

@@ -15,7 +15,7 @@ namespace gw::model {
 
 class MotorMap {
  public:
-  static constexpr int kTorquePoints = 41;
+  static constexpr int kTorquePoints = 101;  // 5 N·m steps over 500 N·m: η bends sharply at low torque
   static constexpr int kSpeedPoints = 41;
   static constexpr double kMinEfficiency = 0.05;
 

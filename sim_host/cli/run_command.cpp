@@ -1,0 +1,42 @@
+#include "sim_host/cli/run_command.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include "sim_host/results/summary_writer.hpp"
+#include "sim_host/runner/baseline_run.hpp"
+#include "sim_host/scenario/scenario_loader.hpp"
+
+namespace gw::sim {
+
+int run_command(const RunOptions& opt, std::ostream& out, std::ostream& err) {
+  Scenario s;
+  try {
+    s = load_scenario(opt.scenario);
+  } catch (const ScenarioError& e) {
+    fmt::print(err, "greenwave: scenario error: {}\n", e.what());
+    return 2;
+  }
+  RunResult r;
+  if (opt.controller == "baseline") {
+    r = run_baseline(s, s.route.t_max_s);
+  } else {
+    fmt::print(err, "greenwave: unknown controller '{}'\n", opt.controller);
+    return 2;
+  }
+  std::filesystem::create_directories(opt.out_dir);
+  write_summary_json(r, opt.out_dir + "/summary.json");
+  write_timeseries_csv(r, opt.out_dir + "/timeseries");
+  {
+    std::ofstream txt(opt.out_dir + "/summary.txt");
+    print_summary(r, txt);
+  }
+  print_summary(r, out);
+  fmt::print(out, "results: {}/summary.json, summary.txt, timeseries/\n", opt.out_dir);
+  return 0;
+}
+
+}  // namespace gw::sim

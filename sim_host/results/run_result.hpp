@@ -1,0 +1,33 @@
+// Everything a run produces, independent of how it was run (in-process or over a bus).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sim_host/results/vehicle_metrics.hpp"
+
+namespace gw::sim {
+
+struct TimeSeriesSample {
+  double t_s = 0.0;
+  double s_m = 0.0;
+  double v_mps = 0.0;
+  double a_mps2 = 0.0;
+  double u_mps2 = 0.0;
+  double energy_wh = 0.0;
+  double gap_m = 0.0;  // to the predecessor; NaN for the first vehicle
+};
+
+struct RunResult {
+  std::string scenario;
+  std::string controller;  // what drove the vehicles, printed with every table
+  std::string transport = "inproc";
+  double simulated_s = 0.0;
+  std::vector<VehicleResult> vehicles;
+  std::vector<std::vector<TimeSeriesSample>> series;  // per vehicle, at the recording rate
+
+  double avg_energy_wh() const;
+  double avg_travel_time_s() const;
+};
+
+}  // namespace gw::sim

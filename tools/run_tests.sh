@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# The full test suite: installs dependencies, builds the `dev` preset (Debug + ASan/UBSan)
+# and runs every test with CTest. CTest's summary line is the verdict.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tools/bootstrap
+cmake --preset dev >/dev/null
+cmake --build --preset dev -j "$(nproc)"
+ctest --preset dev "$@"
