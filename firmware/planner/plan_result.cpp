@@ -1,0 +1,24 @@
+#include "firmware/planner/plan_result.hpp"
+
+namespace gw::fw {
+
+const char* to_string(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kNone: return "none";
+    case PlanStatus::kOptimal: return "optimal";
+    case PlanStatus::kRedUnavoidable: return "red-unavoidable (stop-safe fallback)";
+    case PlanStatus::kInfeasible: return "infeasible (stop-safe fallback)";
+    case PlanStatus::kInvalidProblem: return "invalid-problem";
+  }
+  return "?";
+}
+
+double PlanResult::max_speed_mps() const {
+  double m = 0.0;
+  for (int k = 0; k < point_count; ++k) {
+    if (v_mps[static_cast<unsigned>(k)] > m) m = v_mps[static_cast<unsigned>(k)];
+  }
+  return m;
+}
+
+}  // namespace gw::fw

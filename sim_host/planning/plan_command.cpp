@@ -1,0 +1,82 @@
+#include "sim_host/planning/plan_command.hpp"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <memory>
+#include <ostream>
+#include <stdexcept>
+
+#include "firmware/planner/dp_planner.hpp"
+#include "sim_host/planning/planning_problem_builder.hpp"
+#include "sim_host/runner/platoon_layout.hpp"
+
+namespace gw::sim {
+
+void write_plan_csv(const gw::fw::PlanResult& plan, std::ostream& out) {
+  out << "s_m,v_mps,t_s,a_mps2\n";
+  for (int k = 0; k < plan.point_count; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    out << fmt::format("{:.3f},{:.4f},{:.4f},{:.4f}\n", plan.s0_m + k * plan.ds_m, plan.v_mps[i], plan.t_s[i],
+                       plan.a_mps2[i]);
+  }
+}
+
+void print_plan_summary(const gw::fw::PlanResult& plan, std::ostream& out) {
+  out << fmt::format("status: {}\n", gw::fw::to_string(plan.status));
+  const gw::fw::PlanCost& c = plan.optimal_cost;
+  out << fmt::format("cost breakdown (DP optimum): energy {:.3f} Wh, mobility {:.4f} s^2, comfort {:.4f} (m/s^2)^2, "
+                     "penalty {:.1f} ({} red), total {:.6g}\n",
+                     c.energy_wh, c.mobility, c.comfort, c.penalty, c.red_arrivals, c.total);
+  out << fmt::format("profile: {} points, travel time {:.2f} s, max speed {:.2f} km/h\n", plan.point_count,
+                     plan.travel_time_s(), plan.max_speed_mps() * 3.6);
+  for (int l = 0; l < plan.light_count; ++l) {
+    const gw::fw::LightPass& p = plan.lights[static_cast<std::size_t>(l)];
+    if (p.step < 0) {
+      out << fmt::format("light {}: not on the planned stretch\n", l + 1);
+      continue;
+    }
+    out << fmt::format("light {} (step {}): arrival {:.2f} s, {} ; green window [{:.1f}, {:.1f}) s\n", l + 1, p.step,
+                       p.arrival_s, p.green ? "GREEN" : "RED", p.green_start_s, p.green_end_s);
+  }
+}
+
+int run_plan_command(const Scenario& scenario, int vehicle_index1, const std::string& out_csv, std::ostream& out) {
+  const int index0 = vehicle_index1 - 1;
+  if (index0 < 0 || static_cast<std::size_t>(index0) >= scenario.platoon.size()) {
+    out << fmt::format("error: vehicle {} is not in the platoon (1..{})\n", vehicle_index1, scenario.platoon.size());
+    return 2;
+  }
+  const double s0 = initial_positions(scenario)[static_cast<std::size_t>(index0)];
+  const gw::model::MotorMap map(scenario.vehicle(index0).motor);
+  gw::fw::PlanningProblem problem;
+  try {
+    problem = make_planning_problem(scenario, index0, s0, 0.0, 0.0, map);
+  } catch (const std::invalid_argument& e) {
+    out << "error: " << e.what() << "\n";
+    return 2;
+  }
+  // ≈ 4 MB of workspace: on the heap here, a static object in the ECU image.
+  auto planner = std::make_unique<gw::fw::DpPlanner>();
+  const gw::fw::PlanResult& plan = planner->solve(problem);
+  out << fmt::format("vehicle {} ({}), start s0 = {:.2f} m, v0 = 0, t0 = 0; scenario {}\n", vehicle_index1,
+                     scenario.classes[static_cast<std::size_t>(scenario.platoon[static_cast<std::size_t>(index0)])].name,
+                     s0, scenario.name);
+  if (plan.status == gw::fw::PlanStatus::kInvalidProblem) {
+    out << "error: the planning problem is outside the planner's limits (grid, steps, accelerations)\n";
+    return 2;
+  }
+  print_plan_summary(plan, out);
+  if (!out_csv.empty()) {
+    std::ofstream file(out_csv);
+    if (!file) {
+      out << "error: cannot write " << out_csv << "\n";
+      return 2;
+    }
+    write_plan_csv(plan, file);
+    out << "wrote " << out_csv << "\n";
+  }
+  return plan.status == gw::fw::PlanStatus::kOptimal ? 0 : 1;
+}
+
+}  // namespace gw::sim

@@ -1,0 +1,24 @@
+// `greenwave plan`: solve the DP for one vehicle from its start state, write the trajectory
+// table as CSV and print the cost breakdown and the light passes.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+
+#include "firmware/planner/plan_result.hpp"
+#include "sim_host/scenario/scenario.hpp"
+
+namespace gw::sim {
+
+// Writes `s_m,v_mps,t_s,a_mps2`, one row per point of the plan.
+void write_plan_csv(const gw::fw::PlanResult& plan, std::ostream& out);
+// Human-readable summary: status, cost breakdown, max speed, travel time, light passes.
+void print_plan_summary(const gw::fw::PlanResult& plan, std::ostream& out);
+
+// vehicle_index1 is 1-based (the CLI's numbering). The vehicle starts at its queue position
+// (SPEC §2: behind s = 0 at r + L spacing), at rest, at t = 0. Returns 0 on a plan whose
+// status is optimal, 1 on a fallback (red unavoidable / infeasible), 2 on invalid input.
+// An empty out_csv writes no file.
+int run_plan_command(const Scenario& scenario, int vehicle_index1, const std::string& out_csv, std::ostream& out);
+
+}  // namespace gw::sim
