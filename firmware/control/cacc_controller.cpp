@@ -17,11 +17,18 @@ const char* to_string(CaccMode mode) {
 
 CaccController::CaccController(const CaccParams& params) : params_(params) { reset(0.0); }
 
-void CaccController::reset(double u0_mps2) {
+void CaccController::reset(double u0_mps2, bool at_standstill) {
   u_ = std::clamp(u0_mps2, params_.accel_min_mps2, params_.accel_max_mps2);
-  headway_ = params_.acc_headway_s;
+  headway_ = at_standstill ? params_.headway_s : params_.acc_headway_s;
   ff_weight_ = 0.0;
   mode_ = CaccMode::acc;
+}
+
+void CaccController::reset_engaged(double u0_mps2) {
+  u_ = std::clamp(u0_mps2, params_.accel_min_mps2, params_.accel_max_mps2);
+  headway_ = params_.headway_s;
+  ff_weight_ = 1.0;
+  mode_ = CaccMode::cacc;
 }
 
 CaccMode CaccController::classify(const CaccInputs& in) const {

@@ -76,8 +76,15 @@ class CaccController {
   explicit CaccController(const CaccParams& params);
 
   // Starts (or restarts) in Acc with command u0 (e.g. the current acceleration, for a
-  // bumpless hand-over from the tracker or the driver).
-  void reset(double u0_mps2 = 0.0);
+  // bumpless hand-over from the tracker or the driver). The effective headway starts at
+  // acc_headway_s, or at the CACC headway h when at_standstill (there h·v = 0, so both
+  // are equally safe, and the platoon launch is not slowed by a headway ramp).
+  void reset(double u0_mps2 = 0.0, bool at_standstill = false);
+
+  // Starts as an established CACC follower (mode Cacc, full feed-forward, headway h) with
+  // command u0: for a simulation that begins in platoon equilibrium. The next step() still
+  // classifies the beacon and degrades at once if there is none.
+  void reset_engaged(double u0_mps2 = 0.0);
 
   // One control period.
   CaccOutput step(const CaccInputs& in);

@@ -17,12 +17,14 @@ struct CaccGainSet {
 // The paper's gains (§3.2 / §4: "K = [0.001 10 1] for both scenarios").
 inline constexpr CaccGainSet kPaperGains{0.001, 10.0, 1.0};
 
-// Tuned preset, designed with sim_host/analysis (greenwave stability): at h = 0.7 s,
-// τ = 0.1 s it keeps ‖Γ‖∞ ≤ 1 for every V2V delay θ ≤ 0.1 s, and corrects a spacing error
-// with time constant ≈ 1.6 s instead of the paper preset's k_d/k_p = 10⁴ s. It starts from
-// Ploeg et al. 2011's experimental gains (k_p = 0.2, k_d = 0.7); see docs in
-// sim_host/analysis/stability_analysis.hpp and the lead's report for the figures.
-inline constexpr CaccGainSet kTunedGains{0.2, 0.7, 0.0};
+// Tuned preset, designed with sim_host/analysis (`greenwave stability`), τ = 0.1 s, h = 0.7 s:
+// poles −0.725, −1, −1.43, −8.27 /s (all real, ζ = 1; slowest time constant 1.38 s, against
+// k_d/k_p = 10⁴ s for the paper preset, which in effect never corrects a spacing error);
+// ‖Γ‖∞ = 1 (string stable) for every V2V delay θ ≤ 0.15 s, down to h = 0.38 s at θ = 0.1 s;
+// radar-only ACC fallback string stable for acc_headway ≥ 1.85 s. Found by a grid search over
+// k_p ∈ [0.1, 1], k_d ∈ [0.5, 2], k_a ∈ [0, 0.2] requiring ‖Γ‖∞ ≤ 1 at θ = 0.1 s and ζ ≥ 0.7,
+// preferring the fastest slowest pole with moderate gains.
+inline constexpr CaccGainSet kTunedGains{0.6, 1.5, 0.0};
 
 // Ploeg et al. 2011's published, experimentally string-stable gains (k_a = 0).
 inline constexpr CaccGainSet kPloeg2011Gains{0.2, 0.7, 0.0};
