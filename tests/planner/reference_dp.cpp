@@ -1,0 +1,221 @@
+#include "tests/planner/reference_dp.hpp"
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "firmware/planner/step_cost.hpp"
+
+namespace gw::fw::reference {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Grid {
+  int steps = 0;
+  int nv = 0;
+  double dv = 0.0;
+  double v_top = 0.0;
+  std::vector<int> j_max;          // per point
+  std::vector<int> light_of_point; // per point, −1 if none
+};
+
+Grid make_grid(const PlanningProblem& p) {
+  Grid g;
+  g.steps = static_cast<int>(std::ceil((p.route_length_m - p.s0_m) / p.ds_m - 1e-9));
+  double v_cap = p.speed_limit_mps;
+  for (int z = 0; z < p.zone_count; ++z) v_cap = std::fmax(v_cap, p.zones[static_cast<unsigned>(z)].limit_mps);
+  g.dv = p.velocity_step_mps;
+  g.nv = static_cast<int>(std::floor(v_cap / g.dv + 1e-9)) + 1;
+  g.v_top = (g.nv - 1) * g.dv;
+  g.j_max.resize(static_cast<std::size_t>(g.steps + 1));
+  g.light_of_point.assign(static_cast<std::size_t>(g.steps + 1), -1);
+  for (int k = 0; k <= g.steps; ++k) {
+    const int idx = static_cast<int>(std::floor(p.speed_limit_at(p.s0_m + k * p.ds_m) / g.dv + 1e-9));
+    g.j_max[static_cast<std::size_t>(k)] = idx > g.nv - 1 ? g.nv - 1 : idx;
+  }
+  for (int l = 0; l < p.light_count; ++l) {
+    const double point = std::round((p.lights[static_cast<unsigned>(l)].position_m - p.s0_m) / p.ds_m);
+    if (point >= 1.0 && point <= g.steps && g.light_of_point[static_cast<std::size_t>(point)] < 0) {
+      g.light_of_point[static_cast<std::size_t>(point)] = l;
+    }
+  }
+  return g;
+}
+
+double penalty_at(const PlanningProblem& p, const Grid& g, int point, double t) {
+  const int l = g.light_of_point[static_cast<std::size_t>(point)];
+  return (l >= 0 && !p.lights[static_cast<unsigned>(l)].is_green(t)) ? p.weights.red_penalty : 0.0;
+}
+
+double t_limit(const PlanningProblem& p, const Grid& g, int point) {
+  return p.t_max_s - (g.steps - point) * p.ds_m / g.v_top;
+}
+}  // namespace
+
+ReferenceResult textbook_dp(const PlanningProblem& p) {
+  const Grid g = make_grid(p);
+  const int classes = kTimeClasses;
+  const auto states = static_cast<std::size_t>(g.nv * classes);
+  std::vector<double> cost(states, kInf), time(states, 0.0);
+  ReferenceResult r;
+  auto cls_of = [&](double t, int point) {
+    const double q = (t - (p.t0_s + point * p.ds_m / g.v_top)) / p.time_class_width_s;
+    if (!(q > 0.0)) return 0;
+    return q >= classes - 1 ? classes - 1 : static_cast<int>(q);
+  };
+  for (int j = 0; j <= g.j_max[1]; ++j) {
+    const StepTerms s = step_terms(p, p.v0_mps, j * g.dv);
+    ++r.transitions;
+    if (!s.valid) continue;
+    const double t = p.t0_s + s.dt_s;
+    if (t > t_limit(p, g, 1)) continue;
+    const double c = weighted_cost(p.weights, s) + penalty_at(p, g, 1, t);
+    const auto idx = static_cast<std::size_t>(j * classes + cls_of(t, 1));
+    if (c < cost[idx]) {
+      cost[idx] = c;
+      time[idx] = t;
+    }
+  }
+  for (int k = 1; k < g.steps; ++k) {
+    std::vector<double> next_cost(states, kInf), next_time(states, 0.0);
+    for (int i = 0; i <= g.j_max[static_cast<std::size_t>(k)]; ++i) {
+      for (int b = 0; b < classes; ++b) {
+        const auto from = static_cast<std::size_t>(i * classes + b);
+        if (cost[from] == kInf) continue;
+        for (int j = 0; j <= g.j_max[static_cast<std::size_t>(k + 1)]; ++j) {
+          if (std::abs(j - i) > kMaxSpeedOffset) continue;
+          const StepTerms s = step_terms(p, i * g.dv, j * g.dv);
+          if (!s.valid) continue;
+          ++r.transitions;
+          const double t = time[from] + s.dt_s;
+          if (t > t_limit(p, g, k + 1)) continue;
+          double c = cost[from] + weighted_cost(p.weights, s);
+          c += penalty_at(p, g, k + 1, t);
+          int cls = cls_of(t, k + 1);
+          const int b_max = std::min(b + kMaxClassStep, classes - 1);
+          cls = cls < b ? b : (cls > b_max ? b_max : cls);
+          const auto to = static_cast<std::size_t>(j * classes + cls);
+          if (c < next_cost[to]) {
+            next_cost[to] = c;
+            next_time[to] = t;
+          }
+        }
+      }
+    }
+    cost.swap(next_cost);
+    time.swap(next_time);
+  }
+  r.cost = kInf;
+  for (std::size_t s = 0; s < states; ++s) {
+    if (cost[s] < r.cost) {
+      r.cost = cost[s];
+      r.end_time_s = time[s];
+    }
+  }
+  r.feasible = r.cost < kInf;
+  return r;
+}
+
+ReferenceResult exact_vt_dp(const PlanningProblem& p, double time_bin_s) {
+  const Grid g = make_grid(p);
+  const int bins = static_cast<int>(std::ceil((p.t_max_s - p.t0_s) / time_bin_s)) + 1;
+  const auto states = static_cast<std::size_t>(g.nv) * static_cast<std::size_t>(bins);
+  std::vector<double> cost(states, kInf), time(states, 0.0), next_cost(states, kInf), next_time(states, 0.0);
+  std::vector<std::size_t> active, next_active;
+  ReferenceResult r;
+  auto bin_of = [&](double t) { return static_cast<std::size_t>((t - p.t0_s) / time_bin_s); };
+  auto relax = [&](std::vector<double>& c_row, std::vector<double>& t_row, std::vector<std::size_t>& list, int j,
+                   double t, double c) {
+    const std::size_t idx = static_cast<std::size_t>(j) * static_cast<std::size_t>(bins) + bin_of(t);
+    if (c_row[idx] == kInf) list.push_back(idx);
+    if (c < c_row[idx]) {
+      c_row[idx] = c;
+      t_row[idx] = t;
+    }
+  };
+  for (int j = 0; j <= g.j_max[1]; ++j) {
+    const StepTerms s = step_terms(p, p.v0_mps, j * g.dv);
+    ++r.transitions;
+    if (!s.valid) continue;
+    const double t = p.t0_s + s.dt_s;
+    if (t > t_limit(p, g, 1)) continue;
+    relax(cost, time, active, j, t, weighted_cost(p.weights, s) + penalty_at(p, g, 1, t));
+  }
+  // Step costs do not depend on time: tabulate them once (this is a reference for the
+  // optimum, not for speed).
+  std::vector<StepTerms> table(static_cast<std::size_t>(g.nv * g.nv));
+  for (int i = 0; i < g.nv; ++i)
+    for (int j = 0; j < g.nv; ++j) table[static_cast<std::size_t>(i * g.nv + j)] = step_terms(p, i * g.dv, j * g.dv);
+  for (int k = 1; k < g.steps; ++k) {
+    next_active.clear();
+    const int jm = g.j_max[static_cast<std::size_t>(k + 1)];
+    const double limit = t_limit(p, g, k + 1);
+    for (const std::size_t from : active) {
+      const int i = static_cast<int>(from / static_cast<std::size_t>(bins));
+      if (i > g.j_max[static_cast<std::size_t>(k)]) continue;
+      for (int j = std::max(0, i - kMaxSpeedOffset); j <= std::min(jm, i + kMaxSpeedOffset); ++j) {
+        const StepTerms& s = table[static_cast<std::size_t>(i * g.nv + j)];
+        if (!s.valid) continue;
+        ++r.transitions;
+        const double t = time[from] + s.dt_s;
+        if (t > limit) continue;
+        relax(next_cost, next_time, next_active, j, t,
+              cost[from] + weighted_cost(p.weights, s) + penalty_at(p, g, k + 1, t));
+      }
+    }
+    for (const std::size_t idx : active) cost[idx] = kInf;
+    cost.swap(next_cost);
+    time.swap(next_time);
+    active.swap(next_active);
+  }
+  r.cost = kInf;
+  for (const std::size_t idx : active) {
+    if (cost[idx] < r.cost) {
+      r.cost = cost[idx];
+      r.end_time_s = time[idx];
+    }
+  }
+  r.feasible = r.cost < kInf;
+  return r;
+}
+
+ReferenceResult brute_force(const PlanningProblem& p) {
+  const Grid g = make_grid(p);
+  ReferenceResult r;
+  r.cost = kInf;
+  std::vector<int> seq(static_cast<std::size_t>(g.steps + 1), 0);  // seq[k]: speed index at point k ≥ 1
+  for (;;) {
+    double c = 0.0;
+    double t = p.t0_s;
+    double v = p.v0_mps;
+    bool ok = true;
+    for (int k = 1; k <= g.steps && ok; ++k) {
+      const int j = seq[static_cast<std::size_t>(k)];
+      if (j > g.j_max[static_cast<std::size_t>(k)]) {
+        ok = false;
+        break;
+      }
+      const StepTerms s = step_terms(p, v, j * g.dv);
+      ++r.transitions;
+      if (!s.valid) {
+        ok = false;
+        break;
+      }
+      t += s.dt_s;
+      c += weighted_cost(p.weights, s) + penalty_at(p, g, k, t);
+      v = j * g.dv;
+    }
+    if (ok && t <= p.t_max_s && c < r.cost) {
+      r.cost = c;
+      r.end_time_s = t;
+    }
+    int k = 1;  // odometer increment
+    while (k <= g.steps && ++seq[static_cast<std::size_t>(k)] == g.nv) seq[static_cast<std::size_t>(k++)] = 0;
+    if (k > g.steps) break;
+  }
+  r.feasible = r.cost < kInf;
+  return r;
+}
+
+}  // namespace gw::fw::reference

@@ -1,0 +1,26 @@
+// Host-side reference solvers for the firmware DP planner (tests and benchmark only):
+//  - textbook_dp: the same speed × time-class DP written the straightforward way (heap
+//    vectors, doubles, the step cost evaluated inside the loop, no transition table). It must
+//    return the firmware's cost exactly; the benchmark times it for the speed-up.
+//  - exact_vt_dp: Bellman DP over (speed, absolute time bin of width time_bin_s) — no time
+//    classes, so with a fine bin it converges to the continuous-time optimum; the benchmark
+//    reports the firmware's gap to it on a reduced grid of the paper route.
+//  - brute_force: enumerates every grid-speed sequence (tiny instances only).
+#pragma once
+
+#include "firmware/planner/planning_problem.hpp"
+
+namespace gw::fw::reference {
+
+struct ReferenceResult {
+  bool feasible = false;
+  double cost = 0.0;
+  double end_time_s = 0.0;
+  unsigned long long transitions = 0;
+};
+
+ReferenceResult textbook_dp(const PlanningProblem& p);
+ReferenceResult exact_vt_dp(const PlanningProblem& p, double time_bin_s);
+ReferenceResult brute_force(const PlanningProblem& p);
+
+}  // namespace gw::fw::reference
