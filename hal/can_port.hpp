@@ -1,0 +1,99 @@
+// The CAN port interface: the only way firmware talks to a bus (SPEC 3.2). Backends
+// (SocketCAN, the user-space bus, the in-process bus) implement it on the host side; the
+// firmware sees only this header, which pulls in no OS header.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "hal/can_frame.hpp"
+#include "hal/can_status.hpp"
+
+namespace gw::hal {
+
+// Flag bits of the "raw" identifier space used by filters, the same values as linux/can.h
+// (CAN_EFF_FLAG, CAN_RTR_FLAG) so a filter written for SocketCAN means the same here.
+inline constexpr std::uint32_t kCanEffFlag = 0x80000000U;
+inline constexpr std::uint32_t kCanRtrFlag = 0x40000000U;
+inline constexpr std::uint32_t kCanSffMask = 0x000007FFU;
+inline constexpr std::uint32_t kCanEffMask = 0x1FFFFFFFU;
+
+// Identifier plus EFF/RTR flag bits, as struct can_frame's can_id carries them.
+constexpr std::uint32_t raw_can_id(const CanFrame& f) {
+  return f.id | (f.extended ? kCanEffFlag : 0U) | (f.rtr ? kCanRtrFlag : 0U);
+}
+
+// SocketCAN's struct can_filter semantics (Documentation/networking/can.rst §4.1.1): a frame
+// passes when (raw_can_id(frame) & mask) == (id & mask). Include kCanEffFlag in both to tell
+// standard from extended IDs.
+struct CanFilter {
+  std::uint32_t id = 0;
+  std::uint32_t mask = 0;
+  constexpr bool matches(const CanFrame& f) const { return (raw_can_id(f) & mask) == (id & mask); }
+};
+
+enum class ErrorLevel : std::uint8_t { kErrorActive, kErrorWarning, kErrorPassive, kBusOff };
+
+struct CanErrorState {
+  ErrorLevel level = ErrorLevel::kErrorActive;
+  std::uint8_t tx_error_counter = 0;  // TEC / REC as the controller reports them (ISO 11898-1 §12)
+  std::uint8_t rx_error_counter = 0;
+  std::uint32_t tx_errors = 0;        // sends that failed (buffer full, I/O error)
+  std::uint32_t rx_overruns = 0;      // frames lost because this node did not read fast enough
+  std::uint32_t dropped = 0;          // frames rejected as invalid (bad len/id) on send or receive
+};
+
+class CanPort {
+ public:
+  static constexpr std::size_t kMaxFilters = 16;
+
+  virtual ~CanPort() = default;
+
+  // Queues one frame for transmission. kInvalidFrame when validate_frame() rejects it.
+  virtual Status send(const CanFrame& frame) = 0;
+  // Waits up to timeout_us (0 = poll, no wait) for a frame that passes the filters.
+  virtual Status receive(CanFrame& frame, std::uint64_t timeout_us) = 0;
+  virtual CanErrorState error_state() const = 0;
+
+  // Replaces the acceptance filters (at most kMaxFilters; more gives kInvalidArgument). As
+  // with CAN_RAW_FILTER, a frame is accepted if ANY filter matches, and an empty set
+  // accepts NOTHING. The default is one accept-all filter; clear_filters() restores it.
+  Status set_filters(const CanFilter* filters, std::size_t count) {
+    if (count > kMaxFilters) return Status::kInvalidArgument;
+    for (std::size_t i = 0; i < count; ++i) filters_[i] = filters[i];
+    filter_count_ = count;
+    return apply_filters();
+  }
+  Status clear_filters() {
+    filters_[0] = CanFilter{};
+    filter_count_ = 1;
+    return apply_filters();
+  }
+  // CAN_RAW_RECV_OWN_MSGS: default off, a node does not see its own frames.
+  void set_receive_own(bool on) {
+    receive_own_ = on;
+    apply_receive_own();
+  }
+  bool receive_own() const { return receive_own_; }
+
+  bool accepts(const CanFrame& f) const {
+    for (std::size_t i = 0; i < filter_count_; ++i) {
+      if (filters_[i].matches(f)) return true;
+    }
+    return false;
+  }
+  std::size_t filter_count() const { return filter_count_; }
+  const CanFilter& filter(std::size_t i) const { return filters_[i]; }
+
+ protected:
+  // Backends that filter in the kernel (SocketCAN) push the set down here.
+  virtual Status apply_filters() { return Status::kOk; }
+  virtual void apply_receive_own() {}
+
+ private:
+  CanFilter filters_[kMaxFilters] = {};
+  std::size_t filter_count_ = 1;  // filters_[0] = {0, 0}: accept all
+  bool receive_own_ = false;
+};
+
+}  // namespace gw::hal

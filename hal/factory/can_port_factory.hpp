@@ -1,0 +1,17 @@
+// Opens a CAN port from a bus URI, so the transport is a run-time choice:
+//   socketcan:<ifname>   raw SocketCAN (vcan0, can0)
+//   ubus:<channel>       user-space bus over shared memory (embedded default, multi-process)
+//   inproc:<channel>     in-process bus for tests
+// Returns nullptr and a message naming the URI on failure.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "hal/can_port.hpp"
+
+namespace gw::hal {
+
+std::unique_ptr<CanPort> open_can_port(const std::string& uri, std::string& error);
+
+}  // namespace gw::hal

@@ -1,0 +1,74 @@
+// Memory layout of one bus channel as a broadcast ring: the common core of the user-space
+// bus (ubus:, the ring lives in a file mapped from /dev/shm by every process) and of the
+// in-process bus (inproc:, the ring lives on the heap). Host code.
+//
+// Why a ring and not sockets: a writer appends every frame once, whatever the number of
+// nodes, under an uncontended process-shared mutex (no syscall), and wakes sleeping readers
+// with one futex call only when someone sleeps. Each reader owns its cursor, so a slow or
+// dead node never blocks the others: like a SocketCAN socket whose receive queue overflows,
+// it loses the oldest frames and counts them as rx overruns. (Unix datagram sockets were
+// rejected: net.unix.max_dgram_qlen is 10 here, so senders would block on each other and
+// could deadlock; UDP multicast on lo needs a route and drops silently under load.)
+#pragma once
+
+#include <pthread.h>
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+
+namespace gw::hal::ring {
+
+inline constexpr std::uint32_t kMagic = 0x47574231;  // "GWB1"
+inline constexpr std::uint32_t kVersion = 1;
+inline constexpr std::uint32_t kDefaultCapacity = 4096;  // frames; 4096 × 88 B ≈ 360 KiB
+inline constexpr std::uint64_t kSlotWriting = ~std::uint64_t{0};
+
+static_assert(std::atomic<std::uint64_t>::is_always_lock_free, "ring needs lock-free 64-bit atomics");
+
+struct alignas(64) RingHeader {
+  std::atomic<std::uint32_t> magic;  // stored last (release) when initialisation is complete
+  std::uint32_t version;
+  std::uint32_t capacity;
+  std::uint32_t slot_size;
+  pthread_mutex_t write_mutex;  // PTHREAD_PROCESS_SHARED + PTHREAD_MUTEX_ROBUST
+  std::atomic<std::uint64_t> write_seq;  // number of frames ever published
+  std::atomic<std::uint32_t> next_node_uid;
+  alignas(64) std::atomic<std::uint32_t> futex_seq;  // low 32 bits of write_seq; readers sleep on it
+  std::atomic<std::uint32_t> sleepers;
+};
+
+// Frame stored as atomics so a reader racing a writer (seqlock, below) is well defined.
+struct RingSlot {
+  std::atomic<std::uint64_t> seq;     // frame sequence + 1 when valid, kSlotWriting while written
+  std::atomic<std::uint64_t> header;  // id | len << 32 | flags << 40 | fd_flags << 48
+  std::atomic<std::uint32_t> sender;  // node uid of the writer
+  std::uint32_t reserved;
+  std::atomic<std::uint64_t> data[8];
+};
+static_assert(sizeof(RingSlot) == 88);
+
+constexpr std::size_t ring_bytes(std::uint32_t capacity) {
+  return sizeof(RingHeader) + std::size_t{capacity} * sizeof(RingSlot);
+}
+
+// Owner of one channel's memory (heap or shared mapping); ports hold it by shared_ptr.
+class RingMemory {
+ public:
+  virtual ~RingMemory() = default;
+  RingHeader* header() const { return header_; }
+  RingSlot* slots() const { return reinterpret_cast<RingSlot*>(header_ + 1); }
+  bool process_shared() const { return process_shared_; }
+
+ protected:
+  RingHeader* header_ = nullptr;
+  bool process_shared_ = false;
+};
+
+// Initialises a zeroed region (creator only; the caller serialises creation).
+bool ring_init(void* memory, std::uint32_t capacity, bool process_shared);
+// Checks magic/version/capacity of an existing region; empty string when fine.
+const char* ring_check(const RingHeader& h, std::size_t mapped_bytes);
+
+}  // namespace gw::hal::ring

@@ -1,0 +1,164 @@
+#include "hal/ringbus/ring_port.hpp"
+
+#include <linux/futex.h>
+#include <sys/syscall.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <climits>
+
+namespace gw::hal::ring {
+namespace {
+
+constexpr std::uint64_t kFlagExtended = 0x01;
+constexpr std::uint64_t kFlagRtr = 0x02;
+constexpr std::uint64_t kFlagFd = 0x04;
+
+std::uint64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000ULL + static_cast<std::uint64_t>(ts.tv_nsec);
+}
+
+long futex(std::atomic<std::uint32_t>* word, int op, std::uint32_t value, const timespec* timeout) {
+  return syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(word), op, value, timeout, nullptr, 0);
+}
+
+class MutexGuard {
+ public:
+  explicit MutexGuard(pthread_mutex_t* m) : m_(m) {
+    // EOWNERDEAD: the previous writer died inside the critical section. Its slot was never
+    // published (write_seq is advanced last), so the ring is consistent; mark it so.
+    if (pthread_mutex_lock(m_) == EOWNERDEAD) pthread_mutex_consistent(m_);
+  }
+  ~MutexGuard() { pthread_mutex_unlock(m_); }
+  MutexGuard(const MutexGuard&) = delete;
+  MutexGuard& operator=(const MutexGuard&) = delete;
+
+ private:
+  pthread_mutex_t* m_;
+};
+
+std::uint64_t pack_header(const CanFrame& f) {
+  const std::uint64_t flags = (f.extended ? kFlagExtended : 0) | (f.rtr ? kFlagRtr : 0) | (f.fd ? kFlagFd : 0);
+  return std::uint64_t{f.id} | (std::uint64_t{f.len} << 32) | (flags << 40) | (std::uint64_t{f.fd_flags} << 48);
+}
+
+}  // namespace
+
+RingPort::RingPort(std::shared_ptr<RingMemory> memory)
+    : memory_(std::move(memory)),
+      header_(memory_->header()),
+      slots_(memory_->slots()),
+      uid_(header_->next_node_uid.fetch_add(1)),
+      cursor_(header_->write_seq.load(std::memory_order_acquire)) {}
+
+Status RingPort::send(const CanFrame& frame) {
+  if (validate_frame(frame) != FrameError::kNone) {
+    ++errors_.dropped;
+    return Status::kInvalidFrame;
+  }
+  const std::size_t words = (frame.len + 7U) / 8U;
+  {
+    MutexGuard lock(&header_->write_mutex);
+    const std::uint64_t seq = header_->write_seq.load(std::memory_order_relaxed);
+    RingSlot& slot = slots_[seq % header_->capacity];
+    // Seqlock write (Boehm, "Can seqlocks get along with programming language memory
+    // models?", 2012): mark, fence, payload, then publish the new sequence.
+    slot.seq.store(kSlotWriting, std::memory_order_relaxed);
+    std::atomic_thread_fence(std::memory_order_release);
+    slot.header.store(pack_header(frame), std::memory_order_relaxed);
+    slot.sender.store(uid_, std::memory_order_relaxed);
+    for (std::size_t w = 0; w < words; ++w) {
+      std::uint64_t v = 0;
+      for (std::size_t b = 0; b < 8 && w * 8 + b < frame.len; ++b) v |= std::uint64_t{frame.data[w * 8 + b]} << (8 * b);
+      slot.data[w].store(v, std::memory_order_relaxed);
+    }
+    slot.seq.store(seq + 1, std::memory_order_release);
+    header_->write_seq.store(seq + 1, std::memory_order_seq_cst);
+    header_->futex_seq.store(static_cast<std::uint32_t>(seq + 1), std::memory_order_seq_cst);
+  }
+  if (header_->sleepers.load(std::memory_order_seq_cst) != 0) {
+    const int op = memory_->process_shared() ? FUTEX_WAKE : FUTEX_WAKE_PRIVATE;
+    futex(&header_->futex_seq, op, INT_MAX, nullptr);
+  }
+  return Status::kOk;
+}
+
+bool RingPort::next_published(CanFrame& frame, std::uint32_t& sender) {
+  const std::uint32_t capacity = header_->capacity;
+  for (;;) {
+    const std::uint64_t written = header_->write_seq.load(std::memory_order_acquire);
+    if (cursor_ == written) return false;
+    if (written - cursor_ > capacity) {  // lapped: the oldest frames are gone
+      errors_.rx_overruns += static_cast<std::uint32_t>(written - capacity - cursor_);
+      cursor_ = written - capacity;
+    }
+    RingSlot& slot = slots_[cursor_ % capacity];
+    const std::uint64_t s1 = slot.seq.load(std::memory_order_acquire);
+    const std::uint64_t hdr = slot.header.load(std::memory_order_relaxed);
+    sender = slot.sender.load(std::memory_order_relaxed);
+    const auto len = static_cast<std::uint8_t>(hdr >> 32);
+    std::uint64_t words[8] = {};
+    const std::size_t n = len <= 64 ? (len + 7U) / 8U : 0;
+    for (std::size_t w = 0; w < n; ++w) words[w] = slot.data[w].load(std::memory_order_relaxed);
+    std::atomic_thread_fence(std::memory_order_acquire);
+    const std::uint64_t s2 = slot.seq.load(std::memory_order_relaxed);
+    if (s1 != cursor_ + 1 || s2 != s1) {  // overwritten while we read it
+      ++errors_.rx_overruns;
+      ++cursor_;
+      continue;
+    }
+    ++cursor_;
+    frame = CanFrame{};
+    frame.id = static_cast<std::uint32_t>(hdr);
+    frame.len = len;
+    const auto flags = static_cast<std::uint8_t>(hdr >> 40);
+    frame.extended = (flags & kFlagExtended) != 0;
+    frame.rtr = (flags & kFlagRtr) != 0;
+    frame.fd = (flags & kFlagFd) != 0;
+    frame.fd_flags = static_cast<std::uint8_t>(hdr >> 48);
+    for (std::size_t i = 0; i < len && i < 64; ++i) frame.data[i] = static_cast<std::uint8_t>(words[i / 8] >> (8 * (i % 8)));
+    return true;
+  }
+}
+
+void RingPort::wait_for_publish(std::uint64_t timeout_ns) {
+  // Order matters: announce the sleeper, snapshot the futex word, then re-check the ring.
+  // A writer publishes before it reads `sleepers`, so either it sees us and wakes us, or
+  // we see its frame (or a changed futex word, and FUTEX_WAIT returns at once).
+  header_->sleepers.fetch_add(1, std::memory_order_seq_cst);
+  const std::uint32_t seen = header_->futex_seq.load(std::memory_order_seq_cst);
+  if (header_->write_seq.load(std::memory_order_seq_cst) == cursor_) {
+    timespec ts{};
+    ts.tv_sec = static_cast<time_t>(timeout_ns / 1'000'000'000ULL);
+    ts.tv_nsec = static_cast<long>(timeout_ns % 1'000'000'000ULL);
+    const int op = memory_->process_shared() ? FUTEX_WAIT : FUTEX_WAIT_PRIVATE;
+    futex(&header_->futex_seq, op, seen, &ts);
+  }
+  header_->sleepers.fetch_sub(1, std::memory_order_seq_cst);
+}
+
+Status RingPort::receive(CanFrame& frame, std::uint64_t timeout_us) {
+  const std::uint64_t deadline = timeout_us == 0 ? 0 : monotonic_ns() + timeout_us * 1000ULL;
+  for (;;) {
+    std::uint32_t sender = 0;
+    while (next_published(frame, sender)) {
+      if (sender == uid_ && !receive_own()) continue;
+      if (validate_frame(frame) != FrameError::kNone) {
+        ++errors_.dropped;
+        continue;
+      }
+      if (accepts(frame)) return Status::kOk;
+    }
+    if (timeout_us == 0) return Status::kTimeout;
+    const std::uint64_t now = monotonic_ns();
+    if (now >= deadline) return Status::kTimeout;
+    wait_for_publish(deadline - now);
+  }
+}
+
+CanErrorState RingPort::error_state() const { return errors_; }
+
+}  // namespace gw::hal::ring

@@ -1,0 +1,26 @@
+// ubus:<channel> — the user-space virtual bus, the embedded default where the kernel has
+// no CONFIG_CAN (SPEC 3.2). Every process that opens the same channel maps the same ring
+// (ring_layout.hpp) from $GREENWAVE_UBUS_DIR (default /dev/shm) as greenwave-ubus-<channel>.
+//
+// Discovery: there is none to do — the file IS the bus. The first opener creates and
+// initialises it under flock(); later openers map it and start reading at the current end
+// (a node sees the frames published after it joined, as with vcan). A node that dies just
+// stops reading; its cursor is private, so no one waits for it. A node killed while
+// publishing leaves the robust mutex EOWNERDEAD and an unpublished slot, which the next
+// writer recovers. The file outlives the processes (harmless: the next run joins at the
+// end); ubus_remove() deletes it. No root is needed.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "hal/can_port.hpp"
+
+namespace gw::hal {
+
+std::unique_ptr<CanPort> open_ubus_port(const std::string& channel, std::string& error);
+// Path of a channel's segment; "" if the channel name is invalid (allowed: [A-Za-z0-9_.-]{1,64}).
+std::string ubus_path(const std::string& channel);
+bool ubus_remove(const std::string& channel);
+
+}  // namespace gw::hal

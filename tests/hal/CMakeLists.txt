@@ -1,0 +1,11 @@
+gw_test(hal_frame_rules_test SOURCES frame_rules_test.cpp DEPS gw_hal)
+gw_test(hal_bus_semantics_test SOURCES bus_semantics_test.cpp DEPS gw_hal_factory)
+gw_test(hal_socketcan_test SOURCES socketcan_test.cpp DEPS gw_hal_factory)
+gw_test(hal_clock_test SOURCES clock_test.cpp DEPS gw_hal_posix)
+
+gw_executable(hal_ubus_node_helper SOURCES ubus_node_helper.cpp DEPS gw_hal_ubus)
+gw_test(hal_ubus_multiprocess_test SOURCES ubus_multiprocess_test.cpp DEPS gw_hal_ubus)
+target_compile_definitions(hal_ubus_multiprocess_test PRIVATE GW_UBUS_HELPER="$<TARGET_FILE:hal_ubus_node_helper>")
+add_dependencies(hal_ubus_multiprocess_test hal_ubus_node_helper)
+
+gw_benchmark(hal_ubus_lockstep_bench SOURCES ubus_lockstep_bench.cpp DEPS gw_hal_ubus)
