@@ -1,0 +1,145 @@
+// FrameDecoder: each drop reason on a hand-built frame, the typed hand-over, and timeouts.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+
+#include "can_dbc/greenwave_dbc.hpp"
+#include "firmware/can_codec/frame_decoder.hpp"
+#include "firmware/e2e/e2e_profile.hpp"
+
+namespace gw::fw {
+namespace {
+
+template <class Msg>
+hal::CanFrame protected_frame(const Msg& m, std::uint8_t counter) {
+  hal::CanFrame f;
+  f.id = Msg::kId;
+  f.len = Msg::kDlc;
+  EXPECT_EQ(dbc::pack(m, f.data), dbc::Status::kOk);
+  if constexpr (Msg::kHasE2e) {
+    EXPECT_TRUE(e2e_protect(Msg::kE2eDataId, counter, f.data, f.len));
+  }
+  return f;
+}
+
+struct Capture {
+  int vehicle_state = 0;
+  int other = 0;
+  double speed = -1;
+  void operator()(const dbc::VehicleState& m) {
+    ++vehicle_state;
+    speed = m.speed;
+  }
+  template <class T>
+  void operator()(const T&) {
+    ++other;
+  }
+};
+
+TEST(FrameDecoder, AcceptsAndHandsOverTheTypedMessage) {
+  FrameDecoder dec(dbc::Node::kEcu);
+  Capture cap;
+  dbc::VehicleState vs;
+  vs.speed = 13.89;
+  const DecodeResult r = dec.decode(protected_frame(vs, 0), 0, cap);
+  EXPECT_TRUE(r.accepted);
+  EXPECT_EQ(r.e2e, E2eStatus::kInitial);
+  EXPECT_EQ(r.message_index, static_cast<int>(dbc::VehicleState::kIndex));
+  EXPECT_EQ(cap.vehicle_state, 1);
+  EXPECT_NEAR(cap.speed, 13.89, 1e-9);
+  EXPECT_TRUE(dec.decode(protected_frame(vs, 1), 10, cap).accepted);
+  EXPECT_EQ(dec.accepted(), 2U);
+  EXPECT_EQ(dec.total_drops(), 0U);
+}
+
+TEST(FrameDecoder, EveryDropReasonIsCountedAndNothingIsHandedOver) {
+  FrameDecoder dec(dbc::Node::kEcu);
+  Capture cap;
+  dbc::VehicleState vs;
+  ASSERT_TRUE(dec.decode(protected_frame(vs, 3), 0, cap).accepted);
+
+  hal::CanFrame repeated = protected_frame(vs, 3);
+  EXPECT_EQ(dec.decode(repeated, 10, cap).reason, DropReason::kBadSequence);
+
+  hal::CanFrame corrupt = protected_frame(vs, 4);
+  corrupt.data[6] ^= 0x80;
+  EXPECT_EQ(dec.decode(corrupt, 10, cap).reason, DropReason::kBadCrc);
+
+  hal::CanFrame short_frame = protected_frame(vs, 4);
+  short_frame.len = 7;
+  EXPECT_EQ(dec.decode(short_frame, 10, cap).reason, DropReason::kWrongDlc);
+
+  hal::CanFrame ext = protected_frame(vs, 4);
+  ext.extended = true;
+  EXPECT_EQ(dec.decode(ext, 10, cap).reason, DropReason::kBadFormat);
+
+  hal::CanFrame unknown;
+  unknown.id = 0x7FF;
+  unknown.len = 8;
+  EXPECT_EQ(dec.decode(unknown, 10, cap).reason, DropReason::kUnknownId);
+
+  dbc::SpeedCommand cmd;  // sent by the ECU, received by the host only
+  EXPECT_EQ(dec.decode(protected_frame(cmd, 0), 10, cap).reason, DropReason::kNotReceiver);
+
+  // Accel raw -1024 = -10.24 m/s^2 < -10: a valid CRC around an out-of-range value.
+  hal::CanFrame wild = protected_frame(vs, 4);
+  wild.data[3] = static_cast<std::uint8_t>(wild.data[3] & 0x0F);  // accel bits 28..31 = 0
+  wild.data[4] = 0x40;                                             // bits 32..38 = 0b1000000 -> raw 0x400
+  ASSERT_TRUE(e2e_protect(dbc::VehicleState::kE2eDataId, 4, wild.data, 8));
+  EXPECT_EQ(dec.decode(wild, 10, cap).reason, DropReason::kOutOfRange);
+
+  EXPECT_EQ(cap.vehicle_state, 1);  // only the first frame reached the handler
+  EXPECT_EQ(cap.other, 0);
+  for (auto reason : {DropReason::kBadSequence, DropReason::kBadCrc, DropReason::kWrongDlc, DropReason::kBadFormat,
+                      DropReason::kUnknownId, DropReason::kNotReceiver, DropReason::kOutOfRange}) {
+    EXPECT_EQ(dec.drops(reason), 1U) << to_string(reason);
+  }
+  EXPECT_EQ(dec.total_drops(), 7U);
+  EXPECT_EQ(dec.accepted(), 1U);
+  EXPECT_EQ(dec.e2e_error_total(), 2U);  // one REPEATED, one WRONGCRC
+}
+
+TEST(FrameDecoder, IsoTpFramesPassRawWithAnyClassicLength) {
+  FrameDecoder dec(dbc::Node::kEcu);
+  Capture cap;
+  hal::CanFrame sf;
+  sf.id = dbc::IsoTpPlanRx::kId;
+  sf.len = 3;  // unpadded single frame: PCI 0x02 + 2 bytes
+  sf.data[0] = 0x02;
+  const DecodeResult r = dec.decode(sf, 0, cap);
+  EXPECT_TRUE(r.accepted);
+  EXPECT_TRUE(r.iso_tp);
+  EXPECT_EQ(cap.other, 0);
+  sf.len = 0;
+  EXPECT_EQ(dec.decode(sf, 0, cap).reason, DropReason::kWrongDlc);
+  sf.id = dbc::IsoTpPlanTx::kId;  // the ECU's own transmit ID
+  sf.len = 8;
+  EXPECT_EQ(dec.decode(sf, 0, cap).reason, DropReason::kNotReceiver);
+}
+
+TEST(FrameDecoder, TimeoutsFollowEachMessageCycle) {
+  FrameDecoder dec(dbc::Node::kEcu, 0);
+  // The ECU receives 11 protected messages: VehicleState and Radar (10 ms x 5 = 50 ms
+  // timeout), V2vBeaconRx and SpatLight0..7 (100 ms x 5 = 500 ms).
+  EXPECT_EQ(dec.poll_timeouts(49), 0U);
+  EXPECT_EQ(dec.poll_timeouts(50), 2U);
+  EXPECT_EQ(dec.poll_timeouts(499), 2U);
+  EXPECT_EQ(dec.poll_timeouts(500), 11U);
+  EXPECT_EQ(dec.e2e(dbc::VehicleState::kIndex).count(E2eStatus::kNoData), 1U);
+  dbc::VehicleState vs;
+  EXPECT_EQ(dec.decode(protected_frame(vs, 9), 510).e2e, E2eStatus::kInitial);
+  EXPECT_EQ(dec.poll_timeouts(520), 10U);
+  FrameDecoder host(dbc::Node::kHost, 0);
+  EXPECT_EQ(host.poll_timeouts(50), 1U);  // the host supervises SpeedCommand
+  EXPECT_EQ(host.poll_timeouts(500), 2U);  // and V2vBeaconTx
+}
+
+TEST(FrameDecoder, FitsItsBudget) {
+  EXPECT_LE(sizeof(FrameDecoder), kFrameDecoderBudgetBytes);
+  std::printf("sizeof(FrameDecoder) = %zu bytes, sizeof(E2eReceiver) = %zu bytes\n", sizeof(FrameDecoder),
+              sizeof(E2eReceiver));
+}
+
+}  // namespace
+}  // namespace gw::fw

@@ -1,0 +1,414 @@
+#!/usr/bin/python3
+"""DBC -> C++ header generator for greenwave (SPEC 3.4: the DBC is the single source of truth).
+
+Usage: dbc_codegen.py --dbc can_dbc/greenwave.dbc --output build/generated/can_dbc/greenwave_dbc.hpp
+
+Emits, in namespace gw::dbc: one struct per message (physical values; integer signals with
+factor 1 / offset 0 as integers, value tables as enums), constexpr ID / DLC / cycle time /
+E2E layout, pack()/unpack() with range checks, <signal>_is_in_range(), a reflection table
+(kMessages) and generic physical-value access used by trace tools and the canmatrix
+cross-check. Errors in the DBC are printed as `file:line: error: what` and exit with 1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import sys
+
+sys.dont_write_bytecode = True  # the build must not write __pycache__ into the source tree
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from dbc_model import Database, DbcError, Message, Signal  # noqa: E402
+from dbc_validate import load  # noqa: E402
+
+
+def snake(name: str) -> str:
+    s = re.sub(r"(?<=[a-z])(?=[A-Z])|(?<=[A-Z])(?=[A-Z][a-z])", "_", name)
+    return re.sub(r"_+", "_", s).lower()
+
+
+def const_name(text: str) -> str:
+    return "k" + text[0].upper() + text[1:]
+
+
+def fnum(x) -> str:
+    return repr(float(x))
+
+
+def lit(v: int) -> str:
+    return f"std::int64_t{{{v}}}" if v >= 0 else f"-std::int64_t{{{-v}}}"
+
+
+def enum_name(msg: Message, sig: Signal) -> str:
+    return msg.name + sig.name
+
+
+def int_type(sig: Signal) -> str:
+    lo, hi = sig.raw_min, sig.raw_max
+    for bits in (8, 16, 32):
+        if lo >= 0 and hi < (1 << bits):
+            return f"std::uint{bits}_t"
+        if lo >= -(1 << (bits - 1)) and hi < (1 << (bits - 1)):
+            return f"std::int{bits}_t"
+    return "std::int64_t"
+
+
+def field_type(msg: Message, sig: Signal) -> str:
+    if sig.values:
+        return enum_name(msg, sig)
+    return int_type(sig) if sig.is_integer else "double"
+
+
+def default_value(msg: Message, sig: Signal) -> str:
+    raw0 = min(max(0, sig.raw_min), sig.raw_max)
+    if sig.values:
+        first = min(sig.values)
+        return f"{enum_name(msg, sig)}::{const_name(sig.values[first])}"
+    if sig.is_integer:
+        return str(raw0)
+    return fnum(sig.offset + sig.factor * raw0) if sig.raw_min > 0 or sig.raw_max < 0 else "0.0"
+
+
+def extract_expr(sig: Signal) -> str:
+    fn = "extract_motorola" if sig.big_endian else "extract_intel"
+    call = f"detail::{fn}(data, {sig.start_bit}U, {sig.length}U)"
+    return f"detail::sign_extend({call}, {sig.length}U)" if sig.signed else f"static_cast<std::int64_t>({call})"
+
+
+def emit_enum(out: list[str], msg: Message, sig: Signal) -> None:
+    name = enum_name(msg, sig)
+    out.append(f"enum class {name} : {int_type(sig)} {{")
+    for value, text in sorted(sig.values.items()):
+        out.append(f"  {const_name(text)} = {value},")
+    out.append("};")
+    out.append(f"constexpr const char* to_string({name} v) {{")
+    out.append("  switch (v) {")
+    for value, text in sorted(sig.values.items()):
+        out.append(f"    case {name}::{const_name(text)}: return \"{text}\";")
+    out.append("  }")
+    out.append("  return \"?\";")
+    out.append("}")
+    out.append("")
+
+
+def emit_struct(out: list[str], db: Database, msg: Message, index: int) -> None:
+    cycle = db.attr(msg, "GenMsgCycleTime")
+    data_id = db.attr(msg, "GwE2eDataId") or 0
+    if msg.comment:
+        out.append(f"// {msg.comment}")
+    out.append(f"struct {msg.name} {{")
+    out.append(f"  static constexpr std::uint32_t kId = {msg.frame_id:#05x}U;")
+    out.append(f"  static constexpr std::uint8_t kDlc = {msg.dlc};")
+    out.append(f"  static constexpr std::uint32_t kCycleTimeMs = {cycle}U;  // GenMsgCycleTime, 0 = event")
+    out.append(f"  static constexpr const char* kName = \"{msg.name}\";")
+    out.append(f"  static constexpr Node kSender = Node::{const_name(msg.sender.lower().capitalize())};")
+    out.append(f"  static constexpr std::size_t kIndex = {index};")
+    out.append(f"  static constexpr bool kIsIsoTp = {'true' if db.attr(msg, 'GwIsoTp') else 'false'};")
+    out.append(f"  static constexpr bool kHasE2e = {'true' if data_id else 'false'};")
+    if data_id:
+        out.append(f"  static constexpr std::uint16_t kE2eDataId = {data_id:#06x}U;")
+        out.append("  static constexpr std::uint8_t kE2eCrcByte = 0;        // E2E_CRC: 0|8@1+")
+        out.append("  static constexpr std::uint8_t kE2eCounterBit = 8;     // E2E_Counter: 8|4@1+ (byte 1, low nibble)")
+        out.append(f"  static constexpr std::uint8_t kE2eMaxDeltaCounter = {db.attr(msg, 'GwE2eMaxDeltaCounter')};")
+        out.append(f"  static constexpr std::uint32_t kE2eTimeoutMs = "
+                   f"{cycle * db.attr(msg, 'GwE2eTimeoutCycles')}U;  // GwE2eTimeoutCycles x cycle")
+    for sig in msg.signals:
+        order = "@0 big-endian" if sig.big_endian else "@1"
+        sign = "signed" if sig.signed else "unsigned"
+        unit = f" {sig.unit}" if sig.unit else ""
+        out.append(f"  {field_type(msg, sig)} {snake(sig.name)} = {default_value(msg, sig)};  // "
+                   f"{sig.start_bit}|{sig.length}{order} {sign}, x{fnum(sig.factor)} +{fnum(sig.offset)}, "
+                   f"[{fnum(sig.minimum)}, {fnum(sig.maximum)}]{unit}")
+    out.append("};")
+    out.append("")
+
+
+def range_check(sig: Signal, value: str) -> str:
+    """Condition that is true when `value` (a field of the struct) is in range."""
+    if sig.values:
+        return " || ".join(f"static_cast<std::int64_t>({value}) == {v}" for v in sorted(sig.values))
+    if sig.is_integer:
+        # Bounds the field type already guarantees are left out (g++ -Wtype-limits).
+        t = int_type(sig)
+        bits = int(re.sub(r"\D", "", t))
+        tmin, tmax = (0, (1 << bits) - 1) if t.startswith("std::u") else (-(1 << (bits - 1)), (1 << (bits - 1)) - 1)
+        v = f"static_cast<std::int64_t>({value})"
+        terms = ([f"{v} >= {lit(sig.raw_min)}"] if sig.raw_min > tmin or value == "raw" else []) + \
+                ([f"{v} <= {lit(sig.raw_max)}"] if sig.raw_max < tmax or value == "raw" else [])
+        return " && ".join(terms) if terms else f"((void){value}, true)"
+    return (f"detail::physical_to_raw({value}, {fnum(sig.factor)}, {fnum(sig.offset)}, {lit(sig.raw_min)}, "
+            f"{lit(sig.raw_max)}, raw)")
+
+
+def emit_signal_helpers(out: list[str], msg: Message) -> None:
+    ns = snake(msg.name)
+    out.append(f"namespace {ns} {{")
+    for sig in msg.signals:
+        t = field_type(msg, sig)
+        arg = "double v" if t == "double" else f"{t} v"
+        out.append(f"[[nodiscard]] inline bool {snake(sig.name)}_is_in_range({arg}) {{")
+        if t == "double":
+            out.append("  std::int64_t raw = 0;")
+        out.append(f"  return {range_check(sig, 'v')};")
+        out.append("}")
+    out.append(f"inline constexpr SignalInfo kSignals[] = {{")
+    for sig in msg.signals:
+        out.append(f"    {{\"{sig.name}\", {sig.start_bit}, {sig.length}, {'true' if sig.big_endian else 'false'}, "
+                   f"{'true' if sig.signed else 'false'}, {fnum(sig.factor)}, {fnum(sig.offset)}, "
+                   f"{fnum(sig.minimum)}, {fnum(sig.maximum)}, {lit(sig.raw_min)}, {lit(sig.raw_max)}, "
+                   f"\"{sig.unit}\", {'true' if sig.values else 'false'}}},")
+    out.append("};")
+    out.append(f"}}  // namespace {ns}")
+    out.append("")
+
+
+def emit_pack_unpack(out: list[str], msg: Message) -> None:
+    ns = snake(msg.name)
+    out.append(f"[[nodiscard]] inline Status pack(const {msg.name}& m, std::uint8_t* data) {{")
+    out.append("  if (data == nullptr) {")
+    out.append("    return Status::kNullData;")
+    out.append("  }")
+    out.append(f"  std::uint8_t out[{max(msg.dlc, 1)}] = {{}};")
+    out.append("  std::int64_t raw = 0;")
+    for sig in msg.signals:
+        fld = f"m.{snake(sig.name)}"
+        out.append(f"  if (!{ns}::{snake(sig.name)}_is_in_range({fld})) {{")
+        out.append("    return Status::kOutOfRange;")
+        out.append("  }")
+        if sig.values or sig.is_integer:
+            out.append(f"  raw = static_cast<std::int64_t>({fld});")
+        else:
+            out.append(f"  (void)detail::physical_to_raw({fld}, {fnum(sig.factor)}, {fnum(sig.offset)}, "
+                       f"{lit(sig.raw_min)}, {lit(sig.raw_max)}, raw);")
+        fn = "insert_motorola" if sig.big_endian else "insert_intel"
+        out.append(f"  detail::{fn}(out, {sig.start_bit}U, {sig.length}U, detail::to_field(raw, {sig.length}U));")
+    out.append(f"  for (std::size_t i = 0; i < {msg.dlc}U; ++i) {{")
+    out.append("    data[i] = out[i];")
+    out.append("  }")
+    out.append("  return Status::kOk;")
+    out.append("}")
+    out.append("")
+    out.append(f"[[nodiscard]] inline Status unpack(const std::uint8_t* data, std::uint8_t len, {msg.name}& m) {{")
+    out.append("  if (data == nullptr) {")
+    out.append("    return Status::kNullData;")
+    out.append("  }")
+    out.append(f"  if (len != {msg.name}::kDlc) {{")
+    out.append("    return Status::kWrongDlc;")
+    out.append("  }")
+    out.append(f"  {msg.name} t{{}};")
+    out.append("  std::int64_t raw = 0;")
+    for sig in msg.signals:
+        out.append(f"  raw = {extract_expr(sig)};")
+        out.append(f"  if (raw < {lit(sig.raw_min)} || raw > {lit(sig.raw_max)}) {{")
+        out.append("    return Status::kOutOfRange;")
+        out.append("  }")
+        fld = f"t.{snake(sig.name)}"
+        t = field_type(msg, sig)
+        if sig.values:
+            out.append(f"  if (!({range_check(sig, 'raw')})) {{")
+            out.append("    return Status::kOutOfRange;")
+            out.append("  }")
+            out.append(f"  {fld} = static_cast<{t}>(raw);")
+        elif sig.is_integer:
+            out.append(f"  {fld} = static_cast<{t}>(raw);")
+        else:
+            out.append(f"  {fld} = detail::raw_to_physical(raw, {fnum(sig.factor)}, {fnum(sig.offset)});")
+    out.append("  m = t;")
+    out.append("  return Status::kOk;")
+    out.append("}")
+    out.append("")
+    # Generic physical access (values in DBC signal order).
+    out.append(f"inline void to_physical(const {msg.name}& m, double* values) {{")
+    for i, sig in enumerate(msg.signals):
+        out.append(f"  values[{i}] = static_cast<double>(m.{snake(sig.name)});")
+    out.append("}")
+    out.append(f"[[nodiscard]] inline Status from_physical(const double* values, {msg.name}& m) {{")
+    out.append(f"  {msg.name} t{{}};")
+    out.append("  std::int64_t raw = 0;")
+    for i, sig in enumerate(msg.signals):
+        fld = f"t.{snake(sig.name)}"
+        if sig.values or sig.is_integer:
+            out.append(f"  if (!detail::physical_to_raw(values[{i}], 1.0, 0.0, {lit(sig.raw_min)}, "
+                       f"{lit(sig.raw_max)}, raw)) {{")
+            out.append("    return Status::kOutOfRange;")
+            out.append("  }")
+            out.append(f"  {fld} = static_cast<{field_type(msg, sig)}>(raw);")
+        else:
+            out.append(f"  {fld} = values[{i}];")
+    out.append("  m = t;")
+    out.append("  return Status::kOk;")
+    out.append("}")
+    out.append("")
+
+
+HEADER_TOP = """\
+// ============================================================================================
+// GENERATED FILE — DO NOT EDIT.
+// Source: {dbc}   Generator: tools/dbc_codegen/dbc_codegen.py
+// Regenerated at build time by the gw_dbc target; edit the DBC instead.
+// ============================================================================================
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "can_dbc/dbc_runtime.hpp"
+
+namespace gw::dbc {{
+
+inline constexpr std::uint32_t kBitrate = {bitrate}U;  // BA_ "Baudrate"
+
+enum class Node : std::uint8_t {{
+{nodes}
+}};
+
+struct SignalInfo {{
+  const char* name;
+  std::uint16_t start_bit;  // DBC start bit: LSB for Intel, MSB (sawtooth) for Motorola
+  std::uint8_t length;
+  bool big_endian;
+  bool is_signed;
+  double factor;
+  double offset;
+  double minimum;
+  double maximum;
+  std::int64_t raw_min;
+  std::int64_t raw_max;
+  const char* unit;
+  bool has_value_table;
+}};
+
+struct MessageInfo {{
+  std::uint32_t id;
+  const char* name;
+  std::uint8_t dlc;
+  std::uint32_t cycle_time_ms;  // 0 = event driven
+  Node sender;
+  std::uint8_t receivers;  // bit i set = Node with value i receives it
+  bool is_iso_tp;
+  bool has_e2e;
+  std::uint16_t e2e_data_id;
+  std::uint8_t e2e_max_delta_counter;
+  std::uint32_t e2e_timeout_ms;
+  const SignalInfo* signals;
+  std::size_t signal_count;
+}};
+
+"""
+
+
+def generate(db: Database, dbc_display: str) -> str:
+    out: list[str] = []
+    nodes = "\n".join(f"  {const_name(n.lower().capitalize())} = {i}," for i, n in enumerate(db.nodes))
+    bitrate = db.network_attributes.get("Baudrate", db.attr_defs.get("Baudrate", ("", "", 500000))[2])
+    out.append(HEADER_TOP.format(dbc=dbc_display, bitrate=bitrate, nodes=nodes))
+    for msg in db.messages:
+        for sig in msg.signals:
+            if sig.values:
+                emit_enum(out, msg, sig)
+    for index, msg in enumerate(db.messages):
+        emit_struct(out, db, msg, index)
+        emit_signal_helpers(out, msg)
+        emit_pack_unpack(out, msg)
+    out.append(f"inline constexpr std::size_t kMessageCount = {len(db.messages)};")
+    out.append("inline constexpr MessageInfo kMessages[kMessageCount] = {")
+    for msg in db.messages:
+        data_id = db.attr(msg, "GwE2eDataId") or 0
+        receivers = sorted({db.nodes.index(r) for s in msg.signals for r in s.receivers if r in db.nodes})
+        mask = sum(1 << r for r in receivers)
+        timeout = db.attr(msg, "GenMsgCycleTime") * db.attr(msg, "GwE2eTimeoutCycles") if data_id else 0
+        ns = snake(msg.name)
+        out.append(f"    {{{msg.frame_id:#05x}U, \"{msg.name}\", {msg.dlc}, {db.attr(msg, 'GenMsgCycleTime')}U, "
+                   f"Node::{const_name(msg.sender.lower().capitalize())}, {mask:#04x}U, "
+                   f"{'true' if db.attr(msg, 'GwIsoTp') else 'false'}, {'true' if data_id else 'false'}, "
+                   f"{data_id:#06x}U, {db.attr(msg, 'GwE2eMaxDeltaCounter') if data_id else 0}, {timeout}U, "
+                   f"{ns}::kSignals, {len(msg.signals)}}},")
+    out.append("};")
+    out.append("")
+    out.append("// Index of the message with this identifier in kMessages, or -1.")
+    out.append("constexpr int find_message_index(std::uint32_t id) {")
+    out.append("  switch (id) {")
+    for i, msg in enumerate(db.messages):
+        out.append(f"    case {msg.name}::kId: return {i};")
+    out.append("    default: return -1;")
+    out.append("  }")
+    out.append("}")
+    out.append("")
+    out.append("// Unpacks the message with identifier `id` and calls visitor(const Msg&) on success.")
+    out.append("template <class Visitor>")
+    out.append("[[nodiscard]] Status unpack_visit(std::uint32_t id, const std::uint8_t* data, std::uint8_t len,")
+    out.append("                                  Visitor&& visitor) {")
+    out.append("  switch (id) {")
+    for msg in db.messages:
+        out.append(f"    case {msg.name}::kId: {{")
+        out.append(f"      {msg.name} m{{}};")
+        out.append("      const Status s = unpack(data, len, m);")
+        out.append("      if (s == Status::kOk) {")
+        out.append("        visitor(static_cast<const " + msg.name + "&>(m));")
+        out.append("      }")
+        out.append("      return s;")
+        out.append("    }")
+    out.append("    default: return Status::kUnknownId;")
+    out.append("  }")
+    out.append("}")
+    out.append("")
+    out.append("// Generic access in DBC signal order (kMessages[i].signals), through the typed codecs.")
+    out.append("[[nodiscard]] inline Status unpack_physical(std::uint32_t id, const std::uint8_t* data, std::uint8_t len,")
+    out.append("                                            double* values, std::size_t capacity) {")
+    out.append("  const int index = find_message_index(id);")
+    out.append("  if (index < 0) {")
+    out.append("    return Status::kUnknownId;")
+    out.append("  }")
+    out.append("  if (values == nullptr || capacity < kMessages[index].signal_count) {")
+    out.append("    return Status::kBadCount;")
+    out.append("  }")
+    out.append("  return unpack_visit(id, data, len, [values](const auto& m) { to_physical(m, values); });")
+    out.append("}")
+    out.append("")
+    out.append("[[nodiscard]] inline Status pack_physical(std::uint32_t id, const double* values, std::size_t count,")
+    out.append("                                          std::uint8_t* data) {")
+    out.append("  switch (id) {")
+    for msg in db.messages:
+        out.append(f"    case {msg.name}::kId: {{")
+        out.append(f"      if (values == nullptr || count != {len(msg.signals)}U) {{")
+        out.append("        return Status::kBadCount;")
+        out.append("      }")
+        out.append(f"      {msg.name} m{{}};")
+        out.append("      const Status s = from_physical(values, m);")
+        out.append("      return s == Status::kOk ? pack(m, data) : s;")
+        out.append("    }")
+    out.append("    default: return Status::kUnknownId;")
+    out.append("  }")
+    out.append("}")
+    out.append("")
+    out.append("}  // namespace gw::dbc")
+    return "\n".join(out) + "\n"
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--dbc", required=True)
+    ap.add_argument("--output", help="header to write; omit to only validate")
+    ap.add_argument("--display-name", help="DBC name printed in the banner (default: as given)")
+    args = ap.parse_args()
+    try:
+        db = load(args.dbc)
+    except DbcError as e:
+        print(e, file=sys.stderr)
+        return 1
+    except OSError as e:
+        print(f"{args.dbc}:0: error: {e.strerror}", file=sys.stderr)
+        return 1
+    if args.output:
+        text = generate(db, args.display_name or args.dbc)
+        os.makedirs(os.path.dirname(os.path.abspath(args.output)), exist_ok=True)
+        tmp = args.output + ".tmp"
+        with open(tmp, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.replace(tmp, args.output)  # atomic: a failed run never leaves a half header
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
