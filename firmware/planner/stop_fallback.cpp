@@ -31,7 +31,9 @@ void DpPlanner::make_stop_fallback(double stop_position_m) {
   int k = 0;
   double v = v0;
   while (v > 0.0 && k < kMaxSteps) {
-    const double v_sq = v * v + 2.0 * a * ds;
+    // Rounding leaves a few ulps of v² at the planned stop point: treat that as rest.
+    const double v_sq_raw = v * v + 2.0 * a * ds;
+    const double v_sq = v_sq_raw > 1e-9 ? v_sq_raw : 0.0;
     const double v_next = v_sq > 0.0 ? std::sqrt(v_sq) : 0.0;
     // Stopping inside the step: it takes v/|a|, not 2·ds/v.
     const double dt = v_sq > 0.0 ? 2.0 * ds / (v + v_next) : v / -a;
