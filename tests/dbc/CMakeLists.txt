@@ -13,3 +13,5 @@ add_test(NAME dbc.canmatrix_crosscheck
 add_test(NAME dbc.generator_rejects_bad_dbc
   COMMAND ${GREENWAVE_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_dbc.py
           ${PROJECT_SOURCE_DIR}/tools/dbc_codegen/dbc_codegen.py)
+
+gw_test(gw_busload_test SOURCES busload_test.cpp DEPS gw_busload)

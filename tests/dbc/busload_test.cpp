@@ -1,0 +1,52 @@
+// Worst-case channel load (SPEC 3.4): < 50 % at 500 kbit/s with the default rates and with
+// V2V at the control rate. Expected figures are worked out by hand from the DBC.
+#include <gtest/gtest.h>
+
+#include "tools/busload/busload.hpp"
+
+namespace gw::tools {
+namespace {
+
+TEST(Busload, CanbusloadFrameLength) {
+  EXPECT_EQ(worst_case_frame_bits(8, false), 135U);  // 55 + 80
+  EXPECT_EQ(worst_case_frame_bits(0, false), 55U);
+  EXPECT_EQ(worst_case_frame_bits(8, true), 160U);  // 80 + 80
+}
+
+TEST(Busload, DefaultRatesStayUnderHalf) {
+  const ChannelLoad load = channel_load(ChannelConfig{});
+  // Control: SimSync, EcuTickDone, VehicleState, Radar, SpeedCommand at 100 Hz -> 5*100*135 = 67500
+  // V2V tx + rx at 10 Hz -> 2700; SPaT 2 lights at 10 Hz -> 2700; EcuStatus 10 Hz -> 1350.
+  EXPECT_DOUBLE_EQ(load.bits_per_s, 74250.0);
+  EXPECT_DOUBLE_EQ(load.load_percent, 14.85);
+  EXPECT_LT(load.load_percent, 50.0);
+}
+
+TEST(Busload, V2vAtControlRateStaysUnderHalf) {
+  ChannelConfig c;
+  c.v2v_rate_hz = 100.0;
+  const ChannelLoad load = channel_load(c);
+  EXPECT_DOUBLE_EQ(load.bits_per_s, 74250.0 - 2700.0 + 27000.0);  // 98550
+  EXPECT_NEAR(load.load_percent, 19.71, 1e-9);
+  EXPECT_LT(load.load_percent, 50.0);
+}
+
+TEST(Busload, PlanTransferInBothDirectionsStaysUnderHalf) {
+  ChannelConfig c;
+  c.v2v_rate_hz = 100.0;
+  c.spat_lights = 8;
+  c.iso_tp_transfer = true;  // STmin 5 ms, BS 8: data 2*200*135 = 54000, FC 2*25*135 = 6750
+  const ChannelLoad load = channel_load(c);
+  EXPECT_NEAR(load.bits_per_s, 98550.0 + 6.0 * 1350.0 + 54000.0 + 6750.0, 1e-6);  // 167400
+  EXPECT_NEAR(load.load_percent, 33.48, 1e-9);
+  EXPECT_LT(load.load_percent, 50.0);
+}
+
+TEST(Busload, LightsBeyondTheConfiguredCountAreAbsent) {
+  ChannelConfig c;
+  c.spat_lights = 0;
+  EXPECT_DOUBLE_EQ(channel_load(c).bits_per_s, 74250.0 - 2700.0);
+}
+
+}  // namespace
+}  // namespace gw::tools
