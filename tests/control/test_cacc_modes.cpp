@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "firmware/control/cacc_controller.hpp"
+#include "firmware/control/trajectory_tracker.hpp"
 #include "tests/control/lag_plant.hpp"
 
 namespace {
@@ -201,4 +202,15 @@ TEST(CaccModes, StaleBeaconsHoldThenAccThenRecover) {
   EXPECT_GT(run.min_gap, 2.0);
 }
 
+}  // namespace
+
+namespace {
+TEST(CaccFootprint, SizesWithinBudget) {
+  // Reported for the RAM table (SPEC §3.1); the static_asserts in the headers enforce it.
+  std::printf("sizeof(CaccController) = %zu B (budget %zu), sizeof(TrajectoryTracker) = %zu B "
+              "(budget %zu)\n", sizeof(gw::fw::CaccController), gw::fw::kCaccControllerBudgetBytes,
+              sizeof(gw::fw::TrajectoryTracker), gw::fw::kTrajectoryTrackerBudgetBytes);
+  EXPECT_LE(sizeof(gw::fw::CaccController), gw::fw::kCaccControllerBudgetBytes);
+  EXPECT_LE(sizeof(gw::fw::TrajectoryTracker), gw::fw::kTrajectoryTrackerBudgetBytes);
+}
 }  // namespace
