@@ -31,13 +31,14 @@ inline constexpr std::uint8_t kE2eMinLength = 2;
 // One sender per protected message: protect() stamps the next counter value.
 class E2eSender {
  public:
+  constexpr E2eSender() = default;
   explicit constexpr E2eSender(std::uint16_t data_id) : data_id_(data_id) {}
   [[nodiscard]] bool protect(std::uint8_t* data, std::uint8_t len);
   [[nodiscard]] constexpr std::uint8_t next_counter() const { return counter_; }
   [[nodiscard]] constexpr std::uint16_t data_id() const { return data_id_; }
 
  private:
-  std::uint16_t data_id_;
+  std::uint16_t data_id_ = 0;
   std::uint8_t counter_ = 0;
 };
 

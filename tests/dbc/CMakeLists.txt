@@ -1,7 +1,7 @@
 gw_test(gw_dbc_test SOURCES dbc_bits_test.cpp dbc_roundtrip_test.cpp dbc_range_test.cpp DEPS gw_dbc)
 target_compile_definitions(gw_dbc_test PRIVATE
   GW_GENERATED_DBC_HEADER="${PROJECT_BINARY_DIR}/generated/can_dbc/greenwave_dbc.hpp")
-gw_test(gw_frame_decoder_test SOURCES frame_decoder_test.cpp frame_decoder_fuzz_test.cpp DEPS gw_can_codec)
+gw_test(gw_frame_decoder_test SOURCES frame_decoder_test.cpp frame_decoder_fuzz_test.cpp frame_encoder_test.cpp DEPS gw_can_codec)
 
 # C++ <-> python3-canmatrix cross-check of every message, both directions.
 gw_executable(gw_dbc_crosscheck_tool SOURCES dbc_crosscheck_tool.cpp DEPS gw_dbc)

@@ -1,0 +1,102 @@
+// FrameEncoder -> FrameDecoder over the per-vehicle channel, and the V2V relay's end-to-end
+// protection across two channels.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+
+#include "can_dbc/greenwave_dbc.hpp"
+#include "firmware/can_codec/frame_decoder.hpp"
+#include "firmware/can_codec/frame_encoder.hpp"
+#include "firmware/e2e/e2e_profile.hpp"
+
+namespace gw::fw {
+namespace {
+
+TEST(FrameEncoder, StampsCounterAndCrcAndTheHostAcceptsTheSequence) {
+  FrameEncoder ecu;
+  FrameDecoder host(dbc::Node::kHost);
+  dbc::SpeedCommand cmd;
+  cmd.mode = dbc::SpeedCommandMode::kCacc;
+  for (int i = 0; i < 20; ++i) {
+    cmd.target_speed = 0.5 * i;
+    hal::CanFrame f;
+    ASSERT_EQ(ecu.encode(cmd, f), dbc::Status::kOk);
+    EXPECT_EQ(f.id, 0x200U);
+    EXPECT_EQ(f.len, 8U);
+    EXPECT_EQ(e2e_counter_of(f.data), i % 15);
+    EXPECT_EQ(f.data[0], e2e_compute_crc(dbc::SpeedCommand::kE2eDataId, f.data, 8));
+    double seen = -1;
+    const DecodeResult r = host.decode(f, static_cast<std::uint32_t>(10 * i),
+                                       [&seen](const auto& m) {
+                                         if constexpr (requires { m.target_speed; }) {
+                                           seen = m.target_speed;
+                                         }
+                                       });
+    ASSERT_TRUE(r.accepted) << i;
+    EXPECT_EQ(r.e2e, i == 0 ? E2eStatus::kInitial : E2eStatus::kOk);
+    EXPECT_NEAR(seen, 0.5 * i, 1e-9);
+  }
+  EXPECT_EQ(host.total_drops(), 0U);
+}
+
+TEST(FrameEncoder, RefusedMessageConsumesNoCounter) {
+  FrameEncoder enc;
+  dbc::VehicleState vs;
+  vs.speed = 99.0;  // above 40.95 m/s
+  hal::CanFrame f;
+  f.id = 0x123;
+  EXPECT_EQ(enc.encode(vs, f), dbc::Status::kOutOfRange);
+  EXPECT_EQ(f.id, 0x123U);
+  EXPECT_EQ(enc.next_counter(dbc::VehicleState::kIndex), 0U);
+  vs.speed = 10.0;
+  EXPECT_EQ(enc.encode(vs, f), dbc::Status::kOk);
+  EXPECT_EQ(enc.next_counter(dbc::VehicleState::kIndex), 1U);
+}
+
+TEST(FrameEncoder, NonE2eMessagesAreLeftAsPacked) {
+  FrameEncoder enc;
+  dbc::SimSync sync;
+  sync.tick = 7;
+  sync.period_ms = 10;
+  hal::CanFrame f;
+  ASSERT_EQ(enc.encode(sync, f), dbc::Status::kOk);
+  EXPECT_EQ(f.data[0], 7U);  // the tick, not a CRC
+  EXPECT_EQ(f.data[4], 10U);
+}
+
+TEST(FrameEncoder, RelayedBeaconStaysProtectedEndToEnd) {
+  FrameEncoder predecessor;
+  FrameDecoder successor(dbc::Node::kEcu);
+  dbc::V2vBeaconTx beacon;
+  beacon.role = dbc::V2vBeaconTxRole::kLeader;
+  beacon.input = -1.25;
+  beacon.speed = 13.5;
+  beacon.position = 512.3;
+  beacon.plan_id = 9;
+  dbc::V2vBeaconRx got;
+  for (int i = 0; i < 3; ++i) {
+    hal::CanFrame tx;
+    ASSERT_EQ(predecessor.encode(beacon, tx), dbc::Status::kOk);
+    const DecodeResult r = successor.decode(relay_v2v_beacon(tx), static_cast<std::uint32_t>(100 * i),
+                                            [&got](const auto& m) {
+                                              if constexpr (std::is_same_v<std::decay_t<decltype(m)>, dbc::V2vBeaconRx>) {
+                                                got = m;
+                                              }
+                                            });
+    ASSERT_TRUE(r.accepted);
+  }
+  EXPECT_EQ(got.role, dbc::V2vBeaconRxRole::kLeader);
+  EXPECT_NEAR(got.input, -1.25, 0.005);
+  EXPECT_NEAR(got.speed, 13.5, 0.01);
+  EXPECT_NEAR(got.position, 512.3, 0.05);
+  EXPECT_EQ(got.plan_id, 9U);
+  // A relay that altered a byte would be caught by the successor.
+  hal::CanFrame tx;
+  ASSERT_EQ(predecessor.encode(beacon, tx), dbc::Status::kOk);
+  hal::CanFrame rx = relay_v2v_beacon(tx);
+  rx.data[7] ^= 0x01;
+  EXPECT_EQ(successor.decode(rx, 300).reason, DropReason::kBadCrc);
+}
+
+}  // namespace
+}  // namespace gw::fw
