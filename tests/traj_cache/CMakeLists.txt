@@ -1,0 +1,1 @@
+gw_test(traj_cache_test SOURCES trajectory_table_test.cpp trajectory_cache_test.cpp DEPS gw_traj_cache)
