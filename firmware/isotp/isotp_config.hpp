@@ -1,0 +1,63 @@
+// Configuration and result codes shared by the ISO-TP sender and receiver.
+#pragma once
+
+#include <cstdint>
+
+namespace gw::fw::isotp {
+
+struct Config {
+  std::uint32_t tx_id = 0;  // frames we send (SF/FF/CF, and our FC)
+  std::uint32_t rx_id = 0;  // frames we accept
+  bool extended_ids = false;
+  // Padding to CAN_DL 8 (ISO 15765-2 §10.4.2.1). Off matches can-isotp/isotpsend defaults
+  // (minimal CAN_DL); 0xCC is the customary pad byte (0xAA also common).
+  bool padding = false;
+  std::uint8_t pad_byte = 0xCC;
+  // What our receiver announces in its FC: BS (0 = no further FC) and STmin (encoded).
+  std::uint8_t block_size = 0;
+  std::uint8_t st_min_raw = 0;
+  // Timeouts (§9.8.2, Table 16: 1000 ms each). N_As bounds a send the port keeps refusing.
+  std::uint32_t n_as_us = 1'000'000;
+  std::uint32_t n_bs_us = 1'000'000;
+  std::uint32_t n_cr_us = 1'000'000;
+  // Sender: FC.WAIT frames tolerated in a row (N_WFTmax). Receiver: WAITs it sends while its
+  // buffer still holds an unreleased message, one every wait_interval_us (< the peer's N_Bs).
+  std::uint8_t wft_max = 8;
+  std::uint32_t wait_interval_us = 250'000;
+  // Bounded work: at most this many CAN frames per poll() call.
+  std::uint16_t max_frames_per_poll = 16;
+};
+
+// N_Result of ISO 15765-2 §8.3.7.
+enum class Result : std::uint8_t {
+  kInProgress,
+  kOk,
+  kTimeoutA,      // N_TIMEOUT_A
+  kTimeoutBs,     // N_TIMEOUT_Bs
+  kTimeoutCr,     // N_TIMEOUT_Cr
+  kWrongSn,       // N_WRONG_SN
+  kInvalidFs,     // N_INVALID_FS
+  kUnexpectedPdu, // N_UNEXP_PDU
+  kWftOverrun,    // N_WFT_OVRN
+  kBufferOverflow,// N_BUFFER_OVFLW
+  kError,         // N_ERROR (e.g. nothing to send)
+};
+
+constexpr const char* to_string(Result r) {
+  switch (r) {
+    case Result::kInProgress: return "in progress";
+    case Result::kOk: return "N_OK";
+    case Result::kTimeoutA: return "N_TIMEOUT_A";
+    case Result::kTimeoutBs: return "N_TIMEOUT_Bs";
+    case Result::kTimeoutCr: return "N_TIMEOUT_Cr";
+    case Result::kWrongSn: return "N_WRONG_SN";
+    case Result::kInvalidFs: return "N_INVALID_FS";
+    case Result::kUnexpectedPdu: return "N_UNEXP_PDU";
+    case Result::kWftOverrun: return "N_WFT_OVRN";
+    case Result::kBufferOverflow: return "N_BUFFER_OVFLW";
+    case Result::kError: return "N_ERROR";
+  }
+  return "?";
+}
+
+}  // namespace gw::fw::isotp

@@ -1,0 +1,156 @@
+#include "firmware/isotp/isotp_receiver.hpp"
+
+#include <cstring>
+
+#include "firmware/isotp/isotp_frame.hpp"
+
+namespace gw::fw::isotp {
+
+void Receiver::fail(Result r) {
+  last_result_ = r;
+  state_ = State::kIdle;
+  received_ = 0;
+}
+
+void Receiver::send_fc(FlowStatus fs, std::uint64_t now_us) {
+  (void)now_us;
+  const std::uint8_t pdu[3] = {static_cast<std::uint8_t>(0x30U | static_cast<std::uint8_t>(fs)), cfg_.block_size,
+                               cfg_.st_min_raw};
+  fc_pending_ = port_.send(make_frame(cfg_, pdu, 3)) != hal::Status::kOk;
+  fc_pending_fs_ = fs;
+}
+
+void Receiver::on_frame(const hal::CanFrame& f, std::uint64_t now_us) {
+  if (f.len == 0 || f.fd || f.rtr) {
+    ++stats_.malformed;
+    return;
+  }
+  switch (pci_type(f.data[0])) {
+    case PciType::kSingle: on_single(f); return;
+    case PciType::kFirst: on_first(f, now_us); return;
+    case PciType::kConsecutive: on_consecutive(f, now_us); return;
+    case PciType::kFlowControl: return;  // the sender's business
+    case PciType::kInvalid: break;
+  }
+  ++stats_.malformed;
+}
+
+void Receiver::on_single(const hal::CanFrame& f) {
+  const auto sf_dl = static_cast<std::uint8_t>(f.data[0] & 0x0F);
+  // SF_DL 1..7 and carried by the frame (§9.6.2.2); 0 is the CAN FD escape, not classic.
+  if (sf_dl == 0 || sf_dl > kSfMaxData || sf_dl + 1U > f.len) {
+    ++stats_.malformed;
+    return;
+  }
+  if (has_message()) {
+    ++stats_.dropped_busy;
+    return;
+  }
+  if (state_ == State::kReceiving) ++stats_.unexpected_pdu;  // §9.8.3: a new SF ends the old one
+  if (sf_dl > capacity_) {
+    ++stats_.overflows;
+    fail(Result::kBufferOverflow);
+    return;
+  }
+  std::memcpy(buffer_, f.data + 1, sf_dl);
+  size_ = sf_dl;
+  received_ = sf_dl;
+  state_ = State::kComplete;
+  last_result_ = Result::kOk;
+  ++stats_.completed;
+}
+
+void Receiver::on_first(const hal::CanFrame& f, std::uint64_t now_us) {
+  const FirstFrameInfo ff = read_ff_pci(f.data, f.len);
+  if (!ff.valid) {
+    ++stats_.malformed;
+    return;
+  }
+  if (has_message()) {  // buffer occupied: hold the sender off with FC.WAIT
+    std::memcpy(held_ff_, f.data, kCanDl);
+    waits_sent_ = 1;
+    next_wait_us_ = now_us + cfg_.wait_interval_us;
+    state_ = State::kCompleteHoldingOff;
+    send_fc(FlowStatus::kWait, now_us);
+    return;
+  }
+  if (state_ == State::kReceiving) ++stats_.unexpected_pdu;  // §9.8.3: a new FF restarts
+  begin(f.data, ff, now_us);
+}
+
+void Receiver::begin(const std::uint8_t* ff_bytes, const FirstFrameInfo& ff, std::uint64_t now_us) {
+  if (ff.ff_dl > capacity_) {  // §9.6.5.2: FC.OVFLW when FF_DL exceeds the buffer
+    ++stats_.overflows;
+    send_fc(FlowStatus::kOverflow, now_us);
+    fail(Result::kBufferOverflow);
+    return;
+  }
+  const auto n = static_cast<std::uint8_t>(kCanDl - ff.data_offset);
+  std::memcpy(buffer_, ff_bytes + ff.data_offset, n);
+  size_ = ff.ff_dl;
+  received_ = n;
+  next_sn_ = 1;
+  block_count_ = 0;
+  state_ = State::kReceiving;
+  last_result_ = Result::kInProgress;
+  cr_deadline_ = now_us + cfg_.n_cr_us;
+  send_fc(FlowStatus::kContinueToSend, now_us);
+}
+
+void Receiver::on_consecutive(const hal::CanFrame& f, std::uint64_t now_us) {
+  if (state_ != State::kReceiving) return;  // a CF nobody expects is ignored (§9.8.3)
+  const std::uint32_t left = size_ - received_;
+  const std::uint32_t n = left < kCfData ? left : kCfData;
+  if (f.len < n + 1U) {  // shorter than the data still owed: ignore (§9.6.4.4)
+    ++stats_.malformed;
+    return;
+  }
+  if ((f.data[0] & 0x0F) != next_sn_) {  // §9.6.4.3: wrong SN aborts the reception
+    ++stats_.wrong_sn;
+    fail(Result::kWrongSn);
+    return;
+  }
+  std::memcpy(buffer_ + received_, f.data + 1, n);
+  received_ += n;
+  next_sn_ = static_cast<std::uint8_t>((next_sn_ + 1U) & 0x0FU);
+  cr_deadline_ = now_us + cfg_.n_cr_us;
+  if (received_ == size_) {
+    state_ = State::kComplete;
+    last_result_ = Result::kOk;
+    ++stats_.completed;
+    return;
+  }
+  if (cfg_.block_size != 0 && ++block_count_ == cfg_.block_size) {
+    block_count_ = 0;
+    send_fc(FlowStatus::kContinueToSend, now_us);
+  }
+}
+
+void Receiver::release(std::uint64_t now_us) {
+  if (state_ == State::kComplete) {
+    state_ = State::kIdle;
+  } else if (state_ == State::kCompleteHoldingOff) {
+    state_ = State::kIdle;  // the held-off FF can now be taken: answer it with CTS
+    begin(held_ff_, read_ff_pci(held_ff_, kCanDl), now_us);
+  }
+}
+
+void Receiver::poll(std::uint64_t now_us) {
+  if (fc_pending_) send_fc(fc_pending_fs_, now_us);
+  if (state_ == State::kReceiving && now_us >= cr_deadline_) {
+    ++stats_.timeouts_cr;
+    fail(Result::kTimeoutCr);
+  } else if (state_ == State::kCompleteHoldingOff && now_us >= next_wait_us_) {
+    if (waits_sent_ >= cfg_.wft_max) {  // N_WFTmax reached: give the held FF up
+      ++stats_.wft_overruns;
+      last_result_ = Result::kWftOverrun;
+      state_ = State::kComplete;
+      return;
+    }
+    ++waits_sent_;
+    next_wait_us_ = now_us + cfg_.wait_interval_us;
+    send_fc(FlowStatus::kWait, now_us);
+  }
+}
+
+}  // namespace gw::fw::isotp
