@@ -5,13 +5,12 @@ gw_add_subdirectories()
 set(GW_DBC_FILE ${CMAKE_CURRENT_SOURCE_DIR}/greenwave.dbc CACHE INTERNAL "greenwave DBC")
 set(GW_DBC_CODEGEN ${PROJECT_SOURCE_DIR}/tools/dbc_codegen/dbc_codegen.py CACHE INTERNAL "DBC generator")
 set(GW_DBC_HEADER ${PROJECT_BINARY_DIR}/generated/can_dbc/greenwave_dbc.hpp)
+file(GLOB GW_DBC_CODEGEN_MODULES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/dbc_codegen/*.py)
 add_custom_command(
   OUTPUT ${GW_DBC_HEADER}
   COMMAND ${GREENWAVE_SYSTEM_PYTHON} ${GW_DBC_CODEGEN} --dbc ${GW_DBC_FILE}
           --display-name can_dbc/greenwave.dbc --output ${GW_DBC_HEADER}
-  DEPENDS ${GW_DBC_FILE} ${GW_DBC_CODEGEN}
-          ${PROJECT_SOURCE_DIR}/tools/dbc_codegen/dbc_model.py
-          ${PROJECT_SOURCE_DIR}/tools/dbc_codegen/dbc_validate.py
+  DEPENDS ${GW_DBC_FILE} ${GW_DBC_CODEGEN_MODULES}
   COMMENT "Generating can_dbc/greenwave_dbc.hpp from greenwave.dbc"
   VERBATIM)
 add_custom_target(gw_dbc_generate DEPENDS ${GW_DBC_HEADER})

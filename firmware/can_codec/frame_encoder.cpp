@@ -9,4 +9,20 @@ FrameEncoder::FrameEncoder()
   }
 }
 
+dbc::Status FrameEncoder::encode_spat_light(std::size_t light, const dbc::SpatLight0& m, hal::CanFrame& out) {
+  if (light >= dbc::kSpatLightCount) {
+    return dbc::Status::kUnknownId;
+  }
+  hal::CanFrame f;
+  f.id = dbc::kSpatLightIds[light];
+  f.len = dbc::SpatLight0::kDlc;
+  const dbc::Status s = dbc::pack(m, f.data);
+  if (s != dbc::Status::kOk) {
+    return s;
+  }
+  (void)senders_[dbc::kSpatLightIndices[light]].protect(f.data, f.len);
+  out = f;
+  return dbc::Status::kOk;
+}
+
 }  // namespace gw::fw

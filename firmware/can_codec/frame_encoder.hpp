@@ -22,6 +22,10 @@ class FrameEncoder {
   template <class Msg>
   dbc::Status encode(const Msg& m, hal::CanFrame& out);
 
+  // SPaT of traffic light `light` (0..kSpatLightCount-1): the lights share one layout, so
+  // the canonical SpatLight0 fields are sent under SpatLight<light>'s ID and E2E data ID.
+  dbc::Status encode_spat_light(std::size_t light, const dbc::SpatLight0& m, hal::CanFrame& out);
+
   [[nodiscard]] std::uint8_t next_counter(std::size_t message_index) const {
     return senders_[message_index].next_counter();
   }

@@ -100,3 +100,40 @@ TEST(FrameEncoder, RelayedBeaconStaysProtectedEndToEnd) {
 
 }  // namespace
 }  // namespace gw::fw
+
+namespace gw::fw {
+namespace {
+
+TEST(FrameEncoder, SpatLightFamilyByIndex) {
+  FrameEncoder host;
+  FrameDecoder ecu(dbc::Node::kEcu);
+  dbc::SpatLight0 spat;
+  spat.phase = dbc::SpatLight0Phase::kRed;
+  spat.time_to_change = 41.2;
+  spat.stop_line_position = 2000;
+  spat.green_duration = 75.0;
+  spat.red_duration = 95.0;
+  hal::CanFrame f;
+  ASSERT_EQ(host.encode_spat_light(3, spat, f), dbc::Status::kOk);
+  EXPECT_EQ(f.id, 0x403U);
+  EXPECT_EQ(f.data[0], e2e_compute_crc(dbc::SpatLight3::kE2eDataId, f.data, 8));
+  EXPECT_EQ(host.encode_spat_light(8, spat, f), dbc::Status::kUnknownId);
+  int light = -1;
+  dbc::SpatLight0 got;
+  ASSERT_TRUE(ecu.decode(f, 0, [&](const auto& m) {
+                   using T = std::decay_t<decltype(m)>;
+                   if constexpr (dbc::SpatLightFamily<T>::kMember) {
+                     light = static_cast<int>(dbc::SpatLightFamily<T>::kNumber);
+                     got = dbc::to_spat_light0(m);
+                   }
+                 }).accepted);
+  EXPECT_EQ(light, 3);
+  EXPECT_EQ(dbc::spat_light_number(f.id), 3);
+  EXPECT_EQ(got.phase, dbc::SpatLight0Phase::kRed);
+  EXPECT_NEAR(got.time_to_change, 41.2, 1e-9);
+  EXPECT_EQ(got.stop_line_position, 2000U);
+  EXPECT_NEAR(got.red_duration, 95.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace gw::fw

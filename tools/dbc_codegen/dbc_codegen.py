@@ -21,43 +21,8 @@ sys.dont_write_bytecode = True  # the build must not write __pycache__ into the 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from dbc_model import Database, DbcError, Message, Signal  # noqa: E402
 from dbc_validate import load  # noqa: E402
-
-
-def snake(name: str) -> str:
-    s = re.sub(r"(?<=[a-z])(?=[A-Z])|(?<=[A-Z])(?=[A-Z][a-z])", "_", name)
-    return re.sub(r"_+", "_", s).lower()
-
-
-def const_name(text: str) -> str:
-    return "k" + text[0].upper() + text[1:]
-
-
-def fnum(x) -> str:
-    return repr(float(x))
-
-
-def lit(v: int) -> str:
-    return f"std::int64_t{{{v}}}" if v >= 0 else f"-std::int64_t{{{-v}}}"
-
-
-def enum_name(msg: Message, sig: Signal) -> str:
-    return msg.name + sig.name
-
-
-def int_type(sig: Signal) -> str:
-    lo, hi = sig.raw_min, sig.raw_max
-    for bits in (8, 16, 32):
-        if lo >= 0 and hi < (1 << bits):
-            return f"std::uint{bits}_t"
-        if lo >= -(1 << (bits - 1)) and hi < (1 << (bits - 1)):
-            return f"std::int{bits}_t"
-    return "std::int64_t"
-
-
-def field_type(msg: Message, sig: Signal) -> str:
-    if sig.values:
-        return enum_name(msg, sig)
-    return int_type(sig) if sig.is_integer else "double"
+from dbc_names import const_name, enum_name, field_type, fnum, int_type, lit, snake  # noqa: E402
+from dbc_families import emit_families  # noqa: E402
 
 
 def default_value(msg: Message, sig: Signal) -> str:
@@ -311,6 +276,7 @@ def generate(db: Database, dbc_display: str) -> str:
         emit_struct(out, db, msg, index)
         emit_signal_helpers(out, msg)
         emit_pack_unpack(out, msg)
+    emit_families(out, db)
     out.append(f"inline constexpr std::size_t kMessageCount = {len(db.messages)};")
     out.append("inline constexpr MessageInfo kMessages[kMessageCount] = {")
     for msg in db.messages:
