@@ -15,3 +15,5 @@ add_test(NAME dbc.generator_rejects_bad_dbc
           ${PROJECT_SOURCE_DIR}/tools/dbc_codegen/dbc_codegen.py)
 
 gw_test(gw_busload_test SOURCES busload_test.cpp DEPS gw_busload)
+
+gw_benchmark(gw_dbc_codec_benchmark SOURCES codec_benchmark.cpp DEPS gw_can_codec)
