@@ -25,9 +25,11 @@ void BM_PackVehicleState(benchmark::State& state) {
 BENCHMARK(BM_PackVehicleState);
 
 void BM_UnpackSpatLight(benchmark::State& state) {
-  const std::uint8_t data[8] = {0x00, 0xD0, 0x1E, 0xB0, 0x04, 0x5A, 0x0D, 0xC0};
+  std::uint8_t data[8] = {0x00, 0xD0, 0x1E, 0xB0, 0x04, 0x5A, 0x0D, 0xC0};
   gw::dbc::SpatLight0 m;
   for (auto _ : state) {
+    benchmark::DoNotOptimize(data);  // the bytes escape: no constant folding of the unpack
+    benchmark::ClobberMemory();
     benchmark::DoNotOptimize(gw::dbc::unpack(data, 8, m));
     benchmark::DoNotOptimize(m);
   }
@@ -35,8 +37,10 @@ void BM_UnpackSpatLight(benchmark::State& state) {
 BENCHMARK(BM_UnpackSpatLight);
 
 void BM_Crc8Frame(benchmark::State& state) {
-  const std::uint8_t data[9] = {0x00, 0x11, 1, 2, 3, 4, 5, 6, 7};
+  std::uint8_t data[9] = {0x00, 0x11, 1, 2, 3, 4, 5, 6, 7};
   for (auto _ : state) {
+    benchmark::DoNotOptimize(data);
+    benchmark::ClobberMemory();
     benchmark::DoNotOptimize(gw::fw::crc8_sae_j1850_zero(data, 9));
   }
 }
