@@ -2,8 +2,47 @@
 #include <iostream>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
+#include "sim_host/analysis/stability_report.hpp"
 #include "sim_host/cli/run_command.hpp"
+#include "sim_host/planning/plan_command.hpp"
+#include "sim_host/scenario/gain_presets.hpp"
+#include "sim_host/scenario/scenario_loader.hpp"
+
+namespace {
+
+int plan_main(const std::string& scenario, int vehicle, const std::string& out_csv) {
+  gw::sim::Scenario s;
+  try {
+    s = gw::sim::load_scenario(scenario);
+  } catch (const gw::sim::ScenarioError& e) {
+    fmt::print(stderr, "greenwave: scenario error: {}\n", e.what());
+    return 2;
+  }
+  if (vehicle < 1 || vehicle > static_cast<int>(s.platoon.size())) {
+    fmt::print(stderr, "greenwave: --vehicle {} is outside the platoon (1..{})\n", vehicle, s.platoon.size());
+    return 2;
+  }
+  return gw::sim::run_plan_command(s, vehicle, out_csv, std::cout);
+}
+
+int stability_main(const std::string& preset, double kp, double kd, double ka, double h, double tau, double delay,
+                   double acc_h, const std::string& csv) {
+  gw::sim::CaccGains g{kp, kd, ka};
+  if (preset != "custom") {
+    const auto* p = gw::sim::find_gain_preset(preset);
+    if (!p) {
+      fmt::print(stderr, "greenwave: unknown gain preset '{}' (expected {} or custom)\n", preset,
+                 gw::sim::gain_preset_names());
+      return 2;
+    }
+    g = *p;
+  }
+  return gw::sim::run_stability_command(g, h, tau, delay, csv, std::cout, acc_h);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"greenwave — Eco-CACC platoon firmware and host simulator"};
@@ -13,7 +52,27 @@ int main(int argc, char** argv) {
   auto* run_cmd = app.add_subcommand("run", "run a scenario end to end and write its results folder");
   run_cmd->add_option("--scenario", run.scenario, "bundled scenario name (paper-I, paper-II) or a .toml path")->required();
   run_cmd->add_option("--out", run.out_dir, "results folder")->required();
-  run_cmd->add_option("--controller", run.controller, "baseline");
+  run_cmd->add_option("--controller", run.controller, "eco-cacc (default) or baseline (no planner)");
+
+  std::string plan_scenario, plan_csv;
+  int plan_vehicle = 1;
+  auto* plan_cmd = app.add_subcommand("plan", "solve the DP for one vehicle and write its trajectory table");
+  plan_cmd->add_option("--scenario", plan_scenario, "scenario name or .toml path")->required();
+  plan_cmd->add_option("--vehicle", plan_vehicle, "1-based platoon index")->required();
+  plan_cmd->add_option("--out", plan_csv, "CSV file (s_m,v_mps,t_s,a_mps2)")->required();
+
+  std::string preset = "paper", stab_csv;
+  double kp = 0.0, kd = 0.0, ka = 0.0, h = 0.7, tau = 0.1, delay = 0.0, acc_h = 0.0;
+  auto* stab_cmd = app.add_subcommand("stability", "internal and string stability of a CACC gain set");
+  stab_cmd->add_option("--gains", preset, "paper, tuned or custom (with --kp --kd --ka)");
+  stab_cmd->add_option("--kp", kp);
+  stab_cmd->add_option("--kd", kd);
+  stab_cmd->add_option("--ka", ka);
+  stab_cmd->add_option("--headway", h, "time headway h [s]");
+  stab_cmd->add_option("--lag", tau, "driveline lag tau [s]");
+  stab_cmd->add_option("--delay", delay, "V2V delay theta [s]");
+  stab_cmd->add_option("--acc-headway", acc_h, "also analyse the radar-only ACC fallback at this headway [s]");
+  stab_cmd->add_option("--csv", stab_csv, "write |Gamma(jw)| to this CSV (plot with tools/plot_stability.py)");
 
   try {
     app.parse(argc, argv);
@@ -22,5 +81,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
   if (*run_cmd) return gw::sim::run_command(run, std::cout, std::cerr);
+  if (*plan_cmd) return plan_main(plan_scenario, plan_vehicle, plan_csv);
+  if (*stab_cmd) return stability_main(preset, kp, kd, ka, h, tau, delay, acc_h, stab_csv);
   return 2;
 }

@@ -8,6 +8,7 @@
 
 #include "sim_host/results/summary_writer.hpp"
 #include "sim_host/runner/baseline_run.hpp"
+#include "sim_host/runner/platoon_run.hpp"
 #include "sim_host/scenario/scenario_loader.hpp"
 
 namespace gw::sim {
@@ -23,6 +24,14 @@ int run_command(const RunOptions& opt, std::ostream& out, std::ostream& err) {
   RunResult r;
   if (opt.controller == "baseline") {
     r = run_baseline(s, s.route.t_max_s);
+  } else if (opt.controller == "eco-cacc") {
+    try {
+      r = run_platoon(s);
+    } catch (const std::runtime_error& e) {
+      fmt::print(err, "greenwave: run failed: {}\n", e.what());
+      return 1;
+    }
+    for (const auto& v : r.vehicles) fmt::print(out, "{}\n", v.decision);
   } else {
     fmt::print(err, "greenwave: unknown controller '{}'\n", opt.controller);
     return 2;

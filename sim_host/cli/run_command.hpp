@@ -9,7 +9,7 @@ namespace gw::sim {
 struct RunOptions {
   std::string scenario;
   std::string out_dir;
-  std::string controller = "baseline";
+  std::string controller = "eco-cacc";
   bool plots = true;
 };
 

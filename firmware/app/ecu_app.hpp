@@ -1,0 +1,89 @@
+// The ECU application: the Eco-CACC strategy of one vehicle, free of I/O and scheduling.
+// The scheduler (or a test) calls
+//   - plan_step()    from the planning task and background slices until the role is decided
+//                    and the own profile is ready (DP work bounded per call);
+//   - control_step() from the 10 ms control task: CACC as a follower, DP-reference tracking
+//                    as a leader.
+// All memory is inside the object (≈ 4.4 MB, dominated by the DP workspace); the host keeps one
+// per simulated ECU, the ECU image one static instance.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "firmware/app/ecu_calibration.hpp"
+#include "firmware/control/cacc_controller.hpp"
+#include "firmware/control/trajectory_tracker.hpp"
+#include "firmware/model/motor_map.hpp"
+#include "firmware/planner/dp_planner.hpp"
+#include "firmware/strategy/follower_prediction.hpp"
+#include "firmware/strategy/motion_profile.hpp"
+#include "firmware/strategy/role_decision.hpp"
+
+namespace gw::fw {
+
+enum class PlanPhase : std::uint8_t { waiting_for_predecessor, planning, ready, failed };
+enum class DriveMode : std::uint8_t { follower = 0, leader = 1 };
+
+struct ControlInputs {
+  double now_s = 0.0;
+  double position_m = 0.0;  // odometer, front bumper, route coordinates
+  double speed_mps = 0.0;
+  double accel_mps2 = 0.0;
+  bool radar_valid = false;  // a predecessor is in range
+  double gap_m = 0.0;
+  double gap_rate_mps = 0.0;
+  bool beacon_received = false;
+  double beacon_age_s = 0.0;
+  double pred_command_mps2 = 0.0;
+  double pred_accel_mps2 = 0.0;
+};
+
+struct ControlOutputs {
+  double command_mps2 = 0.0;   // to the driveline (speed command frame)
+  double target_speed_mps = 0.0;
+  DriveMode mode = DriveMode::follower;
+  CaccMode cacc_mode = CaccMode::acc;
+  bool safety_override = false;  // leader mode limited by the gap to the vehicle ahead
+};
+
+class EcuApp {
+ public:
+  void init(const EcuCalibration& cal);
+
+  // Advances planning by at most `work_units` DP units. `predecessor` is the profile received
+  // from the vehicle ahead (nullptr until it has arrived; ignored by the initial leader).
+  PlanPhase plan_step(const MotionProfile* predecessor, int work_units);
+
+  ControlOutputs control_step(const ControlInputs& in);
+
+  PlanPhase plan_phase() const { return phase_; }
+  DriveMode drive_mode() const { return decision_.leader ? DriveMode::leader : DriveMode::follower; }
+  const RoleDecision& decision() const { return decision_; }
+  const Prediction& prediction() const { return prediction_; }
+  const MotionProfile& own_profile() const { return own_; }
+  const PlanResult& plan() const { return planner_.result(); }
+  std::uint32_t plan_id() const { return plan_id_; }
+  const EcuCalibration& calibration() const { return cal_; }
+  const gw::model::MotorMap& motor_map() const { return map_; }
+
+ private:
+  void start_dp();
+  TrackerReference reference_at(double position_m) const;
+
+  EcuCalibration cal_{};
+  gw::model::MotorMap map_{};
+  CaccController cacc_{CaccParams{}};
+  TrajectoryTracker tracker_{TrackerParams{}};
+  DpPlanner planner_{};
+  MotionProfile own_{};
+  Prediction prediction_{};
+  RoleDecision decision_{};
+  PlanPhase phase_ = PlanPhase::waiting_for_predecessor;
+  std::uint32_t plan_id_ = 0;
+};
+
+inline constexpr std::size_t kEcuAppRamBudget = std::size_t{5} * 1024U * 1024U;
+static_assert(sizeof(EcuApp) <= kEcuAppRamBudget, "EcuApp exceeds the ECU RAM budget");
+
+}  // namespace gw::fw

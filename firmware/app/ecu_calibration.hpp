@@ -1,0 +1,40 @@
+// Everything one ECU knows before it runs — its calibration, as a real ECU would have it
+// flashed: its vehicle, its place in the platoon, the route, the cost weights, its control
+// parameters. SPaT arrives at run time; the route's signal plan is the planning input.
+#pragma once
+
+#include <array>
+
+#include "firmware/control/cacc_params.hpp"
+#include "firmware/control/trajectory_tracker.hpp"
+#include "firmware/model/energy_model.hpp"
+#include "firmware/model/signal_timing.hpp"
+#include "firmware/planner/planning_problem.hpp"
+
+namespace gw::fw {
+
+struct EcuCalibration {
+  int node_index = 1;  // 1-based position in the platoon; 1 plans from the start (initial leader)
+  gw::model::VehicleParams vehicle{};
+  double predecessor_length_m = 0.0;
+  // Route and its signals.
+  double route_length_m = 0.0;
+  double ds_m = 1.0;
+  double speed_limit_mps = 0.0;
+  double grade_rad = 0.0;
+  double t_max_s = 0.0;
+  std::array<gw::model::SignalTiming, kMaxLights> lights{};
+  int light_count = 0;
+  // Planning.
+  PlanningWeights weights{};
+  double velocity_step_mps = 0.1;
+  gw::model::RecuperationModel recuperation = gw::model::RecuperationModel::fiori2016;
+  // Start state at release (t = 0).
+  double s0_m = 0.0;
+  // Control.
+  CaccParams cacc{};
+  TrackerParams tracker{};
+  double condition2_min_avg_motor_eff = 0.0;
+};
+
+}  // namespace gw::fw

@@ -1,0 +1,36 @@
+#include "sim_host/runner/ecu_config.hpp"
+
+#include "sim_host/runner/platoon_layout.hpp"
+
+namespace gw::sim {
+
+gw::fw::EcuCalibration make_ecu_calibration(const Scenario& s, int index0) {
+  gw::fw::EcuCalibration c;
+  c.node_index = index0 + 1;
+  c.vehicle = s.vehicle(index0);
+  c.predecessor_length_m = index0 > 0 ? s.vehicle(index0 - 1).length_m : 0.0;
+  c.route_length_m = s.route.length_m;
+  c.ds_m = s.route.step_m;
+  c.speed_limit_mps = s.route.speed_limit_mps;
+  c.grade_rad = s.route.grade_rad;
+  c.t_max_s = s.route.t_max_s;
+  c.light_count = static_cast<int>(std::min<std::size_t>(s.lights.size(), gw::fw::kMaxLights));
+  for (int i = 0; i < c.light_count; ++i) c.lights[static_cast<std::size_t>(i)] = s.lights[static_cast<std::size_t>(i)];
+  c.weights = {s.weights.alpha, s.weights.beta, s.weights.gamma, s.weights.red_penalty, s.weights.v_des_mps};
+  c.velocity_step_mps = s.planner.velocity_step_mps;
+  c.recuperation = s.recuperation;
+  c.s0_m = initial_positions(s)[static_cast<std::size_t>(index0)];
+  c.cacc = gw::fw::make_cacc_params({s.cacc.gains.kp, s.cacc.gains.kd, s.cacc.gains.ka}, c.vehicle, s.cacc.headway_s,
+                                    s.cacc.standstill_m);
+  c.cacc.period_s = s.rates.control_period_s;
+  c.cacc.acc_headway_s = s.cacc.acc_headway_s;
+  c.cacc.beacon_hold_s = s.cacc.beacon_hold_s;
+  c.cacc.beacon_timeout_s = s.cacc.beacon_timeout_s;
+  if (index0 > 0) c.cacc.predecessor_lag_s = s.vehicle(index0 - 1).driveline_lag_s;
+  c.tracker.accel_min_mps2 = c.vehicle.accel_min_mps2;
+  c.tracker.accel_max_mps2 = c.vehicle.accel_max_mps2;
+  c.condition2_min_avg_motor_eff = s.strategy.condition2_min_avg_motor_eff;
+  return c;
+}
+
+}  // namespace gw::sim

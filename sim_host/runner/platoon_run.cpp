@@ -1,0 +1,149 @@
+#include "sim_host/runner/platoon_run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "sim_host/runner/ecu_config.hpp"
+#include "sim_host/runner/platoon_layout.hpp"
+
+namespace gw::sim {
+
+namespace {
+
+LeaderReason to_reason(gw::fw::RoleReason r) {
+  switch (r) {
+    case gw::fw::RoleReason::initial: return LeaderReason::initial;
+    case gw::fw::RoleReason::condition1: return LeaderReason::condition1;
+    case gw::fw::RoleReason::condition2: return LeaderReason::condition2;
+    case gw::fw::RoleReason::none: break;
+  }
+  return LeaderReason::none;
+}
+
+struct Beacon {
+  bool valid = false;
+  double sent_s = 0.0;
+  double command = 0.0;
+  double accel = 0.0;
+};
+
+}  // namespace
+
+std::string describe_decision(const Scenario& s, int index0, const gw::fw::EcuApp& ecu) {
+  const auto& d = ecu.decision();
+  if (index0 == 0) {
+    return fmt::format("vehicle 1: leader (initial), DP plan status {}", gw::fw::to_string(ecu.plan().status));
+  }
+  std::string lights;
+  for (int i = 0; i < d.light_count; ++i) {
+    const auto& l = s.lights[static_cast<std::size_t>(i)];
+    const double t = d.arrival_s[static_cast<std::size_t>(i)];
+    const double green_start = t >= 0 ? l.next_green_start(t) : 0.0;
+    lights += fmt::format("{}light {} @{:.0f} m: arrival {:.2f} s {} ", lights.empty() ? "" : "; ", i + 1,
+                          l.position_m, t, d.arrival_green[static_cast<std::size_t>(i)]
+                                               ? "in green"
+                                               : fmt::format("in RED (next green at {:.0f} s)", green_start));
+  }
+  const char* verdict = !d.leader ? "follower" : (d.reason == gw::fw::RoleReason::condition1 ? "NEW LEADER (condition 1)"
+                                                                                              : "NEW LEADER (condition 2)");
+  return fmt::format("vehicle {}: {} — predicted following: {}; Avg(eta_tr) {:.4f} {} threshold {:.4f}{}", index0 + 1,
+                     verdict, lights, d.avg_motor_eff, d.condition2_ok ? ">=" : "<", d.threshold,
+                     d.prediction_finished ? "" : "; prediction does not reach the route end");
+}
+
+PlatoonPlan plan_platoon(const Scenario& s) {
+  PlatoonPlan plan;
+  const int n = static_cast<int>(s.platoon.size());
+  for (int i = 0; i < n; ++i) {
+    plan.ecus.push_back(std::make_unique<gw::fw::EcuApp>());
+    plan.ecus.back()->init(make_ecu_calibration(s, i));
+    const gw::fw::MotionProfile* pred = i > 0 ? &plan.ecus[static_cast<std::size_t>(i - 1)]->own_profile() : nullptr;
+    auto& ecu = *plan.ecus.back();
+    while (ecu.plan_step(pred, kPlanWorkUnitsPerCall) == gw::fw::PlanPhase::planning) {
+    }
+    if (ecu.plan_phase() != gw::fw::PlanPhase::ready)
+      throw std::runtime_error(fmt::format("vehicle {}: the ECU could not produce a profile (DP status {})", i + 1,
+                                           gw::fw::to_string(ecu.plan().status)));
+    plan.decisions.push_back(describe_decision(s, i, ecu));
+  }
+  return plan;
+}
+
+RunResult run_platoon(const Scenario& s) {
+  PlatoonPlan plan = plan_platoon(s);
+  RunResult out;
+  out.scenario = s.name;
+  out.controller = "Eco-CACC (DP leaders, PID-CACC followers)";
+  const double tick = s.rates.control_period_s;
+  const int substeps = static_cast<int>(s.rates.plant_substeps);
+  const std::size_t n = s.platoon.size();
+  auto plants = make_platoon_plants(s);
+  std::vector<MetricsRecorder> rec;
+  for (std::size_t i = 0; i < n; ++i) rec.emplace_back(s.lights, s.route.length_m, tick);
+  std::vector<Beacon> beacons(n);
+  std::vector<double> commands(n, 0.0);
+  out.series.resize(n);
+  const long beacon_every = std::max(1L, std::lround(1.0 / (s.rates.v2v_hz * tick)));
+  const long record_every = std::max(1L, std::lround(0.1 / tick));
+  const auto ticks = static_cast<long>(std::ceil(s.route.t_max_s / tick));
+  for (long k = 0; k < ticks; ++k) {
+    const double t = static_cast<double>(k) * tick;
+    // Sense and decide on the state at the start of the tick (order-independent).
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& x = plants[i].state();
+      gw::fw::ControlInputs in;
+      in.now_s = t;
+      in.position_m = x.s_m;
+      in.speed_mps = x.v_mps;
+      in.accel_mps2 = x.a_mps2;
+      if (i > 0) {
+        in.radar_valid = true;
+        in.gap_m = bumper_gap(plants[i - 1], plants[i]);
+        in.gap_rate_mps = plants[i - 1].state().v_mps - x.v_mps;
+        const Beacon& b = beacons[i - 1];
+        in.beacon_received = b.valid;
+        in.beacon_age_s = t - b.sent_s;
+        in.pred_command_mps2 = b.command;
+        in.pred_accel_mps2 = b.accel;
+      }
+      commands[i] = plan.ecus[i]->control_step(in).command_mps2;
+    }
+    if (k % beacon_every == 0)
+      for (std::size_t i = 0; i < n; ++i) beacons[i] = {true, t, commands[i], plants[i].state().a_mps2};
+    for (std::size_t i = 0; i < n; ++i) {
+      const double prev_s = plants[i].state().s_m;
+      for (int j = 0; j < substeps; ++j) plants[i].step(commands[i]);
+      const double gap = i > 0 ? bumper_gap(plants[i - 1], plants[i]) : std::numeric_limits<double>::infinity();
+      rec[i].observe(t + tick, prev_s, plants[i].state(), gap, plants[i].energy());
+      if ((k + 1) % record_every == 0) {
+        const auto& x = plants[i].state();
+        out.series[i].push_back({t + tick, x.s_m, x.v_mps, x.a_mps2, commands[i], plants[i].energy().total_wh,
+                                 std::isfinite(gap) ? gap : std::nan("")});
+      }
+    }
+    out.simulated_s = t + tick;
+    if (std::all_of(rec.begin(), rec.end(), [](const auto& r) { return r.finished(); })) break;
+  }
+  int last_leader = 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& ecu = *plan.ecus[i];
+    VehicleResult v;
+    v.index = static_cast<int>(i) + 1;
+    v.vehicle_class = s.classes[static_cast<std::size_t>(s.platoon[i])].name;
+    v.role = ecu.drive_mode() == gw::fw::DriveMode::leader ? Role::leader : Role::follower;
+    v.reason = v.role == Role::leader ? to_reason(ecu.decision().reason) : LeaderReason::none;
+    if (v.role == Role::leader) last_leader = v.index;
+    v.follows = v.role == Role::leader ? 0 : v.index - 1;
+    v.decision = plan.decisions[i];
+    rec[i].finish(plants[i].energy(), v);
+    (void)last_leader;
+    out.vehicles.push_back(v);
+  }
+  return out;
+}
+
+}  // namespace gw::sim
