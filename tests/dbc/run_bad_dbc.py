@@ -16,6 +16,8 @@ EXPECT = {  # fixture: (line, text that must appear in the message)
     "duplicate_id.dbc": (13, "already used by A"),
     "e2e_missing_counter.dbc": (10, "lacks E2E_CRC or E2E_Counter"),
     "val_unknown_signal.dbc": (23, "has no signal Z"),
+    "e2e_wrong_layout.dbc": (12, "A.E2E_CRC must be 0|8@1+"),
+    "attr_out_of_range.dbc": (23, "GwE2eMaxDeltaCounter: value 20 outside its definition [1, 14]"),
 }
 
 

@@ -74,6 +74,7 @@ class Database:
     comment: str = ""
     attr_defs: dict[str, tuple[str, str, object]] = field(default_factory=dict)  # name -> (scope, type, default)
     network_attributes: dict[str, object] = field(default_factory=dict)
+    attr_ranges: dict[str, tuple[Fraction, Fraction]] = field(default_factory=dict)  # INT/HEX/FLOAT limits
 
     def message_by_id(self, frame_id: int) -> Message | None:
         return next((m for m in self.messages if m.frame_id == frame_id), None)
@@ -281,10 +282,15 @@ class _Parser:
                 self.fail(f"comments on {scope} are not supported", line)
         self.take("punct", ";")
 
-    def _attr_value(self, type_name: str, line: int) -> object:
+    def _attr_value(self, name: str, type_name: str, line: int) -> object:
         if type_name in ("STRING", "ENUM"):
             return self.string("attribute value")
         value = self.number("attribute value")
+        lo, hi = self.db.attr_ranges[name]
+        if not lo <= value <= hi and not (lo == hi == 0):  # [0, 0] means unlimited in DBC
+            self.fail(f"attribute {name}: value {value} outside its definition [{lo}, {hi}]", line)
+        if type_name in ("INT", "HEX") and value.denominator != 1:
+            self.fail(f"attribute {name}: {type_name} value {float(value)} is not an integer", line)
         return int(value) if type_name in ("INT", "HEX") else value
 
     def _st_ba_def(self, line):
@@ -296,8 +302,11 @@ class _Parser:
         name = self.string("attribute name")
         type_name = self.take("id", what="attribute type")
         if type_name in ("INT", "HEX", "FLOAT"):
-            self.number("attribute minimum")
-            self.number("attribute maximum")
+            lo = self.number("attribute minimum")
+            hi = self.number("attribute maximum")
+            if lo > hi:
+                self.fail(f"attribute {name}: minimum {lo} above maximum {hi}", line)
+            self.db.attr_ranges[name] = (lo, hi)
         elif type_name == "ENUM":
             self.string("enum value")
             while self.peek() and self.peek()[1] == ",":
@@ -313,7 +322,7 @@ class _Parser:
         if name not in self.db.attr_defs:
             self.fail(f"default for undefined attribute {name}", line)
         scope, type_name, _ = self.db.attr_defs[name]
-        self.db.attr_defs[name] = (scope, type_name, self._attr_value(type_name, line))
+        self.db.attr_defs[name] = (scope, type_name, self._attr_value(name, type_name, line))
         self.take("punct", ";")
 
     def _st_ba(self, line):
@@ -326,11 +335,11 @@ class _Parser:
             if where != "BO_" or scope != "BO_":
                 self.fail(f"attribute {name}: only message (BO_) attributes are supported here", line)
             msg = self._find_msg(self.integer("message id"), line)
-            msg.attributes[name] = self._attr_value(type_name, line)
+            msg.attributes[name] = self._attr_value(name, type_name, line)
         else:
             if scope:
                 self.fail(f"attribute {name} is defined for {scope} but set on the network", line)
-            self.db.network_attributes[name] = self._attr_value(type_name, line)
+            self.db.network_attributes[name] = self._attr_value(name, type_name, line)
         self.take("punct", ";")
 
     def _st_val(self, line):
