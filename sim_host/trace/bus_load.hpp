@@ -1,0 +1,45 @@
+// Per-ID statistics and worst-case bus load of a trace. Bits per frame follow can-utils
+// canbusload's worst case (bit stuffing included): 55 + 10·n for an 11-bit ID with n data
+// bytes (SPEC 3.4), 80 + 10·n for a 29-bit ID. CAN FD frames are counted with the same
+// nominal-rate formula (an upper bound when BRS is set).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <utility>
+
+#include "hal/can_frame.hpp"
+
+namespace gw::sim::trace {
+
+constexpr std::uint32_t worst_case_bits(const hal::CanFrame& f) {
+  const std::uint32_t n = f.rtr ? 0U : f.len;
+  return (f.extended ? 80U : 55U) + 10U * n;
+}
+
+struct IdStats {
+  std::uint64_t frames = 0;
+  std::uint64_t bits = 0;
+  std::uint64_t first_us = 0;
+  std::uint64_t last_us = 0;
+};
+
+class BusLoad {
+ public:
+  void add(std::uint64_t timestamp_us, const hal::CanFrame& f);
+  // Load over [first frame, last frame] at bitrate (bit/s); 0 for fewer than 2 frames.
+  double load(double bitrate) const;
+  double duration_s() const;
+  std::uint64_t frames() const { return frames_; }
+  // Key: (extended, id).
+  const std::map<std::pair<bool, std::uint32_t>, IdStats>& per_id() const { return per_id_; }
+
+ private:
+  std::map<std::pair<bool, std::uint32_t>, IdStats> per_id_;
+  std::uint64_t frames_ = 0;
+  std::uint64_t bits_ = 0;
+  std::uint64_t first_us_ = 0;
+  std::uint64_t last_us_ = 0;
+};
+
+}  // namespace gw::sim::trace

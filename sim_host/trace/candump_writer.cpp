@@ -1,0 +1,121 @@
+#include "sim_host/trace/candump_writer.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <cstring>
+#include <mutex>
+
+#include "hal/can_status.hpp"
+#include "sim_host/trace/candump_format.hpp"
+
+namespace gw::sim::trace {
+namespace {
+
+// Fixed-size registry so the signal handler walks it without locks or allocation.
+constexpr std::size_t kMaxWriters = 256;
+std::array<std::atomic<CandumpWriter*>, kMaxWriters> g_writers{};
+
+void register_writer(CandumpWriter* w) {
+  for (auto& slot : g_writers) {
+    CandumpWriter* expected = nullptr;
+    if (slot.compare_exchange_strong(expected, w)) return;
+  }
+}
+void unregister_writer(CandumpWriter* w) {
+  for (auto& slot : g_writers) {
+    CandumpWriter* expected = w;
+    if (slot.compare_exchange_strong(expected, nullptr)) return;
+  }
+}
+
+bool write_all(int fd, const char* p, std::size_t n) {
+  while (n > 0) {
+    const ssize_t k = ::write(fd, p, n);
+    if (k < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    p += k;
+    n -= static_cast<std::size_t>(k);
+  }
+  return true;
+}
+
+extern "C" void trace_signal_handler(int sig) {
+  for (auto& slot : g_writers) {
+    if (CandumpWriter* w = slot.load()) w->flush_from_signal();
+  }
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+}  // namespace
+
+CandumpWriter::CandumpWriter(const std::string& path, std::string iface) : iface_(std::move(iface)) {
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    error_ = "candump: cannot open " + path + ": " + std::strerror(errno);
+    return;
+  }
+  register_writer(this);
+}
+
+CandumpWriter::~CandumpWriter() { close(); }
+
+bool CandumpWriter::record(std::uint64_t timestamp_us, const hal::CanFrame& f) {
+  if (fd_ < 0) return false;
+  if (hal::validate_frame(f) != hal::FrameError::kNone) {
+    ++rejected_;
+    return false;
+  }
+  std::string line = format_candump_line(timestamp_us, iface_, f);
+  line += '\n';
+  if (committed_.load() + line.size() > kBufferBytes && !flush()) return false;
+  const std::size_t at = committed_.load();
+  std::memcpy(buffer_ + at, line.data(), line.size());
+  committed_.store(at + line.size());  // only now can the signal handler see the line
+  ++lines_;
+  return true;
+}
+
+bool CandumpWriter::flush() {
+  if (fd_ < 0) return false;
+  const std::size_t n = committed_.load();
+  const bool ok = write_all(fd_, buffer_, n);
+  committed_.store(0);
+  return ok;
+}
+
+void CandumpWriter::flush_from_signal() {
+  const std::size_t n = committed_.exchange(0);
+  if (fd_ >= 0) write_all(fd_, buffer_, n);
+}
+
+bool CandumpWriter::close() {
+  if (fd_ < 0) return true;
+  unregister_writer(this);
+  const bool ok = flush();
+  const bool closed = ::close(fd_) == 0;
+  fd_ = -1;
+  return ok && closed;
+}
+
+void flush_all_trace_writers() {
+  for (auto& slot : g_writers) {
+    if (CandumpWriter* w = slot.load()) w->flush();
+  }
+}
+
+void install_trace_flush_on_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = trace_signal_handler;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+}  // namespace gw::sim::trace

@@ -1,0 +1,1 @@
+gw_executable(greenwave-trace SOURCES main.cpp DEPS gw_trace)
