@@ -55,7 +55,8 @@ function(gw_test name)
   _gw_common(${name})
   target_link_libraries(${name} PRIVATE ${A_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "GREENWAVE_SOURCE_DIR=${PROJECT_SOURCE_DIR};GREENWAVE_BINARY_DIR=${PROJECT_BINARY_DIR}")
+    PROPERTIES ENVIRONMENT "GREENWAVE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+               ENVIRONMENT_MODIFICATION "GREENWAVE_BINARY_DIR=set:${PROJECT_BINARY_DIR}")
 endfunction()
 
 # gw_benchmark(name SOURCES ... [DEPS ...]): a Google Benchmark binary (not a CTest test:

@@ -1,5 +1,7 @@
 #include "firmware/app/ecu_app.hpp"
 
+#include <array>
+
 namespace gw::fw {
 
 void EcuApp::init(const EcuCalibration& cal) {
@@ -24,7 +26,11 @@ void EcuApp::start_dp() {
   p.speed_limit_mps = cal_.speed_limit_mps;
   p.grade_rad = cal_.grade_rad;
   p.t_max_s = cal_.t_max_s;
-  p.lights = cal_.lights;
+  // The planner sees each green window shrunk by the margin at both ends.
+  for (int i = 0; i < cal_.light_count; ++i) {
+    const auto u = static_cast<unsigned>(i);
+    p.lights[u] = shrink_green(cal_.lights[u], cal_.green_margin_s);
+  }
   p.light_count = cal_.light_count;
   p.weights = cal_.weights;
   p.vehicle = cal_.vehicle;
@@ -57,7 +63,12 @@ PlanPhase EcuApp::plan_step(const MotionProfile* predecessor, int work_units) {
     s.lights = cal_.lights.data();
     s.light_count = cal_.light_count;
     prediction_ = predict_following(s, *predecessor, own_);
-    decision_ = decide_role(prediction_, cal_.lights.data(), cal_.light_count, cal_.condition2_min_avg_motor_eff);
+    std::array<gw::model::SignalTiming, kMaxLights> judged{};
+    for (int i = 0; i < cal_.light_count; ++i) {
+      const auto u = static_cast<unsigned>(i);
+      judged[u] = shrink_green(cal_.lights[u], cal_.green_margin_s);
+    }
+    decision_ = decide_role(prediction_, judged.data(), cal_.light_count, cal_.condition2_min_avg_motor_eff);
     if (!decision_.leader) {
       ++plan_id_;
       phase_ = PlanPhase::ready;

@@ -25,4 +25,12 @@ double SignalTiming::next_green_start(double t_s) const {
   return is_green(t_s) ? t_s : t_s + time_to_change(t_s);
 }
 
+SignalTiming shrink_green(const SignalTiming& s, double margin_s) {
+  SignalTiming r = s;
+  r.offset_s = s.offset_s + margin_s;
+  r.green_s = s.green_s - 2.0 * margin_s;
+  r.red_s = s.red_s + 2.0 * margin_s;
+  return r;
+}
+
 }  // namespace gw::model

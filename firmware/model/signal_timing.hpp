@@ -24,4 +24,8 @@ struct SignalTiming {
   double next_green_start(double t_s) const;
 };
 
+// The same signal with its green window shrunk by `margin_s` at both ends (same cycle): what
+// a planner should aim for when the vehicle can only track its plan to within the margin.
+SignalTiming shrink_green(const SignalTiming& s, double margin_s);
+
 }  // namespace gw::model

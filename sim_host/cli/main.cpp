@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--scenario", run.scenario, "bundled scenario name (paper-I, paper-II) or a .toml path")->required();
   run_cmd->add_option("--out", run.out_dir, "results folder")->required();
   run_cmd->add_option("--controller", run.controller, "eco-cacc (default) or baseline (no planner)");
+  run_cmd->add_flag("!--no-plots", run.plots, "skip the figures");
 
   std::string plan_scenario, plan_csv;
   int plan_vehicle = 1;

@@ -1,5 +1,6 @@
 #include "sim_host/cli/run_command.hpp"
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -45,6 +46,14 @@ int run_command(const RunOptions& opt, std::ostream& out, std::ostream& err) {
   }
   print_summary(r, out);
   fmt::print(out, "results: {}/summary.json, summary.txt, timeseries/\n", opt.out_dir);
+  if (opt.plots) {
+    // Figures are drawn by matplotlib (Debian's python3-matplotlib, for /usr/bin/python3).
+    const std::string cmd = fmt::format("/usr/bin/python3 {}/tools/plot_results.py '{}'", GREENWAVE_SOURCE_DIR, opt.out_dir);
+    if (std::system(cmd.c_str()) != 0) {
+      fmt::print(err, "greenwave: plotting failed (results are written; run tools/plot_results.py by hand)\n");
+      return 1;
+    }
+  }
   return 0;
 }
 

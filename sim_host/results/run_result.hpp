@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/model/signal_timing.hpp"
 #include "sim_host/results/vehicle_metrics.hpp"
 
 namespace gw::sim {
@@ -23,6 +24,8 @@ struct RunResult {
   std::string controller;  // what drove the vehicles, printed with every table
   std::string transport = "inproc";
   double simulated_s = 0.0;
+  double route_length_m = 0.0;
+  std::vector<gw::model::SignalTiming> lights;  // for figures and reports
   std::vector<VehicleResult> vehicles;
   std::vector<std::vector<TimeSeriesSample>> series;  // per vehicle, at the recording rate
 

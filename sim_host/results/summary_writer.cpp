@@ -43,6 +43,10 @@ void write_summary_json(const RunResult& r, const std::string& path) {
   j["controller"] = r.controller;
   j["transport"] = r.transport;
   j["simulated_s"] = r.simulated_s;
+  j["route_length_m"] = r.route_length_m;
+  auto& ls = j["lights"] = nlohmann::json::array();
+  for (const auto& l : r.lights)
+    ls.push_back({{"position_m", l.position_m}, {"green_s", l.green_s}, {"red_s", l.red_s}, {"offset_s", l.offset_s}});
   auto& vs = j["vehicles"] = nlohmann::json::array();
   for (const auto& v : r.vehicles) {
     vs.push_back({{"index", v.index},
@@ -86,7 +90,8 @@ void print_summary(const RunResult& r, std::ostream& out) {
              "class", "role", "reason", "follows", "energy_Wh", "time_s", "avg_eta", "vmax_kmh", "max|a|",
              "min_gap", "min_tgap", "stops", "red", "coll");
   for (const auto& v : r.vehicles) {
-    const char* role = v.role == Role::follower ? "F" : (v.reason == LeaderReason::condition2 ? "HC" : "L");
+    // The paper's labels: F follower, L leader, HC the heavy vehicle as a new leader.
+    const char* role = v.role == Role::follower ? "F" : (v.vehicle_class == "heavy" ? "HC" : "L");
     fmt::print(out, "{:>3} {:>5} {:>4} {:>10} {:>7} {:>9.2f} {:>9} {:>7.3f} {:>8.2f} {:>7.2f} {:>7} {:>8} {:>5} {:>4} {:>4}\n",
                v.index, v.vehicle_class, role, to_string(v.reason), v.follows, v.energy_wh,
                v.finished ? fmt::format("{:.2f}", v.travel_time_s) : std::string("DNF"), v.avg_motor_eff,

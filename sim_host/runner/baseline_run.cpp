@@ -11,6 +11,8 @@ namespace gw::sim {
 RunResult run_baseline(const Scenario& s, double horizon_s) {
   RunResult out;
   out.scenario = s.name;
+  out.route_length_m = s.route.length_m;
+  out.lights = s.lights;
   out.controller = "BASELINE simple speed profile (no planner, no CACC, lights ignored)";
   const double tick = s.rates.control_period_s;
   const int substeps = static_cast<int>(s.rates.plant_substeps);

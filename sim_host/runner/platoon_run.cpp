@@ -77,6 +77,8 @@ RunResult run_platoon(const Scenario& s) {
   PlatoonPlan plan = plan_platoon(s);
   RunResult out;
   out.scenario = s.name;
+  out.route_length_m = s.route.length_m;
+  out.lights = s.lights;
   out.controller = "Eco-CACC (DP leaders, PID-CACC followers)";
   const double tick = s.rates.control_period_s;
   const int substeps = static_cast<int>(s.rates.plant_substeps);

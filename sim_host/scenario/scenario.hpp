@@ -33,6 +33,8 @@ struct CostWeights {
 struct PlannerConfig {
   double velocity_step_mps = 0.1;  // [planner] velocity_step_mps: DP speed grid resolution
   double time_bucket_s = 1.0;      // [planner] departure_time_bucket_s: cache key resolution
+  double green_margin_s = 1.0;     // [planner] green_margin_s: planned/predicted arrivals keep
+                                   // this far inside the green window (tracking tolerance)
 };
 
 struct CaccGains {

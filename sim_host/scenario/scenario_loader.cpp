@@ -77,6 +77,8 @@ void read_planner(const TomlTableReader& r, Scenario& s) {
             "must be in (0, 1] m/s");
   s.planner.time_bucket_s = r.number("departure_time_bucket_s");
   r.require(s.planner.time_bucket_s > 0.0, "departure_time_bucket_s", "must be > 0");
+  s.planner.green_margin_s = r.number("green_margin_s");
+  r.require(s.planner.green_margin_s >= 0.0, "green_margin_s", "must be ≥ 0");
   r.reject_unknown_keys();
 }
 
@@ -206,6 +208,10 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& source_
   read_planner(root.sub("planner"), s);
   read_cacc(root.sub("cacc"), s);
   read_rates(root.sub("rates"), s);
+  for (std::size_t i = 0; i < s.lights.size(); ++i)
+    if (2.0 * s.planner.green_margin_s >= s.lights[i].green_s)
+      throw ScenarioError(fmt::format("{}: planner.green_margin_s: {} s leaves no usable green at light {} ({} s green)",
+                                      source_name, s.planner.green_margin_s, i + 1, s.lights[i].green_s));
   {
     const auto r = root.sub("strategy");
     s.strategy.condition2_min_avg_motor_eff = r.number("condition2_min_avg_motor_eff");
