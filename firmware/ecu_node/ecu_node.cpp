@@ -1,0 +1,191 @@
+// EcuNode: the tick — which tasks run, in which order, measured where (task_table.hpp).
+// Frame handling, encoding and the ISO-TP plan transfer are in ecu_node_io.cpp.
+#include "firmware/ecu_node/ecu_node.hpp"
+
+#include <new>
+
+namespace gw::fw {
+
+namespace {
+
+// The plan channels of docs/bus_protocol.md: we receive the predecessor's plan on 0x600 and
+// flow-control it on 0x601; we send ours on 0x602 and get its flow control on 0x603.
+isotp::Config plan_rx_config(ScheduleMode mode) {
+  isotp::Config c;
+  c.rx_id = dbc::IsoTpPlanRx::kId;
+  c.tx_id = dbc::IsoTpPlanRxFc::kId;
+  c.padding = true;  // the DBC declares 8-byte ISO-TP frames
+  c.block_size = 0;  // one FC per transfer; pacing is by STmin / frames per tick
+  c.st_min_raw = mode == ScheduleMode::realtime ? kRealtimeStMinRaw : 0;
+  c.max_frames_per_poll = kPlanCfPerTick;
+  return c;
+}
+
+isotp::Config plan_tx_config() {
+  isotp::Config c;
+  c.tx_id = dbc::IsoTpPlanTx::kId;
+  c.rx_id = dbc::IsoTpPlanTxFc::kId;
+  c.padding = true;
+  c.max_frames_per_poll = kPlanCfPerTick;
+  return c;
+}
+
+}  // namespace
+
+EcuNode::EcuNode()
+    : plan_rx_(plan_rx_config(ScheduleMode::lockstep), port_, plan_rx_buf_, sizeof(plan_rx_buf_)),
+      plan_tx_(plan_tx_config(), port_, plan_tx_fc_buf_, sizeof(plan_tx_fc_buf_)),
+      decoder_(dbc::Node::kEcu) {}
+
+void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, const hal::Clock& clock) {
+  init(cal, port, clock, EcuNodeOptions{});
+}
+
+void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, const hal::Clock& clock,
+                   const EcuNodeOptions& opt) {
+  port_.bind(&port);
+  clock_ = &clock;
+  opt_ = opt;
+  if (opt_.beacon_every_ticks < 1) opt_.beacon_every_ticks = 1;
+  // The channels fix their configuration at construction (isotp::Channel is not assignable);
+  // the STmin our receiver announces depends on the clock mode, so they are rebuilt in place.
+  // Placement new: no heap, the storage is the member itself; the destructor is trivial.
+  plan_rx_.~Channel();
+  new (&plan_rx_) isotp::Channel(plan_rx_config(opt_.mode), port_, plan_rx_buf_, sizeof(plan_rx_buf_));
+  plan_tx_.~Channel();
+  new (&plan_tx_) isotp::Channel(plan_tx_config(), port_, plan_tx_fc_buf_, sizeof(plan_tx_fc_buf_));
+  app_.init(cal);
+  decoder_ = FrameDecoder(dbc::Node::kEcu);
+  encoder_ = FrameEncoder();
+  sched_.init(clock, opt_.mode);
+  in_ = Latched{};
+  last_out_ = ControlOutputs{};
+  counters_ = EcuNodeCounters{};
+  table_.clear();
+  pred_profile_ = MotionProfile{};
+  have_pred_ = false;
+  plan_tx_started_ = false;
+  plan_tx_busy_ = false;
+  stop_ = false;
+  period_ms_ = static_cast<std::uint8_t>(kBasePeriodUs / 1000U);
+  node_ticks_ = 0;
+  hold_ticks_ = 0;
+  last_tick_ = 0;
+  run_seen_ = false;
+  frames_received_ = 0;
+  isotp_queued_ = 0;
+  rx_abort_total_ = 0;
+}
+
+int EcuNode::service() {
+  hal::CanFrame f;
+  while (!stop_ && port_.receive(f, 0) == hal::Status::kOk) {
+    if (!handle_frame(f)) continue;
+    // Everything the host sent before this SimSync has arrived (order per sender).
+    const dbc::SimSync& s = in_.sync;
+    if (s.command == dbc::SimSyncCommand::kStop) {
+      stop_ = true;
+      return 0;
+    }
+    const bool run = s.command == dbc::SimSyncCommand::kRun;
+    if (run) {
+      if (run_seen_ && s.tick != last_tick_ + 1U) sat_inc(counters_.tick_gaps);
+      run_seen_ = true;
+    }
+    last_tick_ = s.tick;
+    run_tick(run, s.tick, clock_->now_ns());
+    return 1;
+  }
+  return 0;
+}
+
+int EcuNode::service_release(std::uint64_t release_ns) {
+  hal::CanFrame f;
+  while (!stop_ && port_.receive(f, 0) == hal::Status::kOk) {
+    if (handle_frame(f) && in_.sync.command == dbc::SimSyncCommand::kStop) stop_ = true;
+  }
+  if (stop_) return 0;
+  const bool run = in_.sync_seen && in_.sync.command == dbc::SimSyncCommand::kRun;
+  last_tick_ = in_.sync.tick;
+  run_tick(run, in_.sync.tick, release_ns);
+  return 1;
+}
+
+void EcuNode::run_tick(bool run, std::uint32_t tick, std::uint64_t release_ns) {
+  ++node_ticks_;
+  sat_inc(counters_.ticks);
+  sat_inc(run ? counters_.run_ticks : counters_.hold_ticks);
+  // Release index of the task table: the host's tick in lockstep Run (so the 100 ms tasks fall
+  // on the ticks the in-process run uses), the Hold count before release, the own release
+  // count in real time.
+  std::uint64_t release_index = node_ticks_ - 1;
+  if (opt_.mode == ScheduleMode::lockstep) release_index = run ? tick : hold_ticks_++;
+  sched_.on_release(release_index, release_ns);
+  const double now_s = static_cast<double>(tick) * (period_ms_ / 1000.0);
+  if (in_.beacon_fresh) {
+    in_.beacon_rx_s = now_s;
+    in_.beacon_fresh = false;
+  }
+  std::uint64_t control_ns = 0;
+  if (run) {
+    control_ns = control_task(now_s, release_index);
+  } else {
+    hold_command();
+  }
+  if (!run || released_at(task_spec(TaskId::planning), release_index)) planning_task();
+  dp_slices();
+  isotp_step();
+  send_tick_done(tick, control_ns);
+}
+
+std::uint64_t EcuNode::control_task(double now_s, std::uint64_t release_index) {
+  const Scheduler::Span span = sched_.begin(TaskId::control);
+  ControlInputs ci;
+  ci.now_s = now_s;
+  ci.position_m = in_.vehicle.position;
+  ci.speed_mps = in_.vehicle.speed;
+  ci.accel_mps2 = in_.vehicle.accel;
+  ci.radar_valid = in_.radar.valid == dbc::RadarValid::kValid;
+  ci.gap_m = in_.radar.gap;
+  ci.gap_rate_mps = in_.radar.rel_speed;
+  ci.beacon_received = in_.beacon_valid;
+  if (in_.beacon_valid) {
+    // docs/bus_protocol.md "V2V beacon age": sampled one period before its arrival tick.
+    ci.beacon_age_s = now_s - in_.beacon_rx_s + period_ms_ / 1000.0 + opt_.beacon_nominal_latency_s;
+    ci.pred_command_mps2 = in_.beacon.input;
+    ci.pred_accel_mps2 = in_.beacon.accel;
+  }
+  last_out_ = app_.control_step(ci);
+  send_speed_command();
+  if (release_index % static_cast<std::uint64_t>(opt_.beacon_every_ticks) == 0) send_beacon();
+  last_control_exec_ns_ = sched_.end(span);
+  return last_control_exec_ns_;
+}
+
+void EcuNode::planning_task() {
+  const Scheduler::Span span = sched_.begin(TaskId::planning);
+  send_status();
+  (void)sched_.end(span);
+}
+
+void EcuNode::dp_slices() {
+  const int units = static_cast<int>(task_spec(TaskId::dp_slice).work_units);
+  for (int n = 0; sched_.may_run_slice(n); ++n) {
+    const PlanPhase phase = app_.plan_phase();
+    if (phase == PlanPhase::ready || phase == PlanPhase::failed) return;
+    if (phase == PlanPhase::waiting_for_predecessor && !have_pred_) return;
+    const Scheduler::Span span = sched_.begin(TaskId::dp_slice);
+    (void)app_.plan_step(have_pred_ ? &pred_profile_ : nullptr, units);
+    (void)sched_.end(span);
+    if (opt_.mode == ScheduleMode::realtime) plan_tx_.sender().poll(local_time_us());
+  }
+}
+
+std::uint64_t EcuNode::local_time_us() const {
+  if (opt_.mode == ScheduleMode::realtime && clock_ != nullptr) return clock_->now_ns() / 1000U;
+  return node_ticks_ * kBasePeriodUs;
+}
+
+std::uint32_t EcuNode::local_time_ms() const { return static_cast<std::uint32_t>(local_time_us() / 1000U); }
+
+}  // namespace gw::fw

@@ -1,0 +1,77 @@
+#include "firmware/scheduler/scheduler.hpp"
+
+namespace gw::fw {
+
+namespace {
+constexpr std::uint64_t kNsPerUs = 1000;
+}
+
+void Scheduler::init(const hal::Clock& clock, ScheduleMode mode) {
+  clock_ = &clock;
+  mode_ = mode;
+  for (auto& s : stats_) s = TaskStats{};
+  for (auto& d : deadline_ns_) d = 0;
+  next_release_ns_ = 0;
+  busy_window_ns_ = 0;
+  busy_last_window_ns_ = 0;
+}
+
+void Scheduler::on_release(std::uint64_t tick, std::uint64_t release_ns) {
+  if (released_at(task_spec(TaskId::planning), tick)) {
+    busy_last_window_ns_ = busy_window_ns_;
+    busy_window_ns_ = 0;
+  }
+  if (mode_ != ScheduleMode::realtime || clock_ == nullptr) return;
+  const std::uint64_t now = clock_->now_ns();
+  const std::uint64_t jitter = now > release_ns ? now - release_ns : 0;
+  next_release_ns_ = release_ns + kBasePeriodUs * kNsPerUs;
+  for (std::size_t i = 0; i < kTaskCount; ++i) {
+    const TaskSpec& t = kTaskTable[i];
+    if (!released_at(t, tick)) continue;
+    TaskStats& s = stats_[i];
+    ++s.jitter_count;
+    s.jitter_last_ns = jitter;
+    if (jitter > s.jitter_max_ns) s.jitter_max_ns = jitter;
+    s.jitter_total_ns += jitter;
+    deadline_ns_[i] = release_ns + t.period_us * kNsPerUs;
+  }
+}
+
+Scheduler::Span Scheduler::begin(TaskId id) const {
+  return Span{id, clock_ != nullptr ? clock_->monotonic_raw_ns() : 0};
+}
+
+std::uint64_t Scheduler::end(const Span& sp) {
+  if (clock_ == nullptr) return 0;
+  const std::uint64_t now_raw = clock_->monotonic_raw_ns();
+  const std::uint64_t exec = now_raw > sp.start_raw_ns ? now_raw - sp.start_raw_ns : 0;
+  const auto i = static_cast<std::size_t>(sp.id);
+  TaskStats& s = stats_[i];
+  if (s.count == 0 || exec < s.min_ns) s.min_ns = exec;
+  if (exec > s.max_ns) s.max_ns = exec;
+  s.last_ns = exec;
+  s.total_ns += exec;
+  if (s.count < UINT32_MAX) ++s.count;
+  if (exec > task_spec(sp.id).budget_us * kNsPerUs && s.overruns < UINT32_MAX) ++s.overruns;
+  if (mode_ == ScheduleMode::realtime && deadline_ns_[i] != 0 && clock_->now_ns() > deadline_ns_[i] &&
+      s.deadline_misses < UINT32_MAX) {
+    ++s.deadline_misses;
+  }
+  busy_window_ns_ += exec;
+  return exec;
+}
+
+bool Scheduler::may_run_slice(int slices_done_this_tick) const {
+  const TaskSpec& t = task_spec(TaskId::dp_slice);
+  if (slices_done_this_tick >= static_cast<int>(t.max_slices)) return false;
+  if (mode_ != ScheduleMode::realtime || clock_ == nullptr) return true;
+  // Start a slice only if its budget ends before the next control release.
+  return clock_->now_ns() + t.budget_us * kNsPerUs <= next_release_ns_;
+}
+
+double Scheduler::load_percent() const {
+  const double window_ns = static_cast<double>(task_spec(TaskId::planning).period_us) * 1e3;
+  return static_cast<double>(busy_last_window_ns_) / window_ns * 100.0;
+}
+
+}  // namespace gw::fw

@@ -1,0 +1,86 @@
+// Release bookkeeping and execution-time measurement for the task table (task_table.hpp).
+// The ECU node decides WHAT runs in a tick (released_at + the DP slice policy below); this
+// class is where every measurement point sits, so the later profiling issue reads one place.
+//
+// Clocks (STYLE 10): execution time is CLOCK_MONOTONIC_RAW (Clock::monotonic_raw_ns) around
+// each task body, never simulated time. Release jitter and deadlines are on the scheduler time
+// base Clock::now_ns (CLOCK_MONOTONIC in real time): jitter = actual start − nominal release.
+// No OS, no heap: a test injects a fake Clock.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "firmware/scheduler/task_table.hpp"
+#include "hal/clock.hpp"
+
+namespace gw::fw {
+
+struct TaskStats {
+  std::uint32_t count = 0;           // completed executions (slices for dp_slice)
+  std::uint64_t last_ns = 0;         // execution time of the last one
+  std::uint64_t min_ns = 0;          // valid when count > 0
+  std::uint64_t max_ns = 0;
+  std::uint64_t total_ns = 0;        // for the mean; 2^64 ns ≈ 584 years, no overflow
+  std::uint32_t overruns = 0;        // executions longer than the task's budget
+  std::uint32_t deadline_misses = 0; // real time: finished after the next release
+  // Release jitter (real time only; releases counted in jitter_count).
+  std::uint32_t jitter_count = 0;
+  std::uint64_t jitter_last_ns = 0;
+  std::uint64_t jitter_max_ns = 0;
+  std::uint64_t jitter_total_ns = 0;
+
+  std::uint64_t mean_ns() const { return count > 0 ? total_ns / count : 0; }
+  std::uint64_t jitter_mean_ns() const { return jitter_count > 0 ? jitter_total_ns / jitter_count : 0; }
+};
+
+enum class ScheduleMode : std::uint8_t { lockstep = 0, realtime = 1 };
+
+class Scheduler {
+ public:
+  // One measured execution; returned by begin(), closed by end().
+  struct Span {
+    TaskId id = TaskId::control;
+    std::uint64_t start_raw_ns = 0;
+  };
+
+  void init(const hal::Clock& clock, ScheduleMode mode);
+
+  // Base tick `tick` starts (both modes; call before its first begin()). Real time: it was
+  // nominally released at release_ns (scheduler time base); records the release jitter
+  // (now_ns() − release_ns) of every task released at this tick and sets their deadlines to
+  // the next release. Also rolls the task-load window every planning period.
+  void on_release(std::uint64_t tick, std::uint64_t release_ns);
+
+  Span begin(TaskId id) const;
+  // Closes the span: exec time, overrun against the budget, and in real time a deadline miss
+  // if now_ns() is past the task's deadline. Returns the exec time [ns].
+  std::uint64_t end(const Span& s);
+
+  // DP slice policy: may one more slice start now? Lockstep: at most max_slices per tick, a
+  // fixed count so that runs are deterministic. Real time: also only if the slice budget still
+  // fits before the next control release (the control deadline is never put at risk).
+  bool may_run_slice(int slices_done_this_tick) const;
+
+  const TaskStats& stats(TaskId id) const { return stats_[static_cast<std::size_t>(id)]; }
+  ScheduleMode mode() const { return mode_; }
+  // Sum of exec times in the current / last completed planning period (100 ms), for the
+  // EcuStatus task load.
+  std::uint64_t busy_ns_last_window() const { return busy_last_window_ns_; }
+  // Task load of the last window in percent of its length.
+  double load_percent() const;
+
+ private:
+  const hal::Clock* clock_ = nullptr;
+  ScheduleMode mode_ = ScheduleMode::lockstep;
+  TaskStats stats_[kTaskCount] = {};
+  std::uint64_t deadline_ns_[kTaskCount] = {};
+  std::uint64_t next_release_ns_ = 0;
+  std::uint64_t busy_window_ns_ = 0;
+  std::uint64_t busy_last_window_ns_ = 0;
+};
+
+inline constexpr std::size_t kSchedulerBudgetBytes = 512;
+static_assert(sizeof(Scheduler) <= kSchedulerBudgetBytes, "Scheduler over its RAM budget");
+
+}  // namespace gw::fw
