@@ -1,0 +1,40 @@
+#include "sim_host/host_sim/host_channel.hpp"
+
+#include <time.h>
+
+namespace gw::sim {
+
+std::uint64_t wall_clock_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000ULL + static_cast<std::uint64_t>(ts.tv_nsec) / 1000ULL;
+}
+
+HostChannel::HostChannel(int node, std::unique_ptr<hal::CanPort> port, const std::string& trace_path,
+                         const std::string& iface)
+    : node_(node), port_(std::move(port)) {
+  if (!trace_path.empty()) trace_ = std::make_unique<trace::CandumpWriter>(trace_path, iface);
+}
+
+bool HostChannel::send(const hal::CanFrame& f) {
+  if (port_->send(f) != hal::Status::kOk) {
+    ++send_failures_;
+    return false;
+  }
+  if (trace_ && trace_->ok()) trace_->record(wall_clock_us(), f);
+  return true;
+}
+
+hal::Status HostChannel::receive(hal::CanFrame& f, std::uint64_t timeout_us) {
+  const hal::Status st = port_->receive(f, timeout_us);
+  if (st == hal::Status::kOk && trace_ && trace_->ok()) trace_->record(wall_clock_us(), f);
+  return st;
+}
+
+void HostChannel::flush_trace() {
+  if (trace_ && trace_->ok()) trace_->flush();
+}
+
+std::string HostChannel::trace_error() const { return trace_ && !trace_->ok() ? trace_->error() : std::string(); }
+
+}  // namespace gw::sim

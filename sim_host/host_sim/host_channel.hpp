@@ -1,0 +1,45 @@
+// One vehicle channel as the host sees it: the CAN port, the E2E sender/receiver state of
+// the host on that channel, and the channel's candump log (every frame sent or received).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "firmware/can_codec/frame_decoder.hpp"
+#include "firmware/can_codec/frame_encoder.hpp"
+#include "hal/can_port.hpp"
+#include "sim_host/trace/candump_writer.hpp"
+
+namespace gw::sim {
+
+class HostChannel {
+ public:
+  // trace_path "" = no log. iface: the name in the log lines (gw01 …).
+  HostChannel(int node, std::unique_ptr<hal::CanPort> port, const std::string& trace_path, const std::string& iface);
+
+  int node() const { return node_; }
+  // Sends and logs one frame; false if the port refused it (counted).
+  bool send(const hal::CanFrame& f);
+  // Receives one frame (timeout 0 = poll) and logs it.
+  hal::Status receive(hal::CanFrame& f, std::uint64_t timeout_us);
+  void flush_trace();
+
+  gw::fw::FrameEncoder& encoder() { return encoder_; }
+  gw::fw::FrameDecoder& decoder() { return decoder_; }
+  std::uint64_t send_failures() const { return send_failures_; }
+  std::string trace_error() const;
+
+ private:
+  int node_;
+  std::unique_ptr<hal::CanPort> port_;
+  std::unique_ptr<trace::CandumpWriter> trace_;
+  gw::fw::FrameEncoder encoder_;
+  gw::fw::FrameDecoder decoder_{dbc::Node::kHost};
+  std::uint64_t send_failures_ = 0;
+};
+
+// Wall-clock timestamp of a log line, µs since the Unix epoch (as candump -l).
+std::uint64_t wall_clock_us();
+
+}  // namespace gw::sim

@@ -1,0 +1,106 @@
+// Configuration and outcome of one HostSimulator run, whatever the transport.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sim_host/host_sim/v2v_relay.hpp"
+#include "sim_host/results/run_result.hpp"
+
+namespace gw::sim {
+
+enum class ClockMode : std::uint8_t { lockstep, realtime };
+const char* to_string(ClockMode m);
+
+struct HostConfig {
+  ClockMode clock = ClockMode::lockstep;
+  V2vLinkConfig v2v{};
+  // Lockstep: how long the host waits for every ECU's EcuTickDone before naming the late ones.
+  double tick_timeout_s = 10.0;
+  // Real time: an ECU without EcuTickDone for this long is reported silent.
+  double heartbeat_timeout_s = 1.0;
+  // Planning phase bound (Hold ticks) before the run fails for want of a profile.
+  long max_hold_ticks = 500000;
+  // candump logs <trace_dir>/<prefix>NN.log, one per channel ("" = none).
+  std::string trace_dir;
+  std::string channel_prefix = "gw";
+  // Fault injection: before run tick `delay_sync_tick` the host sleeps `delay_sync_s`.
+  long delay_sync_tick = -1;
+  double delay_sync_s = 0.0;
+  // Set (e.g. by a SIGINT handler) to end the run cleanly with what is recorded.
+  const std::atomic<bool>* stop_flag = nullptr;
+};
+
+// A node the host gave up on, with the reason in words.
+struct NodeFailure {
+  int node = 0;  // 1-based vehicle / channel index
+  std::string why;
+};
+
+struct ModeChange {
+  double t_s = 0.0;
+  int mode = 0;  // EcuStatus.Mode raw value (dbc::EcuStatusMode)
+};
+
+// What the host learnt about one ECU from its EcuStatus / EcuTickDone frames.
+struct EcuReport {
+  int node = 0;
+  bool ready = false;           // left Standby during the planning phase
+  bool leader = false;          // Mode = DpTracking when it became ready
+  bool condition1 = false, condition2 = false;
+  int mode = 0;                 // last EcuStatus.Mode
+  std::uint32_t deadline_misses = 0;
+  std::uint32_t e2e_errors = 0;
+  std::uint32_t rx_drops = 0;
+  double task_load_pct = 0.0;
+  std::uint32_t overruns = 0;        // EcuTickDone with Overrun set
+  std::uint32_t max_exec_us = 0;     // max EcuTickDone.ControlExecTime
+  std::vector<ModeChange> modes;     // every change of EcuStatus.Mode after release
+};
+
+struct Progress {
+  bool planning = false;
+  long hold_ticks = 0;
+  double sim_s = 0.0;
+  double wall_s = 0.0;
+  std::vector<int> past_light;  // vehicles whose front is past each light
+  int vehicles = 0;
+};
+
+struct HostHooks {
+  // Called after each tick's frames are on every channel (the in-process transport services
+  // its ECU nodes here).
+  std::function<void()> after_send;
+  // Polled while waiting: nodes whose process has gone (empty when all are alive).
+  std::function<std::vector<NodeFailure>()> check_nodes;
+  std::function<void(const Progress&)> progress;
+};
+
+struct ReleaseStats {
+  long ticks = 0;
+  double max_late_us = 0.0;   // release jitter: actual wake-up minus absolute deadline
+  double mean_late_us = 0.0;
+  long late_over_1ms = 0;
+  long overruns = 0;          // host tick work longer than the period
+};
+
+struct HostOutcome {
+  RunResult result;
+  bool ok = false;
+  std::string error;                  // first line of the failure, "" when ok
+  std::vector<NodeFailure> failures;  // the nodes named in `error`
+  long hold_ticks = 0;
+  long run_ticks = 0;
+  double wall_s = 0.0;
+  double planning_wall_s = 0.0;
+  std::vector<EcuReport> ecus;
+  ReleaseStats release{};  // real-time mode only
+  std::uint64_t v2v_sent = 0, v2v_lost = 0, v2v_delivered = 0;
+  std::uint64_t isotp_relayed = 0;
+  std::uint64_t host_rx_drops = 0;  // ECU frames the host's decoders rejected
+};
+
+}  // namespace gw::sim

@@ -1,0 +1,375 @@
+#include "sim_host/host_sim/host_simulator.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <type_traits>
+
+#include <fmt/format.h>
+
+#include "can_dbc/greenwave_dbc.hpp"
+#include "sim_host/host_sim/host_channel.hpp"
+#include "sim_host/host_sim/host_frames.hpp"
+#include "sim_host/host_sim/host_result.hpp"
+#include "sim_host/host_sim/v2v_relay.hpp"
+#include "sim_host/runner/platoon_layout.hpp"
+
+namespace gw::sim {
+
+const char* to_string(ClockMode m) { return m == ClockMode::lockstep ? "lockstep" : "realtime"; }
+
+namespace {
+
+std::uint64_t mono_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000ULL + static_cast<std::uint64_t>(ts.tv_nsec);
+}
+
+void sleep_until_mono_ns(std::uint64_t t) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(t / 1'000'000'000ULL);
+  ts.tv_nsec = static_cast<long>(t % 1'000'000'000ULL);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
+  }
+}
+
+// Wait slices: the host re-checks the stop flag and the ECU processes this often.
+constexpr std::uint64_t kWaitSliceUs = 20'000;
+
+struct Failure {
+  std::string error;
+  std::vector<NodeFailure> nodes;
+};
+
+}  // namespace
+
+struct HostSimulator::Impl {
+  const Scenario& s;
+  HostConfig cfg;
+  HostHooks hooks;
+  std::vector<std::unique_ptr<HostChannel>> ch;
+  std::size_t n = 0;
+  double tick_s = 0.01;
+  int substeps = 10;
+  long spat_every = 10;
+  long record_every = 10;
+  std::vector<VehiclePlant> plants;
+  std::vector<MetricsRecorder> rec;
+  std::vector<double> commands;
+  std::vector<EcuReport> reports;
+  std::vector<std::vector<hal::CanFrame>> isotp_out;  // relayed frames due on each channel next tick
+  V2vRelay relay;
+  HostOutcome out;
+  bool released = false;
+  long seq = 0;  // SimSyncs sent, hold ticks included
+  std::uint64_t start_ns = 0, rt_epoch_ns = 0;
+  std::vector<std::uint64_t> last_seen_ns;
+  double late_sum_us = 0.0;
+
+  Impl(const Scenario& sc, HostConfig c, std::vector<std::unique_ptr<hal::CanPort>> ports, HostHooks h)
+      : s(sc),
+        cfg(std::move(c)),
+        hooks(std::move(h)),
+        n(sc.platoon.size()),
+        tick_s(sc.rates.control_period_s),
+        substeps(static_cast<int>(sc.rates.plant_substeps)),
+        spat_every(std::max(1L, std::lround(1.0 / (sc.rates.spat_hz * sc.rates.control_period_s)))),
+        record_every(std::max(1L, std::lround(0.1 / sc.rates.control_period_s))),
+        plants(make_platoon_plants(sc)),
+        commands(sc.platoon.size(), 0.0),
+        reports(sc.platoon.size()),
+        isotp_out(sc.platoon.size()),
+        relay(static_cast<int>(sc.platoon.size()), cfg.v2v, sc.rates.control_period_s),
+        last_seen_ns(sc.platoon.size(), 0) {
+    if (ports.size() != n) throw std::invalid_argument("HostSimulator: one port per vehicle is required");
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::string iface = fmt::format("{}{:02}", cfg.channel_prefix, k + 1);
+      const std::string path = cfg.trace_dir.empty() ? std::string() : fmt::format("{}/{}.log", cfg.trace_dir, iface);
+      ch.push_back(std::make_unique<HostChannel>(static_cast<int>(k) + 1, std::move(ports[k]), path, iface));
+      if (!ch.back()->trace_error().empty()) throw std::runtime_error(ch.back()->trace_error());
+      reports[k].node = static_cast<int>(k) + 1;
+      rec.emplace_back(s.lights, s.route.length_m, tick_s);
+    }
+    out.result.series.resize(n);
+  }
+
+  double sim_now(long tick) const { return released ? static_cast<double>(tick) * tick_s : 0.0; }
+  std::uint32_t now_ms(long tick) const { return static_cast<std::uint32_t>(std::lround(sim_now(tick) * 1000.0)); }
+
+  // One ECU frame received on channel k during `tick`. Returns true for EcuTickDone(tick).
+  bool handle(std::size_t k, const hal::CanFrame& f, long tick) {
+    if (f.id == dbc::V2vBeaconTx::kId && f.len == dbc::V2vBeaconTx::kDlc && !f.extended) {
+      // The radio carries the bytes as sent; the successor's E2E check judges them.
+      relay.on_transmit(static_cast<int>(k), f, seq, sim_now(tick));
+    }
+    bool done = false;
+    const auto r = ch[k]->decoder().decode(f, now_ms(tick), [&](const auto& m) {
+      using M = std::decay_t<decltype(m)>;
+      if constexpr (std::is_same_v<M, dbc::SpeedCommand>) {
+        commands[k] = m.desired_accel;
+      } else if constexpr (std::is_same_v<M, dbc::EcuTickDone>) {
+        if (m.tick == static_cast<std::uint32_t>(tick) && m.node_id == k + 1) done = true;
+        auto& rep = reports[k];
+        if (m.overrun == dbc::EcuTickDoneOverrun::kOverrun) ++rep.overruns;
+        rep.max_exec_us = std::max<std::uint32_t>(rep.max_exec_us, m.control_exec_time);
+      } else if constexpr (std::is_same_v<M, dbc::EcuStatus>) {
+        on_status(k, m, tick);
+      }
+    });
+    if (!r.accepted) ++out.host_rx_drops;
+    if (r.accepted && r.iso_tp) {
+      // Plans travel predecessor -> successor: this ECU's 0x602 is the successor's 0x600, and
+      // the successor's flow control 0x601 goes back as the predecessor's 0x603.
+      hal::CanFrame g = f;
+      if (f.id == dbc::IsoTpPlanTx::kId && k + 1 < n) {
+        g.id = dbc::IsoTpPlanRx::kId;
+        isotp_out[k + 1].push_back(g);
+        ++out.isotp_relayed;
+      } else if (f.id == dbc::IsoTpPlanRxFc::kId && k > 0) {
+        g.id = dbc::IsoTpPlanTxFc::kId;
+        isotp_out[k - 1].push_back(g);
+        ++out.isotp_relayed;
+      }
+    }
+    if (done) last_seen_ns[k] = mono_ns();
+    return done;
+  }
+
+  void on_status(std::size_t k, const dbc::EcuStatus& m, long tick) {
+    auto& rep = reports[k];
+    const int mode = static_cast<int>(m.mode);
+    if (released && mode != rep.mode) rep.modes.push_back({sim_now(tick), mode});
+    rep.mode = mode;
+    rep.deadline_misses = m.deadline_misses;
+    rep.e2e_errors = m.e2e_errors;
+    rep.rx_drops = m.rx_drops;
+    rep.task_load_pct = m.task_load;
+    if (!rep.ready && m.mode != dbc::EcuStatusMode::kStandby) {
+      rep.ready = true;
+      rep.leader = m.mode == dbc::EcuStatusMode::kDpTracking;
+      rep.condition1 = m.condition1 == dbc::EcuStatusCondition1::kMet;
+      rep.condition2 = m.condition2 == dbc::EcuStatusCondition2::kMet;
+    }
+  }
+
+  void send_tick(long tick, SyncCommand cmd) {
+    const double t = sim_now(tick);
+    for (std::size_t k = 0; k < n; ++k) {
+      auto& c = *ch[k];
+      const auto& x = plants[k].state();
+      c.send(vehicle_state_frame(c.encoder(), x));
+      if (k == 0) {
+        c.send(radar_frame(c.encoder(), false, 0.0, 0.0));
+      } else {
+        c.send(radar_frame(c.encoder(), true, bumper_gap(plants[k - 1], plants[k]),
+                           plants[k - 1].state().v_mps - x.v_mps));
+      }
+      if (tick % spat_every == 0)
+        for (std::size_t j = 0; j < s.lights.size(); ++j) c.send(spat_frame(c.encoder(), j, s.lights[j], t));
+      for (const auto& b : relay.due(static_cast<int>(k), seq)) c.send(b);
+      for (const auto& f : isotp_out[k]) c.send(f);
+      isotp_out[k].clear();
+      c.send(sim_sync_frame(static_cast<std::uint32_t>(tick), tick_s, cmd));
+    }
+    ++seq;
+    if (hooks.after_send) hooks.after_send();
+  }
+
+  bool stop_requested() const { return cfg.stop_flag && cfg.stop_flag->load(); }
+
+  // Lockstep: every ECU's frames up to its EcuTickDone(tick), or the failure naming who is late.
+  std::optional<Failure> gather_lockstep(long tick) {
+    std::vector<bool> done(n, false);
+    const std::uint64_t deadline = mono_ns() + static_cast<std::uint64_t>(cfg.tick_timeout_s * 1e9);
+    for (std::size_t k = 0; k < n; ++k) {
+      while (!done[k]) {
+        const std::uint64_t now = mono_ns();
+        if (now >= deadline) break;
+        hal::CanFrame f;
+        const auto slice = std::min<std::uint64_t>(kWaitSliceUs, (deadline - now) / 1000 + 1);
+        if (ch[k]->receive(f, slice) == hal::Status::kOk) {
+          if (handle(k, f, tick)) done[k] = true;
+          continue;
+        }
+        if (stop_requested()) return Failure{"interrupted (stop requested)", {}};
+        if (hooks.check_nodes) {
+          auto dead = hooks.check_nodes();
+          if (!dead.empty()) return dead_failure(std::move(dead));
+        }
+      }
+    }
+    std::vector<NodeFailure> late;
+    for (std::size_t k = 0; k < n; ++k) {
+      hal::CanFrame f;
+      while (!done[k] && ch[k]->receive(f, 0) == hal::Status::kOk)
+        if (handle(k, f, tick)) done[k] = true;
+      if (!done[k])
+        late.push_back({static_cast<int>(k) + 1,
+                        fmt::format("no EcuTickDone for tick {} within {:.1f} s", tick, cfg.tick_timeout_s)});
+    }
+    if (late.empty()) return std::nullopt;
+    if (hooks.check_nodes) {  // a late node may in fact be a dead one: say so
+      auto dead = hooks.check_nodes();
+      if (!dead.empty()) return dead_failure(std::move(dead));
+    }
+    return Failure{fmt::format("ECU node(s) {} late: {}", node_list(late), late.front().why), late};
+  }
+
+  // Real time: sleep to the next absolute release, then take whatever the ECUs have sent.
+  std::optional<Failure> gather_realtime(long tick) {
+    const std::uint64_t deadline = rt_epoch_ns + static_cast<std::uint64_t>(seq) * static_cast<std::uint64_t>(tick_s * 1e9);
+    if (mono_ns() > deadline) ++out.release.overruns;
+    sleep_until_mono_ns(deadline);
+    const double late_us = static_cast<double>(mono_ns() - deadline) / 1000.0;
+    auto& rs = out.release;
+    ++rs.ticks;
+    late_sum_us += late_us;
+    rs.max_late_us = std::max(rs.max_late_us, late_us);
+    rs.mean_late_us = late_sum_us / static_cast<double>(rs.ticks);
+    if (late_us > 1000.0) ++rs.late_over_1ms;
+    for (std::size_t k = 0; k < n; ++k) {
+      hal::CanFrame f;
+      while (ch[k]->receive(f, 0) == hal::Status::kOk) handle(k, f, tick);
+    }
+    if (stop_requested()) return Failure{"interrupted (stop requested)", {}};
+    if (hooks.check_nodes) {
+      auto dead = hooks.check_nodes();
+      if (!dead.empty()) return dead_failure(std::move(dead));
+    }
+    const std::uint64_t now = mono_ns();
+    const auto limit = static_cast<std::uint64_t>(cfg.heartbeat_timeout_s * 1e9);
+    std::vector<NodeFailure> silent;
+    for (std::size_t k = 0; k < n; ++k)
+      if (now - last_seen_ns[k] > limit)
+        silent.push_back({static_cast<int>(k) + 1, fmt::format("no EcuTickDone for {:.1f} s", cfg.heartbeat_timeout_s)});
+    if (silent.empty()) return std::nullopt;
+    return Failure{fmt::format("ECU node(s) {} silent: {}", node_list(silent), silent.front().why), silent};
+  }
+
+  static std::string node_list(const std::vector<NodeFailure>& v) {
+    std::string r;
+    for (const auto& f : v) r += fmt::format("{}{}", r.empty() ? "" : ", ", f.node);
+    return r;
+  }
+  static Failure dead_failure(std::vector<NodeFailure> dead) {
+    std::string msg = fmt::format("ECU node(s) {} stopped: ", node_list(dead));
+    for (std::size_t i = 0; i < dead.size(); ++i) msg += fmt::format("{}node {} {}", i ? "; " : "", dead[i].node, dead[i].why);
+    return Failure{msg, std::move(dead)};
+  }
+
+  std::optional<Failure> exchange(long tick, SyncCommand cmd) {
+    if (released && tick == cfg.delay_sync_tick && cfg.delay_sync_s > 0.0) {
+      const std::uint64_t until = mono_ns() + static_cast<std::uint64_t>(cfg.delay_sync_s * 1e9);
+      sleep_until_mono_ns(until);
+    }
+    send_tick(tick, cmd);
+    return cfg.clock == ClockMode::lockstep ? gather_lockstep(tick) : gather_realtime(tick);
+  }
+
+  void step_plants(long tick) {
+    const double t = static_cast<double>(tick) * tick_s;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double prev_s = plants[i].state().s_m;
+      for (int j = 0; j < substeps; ++j) plants[i].step(commands[i]);
+      const double gap = i > 0 ? bumper_gap(plants[i - 1], plants[i]) : std::numeric_limits<double>::infinity();
+      rec[i].observe(t + tick_s, prev_s, plants[i].state(), gap, plants[i].energy());
+      if ((tick + 1) % record_every == 0) {
+        const auto& x = plants[i].state();
+        out.result.series[i].push_back({t + tick_s, x.s_m, x.v_mps, x.a_mps2, commands[i],
+                                        plants[i].energy().total_wh, std::isfinite(gap) ? gap : std::nan("")});
+      }
+    }
+    out.result.simulated_s = t + tick_s;
+  }
+
+  void report_progress(long hold, double sim_s) {
+    if (!hooks.progress) return;
+    Progress p;
+    p.planning = !released;
+    p.hold_ticks = hold;
+    p.sim_s = sim_s;
+    p.wall_s = static_cast<double>(mono_ns() - start_ns) / 1e9;
+    p.vehicles = static_cast<int>(n);
+    for (const auto& l : s.lights) {
+      int c = 0;
+      for (const auto& pl : plants) c += pl.state().s_m > l.position_m ? 1 : 0;
+      p.past_light.push_back(c);
+    }
+    hooks.progress(p);
+  }
+
+  void fail(Failure f) {
+    out.ok = false;
+    out.error = std::move(f.error);
+    out.failures = std::move(f.nodes);
+  }
+
+  HostOutcome run() {
+    start_ns = mono_ns();
+    rt_epoch_ns = start_ns;
+    std::fill(last_seen_ns.begin(), last_seen_ns.end(), start_ns);
+    out.ok = true;
+    // Planning phase: Hold ticks until every ECU reports a mode other than Standby.
+    long hold = 0;
+    while (out.ok) {
+      if (std::all_of(reports.begin(), reports.end(), [](const EcuReport& r) { return r.ready; })) break;
+      if (hold >= cfg.max_hold_ticks) {
+        std::vector<NodeFailure> nr;
+        for (const auto& r : reports)
+          if (!r.ready) nr.push_back({r.node, "never left Standby"});
+        fail({fmt::format("planning phase did not finish within {} hold ticks; not ready: node(s) {}", hold,
+                          node_list(nr)),
+              nr});
+        break;
+      }
+      if (auto f = exchange(hold, SyncCommand::hold)) fail(std::move(*f));
+      ++hold;
+      if (hold % 100 == 0) report_progress(hold, 0.0);
+    }
+    out.hold_ticks = hold;
+    out.planning_wall_s = static_cast<double>(mono_ns() - start_ns) / 1e9;
+    if (out.ok) {
+      released = true;
+      for (auto& r : reports) r.modes.push_back({0.0, r.mode});
+      const auto ticks = static_cast<long>(std::ceil(s.route.t_max_s / tick_s));
+      for (long k = 0; k < ticks; ++k) {
+        if (stop_requested()) {
+          fail({"interrupted (stop requested)", {}});
+          break;
+        }
+        if (auto f = exchange(k, SyncCommand::run)) {
+          fail(std::move(*f));
+          break;
+        }
+        step_plants(k);
+        out.run_ticks = k + 1;
+        report_progress(hold, out.result.simulated_s);
+        if (std::all_of(rec.begin(), rec.end(), [](const auto& r) { return r.finished(); })) break;
+      }
+    }
+    // Stop every ECU (a dead one simply does not read it) and keep everything recorded.
+    for (auto& c : ch) c->send(sim_sync_frame(static_cast<std::uint32_t>(out.run_ticks), tick_s, SyncCommand::stop));
+    if (hooks.after_send) hooks.after_send();
+    for (auto& c : ch) c->flush_trace();
+    out.wall_s = static_cast<double>(mono_ns() - start_ns) / 1e9;
+    out.ecus = reports;
+    out.v2v_sent = relay.sent();
+    out.v2v_lost = relay.lost();
+    out.v2v_delivered = relay.delivered();
+    build_run_result(s, plants, rec, reports, out.result);
+    return std::move(out);
+  }
+};
+
+HostSimulator::HostSimulator(const Scenario& s, HostConfig cfg, std::vector<std::unique_ptr<hal::CanPort>> ports,
+                             HostHooks hooks)
+    : impl_(std::make_unique<Impl>(s, std::move(cfg), std::move(ports), std::move(hooks))) {}
+HostSimulator::~HostSimulator() = default;
+HostOutcome HostSimulator::run() { return impl_->run(); }
+
+}  // namespace gw::sim
