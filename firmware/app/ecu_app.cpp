@@ -12,15 +12,17 @@ void EcuApp::init(const EcuCalibration& cal) {
   tracker_ = TrajectoryTracker(cal.tracker);
   decision_ = RoleDecision{};
   phase_ = PlanPhase::waiting_for_predecessor;
+  active_ = nullptr;
   if (cal.node_index == 1) {
     decision_.leader = true;
     decision_.reason = RoleReason::initial;
-    start_dp();
+    start_dp(cal.s0_m, 0.0, 0.0);
   }
 }
 
-void EcuApp::start_dp() {
-  PlanningProblem p{};
+void EcuApp::start_dp(double s0_m, double v0_mps, double t0_s) {
+  PlanningProblem& p = problem_;
+  p = PlanningProblem{};
   p.route_length_m = cal_.route_length_m;
   p.ds_m = cal_.ds_m;
   p.speed_limit_mps = cal_.speed_limit_mps;
@@ -36,14 +38,56 @@ void EcuApp::start_dp() {
   p.vehicle = cal_.vehicle;
   p.motor_map = &map_;
   p.recuperation = cal_.recuperation;
-  p.s0_m = cal_.s0_m;
-  p.v0_mps = 0.0;
-  p.t0_s = 0.0;
+  p.s0_m = s0_m;
+  p.v0_mps = v0_mps;
+  p.t0_s = t0_s;
   p.a_min_mps2 = cal_.vehicle.accel_min_mps2;
   p.a_max_mps2 = cal_.vehicle.accel_max_mps2;
   p.velocity_step_mps = cal_.velocity_step_mps;
+  key_ = make_plan_key(p, cal_.departure_bucket_s);
+  if (const TrajectoryTable* hit = cache_.find(key_)) {
+    // Same vehicle, route, SPaT, weights and departure bucket: the stored solution is the answer.
+    active_ = hit;
+    ++plan_id_;
+    phase_ = PlanPhase::ready;
+    return;
+  }
   planner_.start(p);
   phase_ = PlanPhase::planning;
+}
+
+void EcuApp::publish_profile() {
+  ++plan_id_;
+  if (decision_.leader) {
+    TrajectoryTable* slot = cache_.insert(key_);
+    slot->assign(own_.s0_m, own_.ds_m, own_.point_count, own_.v_mps.data(), own_.t_s.data(), own_.a_mps2.data(),
+                 static_cast<std::uint8_t>(planner_.result().status));
+    active_ = slot;
+  } else {
+    predicted_table_.assign(own_.s0_m, own_.ds_m, own_.point_count, own_.v_mps.data(), own_.t_s.data(),
+                            own_.a_mps2.data(), 0);
+    active_ = &predicted_table_;
+  }
+  phase_ = PlanPhase::ready;
+}
+
+bool EcuApp::update_spat(const gw::model::SignalTiming* lights, int count, double now_s, double position_m,
+                         double speed_mps) {
+  bool changed = count != cal_.light_count;
+  for (int i = 0; !changed && i < count; ++i) {
+    const auto& a = lights[i];
+    const auto& b = cal_.lights[static_cast<unsigned>(i)];
+    changed = a.position_m != b.position_m || a.green_s != b.green_s || a.red_s != b.red_s || a.offset_s != b.offset_s;
+  }
+  if (!changed || count > kMaxLights) return false;
+  cal_.light_count = count;
+  for (int i = 0; i < count; ++i) cal_.lights[static_cast<unsigned>(i)] = lights[i];
+  PlanningProblem probe = problem_;
+  for (int i = 0; i < count; ++i) probe.lights[static_cast<unsigned>(i)] = shrink_green(lights[i], cal_.green_margin_s);
+  probe.light_count = count;
+  cache_.invalidate_spat(spat_hash(probe));
+  if (decision_.leader && phase_ == PlanPhase::ready) start_dp(position_m, speed_mps, now_s);
+  return true;
 }
 
 PlanPhase EcuApp::plan_step(const MotionProfile* predecessor, int work_units) {
@@ -70,11 +114,10 @@ PlanPhase EcuApp::plan_step(const MotionProfile* predecessor, int work_units) {
     }
     decision_ = decide_role(prediction_, judged.data(), cal_.light_count, cal_.condition2_min_avg_motor_eff);
     if (!decision_.leader) {
-      ++plan_id_;
-      phase_ = PlanPhase::ready;
+      publish_profile();
       return phase_;
     }
-    start_dp();
+    start_dp(cal_.s0_m, 0.0, 0.0);
     return phase_;
   }
   if (phase_ == PlanPhase::planning) {
@@ -84,8 +127,7 @@ PlanPhase EcuApp::plan_step(const MotionProfile* predecessor, int work_units) {
         phase_ = PlanPhase::failed;
       } else {
         profile_from_plan(r, own_);
-        ++plan_id_;
-        phase_ = PlanPhase::ready;
+        publish_profile();
       }
     }
   }
@@ -94,20 +136,18 @@ PlanPhase EcuApp::plan_step(const MotionProfile* predecessor, int work_units) {
 
 TrackerReference EcuApp::reference_at(double position_m) const {
   TrackerReference ref;
-  if (own_.point_count < 2) return ref;
-  double x = (position_m - own_.s0_m) / own_.ds_m;
-  if (x < 0.0) x = 0.0;
-  const double last = own_.point_count - 1;
-  if (x >= last) {
-    const auto k = static_cast<unsigned>(own_.point_count - 1);
-    return {own_.v_mps[k], own_.t_s[k] + (position_m - own_.end_position()) / (own_.v_mps[k] > 0.1 ? own_.v_mps[k] : 0.1),
-            0.0};
+  if (active_ == nullptr || active_->count() < 2) return ref;
+  const int last = active_->count() - 1;
+  const double end_m = active_->s0_m() + active_->ds_m() * last;
+  if (position_m >= end_m) {
+    // Past the plan's end: keep its final speed, on schedule at that speed.
+    const double v = active_->v_at(last);
+    return {v, active_->t_at(last) + (position_m - end_m) / (v > 0.1 ? v : 0.1), 0.0};
   }
-  const auto k = static_cast<unsigned>(x);
-  const double f = x - k;
-  ref.speed_mps = own_.v_mps[k] + f * (own_.v_mps[k + 1] - own_.v_mps[k]);
-  ref.time_s = own_.t_s[k] + f * (own_.t_s[k + 1] - own_.t_s[k]);
-  ref.accel_mps2 = own_.a_mps2[k];
+  const Reference r = active_->reference_at(position_m);
+  ref.speed_mps = r.v_mps;
+  ref.time_s = r.t_s;
+  ref.accel_mps2 = r.a_mps2;
   return ref;
 }
 
@@ -126,8 +166,8 @@ ControlOutputs EcuApp::control_step(const ControlInputs& in) {
   ci.pred_accel_mps2 = in.pred_accel_mps2;
   const CaccOutput c = cacc_.step(ci);
   out.cacc_mode = c.mode;
-  if (phase_ != PlanPhase::ready) {
-    // Not released yet: hold at standstill.
+  if (active_ == nullptr) {
+    // No profile yet (not released): hold at standstill.
     out.command_mps2 = cal_.vehicle.accel_min_mps2;
     out.target_speed_mps = 0.0;
     cacc_.reset(0.0, true);

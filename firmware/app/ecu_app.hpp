@@ -19,6 +19,7 @@
 #include "firmware/strategy/follower_prediction.hpp"
 #include "firmware/strategy/motion_profile.hpp"
 #include "firmware/strategy/role_decision.hpp"
+#include "firmware/traj_cache/trajectory_cache.hpp"
 
 namespace gw::fw {
 
@@ -57,6 +58,12 @@ class EcuApp {
 
   ControlOutputs control_step(const ControlInputs& in);
 
+  // SPaT received at run time. If it differs from the plan's signal timing, the cache slots
+  // planned for the old timing are invalidated and a leader re-plans from its current state
+  // (it keeps tracking its old reference until the new plan is ready). Returns true on change.
+  bool update_spat(const gw::model::SignalTiming* lights, int count, double now_s, double position_m,
+                   double speed_mps);
+
   PlanPhase plan_phase() const { return phase_; }
   DriveMode drive_mode() const { return decision_.leader ? DriveMode::leader : DriveMode::follower; }
   const RoleDecision& decision() const { return decision_; }
@@ -65,10 +72,14 @@ class EcuApp {
   const PlanResult& plan() const { return planner_.result(); }
   std::uint32_t plan_id() const { return plan_id_; }
   const EcuCalibration& calibration() const { return cal_; }
+  const TrajectoryCache& cache() const { return cache_; }
+  // The table the control task reads (leader) or that goes to the successor (both roles).
+  const TrajectoryTable* active_table() const { return active_; }
   const gw::model::MotorMap& motor_map() const { return map_; }
 
  private:
-  void start_dp();
+  void start_dp(double s0_m, double v0_mps, double t0_s);
+  void publish_profile();
   TrackerReference reference_at(double position_m) const;
 
   EcuCalibration cal_{};
@@ -76,6 +87,11 @@ class EcuApp {
   CaccController cacc_{CaccParams{}};
   TrajectoryTracker tracker_{TrackerParams{}};
   DpPlanner planner_{};
+  PlanningProblem problem_{};
+  TrajectoryCache cache_{};
+  PlanKey key_{};
+  const TrajectoryTable* active_ = nullptr;
+  TrajectoryTable predicted_table_{};  // a follower's own predicted profile, for its successor
   MotionProfile own_{};
   Prediction prediction_{};
   RoleDecision decision_{};

@@ -29,6 +29,7 @@ struct EcuCalibration {
   PlanningWeights weights{};
   double velocity_step_mps = 0.1;
   double green_margin_s = 0.0;  // arrivals planned/predicted this far inside each green window
+  double departure_bucket_s = 1.0;  // trajectory-cache key resolution of the departure time
   gw::model::RecuperationModel recuperation = gw::model::RecuperationModel::fiori2016;
   // Start state at release (t = 0).
   double s0_m = 0.0;

@@ -19,6 +19,7 @@ gw::fw::EcuCalibration make_ecu_calibration(const Scenario& s, int index0) {
   c.weights = {s.weights.alpha, s.weights.beta, s.weights.gamma, s.weights.red_penalty, s.weights.v_des_mps};
   c.velocity_step_mps = s.planner.velocity_step_mps;
   c.green_margin_s = s.planner.green_margin_s;
+  c.departure_bucket_s = s.planner.time_bucket_s;
   c.recuperation = s.recuperation;
   c.s0_m = initial_positions(s)[static_cast<std::size_t>(index0)];
   c.cacc = gw::fw::make_cacc_params({s.cacc.gains.kp, s.cacc.gains.kd, s.cacc.gains.ka}, c.vehicle, s.cacc.headway_s,

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "firmware/app/profile_table.hpp"
 #include "sim_host/runner/ecu_config.hpp"
 #include "sim_host/runner/platoon_layout.hpp"
 
@@ -58,10 +59,15 @@ std::string describe_decision(const Scenario& s, int index0, const gw::fw::EcuAp
 PlatoonPlan plan_platoon(const Scenario& s) {
   PlatoonPlan plan;
   const int n = static_cast<int>(s.platoon.size());
+  auto received = std::make_unique<gw::fw::MotionProfile>();  // the predecessor's table, as sent
   for (int i = 0; i < n; ++i) {
     plan.ecus.push_back(std::make_unique<gw::fw::EcuApp>());
     plan.ecus.back()->init(make_ecu_calibration(s, i));
-    const gw::fw::MotionProfile* pred = i > 0 ? &plan.ecus[static_cast<std::size_t>(i - 1)]->own_profile() : nullptr;
+    const gw::fw::MotionProfile* pred = nullptr;
+    if (i > 0) {
+      gw::fw::profile_from_table(*plan.ecus[static_cast<std::size_t>(i - 1)]->active_table(), *received);
+      pred = received.get();
+    }
     auto& ecu = *plan.ecus.back();
     while (ecu.plan_step(pred, kPlanWorkUnitsPerCall) == gw::fw::PlanPhase::planning) {
     }

@@ -1,0 +1,264 @@
+#include "sim_host/runner/bus_run.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/mman.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "firmware/ecu_node/ecu_node.hpp"
+#include "hal/factory/can_port_factory.hpp"
+#include "hal/posix/posix_clock.hpp"
+#include "hal/ringbus/ring_layout.hpp"
+#include "hal/ringbus/ubus.hpp"
+#include "sim_host/host_sim/ecu_processes.hpp"
+#include "sim_host/host_sim/host_simulator.hpp"
+#include "sim_host/host_sim/progress_line.hpp"
+#include "sim_host/runner/ecu_config.hpp"
+
+namespace gw::sim {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+
+// SIGINT/SIGTERM end the run cleanly (results and traces so far are written) for as long as
+// this guard lives; the previous handlers come back afterwards.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop.store(false);
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+std::string channel_name(int k) { return fmt::format("gw{:02}", k); }
+
+// Ports ever opened on a ubus channel (the ring header's node-uid counter); -1 if unreadable.
+// A fresh ring the host created reads 1; 2 once the ECU has joined — from then on it receives
+// everything the host publishes, so nothing needs to be re-sent (traces stay deterministic).
+long ubus_nodes_joined(const std::string& channel) {
+  const std::string path = hal::ubus_path(channel);
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) return -1;
+  void* p = ::mmap(nullptr, sizeof(hal::ring::RingHeader), PROT_READ, MAP_SHARED, fd, 0);
+  ::close(fd);
+  if (p == MAP_FAILED) return -1;
+  const auto* h = static_cast<const hal::ring::RingHeader*>(p);
+  const long n = static_cast<long>(h->next_node_uid.load(std::memory_order_acquire));
+  ::munmap(p, sizeof(hal::ring::RingHeader));
+  return n;
+}
+
+std::string probe_socketcan() {
+  const int fd = ::socket(AF_CAN, SOCK_RAW, 1 /* CAN_RAW */);
+  if (fd >= 0) {
+    ::close(fd);
+    return {};
+  }
+  return fmt::format(
+      "SocketCAN is not available on this kernel: socket(AF_CAN, SOCK_RAW, CAN_RAW) failed: {} "
+      "(the kernel lacks CONFIG_CAN / the can-raw module); use --bus ubus, the user-space bus",
+      std::strerror(errno));
+}
+
+gw::fw::EcuNodeOptions node_options(const Scenario& s, ClockMode clock) {
+  gw::fw::EcuNodeOptions o;
+  o.mode = clock == ClockMode::lockstep ? gw::fw::ScheduleMode::lockstep : gw::fw::ScheduleMode::realtime;
+  o.beacon_every_ticks = static_cast<int>(std::max(1L, std::lround(1.0 / (s.rates.v2v_hz * s.rates.control_period_s))));
+  return o;
+}
+
+BusRunOutcome failed(BusRunOutcome r, int code, std::string msg) {
+  r.exit_code = code;
+  r.error = std::move(msg);
+  return r;
+}
+
+}  // namespace
+
+BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
+  BusRunOutcome r;
+  const int n = static_cast<int>(s.platoon.size());
+  std::string scheme = o.bus, prefix;
+  if (const auto c = o.bus.find(':'); c != std::string::npos) {
+    scheme = o.bus.substr(0, c);
+    prefix = o.bus.substr(c + 1);
+  }
+  r.transport = o.bus;
+  if (scheme != "ubus" && scheme != "inproc" && scheme != "socketcan")
+    return failed(r, 2, fmt::format("unknown bus '{}' (expected ubus, inproc or socketcan:<prefix>)", o.bus));
+  if (scheme == "socketcan") {
+    if (prefix.empty()) return failed(r, 2, "--bus socketcan:<prefix> needs an interface prefix (e.g. socketcan:vcan)");
+    if (auto e = probe_socketcan(); !e.empty()) return failed(r, 1, e);
+  }
+  if (scheme == "inproc" && o.attach) return failed(r, 2, "--attach needs a shared bus (ubus or socketcan)");
+
+  const bool spawn = scheme != "inproc" && !o.attach;
+  std::string ecu_binary = o.ecu_binary.empty() ? default_ecu_binary() : o.ecu_binary;
+  if (spawn && (ecu_binary.empty() || ::access(ecu_binary.c_str(), X_OK) != 0))
+    return failed(r, 2, fmt::format("cannot find the ECU executable{}{} (use --ecu-binary <path>)",
+                                    ecu_binary.empty() ? "" : " ", ecu_binary));
+
+  HostConfig cfg = o.host;
+  cfg.trace_dir = o.out_dir + "/can";
+  std::filesystem::create_directories(cfg.trace_dir);
+  if (spawn) std::filesystem::create_directories(o.out_dir + "/ecu");
+
+  // Host ports (and, for ubus spawned runs, fresh channels: an old ring of a previous run would
+  // still count its nodes).
+  std::vector<std::unique_ptr<hal::CanPort>> host_ports, ecu_ports;
+  std::vector<std::string> uris;
+  for (int k = 1; k <= n; ++k) {
+    const std::string ch = channel_name(k);
+    std::string uri = scheme == "socketcan" ? fmt::format("socketcan:{}{}", prefix, k) : fmt::format("{}:{}", scheme, ch);
+    if (scheme == "ubus" && spawn) hal::ubus_remove(ch);
+    std::string err;
+    auto port = hal::open_can_port(uri, err);
+    if (!port) return failed(r, 1, fmt::format("cannot open channel {}: {}", uri, err));
+    host_ports.push_back(std::move(port));
+    if (scheme == "inproc") {
+      auto ep = hal::open_can_port(uri, err);
+      if (!ep) return failed(r, 1, fmt::format("cannot open channel {}: {}", uri, err));
+      ecu_ports.push_back(std::move(ep));
+    }
+    uris.push_back(uri);
+  }
+
+  StopSignals signals;
+  cfg.stop_flag = &g_stop;
+  EcuProcesses procs;
+  // In-process ECUs: one EcuNode per vehicle (each holds its DP workspace, ~5 MB, on the heap).
+  hal::LockstepClock lockstep_clock;
+  hal::PosixClock posix_clock;
+  const hal::Clock& node_clock = cfg.clock == ClockMode::lockstep ? static_cast<const hal::Clock&>(lockstep_clock)
+                                                                   : static_cast<const hal::Clock&>(posix_clock);
+  std::vector<std::unique_ptr<gw::fw::EcuNode>> nodes;
+  HostHooks hooks;
+  if (scheme == "inproc") {
+    const auto opt = node_options(s, cfg.clock);
+    for (int i = 0; i < n; ++i) {
+      nodes.push_back(std::make_unique<gw::fw::EcuNode>());
+      nodes.back()->init(make_ecu_calibration(s, i), *ecu_ports[static_cast<std::size_t>(i)], node_clock, opt);
+    }
+    if (cfg.clock == ClockMode::lockstep) {
+      hooks.after_send = [&nodes] {
+        for (auto& nd : nodes) nd->service();
+      };
+    } else {
+      // Real time in one process: each node's release follows the host's tick.
+      hooks.after_send = [&nodes, &posix_clock] {
+        for (auto& nd : nodes) nd->service_release(posix_clock.now_ns());
+      };
+    }
+  } else if (spawn) {
+    for (int k = 1; k <= n; ++k) {
+      std::vector<std::string> args{"--scenario", o.scenario_arg, "--node", std::to_string(k), "--bus",
+                                    uris[static_cast<std::size_t>(k - 1)], "--clock", to_string(cfg.clock)};
+      if (o.ecu_traces) {
+        args.push_back("--trace");
+        args.push_back(fmt::format("{}/ecu/{}.log", o.out_dir, channel_name(k)));
+      }
+      std::string err;
+      if (!procs.spawn(k, ecu_binary, args, fmt::format("{}/ecu/{}.out", o.out_dir, channel_name(k)), err))
+        return failed(r, 1, err);
+    }
+    hooks.check_nodes = [&procs] { return procs.poll_exited(); };
+    // Wait for every ECU to join its channel before the first frame is sent.
+    if (scheme == "ubus") {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int k = 1; k <= n; ++k) {
+        while (ubus_nodes_joined(channel_name(k)) < 2) {
+          if (auto dead = procs.poll_exited(); !dead.empty())
+            return failed(r, 1, fmt::format("ECU node {} {} before joining its channel", dead.front().node,
+                                            dead.front().why));
+          if (g_stop.load()) return failed(r, 1, "interrupted while waiting for the ECUs to attach");
+          if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > o.attach_timeout_s)
+            return failed(r, 1, fmt::format("ECU node {} did not join channel {} within {:.0f} s", k, channel_name(k),
+                                            o.attach_timeout_s));
+          const timespec step{0, 2'000'000};
+          nanosleep(&step, nullptr);
+        }
+      }
+    }
+  }
+  ProgressLine line(stdout, o.progress, [&] {
+    std::vector<double> p;
+    for (const auto& l : s.lights) p.push_back(l.position_m);
+    return p;
+  }());
+  if (o.progress) hooks.progress = [&line](const Progress& p) { line.update(p); };
+
+  HostSimulator host(s, cfg, std::move(host_ports), hooks);
+  r.host = host.run();
+  line.finish();
+  r.host.result.transport = scheme == "socketcan" ? o.bus : scheme;
+  if (spawn) procs.reap_all(5.0);
+  if (!r.host.ok) {
+    r.exit_code = 1;
+    r.error = r.host.error;
+  }
+  return r;
+}
+
+void write_bus_report(const BusRunOutcome& r, const BusRunOptions& o, const std::string& path) {
+  const auto& h = r.host;
+  nlohmann::json j;
+  j["transport"] = r.transport;
+  j["clock"] = to_string(o.host.clock);
+  j["ok"] = r.exit_code == 0;
+  j["error"] = r.error;
+  auto& fs = j["failed_nodes"] = nlohmann::json::array();
+  for (const auto& f : h.failures) fs.push_back({{"node", f.node}, {"why", f.why}});
+  j["hold_ticks"] = h.hold_ticks;
+  j["run_ticks"] = h.run_ticks;
+  j["simulated_s"] = h.result.simulated_s;
+  j["wall_s"] = h.wall_s;
+  j["planning_wall_s"] = h.planning_wall_s;
+  const double run_wall = h.wall_s - h.planning_wall_s;
+  j["real_time_factor"] = run_wall > 0.0 ? h.result.simulated_s / run_wall : 0.0;
+  j["v2v"] = {{"latency_s", o.host.v2v.latency_s}, {"jitter_s", o.host.v2v.jitter_s}, {"loss", o.host.v2v.loss},
+              {"seed", o.host.v2v.seed}, {"sent", h.v2v_sent}, {"lost", h.v2v_lost}, {"delivered", h.v2v_delivered}};
+  j["isotp_frames_relayed"] = h.isotp_relayed;
+  j["host_rx_drops"] = h.host_rx_drops;
+  if (o.host.clock == ClockMode::realtime)
+    j["release"] = {{"ticks", h.release.ticks},         {"max_late_us", h.release.max_late_us},
+                    {"mean_late_us", h.release.mean_late_us}, {"late_over_1ms", h.release.late_over_1ms},
+                    {"host_overruns", h.release.overruns}};
+  auto& es = j["ecus"] = nlohmann::json::array();
+  for (const auto& e : h.ecus) {
+    auto modes = nlohmann::json::array();
+    for (const auto& m : e.modes) modes.push_back({{"t_s", m.t_s}, {"mode", dbc::to_string(static_cast<dbc::EcuStatusMode>(m.mode))}});
+    es.push_back({{"node", e.node}, {"ready", e.ready}, {"leader", e.leader}, {"deadline_misses", e.deadline_misses},
+                  {"overruns", e.overruns}, {"max_exec_us", e.max_exec_us}, {"e2e_errors", e.e2e_errors},
+                  {"rx_drops", e.rx_drops}, {"task_load_pct", e.task_load_pct}, {"modes", modes}});
+  }
+  std::ofstream(path) << j.dump(2) << "\n";
+}
+
+}  // namespace gw::sim

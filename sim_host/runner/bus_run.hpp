@@ -1,0 +1,44 @@
+// `greenwave run --bus …`: the platoon as ECUs on CAN channels with the host simulator as
+// lockstep master (docs/bus_protocol.md). Transports:
+//   ubus              (default) one greenwave-ecu process per vehicle on ubus:gwNN, spawned
+//                     here (or, with attach, started by someone else: the HIL case);
+//   inproc            the same HostSimulator with the EcuNodes in this process on inproc:gwNN,
+//                     serviced after each tick's frames — exactly the code of the process run;
+//   socketcan:<pfx>   interfaces <pfx>1..<pfx>N (needs a kernel with AF_CAN).
+// Whatever the transport, the outcome is the same RunResult plus one candump log per channel
+// (<out>/can/gwNN.log) and <out>/bus_report.json.
+#pragma once
+
+#include <string>
+
+#include "sim_host/host_sim/host_config.hpp"
+#include "sim_host/scenario/scenario.hpp"
+
+namespace gw::sim {
+
+struct BusRunOptions {
+  std::string bus = "ubus";
+  bool attach = false;
+  std::string ecu_binary;     // "" = the greenwave-ecu next to this executable
+  std::string scenario_arg;   // passed to every greenwave-ecu as --scenario (name or .toml)
+  std::string out_dir;        // results folder: can/, ecu/ and bus_report.json go here
+  HostConfig host;            // clock mode, V2V link, timeouts, faults (trace_dir is set here)
+  double attach_timeout_s = 60.0;
+  bool progress = false;      // live progress line on stdout (the caller checks isatty)
+  bool ecu_traces = false;    // also let every ECU write its own candump log (--trace)
+};
+
+struct BusRunOutcome {
+  HostOutcome host;
+  std::string transport;
+  int exit_code = 0;  // 0 ok, 1 run failed, 2 bad input
+  std::string error;  // "" when ok
+};
+
+BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o);
+
+// Writes transport, clock, ticks, wall time, real-time factor, release jitter, per-ECU
+// reports and failures as JSON.
+void write_bus_report(const BusRunOutcome& r, const BusRunOptions& o, const std::string& path);
+
+}  // namespace gw::sim
