@@ -1,0 +1,196 @@
+// EcuNode on an inproc channel, with the test playing the host (test_host.hpp): Hold/Run
+// ticks, SpeedCommand content against a directly driven EcuApp, EcuTickDone numbering, frame
+// order, bad frames counted and ignored, the last vehicle's N_Bs timeout.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "firmware/ecu_node/ecu_node.hpp"
+#include "hal/posix/posix_clock.hpp"
+#include "sim_host/runner/ecu_config.hpp"
+#include "sim_host/scenario/scenario_loader.hpp"
+#include "tests/ecu_node/test_host.hpp"
+
+namespace gw::fw {
+namespace {
+
+using test::ids;
+using test::TestChannel;
+using test::unpack_all;
+
+std::string scenario_path() {
+  const char* src = std::getenv("GREENWAVE_SOURCE_DIR");
+  return std::string(src != nullptr ? src : ".") + "/tests/ecu_node/short_route.toml";
+}
+
+// What the node sees after pack → unpack (the quantisation of the DBC).
+template <class Msg>
+Msg on_the_wire(const Msg& m) {
+  std::uint8_t d[8] = {};
+  EXPECT_EQ(dbc::pack(m, d), dbc::Status::kOk);
+  Msg out;
+  EXPECT_EQ(dbc::unpack(d, 8, out), dbc::Status::kOk);
+  return out;
+}
+
+struct Fixture {
+  gw::sim::Scenario scen = gw::sim::load_scenario(scenario_path());
+  hal::PosixClock clock;
+};
+
+// Runs Hold ticks until the node is ready; returns how many it took.
+std::uint32_t hold_until_ready(EcuNode& node, TestChannel& ch, double s0, std::uint32_t max_ticks) {
+  std::uint32_t h = 0;
+  for (; h < max_ticks && !node.ready(); ++h) {
+    ch.state(s0, 0.0, 0.0);
+    ch.radar(false, 0.0, 0.0);
+    ch.sync(h, dbc::SimSyncCommand::kHold);
+    EXPECT_EQ(node.service(), 1);
+    const auto f = ch.drain();
+    const auto done = unpack_all<dbc::EcuTickDone>(f);
+    EXPECT_EQ(done.size(), 1U);
+    if (!done.empty()) {
+      EXPECT_EQ(done[0].tick, h);
+    }
+    const auto cmd = unpack_all<dbc::SpeedCommand>(f);
+    EXPECT_EQ(cmd.size(), 1U);
+    if (!node.ready() && !cmd.empty()) {
+      EXPECT_EQ(cmd[0].mode, dbc::SpeedCommandMode::kStandby);
+      EXPECT_DOUBLE_EQ(cmd[0].target_speed, 0.0);
+      EXPECT_DOUBLE_EQ(cmd[0].desired_accel, -4.0);  // light class a_min
+      // Hold, not ready: SpeedCommand, EcuStatus (every Hold tick), EcuTickDone.
+      EXPECT_EQ(ids(f), (std::vector<std::uint32_t>{0x200, 0x500, 0x011}));
+    }
+  }
+  return h;
+}
+
+TEST(EcuNode, LeaderHoldThenRunMatchesEcuAppAndCountsBadFrames) {
+  Fixture fx;
+  const EcuCalibration cal = gw::sim::make_ecu_calibration(fx.scen, 0);
+  auto node = std::make_unique<EcuNode>();
+  TestChannel ch("ecu_node_test_leader");
+  node->init(cal, *ch.node, fx.clock);
+  EXPECT_FALSE(node->ready());
+
+  const std::uint32_t holds = hold_until_ready(*node, ch, cal.s0_m, 2000);
+  ASSERT_TRUE(node->ready());
+  EXPECT_EQ(node->app().drive_mode(), DriveMode::leader);
+  EXPECT_GT(holds, 1U);  // a 300-stage DP at 128 units per tick needs several ticks
+  EXPECT_EQ(node->counters().hold_ticks, holds);
+  EXPECT_EQ(node->counters().plan_tx_started, 1U);  // FF sent in the tick it became ready
+  EXPECT_GT(node->task_stats(TaskId::dp_slice).count, 0U);
+  EXPECT_EQ(node->task_stats(TaskId::control).count, 0U);  // no control task while holding
+
+  // The reference: the same calibration, planned in one go (slicing is bit-exact).
+  auto ref = std::make_unique<EcuApp>();
+  ref->init(cal);
+  while (ref->plan_step(nullptr, 1000) == PlanPhase::planning) {
+  }
+  ASSERT_EQ(ref->own_profile().point_count, node->app().own_profile().point_count);
+  EXPECT_EQ(ref->own_profile().t_s[100], node->app().own_profile().t_s[100]);
+
+  double s = cal.s0_m, v = 0.0, a = 0.0;
+  for (std::uint32_t n = 0; n < 130; ++n) {
+    dbc::VehicleState vs;
+    vs.position = s;
+    vs.speed = v;
+    vs.accel = a;
+    const hal::CanFrame good = ch.frame(vs);
+    if (n == 5) {
+      hal::CanFrame bad_crc = good;  // same counter, corrupted CRC byte, different speed
+      bad_crc.data[0] ^= 0x5A;
+      bad_crc.data[3] ^= 0x10;
+      ch.send(bad_crc);
+      hal::CanFrame short_dlc = good;
+      short_dlc.len = 7;
+      ch.send(short_dlc);
+      hal::CanFrame unknown = good;
+      unknown.id = 0x123;
+      ch.send(unknown);
+    }
+    ch.send(good);
+    ch.radar(false, 0.0, 0.0);
+    ch.sync(n, dbc::SimSyncCommand::kRun);
+    ASSERT_EQ(node->service(), 1);
+    const auto f = ch.drain();
+
+    const dbc::VehicleState seen = on_the_wire(vs);
+    ControlInputs in;
+    in.now_s = n * 0.01;
+    in.position_m = seen.position;
+    in.speed_mps = seen.speed;
+    in.accel_mps2 = seen.accel;
+    const ControlOutputs out = ref->control_step(in);
+
+    const auto cmd = unpack_all<dbc::SpeedCommand>(f);
+    ASSERT_EQ(cmd.size(), 1U);
+    EXPECT_EQ(cmd[0].mode, dbc::SpeedCommandMode::kDpTracking);
+    EXPECT_NEAR(cmd[0].desired_accel, out.command_mps2, 0.0005 + 1e-12) << "tick " << n;  // 0.001 LSB
+    EXPECT_NEAR(cmd[0].target_speed, out.target_speed_mps, 0.005 + 1e-12);                // 0.01 LSB
+    const auto done = unpack_all<dbc::EcuTickDone>(f);
+    ASSERT_EQ(done.size(), 1U);
+    EXPECT_EQ(done[0].tick, n);
+    EXPECT_EQ(done[0].node_id, 1U);
+    ASSERT_FALSE(f.empty());
+    EXPECT_EQ(f.front().id, 0x200U);  // SpeedCommand first, EcuTickDone last
+    EXPECT_EQ(f.back().id, 0x011U);
+    const auto beacons = unpack_all<dbc::V2vBeaconTx>(f);
+    EXPECT_EQ(beacons.size(), n % 10 == 0 ? 1U : 0U);
+    if (!beacons.empty()) {
+      EXPECT_EQ(beacons[0].role, dbc::V2vBeaconTxRole::kLeader);
+      EXPECT_EQ(beacons[0].plan_id, 1U);
+      EXPECT_NEAR(beacons[0].input, out.command_mps2, 0.005 + 1e-12);
+      EXPECT_EQ(f[1].id, 0x300U);  // beacon right after the speed command, then the status
+      EXPECT_EQ(f[2].id, 0x500U);
+    }
+    // A crude plant: the node's command moves the vehicle, so the state changes every tick.
+    a = cmd[0].desired_accel;
+    v = std::max(0.0, v + a * 0.01);
+    s += v * 0.01;
+  }
+  // Tick 5's three bad frames: one per reason, none acted on (commands matched throughout).
+  EXPECT_EQ(node->decoder().drops(DropReason::kBadCrc), 1U);
+  EXPECT_EQ(node->decoder().drops(DropReason::kWrongDlc), 1U);
+  EXPECT_EQ(node->decoder().drops(DropReason::kUnknownId), 1U);
+  EXPECT_EQ(node->counters().run_ticks, 130U);
+  EXPECT_EQ(node->counters().tick_gaps, 0U);
+  EXPECT_EQ(node->task_stats(TaskId::control).count, 130U);
+  EXPECT_EQ(node->task_stats(TaskId::planning).count, holds + 13U);  // every Hold tick + ticks 0,10,…,120
+  // Nobody answered the FF on 0x602: N_Bs (1 s = 100 ticks) ended the last vehicle's transfer.
+  EXPECT_EQ(node->counters().plan_tx_failed, 1U);
+  EXPECT_EQ(node->counters().last_plan_tx_result, isotp::Result::kTimeoutBs);
+}
+
+TEST(EcuNode, StopEndsWithoutATick) {
+  Fixture fx;
+  auto node = std::make_unique<EcuNode>();
+  TestChannel ch("ecu_node_test_stop");
+  node->init(gw::sim::make_ecu_calibration(fx.scen, 1), *ch.node, fx.clock);
+  ch.sync(0, dbc::SimSyncCommand::kHold);
+  EXPECT_EQ(node->service(), 1);
+  (void)ch.drain();
+  ch.sync(1, dbc::SimSyncCommand::kStop);
+  ch.sync(2, dbc::SimSyncCommand::kHold);  // after Stop: never read
+  EXPECT_EQ(node->service(), 0);
+  EXPECT_TRUE(node->stop_requested());
+  EXPECT_TRUE(ch.drain().empty());
+  EXPECT_EQ(node->counters().ticks, 1U);
+  EXPECT_EQ(node->service(), 0);
+}
+
+TEST(EcuNode, RamReport) {
+  // The ECU image's static RAM: EcuApp (DP workspace) + buffers; reported, and under budget.
+  std::printf("sizeof(EcuNode) = %zu B (EcuApp %zu B, Scheduler %zu B), budget %zu B\n", sizeof(EcuNode),
+              sizeof(EcuApp), sizeof(Scheduler), kEcuNodeRamBudget);
+  EXPECT_LE(sizeof(EcuNode), kEcuNodeRamBudget);
+  EXPECT_GE(sizeof(EcuNode), sizeof(EcuApp) + 2 * kMaxSerializedTableBytes);
+}
+
+}  // namespace
+}  // namespace gw::fw
