@@ -1,24 +1,29 @@
 // Distance-based DP eco-driving planner (paper §3.1, eq. 6) in fixed memory, runnable in
 // bounded slices beside the 10 ms control task.
 //
-// Time handling (issue 3, "time must be handled honestly"): the state of stage k is the grid
-// speed v_j together with a *time class* c ∈ [0, kTimeClasses): c = ⌊(t − T_k)/W⌋, the delay of
-// the state's arrival time t behind the earliest possible arrival T_k = t0 + k·ds/v_top, in
-// classes of width W = time_class_width_s (the last class is open-ended). Within a (v, c) state
-// only the cheapest path survives and its exact arrival time rides along as a label; the red
-// penalty and t_max are evaluated on that label. So this is Bellman-optimal over speed × time
-// class, not over continuous time: two paths with the same speed and time class are merged even
-// if a later light would tell them apart. Without lights the cost does not depend on time and
-// the DP is exact; with lights, the benchmark measures the gap to a fine (v, t)-grid reference.
-// Keeping kTimeClasses > 1 is what lets the plan slow down for a green that starts later — a
-// plain speed-indexed DP keeps only the cheapest (fastest) path per speed and so cannot wait.
+// Time handling (issue 3, "time must be handled honestly"): this is a time-class DP with a
+// time label, NOT an exact (v, t) DP. The state of stage k is the grid speed v_j and a
+// *time-price class* c ∈ [0, kTimeClasses). Class c compares the paths that reach (v_j, c) by
+// cost + λ_c·t and keeps one, whose exact arrival time t rides along as a label; the red
+// penalty, t_max and the per-point t_min are evaluated on that label. λ_0 = 0 (plain cost:
+// without lights or binding time limits the DP is exact); the other λ_c are the time prices
+// that make kClassSpeedFactors[c]·v* the cheapest cruise speed (v* = the unconstrained best
+// cruise speed), so the classes carry lineages that drive slower (λ < 0: wait for a later
+// green, respect t_min) or faster (λ > 0: catch an earlier green, t_max) than the free
+// optimum. A path may change its class (its time price) only at a light's point, where the
+// light has already priced its arrival. Why prices and not delay bins: with delay bins the
+// merge keeps the cheapest path per bin, which is the least delayed one, so a lineage can
+// never accumulate a bin's width of delay and the DP could not wait for a later green (it
+// fell back to stopping). planner_bench reports the cost gap to the exact (v, t) DP.
 //
 // Per-transition cost depends only on (v_i, v_j) (one grade per route), so it is tabulated once
-// per solve; the sweep is then additions and compares.
+// per solve; the sweep is then additions, one multiply-add and compares.
 //
-// Slicing: work units are one transition-table row, one DP stage, the back-track, or 256 points
-// of the cost evaluation. A solve split into any slices does exactly the same arithmetic in
-// the same order as a one-shot solve, so the results are equal bit for bit.
+// Slicing: a work unit is one transition-table row, the first step, one (stage, class) sweep
+// (≤ kMaxVelocityPoints·kFanWidth transitions), the back-track, or 256 points of the cost
+// evaluation. A solve split into any slices does exactly the same arithmetic in the same order
+// as a one-shot solve, so the results are equal bit for bit. kPlannerUnitsPerSlice units fit
+// the idle time of one 10 ms period (README).
 #pragma once
 
 #include <array>
@@ -47,19 +52,21 @@ class DpPlanner {
   int velocity_points() const { return nv_; }
 
  private:
-  enum class Phase : std::uint8_t { kTable, kFirstStep, kSweep, kBacktrack, kEvaluate, kDone };
+  enum class Phase : std::uint8_t { kTable, kPrices, kFirstStep, kSweep, kBacktrack, kEvaluate, kDone };
 
   bool validate();
+  bool latch_t_min(const PlanningProblem& problem);
   void build_table_row(int i);
+  void compute_prices();
   void first_step();
-  void sweep_stage(int k);  // states of index k → k+1 (k ≥ 1)
+  void sweep_class(int k, int b);  // class b of the states of index k → k+1 (k ≥ 1)
   void backtrack();
   void evaluate_chunk();
   void finish();
   void make_stop_fallback(double stop_position_m);
   int speed_index_limit(int point) const;
   int light_at_point(int point) const;
-  int time_class(double t, int point) const;
+  double t_min_at(int point) const { return point < t_min_count_ ? t_min_[static_cast<unsigned>(point)] : -1e300; }
 
   PlanningProblem problem_{};
   SolveState state_ = SolveState::kIdle;
@@ -69,7 +76,8 @@ class DpPlanner {
   int nv_ = 0;
   double dv_ = 0.1;
   double v_top_ = 0.0;
-  double inv_class_width_ = 0.0;
+  int t_min_count_ = 0;
+  std::array<double, kTimeClasses> lambda_{};
   std::uint64_t transitions_ = 0;
   int final_state_ = -1;
   double final_cost_ = 0.0;
@@ -80,11 +88,16 @@ class DpPlanner {
   std::array<std::array<double, kFanWidth>, kMaxVelocityPoints> dt_table_{};
   std::array<std::int16_t, kMaxVelocityPoints> j_lo_{};
   std::array<std::int16_t, kMaxVelocityPoints> j_hi_{};
-  // Two rolling rows of the forward DP: best cost and its path's arrival-time label.
+  // Two rolling rows of the forward DP, class-major (state = c·kMaxVelocityPoints + j): best
+  // cost, its path's arrival-time label, and the class's comparison score cost + λ_c·t.
   std::array<std::array<double, kStates>, 2> cost_{};
   std::array<std::array<double, kStates>, 2> time_{};
-  // back_[k][state] for the state of index k+1: (speed offset + 31) | (class step << 6).
+  std::array<std::array<double, kStates>, 2> score_{};
+  std::array<double, kMaxSteps + 1> t_min_{};
+  // back_[k][state] for the state of index k+1: speed offset + 31 of the predecessor.
   std::array<std::array<std::uint8_t, kStates>, kMaxSteps> back_{};
+  // At a light's point the class may change: the predecessor's class, per light.
+  std::array<std::array<std::uint8_t, kStates>, kMaxLights> light_back_{};
   std::array<std::uint8_t, kMaxSteps + 1> path_{};
   PlanResult result_{};
 };

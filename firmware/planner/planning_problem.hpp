@@ -50,7 +50,14 @@ struct PlanningProblem {
   double a_max_mps2 = 0.0;  // > 0
   // Discretisation.
   double velocity_step_mps = 0.1;
-  double time_class_width_s = 20.0;  // width of one time class (see dp_planner.hpp)
+  double time_class_width_s = 20.0;  // unused since the time-price classes (kept for the cache key)
+  // Per-point minimum arrival time (paper eq. 6: t_k ≥ t_min,k). Entry k bounds the arrival
+  // at point k (position s0 + k·ds) for 1 ≤ k < t_min_count (entry 0 is ignored: the start
+  // time is given); points at and beyond t_min_count are unconstrained. The array is
+  // caller-owned and is read (copied into the planner) only inside DpPlanner::start(), so it
+  // need not outlive that call. A queued new leader passes t_pred(s_k + L_pred + r) + margin.
+  const double* t_min_s = nullptr;
+  int t_min_count = 0;
 
   // Speed limit in force at position s_m.
   double speed_limit_at(double s_m) const {

@@ -51,37 +51,59 @@ double penalty_at(const PlanningProblem& p, const Grid& g, int point, double t) 
 double t_limit(const PlanningProblem& p, const Grid& g, int point) {
   return p.t_max_s - (g.steps - point) * p.ds_m / g.v_top;
 }
+
+// Per-point minimum arrival time (PlanningProblem::t_min_s); entry 0 is ignored.
+double t_min_at(const PlanningProblem& p, int point) {
+  return point >= 1 && point < p.t_min_count ? p.t_min_s[static_cast<std::size_t>(point)] : -kInf;
+}
 }  // namespace
+
+// The same class time prices as DpPlanner::compute_prices (see dp_planner.hpp).
+std::vector<double> class_prices(const PlanningProblem& p, const Grid& g) {
+  std::vector<double> lambda(kTimeClasses, 0.0);
+  if (g.nv < 4) return lambda;
+  auto cruise = [&](int j) {
+    const StepTerms s = step_terms(p, j * g.dv, j * g.dv);
+    return s.valid ? weighted_cost(p.weights, s) : kInf;
+  };
+  int best = 1;
+  for (int j = 2; j < g.nv; ++j)
+    if (cruise(j) < cruise(best)) best = j;
+  for (int c = 1; c < kTimeClasses; ++c) {
+    const double target = std::round(kClassSpeedFactors[static_cast<std::size_t>(c)] * best);
+    const int jt = target < 2.0 ? 2 : (target > g.nv - 2 ? g.nv - 2 : static_cast<int>(target));
+    const double l = (cruise(jt + 1) - cruise(jt - 1)) / (p.ds_m / ((jt - 1) * g.dv) - p.ds_m / ((jt + 1) * g.dv));
+    lambda[static_cast<std::size_t>(c)] = std::isfinite(l) ? l : 0.0;
+  }
+  return lambda;
+}
 
 ReferenceResult textbook_dp(const PlanningProblem& p) {
   const Grid g = make_grid(p);
   const int classes = kTimeClasses;
+  const std::vector<double> lambda = class_prices(p, g);
+  // State (class c, speed j) at index c·nv + j; every class starts with the same paths.
   const auto states = static_cast<std::size_t>(g.nv * classes);
   std::vector<double> cost(states, kInf), time(states, 0.0);
   ReferenceResult r;
-  auto cls_of = [&](double t, int point) {
-    const double q = (t - (p.t0_s + point * p.ds_m / g.v_top)) / p.time_class_width_s;
-    if (!(q > 0.0)) return 0;
-    return q >= classes - 1 ? classes - 1 : static_cast<int>(q);
-  };
   for (int j = 0; j <= g.j_max[1]; ++j) {
     const StepTerms s = step_terms(p, p.v0_mps, j * g.dv);
     ++r.transitions;
     if (!s.valid) continue;
     const double t = p.t0_s + s.dt_s;
-    if (t > t_limit(p, g, 1)) continue;
+    if (t > t_limit(p, g, 1) || t < t_min_at(p, 1)) continue;
     const double c = weighted_cost(p.weights, s) + penalty_at(p, g, 1, t);
-    const auto idx = static_cast<std::size_t>(j * classes + cls_of(t, 1));
-    if (c < cost[idx]) {
-      cost[idx] = c;
-      time[idx] = t;
+    for (int b = 0; b < classes; ++b) {
+      cost[static_cast<std::size_t>(b * g.nv + j)] = c;
+      time[static_cast<std::size_t>(b * g.nv + j)] = t;
     }
   }
   for (int k = 1; k < g.steps; ++k) {
-    std::vector<double> next_cost(states, kInf), next_time(states, 0.0);
-    for (int i = 0; i <= g.j_max[static_cast<std::size_t>(k)]; ++i) {
-      for (int b = 0; b < classes; ++b) {
-        const auto from = static_cast<std::size_t>(i * classes + b);
+    std::vector<double> next_cost(states, kInf), next_time(states, 0.0), next_score(states, kInf);
+    const bool light = g.light_of_point[static_cast<std::size_t>(k + 1)] >= 0;
+    for (int b = 0; b < classes; ++b) {
+      for (int i = 0; i <= g.j_max[static_cast<std::size_t>(k)]; ++i) {
+        const auto from = static_cast<std::size_t>(b * g.nv + i);
         if (cost[from] == kInf) continue;
         for (int j = 0; j <= g.j_max[static_cast<std::size_t>(k + 1)]; ++j) {
           if (std::abs(j - i) > kMaxSpeedOffset) continue;
@@ -89,16 +111,17 @@ ReferenceResult textbook_dp(const PlanningProblem& p) {
           if (!s.valid) continue;
           ++r.transitions;
           const double t = time[from] + s.dt_s;
-          if (t > t_limit(p, g, k + 1)) continue;
-          double c = cost[from] + weighted_cost(p.weights, s);
-          c += penalty_at(p, g, k + 1, t);
-          int cls = cls_of(t, k + 1);
-          const int b_max = std::min(b + kMaxClassStep, classes - 1);
-          cls = cls < b ? b : (cls > b_max ? b_max : cls);
-          const auto to = static_cast<std::size_t>(j * classes + cls);
-          if (c < next_cost[to]) {
-            next_cost[to] = c;
-            next_time[to] = t;
+          if (t > t_limit(p, g, k + 1) || t < t_min_at(p, k + 1)) continue;
+          const double c = cost[from] + weighted_cost(p.weights, s) + penalty_at(p, g, k + 1, t);
+          // A path keeps its class (time price) except at a light's point.
+          for (int b2 = light ? 0 : b; b2 <= (light ? classes - 1 : b); ++b2) {
+            const auto to = static_cast<std::size_t>(b2 * g.nv + j);
+            const double score = c + lambda[static_cast<std::size_t>(b2)] * t;
+            if (score < next_score[to]) {
+              next_score[to] = score;
+              next_cost[to] = c;
+              next_time[to] = t;
+            }
           }
         }
       }
@@ -139,7 +162,7 @@ ReferenceResult exact_vt_dp(const PlanningProblem& p, double time_bin_s) {
     ++r.transitions;
     if (!s.valid) continue;
     const double t = p.t0_s + s.dt_s;
-    if (t > t_limit(p, g, 1)) continue;
+    if (t > t_limit(p, g, 1) || t < t_min_at(p, 1)) continue;
     relax(cost, time, active, j, t, weighted_cost(p.weights, s) + penalty_at(p, g, 1, t));
   }
   // Step costs do not depend on time: tabulate them once (this is a reference for the
@@ -151,6 +174,7 @@ ReferenceResult exact_vt_dp(const PlanningProblem& p, double time_bin_s) {
     next_active.clear();
     const int jm = g.j_max[static_cast<std::size_t>(k + 1)];
     const double limit = t_limit(p, g, k + 1);
+    const double t_min = t_min_at(p, k + 1);
     for (const std::size_t from : active) {
       const int i = static_cast<int>(from / static_cast<std::size_t>(bins));
       if (i > g.j_max[static_cast<std::size_t>(k)]) continue;
@@ -159,7 +183,7 @@ ReferenceResult exact_vt_dp(const PlanningProblem& p, double time_bin_s) {
         if (!s.valid) continue;
         ++r.transitions;
         const double t = time[from] + s.dt_s;
-        if (t > limit) continue;
+        if (t > limit || t < t_min) continue;
         relax(next_cost, next_time, next_active, j, t,
               cost[from] + weighted_cost(p.weights, s) + penalty_at(p, g, k + 1, t));
       }
@@ -203,6 +227,10 @@ ReferenceResult brute_force(const PlanningProblem& p) {
         break;
       }
       t += s.dt_s;
+      if (t < t_min_at(p, k)) {
+        ok = false;
+        break;
+      }
       c += weighted_cost(p.weights, s) + penalty_at(p, g, k, t);
       v = j * g.dv;
     }
