@@ -54,6 +54,21 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", run.out_dir, "results folder")->required();
   run_cmd->add_option("--controller", run.controller, "eco-cacc (default) or baseline (no planner)");
   run_cmd->add_flag("!--no-plots", run.plots, "skip the figures");
+  run_cmd->add_option("--bus", run.bus,
+                      "transport: ubus (default: one greenwave-ecu process per vehicle on the user-space bus), "
+                      "inproc (the ECU nodes in this process), socketcan:<prefix> (<prefix>1..N), direct (no frames)");
+  run_cmd->add_option("--clock", run.clock, "lockstep (default) or realtime");
+  run_cmd->add_flag("--attach", run.attach, "do not start the ECUs: attach to ECUs started by someone else (HIL)");
+  run_cmd->add_option("--ecu-binary", run.ecu_binary, "the ECU executable to start (default: greenwave-ecu next to greenwave)");
+  run_cmd->add_option("--v2v-latency-ms", run.v2v_latency_ms, "V2V relay latency beyond the one-tick minimum [ms]");
+  run_cmd->add_option("--v2v-jitter-ms", run.v2v_jitter_ms, "uniform V2V jitter on top of the latency [ms]");
+  run_cmd->add_option("--v2v-loss", run.v2v_loss, "probability that a V2V beacon is lost [0..1]");
+  run_cmd->add_option("--seed", run.seed, "seed of the V2V loss/jitter draws (same seed, same run)");
+  run_cmd->add_option("--v2v-outage", run.v2v_outage, "fault: every beacon sent in <start_s>:<end_s> is lost");
+  run_cmd->add_option("--delay-sync", run.delay_sync, "fault: hold run tick <tick> back by <ms> (<tick>:<ms>)");
+  run_cmd->add_option("--tick-timeout-s", run.tick_timeout_s, "lockstep: wait this long for every EcuTickDone");
+  run_cmd->add_flag("--ecu-traces", run.ecu_traces, "every ECU process also writes its own candump log");
+  run_cmd->add_option("--progress", run.progress, "live progress line: -1 auto (terminal only), 0 off, 1 on");
 
   std::string plan_scenario, plan_csv;
   int plan_vehicle = 1;

@@ -1,6 +1,7 @@
 // `greenwave run`: runs a scenario and writes its results folder.
 #pragma once
 
+#include <cstdint>
 #include <ostream>
 #include <string>
 
@@ -11,6 +12,22 @@ struct RunOptions {
   std::string out_dir;
   std::string controller = "eco-cacc";
   bool plots = true;
+  // Transport (issue 6): ubus (default, one greenwave-ecu process per vehicle), inproc (the
+  // same ECU nodes in this process), socketcan:<prefix>, or direct (EcuApps stepped without
+  // frames, the reference run of the strategy issue).
+  std::string bus = "ubus";
+  std::string clock = "lockstep";  // lockstep | realtime
+  bool attach = false;             // ECUs are started by someone else (HIL)
+  std::string ecu_binary;          // default: greenwave-ecu next to greenwave
+  double v2v_latency_ms = 0.0;
+  double v2v_jitter_ms = 0.0;
+  double v2v_loss = 0.0;
+  std::uint64_t seed = 1;
+  std::string v2v_outage;          // "<start_s>:<end_s>": every beacon sent in it is lost
+  std::string delay_sync;          // "<tick>:<ms>": the host holds tick <tick> back by <ms>
+  double tick_timeout_s = 10.0;    // lockstep wait for EcuTickDone before naming late ECUs
+  bool ecu_traces = false;         // every ECU process also writes its own candump log
+  int progress = -1;               // live progress line: -1 auto (isatty), 0 off, 1 on
 };
 
 // Returns the process exit code (0 ok, 1 run failed, 2 bad input).
