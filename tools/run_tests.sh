@@ -3,7 +3,8 @@
 # and runs every test with CTest. CTest's summary line is the verdict.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-tools/bootstrap
+# The real-SocketCAN tests boot a VM (qemu + Debian kernel), so install those too.
+GREENWAVE_WITH_VM=1 tools/bootstrap
 cmake --preset dev >/dev/null
 cmake --build --preset dev -j "$(nproc)"
 ctest --preset dev "$@"

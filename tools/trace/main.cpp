@@ -2,6 +2,9 @@
 //   greenwave-trace stats [--bitrate 500000] <log>     frames, rate and worst-case load per ID
 //   greenwave-trace filter --id 0x123[,0x456] <log>    matching lines to stdout
 //   greenwave-trace export --pcap out.pcap | --csv out.csv <log>
+//   greenwave-trace decode <log>                        every frame decoded with the DBC
+//   greenwave-trace record --bus <uri> <log>            candump for any bus URI (ubus:, socketcan:)
+//   greenwave-trace replay --bus <uri> <log>            canplayer for any bus URI
 // Malformed lines are reported on stderr with their line number and skipped; the exit
 // status is 1 if there were any. (DBC decoding plugs in at the record loop: every command
 // iterates CandumpRecords, so a decode command is one more subcommand.)
@@ -16,6 +19,8 @@
 #include "sim_host/trace/bus_load.hpp"
 #include "sim_host/trace/candump_reader.hpp"
 #include "sim_host/trace/pcap_writer.hpp"
+#include "tools/trace/bus_commands.hpp"
+#include "tools/trace/decode_command.hpp"
 
 namespace {
 
@@ -126,7 +131,24 @@ int main(int argc, char** argv) {
   auto* op = ex->add_option("--pcap", pcap, "output pcap file");
   ex->add_option("--csv", csv, "output CSV file")->excludes(op);
   ex->add_option("log", log, "candump log")->required();
+  auto* de = app.add_subcommand("decode", "decode every frame with the project's DBC");
+  de->add_option("log", log, "candump log")->required();
+  std::string uri;
+  std::uint64_t max_frames = 0;
+  double seconds = 0;
+  bool fast = false;
+  auto* rc = app.add_subcommand("record", "record a bus (any greenwave URI) into a candump log");
+  rc->add_option("--bus", uri, "bus URI: socketcan:vcan0, ubus:gw01, ...")->required();
+  rc->add_option("--count", max_frames, "stop after this many frames (0: until Ctrl-C)");
+  rc->add_option("--seconds", seconds, "stop after this long (0: until Ctrl-C)");
+  rc->add_option("log", log, "candump log to write")->required();
+  auto* rp = app.add_subcommand("replay", "send a candump log onto a bus (any greenwave URI)");
+  rp->add_option("--bus", uri, "bus URI")->required();
+  rp->add_flag("--fast", fast, "ignore the log's timing");
+  rp->add_option("log", log, "candump log")->required();
   CLI11_PARSE(app, argc, argv);
+  if (rc->parsed()) return gw::tools::record_bus(uri, log, max_frames, seconds);
+  if (rp->parsed()) return gw::tools::replay_log(log, uri, fast);
 
   std::ifstream in(log);
   if (!in) {
@@ -135,6 +157,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (st->parsed()) return stats(in, bitrate);
+    if (de->parsed()) return gw::tools::decode_trace(in, std::cout, std::cerr);
     if (fi->parsed()) return filter(in, parse_ids(ids));
     if (!pcap.empty()) return export_pcap(in, pcap);
     if (!csv.empty()) return export_csv(in, csv);

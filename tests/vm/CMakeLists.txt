@@ -1,0 +1,13 @@
+# Real SocketCAN tests. The kernel here (and in CI) has no CAN, so each runs inside a small VM
+# with Debian's stock kernel (tools/vm/run_in_vm.sh); on a host with vcan they could run
+# natively. Exit code 3 from the runner (no qemu/kernel) marks the test skipped.
+set(GW_VM ${PROJECT_SOURCE_DIR}/tools/vm/run_in_vm.sh)
+
+add_test(NAME vm.socketcan_backend_live
+  COMMAND ${GW_VM} --timeout 600 -- /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/socketcan_live.sh $<TARGET_FILE:hal_socketcan_test>)
+add_test(NAME vm.candump_interop
+  COMMAND ${GW_VM} --timeout 600 --out ${CMAKE_CURRENT_BINARY_DIR}/candump_interop -- /bin/sh
+          ${CMAKE_CURRENT_SOURCE_DIR}/candump_interop.sh $<TARGET_FILE:greenwave-trace>
+          ${CMAKE_CURRENT_SOURCE_DIR}/reference.log ${CMAKE_CURRENT_BINARY_DIR}/candump_interop)
+set_tests_properties(vm.socketcan_backend_live vm.candump_interop PROPERTIES
+  LABELS vm SKIP_RETURN_CODE 3 TIMEOUT 900 RESOURCE_LOCK vm)
