@@ -105,7 +105,7 @@ timeout "$timeout_s" qemu-system-x86_64 $accel -m 2048 -smp 2 -nographic -no-reb
   -append "console=ttyS0 quiet panic=-1 loglevel=3" \
   -virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap \
   -virtfs local,path="$out_dir",mount_tag=outdir,security_model=none \
-  -nic none < /dev/null 2>&1 | tee "$log" | awk '/GW_VM_READY/ {on = 1} on && !/^GW_VM_EXIT=/ {sub(/\r$/, ""); print; fflush()}'
+  -nic none < /dev/null 2>&1 | tee "$log" | awk '/GW_VM_READY/ && !on {on = 1; $0 = substr($0, index($0, "GW_VM_READY"))} on && !/^GW_VM_EXIT=/ {sub(/\r$/, ""); print; fflush()}'
 qrc=${PIPESTATUS[0]}
 set -e
 [[ $qrc -eq 124 ]] && { echo "run_in_vm: timed out after ${timeout_s}s" >&2; exit 124; }
