@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "firmware/planner/class_speeds.hpp"
 #include "firmware/planner/step_cost.hpp"
 
 namespace gw::fw {
@@ -177,8 +178,9 @@ void DpPlanner::compute_prices() {
   for (int j = 2; j < nv_; ++j) {
     if (cruise(j) < cruise(best)) best = j;
   }
+  const std::array<double, kTimeClasses> speeds = class_target_speeds(problem_, best * dv_, v_top_);
   for (int c = 1; c < kTimeClasses; ++c) {
-    const double target = std::round(kClassSpeedFactors[u(c)] * best);
+    const double target = std::round(speeds[u(c)] / dv_);
     const int jt = target < 2.0 ? 2 : (target > nv_ - 2 ? nv_ - 2 : static_cast<int>(target));
     const double dc = cruise(jt + 1) - cruise(jt - 1);
     const double dt = problem_.ds_m / ((jt - 1) * dv_) - problem_.ds_m / ((jt + 1) * dv_);

@@ -4,6 +4,7 @@
 #include <limits>
 #include <vector>
 
+#include "firmware/planner/class_speeds.hpp"
 #include "firmware/planner/step_cost.hpp"
 
 namespace gw::fw::reference {
@@ -69,8 +70,9 @@ std::vector<double> class_prices(const PlanningProblem& p, const Grid& g) {
   int best = 1;
   for (int j = 2; j < g.nv; ++j)
     if (cruise(j) < cruise(best)) best = j;
+  const auto speeds = class_target_speeds(p, best * g.dv, g.v_top);
   for (int c = 1; c < kTimeClasses; ++c) {
-    const double target = std::round(kClassSpeedFactors[static_cast<std::size_t>(c)] * best);
+    const double target = std::round(speeds[static_cast<std::size_t>(c)] / g.dv);
     const int jt = target < 2.0 ? 2 : (target > g.nv - 2 ? g.nv - 2 : static_cast<int>(target));
     const double l = (cruise(jt + 1) - cruise(jt - 1)) / (p.ds_m / ((jt - 1) * g.dv) - p.ds_m / ((jt + 1) * g.dv));
     lambda[static_cast<std::size_t>(c)] = std::isfinite(l) ? l : 0.0;
