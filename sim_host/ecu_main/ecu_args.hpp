@@ -1,0 +1,32 @@
+// Command line of greenwave-ecu (one ECU process = firmware + HAL backends):
+//   greenwave-ecu --scenario <name|file> --node <1-based index> --bus <uri>
+//                 --clock lockstep|realtime [--trace file.log] [--host-timeout seconds]
+// Bad arguments and bad scenarios are reported as one clear message; the caller exits 2.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gw::sim {
+
+enum class EcuClockMode { lockstep, realtime };
+
+struct EcuArgs {
+  std::string scenario;
+  int node = 0;                    // 1-based platoon index
+  std::string bus;                 // ubus:gw01 | inproc:gw01 | socketcan:vcan1
+  EcuClockMode clock = EcuClockMode::lockstep;
+  std::string trace_path;          // empty: no trace
+  double host_timeout_s = 10.0;    // exit when nothing arrived from the host for this long
+};
+
+struct ArgsResult {
+  std::optional<EcuArgs> args;  // empty: exit with `exit_code` after printing `message`
+  int exit_code = 0;            // 0 for --help, 2 for bad arguments
+  std::string message;
+};
+
+ArgsResult parse_ecu_args(const std::vector<std::string>& argv);
+
+}  // namespace gw::sim

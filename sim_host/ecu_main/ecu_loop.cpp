@@ -1,0 +1,106 @@
+#include "sim_host/ecu_main/ecu_loop.hpp"
+
+#include <fmt/format.h>
+
+namespace gw::sim {
+
+namespace {
+constexpr std::uint64_t kPeriodNs = std::uint64_t{gw::fw::kBasePeriodUs} * 1000U;
+constexpr std::uint64_t kTransportPollNs = 2'000'000;  // STmin of the plan transfer in real time
+constexpr std::uint64_t kWaitSliceUs = 50'000;         // stop flag / host timeout checked this often
+}  // namespace
+
+LoopResult run_lockstep(gw::fw::EcuNode& node, TracedPort& port, hal::Clock& clock, double host_timeout_s,
+                        const std::atomic<bool>& stop) {
+  LoopResult r;
+  const auto timeout_ns = static_cast<std::uint64_t>(host_timeout_s * 1e9);
+  std::uint64_t last_heard = clock.monotonic_raw_ns();
+  while (!node.stop_requested()) {
+    if (stop.load()) {
+      r.exit = EcuExit::signalled;
+      return r;
+    }
+    if (port.wait_for_frame(kWaitSliceUs)) {
+      last_heard = clock.monotonic_raw_ns();
+      // service() runs at most one tick per call; frames after that SimSync wait for the next.
+      while (node.service() > 0 && !node.stop_requested() && !stop.load()) {
+      }
+    } else if (clock.monotonic_raw_ns() - last_heard > timeout_ns) {
+      r.exit = EcuExit::host_gone;
+      return r;
+    }
+  }
+  r.exit = EcuExit::stopped;
+  return r;
+}
+
+LoopResult run_realtime(gw::fw::EcuNode& node, hal::Clock& clock, double host_timeout_s,
+                        const std::atomic<bool>& stop) {
+  LoopResult r;
+  const auto timeout_ns = static_cast<std::uint64_t>(host_timeout_s * 1e9);
+  std::uint64_t release = clock.now_ns() + kPeriodNs;
+  std::uint64_t last_heard = clock.now_ns();
+  std::uint32_t frames_seen = node.frames_received();
+  while (!node.stop_requested()) {
+    if (!clock.sleep_until_ns(release)) break;
+    if (stop.load()) {
+      r.exit = EcuExit::signalled;
+      return r;
+    }
+    (void)node.service_release(release);
+    const std::uint64_t now = clock.now_ns();
+    if (node.frames_received() != frames_seen) {
+      frames_seen = node.frames_received();
+      last_heard = now;
+    } else if (now - last_heard > timeout_ns) {
+      r.exit = EcuExit::host_gone;
+      return r;
+    }
+    // Absolute releases k·T from the start: no drift. A tick that ran past whole periods
+    // drops those releases (counted) rather than running them back to back.
+    release += kPeriodNs;
+    while (release + kPeriodNs <= now) {
+      release += kPeriodNs;
+      ++r.skipped_releases;
+    }
+    // Between releases: plan-transfer frames at STmin.
+    for (std::uint64_t t = now + kTransportPollNs; t + kTransportPollNs / 2 < release; t += kTransportPollNs) {
+      if (!clock.sleep_until_ns(t)) break;
+      node.poll_transport();
+    }
+  }
+  r.exit = EcuExit::stopped;
+  return r;
+}
+
+std::string stats_summary(const gw::fw::EcuNode& node, const LoopResult& r) {
+  using gw::fw::TaskId;
+  const auto& c = node.task_stats(TaskId::control);
+  const auto& p = node.task_stats(TaskId::planning);
+  const auto& d = node.task_stats(TaskId::dp_slice);
+  const auto& k = node.counters();
+  std::uint64_t misses = c.deadline_misses + p.deadline_misses + d.deadline_misses;
+  return fmt::format(
+      "greenwave-ecu node {}: ticks {} (hold {}, run {}), control exec min/mean/max {:.1f}/{:.1f}/{:.1f} us, "
+      "overruns {}, deadline misses {}, skipped releases {}, jitter max {:.1f} us, planning max {:.1f} us, "
+      "dp slices {} (max {:.1f} us), E2E drops {}, rx drops {}, plan rx ok {} bad {}, plan tx ok {} failed {}",
+      node.app().calibration().node_index, k.ticks, k.hold_ticks, k.run_ticks, c.count ? c.min_ns / 1e3 : 0.0,
+      c.mean_ns() / 1e3, c.max_ns / 1e3, c.overruns + p.overruns + d.overruns, misses, r.skipped_releases,
+      c.jitter_max_ns / 1e3, p.max_ns / 1e3, d.count, d.max_ns / 1e3,
+      node.decoder().drops(gw::fw::DropReason::kBadCrc) + node.decoder().drops(gw::fw::DropReason::kBadSequence),
+      node.decoder().total_drops(), k.plan_rx_ok, k.plan_rx_bad, k.plan_tx_ok, k.plan_tx_failed);
+}
+
+std::string ram_report() {
+  using gw::fw::kTaskTable;
+  std::string stacks;
+  std::size_t total = 0;
+  for (const auto& t : kTaskTable) {
+    stacks += fmt::format("{}{} {} B", stacks.empty() ? "" : ", ", t.name, t.stack_bytes);
+    total += t.stack_bytes;
+  }
+  return fmt::format("RAM: EcuNode {} B (static; EcuApp {} B), budget {} B; stack budget {} (total {} B)",
+                     sizeof(gw::fw::EcuNode), sizeof(gw::fw::EcuApp), gw::fw::kEcuNodeRamBudget, stacks, total);
+}
+
+}  // namespace gw::sim

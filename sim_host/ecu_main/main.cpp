@@ -1,0 +1,111 @@
+// greenwave-ecu: one vehicle's ECU as a process — the firmware (EcuNode, static) on a HAL bus
+// backend and clock. See docs/bus_protocol.md and sim_host/ecu_main/ecu_args.hpp.
+// Exit codes: 0 stopped by the host (SimSync Stop) or --help; 2 bad arguments / scenario /
+// bus; 3 the host went silent (--host-timeout); 128 + signal after SIGINT/SIGTERM (the tick
+// is finished and the trace flushed first).
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <exception>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "firmware/ecu_node/ecu_node.hpp"
+#include "hal/factory/can_port_factory.hpp"
+#include "hal/posix/posix_clock.hpp"
+#include "sim_host/ecu_main/ecu_args.hpp"
+#include "sim_host/ecu_main/ecu_loop.hpp"
+#include "sim_host/ecu_main/traced_port.hpp"
+#include "sim_host/runner/ecu_config.hpp"
+#include "sim_host/scenario/scenario_loader.hpp"
+#include "sim_host/trace/candump_writer.hpp"
+
+namespace {
+
+// The ECU image's one node: static, as on the target (≈ 4.5 MB, mostly the DP workspace).
+gw::fw::EcuNode g_node;
+
+std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void on_signal(int sig) {
+  g_signal = sig;
+  g_stop.store(true);
+}
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+int fail(const std::string& msg) {
+  std::fprintf(stderr, "greenwave-ecu: %s\n", msg.c_str());
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const gw::sim::ArgsResult parsed = gw::sim::parse_ecu_args(std::vector<std::string>(argv, argv + argc));
+  if (!parsed.args) {
+    std::fprintf(parsed.exit_code == 0 ? stdout : stderr, "%s\n", parsed.message.c_str());
+    return parsed.exit_code;
+  }
+  const gw::sim::EcuArgs& a = *parsed.args;
+  gw::sim::Scenario scen;
+  try {
+    scen = gw::sim::load_scenario(a.scenario);
+  } catch (const std::exception& e) {
+    return fail(fmt::format("scenario '{}': {}", a.scenario, e.what()));
+  }
+  const int n = static_cast<int>(scen.platoon.size());
+  if (a.node < 1 || a.node > n)
+    return fail(fmt::format("--node {}: scenario '{}' has vehicles 1..{}", a.node, scen.name, n));
+  std::string err;
+  std::unique_ptr<gw::hal::CanPort> backend = gw::hal::open_can_port(a.bus, err);
+  if (!backend) return fail(fmt::format("--bus {}: {}", a.bus, err));
+  std::unique_ptr<gw::sim::trace::CandumpWriter> writer;
+  if (!a.trace_path.empty()) {
+    const auto colon = a.bus.find(':');
+    writer = std::make_unique<gw::sim::trace::CandumpWriter>(
+        a.trace_path, colon == std::string::npos ? a.bus : a.bus.substr(colon + 1));
+    if (!writer->ok()) return fail(fmt::format("--trace {}: {}", a.trace_path, writer->error()));
+  }
+  gw::sim::TracedPort port(std::move(backend), writer.get());
+
+  gw::fw::EcuNodeOptions opt;
+  opt.mode = a.clock == gw::sim::EcuClockMode::realtime ? gw::fw::ScheduleMode::realtime
+                                                        : gw::fw::ScheduleMode::lockstep;
+  const double beacon_period = 1.0 / (scen.rates.v2v_hz * scen.rates.control_period_s);
+  opt.beacon_every_ticks = beacon_period < 1.0 ? 1 : static_cast<int>(beacon_period + 0.5);
+  gw::hal::PosixClock clock;
+  g_node.init(gw::sim::make_ecu_calibration(scen, a.node - 1), port, clock, opt);
+
+  std::printf("greenwave-ecu node %d/%d of '%s' on %s, %s clock\n%s\n", a.node, n, scen.name.c_str(),
+              a.bus.c_str(), a.clock == gw::sim::EcuClockMode::realtime ? "realtime" : "lockstep",
+              gw::sim::ram_report().c_str());
+  std::fflush(stdout);
+  install_signal_handlers();
+
+  const gw::sim::LoopResult r = opt.mode == gw::fw::ScheduleMode::realtime
+                                    ? gw::sim::run_realtime(g_node, clock, a.host_timeout_s, g_stop)
+                                    : gw::sim::run_lockstep(g_node, port, clock, a.host_timeout_s, g_stop);
+  if (writer) (void)writer->close();
+  std::printf("%s\n", gw::sim::stats_summary(g_node, r).c_str());
+  switch (r.exit) {
+    case gw::sim::EcuExit::stopped:
+      return 0;
+    case gw::sim::EcuExit::host_gone:
+      std::fprintf(stderr, "greenwave-ecu node %d: host silent for %.1f s, exiting\n", a.node, a.host_timeout_s);
+      return 3;
+    case gw::sim::EcuExit::signalled:
+      break;
+  }
+  return 128 + static_cast<int>(g_signal);
+}
