@@ -1,0 +1,141 @@
+// greenwave-ecu as a separate process on the user-space bus, with this test as the host:
+// Hold ticks until the ECU reports ready, Run ticks answered in order, Stop → exit 0, the
+// stats line printed and every frame in its candump trace.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hal/ringbus/ubus.hpp"
+#include "tests/ecu_node/test_host.hpp"
+
+extern char** environ;
+
+namespace gw::fw {
+namespace {
+
+std::string source_dir() {
+  const char* s = std::getenv("GREENWAVE_SOURCE_DIR");
+  return s != nullptr ? s : ".";
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Waits up to timeout for a frame with `id` on the host port; the frames seen go to `seen`.
+bool wait_for(hal::CanPort& port, std::uint32_t id, std::vector<hal::CanFrame>& seen, int timeout_ms) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  hal::CanFrame f;
+  while (std::chrono::steady_clock::now() < end) {
+    if (port.receive(f, 10'000) != hal::Status::kOk) continue;
+    seen.push_back(f);
+    if (f.id == id) return true;
+  }
+  return false;
+}
+
+TEST(EcuProcess, LockstepOverUbusHoldRunStop) {
+  const std::string ch = "gwtest-ecu-" + std::to_string(::getpid());
+  std::string err;
+  auto host = hal::open_ubus_port(ch, err);
+  ASSERT_NE(host, nullptr) << err;
+  FrameEncoder enc;
+  const std::string dir = ::testing::TempDir();
+  const std::string trace = dir + "/ecu_process_test_" + std::to_string(::getpid()) + ".log";
+  const std::string out = dir + "/ecu_process_test_" + std::to_string(::getpid()) + ".out";
+  const std::string scen = source_dir() + "/tests/ecu_node/short_route.toml";
+  const std::string uri = "ubus:" + ch;
+  std::vector<std::string> args = {GREENWAVE_ECU_EXE, "--scenario", scen, "--node", "1", "--bus", uri,
+                                   "--clock", "lockstep", "--trace", trace, "--host-timeout", "5"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+
+  auto sync = [&](std::uint32_t tick, dbc::SimSyncCommand cmd) {
+    dbc::SimSync m;
+    m.tick = tick;
+    m.period_ms = 10;
+    m.command = cmd;
+    hal::CanFrame f;
+    f.id = dbc::SimSync::kId;
+    f.len = 8;
+    (void)dbc::pack(m, f.data);
+    ASSERT_EQ(host->send(f), hal::Status::kOk);
+  };
+  auto state = [&](double s) {
+    dbc::VehicleState m;
+    m.position = s;
+    hal::CanFrame f;
+    ASSERT_EQ(enc.encode(m, f), dbc::Status::kOk);
+    ASSERT_EQ(host->send(f), hal::Status::kOk);
+  };
+
+  // Until the process has joined the bus, Hold ticks go unanswered: repeat tick 0.
+  std::vector<hal::CanFrame> seen;
+  bool joined = false;
+  for (int attempt = 0; attempt < 200 && !joined; ++attempt) {
+    state(0.0);
+    sync(0, dbc::SimSyncCommand::kHold);
+    joined = wait_for(*host, dbc::EcuTickDone::kId, seen, 50);
+  }
+  ASSERT_TRUE(joined) << "greenwave-ecu did not answer";
+  std::uint32_t h = 1;
+  bool ready = false;
+  for (; h < 2000 && !ready; ++h) {
+    state(0.0);
+    sync(h, dbc::SimSyncCommand::kHold);
+    seen.clear();
+    ASSERT_TRUE(wait_for(*host, dbc::EcuTickDone::kId, seen, 5000)) << "hold tick " << h;
+    for (const auto& st : test::unpack_all<dbc::EcuStatus>(seen)) ready = st.mode == dbc::EcuStatusMode::kDpTracking;
+    EXPECT_EQ(test::unpack_all<dbc::EcuTickDone>(seen).back().tick, h);
+  }
+  ASSERT_TRUE(ready);
+  for (std::uint32_t n = 0; n < 50; ++n) {
+    state(0.0);
+    sync(n, dbc::SimSyncCommand::kRun);
+    seen.clear();
+    ASSERT_TRUE(wait_for(*host, dbc::EcuTickDone::kId, seen, 5000)) << "run tick " << n;
+    const auto done = test::unpack_all<dbc::EcuTickDone>(seen);
+    EXPECT_EQ(done.back().tick, n);
+    EXPECT_EQ(done.back().node_id, 1U);
+    const auto cmd = test::unpack_all<dbc::SpeedCommand>(seen);
+    ASSERT_EQ(cmd.size(), 1U);
+    EXPECT_EQ(cmd[0].mode, dbc::SpeedCommandMode::kDpTracking);
+  }
+  sync(50, dbc::SimSyncCommand::kStop);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const std::string stdout_text = read_file(out);
+  EXPECT_NE(stdout_text.find("RAM: EcuNode"), std::string::npos) << stdout_text;
+  EXPECT_NE(stdout_text.find("run 50)"), std::string::npos) << stdout_text;
+  // The trace holds every frame the ECU saw and sent: 50 Run-tick EcuTickDone lines at least.
+  const std::string log = read_file(trace);
+  std::size_t done_lines = 0;
+  for (std::size_t p = log.find(" 011#"); p != std::string::npos; p = log.find(" 011#", p + 1)) ++done_lines;
+  EXPECT_GE(done_lines, 50U + h - 1);
+  EXPECT_NE(log.find(" 200#"), std::string::npos);
+  (void)hal::ubus_remove(ch);
+}
+
+}  // namespace
+}  // namespace gw::fw
