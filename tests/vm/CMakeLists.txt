@@ -9,5 +9,8 @@ add_test(NAME vm.candump_interop
   COMMAND ${GW_VM} --timeout 600 --out ${CMAKE_CURRENT_BINARY_DIR}/candump_interop -- /bin/sh
           ${CMAKE_CURRENT_SOURCE_DIR}/candump_interop.sh $<TARGET_FILE:greenwave-trace>
           ${CMAKE_CURRENT_SOURCE_DIR}/reference.log ${CMAKE_CURRENT_BINARY_DIR}/candump_interop)
-set_tests_properties(vm.socketcan_backend_live vm.candump_interop PROPERTIES
+add_test(NAME vm.isotp_kernel_interop
+  COMMAND ${GW_VM} --timeout 600 --out ${CMAKE_CURRENT_BINARY_DIR}/isotp_interop -- /bin/sh
+          ${CMAKE_CURRENT_SOURCE_DIR}/isotp_interop.sh $<TARGET_FILE:greenwave-isotp> ${CMAKE_CURRENT_BINARY_DIR}/isotp_interop)
+set_tests_properties(vm.socketcan_backend_live vm.candump_interop vm.isotp_kernel_interop PROPERTIES
   LABELS vm SKIP_RETURN_CODE 3 TIMEOUT 900 RESOURCE_LOCK vm)

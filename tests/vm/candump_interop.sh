@@ -11,9 +11,9 @@ frames() { sed -E 's/^\([0-9.]+\) [^ ]+ //' "$1"; }
 
 candump -L vcan0 > "$out/candump.log" &
 cd_pid=$!
-sleep 0.5
+sleep 2  # let the receiver open its socket (TCG, libraries over 9p)
 "$trace" replay --fast --bus socketcan:vcan0 "$ref"
-sleep 0.5
+sleep 2  # let the receiver open its socket (TCG, libraries over 9p)
 kill "$cd_pid"; wait "$cd_pid" 2>/dev/null || true
 frames "$ref" > "$out/expected.txt"
 frames "$out/candump.log" > "$out/got_candump.txt"
@@ -21,7 +21,7 @@ diff -u "$out/expected.txt" "$out/got_candump.txt"
 
 "$trace" record --bus socketcan:vcan0 --count "$(wc -l < "$ref")" --seconds 20 "$out/greenwave.log" &
 rec_pid=$!
-sleep 0.5
+sleep 2  # let the receiver open its socket (TCG, libraries over 9p)
 canplayer -I "$ref" vcan0=gw01
 wait "$rec_pid"
 frames "$out/greenwave.log" > "$out/got_greenwave.txt"
