@@ -80,12 +80,12 @@ void DpPlanner::sweep_class(int k, int b) {
         const double t = t0 + dt_row[j];
         const double c = c0 + cost_row[j];
         const double s = c + lambda * t;
-        if (s < next_score[j] && t <= t_limit && t >= t_min) {
-          next_score[j] = s;
-          next_cost[j] = c;
-          next_time[j] = t;
-          next_back[j] = static_cast<std::uint8_t>(j - i + kMaxSpeedOffset);
-        }
+        // Branch-free select (same values as the branchy form): the compiler if-converts it.
+        const bool take = (s < next_score[j]) & (t <= t_limit) & (t >= t_min);
+        next_score[j] = take ? s : next_score[j];
+        next_cost[j] = take ? c : next_cost[j];
+        next_time[j] = take ? t : next_time[j];
+        next_back[j] = take ? static_cast<std::uint8_t>(j - i + kMaxSpeedOffset) : next_back[j];
       }
     }
   } else {

@@ -31,7 +31,7 @@ inline constexpr std::array<double, kTimeClasses> kClassSpeedFactors = {1.0, 0.5
 // transitions; at light stages a unit also feeds every class (×kTimeClasses). The number the
 // ECU should pass per 10 ms period is kPlannerUnitsPerSlice (measured in planner_bench and
 // documented in firmware/planner/README.md).
-inline constexpr int kPlannerUnitsPerSlice = 200;
+inline constexpr int kPlannerUnitsPerSlice = 100;
 
 inline constexpr int kStates = kMaxVelocityPoints * kTimeClasses;
 

@@ -39,7 +39,7 @@ gw::fw::DpPlanner& planner() {
   return *p;
 }
 
-constexpr int kSliceUnits = 20;
+constexpr int kSliceUnits = gw::fw::kPlannerUnitsPerSlice;
 
 void BM_FirmwareSolve(benchmark::State& state, const char* name) {
   const gw::fw::PlanningProblem& p = paper(name).problem;
@@ -94,18 +94,24 @@ void summary() {
                 "energy %.1f Wh, travel %.1f s, max %.1f km/h, cost %.6g\n",
                 name, p.velocity_step_mps, planner().velocity_points(), best, n, best * 1e6 / n, r.cost.energy_wh,
                 r.travel_time_s(), r.max_speed_mps() * 3.6, r.cost.total);
-    // Slice cost: the worst advance(kSliceUnits) over one solve.
-    planner().start(p);
+    // Slice cost: mean and worst advance(kSliceUnits) over three sliced solves.
     double worst = 0.0;
+    double total = 0.0;
     int slices = 0;
-    for (;;) {
-      const auto t0 = Clock::now();
-      const gw::fw::SolveState s = planner().advance(kSliceUnits);
-      worst = std::max(worst, ms_of(Clock::now() - t0));
-      ++slices;
-      if (s == gw::fw::SolveState::kDone) break;
+    for (int rep = 0; rep < 3; ++rep) {
+      planner().start(p);
+      for (;;) {
+        const auto t0 = Clock::now();
+        const gw::fw::SolveState s = planner().advance(kSliceUnits);
+        const double ms = ms_of(Clock::now() - t0);
+        worst = std::max(worst, ms);
+        total += ms;
+        ++slices;
+        if (s == gw::fw::SolveState::kDone) break;
+      }
     }
-    std::printf("  sliced: %d slices of %d units, worst slice %.3f ms\n", slices, kSliceUnits, worst);
+    std::printf("  sliced: %d slices of %d units per solve, slice cost mean %.3f ms, max %.3f ms\n", slices / 3,
+                kSliceUnits, total / slices, worst);
   }
   {
     const gw::fw::PlanningProblem& p = paper("paper-I").problem;
@@ -123,7 +129,8 @@ void summary() {
                 t_ref, ref.cost == planner().result().cost.total ? "==" : "!=", ref.cost,
                 planner().result().cost.total, t_ref / best);
   }
-  // Optimality gap on a reduced grid (dv = 0.25 m/s) against the exact (v, t) DP, 0.5 s bins.
+  // Optimality gap on a reduced grid (dv = 0.25 m/s) against the (v, t)-grid DP, 0.5 s bins
+  // (itself not a strict lower bound: it merges within its bins, so the gap can be < 0).
   for (const char* name : {"paper-I", "paper-II"}) {
     gw::fw::PlanningProblem p = paper(name).problem;
     p.velocity_step_mps = 0.25;  // at 0.5 m/s, ds = 1 m and |a| ≤ 4 no speed change is possible above ~8 m/s
@@ -131,7 +138,7 @@ void summary() {
     const auto t0 = Clock::now();
     const auto exact = gw::fw::reference::exact_vt_dp(p, 0.5);
     const double t_exact = ms_of(Clock::now() - t0);
-    std::printf("%s, reduced grid dv 0.25 m/s: firmware cost %.8g (%s), exact (v,t) DP (0.5 s bins) %.8g, gap %.4f %% "
+    std::printf("%s, reduced grid dv 0.25 m/s: firmware cost %.8g (%s), exact (v,t) DP (0.5 s bins) %.8g, gap to exact %+.4f %% "
                 "(exact DP took %.0f ms, %.3g transitions)\n",
                 name, r.optimal_cost.total, gw::fw::to_string(r.status), exact.cost, 100.0 * (r.optimal_cost.total - exact.cost) / exact.cost, t_exact,
                 static_cast<double>(exact.transitions));
