@@ -120,7 +120,7 @@ void EcuNode::run_tick(bool run, std::uint32_t tick, std::uint64_t release_ns) {
   // count in real time.
   std::uint64_t release_index = node_ticks_ - 1;
   if (opt_.mode == ScheduleMode::lockstep) release_index = run ? tick : hold_ticks_++;
-  sched_.on_release(release_index, release_ns);
+  sched_.on_release(release_index, release_ns, run);
   const double now_s = static_cast<double>(tick) * (period_ms_ / 1000.0);
   if (in_.beacon_fresh) {
     in_.beacon_rx_s = now_s;

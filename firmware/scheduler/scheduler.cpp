@@ -16,7 +16,7 @@ void Scheduler::init(const hal::Clock& clock, ScheduleMode mode) {
   busy_last_window_ns_ = 0;
 }
 
-void Scheduler::on_release(std::uint64_t tick, std::uint64_t release_ns) {
+void Scheduler::on_release(std::uint64_t tick, std::uint64_t release_ns, bool deadlines) {
   if (released_at(task_spec(TaskId::planning), tick)) {
     busy_last_window_ns_ = busy_window_ns_;
     busy_window_ns_ = 0;
@@ -33,7 +33,7 @@ void Scheduler::on_release(std::uint64_t tick, std::uint64_t release_ns) {
     s.jitter_last_ns = jitter;
     if (jitter > s.jitter_max_ns) s.jitter_max_ns = jitter;
     s.jitter_total_ns += jitter;
-    deadline_ns_[i] = release_ns + t.period_us * kNsPerUs;
+    deadline_ns_[i] = deadlines ? release_ns + t.period_us * kNsPerUs : 0;
   }
 }
 

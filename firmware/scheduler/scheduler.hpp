@@ -50,7 +50,9 @@ class Scheduler {
   // nominally released at release_ns (scheduler time base); records the release jitter
   // (now_ns() − release_ns) of every task released at this tick and sets their deadlines to
   // the next release. Also rolls the task-load window every planning period.
-  void on_release(std::uint64_t tick, std::uint64_t release_ns);
+  // deadlines = false (the planning phase before release: the vehicle is held, there is no
+  // control deadline to protect) records jitter but arms no deadline; overruns still count.
+  void on_release(std::uint64_t tick, std::uint64_t release_ns, bool deadlines = true);
 
   Span begin(TaskId id) const;
   // Closes the span: exec time, overrun against the budget, and in real time a deadline miss

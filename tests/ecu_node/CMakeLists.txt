@@ -11,3 +11,7 @@ add_test(NAME ecu_node.greenwave_ecu_args
 gw_test(gw_ecu_process_test SOURCES ecu_process_test.cpp DEPS gw_can_codec gw_hal_ubus gw_hal_inproc)
 target_compile_definitions(gw_ecu_process_test PRIVATE GREENWAVE_ECU_EXE="$<TARGET_FILE:greenwave-ecu>")
 add_dependencies(gw_ecu_process_test greenwave-ecu)
+
+# Per-task execution times on a real scenario (figures printed, not a test).
+gw_executable(gw_ecu_node_profile SOURCES ecu_node_profile.cpp
+  DEPS gw_ecu_node gw_runner gw_scenario gw_hal_inproc gw_hal_posix)

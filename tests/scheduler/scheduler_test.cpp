@@ -102,6 +102,25 @@ TEST(Scheduler, RealtimeJitterAndDeadlineMisses) {
   EXPECT_EQ(s.stats(TaskId::planning).jitter_last_ns, 30'000U);
 }
 
+TEST(Scheduler, HoldTicksArmNoDeadlinesButCountOverruns) {
+  FakeClock clk;
+  Scheduler s;
+  s.init(clk, ScheduleMode::realtime);
+  s.on_release(0, 0, /*deadlines=*/false);  // planning phase: the vehicle is held
+  auto sp = s.begin(TaskId::dp_slice);
+  clk.spend(15'000'000);  // 15 ms: past the next release, 25× the 600 µs slice budget
+  (void)s.end(sp);
+  EXPECT_EQ(s.stats(TaskId::dp_slice).deadline_misses, 0U);
+  EXPECT_EQ(s.stats(TaskId::dp_slice).overruns, 1U);
+  EXPECT_EQ(s.stats(TaskId::dp_slice).jitter_count, 1U);
+  s.on_release(2, 20'000'000);  // released: now 15 ms, 5 ms early is no jitter (clamped to 0)
+  sp = s.begin(TaskId::control);
+  clk.spend(16'000'000);        // ends at 31 ms > deadline 30 ms
+  (void)s.end(sp);
+  EXPECT_EQ(s.stats(TaskId::control).deadline_misses, 1U);
+  EXPECT_EQ(s.stats(TaskId::control).jitter_last_ns, 0U);
+}
+
 TEST(Scheduler, SlicePolicyLockstepFixedRealtimeByRemainingTime) {
   FakeClock clk;
   Scheduler lock;
