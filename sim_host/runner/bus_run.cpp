@@ -59,9 +59,10 @@ class StopSignals {
 
 std::string channel_name(int k) { return fmt::format("gw{:02}", k); }
 
-// Ports ever opened on a ubus channel (the ring header's node-uid counter); -1 if unreadable.
-// A fresh ring the host created reads 1; 2 once the ECU has joined — from then on it receives
-// everything the host publishes, so nothing needs to be re-sent (traces stay deterministic).
+// Ports ever opened on a ubus channel, from the ring header's node-uid counter (which starts
+// at 1, ring_layout.cpp); -1 if unreadable. A fresh ring the host created reads 1, 2 once the
+// ECU has joined — from then on it receives everything the host publishes, so nothing needs
+// to be re-sent (traces stay deterministic).
 long ubus_nodes_joined(const std::string& channel) {
   const std::string path = hal::ubus_path(channel);
   const int fd = ::open(path.c_str(), O_RDONLY);
@@ -70,7 +71,7 @@ long ubus_nodes_joined(const std::string& channel) {
   ::close(fd);
   if (p == MAP_FAILED) return -1;
   const auto* h = static_cast<const hal::ring::RingHeader*>(p);
-  const long n = static_cast<long>(h->next_node_uid.load(std::memory_order_acquire));
+  const long n = static_cast<long>(h->next_node_uid.load(std::memory_order_acquire)) - 1;
   ::munmap(p, sizeof(hal::ring::RingHeader));
   return n;
 }

@@ -1,0 +1,216 @@
+// `greenwave run --bus …` end to end (issue 6): the ubus run with one ECU process per vehicle
+// against the in-process run, trace determinism, and the fault paths. Every run uses its own
+// GREENWAVE_UBUS_DIR, so parallel tests never share a channel.
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunOut {
+  int code = -1;
+  std::string out, err;
+  fs::path dir;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / fmt::format("gw_bus_run_{}_{}", name, ::getpid());
+  fs::remove_all(d);
+  fs::create_directories(d / "ubus");
+  return d;
+}
+
+// Starts greenwave with args; returns its pid. stdout/stderr go to dir/stdout, dir/stderr.
+pid_t start(const fs::path& dir, const std::vector<std::string>& extra) {
+  std::vector<std::string> a{GW_GREENWAVE, "run", "--scenario", GW_SHORT_SCENARIO, "--out", (dir / "out").string(),
+                             "--no-plots", "--ecu-binary", GW_ECU_BINARY};
+  a.insert(a.end(), extra.begin(), extra.end());
+  std::vector<char*> argv;
+  for (auto& s : a) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, (dir / "stdout").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, (dir / "stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  ::setenv("GREENWAVE_UBUS_DIR", (dir / "ubus").c_str(), 1);
+  pid_t pid = -1;
+  EXPECT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  return pid;
+}
+
+RunOut finish(pid_t pid, const fs::path& dir) {
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st), slurp(dir / "stdout"), slurp(dir / "stderr"), dir / "out"};
+}
+
+RunOut run(const std::string& name, const std::vector<std::string>& extra) {
+  const auto dir = fresh_dir(name);
+  return finish(start(dir, extra), dir);
+}
+
+// The per-vehicle table and platoon line of the printed summary, without the transport name.
+std::string table_of(const std::string& out) {
+  const auto b = out.find("scenario ");
+  const auto e = out.find("\n", out.find("platoon:"));
+  std::string t = out.substr(b, e - b);
+  return std::regex_replace(t, std::regex("\\(transport: [a-z]+\\)"), "");
+}
+
+// A candump log without its timestamp field "(sec.usec) ".
+std::string strip_timestamps(const std::string& log) {
+  return std::regex_replace(log, std::regex("^\\([0-9]+\\.[0-9]+\\) ", std::regex::multiline), "");
+}
+
+nlohmann::json summary(const fs::path& out) { return nlohmann::json::parse(slurp(out / "summary.json")); }
+nlohmann::json report(const fs::path& out) { return nlohmann::json::parse(slurp(out / "bus_report.json")); }
+
+constexpr int kVehicles = 5;  // tests/bus_run/short.toml
+
+TEST(BusRun, LockstepUbusProcessesGiveExactlyTheInprocResultsAndTraces) {
+  const RunOut in = run("eq_inproc", {"--bus", "inproc"});
+  const RunOut ub = run("eq_ubus", {"--bus", "ubus"});
+  ASSERT_EQ(in.code, 0) << in.err;
+  ASSERT_EQ(ub.code, 0) << ub.err;
+  // The printed table, to the last digit.
+  EXPECT_EQ(table_of(in.out), table_of(ub.out));
+  // summary.json: every per-vehicle number identical; only "transport" differs.
+  auto a = summary(in.dir), b = summary(ub.dir);
+  EXPECT_EQ(a["transport"], "inproc");
+  EXPECT_EQ(b["transport"], "ubus");
+  ASSERT_EQ(a["vehicles"].size(), static_cast<std::size_t>(kVehicles));
+  EXPECT_EQ(a["vehicles"], b["vehicles"]);
+  EXPECT_EQ(a["simulated_s"], b["simulated_s"]);
+  // The leader structure the scenario is built for: 1 initial, 4 (heavy) by condition 2.
+  EXPECT_EQ(a["vehicles"][0]["role"], "leader");
+  EXPECT_EQ(a["vehicles"][3]["role"], "leader");
+  EXPECT_EQ(a["vehicles"][3]["reason"], "condition2");
+  EXPECT_EQ(a["vehicles"][1]["role"], "follower");
+  // Same frames on every channel, apart from the timestamps: the bus adds nothing.
+  for (int k = 1; k <= kVehicles; ++k) {
+    const auto name = fmt::format("can/gw{:02}.log", k);
+    const std::string la = strip_timestamps(slurp(in.dir / name)), lb = strip_timestamps(slurp(ub.dir / name));
+    EXPECT_GT(la.size(), 1000U) << name;
+    EXPECT_EQ(la, lb) << name;
+  }
+}
+
+TEST(BusRun, SameUbusRunTwiceGivesByteIdenticalTracesApartFromTimestamps) {
+  const RunOut r1 = run("twice1", {"--bus", "ubus", "--v2v-loss", "0.2", "--v2v-jitter-ms", "30", "--seed", "7"});
+  const RunOut r2 = run("twice2", {"--bus", "ubus", "--v2v-loss", "0.2", "--v2v-jitter-ms", "30", "--seed", "7"});
+  ASSERT_EQ(r1.code, 0) << r1.err;
+  ASSERT_EQ(r2.code, 0) << r2.err;
+  for (int k = 1; k <= kVehicles; ++k) {
+    const auto name = fmt::format("can/gw{:02}.log", k);
+    const std::string a = slurp(r1.dir / name), b = slurp(r2.dir / name);
+    EXPECT_NE(a, b) << "wall-clock timestamps should differ";
+    EXPECT_EQ(strip_timestamps(a), strip_timestamps(b)) << name;
+  }
+  // Loss is seeded: both runs lost the same beacons, and some were lost (20 %).
+  EXPECT_EQ(report(r1.dir)["v2v"]["lost"], report(r2.dir)["v2v"]["lost"]);
+  EXPECT_GT(report(r1.dir)["v2v"]["lost"].get<int>(), 0);
+}
+
+TEST(BusRun, KilledEcuIsNamedAndTheDataSoFarIsOnDisk) {
+  const auto dir = fresh_dir("kill");
+  const pid_t host = start(dir, {"--bus", "ubus", "--progress", "1"});
+  // Wait until the run phase shows on the progress line ("t = …"), then kill ECU node 3.
+  bool running = false;
+  for (int i = 0; i < 6000 && !running; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    running = slurp(dir / "stdout").find("t = ") != std::string::npos;
+  }
+  ASSERT_TRUE(running) << slurp(dir / "stderr");
+  pid_t victim = -1;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string cmd = slurp(e.path() / "cmdline");
+    std::string args = cmd;
+    std::replace(args.begin(), args.end(), '\0', ' ');
+    if (args.find(dir.string()) == std::string::npos && args.find("--node 3 ") != std::string::npos &&
+        args.find(GW_ECU_BINARY) != std::string::npos) {
+      const std::string stat = slurp(e.path() / "stat");
+      const auto rp = stat.rfind(')');
+      int ppid = 0;
+      std::sscanf(stat.c_str() + rp + 2, "%*c %d", &ppid);
+      if (ppid == host) victim = std::stoi(e.path().filename().string());
+    }
+  }
+  ASSERT_GT(victim, 0);
+  ASSERT_EQ(::kill(victim, SIGKILL), 0);
+  const RunOut r = finish(host, dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("ECU node(s) 3 stopped"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("killed by signal 9"), std::string::npos) << r.err;
+  // Results so far: summary.json with a partial run, the report naming node 3, every trace.
+  const auto j = summary(r.dir);
+  EXPECT_GT(j["simulated_s"].get<double>(), 0.0);
+  EXPECT_EQ(j["vehicles"].size(), static_cast<std::size_t>(kVehicles));
+  const auto rep = report(r.dir);
+  EXPECT_EQ(rep["ok"], false);
+  ASSERT_EQ(rep["failed_nodes"].size(), 1U);
+  EXPECT_EQ(rep["failed_nodes"][0]["node"], 3);
+  for (int k = 1; k <= kVehicles; ++k)
+    EXPECT_GT(fs::file_size(r.dir / fmt::format("can/gw{:02}.log", k)), 1000U) << k;
+}
+
+TEST(BusRun, V2vOutageDegradesTheFollowerToAccAndItRecoversWithoutCollision) {
+  // Every beacon sent in [20 s, 25 s) is lost. beacon_timeout_s = 1 s: node 2 must be in ACC
+  // from about 21 s until the first beacon after 25 s, and back in CACC afterwards.
+  const RunOut r = run("outage", {"--bus", "inproc", "--v2v-outage", "20:25"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rep = report(r.dir);
+  EXPECT_GT(rep["v2v"]["lost"].get<int>(), 4 * 50 - 10);  // 4 links x 50 beacons (10 Hz x 5 s)
+  const auto& modes = rep["ecus"][1]["modes"];
+  double acc_at = -1.0, cacc_after = -1.0;
+  for (const auto& m : modes) {
+    const double t = m["t_s"].get<double>();
+    if (m["mode"] == "Acc" && t >= 20.0 && t < 26.0 && acc_at < 0) acc_at = t;
+    if (m["mode"] == "Cacc" && acc_at > 0 && t > acc_at && cacc_after < 0) cacc_after = t;
+  }
+  EXPECT_GE(acc_at, 20.0) << modes.dump();
+  EXPECT_GE(cacc_after, 25.0) << modes.dump();
+  EXPECT_LT(cacc_after, 27.0) << modes.dump();
+  const auto sum = summary(r.dir);
+  for (const auto& v : sum["vehicles"]) EXPECT_EQ(v["collisions"], 0);
+}
+
+TEST(BusRun, SocketcanWithoutAfCanFailsWithAClearMessage) {
+  const RunOut r = run("socketcan", {"--bus", "socketcan:vcan"});
+  if (r.code == 0) GTEST_SKIP() << "this kernel has AF_CAN";
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("SocketCAN is not available on this kernel"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("AF_CAN"), std::string::npos) << r.err;
+}
+
+}  // namespace
