@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -44,6 +45,72 @@ bool wait_for(hal::CanPort& port, std::uint32_t id, std::vector<hal::CanFrame>& 
     if (f.id == id) return true;
   }
   return false;
+}
+
+pid_t spawn_ecu(std::vector<std::string> args, const std::string& out) {
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : -1;
+}
+
+hal::CanFrame sync_frame(std::uint32_t tick, dbc::SimSyncCommand cmd) {
+  dbc::SimSync m;
+  m.tick = tick;
+  m.period_ms = 10;
+  m.command = cmd;
+  hal::CanFrame f;
+  f.id = dbc::SimSync::kId;
+  f.len = 8;
+  (void)dbc::pack(m, f.data);
+  return f;
+}
+
+// Real time: the ECU releases itself every 10 ms (no SimSync needed); Hold until a plan
+// arrives; Stop ends it. Only behaviour is asserted, never timing.
+TEST(EcuProcess, RealtimeReleasesWithoutSyncAndStops) {
+  const std::string ch = "gwtest-ecu-rt-" + std::to_string(::getpid());
+  std::string err;
+  auto host = hal::open_ubus_port(ch, err);
+  ASSERT_NE(host, nullptr) << err;
+  const std::string out = ::testing::TempDir() + "/ecu_process_rt_" + std::to_string(::getpid()) + ".out";
+  const pid_t pid = spawn_ecu({GREENWAVE_ECU_EXE, "--scenario", source_dir() + "/tests/ecu_node/short_route.toml",
+                               "--node", "2", "--bus", "ubus:" + ch, "--clock", "realtime", "--host-timeout", "5"},
+                              out);
+  ASSERT_GT(pid, 0);
+  std::vector<hal::CanFrame> seen;
+  int done = 0;
+  // Wait for 5 answers; the ECU's own releases produce them (the host sends nothing yet).
+  for (int i = 0; i < 500 && done < 5; ++i) {
+    if (wait_for(*host, dbc::EcuTickDone::kId, seen, 20)) ++done;
+  }
+  EXPECT_EQ(done, 5);
+  for (const auto& st : test::unpack_all<dbc::EcuStatus>(seen)) {
+    EXPECT_EQ(st.mode, dbc::EcuStatusMode::kStandby);  // node 2 waits for its predecessor's plan
+    EXPECT_EQ(st.node_id, 2U);
+  }
+  // Stop until it has exited (the first Stop may race its joining the bus).
+  int status = 0;
+  pid_t w = 0;
+  for (int i = 0; i < 500 && w == 0; ++i) {
+    ASSERT_EQ(host->send(sync_frame(0, dbc::SimSyncCommand::kStop)), hal::Status::kOk);
+    std::vector<hal::CanFrame> ignore;
+    (void)wait_for(*host, 0xFFFF, ignore, 10);
+    w = ::waitpid(pid, &status, WNOHANG);
+  }
+  ASSERT_EQ(w, pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const std::string text = read_file(out);
+  EXPECT_NE(text.find("realtime clock"), std::string::npos) << text;
+  EXPECT_NE(text.find("run 0)"), std::string::npos) << text;
+  (void)hal::ubus_remove(ch);
 }
 
 TEST(EcuProcess, LockstepOverUbusHoldRunStop) {
@@ -134,6 +201,37 @@ TEST(EcuProcess, LockstepOverUbusHoldRunStop) {
   for (std::size_t p = log.find(" 011#"); p != std::string::npos; p = log.find(" 011#", p + 1)) ++done_lines;
   EXPECT_GE(done_lines, 50U + h - 1);
   EXPECT_NE(log.find(" 200#"), std::string::npos);
+  (void)hal::ubus_remove(ch);
+}
+
+// SIGTERM: the ECU finishes its tick, flushes the trace, prints its stats and exits 128 + 15.
+TEST(EcuProcess, SigtermFlushesTraceAndExits143) {
+  const std::string ch = "gwtest-ecu-term-" + std::to_string(::getpid());
+  std::string err;
+  auto host = hal::open_ubus_port(ch, err);
+  ASSERT_NE(host, nullptr) << err;
+  const std::string base = ::testing::TempDir() + "/ecu_process_term_" + std::to_string(::getpid());
+  const pid_t pid = spawn_ecu({GREENWAVE_ECU_EXE, "--scenario", source_dir() + "/tests/ecu_node/short_route.toml",
+                               "--node", "2", "--bus", "ubus:" + ch, "--trace", base + ".log"},
+                              base + ".out");
+  ASSERT_GT(pid, 0);
+  std::vector<hal::CanFrame> seen;
+  int answered = 0;
+  for (std::uint32_t h = 0; h < 400 && answered < 3; ++h) {
+    ASSERT_EQ(host->send(sync_frame(h, dbc::SimSyncCommand::kHold)), hal::Status::kOk);
+    if (wait_for(*host, dbc::EcuTickDone::kId, seen, 50)) ++answered;
+  }
+  ASSERT_EQ(answered, 3);
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 143);
+  const std::string log = read_file(base + ".log");
+  std::size_t done_lines = 0;
+  for (std::size_t p = log.find(" 011#"); p != std::string::npos; p = log.find(" 011#", p + 1)) ++done_lines;
+  EXPECT_GE(done_lines, 3U);  // every answered tick is in the flushed trace
+  EXPECT_NE(read_file(base + ".out").find("greenwave-ecu node 2: ticks"), std::string::npos);
   (void)hal::ubus_remove(ch);
 }
 
