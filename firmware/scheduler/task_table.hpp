@@ -16,6 +16,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "firmware/planner/planner_config.hpp"
+
 namespace gw::fw {
 
 enum class TaskId : std::uint8_t { control = 0, planning = 1, dp_slice = 2 };
@@ -37,9 +39,10 @@ inline constexpr std::uint32_t kBasePeriodUs = 10'000;  // SPEC §2: control per
 inline constexpr std::array<TaskSpec, kTaskCount> kTaskTable = {{
     {TaskId::control, "control", kBasePeriodUs, 2'000, 3, 8 * 1024, 0, 0},
     {TaskId::planning, "planning", 10 * kBasePeriodUs, 3'000, 2, 16 * 1024, 0, 0},
-    // 16 units × 8 slices = 128 DP units per 10 ms: a paper-route solve (~2700 units) takes
-    // ~22 periods. The per-slice budget leaves control + planning + slices < 10 ms.
-    {TaskId::dp_slice, "dp_slice", kBasePeriodUs, 600, 1, 16 * 1024, 16, 8},
+    // 5 slices × 20 units = kPlannerUnitsPerSlice (100) DP units per 10 ms, the figure of
+    // firmware/planner/README.md (a unit ≈ 4.5 µs mean in Release, the largest < 0.1 ms, so a
+    // slice ≈ 90 µs mean). A paper-route solve (≈ 20 k units) takes ≈ 200 periods.
+    {TaskId::dp_slice, "dp_slice", kBasePeriodUs, 600, 1, 16 * 1024, kPlannerUnitsPerSlice / 5, 5},
 }};
 
 constexpr const TaskSpec& task_spec(TaskId id) { return kTaskTable[static_cast<std::size_t>(id)]; }
@@ -63,5 +66,7 @@ constexpr bool task_table_ok() {
   return worst_us < kBasePeriodUs;
 }
 static_assert(task_table_ok(), "task table inconsistent or over-committed");
+static_assert(kTaskTable[2].work_units * kTaskTable[2].max_slices == kPlannerUnitsPerSlice,
+              "DP work per period must be the planner's measured kPlannerUnitsPerSlice");
 
 }  // namespace gw::fw

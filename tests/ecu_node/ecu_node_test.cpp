@@ -81,7 +81,7 @@ TEST(EcuNode, LeaderHoldThenRunMatchesEcuAppAndCountsBadFrames) {
   const std::uint32_t holds = hold_until_ready(*node, ch, cal.s0_m, 2000);
   ASSERT_TRUE(node->ready());
   EXPECT_EQ(node->app().drive_mode(), DriveMode::leader);
-  EXPECT_GT(holds, 1U);  // a 300-stage DP at 128 units per tick needs several ticks
+  EXPECT_GT(holds, 1U);  // a 300-stage DP at 100 units per tick needs several ticks
   EXPECT_EQ(node->counters().hold_ticks, holds);
   EXPECT_EQ(node->counters().plan_tx_started, 1U);  // FF sent in the tick it became ready
   EXPECT_GT(node->task_stats(TaskId::dp_slice).count, 0U);

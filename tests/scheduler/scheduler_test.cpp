@@ -33,8 +33,9 @@ TEST(TaskTable, PeriodsBudgetsAndOrder) {
   EXPECT_EQ(task_spec(TaskId::planning).period_us, 100'000U);
   EXPECT_EQ(period_ticks(task_spec(TaskId::planning)), 10U);
   EXPECT_STREQ(to_string(TaskId::dp_slice), "dp_slice");
-  // control 2000 + planning 3000 + 8 slices × 600 = 9800 µs < 10 000 µs
+  // control 2000 + planning 3000 + 5 slices × 600 = 8000 µs < 10 000 µs
   EXPECT_TRUE(task_table_ok());
+  EXPECT_EQ(task_spec(TaskId::dp_slice).work_units * task_spec(TaskId::dp_slice).max_slices, 100);
   EXPECT_GT(task_spec(TaskId::control).priority, task_spec(TaskId::planning).priority);
   EXPECT_GT(task_spec(TaskId::planning).priority, task_spec(TaskId::dp_slice).priority);
 }
@@ -126,8 +127,8 @@ TEST(Scheduler, SlicePolicyLockstepFixedRealtimeByRemainingTime) {
   Scheduler lock;
   lock.init(clk, ScheduleMode::lockstep);
   lock.on_release(0, 0);
-  EXPECT_TRUE(lock.may_run_slice(7));
-  EXPECT_FALSE(lock.may_run_slice(8));  // max_slices = 8 whatever the time
+  EXPECT_TRUE(lock.may_run_slice(4));
+  EXPECT_FALSE(lock.may_run_slice(5));  // max_slices = 5 whatever the time
   clk.spend(9'900'000);
   EXPECT_TRUE(lock.may_run_slice(0));   // lockstep ignores time: deterministic slice count
 
