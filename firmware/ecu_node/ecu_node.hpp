@@ -92,6 +92,7 @@ class EcuNode {
   // Real time, between releases: sends the plan-transfer consecutive frames that STmin now
   // allows (the 10 ms tick alone would pace a 15 kB table at one CF per tick).
   void poll_transport() { plan_tx_.sender().poll(local_time_us()); }
+  bool transport_busy() const { return plan_tx_busy_; }
 
   // SimSync Command = Stop was received (the main loop exits).
   bool stop_requested() const { return stop_; }

@@ -6,7 +6,9 @@ namespace gw::sim {
 
 namespace {
 constexpr std::uint64_t kPeriodNs = std::uint64_t{gw::fw::kBasePeriodUs} * 1000U;
-constexpr std::uint64_t kTransportPollNs = 2'000'000;  // STmin of the plan transfer in real time
+// While a plan transfer runs: poll every 1 ms so that CFs leave at the 2 ms STmin the
+// receiver announced (a 2 ms poll would often miss by a hair and wait for the next one).
+constexpr std::uint64_t kTransportPollNs = 1'000'000;
 constexpr std::uint64_t kWaitSliceUs = 50'000;         // stop flag / host timeout checked this often
 }  // namespace
 
@@ -63,8 +65,9 @@ LoopResult run_realtime(gw::fw::EcuNode& node, hal::Clock& clock, double host_ti
       release += kPeriodNs;
       ++r.skipped_releases;
     }
-    // Between releases: plan-transfer frames at STmin.
-    for (std::uint64_t t = now + kTransportPollNs; t + kTransportPollNs / 2 < release; t += kTransportPollNs) {
+    // Between releases: plan-transfer frames at STmin (only while a transfer runs).
+    for (std::uint64_t t = now + kTransportPollNs; node.transport_busy() && t + kTransportPollNs / 2 < release;
+         t += kTransportPollNs) {
       if (!clock.sleep_until_ns(t)) break;
       node.poll_transport();
     }
