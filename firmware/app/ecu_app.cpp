@@ -2,6 +2,8 @@
 
 #include <array>
 
+#include "firmware/strategy/min_arrival.hpp"
+
 namespace gw::fw {
 
 void EcuApp::init(const EcuCalibration& cal) {
@@ -44,6 +46,10 @@ void EcuApp::start_dp(double s0_m, double v0_mps, double t0_s) {
   p.a_min_mps2 = cal_.vehicle.accel_min_mps2;
   p.a_max_mps2 = cal_.vehicle.accel_max_mps2;
   p.velocity_step_mps = cal_.velocity_step_mps;
+  if (t_min_count_ > 0) {
+    p.t_min_s = t_min_.data();
+    p.t_min_count = t_min_count_;
+  }
   key_ = make_plan_key(p, cal_.departure_bucket_s);
   if (const TrajectoryTable* hit = cache_.find(key_)) {
     // Same vehicle, route, SPaT, weights and departure bucket: the stored solution is the answer.
@@ -117,13 +123,38 @@ PlanPhase EcuApp::plan_step(const MotionProfile* predecessor, int work_units) {
       publish_profile();
       return phase_;
     }
+    // The new leader's plan must keep it behind the vehicle ahead (paper eq. 6, t ≥ t_min,k).
+    // The bound is placed at the stop lines, where it decides which green the plan can reach;
+    // between them the control task's spacing limit keeps the gap. (Bounding every point
+    // would also be exact in principle, but the time-class DP keeps one path per speed and
+    // class, mostly the fastest, so a bound at every metre prunes what a slower, feasible
+    // path needed.)
+    fill_min_arrival_times(*predecessor, cal_.predecessor_length_m, cal_.cacc.standstill_m, cal_.cacc.headway_s,
+                           cal_.s0_m, cal_.ds_m, kMaxSteps + 1, t_min_.data());
+    t_min_count_ = 0;
+    for (int k = 0; k <= kMaxSteps; ++k) {
+      const double pos = cal_.s0_m + cal_.ds_m * k;
+      bool at_light = false;
+      for (int i = 0; i < cal_.light_count; ++i)
+        at_light = at_light || (pos >= cal_.lights[static_cast<unsigned>(i)].position_m - 0.5 * cal_.ds_m &&
+                                pos < cal_.lights[static_cast<unsigned>(i)].position_m + 0.5 * cal_.ds_m);
+      if (at_light) t_min_count_ = k + 1;
+      else t_min_[static_cast<unsigned>(k)] = -1e300;
+    }
     start_dp(cal_.s0_m, 0.0, 0.0);
     return phase_;
   }
   if (phase_ == PlanPhase::planning) {
     if (planner_.advance(work_units) == SolveState::kDone) {
       const PlanResult& r = planner_.result();
-      if (r.status == PlanStatus::kInvalidProblem || r.point_count < 2) {
+      if (cal_.node_index > 1 && r.status != PlanStatus::kOptimal) {
+        // A would-be new leader whose own DP reaches no feasible all-green plan behind its
+        // predecessor cannot do better than following: it stays a follower, on the profile it
+        // predicted (still in own_), and reports why.
+        leader_plan_rejected_ = r.status;
+        decision_.leader = false;
+        publish_profile();
+      } else if (r.status == PlanStatus::kInvalidProblem || r.point_count < 2) {
         phase_ = PlanPhase::failed;
       } else {
         profile_from_plan(r, own_);
@@ -184,7 +215,14 @@ ControlOutputs EcuApp::control_step(const ControlInputs& in) {
   const TrackerOutput t = tracker_.step(ref, in.speed_mps, in.now_s);
   out.command_mps2 = t.command_mps2;
   out.target_speed_mps = ref.speed_mps;
-  if (in.radar_valid && c.command_mps2 < out.command_mps2) {
+  // Spacing limit: a leader keeps its plan unless, one headway ahead, it would come within
+  // kLeaderSpacingMarginM of the spacing the policy requires (e + ė·h < margin, eq. 7, with
+  // ė = ḋ − h·a as the CACC computes it); then the CACC's (lower) command takes over. The
+  // margin makes a queued new leader wait for the vehicle ahead to move off instead of
+  // creeping into the standstill distance r.
+  const double e_ahead =
+      c.spacing_error_m + (in.gap_rate_mps - c.headway_s * in.accel_mps2) * c.headway_s;
+  if (in.radar_valid && e_ahead < kLeaderSpacingMarginM && c.command_mps2 < out.command_mps2) {
     out.command_mps2 = c.command_mps2;
     out.safety_override = true;
   }

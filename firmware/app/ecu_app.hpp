@@ -8,6 +8,7 @@
 // per simulated ECU, the ECU image one static instance.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -22,6 +23,10 @@
 #include "firmware/traj_cache/trajectory_cache.hpp"
 
 namespace gw::fw {
+
+// How close (in spacing error, m) a leader may come to its required spacing before the CACC
+// limits its command (see control_step).
+inline constexpr double kLeaderSpacingMarginM = 0.5;
 
 enum class PlanPhase : std::uint8_t { waiting_for_predecessor, planning, ready, failed };
 enum class DriveMode : std::uint8_t { follower = 0, leader = 1 };
@@ -67,6 +72,8 @@ class EcuApp {
   PlanPhase plan_phase() const { return phase_; }
   DriveMode drive_mode() const { return decision_.leader ? DriveMode::leader : DriveMode::follower; }
   const RoleDecision& decision() const { return decision_; }
+  // kNone, or the status of a new leader's DP that was not optimal, so it kept following.
+  PlanStatus rejected_leader_plan() const { return leader_plan_rejected_; }
   const Prediction& prediction() const { return prediction_; }
   const MotionProfile& own_profile() const { return own_; }
   const PlanResult& plan() const { return planner_.result(); }
@@ -92,10 +99,14 @@ class EcuApp {
   PlanKey key_{};
   const TrajectoryTable* active_ = nullptr;
   TrajectoryTable predicted_table_{};  // a follower's own predicted profile, for its successor
+  // A new leader's earliest arrival per point (behind its predecessor); see min_arrival.hpp.
+  std::array<double, kMaxSteps + 1> t_min_{};
+  int t_min_count_ = 0;
   MotionProfile own_{};
   Prediction prediction_{};
   RoleDecision decision_{};
   PlanPhase phase_ = PlanPhase::waiting_for_predecessor;
+  PlanStatus leader_plan_rejected_ = PlanStatus::kNone;
   std::uint32_t plan_id_ = 0;
 };
 

@@ -67,6 +67,9 @@ PlanKey make_plan_key(const PlanningProblem& p, double departure_bucket_s) {
   h.i64(quantise(p.s0_m, 1e3));
   h.i64(quantise(p.v0_mps, 1e3));
   h.i64(static_cast<std::int64_t>(std::floor(p.t0_s / departure_bucket_s)));
+  // The per-point time bound is an input too (a new leader's plan depends on its predecessor).
+  h.i64(p.t_min_count);
+  for (int k = 0; p.t_min_s != nullptr && k < p.t_min_count; ++k) h.f64(p.t_min_s[k]);
   const std::uint64_t spat = key.spat;
   h.bytes(&spat, sizeof spat);
   key.inputs = h.value();

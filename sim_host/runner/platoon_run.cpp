@@ -34,11 +34,20 @@ struct Beacon {
 
 }  // namespace
 
+namespace {
+// "; own DP plan: light 1 at 61.20 s, light 2 at 199.80 s, status optimal"
+std::string plan_summary(const gw::fw::EcuApp& ecu) {
+  const auto& p = ecu.plan();
+  std::string out = "; own DP plan:";
+  for (int i = 0; i < p.light_count; ++i)
+    out += fmt::format(" light {} at {:.2f} s,", i + 1, p.lights[static_cast<std::size_t>(i)].arrival_s);
+  return out + fmt::format(" status {}", gw::fw::to_string(p.status));
+}
+}  // namespace
+
 std::string describe_decision(const Scenario& s, int index0, const gw::fw::EcuApp& ecu) {
   const auto& d = ecu.decision();
-  if (index0 == 0) {
-    return fmt::format("vehicle 1: leader (initial), DP plan status {}", gw::fw::to_string(ecu.plan().status));
-  }
+  if (index0 == 0) return "vehicle 1: leader (initial)" + plan_summary(ecu);
   std::string lights;
   for (int i = 0; i < d.light_count; ++i) {
     const auto& l = s.lights[static_cast<std::size_t>(i)];
@@ -49,11 +58,19 @@ std::string describe_decision(const Scenario& s, int index0, const gw::fw::EcuAp
                                                ? "in green"
                                                : fmt::format("in RED (next green at {:.0f} s)", green_start));
   }
-  const char* verdict = !d.leader ? "follower" : (d.reason == gw::fw::RoleReason::condition1 ? "NEW LEADER (condition 1)"
+  const char* verdict = !d.leader && d.reason == gw::fw::RoleReason::none ? "follower" : (d.reason == gw::fw::RoleReason::condition1 ? "NEW LEADER (condition 1)"
                                                                                               : "NEW LEADER (condition 2)");
-  return fmt::format("vehicle {}: {} — predicted following: {}; Avg(eta_tr) {:.4f} {} threshold {:.4f}{}", index0 + 1,
+  const bool kept_following = ecu.rejected_leader_plan() != gw::fw::PlanStatus::kNone;
+  if (kept_following) verdict = "follower";
+  return fmt::format("vehicle {}: {} — predicted following: {}; Avg(eta_tr) {:.4f} {} threshold {:.4f}{}{}", index0 + 1,
                      verdict, lights, d.avg_motor_eff, d.condition2_ok ? ">=" : "<", d.threshold,
-                     d.prediction_finished ? "" : "; prediction does not reach the route end");
+                     d.prediction_finished ? "" : "; prediction does not reach the route end",
+                     kept_following ? fmt::format("; condition {} failed but its own DP found no better plan ({}), so it "
+                                                  "keeps following",
+                                                  d.reason == gw::fw::RoleReason::condition1 ? 1 : 2,
+                                                  gw::fw::to_string(ecu.rejected_leader_plan()))
+                                    : std::string()) +
+         (d.leader ? plan_summary(ecu) : std::string());
 }
 
 PlatoonPlan plan_platoon(const Scenario& s) {
@@ -72,8 +89,8 @@ PlatoonPlan plan_platoon(const Scenario& s) {
     while (ecu.plan_step(pred, kPlanWorkUnitsPerCall) == gw::fw::PlanPhase::planning) {
     }
     if (ecu.plan_phase() != gw::fw::PlanPhase::ready)
-      throw std::runtime_error(fmt::format("vehicle {}: the ECU could not produce a profile (DP status {})", i + 1,
-                                           gw::fw::to_string(ecu.plan().status)));
+      throw std::runtime_error(fmt::format("vehicle {}: the ECU could not produce a profile (DP status {}); {}", i + 1,
+                                           gw::fw::to_string(ecu.plan().status), describe_decision(s, i, ecu)));
     plan.decisions.push_back(describe_decision(s, i, ecu));
   }
   return plan;

@@ -13,8 +13,9 @@
 
 namespace gw::sim {
 
-// DP work units handed to an ECU per planning call (one DP stage is a unit; see dp_planner.hpp).
-inline constexpr int kPlanWorkUnitsPerCall = 64;
+// DP work units handed to an ECU per planning call: the slice the ECU runs per 10 ms period
+// (firmware/planner/planner_config.hpp).
+inline constexpr int kPlanWorkUnitsPerCall = gw::fw::kPlannerUnitsPerSlice;
 
 struct PlatoonPlan {
   std::vector<std::unique_ptr<gw::fw::EcuApp>> ecus;

@@ -88,9 +88,10 @@ TEST(EnergyModel, CruiseOneKilometreBothClasses) {
     EXPECT_NEAR(acc.recovered_wh, 0.0, 1e-12);
   }
   // With the loss coefficients of the paper scenarios the light car's η here is the loss model's
-  // 15.680·139.007 / (15.680·139.007 + 0.05·15.680² + 2·139.007 + 2e-6·139.007³ + 150)
-  // = 2179.65 / (2179.65 + 12.29 + 278.01 + 5.37 + 150) = 0.8302; the 5 N·m map interpolates it to < 0.5 %.
+  // 15.680·139.007 / (15.680·139.007 + 0.05·15.680² + 1·139.007 + 2e-6·139.007³ + 60)
+  // = 2179.65 / (2179.65 + 12.29 + 139.01 + 5.37 + 60) = 0.9096; the 5 N·m map interpolates it to < 0.5 %.
   const MotorMap light_map(kLight.motor);
-  EXPECT_NEAR(light_map.efficiency(207.072 * 0.282 / 3.724, 139.0071), 0.8302, 0.004);
-  EXPECT_NEAR(57.52 / light_map.efficiency(207.072 * 0.282 / 3.724, 139.0071), 69.28, 0.35);
+  EXPECT_NEAR(light_map.efficiency(207.072 * 0.282 / 3.724, 139.0071), 0.9096, 0.0045);
+  // 57.52 Wh at the wheels / 0.9096 = 63.24 Wh from the battery.
+  EXPECT_NEAR(57.52 / light_map.efficiency(207.072 * 0.282 / 3.724, 139.0071), 63.24, 0.32);
 }

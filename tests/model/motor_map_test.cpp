@@ -10,8 +10,8 @@ TEST(MotorMap, GridPointsEqualLossModel) {
   const auto loss = gw::test::paper_light().motor;
   const MotorMap map(loss);
   // Grid steps: 500/100 = 5 N·m and 400/40 = 10 rad/s. Point (i=20, j=15) = (100 N·m, 150 rad/s):
-  // η = 15000 / (15000 + 0.05·10⁴ + 2·150 + 2e-6·150³ + 150) = 15000 / 15956.75 = 0.940042.
-  EXPECT_NEAR(map.efficiency(100.0, 150.0), 0.940042, 1e-6);
+  // η = 15000 / (15000 + 0.05·10⁴ + 1·150 + 2e-6·150³ + 60) = 15000 / 15716.75 = 0.954396.
+  EXPECT_NEAR(map.efficiency(100.0, 150.0), 0.954396, 1e-6);
   EXPECT_NEAR(map.efficiency(100.0, 150.0), loss_model_efficiency(loss, 100.0, 150.0), 1e-6);
 }
 
@@ -38,8 +38,8 @@ TEST(MotorMap, ClampedOutsideAndFloored) {
 
 TEST(MotorMap, HeavyMapLessEfficientAtHighTorque) {
   const MotorMap light(gw::test::paper_light().motor), heavy(gw::test::paper_heavy().motor);
-  // 400 N·m, 100 rad/s: light 40000/(40000+8000+200+2+150) = 0.8273; heavy
+  // 400 N·m, 100 rad/s: light 40000/(40000+8000+100+2+60) = 0.8305; heavy
   // 40000/(40000+22400+400+4+400) = 0.6329 — the heavy car's motor works hard near its limit.
-  EXPECT_NEAR(light.efficiency(400.0, 100.0), 0.8273, 1e-4);
+  EXPECT_NEAR(light.efficiency(400.0, 100.0), 0.8305, 1e-4);
   EXPECT_NEAR(heavy.efficiency(400.0, 100.0), 0.6329, 1e-4);
 }

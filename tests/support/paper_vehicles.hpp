@@ -12,7 +12,7 @@ inline gw::model::VehicleParams paper_light() {
   p.mass_kg = 1400.0; p.drag_coefficient = 0.36; p.frontal_area_m2 = 4.5; p.rolling_coeff = 0.008;
   p.air_density = 1.2; p.gear_ratio = 3.92; p.wheel_radius_m = 0.282; p.driveline_eff = 0.95;
   p.accel_max_mps2 = 4.0; p.accel_min_mps2 = -4.0; p.length_m = 4.5; p.driveline_lag_s = 0.1;
-  p.motor = {0.05, 2.0, 2.0e-6, 150.0, 500.0, 400.0};
+  p.motor = {0.05, 1.0, 2.0e-6, 60.0, 500.0, 400.0};
   return p;
 }
 
