@@ -34,7 +34,9 @@ void expect_safe_and_green(const std::string& name) {
     EXPECT_EQ(v.collisions, 0);
     ASSERT_EQ(v.light_arrival_s.size(), s.lights.size());
     for (std::size_t i = 0; i < s.lights.size(); ++i) EXPECT_TRUE(s.lights[i].is_green(v.light_arrival_s[i]));
-    if (v.index > 1) EXPECT_GE(v.min_gap_m, s.cacc.standstill_m - 0.05);  // r, to radar resolution
+    if (v.index > 1) {
+      EXPECT_GE(v.min_gap_m, s.cacc.standstill_m - 1e-3);  // r (the queue starts exactly at r)
+    }
     EXPECT_LE(v.max_abs_accel_mps2, std::max(p.accel_max_mps2, -p.accel_min_mps2) + 1e-9);
     EXPECT_LE(v.max_speed_kmh, s.route.speed_limit_mps * 3.6 + 0.5);
   }
@@ -85,5 +87,15 @@ TEST(PaperScenarios, DecisionsFollowTheirInputs) {
   Scenario strict = load_scenario("paper-II");
   strict.strategy.condition2_min_avg_motor_eff = 0.99;  // no motor is that efficient
   const auto plan = plan_platoon(strict);
-  for (std::size_t i = 1; i < plan.ecus.size(); ++i) EXPECT_TRUE(plan.ecus[i]->decision().leader) << plan.decisions[i];
+  // Every follower now fails Condition 2 (or Condition 1 first); each becomes a new leader
+  // unless its own DP finds no plan better than following, which its log line then says.
+  for (std::size_t i = 1; i < plan.ecus.size(); ++i) {
+    const auto& ecu = *plan.ecus[i];
+    EXPECT_FALSE(ecu.decision().condition2_ok) << plan.decisions[i];
+    EXPECT_NE(ecu.decision().reason, gw::fw::RoleReason::none) << plan.decisions[i];
+    EXPECT_TRUE(ecu.decision().leader || ecu.rejected_leader_plan() != gw::fw::PlanStatus::kNone) << plan.decisions[i];
+  }
+  int leaders = 0;
+  for (const auto& e : plan.ecus) leaders += e->decision().leader;
+  EXPECT_GT(leaders, 3);  // the default scenario has 3
 }
