@@ -41,6 +41,11 @@ struct EcuNodeOptions {
   double beacon_nominal_latency_s = 0.0;
   // V2vBeaconTx every this many control ticks (scenario rates.v2v_hz: 10 Hz → 10).
   int beacon_every_ticks = 10;
+  // Host-clock measurements on the bus (EcuTickDone.ControlExecTime / Overrun, EcuStatus
+  // TaskLoad / DeadlineMisses). They are the only payload bytes of a lockstep trace that
+  // differ between two identical runs; false sends 0 there (the node's stats keep them) so
+  // that traces compare byte for byte.
+  bool measured_fields_on_bus = true;
 };
 
 // Saturating diagnostic counters of the node (the E2E / decoder drops are in decoder()).

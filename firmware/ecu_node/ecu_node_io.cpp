@@ -121,16 +121,17 @@ void EcuNode::send_status() {
   m.condition2 = d.condition2_ok ? dbc::EcuStatusCondition2::kNotMet : dbc::EcuStatusCondition2::kMet;
   const int node = app_.calibration().node_index;
   m.node_id = static_cast<std::uint8_t>(node < 0 ? 0 : (node > 254 ? 254 : node));
-  m.task_load = clampd(sched_.load_percent(), 0.0, 127.5);
+  m.task_load = opt_.measured_fields_on_bus ? clampd(sched_.load_percent(), 0.0, 127.5) : 0.0;
   std::uint64_t misses = 0;
   for (std::size_t i = 0; i < kTaskCount; ++i) misses += sched_.stats(static_cast<TaskId>(i)).deadline_misses;
-  m.deadline_misses = sat_cast<std::uint16_t>(misses, 65535U);
+  m.deadline_misses = sat_cast<std::uint16_t>(opt_.measured_fields_on_bus ? misses : 0U, 65535U);
   m.e2e_errors = sat_cast<std::uint16_t>(decoder_.e2e_error_total(), 65535U);
   m.rx_drops = sat_cast<std::uint8_t>(decoder_.total_drops(), 255U);
   send(m);
 }
 
 void EcuNode::send_tick_done(std::uint32_t tick, std::uint64_t control_exec_ns) {
+  if (!opt_.measured_fields_on_bus) control_exec_ns = 0;
   dbc::EcuTickDone m;
   m.tick = tick;
   const int node = app_.calibration().node_index;

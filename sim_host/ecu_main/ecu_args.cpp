@@ -17,6 +17,9 @@ ArgsResult parse_ecu_args(const std::vector<std::string>& argv) {
   app.add_option("--trace", a.trace_path, "candump log of every frame sent and received");
   app.add_option("--host-timeout", a.host_timeout_s, "exit when the host is silent this long [s]")
       ->check(CLI::PositiveNumber);
+  app.add_flag("--deterministic", a.deterministic,
+               "send 0 for the host-clock measurements on the bus (EcuTickDone exec time, EcuStatus load), "
+               "so that two lockstep runs give byte-identical traces");
   std::vector<std::string> rev(argv.rbegin(), argv.rend() - 1);  // CLI11 wants them reversed, no argv[0]
   ArgsResult r;
   try {

@@ -1,6 +1,7 @@
 // Command line of greenwave-ecu (one ECU process = firmware + HAL backends):
 //   greenwave-ecu --scenario <name|file> --node <1-based index> --bus <uri>
 //                 --clock lockstep|realtime [--trace file.log] [--host-timeout seconds]
+//                 [--deterministic]
 // Bad arguments and bad scenarios are reported as one clear message; the caller exits 2.
 #pragma once
 
@@ -19,6 +20,7 @@ struct EcuArgs {
   EcuClockMode clock = EcuClockMode::lockstep;
   std::string trace_path;          // empty: no trace
   double host_timeout_s = 10.0;    // exit when nothing arrived from the host for this long
+  bool deterministic = false;      // send 0 for host-clock measurements on the bus
 };
 
 struct ArgsResult {

@@ -84,6 +84,7 @@ int main(int argc, char** argv) {
                                                         : gw::fw::ScheduleMode::lockstep;
   const double beacon_period = 1.0 / (scen.rates.v2v_hz * scen.rates.control_period_s);
   opt.beacon_every_ticks = beacon_period < 1.0 ? 1 : static_cast<int>(beacon_period + 0.5);
+  opt.measured_fields_on_bus = !a.deterministic;
   gw::hal::PosixClock clock;
   g_node.init(gw::sim::make_ecu_calibration(scen, a.node - 1), port, clock, opt);
 

@@ -184,6 +184,51 @@ TEST(EcuNode, StopEndsWithoutATick) {
   EXPECT_EQ(node->service(), 0);
 }
 
+// A host clock on which every reading is 5 ms after the previous one: each measured span is
+// exactly 5 ms, whatever the machine does.
+class SteppingClock final : public hal::Clock {
+ public:
+  std::uint64_t now_ns() const override { return 0; }
+  bool sleep_until_ns(std::uint64_t) override { return true; }
+  std::uint64_t monotonic_raw_ns() const override { return raw_ += 5'000'000; }
+  std::uint64_t thread_cpu_time_ns() const override { return raw_; }
+
+ private:
+  mutable std::uint64_t raw_ = 0;
+};
+
+TEST(EcuNode, MeasuredExecTimeOnTheBusOrZeroForDeterministicTraces) {
+  Fixture fx;
+  SteppingClock clk;
+  for (const bool on_bus : {true, false}) {
+    auto node = std::make_unique<EcuNode>();
+    TestChannel ch(on_bus ? "ecu_node_test_meas1" : "ecu_node_test_meas0");
+    EcuNodeOptions opt;
+    opt.measured_fields_on_bus = on_bus;
+    node->init(gw::sim::make_ecu_calibration(fx.scen, 1), *ch.node, clk, opt);
+    std::vector<hal::CanFrame> f;
+    for (std::uint32_t n = 0; n < 11; ++n) {  // Run ticks 0..10: the window closes at tick 10
+      ch.state(-6.5, 0, 0);
+      ch.sync(n, dbc::SimSyncCommand::kRun);
+      ASSERT_EQ(node->service(), 1);
+      f = ch.drain();
+    }
+    const auto done = unpack_all<dbc::EcuTickDone>(f);
+    ASSERT_EQ(done.size(), 1U);
+    // 5 ms control span > 2 ms budget: 5000 µs and Overrun on the bus, or zeros.
+    EXPECT_EQ(done[0].control_exec_time, on_bus ? 5000U : 0U);
+    EXPECT_EQ(done[0].overrun, on_bus ? dbc::EcuTickDoneOverrun::kOverrun : dbc::EcuTickDoneOverrun::kInTime);
+    // Ticks 0..9: 10 control + 1 planning span of 5 ms = 55 ms busy in 100 ms = 55 %.
+    const auto status = unpack_all<dbc::EcuStatus>(f);
+    ASSERT_EQ(status.size(), 1U);
+    EXPECT_DOUBLE_EQ(status[0].task_load, on_bus ? 55.0 : 0.0);
+    // The node's own statistics are the same either way.
+    EXPECT_EQ(node->task_stats(TaskId::control).count, 11U);
+    EXPECT_EQ(node->task_stats(TaskId::control).mean_ns(), 5'000'000U);
+    EXPECT_EQ(node->task_stats(TaskId::control).overruns, 11U);
+  }
+}
+
 TEST(EcuNode, RamReport) {
   // The ECU image's static RAM: EcuApp (DP workspace) + buffers; reported, and under budget.
   std::printf("sizeof(EcuNode) = %zu B (EcuApp %zu B, Scheduler %zu B), budget %zu B\n", sizeof(EcuNode),
