@@ -4,14 +4,16 @@
 // Per serviced SimSync (lockstep) or per 10 ms release (real time) the node
 //   1. drains the port: every frame through FrameDecoder (E2E, DLC, range; bad frames counted
 //      and dropped, never acted on); the latest VehicleState / Radar / V2vBeaconRx / SPaT are
-//      latched; ISO-TP frames are queued for step 4;
-//   2. Run ticks: control task (ControlInputs → EcuApp::control_step → SpeedCommand TX);
-//      Hold ticks: SpeedCommand "Standby, hold" without touching the controller state;
-//   3. every 10th tick (and on every Hold tick): planning task (V2vBeaconTx on Run ticks,
-//      EcuStatus), then the DP slices of the table (EcuApp::plan_step);
+//      latched (SPaT is only checked: the plan uses the calibrated signal plan); ISO-TP
+//      frames are queued for step 4;
+//   2. Run ticks: control task (ControlInputs → EcuApp::control_step → SpeedCommand TX, and
+//      V2vBeaconTx every beacon_every_ticks); Hold ticks: SpeedCommand "Standby, hold"
+//      without touching the controller state;
+//   3. every 10th Run tick and every Hold tick: planning task (EcuStatus); then the DP slices
+//      of the task table (EcuApp::plan_step) while planning is not done;
 //   4. ISO-TP: queued frames to the channels, the own plan started when ready, poll
 //      (≤ kPlanCfPerTick consecutive frames per tick);
-//   5. EcuTickDone (lockstep: Tick of the SimSync; real time: the release count).
+//   5. EcuTickDone (the Tick of the (latest) SimSync, in both modes).
 // Firmware rules: no heap, no exceptions, no OS headers. The object is large (the DP
 // workspace inside EcuApp): the ECU image has one static instance, tests allocate it once.
 #pragma once
