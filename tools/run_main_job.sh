@@ -1,9 +1,21 @@
 #!/usr/bin/env bash
-# The main job: the paper's Scenario II platoon end to end. Installs dependencies, builds the
-# `release` preset and runs `greenwave run`; results land in results/paper-II/.
+# The main job: the paper's platoon study end to end. Installs dependencies, builds the
+# `release` preset, runs paper-I and paper-II — each with 20 greenwave-ecu processes and the
+# host on the embedded default transport (ubus), in lockstep — and compares them with the
+# paper. Results land in results/paper-I/ and results/paper-II/.
+# A scenario name or .toml path as argument runs just that scenario.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/bootstrap
 cmake --preset release >/dev/null
-cmake --build --preset release -j "$(nproc)" --target greenwave
-./build/release/sim_host/cli/greenwave run --scenario "${1:-paper-II}" --out "results/${1:-paper-II}"
+cmake --build --preset release -j "$(nproc)" --target greenwave greenwave-ecu
+gw=./build/release/sim_host/cli/greenwave
+if [[ $# -gt 0 ]]; then
+  name=$(basename "$1" .toml)
+  exec "$gw" run --scenario "$1" --out "results/$name"
+fi
+"$gw" run --scenario paper-I --out results/paper-I
+"$gw" run --scenario paper-II --out results/paper-II
+echo
+echo "== Scenario I -> II, ours beside the paper's =="
+"$gw" compare results/paper-I results/paper-II
