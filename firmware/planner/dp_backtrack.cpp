@@ -60,7 +60,7 @@ void DpPlanner::backtrack() {
     result_.v_mps[u(k)] = path_[u(k)] * dv_;
     if (k < steps_) {
       const int i = path_[u(k)];
-      result_.t_s[u(k + 1)] = result_.t_s[u(k)] + dt_table_[u(i)][u(path_[u(k + 1)] - i + kMaxSpeedOffset)];
+      result_.t_s[u(k + 1)] = result_.t_s[u(k)] + dt_at(i, path_[u(k + 1)]);
     }
   }
   for (int k = 0; k < steps_; ++k) {

@@ -144,27 +144,31 @@ SolveState DpPlanner::advance(int max_work_units) {
   return state_;
 }
 
-// Row i of the transition table: every grid speed v_j reachable from v_i in one step.
+// Row i of the transition table: every grid speed v_j reachable from v_i in one step. Rows are
+// built in order i = 0, 1, …, so the per-offset valid ranges grow at their upper end.
 void DpPlanner::build_table_row(int i) {
-  std::array<double, kFanWidth>& cost_row = cost_table_[u(i)];
-  std::array<double, kFanWidth>& dt_row = dt_table_[u(i)];
-  int lo = nv_;
-  int hi = -1;
+  if (i == 0) {
+    off_lo_.fill(static_cast<std::int16_t>(kMaxVelocityPoints));
+    off_hi_.fill(-1);
+    table_contiguous_ = true;
+  }
   for (int off = -kMaxSpeedOffset; off <= kMaxSpeedOffset; ++off) {
     const int j = i + off;
     const unsigned slot = u(off + kMaxSpeedOffset);
-    cost_row[slot] = kInf;
-    dt_row[slot] = 0.0;
+    cost_table_[slot][u(i)] = kInf;
+    dt_table_[slot][u(i)] = 0.0;
     if (j < 0 || j >= nv_) continue;
     const StepTerms s = step_terms(problem_, i * dv_, j * dv_);
     if (!s.valid) continue;
-    cost_row[slot] = weighted_cost(problem_.weights, s);
-    dt_row[slot] = s.dt_s;
-    if (j < lo) lo = j;
-    hi = j;
+    cost_table_[slot][u(i)] = weighted_cost(problem_.weights, s);
+    dt_table_[slot][u(i)] = s.dt_s;
+    if (off_hi_[slot] < 0) {
+      off_lo_[slot] = static_cast<std::int16_t>(i);
+    } else if (off_hi_[slot] != i - 1) {
+      table_contiguous_ = false;  // a gap: the sweep then checks every transition's time
+    }
+    off_hi_[slot] = static_cast<std::int16_t>(i);
   }
-  j_lo_[u(i)] = static_cast<std::int16_t>(lo);
-  j_hi_[u(i)] = static_cast<std::int16_t>(hi);
 }
 
 // Time prices of the classes. Cruising at v_j costs c(j) per step and takes ds/v_j; minimising
@@ -173,7 +177,7 @@ void DpPlanner::build_table_row(int i) {
 void DpPlanner::compute_prices() {
   lambda_.fill(0.0);
   if (nv_ < 4) return;
-  auto cruise = [this](int j) { return cost_table_[u(j)][u(kMaxSpeedOffset)]; };
+  auto cruise = [this](int j) { return cost_table_[u(kMaxSpeedOffset)][u(j)]; };
   int best = 1;
   for (int j = 2; j < nv_; ++j) {
     if (cruise(j) < cruise(best)) best = j;

@@ -60,6 +60,8 @@ class DpPlanner {
   void compute_prices();
   void first_step();
   void sweep_class(int k, int b);  // class b of the states of index k → k+1 (k ≥ 1)
+  // The non-light case of sweep_class; returns the transitions evaluated.
+  std::uint64_t sweep_plain(int k, int b, int i_max, int j_max, double t_limit, double t_min);
   void backtrack();
   void evaluate_chunk();
   void finish();
@@ -83,11 +85,32 @@ class DpPlanner {
   double final_cost_ = 0.0;
   std::array<int, kMaxLights> light_points_{};
 
-  // Transition table, indexed [i][j − i + kMaxSpeedOffset].
-  std::array<std::array<double, kFanWidth>, kMaxVelocityPoints> cost_table_{};
-  std::array<std::array<double, kFanWidth>, kMaxVelocityPoints> dt_table_{};
-  std::array<std::int16_t, kMaxVelocityPoints> j_lo_{};
-  std::array<std::int16_t, kMaxVelocityPoints> j_hi_{};
+  // Transition table, offset-major: [j − i + kMaxSpeedOffset][i], so that one speed offset is
+  // a contiguous row over the source speed i and the sweep's inner loop vectorises. Invalid
+  // transitions hold cost +inf (never taken) and dt 0. Per offset, the valid i form the range
+  // [off_lo_, off_hi_] (contiguous for these kinematics; table_contiguous_ records it, and the
+  // sweep's fast path relies on it).
+  std::array<std::array<double, kMaxVelocityPoints>, kFanWidth> cost_table_{};
+  std::array<std::array<double, kMaxVelocityPoints>, kFanWidth> dt_table_{};
+  std::array<std::int16_t, kFanWidth> off_lo_{};
+  std::array<std::int16_t, kFanWidth> off_hi_{};
+  bool table_contiguous_ = true;
+  double cost_at(int i, int j) const { return cost_table_[static_cast<unsigned>(j - i + kMaxSpeedOffset)][static_cast<unsigned>(i)]; }
+  double dt_at(int i, int j) const { return dt_table_[static_cast<unsigned>(j - i + kMaxSpeedOffset)][static_cast<unsigned>(i)]; }
+  // Live states of each class in the current row (by stage parity): first/last finite-cost
+  // speed index and the range of their time labels (sweep fast path, see dp_sweep.cpp).
+  struct LiveRange {
+    int lo = 0;
+    int hi = -1;
+    double t_lo = 0.0;
+    double t_hi = 0.0;
+  };
+  std::array<std::array<LiveRange, kTimeClasses>, 2> live_{};
+  void scan_live(int row, int b);
+  // Scratch of one (stage, class) sweep: best score per target speed and its winning offset.
+  // 16-byte aligned: the sweep's vector pairs start at even targets (dp_sweep.cpp).
+  alignas(16) std::array<double, kMaxVelocityPoints> best_score_{};
+  alignas(16) std::array<double, kMaxVelocityPoints> best_offset_{};
   // Two rolling rows of the forward DP, class-major (state = c·kMaxVelocityPoints + j): best
   // cost, its path's arrival-time label, and the class's comparison score cost + λ_c·t.
   std::array<std::array<double, kStates>, 2> cost_{};

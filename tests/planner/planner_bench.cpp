@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 
 #include "firmware/planner/dp_planner.hpp"
@@ -73,9 +75,24 @@ void BM_TextbookReference(benchmark::State& state) {
 }
 BENCHMARK(BM_TextbookReference)->Unit(benchmark::kMillisecond)->Iterations(2);
 
+// FNV-1a over the profile bytes: a before/after fingerprint proving a speed-up changed no result.
+std::uint64_t profile_hash(const gw::fw::PlanResult& r) {
+  std::uint64_t h = 1469598103934665603ULL;
+  const auto mix = [&h](const void* data, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ULL;
+  };
+  const std::size_t n = sizeof(double) * static_cast<std::size_t>(r.point_count);
+  mix(r.v_mps.data(), n);
+  mix(r.t_s.data(), n);
+  mix(r.a_mps2.data(), n);
+  mix(&r.cost.total, sizeof(double));
+  return h;
+}
+
 double ms_of(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
-void summary() {
+void summary(bool quick) {
   std::printf("\n=== planner_bench summary (paper route, 2500 steps) ===\n");
   std::printf("DpPlanner workspace: %zu bytes (%.2f MiB), budget %zu bytes; kTimeClasses = %d\n",
               sizeof(gw::fw::DpPlanner), static_cast<double>(sizeof(gw::fw::DpPlanner)) / (1024.0 * 1024.0),
@@ -91,9 +108,10 @@ void summary() {
     const gw::fw::PlanResult& r = planner().result();
     const double n = static_cast<double>(planner().transitions_evaluated());
     std::printf("%s: dv %.2f m/s, %d speeds: solve %.2f ms (best of 5), %.3g transitions, %.2f ns/transition; "
-                "energy %.1f Wh, travel %.1f s, max %.1f km/h, cost %.6g\n",
+                "energy %.1f Wh, travel %.1f s, max %.1f km/h, cost %.17g, profile hash %016llx\n",
                 name, p.velocity_step_mps, planner().velocity_points(), best, n, best * 1e6 / n, r.cost.energy_wh,
-                r.travel_time_s(), r.max_speed_mps() * 3.6, r.cost.total);
+                r.travel_time_s(), r.max_speed_mps() * 3.6, r.cost.total,
+                static_cast<unsigned long long>(profile_hash(r)));
     // Slice cost: mean and worst advance(kSliceUnits) over three sliced solves.
     double worst = 0.0;
     double total = 0.0;
@@ -113,6 +131,7 @@ void summary() {
     std::printf("  sliced: %d slices of %d units per solve, slice cost mean %.3f ms, max %.3f ms\n", slices / 3,
                 kSliceUnits, total / slices, worst);
   }
+  if (quick) return;  // --quick: skip the slow references (textbook DP, exact (v, t) DP)
   {
     const gw::fw::PlanningProblem& p = paper("paper-I").problem;
     const auto t0 = Clock::now();
@@ -148,9 +167,19 @@ void summary() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  bool quick = false;
+  int kept = 1;
+  for (int a = 1; a < argc; ++a) {
+    if (std::strcmp(argv[a], "--quick") == 0) {
+      quick = true;
+    } else {
+      argv[kept++] = argv[a];
+    }
+  }
+  argc = kept;
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  summary();
+  summary(quick);
   return 0;
 }
