@@ -20,7 +20,8 @@ void DpPlanner::backtrack() {
   final_state_ = -1;
   final_cost_ = kInf;
   for (int b = 0; b < kTimeClasses; ++b) {
-    for (int j = 0; j < nv_; ++j) {
+    const LiveRange& live = live_[u(steps_ & 1)][u(b)];  // the row is valid in its live range
+    for (int j = live.lo; j <= live.hi; ++j) {
       if (cost[u(b * kV + j)] < final_cost_) {
         final_cost_ = cost[u(b * kV + j)];
         final_state_ = b * kV + j;

@@ -112,10 +112,12 @@ class DpPlanner {
   alignas(16) std::array<double, kMaxVelocityPoints> best_score_{};
   alignas(16) std::array<double, kMaxVelocityPoints> best_offset_{};
   // Two rolling rows of the forward DP, class-major (state = c·kMaxVelocityPoints + j): best
-  // cost, its path's arrival-time label, and the class's comparison score cost + λ_c·t.
+  // cost and its path's arrival-time label. Valid within each class's live range (live_).
   std::array<std::array<double, kStates>, 2> cost_{};
   std::array<std::array<double, kStates>, 2> time_{};
-  std::array<std::array<double, kStates>, 2> score_{};
+  // Comparison score cost + λ_c·t of the row being fed at a light stage (plain stages keep it
+  // in best_score_).
+  std::array<double, kStates> light_score_{};
   std::array<double, kMaxSteps + 1> t_min_{};
   // back_[k][state] for the state of index k+1: speed offset + 31 of the predecessor.
   std::array<std::array<std::uint8_t, kStates>, kMaxSteps> back_{};

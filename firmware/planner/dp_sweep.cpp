@@ -109,13 +109,15 @@ void DpPlanner::sweep_class(int k, int b) {
   const double* cost = cost_[u(cur)].data() + b * kV;
   const double* time = time_[u(cur)].data() + b * kV;
   std::array<std::uint8_t, kStates>& back = back_[u(k)];
-  if (b == 0) {
-    cost_[u(nxt)].fill(kInf);
-    score_[u(nxt)].fill(kInf);
-  }
   const int i_max = speed_index_limit(k);
   const int j_max = speed_index_limit(k + 1);
   const int light = light_at_point(k + 1);
+  // A light stage feeds every class of the next row in any order, so that row starts empty.
+  // (Plain stages write their class's row themselves, see sweep_plain.)
+  if (b == 0 && light >= 0) {
+    cost_[u(nxt)].fill(kInf);
+    light_score_.fill(kInf);
+  }
   // Arrival no later than t_max even at top speed for the rest of the route; no earlier than
   // the point's t_min.
   const double t_limit = problem_.t_max_s - (steps_ - k - 1) * problem_.ds_m / v_top_;
@@ -127,7 +129,10 @@ void DpPlanner::sweep_class(int k, int b) {
     const gw::model::SignalTiming& signal = problem_.lights[u(light)];
     const double red_penalty = problem_.weights.red_penalty;
     std::array<std::uint8_t, kStates>& light_back = light_back_[u(light)];
-    for (int i = 0; i <= i_max; ++i) {
+    // Only the live range of the row is valid (plain stages leave stale entries outside it).
+    const LiveRange& live = live_[u(cur)][u(b)];
+    const int i_hi = live.hi < i_max ? live.hi : i_max;
+    for (int i = live.lo; i <= i_hi; ++i) {
       const double c0 = cost[i];
       if (c0 == kInf) continue;
       const double t0 = time[i];
@@ -144,8 +149,8 @@ void DpPlanner::sweep_class(int k, int b) {
         for (int b2 = 0; b2 < kTimeClasses; ++b2) {
           const unsigned to = u(b2 * kV + j);
           const double s = c + lambda_[u(b2)] * t;
-          if (s < score_[u(nxt)][to]) {
-            score_[u(nxt)][to] = s;
+          if (s < light_score_[to]) {
+            light_score_[to] = s;
             cost_[u(nxt)][to] = c;
             time_[u(nxt)][to] = t;
             back[to] = static_cast<std::uint8_t>(j - i + kMaxSpeedOffset);
@@ -221,33 +226,37 @@ std::uint64_t DpPlanner::sweep_plain(int k, int b, int i_max, int j_max, double 
       relax_checked(cost + a, time + a, dc, dt, best + a + off, win + a + off, n, lambda, pass, t_limit, t_min);
     }
   }
-  // Winners: recompute cost and time with the loop's arithmetic, store back-pointers, and
-  // record the next row's live range.
+  // Winners: recompute cost and time with the loop's arithmetic and store back-pointers. Only
+  // [j_first, j_last] of the next row is written (inf where nothing arrived); entries outside
+  // it are stale and never read, because every reader of a row stays in its live range.
   double* next_cost = cost_[u(nxt)].data() + b * kV;
   double* next_time = time_[u(nxt)].data() + b * kV;
-  double* next_score = score_[u(nxt)].data() + b * kV;
   std::uint8_t* next_back = back_[u(k)].data() + b * kV;
-  next_live.lo = nv_;
+  int lo = nv_;
+  int hi = -1;
+  double t_lo = kInf;
+  double t_hi = -kInf;
   for (int j = j_first; j <= j_last; ++j) {
-    if (!(best[j] < kInf)) continue;
-    const int slot_index = kFanWidth - static_cast<int>(win[j]);
-    const int i = j - (slot_index - kMaxSpeedOffset);
-    const unsigned slot = u(slot_index);
-    const double c = cost[i] + cost_table_[slot][u(i)];
-    const double t = time[i] + dt_table_[slot][u(i)];
+    if (!(best[j] < kInf)) {
+      next_cost[j] = kInf;
+      continue;
+    }
+    const int slot = kFanWidth - static_cast<int>(win[j]);
+    const int i = j - (slot - kMaxSpeedOffset);
+    const double c = cost[i] + cost_table_[u(slot)][u(i)];
+    const double t = time[i] + dt_table_[u(slot)][u(i)];
     next_cost[j] = c;
     next_time[j] = t;
-    next_score[j] = best[j];
     next_back[j] = static_cast<std::uint8_t>(slot);
-    if (next_live.hi < 0) {
-      next_live.lo = j;
-      next_live.t_lo = t;
-      next_live.t_hi = t;
-    }
-    next_live.hi = j;
-    next_live.t_lo = t < next_live.t_lo ? t : next_live.t_lo;
-    next_live.t_hi = t > next_live.t_hi ? t : next_live.t_hi;
+    lo = lo < j ? lo : j;
+    hi = j;
+    t_lo = t < t_lo ? t : t_lo;
+    t_hi = t > t_hi ? t : t_hi;
   }
+  next_live.lo = lo;
+  next_live.hi = hi;
+  next_live.t_lo = t_lo;
+  next_live.t_hi = t_hi;
   return transitions;
 }
 
