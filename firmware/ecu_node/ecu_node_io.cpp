@@ -3,7 +3,7 @@
 #include <type_traits>
 
 #include "firmware/ecu_node/ecu_node.hpp"
-#include "firmware/ecu_node/profile_table.hpp"
+#include "firmware/app/profile_table.hpp"
 
 namespace gw::fw {
 
@@ -188,21 +188,25 @@ void EcuNode::on_plan_received() {
     return;
   }
   if (have_pred_) return;
-  const TableError c = profile_from_table(table_, pred_profile_);
-  if (c != TableError::kOk) {
-    counters_.last_table_error = c;
+  if (table_.count() < 2) {  // nothing a follower could predict on
+    counters_.last_table_error = TableError::kEmpty;
     sat_inc(counters_.plan_rx_bad);
     return;
   }
+  // The same conversion the in-process run uses (firmware/app/profile_table.hpp): both see
+  // exactly the numbers of the predecessor's fixed-point table.
+  profile_from_table(table_, pred_profile_);
   have_pred_ = true;
   sat_inc(counters_.plan_rx_ok);
 }
 
+// The table EcuApp publishes for its successor (a leader's DP plan from the trajectory cache,
+// a follower's predicted profile), serialised as it is.
 void EcuNode::start_plan_tx() {
   plan_tx_started_ = true;
   std::size_t written = 0;
-  TableError e = table_from_profile(app_.own_profile(), app_.plan().status, table_);
-  if (e == TableError::kOk) e = table_.serialize(plan_tx_buf_, sizeof(plan_tx_buf_), &written);
+  const TrajectoryTable* t = app_.active_table();
+  const TableError e = t != nullptr ? t->serialize(plan_tx_buf_, sizeof(plan_tx_buf_), &written) : TableError::kEmpty;
   if (e != TableError::kOk) {
     counters_.last_table_error = e;
     sat_inc(counters_.plan_tx_failed);

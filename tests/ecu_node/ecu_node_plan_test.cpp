@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "firmware/ecu_node/ecu_node.hpp"
-#include "firmware/ecu_node/profile_table.hpp"
+#include "firmware/app/profile_table.hpp"
 #include "hal/posix/posix_clock.hpp"
 #include "sim_host/runner/ecu_config.hpp"
 #include "sim_host/scenario/scenario_loader.hpp"
@@ -116,10 +116,12 @@ TEST(EcuNodePlan, TwoNodesTransferThePlanAndTheFollowerDecides) {
   }
 
   // Node 2's decision is the one an EcuApp makes from that same table.
-  auto tab = std::make_unique<TrajectoryTable>();
-  ASSERT_EQ(table_from_profile(own1, t.n1->app().plan().status, *tab), TableError::kOk);
+  ASSERT_NE(t.n1->app().active_table(), nullptr);
   auto quantised = std::make_unique<MotionProfile>();
-  ASSERT_EQ(profile_from_table(*tab, *quantised), TableError::kOk);
+  profile_from_table(*t.n1->app().active_table(), *quantised);
+  // Bit for bit what the in-process run hands the successor.
+  EXPECT_EQ(got.t_s[77], quantised->t_s[77]);
+  EXPECT_EQ(got.v_mps[123], quantised->v_mps[123]);
   auto ref = std::make_unique<EcuApp>();
   ref->init(t.cal2);
   while (ref->plan_step(quantised.get(), 1000) == PlanPhase::planning) {
@@ -170,7 +172,7 @@ TEST(EcuNodePlan, CorruptTableIsCountedAndTheNodeKeepsWaiting) {
   p->v_mps[1] = 1.0;
   p->v_mps[2] = 2.0;
   auto tab = std::make_unique<TrajectoryTable>();
-  ASSERT_EQ(table_from_profile(*p, PlanStatus::kOptimal, *tab), TableError::kOk);
+  ASSERT_EQ(tab->assign(p->s0_m, 1.0, 3, p->v_mps.data(), p->t_s.data(), p->a_mps2.data(), 1), TableError::kOk);
   std::uint8_t buf[64] = {};
   std::size_t n = 0;
   ASSERT_EQ(tab->serialize(buf, sizeof(buf), &n), TableError::kOk);
