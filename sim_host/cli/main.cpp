@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "sim_host/analysis/stability_report.hpp"
+#include "sim_host/cli/compare_command.hpp"
 #include "sim_host/cli/run_command.hpp"
 #include "sim_host/planning/plan_command.hpp"
 #include "sim_host/scenario/gain_presets.hpp"
@@ -90,6 +91,11 @@ int main(int argc, char** argv) {
   stab_cmd->add_option("--acc-headway", acc_h, "also analyse the radar-only ACC fallback at this headway [s]");
   stab_cmd->add_option("--csv", stab_csv, "write |Gamma(jw)| to this CSV (plot with tools/plot_stability.py)");
 
+  std::string cmp_ref, cmp_other;
+  auto* cmp_cmd = app.add_subcommand("compare", "relative changes between two runs (e.g. paper-I -> paper-II) beside the paper's");
+  cmp_cmd->add_option("reference", cmp_ref, "results folder of the reference run (paper-I)")->required();
+  cmp_cmd->add_option("other", cmp_other, "results folder of the other run (paper-II)")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -97,6 +103,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
   if (*run_cmd) return gw::sim::run_command(run, std::cout, std::cerr);
+  if (*cmp_cmd) return gw::sim::compare_command(cmp_ref, cmp_other, std::cout, std::cerr);
   if (*plan_cmd) return plan_main(plan_scenario, plan_vehicle, plan_csv);
   if (*stab_cmd) return stability_main(preset, kp, kd, ka, h, tau, delay, acc_h, stab_csv);
   return 2;
