@@ -132,7 +132,7 @@ void EcuNode::run_tick(bool run, std::uint32_t tick, std::uint64_t release_ns) {
   } else {
     hold_command();
   }
-  if (!run || released_at(task_spec(TaskId::planning), release_index)) planning_task();
+  if (!run || released_at(task_spec(TaskId::planning), release_index)) planning_task(run, now_s);
   dp_slices();
   isotp_step();
   send_tick_done(tick, control_ns);
@@ -162,10 +162,35 @@ std::uint64_t EcuNode::control_task(double now_s, std::uint64_t release_index) {
   return last_control_exec_ns_;
 }
 
-void EcuNode::planning_task() {
+void EcuNode::planning_task(bool run, double now_s) {
   const Scheduler::Span span = sched_.begin(TaskId::planning);
+  // SPaT only after release: Hold ticks carry no simulated time to date a phase with.
+  if (run) apply_spat(now_s);
   send_status();
   (void)sched_.end(span);
+}
+
+// SPaT of the calibrated lights → EcuApp::update_spat when one differs beyond the frame's
+// resolution (spat_input.hpp); EcuApp then invalidates its cache and a leader re-plans.
+void EcuNode::apply_spat(double now_s) {
+  if (!in_.spat_fresh) return;
+  in_.spat_fresh = false;
+  const EcuCalibration& cal = app_.calibration();
+  gw::model::SignalTiming lights[kMaxLights] = {};
+  bool changed = false;
+  for (int i = 0; i < cal.light_count && i < kMaxLights; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    lights[k] = cal.lights[k];
+    if (!in_.spat[k].valid) continue;
+    const gw::model::SignalTiming t = timing_from_spat(in_.spat[k], now_s);
+    if (!same_signal_timing(t, cal.lights[k])) {
+      lights[k] = t;
+      changed = true;
+    }
+  }
+  if (changed && app_.update_spat(lights, cal.light_count, now_s, in_.vehicle.position, in_.vehicle.speed)) {
+    sat_inc(counters_.spat_changes);
+  }
 }
 
 void EcuNode::dp_slices() {

@@ -26,6 +26,7 @@
 #include "firmware/can_codec/frame_decoder.hpp"
 #include "firmware/can_codec/frame_encoder.hpp"
 #include "firmware/ecu_node/port_ref.hpp"
+#include "firmware/ecu_node/spat_input.hpp"
 #include "firmware/isotp/isotp_channel.hpp"
 #include "firmware/scheduler/scheduler.hpp"
 #include "firmware/strategy/motion_profile.hpp"
@@ -65,6 +66,7 @@ struct EcuNodeCounters {
   std::uint32_t plan_tx_failed = 0;   // N_Bs timeout (nobody answered), N_As, overflow, ...
   std::uint32_t isotp_queue_overflows = 0;
   std::uint32_t tx_failures = 0;      // port refused a frame
+  std::uint32_t spat_changes = 0;     // SPaT differed from the planned timing: EcuApp::update_spat
   TableError last_table_error = TableError::kOk;
   isotp::Result last_plan_tx_result = isotp::Result::kOk;
 };
@@ -128,6 +130,8 @@ class EcuNode {
     dbc::V2vBeaconRx beacon{};
     bool sync_seen = false;
     dbc::SimSync sync{};
+    SpatSample spat[kMaxLights] = {};
+    bool spat_fresh = false;
   };
 
   // Returns true when the frame was an accepted SimSync (the caller then runs the tick).
@@ -135,7 +139,8 @@ class EcuNode {
   void run_tick(bool run, std::uint32_t tick, std::uint64_t release_ns);
   std::uint64_t control_task(double now_s, std::uint64_t release_index);
   void hold_command();
-  void planning_task();
+  void planning_task(bool run, double now_s);
+  void apply_spat(double now_s);
   void dp_slices();
   void isotp_step();
   void on_plan_received();

@@ -38,8 +38,19 @@ bool EcuNode::handle_frame(const hal::CanFrame& f) {
       in_.beacon_fresh = true;
       sat_inc(counters_.beacons_received);
     }
-    // SPaT: accepted and E2E-supervised; the plan uses the calibrated signal plan (the
-    // route's SPaT is a planning input), so nothing else consumes it yet.
+    if constexpr (requires { m.time_to_change; m.stop_line_position; }) {  // SpatLight0..7
+      const std::uint32_t k = M::kId - dbc::SpatLight0::kId;
+      if (k < static_cast<std::uint32_t>(kMaxLights)) {
+        SpatSample& sp = in_.spat[k];
+        sp.valid = true;
+        sp.green = static_cast<int>(m.phase) == 1;  // VAL_ 1 "Green"
+        sp.time_to_change_s = m.time_to_change;
+        sp.stop_line_m = m.stop_line_position;
+        sp.green_s = m.green_duration;
+        sp.red_s = m.red_duration;
+        in_.spat_fresh = true;
+      }
+    }
   });
   if (r.accepted && r.iso_tp) {
     // Handled in the tick's ISO-TP step, after the control TX (docs/bus_protocol.md order).

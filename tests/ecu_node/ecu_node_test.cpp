@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "firmware/ecu_node/ecu_node.hpp"
+#include "firmware/ecu_node/spat_input.hpp"
 #include "hal/posix/posix_clock.hpp"
 #include "sim_host/runner/ecu_config.hpp"
 #include "sim_host/scenario/scenario_loader.hpp"
@@ -227,6 +229,62 @@ TEST(EcuNode, MeasuredExecTimeOnTheBusOrZeroForDeterministicTraces) {
     EXPECT_EQ(node->task_stats(TaskId::control).mean_ns(), 5'000'000U);
     EXPECT_EQ(node->task_stats(TaskId::control).overruns, 11U);
   }
+}
+
+TEST(SpatInput, OffsetFromPhaseAndTimeToChange) {
+  // Light: green 40 s, red 30 s, green starts at 0 (cycle 70 s).
+  SpatSample g{true, true, 30.0, 200.0, 40.0, 30.0};  // at t = 10: green, 30 s left → started at 0
+  const auto tg = timing_from_spat(g, 10.0);
+  EXPECT_NEAR(tg.offset_s, 0.0, 1e-9);
+  SpatSample r{true, false, 20.0, 200.0, 40.0, 30.0};  // at t = 50: red, green again at 70 ≡ 0
+  EXPECT_NEAR(timing_from_spat(r, 50.0).offset_s, 0.0, 1e-9);
+  gw::model::SignalTiming cal{200.0, 40.0, 30.0, 0.0};
+  EXPECT_TRUE(same_signal_timing(timing_from_spat(g, 10.0), cal));
+  g.time_to_change_s = 30.05;  // the frame's 0.1 s rounding: still the same light
+  EXPECT_TRUE(same_signal_timing(timing_from_spat(g, 10.0), cal));  // offset 69.95 ≡ −0.05
+  g.time_to_change_s = 29.0;  // green started 1 s later: a different plan
+  EXPECT_FALSE(same_signal_timing(timing_from_spat(g, 10.0), cal));
+  g.time_to_change_s = 30.0;
+  g.red_s = 35.0;
+  EXPECT_FALSE(same_signal_timing(timing_from_spat(g, 10.0), cal));
+}
+
+TEST(EcuNode, SpatChangeOverCanMakesTheLeaderReplan) {
+  Fixture fx;
+  const EcuCalibration cal = gw::sim::make_ecu_calibration(fx.scen, 0);
+  auto node = std::make_unique<EcuNode>();
+  TestChannel ch("ecu_node_test_spat");
+  node->init(cal, *ch.node, fx.clock);
+  (void)hold_until_ready(*node, ch, cal.s0_m, 2000);
+  ASSERT_TRUE(node->ready());
+  auto spat = [&](double t, double red_s) {
+    dbc::SpatLight0 m;
+    const bool green = std::fmod(t, 40.0 + red_s) < 40.0;
+    m.phase = green ? dbc::SpatLight0Phase::kGreen : dbc::SpatLight0Phase::kRed;
+    m.time_to_change = green ? 40.0 - std::fmod(t, 70.0) : 0.0;
+    m.stop_line_position = 200;
+    m.green_duration = 40.0;
+    m.red_duration = red_s;
+    hal::CanFrame f;
+    ASSERT_EQ(ch.enc.encode_spat_light(0, m, f), dbc::Status::kOk);
+    ch.send(f);
+  };
+  for (std::uint32_t n = 0; n <= 20; ++n) {  // the calibrated timing, at 10 Hz
+    ch.state(cal.s0_m, 0, 0);
+    if (n % 10 == 0) spat(n * 0.01, 30.0);
+    ch.sync(n, dbc::SimSyncCommand::kRun);
+    ASSERT_EQ(node->service(), 1);
+    (void)ch.drain();
+  }
+  EXPECT_EQ(node->counters().spat_changes, 0U);
+  EXPECT_EQ(node->app().plan_phase(), PlanPhase::ready);
+  ch.state(cal.s0_m, 0, 0);
+  spat(0.3, 35.0);  // red now 35 s: the plan's signal timing is out of date
+  ch.sync(30, dbc::SimSyncCommand::kRun);
+  ASSERT_EQ(node->service(), 1);
+  EXPECT_EQ(node->counters().spat_changes, 1U);
+  EXPECT_DOUBLE_EQ(node->app().calibration().lights[0].red_s, 35.0);
+  EXPECT_EQ(node->app().plan_phase(), PlanPhase::planning);  // the leader re-plans from here
 }
 
 TEST(EcuNode, RamReport) {
