@@ -37,6 +37,20 @@ void relax_unchecked(const double* __restrict c0, const double* __restrict t0, c
   }
 }
 
+// Class 0 (λ = 0): s = c + 0·t equals c for every finite or infinite c (up to the sign of a
+// zero, which no comparison sees), so the time label is not needed to pick the winner.
+void relax_cost_only(const double* __restrict c0, const double* __restrict dc, double* __restrict best,
+                     double* __restrict stamp, int n, double pass) {
+  for (int m = 0; m < n; ++m) {
+    const double s = c0[m] + dc[m];
+    const double old_best = best[m];
+    const double old_stamp = stamp[m];
+    best[m] = s < old_best ? s : old_best;
+    const double w = std::isless(s, old_best) ? pass : 0.0;
+    stamp[m] = w > old_stamp ? w : old_stamp;
+  }
+}
+
 // The same with the time window t_min ≤ t ≤ t_limit checked per transition.
 void relax_checked(const double* __restrict c0, const double* __restrict t0, const double* __restrict dc,
                    const double* __restrict dt, double* __restrict best, double* __restrict stamp, int n,
@@ -218,7 +232,10 @@ std::uint64_t DpPlanner::sweep_plain(int k, int b, int i_max, int j_max, double 
     // 16-byte pairs of best/stamp: a pair load straddling two stores of the previous pass
     // (offset one less) cannot be store-forwarded and stalls. An odd first target is peeled.
     const int peel = (a + off) & 1;
-    if (inside) {
+    if (inside && lambda == 0.0) {
+      if (peel != 0) relax_cost_only(cost + a, dc, best + a + off, win + a + off, 1, pass);
+      relax_cost_only(cost + a + peel, dc + peel, best + a + off + peel, win + a + off + peel, n - peel, pass);
+    } else if (inside) {
       if (peel != 0) relax_unchecked(cost + a, time + a, dc, dt, best + a + off, win + a + off, 1, lambda, pass);
       relax_unchecked(cost + a + peel, time + a + peel, dc + peel, dt + peel, best + a + off + peel,
                       win + a + off + peel, n - peel, lambda, pass);

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
+#include <vector>
 #include <memory>
 
 #include "firmware/planner/dp_planner.hpp"
@@ -91,6 +93,9 @@ std::uint64_t profile_hash(const gw::fw::PlanResult& r) {
 }
 
 double ms_of(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+double cpu_ms(std::clock_t from, std::clock_t to) {
+  return 1000.0 * static_cast<double>(to - from) / static_cast<double>(CLOCKS_PER_SEC);
+}
 
 void summary(bool quick) {
   std::printf("\n=== planner_bench summary (paper route, 2500 steps) ===\n");
@@ -99,37 +104,47 @@ void summary(bool quick) {
               gw::fw::kPlannerRamBudget, gw::fw::kTimeClasses);
   for (const char* name : {"paper-I", "paper-II"}) {
     const gw::fw::PlanningProblem& p = paper(name).problem;
+    // Wall time suffers from the other processes on these shared machines; CPU time
+    // (std::clock, this process) is the figure issue 3's target is checked against.
     double best = 1e300;
+    double best_cpu = 1e300;
     for (int rep = 0; rep < 5; ++rep) {
       const auto t0 = Clock::now();
+      const std::clock_t c0 = std::clock();
       planner().solve(p);
+      best_cpu = std::min(best_cpu, cpu_ms(c0, std::clock()));
       best = std::min(best, ms_of(Clock::now() - t0));
     }
     const gw::fw::PlanResult& r = planner().result();
     const double n = static_cast<double>(planner().transitions_evaluated());
-    std::printf("%s: dv %.2f m/s, %d speeds: solve %.2f ms (best of 5), %.3g transitions, %.2f ns/transition; "
-                "energy %.1f Wh, travel %.1f s, max %.1f km/h, cost %.17g, profile hash %016llx\n",
-                name, p.velocity_step_mps, planner().velocity_points(), best, n, best * 1e6 / n, r.cost.energy_wh,
-                r.travel_time_s(), r.max_speed_mps() * 3.6, r.cost.total,
+    std::printf("%s: dv %.2f m/s, %d speeds: solve %.2f ms CPU, %.2f ms wall (best of 5), %.4g transitions, "
+                "%.2f ns/transition (CPU); energy %.1f Wh, travel %.1f s, max %.1f km/h, cost %.17g, "
+                "profile hash %016llx\n",
+                name, p.velocity_step_mps, planner().velocity_points(), best_cpu, best, n, best_cpu * 1e6 / n,
+                r.cost.energy_wh, r.travel_time_s(), r.max_speed_mps() * 3.6, r.cost.total,
                 static_cast<unsigned long long>(profile_hash(r)));
-    // Slice cost: mean and worst advance(kSliceUnits) over three sliced solves.
-    double worst = 0.0;
-    double total = 0.0;
-    int slices = 0;
+    // Slice cost: CPU time of advance(kSliceUnits) over three sliced solves (mean, median,
+    // max), and the wall-clock maximum, which includes preemption by other processes.
+    std::vector<double> cpu;
+    double worst_wall = 0.0;
     for (int rep = 0; rep < 3; ++rep) {
       planner().start(p);
       for (;;) {
         const auto t0 = Clock::now();
-        const gw::fw::SolveState s = planner().advance(kSliceUnits);
-        const double ms = ms_of(Clock::now() - t0);
-        worst = std::max(worst, ms);
-        total += ms;
-        ++slices;
-        if (s == gw::fw::SolveState::kDone) break;
+        const std::clock_t c0 = std::clock();
+        const gw::fw::SolveState st = planner().advance(kSliceUnits);
+        cpu.push_back(cpu_ms(c0, std::clock()));
+        worst_wall = std::max(worst_wall, ms_of(Clock::now() - t0));
+        if (st == gw::fw::SolveState::kDone) break;
       }
     }
-    std::printf("  sliced: %d slices of %d units per solve, slice cost mean %.3f ms, max %.3f ms\n", slices / 3,
-                kSliceUnits, total / slices, worst);
+    double total = 0.0;
+    for (double x : cpu) total += x;
+    std::sort(cpu.begin(), cpu.end());
+    std::printf("  sliced: %zu slices of %d units per solve; slice CPU mean %.3f ms, median %.3f ms, max %.3f ms; "
+                "wall max %.3f ms\n",
+                cpu.size() / 3, kSliceUnits, total / static_cast<double>(cpu.size()), cpu[cpu.size() / 2],
+                cpu.back(), worst_wall);
   }
   if (quick) return;  // --quick: skip the slow references (textbook DP, exact (v, t) DP)
   {
