@@ -36,7 +36,7 @@ void print_plan_summary(const gw::fw::PlanResult& plan, std::ostream& out) {
       out << fmt::format("light {}: not on the planned stretch\n", l + 1);
       continue;
     }
-    out << fmt::format("light {} (step {}): arrival {:.2f} s, {} ; green window [{:.1f}, {:.1f}) s\n", l + 1, p.step,
+    out << fmt::format("light {} (step {}): arrival {:.2f} s, {} ; planning window [{:.1f}, {:.1f}) s (green less the margin)\n", l + 1, p.step,
                        p.arrival_s, p.green ? "GREEN" : "RED", p.green_start_s, p.green_end_s);
   }
 }
