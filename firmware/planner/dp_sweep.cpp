@@ -159,6 +159,17 @@ void DpPlanner::sweep_class(int k, int b) {
         const double t = t0 + dt_at(i, j);
         if (t > t_limit || t < t_min) continue;
         double c = c0 + step_cost;
+        // The signal lookup (an fmod) is the expensive part of a light unit. With a penalty
+        // ≥ 0 a transition that wins no class without it wins none with it ((c + P) + λt ≥
+        // c + λt: rounding is monotone), so it is skipped then; same decisions as always
+        // looking the signal up.
+        if (red_penalty >= 0.0) {
+          bool wins = false;
+          for (int b2 = 0; b2 < kTimeClasses; ++b2) {
+            wins = wins || c + lambda_[u(b2)] * t < light_score_[u(b2 * kV + j)];
+          }
+          if (!wins) continue;
+        }
         if (!signal.is_green(t)) c += red_penalty;
         for (int b2 = 0; b2 < kTimeClasses; ++b2) {
           const unsigned to = u(b2 * kV + j);

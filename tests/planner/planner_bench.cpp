@@ -138,6 +138,22 @@ void summary(bool quick) {
         if (st == gw::fw::SolveState::kDone) break;
       }
     }
+    // The largest single work unit (one advance(1)): a light stage's unit feeds all classes.
+    double unit_max = 0.0;
+    double unit_sum = 0.0;
+    int units = 0;
+    planner().start(p);
+    for (;;) {
+      const std::clock_t c0 = std::clock();
+      const gw::fw::SolveState st = planner().advance(1);
+      const double ms = cpu_ms(c0, std::clock());
+      unit_max = std::max(unit_max, ms);
+      unit_sum += ms;
+      ++units;
+      if (st == gw::fw::SolveState::kDone) break;
+    }
+    std::printf("  units: %d per solve, CPU mean %.2f us, max %.1f us\n", units, 1000.0 * unit_sum / units,
+                1000.0 * unit_max);
     double total = 0.0;
     for (double x : cpu) total += x;
     std::sort(cpu.begin(), cpu.end());
