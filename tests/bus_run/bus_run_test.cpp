@@ -89,8 +89,56 @@ std::string table_of(const std::string& out) {
 }
 
 // A candump log without its timestamp field "(sec.usec) ".
+// The frame fields that carry host-clock measurements (STYLE 10: execution time is measured
+// on CLOCK_MONOTONIC_RAW whatever the clock mode), so they vary from run to run like the
+// timestamps: EcuTickDone ControlExecTime + Overrun (bytes 5..7), EcuStatus TaskLoad +
+// DeadlineMisses (bytes 2..4). Everything else must be byte-identical.
+std::string mask_measurements(const std::string& log) {
+  std::string out = log;
+  std::size_t pos = 0;
+  while ((pos = out.find('#', pos)) != std::string::npos) {
+    const std::string id = out.substr(pos - 3, 3);
+    auto zero = [&](std::size_t first, std::size_t last) {
+      for (std::size_t b = first; b <= last; ++b)
+        if (pos + 1 + 2 * b + 1 < out.size()) out[pos + 1 + 2 * b] = out[pos + 2 + 2 * b] = 'x';
+    };
+    if (id == "011") zero(5, 7);
+    if (id == "500") zero(2, 4);
+    ++pos;
+  }
+  return out;
+}
+
+// First differing line of two logs ("" if equal); gtest's own string diff of multi-MB logs
+// would need gigabytes.
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::istringstream ia(a), ib(b);
+  std::string la, lb;
+  for (int line = 1;; ++line) {
+    const bool ha = static_cast<bool>(std::getline(ia, la)), hb = static_cast<bool>(std::getline(ib, lb));
+    if (!ha && !hb) return "";
+    if (!ha || !hb || la != lb) return fmt::format("line {}: '{}' vs '{}'", line, ha ? la : "<end>", hb ? lb : "<end>");
+  }
+}
+
+// (std::regex recurses per character: on a multi-megabyte log it overflows the stack.)
 std::string strip_timestamps(const std::string& log) {
-  return std::regex_replace(log, std::regex("^\\([0-9]+\\.[0-9]+\\) ", std::regex::multiline), "");
+  std::string out;
+  out.reserve(log.size());
+  std::size_t pos = 0;
+  while (pos < log.size()) {
+    std::size_t eol = log.find('\n', pos);
+    if (eol == std::string::npos) eol = log.size();
+    std::size_t start = pos;
+    if (log[pos] == '(') {
+      const std::size_t close = log.find(") ", pos);
+      if (close != std::string::npos && close < eol) start = close + 2;
+    }
+    out.append(log, start, eol - start);
+    out.push_back('\n');
+    pos = eol + 1;
+  }
+  return out;
 }
 
 nlohmann::json summary(const fs::path& out) { return nlohmann::json::parse(slurp(out / "summary.json")); }
@@ -120,9 +168,10 @@ TEST(BusRun, LockstepUbusProcessesGiveExactlyTheInprocResultsAndTraces) {
   // Same frames on every channel, apart from the timestamps: the bus adds nothing.
   for (int k = 1; k <= kVehicles; ++k) {
     const auto name = fmt::format("can/gw{:02}.log", k);
-    const std::string la = strip_timestamps(slurp(in.dir / name)), lb = strip_timestamps(slurp(ub.dir / name));
+    const std::string la = mask_measurements(strip_timestamps(slurp(in.dir / name)));
+    const std::string lb = mask_measurements(strip_timestamps(slurp(ub.dir / name)));
     EXPECT_GT(la.size(), 1000U) << name;
-    EXPECT_EQ(la, lb) << name;
+    EXPECT_EQ(first_difference(la, lb), "") << name;
   }
 }
 
@@ -134,8 +183,9 @@ TEST(BusRun, SameUbusRunTwiceGivesByteIdenticalTracesApartFromTimestamps) {
   for (int k = 1; k <= kVehicles; ++k) {
     const auto name = fmt::format("can/gw{:02}.log", k);
     const std::string a = slurp(r1.dir / name), b = slurp(r2.dir / name);
-    EXPECT_NE(a, b) << "wall-clock timestamps should differ";
-    EXPECT_EQ(strip_timestamps(a), strip_timestamps(b)) << name;
+    EXPECT_TRUE(a != b) << "wall-clock timestamps should differ";
+    EXPECT_EQ(first_difference(mask_measurements(strip_timestamps(a)), mask_measurements(strip_timestamps(b))), "")
+        << name;
   }
   // Loss is seeded: both runs lost the same beacons, and some were lost (20 %).
   EXPECT_EQ(report(r1.dir)["v2v"]["lost"], report(r2.dir)["v2v"]["lost"]);
