@@ -141,6 +141,11 @@ std::string strip_timestamps(const std::string& log) {
   return out;
 }
 
+// Removes a run's folder once the test has passed (kept for inspection when it failed).
+void cleanup(const RunOut& r) {
+  if (!::testing::Test::HasFailure()) fs::remove_all(r.dir.parent_path());
+}
+
 nlohmann::json summary(const fs::path& out) { return nlohmann::json::parse(slurp(out / "summary.json")); }
 nlohmann::json report(const fs::path& out) { return nlohmann::json::parse(slurp(out / "bus_report.json")); }
 
@@ -173,6 +178,8 @@ TEST(BusRun, LockstepUbusProcessesGiveExactlyTheInprocResultsAndTraces) {
     EXPECT_GT(la.size(), 1000U) << name;
     EXPECT_EQ(first_difference(la, lb), "") << name;
   }
+  cleanup(in);
+  cleanup(ub);
 }
 
 TEST(BusRun, SameUbusRunTwiceGivesByteIdenticalTracesApartFromTimestamps) {
@@ -190,6 +197,8 @@ TEST(BusRun, SameUbusRunTwiceGivesByteIdenticalTracesApartFromTimestamps) {
   // Loss is seeded: both runs lost the same beacons, and some were lost (20 %).
   EXPECT_EQ(report(r1.dir)["v2v"]["lost"], report(r2.dir)["v2v"]["lost"]);
   EXPECT_GT(report(r1.dir)["v2v"]["lost"].get<int>(), 0);
+  cleanup(r1);
+  cleanup(r2);
 }
 
 TEST(BusRun, KilledEcuIsNamedAndTheDataSoFarIsOnDisk) {
@@ -232,6 +241,7 @@ TEST(BusRun, KilledEcuIsNamedAndTheDataSoFarIsOnDisk) {
   EXPECT_EQ(rep["failed_nodes"][0]["node"], 3);
   for (int k = 1; k <= kVehicles; ++k)
     EXPECT_GT(fs::file_size(r.dir / fmt::format("can/gw{:02}.log", k)), 1000U) << k;
+  cleanup(r);
 }
 
 TEST(BusRun, V2vOutageDegradesTheFollowerToAccAndItRecoversWithoutCollision) {
@@ -253,6 +263,7 @@ TEST(BusRun, V2vOutageDegradesTheFollowerToAccAndItRecoversWithoutCollision) {
   EXPECT_LT(cacc_after, 27.0) << modes.dump();
   const auto sum = summary(r.dir);
   for (const auto& v : sum["vehicles"]) EXPECT_EQ(v["collisions"], 0);
+  cleanup(r);
 }
 
 TEST(BusRun, SocketcanWithoutAfCanFailsWithAClearMessage) {
@@ -261,6 +272,7 @@ TEST(BusRun, SocketcanWithoutAfCanFailsWithAClearMessage) {
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("SocketCAN is not available on this kernel"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("AF_CAN"), std::string::npos) << r.err;
+  cleanup(r);
 }
 
 }  // namespace
