@@ -7,6 +7,10 @@ set(GW_FIRMWARE_FLAGS -fno-exceptions -fno-rtti -Wconversion -Wold-style-cast -W
     -fno-threadsafe-statics)
 
 if(GREENWAVE_SANITIZE)
+  # GCC 12 reports false -Wmaybe-uninitialized inside libstdc++ (std::regex, std::function)
+  # when ASan instrumentation meets -O1 (GCC PR 105593 family); the release build keeps the
+  # warning as an error.
+  list(APPEND GW_COMMON_WARNINGS -Wno-maybe-uninitialized)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
