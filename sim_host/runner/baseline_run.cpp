@@ -9,18 +9,13 @@
 namespace gw::sim {
 
 RunResult run_baseline(const Scenario& s, double horizon_s) {
-  RunResult out;
-  out.scenario = s.name;
-  out.route_length_m = s.route.length_m;
-  out.lights = s.lights;
-  out.controller = "BASELINE simple speed profile (no planner, no CACC, lights ignored)";
+  PlatoonWorld world = make_platoon_world(s, "BASELINE simple speed profile (no planner, no CACC, lights ignored)");
+  RunResult& out = world.out;
+  auto& plants = world.plants;
+  auto& rec = world.recorders;
   const double tick = s.rates.control_period_s;
   const int substeps = static_cast<int>(s.rates.plant_substeps);
   const std::size_t n = s.platoon.size();
-  auto plants = make_platoon_plants(s);
-  std::vector<MetricsRecorder> rec;
-  for (std::size_t i = 0; i < n; ++i) rec.emplace_back(s.lights, s.route.length_m, tick);
-  out.series.resize(n);
   const auto ticks = static_cast<long>(std::ceil(horizon_s / tick));
   const long record_every = std::max(1L, std::lround(0.1 / tick));
   for (long k = 1; k <= ticks; ++k) {
@@ -58,7 +53,7 @@ RunResult run_baseline(const Scenario& s, double horizon_s) {
     rec[i].finish(plants[i].energy(), v);
     out.vehicles.push_back(v);
   }
-  return out;
+  return std::move(world.out);
 }
 
 }  // namespace gw::sim

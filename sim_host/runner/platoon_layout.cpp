@@ -23,6 +23,19 @@ std::vector<VehiclePlant> make_platoon_plants(const Scenario& s) {
   return plants;
 }
 
+PlatoonWorld make_platoon_world(const Scenario& s, std::string controller) {
+  PlatoonWorld w;
+  w.out.scenario = s.name;
+  w.out.route_length_m = s.route.length_m;
+  w.out.lights = s.lights;
+  w.out.controller = std::move(controller);
+  w.out.series.resize(s.platoon.size());
+  w.plants = make_platoon_plants(s);
+  for (std::size_t i = 0; i < s.platoon.size(); ++i)
+    w.recorders.emplace_back(s.lights, s.route.length_m, s.rates.control_period_s);
+  return w;
+}
+
 double bumper_gap(const VehiclePlant& predecessor, const VehiclePlant& follower) {
   return predecessor.state().s_m - predecessor.params().length_m - follower.state().s_m;
 }

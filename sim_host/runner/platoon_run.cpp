@@ -98,20 +98,15 @@ PlatoonPlan plan_platoon(const Scenario& s) {
 
 RunResult run_platoon(const Scenario& s) {
   PlatoonPlan plan = plan_platoon(s);
-  RunResult out;
-  out.scenario = s.name;
-  out.route_length_m = s.route.length_m;
-  out.lights = s.lights;
-  out.controller = "Eco-CACC (DP leaders, PID-CACC followers)";
+  PlatoonWorld world = make_platoon_world(s, "Eco-CACC (DP leaders, PID-CACC followers)");
+  RunResult& out = world.out;
+  auto& plants = world.plants;
+  auto& rec = world.recorders;
   const double tick = s.rates.control_period_s;
   const int substeps = static_cast<int>(s.rates.plant_substeps);
   const std::size_t n = s.platoon.size();
-  auto plants = make_platoon_plants(s);
-  std::vector<MetricsRecorder> rec;
-  for (std::size_t i = 0; i < n; ++i) rec.emplace_back(s.lights, s.route.length_m, tick);
   std::vector<Beacon> beacons(n);
   std::vector<double> commands(n, 0.0);
-  out.series.resize(n);
   const long beacon_every = std::max(1L, std::lround(1.0 / (s.rates.v2v_hz * tick)));
   const long record_every = std::max(1L, std::lround(0.1 / tick));
   const auto ticks = static_cast<long>(std::ceil(s.route.t_max_s / tick));
@@ -153,7 +148,6 @@ RunResult run_platoon(const Scenario& s) {
     out.simulated_s = t + tick;
     if (std::all_of(rec.begin(), rec.end(), [](const auto& r) { return r.finished(); })) break;
   }
-  int last_leader = 1;
   for (std::size_t i = 0; i < n; ++i) {
     const auto& ecu = *plan.ecus[i];
     VehicleResult v;
@@ -161,14 +155,12 @@ RunResult run_platoon(const Scenario& s) {
     v.vehicle_class = s.classes[static_cast<std::size_t>(s.platoon[i])].name;
     v.role = ecu.drive_mode() == gw::fw::DriveMode::leader ? Role::leader : Role::follower;
     v.reason = v.role == Role::leader ? to_reason(ecu.decision().reason) : LeaderReason::none;
-    if (v.role == Role::leader) last_leader = v.index;
     v.follows = v.role == Role::leader ? 0 : v.index - 1;
     v.decision = plan.decisions[i];
     rec[i].finish(plants[i].energy(), v);
-    (void)last_leader;
     out.vehicles.push_back(v);
   }
-  return out;
+  return std::move(world.out);
 }
 
 }  // namespace gw::sim
