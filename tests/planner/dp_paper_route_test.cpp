@@ -12,7 +12,10 @@
 #include "sim_host/scenario/scenario_loader.hpp"
 #include "tests/planner/planner_fixtures.hpp"
 
-// Allocation counter: every operator new in this binary goes through here.
+// Allocation counter: every operator new in this binary goes through here. GCC (-O1 and up)
+// inlines these replacements into gtest's `new TestClass` and then flags the malloc/free pair
+// as a mismatched new/delete, though replacing both is exactly what the standard allows.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 namespace {
 std::atomic<long> g_allocations{0};
 }
