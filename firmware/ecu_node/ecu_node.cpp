@@ -72,6 +72,7 @@ void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, const hal::Clo
   hold_ticks_ = 0;
   last_tick_ = 0;
   run_seen_ = false;
+  stale_run_releases_ = 0;
   frames_received_ = 0;
   isotp_queued_ = 0;
   rx_abort_total_ = 0;
@@ -106,9 +107,25 @@ int EcuNode::service_release(std::uint64_t release_ns) {
   }
   if (stop_) return 0;
   const bool run = in_.sync_seen && in_.sync.command == dbc::SimSyncCommand::kRun;
+  if (run) note_run_sync(in_.sync.tick);
   last_tick_ = in_.sync.tick;
   run_tick(run, in_.sync.tick, release_ns);
   return 1;
+}
+
+// Real time: the ECU releases itself; the host's tick must keep up. A Run release without a
+// new tick means the control task runs on the previous tick's inputs; kLateSyncReleases of
+// them in a row (the host is late by more than a period) is the host sync overrun the ECU
+// reports: counted once per episode in sync_late and as a control deadline miss.
+void EcuNode::note_run_sync(std::uint32_t tick) {
+  const bool fresh = !run_seen_ || tick != last_tick_;
+  if (run_seen_ && fresh && tick != last_tick_ + 1U) sat_inc(counters_.tick_gaps);
+  run_seen_ = true;
+  stale_run_releases_ = fresh ? 0U : stale_run_releases_ + 1U;
+  if (stale_run_releases_ == kLateSyncReleases) {
+    sat_inc(counters_.sync_late);
+    sched_.input_deadline_miss(TaskId::control);
+  }
 }
 
 void EcuNode::run_tick(bool run, std::uint32_t tick, std::uint64_t release_ns) {
@@ -195,14 +212,21 @@ void EcuNode::apply_spat(double now_s) {
 
 void EcuNode::dp_slices() {
   const int units = static_cast<int>(task_spec(TaskId::dp_slice).work_units);
-  for (int n = 0; sched_.may_run_slice(n); ++n) {
+  int n = 0;
+  for (; sched_.may_run_slice(n); ++n) {
     const PlanPhase phase = app_.plan_phase();
-    if (phase == PlanPhase::ready || phase == PlanPhase::failed) return;
-    if (phase == PlanPhase::waiting_for_predecessor && !have_pred_) return;
+    if (phase == PlanPhase::ready || phase == PlanPhase::failed) break;
+    if (phase == PlanPhase::waiting_for_predecessor && !have_pred_) break;
     const Scheduler::Span span = sched_.begin(TaskId::dp_slice);
     (void)app_.plan_step(have_pred_ ? &pred_profile_ : nullptr, units);
     (void)sched_.end(span);
+    // Real time: the DP may fill the period; plan-transfer CFs keep their STmin pace.
     if (opt_.mode == ScheduleMode::realtime) plan_tx_.sender().poll(local_time_us());
+  }
+  if (n > 0) {
+    sat_inc(counters_.dp_releases);
+    if (static_cast<std::uint32_t>(n) > counters_.dp_slices_max_per_release)
+      counters_.dp_slices_max_per_release = static_cast<std::uint32_t>(n);
   }
 }
 

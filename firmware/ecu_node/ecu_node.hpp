@@ -57,6 +57,11 @@ struct EcuNodeCounters {
   std::uint32_t hold_ticks = 0;
   std::uint32_t run_ticks = 0;
   std::uint32_t tick_gaps = 0;        // Run SimSync whose Tick is not the previous + 1
+  // Real time: the host's Run SimSync overdue by more than one period (kLateSyncReleases
+  // Run releases in a row without a new tick); each is also a control deadline miss.
+  std::uint32_t sync_late = 0;
+  std::uint32_t dp_releases = 0;                // releases (ticks) that ran at least one DP slice
+  std::uint32_t dp_slices_max_per_release = 0;  // most DP slices in one release
   std::uint32_t beacons_received = 0;
   std::uint32_t plan_rx_ok = 0;       // predecessor tables received, CRC-checked and handed over
   std::uint32_t plan_rx_bad = 0;      // received but failed deserialize (CRC, magic, length)
@@ -75,6 +80,9 @@ struct EcuNodeCounters {
 // first), and the sender is polled once per tick with at most this many frames per poll, so a
 // channel carries ≤ kPlanCfPerTick · 135 bit per 10 ms of ISO-TP (21.6 % of 500 kbit/s at 8).
 inline constexpr std::uint16_t kPlanCfPerTick = 8;
+// Real time: this many Run releases in a row without a new SimSync tick = the host's tick is
+// overdue by more than one period (one stale release is ordinary host/ECU phase jitter).
+inline constexpr std::uint32_t kLateSyncReleases = 2;
 // Real time: STmin announced by our receiver (can_dbc/README.md: STmin ≥ 2 ms).
 inline constexpr std::uint8_t kRealtimeStMinRaw = 2;  // ISO 15765-2 §9.6.5.4: 0x02 = 2 ms
 inline constexpr std::size_t kIsoTpQueueCapacity = 32;
@@ -137,6 +145,7 @@ class EcuNode {
   // Returns true when the frame was an accepted SimSync (the caller then runs the tick).
   bool handle_frame(const hal::CanFrame& f);
   void run_tick(bool run, std::uint32_t tick, std::uint64_t release_ns);
+  void note_run_sync(std::uint32_t tick);
   std::uint64_t control_task(double now_s, std::uint64_t release_index);
   void hold_command();
   void planning_task(bool run, double now_s);
@@ -180,6 +189,7 @@ class EcuNode {
   std::uint64_t hold_ticks_ = 0;
   std::uint32_t last_tick_ = 0;
   bool run_seen_ = false;
+  std::uint32_t stale_run_releases_ = 0;  // real time: Run releases in a row without a new tick
   std::uint32_t frames_received_ = 0;
   std::uint64_t last_control_exec_ns_ = 0;
   std::uint32_t rx_abort_total_ = 0;

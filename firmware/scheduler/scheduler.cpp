@@ -12,6 +12,7 @@ void Scheduler::init(const hal::Clock& clock, ScheduleMode mode) {
   for (auto& s : stats_) s = TaskStats{};
   for (auto& d : deadline_ns_) d = 0;
   next_release_ns_ = 0;
+  slice_worst_ns_ = 0;
   busy_window_ns_ = 0;
   busy_last_window_ns_ = 0;
 }
@@ -57,16 +58,38 @@ std::uint64_t Scheduler::end(const Span& sp) {
       s.deadline_misses < UINT32_MAX) {
     ++s.deadline_misses;
   }
+  if (sp.id == TaskId::dp_slice) {
+    // Recent worst slice: jumps to a longer one, decays by 1/16 per slice (half-life ≈ 11).
+    const std::uint64_t decayed = slice_worst_ns_ - slice_worst_ns_ / 16;
+    slice_worst_ns_ = exec > decayed ? exec : decayed;
+  }
   busy_window_ns_ += exec;
   return exec;
 }
 
+void Scheduler::input_deadline_miss(TaskId id) {
+  TaskStats& s = stats_[static_cast<std::size_t>(id)];
+  if (mode_ == ScheduleMode::realtime && s.deadline_misses < UINT32_MAX) ++s.deadline_misses;
+}
+
 bool Scheduler::may_run_slice(int slices_done_this_tick) const {
   const TaskSpec& t = task_spec(TaskId::dp_slice);
-  if (slices_done_this_tick >= static_cast<int>(t.max_slices)) return false;
-  if (mode_ != ScheduleMode::realtime || clock_ == nullptr) return true;
-  // Start a slice only if its budget ends before the next control release.
-  return clock_->now_ns() + t.budget_us * kNsPerUs <= next_release_ns_;
+  if (mode_ != ScheduleMode::realtime || clock_ == nullptr) return slices_done_this_tick < static_cast<int>(t.max_slices);
+  // Real time: the DP takes the period's idle time — slices back to back while the worst
+  // slice seen so far (at least the table budget) plus a guard for the wake-up of the next
+  // release still ends before that release. The control task is released on time, so its
+  // deadline is never put at risk by the DP. The slice count is bounded only as a safety net.
+  if (slices_done_this_tick >= static_cast<int>(kRealtimeMaxSlicesPerPeriod)) return false;
+  return clock_->now_ns() + realtime_slice_reserve_ns() <= next_release_ns_;
+}
+
+std::uint64_t Scheduler::realtime_slice_reserve_ns() const {
+  const std::uint64_t budget = task_spec(TaskId::dp_slice).budget_us * kNsPerUs;
+  // A single pathological slice (the follower's role decision is one call of several ms)
+  // must not starve the DP for good: the recent worst is capped at half a period and decays.
+  const std::uint64_t cap = kBasePeriodUs * kNsPerUs / 2;
+  const std::uint64_t worst = slice_worst_ns_ < cap ? slice_worst_ns_ : cap;
+  return (worst > budget ? worst : budget) + kRealtimeReleaseGuardUs * kNsPerUs;
 }
 
 double Scheduler::load_percent() const {

@@ -34,6 +34,12 @@ struct TaskStats {
   std::uint64_t jitter_mean_ns() const { return jitter_count > 0 ? jitter_total_ns / jitter_count : 0; }
 };
 
+// Real time DP policy (may_run_slice): idle time kept free before each release for the
+// wake-up of the next one (scheduling latency of the host OS), and a bound on slices per
+// period (10 ms / 50 µs — more than fit at the fastest slice measured).
+inline constexpr std::uint32_t kRealtimeReleaseGuardUs = 1'000;
+inline constexpr std::uint32_t kRealtimeMaxSlicesPerPeriod = 200;
+
 enum class ScheduleMode : std::uint8_t { lockstep = 0, realtime = 1 };
 
 class Scheduler {
@@ -60,9 +66,20 @@ class Scheduler {
   std::uint64_t end(const Span& s);
 
   // DP slice policy: may one more slice start now? Lockstep: at most max_slices per tick, a
-  // fixed count so that runs are deterministic. Real time: also only if the slice budget still
-  // fits before the next control release (the control deadline is never put at risk).
+  // fixed count so that runs are deterministic. Real time: as many as fit — a slice starts
+  // only if realtime_slice_reserve_ns() still ends before the next control release (the
+  // control deadline is never put at risk), at most kRealtimeMaxSlicesPerPeriod.
   bool may_run_slice(int slices_done_this_tick) const;
+  // Real time: the time one more slice needs before the next release: the slice WCET
+  // estimate — the larger of the table budget and the recent worst slice (decaying max,
+  // capped at half a period) — plus kRealtimeReleaseGuardUs.
+  std::uint64_t realtime_slice_reserve_ns() const;
+  // Real time: the next base release (scheduler time base), set by on_release.
+  std::uint64_t next_release_ns() const { return next_release_ns_; }
+
+  // Real time: the task's release found its inputs not yet updated (the host's tick is
+  // overdue, EcuNode::note_run_sync): counted as a deadline miss of that task.
+  void input_deadline_miss(TaskId id);
 
   const TaskStats& stats(TaskId id) const { return stats_[static_cast<std::size_t>(id)]; }
   ScheduleMode mode() const { return mode_; }
@@ -78,6 +95,7 @@ class Scheduler {
   TaskStats stats_[kTaskCount] = {};
   std::uint64_t deadline_ns_[kTaskCount] = {};
   std::uint64_t next_release_ns_ = 0;
+  std::uint64_t slice_worst_ns_ = 0;  // decaying max of dp_slice exec times (end())
   std::uint64_t busy_window_ns_ = 0;
   std::uint64_t busy_last_window_ns_ = 0;
 };

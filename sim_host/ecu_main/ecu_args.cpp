@@ -20,6 +20,9 @@ ArgsResult parse_ecu_args(const std::vector<std::string>& argv) {
   app.add_flag("--deterministic", a.deterministic,
                "send 0 for the host-clock measurements on the bus (EcuTickDone exec time, EcuStatus load), "
                "so that two lockstep runs give byte-identical traces");
+  app.add_option("--rt-priority", a.rt_priority,
+                 "realtime clock: SCHED_FIFO priority of this process, best effort (0 = SCHED_OTHER)")
+      ->check(CLI::Range(0, 99));
   std::vector<std::string> rev(argv.rbegin(), argv.rend() - 1);  // CLI11 wants them reversed, no argv[0]
   ArgsResult r;
   try {

@@ -1,7 +1,7 @@
 // Command line of greenwave-ecu (one ECU process = firmware + HAL backends):
 //   greenwave-ecu --scenario <name|file> --node <1-based index> --bus <uri>
 //                 --clock lockstep|realtime [--trace file.log] [--host-timeout seconds]
-//                 [--deterministic]
+//                 [--deterministic] [--rt-priority N]
 // Bad arguments and bad scenarios are reported as one clear message; the caller exits 2.
 #pragma once
 
@@ -21,6 +21,7 @@ struct EcuArgs {
   std::string trace_path;          // empty: no trace
   double host_timeout_s = 10.0;    // exit when nothing arrived from the host for this long
   bool deterministic = false;      // send 0 for host-clock measurements on the bus
+  int rt_priority = 10;            // realtime clock: SCHED_FIFO priority (0 = stay SCHED_OTHER)
 };
 
 struct ArgsResult {

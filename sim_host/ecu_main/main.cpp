@@ -19,6 +19,7 @@
 #include "sim_host/ecu_main/ecu_args.hpp"
 #include "sim_host/ecu_main/ecu_loop.hpp"
 #include "sim_host/ecu_main/traced_port.hpp"
+#include "sim_host/host_sim/rt_priority.hpp"
 #include "sim_host/runner/ecu_config.hpp"
 #include "sim_host/scenario/scenario_loader.hpp"
 #include "sim_host/trace/candump_writer.hpp"
@@ -88,9 +89,10 @@ int main(int argc, char** argv) {
   gw::hal::PosixClock clock;
   g_node.init(gw::sim::make_ecu_calibration(scen, a.node - 1), port, clock, opt);
 
-  std::printf("greenwave-ecu node %d/%d of '%s' on %s, %s clock\n%s\n", a.node, n, scen.name.c_str(),
-              a.bus.c_str(), a.clock == gw::sim::EcuClockMode::realtime ? "realtime" : "lockstep",
-              gw::sim::ram_report().c_str());
+  const bool rt = a.clock == gw::sim::EcuClockMode::realtime;
+  const std::string policy = rt ? gw::sim::apply_rt_priority(a.rt_priority) : std::string("SCHED_OTHER");
+  std::printf("greenwave-ecu node %d/%d of '%s' on %s, %s clock, %s\n%s\n", a.node, n, scen.name.c_str(),
+              a.bus.c_str(), rt ? "realtime" : "lockstep", policy.c_str(), gw::sim::ram_report().c_str());
   std::fflush(stdout);
   install_signal_handlers();
 

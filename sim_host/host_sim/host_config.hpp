@@ -30,6 +30,9 @@ struct HostConfig {
   // Fault injection: before run tick `delay_sync_tick` the host sleeps `delay_sync_s`.
   long delay_sync_tick = -1;
   double delay_sync_s = 0.0;
+  // Real time: SCHED_FIFO priority of the host during the run, best effort (rt_priority.hpp;
+  // 0 = stay SCHED_OTHER). Above the ECUs' (kEcuRtPriority).
+  int rt_priority = 20;
   // Set (e.g. by a SIGINT handler) to end the run cleanly with what is recorded.
   const std::atomic<bool>* stop_flag = nullptr;
 };
@@ -85,6 +88,7 @@ struct ReleaseStats {
   double mean_late_us = 0.0;
   long late_over_1ms = 0;
   long overruns = 0;          // host tick work longer than the period
+  std::string sched_policy;   // "SCHED_FIFO 20" or why not (rt_priority.hpp)
 };
 
 struct HostOutcome {

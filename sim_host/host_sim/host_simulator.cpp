@@ -15,6 +15,7 @@
 #include "sim_host/host_sim/host_channel.hpp"
 #include "sim_host/host_sim/host_frames.hpp"
 #include "sim_host/host_sim/host_result.hpp"
+#include "sim_host/host_sim/rt_priority.hpp"
 #include "sim_host/host_sim/v2v_relay.hpp"
 #include "sim_host/runner/platoon_layout.hpp"
 
@@ -319,6 +320,7 @@ struct HostSimulator::Impl {
   }
 
   HostOutcome run() {
+    if (cfg.clock == ClockMode::realtime) out.release.sched_policy = apply_rt_priority(cfg.rt_priority);
     start_ns = mono_ns();
     rt_epoch_ns = start_ns;
     std::fill(last_seen_ns.begin(), last_seen_ns.end(), start_ns);
@@ -365,6 +367,10 @@ struct HostSimulator::Impl {
     for (auto& c : ch) c->send(sim_sync_frame(static_cast<std::uint32_t>(out.run_ticks), tick_s, SyncCommand::stop));
     if (hooks.after_send) hooks.after_send();
     for (auto& c : ch) c->flush_trace();
+    if (cfg.clock == ClockMode::realtime && cfg.rt_priority > 0) {
+      const sched_param sp{};  // back to SCHED_OTHER for the result writing that follows
+      (void)sched_setscheduler(0, SCHED_OTHER, &sp);
+    }
     out.wall_s = static_cast<double>(mono_ns() - start_ns) / 1e9;
     out.ecus = reports;
     out.v2v_sent = relay.sent();

@@ -250,7 +250,7 @@ void write_bus_report(const BusRunOutcome& r, const BusRunOptions& o, const std:
   if (o.host.clock == ClockMode::realtime)
     j["release"] = {{"ticks", h.release.ticks},         {"max_late_us", h.release.max_late_us},
                     {"mean_late_us", h.release.mean_late_us}, {"late_over_1ms", h.release.late_over_1ms},
-                    {"host_overruns", h.release.overruns}};
+                    {"host_overruns", h.release.overruns}, {"sched_policy", h.release.sched_policy}};
   auto& es = j["ecus"] = nlohmann::json::array();
   for (const auto& e : h.ecus) {
     auto modes = nlohmann::json::array();

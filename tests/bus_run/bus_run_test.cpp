@@ -266,6 +266,54 @@ TEST(BusRun, V2vOutageDegradesTheFollowerToAccAndItRecoversWithoutCollision) {
   cleanup(r);
 }
 
+// Last "t = <s> s" of the progress line in `text`, −1 when none yet.
+double last_progress_s(const std::string& text) {
+  const auto p = text.rfind("t = ");
+  return p == std::string::npos ? -1.0 : std::atof(text.c_str() + p + 4);
+}
+
+// "host sync late <n>" of an ECU's stats line, −1 when missing.
+int sync_late_of(const std::string& ecu_out) {
+  std::smatch m;
+  if (!std::regex_search(ecu_out, m, std::regex("host sync late ([0-9]+)"))) return -1;
+  return std::stoi(m[1].str());
+}
+
+TEST(BusRun, RealtimeDelayedSyncIsReportedAsDeadlineMissByEveryEcu) {
+  // Real time: the host holds Run tick 200 (t = 2 s) back by 60 ms = 6 ECU periods. Each ECU
+  // releases itself every 10 ms and finds no new tick for ≈ 6 releases in a row: the 2nd such
+  // release (kLateSyncReleases) counts one host-sync overrun = one control deadline miss, in
+  // its stats line and in EcuStatus.DeadlineMisses (bus_report.json). The run is stopped by
+  // SIGINT once t ≥ 3.5 s (the short scenario lasts ≈ 170 s in real time).
+  const auto dir = fresh_dir("delay_sync");
+  const pid_t host = start(dir, {"--bus", "ubus", "--clock", "realtime", "--progress", "1", "--delay-sync", "200:60"});
+  bool past = false;
+  for (int i = 0; i < 4500 && !past; ++i) {  // ≤ 45 s: planning (a few s) + 3.5 s of run
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    past = last_progress_s(slurp(dir / "stdout")) >= 3.5;
+  }
+  ASSERT_TRUE(past) << slurp(dir / "stdout") << slurp(dir / "stderr");
+  ASSERT_EQ(::kill(host, SIGINT), 0);
+  const RunOut r = finish(host, dir);
+  EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;
+  const auto rep = report(r.dir);
+  EXPECT_EQ(rep["clock"], "realtime");
+  // The host knows it held the tick back: one release ≥ 60 ms late.
+  EXPECT_GE(rep["release"]["max_late_us"].get<double>(), 60'000.0);
+  EXPECT_GE(rep["release"]["host_overruns"].get<int>(), 1);
+  ASSERT_EQ(rep["ecus"].size(), static_cast<std::size_t>(kVehicles));
+  for (int k = 1; k <= kVehicles; ++k) {
+    const auto& e = rep["ecus"][static_cast<std::size_t>(k - 1)];
+    EXPECT_GE(e["deadline_misses"].get<int>(), 1) << "node " << k;
+    const std::string out = slurp(r.dir / fmt::format("ecu/gw{:02}.out", k));
+    // One delayed tick = one episode; an unrelated host stall > 10 ms could add one more.
+    const int late = sync_late_of(out);
+    EXPECT_GE(late, 1) << out;
+    EXPECT_LE(late, 2) << out;
+  }
+  cleanup(r);
+}
+
 TEST(BusRun, SocketcanWithoutAfCanFailsWithAClearMessage) {
   const RunOut r = run("socketcan", {"--bus", "socketcan:vcan"});
   if (r.code == 0) GTEST_SKIP() << "this kernel has AF_CAN";

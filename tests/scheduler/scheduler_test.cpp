@@ -136,10 +136,56 @@ TEST(Scheduler, SlicePolicyLockstepFixedRealtimeByRemainingTime) {
   Scheduler rt;
   rt.init(rc, ScheduleMode::realtime);
   rt.on_release(0, 0);
-  rc.now = 9'400'000;  // 9.4 ms + 0.6 ms slice budget = 10 ms: still fits
+  EXPECT_EQ(rt.next_release_ns(), 10'000'000U);
+  // Reserve = slice budget 600 µs + release guard 1000 µs = 1.6 ms.
+  EXPECT_EQ(rt.realtime_slice_reserve_ns(), 1'600'000U);
+  rc.now = 8'400'000;  // 8.4 ms + 1.6 ms = 10 ms: still fits
   EXPECT_TRUE(rt.may_run_slice(0));
-  rc.now = 9'400'001;
+  EXPECT_TRUE(rt.may_run_slice(5));    // no lockstep cap of 5: the DP takes the idle time
+  EXPECT_TRUE(rt.may_run_slice(199));
+  EXPECT_FALSE(rt.may_run_slice(200)); // kRealtimeMaxSlicesPerPeriod
+  rc.now = 8'400'001;
   EXPECT_FALSE(rt.may_run_slice(0));
+}
+
+TEST(Scheduler, RealtimeDpFillsThePeriodIdleTime) {
+  // 100 µs slices from the release at 0 until one no longer fits: slices start at
+  // 0, 0.1, ..., k·0.1 ms while k·0.1 + 1.6 ≤ 10 → k ≤ 84 → 85 slices, 8.5 ms of DP per
+  // period (the old policy: 5 slices, 0.5 ms).
+  FakeClock clk;
+  Scheduler s;
+  s.init(clk, ScheduleMode::realtime);
+  s.on_release(0, 0);
+  int n = 0;
+  for (; s.may_run_slice(n); ++n) {
+    auto sp = s.begin(TaskId::dp_slice);
+    clk.spend(100'000);
+    (void)s.end(sp);
+  }
+  EXPECT_EQ(n, 85);
+  EXPECT_EQ(clk.now, 8'500'000U);
+  EXPECT_EQ(s.stats(TaskId::dp_slice).deadline_misses, 0U);
+  EXPECT_EQ(s.stats(TaskId::dp_slice).overruns, 0U);
+}
+
+TEST(Scheduler, RealtimeReserveFollowsTheRecentWorstSlice) {
+  FakeClock clk;
+  Scheduler s;
+  s.init(clk, ScheduleMode::realtime);
+  s.on_release(0, 0, /*deadlines=*/false);
+  auto sp = s.begin(TaskId::dp_slice);
+  clk.spend(3'200'000);  // one 3.2 ms slice (e.g. a role decision)
+  (void)s.end(sp);
+  EXPECT_EQ(s.realtime_slice_reserve_ns(), 4'200'000U);  // 3.2 + 1.0 ms guard
+  sp = s.begin(TaskId::dp_slice);
+  clk.spend(100'000);
+  (void)s.end(sp);
+  // Decay: 3 200 000 − 3 200 000/16 = 3 000 000 > 100 000.
+  EXPECT_EQ(s.realtime_slice_reserve_ns(), 4'000'000U);
+  sp = s.begin(TaskId::dp_slice);
+  clk.spend(20'000'000);  // 20 ms: capped at half a period
+  (void)s.end(sp);
+  EXPECT_EQ(s.realtime_slice_reserve_ns(), 6'000'000U);  // 5 ms cap + 1 ms guard
 }
 
 TEST(Scheduler, LoadWindowRollsEveryPlanningPeriod) {

@@ -1,0 +1,35 @@
+// Best-effort real-time scheduling for the real-time clock mode (host and ECU processes).
+// Under the default CFS policy a process that sleeps to its next release is woken up late
+// whenever the 2 cores are busy with anything else (compilers, other runs): wake-ups of
+// 10–25 ms were measured, i.e. whole missed periods. SCHED_FIFO (POSIX.1-2008
+// sched_setscheduler) wakes it at once; the kernel's RT throttling (sched_rt_runtime_us,
+// 95 %) keeps a runaway task from locking the machine. Without the privilege the process
+// stays on SCHED_OTHER and says so. Header-only so the ECU main can use it without linking
+// the host library. SCHED_RESET_ON_FORK: processes the caller starts do not inherit it.
+#pragma once
+
+#include <sched.h>
+
+#include <cerrno>
+#include <cstring>
+#include <string>
+
+namespace gw::sim {
+
+// Host above the ECUs: the host's tick feeds every ECU.
+inline constexpr int kHostRtPriority = 20;
+inline constexpr int kEcuRtPriority = 10;
+
+// priority 0 = leave the policy alone. Returns e.g. "SCHED_FIFO 10" or
+// "SCHED_OTHER (SCHED_FIFO 10: Operation not permitted)".
+inline std::string apply_rt_priority(int priority) {
+  if (priority <= 0) return "SCHED_OTHER (not requested)";
+  sched_param sp{};
+  sp.sched_priority = priority;
+  if (sched_setscheduler(0, SCHED_FIFO | SCHED_RESET_ON_FORK, &sp) == 0)
+    return "SCHED_FIFO " + std::to_string(priority);
+  const int e = errno;
+  return "SCHED_OTHER (SCHED_FIFO " + std::to_string(priority) + ": " + std::strerror(e) + ")";
+}
+
+}  // namespace gw::sim
