@@ -306,10 +306,9 @@ TEST(BusRun, RealtimeDelayedSyncIsReportedAsDeadlineMissByEveryEcu) {
     const auto& e = rep["ecus"][static_cast<std::size_t>(k - 1)];
     EXPECT_GE(e["deadline_misses"].get<int>(), 1) << "node " << k;
     const std::string out = slurp(r.dir / fmt::format("ecu/gw{:02}.out", k));
-    // One delayed tick = one episode; an unrelated host stall > 10 ms could add one more.
-    const int late = sync_late_of(out);
-    EXPECT_GE(late, 1) << out;
-    EXPECT_LE(late, 2) << out;
+    // The delayed tick is one episode; host stalls > 10 ms on a loaded machine can add more
+    // (the exact count is proven on a fake clock in tests/ecu_node/ecu_node_realtime_test.cpp).
+    EXPECT_GE(sync_late_of(out), 1) << out;
   }
   cleanup(r);
 }
