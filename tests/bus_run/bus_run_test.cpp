@@ -298,8 +298,9 @@ TEST(BusRun, RealtimeDelayedSyncIsReportedAsDeadlineMissByEveryEcu) {
   EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;
   const auto rep = report(r.dir);
   EXPECT_EQ(rep["clock"], "realtime");
-  // The host knows it held the tick back: one release ≥ 60 ms late.
-  EXPECT_GE(rep["release"]["max_late_us"].get<double>(), 60'000.0);
+  // The host knows it held the tick back: the 60 ms sleep starts just after release k, so
+  // release k+1 (due 10 ms after k) is 60 − 10 = 50 ms late (1 ms slack for the sleep start).
+  EXPECT_GE(rep["release"]["max_late_us"].get<double>(), 49'000.0);
   EXPECT_GE(rep["release"]["host_overruns"].get<int>(), 1);
   ASSERT_EQ(rep["ecus"].size(), static_cast<std::size_t>(kVehicles));
   for (int k = 1; k <= kVehicles; ++k) {
