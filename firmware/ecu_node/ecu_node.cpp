@@ -51,9 +51,9 @@ void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, const hal::Clo
   // the STmin our receiver announces depends on the clock mode, so they are rebuilt in place.
   // Placement new: no heap, the storage is the member itself; the destructor is trivial.
   plan_rx_.~Channel();
-  new (&plan_rx_) isotp::Channel(plan_rx_config(opt_.mode), port_, plan_rx_buf_, sizeof(plan_rx_buf_));
+  new (&plan_rx_) isotp::Channel(plan_rx_config(opt_.mode), port_, plan_rx_buf_, sizeof(plan_rx_buf_));  // init-only placement, no heap
   plan_tx_.~Channel();
-  new (&plan_tx_) isotp::Channel(plan_tx_config(), port_, plan_tx_fc_buf_, sizeof(plan_tx_fc_buf_));
+  new (&plan_tx_) isotp::Channel(plan_tx_config(), port_, plan_tx_fc_buf_, sizeof(plan_tx_fc_buf_));  // init-only placement, no heap
   app_.init(cal);
   decoder_ = FrameDecoder(dbc::Node::kEcu);
   encoder_ = FrameEncoder();
