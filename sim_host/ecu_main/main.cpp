@@ -18,6 +18,7 @@
 #include "hal/posix/posix_clock.hpp"
 #include "sim_host/ecu_main/ecu_args.hpp"
 #include "sim_host/ecu_main/ecu_loop.hpp"
+#include "sim_host/runner/platoon_run.hpp"
 #include "sim_host/ecu_main/traced_port.hpp"
 #include "sim_host/host_sim/rt_priority.hpp"
 #include "sim_host/runner/ecu_config.hpp"
@@ -101,6 +102,8 @@ int main(int argc, char** argv) {
                                     : gw::sim::run_lockstep(g_node, port, clock, a.host_timeout_s, g_stop);
   if (writer) (void)writer->close();
   std::printf("%s\n", gw::sim::stats_summary(g_node, r).c_str());
+  // The role decision with the numbers behind it (paper §3.3), as the in-process run logs it.
+  if (g_node.ready()) std::printf("%s\n", gw::sim::describe_decision(scen, a.node - 1, g_node.app()).c_str());
   switch (r.exit) {
     case gw::sim::EcuExit::stopped:
       return 0;
