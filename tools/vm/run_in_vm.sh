@@ -3,8 +3,9 @@
 # (CI, containers). qemu-system-x86_64 boots Debian's stock kernel (linux-image-amd64, which
 # ships can.ko, can-raw.ko, can-dev.ko, vcan.ko, can-isotp.ko) with a busybox initramfs; the
 # host's root file system is shared read-only over virtio-9p and the command runs chrooted in
-# it, so it sees the same binaries, libraries and repository paths as the host. An output
-# folder is shared read-write at the same path. KVM is used when /dev/kvm exists, TCG otherwise.
+# it, so it sees the same binaries, libraries and repository paths as the host. The host's /tmp
+# is shared read-write (a checkout or build there stays visible, and tests can write temp
+# files), and so is an output folder, at the same path. KVM is used when /dev/kvm exists, TCG otherwise.
 #
 #   tools/vm/run_in_vm.sh [--timeout SECONDS] [--out DIR] -- COMMAND...
 #
@@ -84,7 +85,8 @@ mount -t proc proc /proc; mount -t sysfs sys /sys; mount -t devtmpfs dev /dev
 for m in \$(cat /modules.order); do insmod /modules/\$m || echo "vm: insmod \$m failed"; done
 mount -t 9p -o trans=virtio,version=9p2000.L,ro,msize=262144 hostroot /host || { echo "vm: cannot mount host root"; poweroff -f; }
 mount -t proc proc /host/proc; mount -t sysfs sys /host/sys; mount -t devtmpfs dev /host/dev
-mount -t tmpfs tmp /host/tmp; mkdir -p /host/dev/shm; mount -t tmpfs shm /host/dev/shm
+mount -t 9p -o trans=virtio,version=9p2000.L,msize=262144 hosttmp /host/tmp || mount -t tmpfs tmp /host/tmp
+mkdir -p /host/dev/shm; mount -t tmpfs shm /host/dev/shm
 mkdir -p /host$out_dir 2>/dev/null; mount -t 9p -o trans=virtio,version=9p2000.L,msize=262144 outdir /host$out_dir
 ip link set lo up
 echo "GW_VM_READY kernel \$(uname -r)"
@@ -104,6 +106,7 @@ timeout "$timeout_s" qemu-system-x86_64 $accel -m 2048 -smp 2 -nographic -no-reb
   -kernel "$kernel" -initrd "$work/initramfs.gz" \
   -append "console=ttyS0 quiet panic=-1 loglevel=3" \
   -virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap \
+  -virtfs local,path=/tmp,mount_tag=hosttmp,security_model=none,multidevs=remap \
   -virtfs local,path="$out_dir",mount_tag=outdir,security_model=none \
   -nic none < /dev/null 2>&1 | tee "$log" | awk '/GW_VM_READY/ && !on {on = 1; $0 = substr($0, index($0, "GW_VM_READY"))} on && !/^GW_VM_EXIT=/ {sub(/\r$/, ""); print; fflush()}'
 qrc=${PIPESTATUS[0]}
