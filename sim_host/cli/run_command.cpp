@@ -1,6 +1,7 @@
 #include "sim_host/cli/run_command.hpp"
 
 #include <cstdlib>
+#include <iostream>
 #include <filesystem>
 #include <fstream>
 
@@ -23,6 +24,7 @@ int plot(const RunOptions& opt, std::ostream& err) {
   if (!opt.plots) return 0;
   // Figures are drawn by matplotlib (Debian's python3-matplotlib, for /usr/bin/python3).
   const std::string cmd = fmt::format("/usr/bin/python3 {}/tools/plot_results.py '{}'", GREENWAVE_SOURCE_DIR, opt.out_dir);
+  std::cout.flush();  // the plot script writes to the same stdout: keep the order
   if (std::system(cmd.c_str()) != 0) {
     fmt::print(err, "greenwave: plotting failed (results are written; run tools/plot_results.py by hand)\n");
     return 1;
