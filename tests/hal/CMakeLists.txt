@@ -1,6 +1,6 @@
 gw_test(hal_frame_rules_test SOURCES frame_rules_test.cpp DEPS gw_hal)
-gw_test(hal_bus_semantics_test SOURCES bus_semantics_test.cpp DEPS gw_hal_factory)
-gw_test(hal_socketcan_test SOURCES socketcan_test.cpp DEPS gw_hal_factory)
+gw_test(hal_bus_semantics_test SOURCES bus_semantics_test.cpp DEPS gw_hal_factory fmt::fmt)
+gw_test(hal_socketcan_test SOURCES socketcan_test.cpp DEPS gw_hal_factory fmt::fmt)
 gw_test(hal_clock_test SOURCES clock_test.cpp DEPS gw_hal_posix)
 
 gw_executable(hal_ubus_node_helper SOURCES ubus_node_helper.cpp DEPS gw_hal_ubus)

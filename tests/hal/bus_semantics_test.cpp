@@ -1,6 +1,7 @@
 // vcan broadcast semantics, checked on both ring backends (inproc: and ubus: within one
 // process; the multi-process case is in ubus_multiprocess_test.cpp).
 #include <gtest/gtest.h>
+#include <fmt/core.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -25,7 +26,8 @@ class BusSemantics : public ::testing::TestWithParam<std::string> {
   void SetUp() override {
     setenv("GREENWAVE_UBUS_DIR", ::testing::TempDir().c_str(), 1);
     static int counter = 0;
-    channel_ = "t" + std::to_string(getpid()) + "-" + std::to_string(counter++);
+    // fmt, not "t" + std::string: GCC 12 at -O3 raises a false -Wrestrict on the latter.
+    channel_ = fmt::format("t{}-{}", getpid(), counter++);
   }
   void TearDown() override { ubus_remove(channel_); }
   std::unique_ptr<CanPort> open() {
