@@ -69,6 +69,25 @@ class CanPort {
     filter_count_ = 1;
     return apply_filters();
   }
+  // Wake-up filter, like enabling a CAN controller's receive interrupt for some message
+  // buffers only: when receive() finds nothing queued and has to block, it is woken only by
+  // an accepted frame that also passes this filter (or by its timeout). Frames arriving
+  // meanwhile stay queued and are returned first, in order; nothing is lost or reordered.
+  // A hint for backends that can honour it (the ring buses); others (SocketCAN) wake on
+  // every frame, which callers allow for anyway. Default: every accepted frame wakes.
+  void set_wakeup_filter(const CanFilter& f) {
+    wake_filter_ = f;
+    has_wake_filter_ = true;
+    apply_wakeup_filter();
+  }
+  void clear_wakeup_filter() {
+    wake_filter_ = CanFilter{};
+    has_wake_filter_ = false;
+    apply_wakeup_filter();
+  }
+  bool has_wakeup_filter() const { return has_wake_filter_; }
+  const CanFilter& wakeup_filter() const { return wake_filter_; }
+
   // CAN_RAW_RECV_OWN_MSGS: default off, a node does not see its own frames.
   void set_receive_own(bool on) {
     receive_own_ = on;
@@ -89,11 +108,14 @@ class CanPort {
   // Backends that filter in the kernel (SocketCAN) push the set down here.
   virtual Status apply_filters() { return Status::kOk; }
   virtual void apply_receive_own() {}
+  virtual void apply_wakeup_filter() {}
 
  private:
   CanFilter filters_[kMaxFilters] = {};
   std::size_t filter_count_ = 1;  // filters_[0] = {0, 0}: accept all
   bool receive_own_ = false;
+  CanFilter wake_filter_{};
+  bool has_wake_filter_ = false;
 };
 
 }  // namespace gw::hal

@@ -23,6 +23,7 @@ bool ring_init(void* memory, std::uint32_t capacity, bool process_shared) {
   h->next_node_uid.store(1);
   h->futex_seq.store(0);
   h->sleepers.store(0);
+  h->filtered_sleepers.store(0);
   auto* slots = reinterpret_cast<RingSlot*>(h + 1);
   for (std::uint32_t i = 0; i < capacity; ++i) new (&slots[i]) RingSlot{};
   h->magic.store(kMagic, std::memory_order_release);

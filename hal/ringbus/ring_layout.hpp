@@ -21,11 +21,26 @@
 namespace gw::hal::ring {
 
 inline constexpr std::uint32_t kMagic = 0x47574231;  // "GWB1"
-inline constexpr std::uint32_t kVersion = 1;
+inline constexpr std::uint32_t kVersion = 2;  // 2: wake-up slots (WakeSlot)
 inline constexpr std::uint32_t kDefaultCapacity = 4096;  // frames; 4096 × 88 B ≈ 360 KiB
 inline constexpr std::uint64_t kSlotWriting = ~std::uint64_t{0};
+// Readers with a wake-up filter (CanPort::set_wakeup_filter) per channel; a port that finds
+// none free wakes on every frame, as without a filter.
+inline constexpr std::uint32_t kWakeSlots = 8;
 
 static_assert(std::atomic<std::uint64_t>::is_always_lock_free, "ring needs lock-free 64-bit atomics");
+
+// One reader's wake-up filter. The reader sets `sleeping`, snapshots `futex_word`, re-checks
+// the ring for a matching frame and sleeps on `futex_word`; a writer that publishes a
+// matching frame while `sleeping` is set bumps `futex_word` and wakes it. Only that reader
+// wakes: the frames before it stay unread until the one it waits for arrives.
+struct alignas(64) WakeSlot {
+  std::atomic<std::uint32_t> owner;  // node uid of the port using the slot, 0 = free
+  std::atomic<std::uint32_t> sleeping;
+  std::atomic<std::uint32_t> id;     // CanFilter on raw_can_id (EFF/RTR flag bits included)
+  std::atomic<std::uint32_t> mask;
+  std::atomic<std::uint32_t> futex_word;
+};
 
 struct alignas(64) RingHeader {
   std::atomic<std::uint32_t> magic;  // stored last (release) when initialisation is complete
@@ -36,7 +51,9 @@ struct alignas(64) RingHeader {
   std::atomic<std::uint64_t> write_seq;  // number of frames ever published
   std::atomic<std::uint32_t> next_node_uid;
   alignas(64) std::atomic<std::uint32_t> futex_seq;  // low 32 bits of write_seq; readers sleep on it
-  std::atomic<std::uint32_t> sleepers;
+  std::atomic<std::uint32_t> sleepers;           // readers sleeping without a wake-up filter
+  std::atomic<std::uint32_t> filtered_sleepers;  // readers sleeping on a WakeSlot
+  WakeSlot wake[kWakeSlots];
 };
 
 // Frame stored as atomics so a reader racing a writer (seqlock, below) is well defined.

@@ -54,6 +54,33 @@ RingPort::RingPort(std::shared_ptr<RingMemory> memory)
       uid_(header_->next_node_uid.fetch_add(1)),
       cursor_(header_->write_seq.load(std::memory_order_acquire)) {}
 
+RingPort::~RingPort() { release_wake_slot(); }
+
+void RingPort::release_wake_slot() {
+  if (wake_slot_ < 0) return;
+  header_->wake[wake_slot_].owner.store(0, std::memory_order_seq_cst);
+  wake_slot_ = -1;
+}
+
+void RingPort::apply_wakeup_filter() {
+  if (!has_wakeup_filter()) {
+    release_wake_slot();
+    return;
+  }
+  if (wake_slot_ < 0) {
+    for (std::uint32_t i = 0; i < kWakeSlots && wake_slot_ < 0; ++i) {
+      std::uint32_t free = 0;
+      if (header_->wake[i].owner.compare_exchange_strong(free, uid_, std::memory_order_seq_cst))
+        wake_slot_ = static_cast<int>(i);
+    }
+    if (wake_slot_ < 0) return;  // all taken: this port wakes on every frame
+  }
+  WakeSlot& w = header_->wake[wake_slot_];
+  w.id.store(wakeup_filter().id, std::memory_order_relaxed);
+  w.mask.store(wakeup_filter().mask, std::memory_order_relaxed);
+  w.sleeping.store(0, std::memory_order_seq_cst);
+}
+
 Status RingPort::send(const CanFrame& frame) {
   if (validate_frame(frame) != FrameError::kNone) {
     ++errors_.dropped;
@@ -83,7 +110,45 @@ Status RingPort::send(const CanFrame& frame) {
     const int op = memory_->process_shared() ? FUTEX_WAKE : FUTEX_WAKE_PRIVATE;
     futex(&header_->futex_seq, op, INT_MAX, nullptr);
   }
+  if (header_->filtered_sleepers.load(std::memory_order_seq_cst) != 0) wake_filtered(frame);
   return Status::kOk;
+}
+
+void RingPort::wake_filtered(const CanFrame& frame) {
+  const std::uint32_t raw = raw_can_id(frame);
+  for (std::uint32_t i = 0; i < kWakeSlots; ++i) {
+    WakeSlot& w = header_->wake[i];
+    const std::uint32_t owner = w.owner.load(std::memory_order_seq_cst);
+    if (owner == 0 || (owner == uid_ && !receive_own()) || w.sleeping.load(std::memory_order_seq_cst) == 0) continue;
+    const std::uint32_t mask = w.mask.load(std::memory_order_relaxed);
+    if ((raw & mask) != (w.id.load(std::memory_order_relaxed) & mask)) continue;
+    w.futex_word.fetch_add(1, std::memory_order_seq_cst);
+    const int op = memory_->process_shared() ? FUTEX_WAKE : FUTEX_WAKE_PRIVATE;
+    futex(&w.futex_word, op, INT_MAX, nullptr);
+  }
+}
+
+bool RingPort::wake_frame_unread() const {
+  const std::uint32_t capacity = header_->capacity;
+  const std::uint64_t written = header_->write_seq.load(std::memory_order_seq_cst);
+  if (written - cursor_ > capacity) return true;  // lapped: let receive() count the overrun
+  const CanFilter& f = wakeup_filter();
+  for (std::uint64_t q = cursor_; q < written; ++q) {
+    const RingSlot& slot = slots_[q % capacity];
+    const std::uint64_t s1 = slot.seq.load(std::memory_order_acquire);
+    const std::uint64_t hdr = slot.header.load(std::memory_order_relaxed);
+    const std::uint32_t sender = slot.sender.load(std::memory_order_relaxed);
+    std::atomic_thread_fence(std::memory_order_acquire);
+    if (s1 != q + 1 || slot.seq.load(std::memory_order_relaxed) != s1) return true;  // being overwritten
+    if (sender == uid_ && !receive_own()) continue;
+    CanFrame probe{};
+    probe.id = static_cast<std::uint32_t>(hdr);
+    const auto flags = static_cast<std::uint8_t>(hdr >> 40);
+    probe.extended = (flags & kFlagExtended) != 0;
+    probe.rtr = (flags & kFlagRtr) != 0;
+    if (f.matches(probe)) return true;
+  }
+  return false;
 }
 
 bool RingPort::next_published(CanFrame& frame, std::uint32_t& sender) {
@@ -125,17 +190,35 @@ bool RingPort::next_published(CanFrame& frame, std::uint32_t& sender) {
 }
 
 void RingPort::wait_for_publish(std::uint64_t timeout_ns) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(timeout_ns / 1'000'000'000ULL);
+  ts.tv_nsec = static_cast<long>(timeout_ns % 1'000'000'000ULL);
+  if (wake_slot_ >= 0) {
+    // The same protocol on this port's WakeSlot: announce, snapshot, re-check, sleep. The
+    // re-check scans the unread frames for one that passes the filter, so a wake frame
+    // published before `sleeping` was visible is never slept through.
+    WakeSlot& w = header_->wake[wake_slot_];
+    w.sleeping.store(1, std::memory_order_seq_cst);
+    header_->filtered_sleepers.fetch_add(1, std::memory_order_seq_cst);
+    const std::uint32_t seen = w.futex_word.load(std::memory_order_seq_cst);
+    if (!wake_frame_unread()) {
+      const int op = memory_->process_shared() ? FUTEX_WAIT : FUTEX_WAIT_PRIVATE;
+      sleeps_.fetch_add(1, std::memory_order_relaxed);
+      if (futex(&w.futex_word, op, seen, &ts) != 0 && errno == ETIMEDOUT) wait_timeouts_.fetch_add(1, std::memory_order_relaxed);
+    }
+    header_->filtered_sleepers.fetch_sub(1, std::memory_order_seq_cst);
+    w.sleeping.store(0, std::memory_order_seq_cst);
+    return;
+  }
   // Order matters: announce the sleeper, snapshot the futex word, then re-check the ring.
   // A writer publishes before it reads `sleepers`, so either it sees us and wakes us, or
   // we see its frame (or a changed futex word, and FUTEX_WAIT returns at once).
   header_->sleepers.fetch_add(1, std::memory_order_seq_cst);
   const std::uint32_t seen = header_->futex_seq.load(std::memory_order_seq_cst);
   if (header_->write_seq.load(std::memory_order_seq_cst) == cursor_) {
-    timespec ts{};
-    ts.tv_sec = static_cast<time_t>(timeout_ns / 1'000'000'000ULL);
-    ts.tv_nsec = static_cast<long>(timeout_ns % 1'000'000'000ULL);
     const int op = memory_->process_shared() ? FUTEX_WAIT : FUTEX_WAIT_PRIVATE;
-    futex(&header_->futex_seq, op, seen, &ts);
+    sleeps_.fetch_add(1, std::memory_order_relaxed);
+    if (futex(&header_->futex_seq, op, seen, &ts) != 0 && errno == ETIMEDOUT) wait_timeouts_.fetch_add(1, std::memory_order_relaxed);
   }
   header_->sleepers.fetch_sub(1, std::memory_order_seq_cst);
 }

@@ -14,23 +14,49 @@ namespace gw::hal::ring {
 class RingPort final : public CanPort {
  public:
   explicit RingPort(std::shared_ptr<RingMemory> memory);
+  ~RingPort() override;
+  RingPort(const RingPort&) = delete;
+  RingPort& operator=(const RingPort&) = delete;
 
   Status send(const CanFrame& frame) override;
   Status receive(CanFrame& frame, std::uint64_t timeout_us) override;
   CanErrorState error_state() const override;
 
   std::uint32_t node_uid() const { return uid_; }
+  // The WakeSlot this port's wake-up filter holds, -1 without one (or none was free).
+  int wake_slot() const { return wake_slot_; }
+  // True while receive() sleeps on the wake-up filter (for tests that must know it blocks).
+  bool asleep_on_wake_filter() const {
+    return wake_slot_ >= 0 && header_->wake[wake_slot_].sleeping.load(std::memory_order_seq_cst) != 0;
+  }
+  // Sleeps that ended by their timeout rather than by a wake-up.
+  std::uint64_t wait_timeouts() const { return wait_timeouts_.load(std::memory_order_relaxed); }
+  // Sleeps (futex waits) entered in receive().
+  std::uint64_t sleeps() const { return sleeps_.load(std::memory_order_relaxed); }
+
+ protected:
+  void apply_wakeup_filter() override;
 
  private:
   // Reads the next frame at the cursor if one is published; false when none is.
   bool next_published(CanFrame& frame, std::uint32_t& sender);
   void wait_for_publish(std::uint64_t timeout_ns);
+  // Filtered sleep: true if an unread frame from another node passes the wake-up filter
+  // (or could not be read consistently: then do not sleep).
+  bool wake_frame_unread() const;
+  void release_wake_slot();
+  // Writer side: wakes the filtered sleepers whose filter this frame passes.
+  void wake_filtered(const CanFrame& frame);
 
   std::shared_ptr<RingMemory> memory_;
   RingHeader* header_;
   RingSlot* slots_;
   std::uint32_t uid_;
   std::uint64_t cursor_;
+  int wake_slot_ = -1;
+  // Atomic only so that a test thread may read them while receive() runs.
+  std::atomic<std::uint64_t> wait_timeouts_{0};
+  std::atomic<std::uint64_t> sleeps_{0};
   CanErrorState errors_;
 };
 

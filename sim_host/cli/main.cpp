@@ -69,6 +69,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--delay-sync", run.delay_sync, "fault: hold run tick <tick> back by <ms> (<tick>:<ms>)");
   run_cmd->add_option("--tick-timeout-s", run.tick_timeout_s, "lockstep: wait this long for every EcuTickDone");
   run_cmd->add_flag("--ecu-traces", run.ecu_traces, "every ECU process also writes its own candump log");
+  run_cmd->add_flag("--deterministic", run.deterministic,
+                    "ECUs put 0 in the host-clock measurement fields (EcuTickDone exec time/overrun, EcuStatus "
+                    "load/misses): two lockstep runs then give byte-identical traces apart from timestamps");
   run_cmd->add_option("--progress", run.progress, "live progress line: -1 auto (terminal only), 0 off, 1 on");
 
   std::string plan_scenario, plan_csv;

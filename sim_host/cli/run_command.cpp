@@ -63,6 +63,7 @@ int run_on_bus(const RunOptions& opt, const Scenario& s, std::ostream& out, std:
   b.scenario_arg = opt.scenario;
   b.out_dir = opt.out_dir;
   b.ecu_traces = opt.ecu_traces;
+  b.deterministic = opt.deterministic;
   b.progress = opt.progress < 0 ? ::isatty(STDOUT_FILENO) != 0 : opt.progress > 0;
   if (opt.clock == "lockstep") {
     b.host.clock = ClockMode::lockstep;

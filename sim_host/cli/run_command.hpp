@@ -27,6 +27,7 @@ struct RunOptions {
   std::string delay_sync;          // "<tick>:<ms>": the host holds tick <tick> back by <ms>
   double tick_timeout_s = 10.0;    // lockstep wait for EcuTickDone before naming late ECUs
   bool ecu_traces = false;         // every ECU process also writes its own candump log
+  bool deterministic = false;      // ECUs send 0 for host-clock measurements (byte-identical traces)
   int progress = -1;               // live progress line: -1 auto (isatty), 0 off, 1 on
 };
 

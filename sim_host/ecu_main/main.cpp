@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "can_dbc/greenwave_dbc.hpp"
 #include "firmware/ecu_node/ecu_node.hpp"
 #include "hal/factory/can_port_factory.hpp"
 #include "hal/posix/posix_clock.hpp"
@@ -79,6 +80,11 @@ int main(int argc, char** argv) {
         a.trace_path, colon == std::string::npos ? a.bus : a.bus.substr(colon + 1));
     if (!writer->ok()) return fail(fmt::format("--trace {}: {}", a.trace_path, writer->error()));
   }
+  // Lockstep: the ECU sleeps until its SimSync (the tick release); the host's earlier frames
+  // of the tick are queued, not one wake-up each. Real time releases on the clock instead.
+  if (a.clock == gw::sim::EcuClockMode::lockstep)
+    backend->set_wakeup_filter(gw::hal::CanFilter{gw::dbc::SimSync::kId, gw::hal::kCanSffMask | gw::hal::kCanEffFlag |
+                                                                            gw::hal::kCanRtrFlag});
   gw::sim::TracedPort port(std::move(backend), writer.get());
 
   gw::fw::EcuNodeOptions opt;

@@ -1,5 +1,7 @@
 #include "sim_host/host_sim/host_channel.hpp"
 
+#include "can_dbc/greenwave_dbc.hpp"
+
 #include <time.h>
 
 namespace gw::sim {
@@ -14,6 +16,9 @@ HostChannel::HostChannel(int node, std::unique_ptr<hal::CanPort> port, const std
                          const std::string& iface)
     : node_(node), port_(std::move(port)) {
   if (!trace_path.empty()) trace_ = std::make_unique<trace::CandumpWriter>(trace_path, iface);
+  // The host blocks on a channel only for the ECU's EcuTickDone (lockstep gather): the ECU's
+  // earlier frames of the tick stay queued instead of waking the host once each.
+  port_->set_wakeup_filter(hal::CanFilter{dbc::EcuTickDone::kId, hal::kCanSffMask | hal::kCanEffFlag | hal::kCanRtrFlag});
 }
 
 bool HostChannel::send(const hal::CanFrame& f) {

@@ -88,8 +88,9 @@ std::string probe_socketcan() {
       std::strerror(errno));
 }
 
-gw::fw::EcuNodeOptions node_options(const Scenario& s, ClockMode clock) {
+gw::fw::EcuNodeOptions node_options(const Scenario& s, ClockMode clock, bool deterministic) {
   gw::fw::EcuNodeOptions o;
+  o.measured_fields_on_bus = !deterministic;
   o.mode = clock == ClockMode::lockstep ? gw::fw::ScheduleMode::lockstep : gw::fw::ScheduleMode::realtime;
   o.beacon_every_ticks = static_cast<int>(std::max(1L, std::lround(1.0 / (s.rates.v2v_hz * s.rates.control_period_s))));
   return o;
@@ -162,7 +163,7 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
   std::vector<std::unique_ptr<gw::fw::EcuNode>> nodes;
   HostHooks hooks;
   if (scheme == "inproc") {
-    const auto opt = node_options(s, cfg.clock);
+    const auto opt = node_options(s, cfg.clock, o.deterministic);
     for (int i = 0; i < n; ++i) {
       nodes.push_back(std::make_unique<gw::fw::EcuNode>());
       nodes.back()->init(make_ecu_calibration(s, i), *ecu_ports[static_cast<std::size_t>(i)], node_clock, opt);
@@ -181,6 +182,7 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
     for (int k = 1; k <= n; ++k) {
       std::vector<std::string> args{"--scenario", o.scenario_arg, "--node", std::to_string(k), "--bus",
                                     uris[static_cast<std::size_t>(k - 1)], "--clock", to_string(cfg.clock)};
+      if (o.deterministic) args.push_back("--deterministic");
       if (o.ecu_traces) {
         args.push_back("--trace");
         args.push_back(fmt::format("{}/ecu/{}.log", o.out_dir, channel_name(k)));

@@ -26,6 +26,7 @@ struct BusRunOptions {
   double attach_timeout_s = 60.0;
   bool progress = false;      // live progress line on stdout (the caller checks isatty)
   bool ecu_traces = false;    // also let every ECU write its own candump log (--trace)
+  bool deterministic = false; // ECUs send 0 for host-clock measurements (greenwave-ecu --deterministic)
 };
 
 struct BusRunOutcome {

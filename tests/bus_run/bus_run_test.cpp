@@ -88,27 +88,10 @@ std::string table_of(const std::string& out) {
   return std::regex_replace(t, std::regex("\\(transport: [a-z]+\\)"), "");
 }
 
-// A candump log without its timestamp field "(sec.usec) ".
-// The frame fields that carry host-clock measurements (STYLE 10: execution time is measured
-// on CLOCK_MONOTONIC_RAW whatever the clock mode), so they vary from run to run like the
-// timestamps: EcuTickDone ControlExecTime + Overrun (bytes 5..7), EcuStatus TaskLoad +
-// DeadlineMisses (bytes 2..4). Everything else must be byte-identical.
-std::string mask_measurements(const std::string& log) {
-  std::string out = log;
-  std::size_t pos = 0;
-  while ((pos = out.find('#', pos)) != std::string::npos) {
-    const std::string id = out.substr(pos - 3, 3);
-    auto zero = [&](std::size_t first, std::size_t last) {
-      for (std::size_t b = first; b <= last; ++b)
-        if (pos + 1 + 2 * b + 1 < out.size()) out[pos + 1 + 2 * b] = out[pos + 2 + 2 * b] = 'x';
-    };
-    if (id == "011") zero(5, 7);
-    if (id == "500") zero(2, 4);
-    ++pos;
-  }
-  return out;
-}
-
+// With --deterministic the ECUs put 0 in the frame fields that carry host-clock measurements
+// (STYLE 10: execution time is measured on CLOCK_MONOTONIC_RAW whatever the clock mode):
+// EcuTickDone ControlExecTime + Overrun, EcuStatus TaskLoad + DeadlineMisses. Then only the
+// candump timestamps differ between two runs, and everything else must be byte-identical.
 // First differing line of two logs ("" if equal); gtest's own string diff of multi-MB logs
 // would need gigabytes.
 std::string first_difference(const std::string& a, const std::string& b) {
@@ -121,6 +104,7 @@ std::string first_difference(const std::string& a, const std::string& b) {
   }
 }
 
+// A candump log without its timestamp field "(sec.usec) ".
 // (std::regex recurses per character: on a multi-megabyte log it overflows the stack.)
 std::string strip_timestamps(const std::string& log) {
   std::string out;
@@ -152,8 +136,8 @@ nlohmann::json report(const fs::path& out) { return nlohmann::json::parse(slurp(
 constexpr int kVehicles = 5;  // tests/bus_run/short.toml
 
 TEST(BusRun, LockstepUbusProcessesGiveExactlyTheInprocResultsAndTraces) {
-  const RunOut in = run("eq_inproc", {"--bus", "inproc"});
-  const RunOut ub = run("eq_ubus", {"--bus", "ubus"});
+  const RunOut in = run("eq_inproc", {"--bus", "inproc", "--deterministic"});
+  const RunOut ub = run("eq_ubus", {"--bus", "ubus", "--deterministic"});
   ASSERT_EQ(in.code, 0) << in.err;
   ASSERT_EQ(ub.code, 0) << ub.err;
   // The printed table, to the last digit.
@@ -173,8 +157,8 @@ TEST(BusRun, LockstepUbusProcessesGiveExactlyTheInprocResultsAndTraces) {
   // Same frames on every channel, apart from the timestamps: the bus adds nothing.
   for (int k = 1; k <= kVehicles; ++k) {
     const auto name = fmt::format("can/gw{:02}.log", k);
-    const std::string la = mask_measurements(strip_timestamps(slurp(in.dir / name)));
-    const std::string lb = mask_measurements(strip_timestamps(slurp(ub.dir / name)));
+    const std::string la = strip_timestamps(slurp(in.dir / name));
+    const std::string lb = strip_timestamps(slurp(ub.dir / name));
     EXPECT_GT(la.size(), 1000U) << name;
     EXPECT_EQ(first_difference(la, lb), "") << name;
   }
@@ -183,15 +167,17 @@ TEST(BusRun, LockstepUbusProcessesGiveExactlyTheInprocResultsAndTraces) {
 }
 
 TEST(BusRun, SameUbusRunTwiceGivesByteIdenticalTracesApartFromTimestamps) {
-  const RunOut r1 = run("twice1", {"--bus", "ubus", "--v2v-loss", "0.2", "--v2v-jitter-ms", "30", "--seed", "7"});
-  const RunOut r2 = run("twice2", {"--bus", "ubus", "--v2v-loss", "0.2", "--v2v-jitter-ms", "30", "--seed", "7"});
+  const std::vector<std::string> args{"--bus", "ubus", "--v2v-loss", "0.2", "--v2v-jitter-ms", "30", "--seed", "7",
+                                      "--deterministic"};
+  const RunOut r1 = run("twice1", args);
+  const RunOut r2 = run("twice2", args);
   ASSERT_EQ(r1.code, 0) << r1.err;
   ASSERT_EQ(r2.code, 0) << r2.err;
   for (int k = 1; k <= kVehicles; ++k) {
     const auto name = fmt::format("can/gw{:02}.log", k);
     const std::string a = slurp(r1.dir / name), b = slurp(r2.dir / name);
     EXPECT_TRUE(a != b) << "wall-clock timestamps should differ";
-    EXPECT_EQ(first_difference(mask_measurements(strip_timestamps(a)), mask_measurements(strip_timestamps(b))), "")
+    EXPECT_EQ(first_difference(strip_timestamps(a), strip_timestamps(b)), "")
         << name;
   }
   // Loss is seeded: both runs lost the same beacons, and some were lost (20 %).
