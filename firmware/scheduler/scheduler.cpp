@@ -57,6 +57,11 @@ std::uint64_t Scheduler::end(const Span& sp) {
   if (mode_ == ScheduleMode::realtime && deadline_ns_[i] != 0 && clock_->now_ns() > deadline_ns_[i] &&
       s.deadline_misses < UINT32_MAX) {
     ++s.deadline_misses;
+    if (exec > task_spec(sp.id).budget_us * kNsPerUs) {
+      ++s.long_exec_misses;
+    } else {
+      ++s.late_start_misses;
+    }
   }
   if (sp.id == TaskId::dp_slice) {
     // Recent worst slice: jumps to a longer one, decays by 1/16 per slice (half-life ≈ 11).
@@ -69,7 +74,10 @@ std::uint64_t Scheduler::end(const Span& sp) {
 
 void Scheduler::input_deadline_miss(TaskId id) {
   TaskStats& s = stats_[static_cast<std::size_t>(id)];
-  if (mode_ == ScheduleMode::realtime && s.deadline_misses < UINT32_MAX) ++s.deadline_misses;
+  if (mode_ == ScheduleMode::realtime && s.deadline_misses < UINT32_MAX) {
+    ++s.deadline_misses;
+    ++s.input_late_misses;
+  }
 }
 
 bool Scheduler::may_run_slice(int slices_done_this_tick) const {

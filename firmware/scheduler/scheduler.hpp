@@ -24,6 +24,11 @@ struct TaskStats {
   std::uint64_t total_ns = 0;        // for the mean; 2^64 ns ≈ 584 years, no overflow
   std::uint32_t overruns = 0;        // executions longer than the task's budget
   std::uint32_t deadline_misses = 0; // real time: finished after the next release
+  // Why (deadline_misses = late_start + long_exec + input_late), so that a miss caused by
+  // the platform is told from one caused by the task's own code:
+  std::uint32_t late_start_misses = 0;  // ran within its budget: its start came too late
+  std::uint32_t long_exec_misses = 0;   // ran longer than its budget (slow, or preempted)
+  std::uint32_t input_late_misses = 0;  // its inputs were not there (input_deadline_miss)
   // Release jitter (real time only; releases counted in jitter_count).
   std::uint32_t jitter_count = 0;
   std::uint64_t jitter_last_ns = 0;

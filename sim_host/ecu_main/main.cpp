@@ -97,7 +97,8 @@ int main(int argc, char** argv) {
   g_node.init(gw::sim::make_ecu_calibration(scen, a.node - 1), port, clock, opt);
 
   const bool rt = a.clock == gw::sim::EcuClockMode::realtime;
-  const std::string policy = rt ? gw::sim::apply_rt_priority(a.rt_priority) : std::string("SCHED_OTHER");
+  const std::string policy = rt ? gw::sim::apply_rt_priority(a.rt_priority) + ", " + gw::sim::lock_current_memory()
+                                : std::string("SCHED_OTHER");
   std::printf("greenwave-ecu node %d/%d of '%s' on %s, %s clock, %s\n%s\n", a.node, n, scen.name.c_str(),
               a.bus.c_str(), rt ? "realtime" : "lockstep", policy.c_str(), gw::sim::ram_report().c_str());
   std::fflush(stdout);

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <sched.h>
+#include <sys/mman.h>
 
 #include <cerrno>
 #include <cstring>
@@ -30,6 +31,17 @@ inline std::string apply_rt_priority(int priority) {
     return "SCHED_FIFO " + std::to_string(priority);
   const int e = errno;
   return "SCHED_OTHER (SCHED_FIFO " + std::to_string(priority) + ": " + std::strerror(e) + ")";
+}
+
+// Locks the pages mapped now (MCL_CURRENT: code, the static EcuNode, the stack so far) in
+// RAM, as a real-time Linux process does after its initialisation, so that no page fault
+// or page-out delays a release. Not MCL_FUTURE: under an RLIMIT_MEMLOCK it would make later
+// host-side allocations fail; the firmware allocates nothing after init anyway.
+// Returns "memory locked" or why not.
+inline std::string lock_current_memory() {
+  if (mlockall(MCL_CURRENT) == 0) return "memory locked";
+  const int e = errno;
+  return std::string("memory not locked (mlockall: ") + std::strerror(e) + ")";
 }
 
 }  // namespace gw::sim

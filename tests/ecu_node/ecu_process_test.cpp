@@ -60,18 +60,6 @@ pid_t spawn_ecu(std::vector<std::string> args, const std::string& out) {
   return rc == 0 ? pid : -1;
 }
 
-hal::CanFrame sync_frame(std::uint32_t tick, dbc::SimSyncCommand cmd) {
-  dbc::SimSync m;
-  m.tick = tick;
-  m.period_ms = 10;
-  m.command = cmd;
-  hal::CanFrame f;
-  f.id = dbc::SimSync::kId;
-  f.len = 8;
-  (void)dbc::pack(m, f.data);
-  return f;
-}
-
 // Real time: the ECU releases itself every 10 ms (no SimSync needed); Hold until a plan
 // arrives; Stop ends it. Only behaviour is asserted, never timing.
 TEST(EcuProcess, RealtimeReleasesWithoutSyncAndStops) {
@@ -99,7 +87,7 @@ TEST(EcuProcess, RealtimeReleasesWithoutSyncAndStops) {
   int status = 0;
   pid_t w = 0;
   for (int i = 0; i < 500 && w == 0; ++i) {
-    ASSERT_EQ(host->send(sync_frame(0, dbc::SimSyncCommand::kStop)), hal::Status::kOk);
+    ASSERT_EQ(host->send(test::sim_sync_frame(0, dbc::SimSyncCommand::kStop)), hal::Status::kOk);
     std::vector<hal::CanFrame> ignore;
     (void)wait_for(*host, 0xFFFF, ignore, 10);
     w = ::waitpid(pid, &status, WNOHANG);
@@ -124,28 +112,13 @@ TEST(EcuProcess, LockstepOverUbusHoldRunStop) {
   const std::string out = dir + "/ecu_process_test_" + std::to_string(::getpid()) + ".out";
   const std::string scen = source_dir() + "/tests/ecu_node/short_route.toml";
   const std::string uri = "ubus:" + ch;
-  std::vector<std::string> args = {GREENWAVE_ECU_EXE, "--scenario", scen, "--node", "1", "--bus", uri,
-                                   "--clock", "lockstep", "--trace", trace, "--host-timeout", "5"};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&fa);
+  const pid_t pid = spawn_ecu({GREENWAVE_ECU_EXE, "--scenario", scen, "--node", "1", "--bus", uri, "--clock",
+                               "lockstep", "--trace", trace, "--host-timeout", "5"},
+                              out);
+  ASSERT_GT(pid, 0);
 
   auto sync = [&](std::uint32_t tick, dbc::SimSyncCommand cmd) {
-    dbc::SimSync m;
-    m.tick = tick;
-    m.period_ms = 10;
-    m.command = cmd;
-    hal::CanFrame f;
-    f.id = dbc::SimSync::kId;
-    f.len = 8;
-    (void)dbc::pack(m, f.data);
-    ASSERT_EQ(host->send(f), hal::Status::kOk);
+    ASSERT_EQ(host->send(test::sim_sync_frame(tick, cmd)), hal::Status::kOk);
   };
   auto state = [&](double s) {
     dbc::VehicleState m;
@@ -218,7 +191,7 @@ TEST(EcuProcess, SigtermFlushesTraceAndExits143) {
   std::vector<hal::CanFrame> seen;
   int answered = 0;
   for (std::uint32_t h = 0; h < 400 && answered < 3; ++h) {
-    ASSERT_EQ(host->send(sync_frame(h, dbc::SimSyncCommand::kHold)), hal::Status::kOk);
+    ASSERT_EQ(host->send(test::sim_sync_frame(h, dbc::SimSyncCommand::kHold)), hal::Status::kOk);
     if (wait_for(*host, dbc::EcuTickDone::kId, seen, 50)) ++answered;
   }
   ASSERT_EQ(answered, 3);

@@ -14,6 +14,19 @@
 
 namespace gw::fw::test {
 
+// The host's SimSync (tick release) frame; not E2E-protected.
+inline hal::CanFrame sim_sync_frame(std::uint32_t tick, dbc::SimSyncCommand cmd) {
+  dbc::SimSync m;
+  m.tick = tick;
+  m.period_ms = 10;
+  m.command = cmd;
+  hal::CanFrame f;
+  f.id = dbc::SimSync::kId;
+  f.len = dbc::SimSync::kDlc;
+  (void)dbc::pack(m, f.data);
+  return f;
+}
+
 struct TestChannel {
   std::unique_ptr<hal::CanPort> host;
   std::unique_ptr<hal::CanPort> node;
@@ -58,17 +71,7 @@ struct TestChannel {
     m.position = s;
     send(frame(m));
   }
-  void sync(std::uint32_t tick, dbc::SimSyncCommand cmd) {
-    dbc::SimSync m;
-    m.tick = tick;
-    m.period_ms = 10;
-    m.command = cmd;
-    hal::CanFrame f;
-    f.id = dbc::SimSync::kId;
-    f.len = dbc::SimSync::kDlc;
-    (void)dbc::pack(m, f.data);
-    send(f);
-  }
+  void sync(std::uint32_t tick, dbc::SimSyncCommand cmd) { send(sim_sync_frame(tick, cmd)); }
   // Everything the node sent since the last call.
   std::vector<hal::CanFrame> drain() {
     std::vector<hal::CanFrame> out;

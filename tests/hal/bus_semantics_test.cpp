@@ -1,50 +1,23 @@
 // vcan broadcast semantics, checked on both ring backends (inproc: and ubus: within one
 // process; the multi-process case is in ubus_multiprocess_test.cpp).
 #include <gtest/gtest.h>
-#include <fmt/core.h>
-#include <unistd.h>
 
-#include <cstdlib>
 #include <string>
 
-#include "hal/factory/can_port_factory.hpp"
-#include "hal/ringbus/ubus.hpp"
+#include "tests/hal/ring_bus_fixture.hpp"
 
 namespace gw::hal {
 namespace {
 
-CanFrame frame(std::uint32_t id, std::uint8_t byte0) {
-  CanFrame f;
-  f.id = id;
-  f.len = 1;
-  f.data[0] = byte0;
-  return f;
-}
-
-class BusSemantics : public ::testing::TestWithParam<std::string> {
- protected:
-  void SetUp() override {
-    setenv("GREENWAVE_UBUS_DIR", ::testing::TempDir().c_str(), 1);
-    static int counter = 0;
-    // fmt, not "t" + std::string: GCC 12 at -O3 raises a false -Wrestrict on the latter.
-    channel_ = fmt::format("t{}-{}", getpid(), counter++);
-  }
-  void TearDown() override { ubus_remove(channel_); }
-  std::unique_ptr<CanPort> open() {
-    std::string error;
-    auto p = open_can_port(GetParam() + ":" + channel_, error);
-    EXPECT_NE(p, nullptr) << error;
-    return p;
-  }
-  std::string channel_;
-};
+using test::one_byte_frame;
+class BusSemantics : public test::RingBusTest {};
 
 TEST_P(BusSemantics, EveryOtherNodeGetsEachFrameInOrderSenderDoesNot) {
   auto a = open();
   auto b = open();
   auto c = open();
-  for (std::uint8_t i = 0; i < 5; ++i) ASSERT_EQ(a->send(frame(0x100, i)), Status::kOk);
-  ASSERT_EQ(b->send(frame(0x200, 9)), Status::kOk);
+  for (std::uint8_t i = 0; i < 5; ++i) ASSERT_EQ(a->send(one_byte_frame(0x100, i)), Status::kOk);
+  ASSERT_EQ(b->send(one_byte_frame(0x200, 9)), Status::kOk);
   for (auto* rx : {b.get(), c.get()}) {
     CanFrame f;
     for (std::uint8_t i = 0; i < 5; ++i) {
@@ -67,12 +40,12 @@ TEST_P(BusSemantics, EveryOtherNodeGetsEachFrameInOrderSenderDoesNot) {
 TEST_P(BusSemantics, ReceiveOwnFiltersAndLateJoin) {
   auto a = open();
   a->set_receive_own(true);
-  ASSERT_EQ(a->send(frame(0x10, 1)), Status::kOk);  // before b joined: b never sees it
+  ASSERT_EQ(a->send(one_byte_frame(0x10, 1)), Status::kOk);  // before b joined: b never sees it
   auto b = open();
   const CanFilter only_0x2x{0x020, 0x7F0};
   ASSERT_EQ(b->set_filters(&only_0x2x, 1), Status::kOk);
-  ASSERT_EQ(a->send(frame(0x11, 2)), Status::kOk);
-  ASSERT_EQ(a->send(frame(0x25, 3)), Status::kOk);
+  ASSERT_EQ(a->send(one_byte_frame(0x11, 2)), Status::kOk);
+  ASSERT_EQ(a->send(one_byte_frame(0x25, 3)), Status::kOk);
   CanFrame f;
   ASSERT_EQ(a->receive(f, 0), Status::kOk);
   EXPECT_EQ(f.data[0], 1);
@@ -105,9 +78,9 @@ TEST_P(BusSemantics, FdAndExtendedFramesSurviveBitExact) {
 
 TEST_P(BusSemantics, InvalidFrameRejectedAndCounted) {
   auto a = open();
-  CanFrame bad = frame(0x800, 0);
+  CanFrame bad = one_byte_frame(0x800, 0);
   EXPECT_EQ(a->send(bad), Status::kInvalidFrame);
-  bad = frame(0x100, 0);
+  bad = one_byte_frame(0x100, 0);
   bad.len = 9;
   EXPECT_EQ(a->send(bad), Status::kInvalidFrame);
   EXPECT_EQ(a->error_state().dropped, 2U);
@@ -120,7 +93,7 @@ TEST_P(BusSemantics, IdleNodeOverrunsWithoutBlockingTheSender) {
   // 10000 frames into a 4096-slot ring: the sender never blocks; the idle node loses the
   // oldest 10000 - 4096 = 5904 and reads the newest 4096.
   for (int i = 0; i < 10000; ++i) {
-    ASSERT_EQ(tx->send(frame(0x1, static_cast<std::uint8_t>(i))), Status::kOk);
+    ASSERT_EQ(tx->send(one_byte_frame(0x1, static_cast<std::uint8_t>(i))), Status::kOk);
     CanFrame f;
     ASSERT_EQ(rx->receive(f, 0), Status::kOk);  // a node that keeps up loses nothing
     ASSERT_EQ(f.data[0], static_cast<std::uint8_t>(i));

@@ -2,19 +2,15 @@
 // woken only by a frame that passes the filter; frames before it stay queued, in order,
 // nothing is lost; without a free WakeSlot a port falls back to waking on every frame.
 #include <gtest/gtest.h>
-#include <fmt/core.h>
-#include <unistd.h>
 
 #include <atomic>
-#include <cstdlib>
+#include <chrono>
 #include <memory>
-#include <string>
 #include <thread>
 #include <vector>
 
-#include "hal/factory/can_port_factory.hpp"
 #include "hal/ringbus/ring_port.hpp"
-#include "hal/ringbus/ubus.hpp"
+#include "tests/hal/ring_bus_fixture.hpp"
 
 namespace gw::hal {
 namespace {
@@ -22,33 +18,14 @@ namespace {
 constexpr std::uint32_t kWakeId = 0x010;
 constexpr CanFilter kWakeOnly{kWakeId, kCanSffMask | kCanEffFlag | kCanRtrFlag};
 
-CanFrame frame(std::uint32_t id, std::uint8_t byte0) {
-  CanFrame f;
-  f.id = id;
-  f.len = 1;
-  f.data[0] = byte0;
-  return f;
-}
+CanFrame frame(std::uint32_t id, std::uint8_t byte0) { return test::one_byte_frame(id, byte0); }
 
-class WakeupFilter : public ::testing::TestWithParam<std::string> {
+class WakeupFilter : public test::RingBusTest {
  protected:
-  void SetUp() override {
-    setenv("GREENWAVE_UBUS_DIR", ::testing::TempDir().c_str(), 1);
-    static int counter = 0;
-    channel_ = fmt::format("w{}-{}", getpid(), counter++);
-  }
-  void TearDown() override { ubus_remove(channel_); }
-  std::unique_ptr<CanPort> open() {
-    std::string error;
-    auto p = open_can_port(GetParam() + ":" + channel_, error);
-    EXPECT_NE(p, nullptr) << error;
-    return p;
-  }
   static ring::RingPort& ring(CanPort& p) { return dynamic_cast<ring::RingPort&>(p); }
   static void wait_until_asleep(const ring::RingPort& p) {
     while (!p.asleep_on_wake_filter()) std::this_thread::yield();
   }
-  std::string channel_;
 };
 
 TEST_P(WakeupFilter, BlockedReceiveWakesOnlyForTheFilteredFrameAndThenReturnsAllInOrder) {

@@ -98,6 +98,8 @@ TEST(Scheduler, RealtimeJitterAndDeadlineMisses) {
   // The third ends at 2T + 50 µs + 12 ms > deadline 3T: one miss; 12 ms > 2 ms budget: overrun.
   EXPECT_EQ(t.deadline_misses, 1U);
   EXPECT_EQ(t.overruns, 1U);
+  EXPECT_EQ(t.long_exec_misses, 1U);  // its own 12 ms, not a late start
+  EXPECT_EQ(t.late_start_misses, 0U);
   // Planning released only at tick 0 → one jitter sample.
   EXPECT_EQ(s.stats(TaskId::planning).jitter_count, 1U);
   EXPECT_EQ(s.stats(TaskId::planning).jitter_last_ns, 30'000U);
@@ -120,6 +122,39 @@ TEST(Scheduler, HoldTicksArmNoDeadlinesButCountOverruns) {
   (void)s.end(sp);
   EXPECT_EQ(s.stats(TaskId::control).deadline_misses, 1U);
   EXPECT_EQ(s.stats(TaskId::control).jitter_last_ns, 0U);
+}
+
+TEST(Scheduler, DeadlineMissesAreSplitByCause) {
+  FakeClock clk;
+  Scheduler s;
+  s.init(clk, ScheduleMode::realtime);
+  const std::uint64_t T = 10'000'000;
+  // Release 0 starts 9.5 ms late (a stalled CPU) and runs 1 ms, within its 2 ms budget.
+  clk.now = 9'500'000;
+  s.on_release(0, 0);
+  auto sp = s.begin(TaskId::control);
+  clk.spend(1'000'000);
+  (void)s.end(sp);
+  // Release 1 starts on time and runs 11 ms (over its budget).
+  clk.now = T;
+  s.on_release(1, T);
+  sp = s.begin(TaskId::control);
+  clk.spend(11'000'000);
+  (void)s.end(sp);
+  // Release 2: its input (the host's tick) is overdue.
+  s.input_deadline_miss(TaskId::control);
+  // Release 3: on time, within budget, no miss.
+  clk.now = 3 * T + 10'000;
+  s.on_release(3, 3 * T);
+  sp = s.begin(TaskId::control);
+  clk.spend(500'000);
+  (void)s.end(sp);
+  const TaskStats& t = s.stats(TaskId::control);
+  EXPECT_EQ(t.deadline_misses, 3U);
+  EXPECT_EQ(t.late_start_misses, 1U);
+  EXPECT_EQ(t.long_exec_misses, 1U);
+  EXPECT_EQ(t.input_late_misses, 1U);
+  EXPECT_EQ(t.overruns, 1U);
 }
 
 TEST(Scheduler, SlicePolicyLockstepFixedRealtimeByRemainingTime) {
