@@ -60,6 +60,9 @@ int main(int argc, char** argv) {
                       "inproc (the ECU nodes in this process), socketcan:<prefix> (<prefix>1..N), direct (no frames)");
   run_cmd->add_option("--clock", run.clock, "lockstep (default) or realtime");
   run_cmd->add_flag("--attach", run.attach, "do not start the ECUs: attach to ECUs started by someone else (HIL)");
+  run_cmd->add_option("--attach-timeout-s", run.attach_timeout_s,
+                      "ubus: wait this long for every ECU to join its channel (spawned or attached)")
+      ->check(CLI::PositiveNumber);
   run_cmd->add_option("--ecu-binary", run.ecu_binary, "the ECU executable to start (default: greenwave-ecu next to greenwave)");
   run_cmd->add_option("--v2v-latency-ms", run.v2v_latency_ms, "V2V relay latency beyond the one-tick minimum [ms]");
   run_cmd->add_option("--v2v-jitter-ms", run.v2v_jitter_ms, "uniform V2V jitter on top of the latency [ms]");

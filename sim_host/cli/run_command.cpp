@@ -59,6 +59,7 @@ int run_on_bus(const RunOptions& opt, const Scenario& s, std::ostream& out, std:
   BusRunOptions b;
   b.bus = opt.bus;
   b.attach = opt.attach;
+  b.attach_timeout_s = opt.attach_timeout_s;
   b.ecu_binary = opt.ecu_binary;
   b.scenario_arg = opt.scenario;
   b.out_dir = opt.out_dir;

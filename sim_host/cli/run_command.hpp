@@ -18,6 +18,7 @@ struct RunOptions {
   std::string bus = "ubus";
   std::string clock = "lockstep";  // lockstep | realtime
   bool attach = false;             // ECUs are started by someone else (HIL)
+  double attach_timeout_s = 60.0;  // how long to wait for every ECU to join (ubus)
   std::string ecu_binary;          // default: greenwave-ecu next to greenwave
   double v2v_latency_ms = 0.0;
   double v2v_jitter_ms = 0.0;

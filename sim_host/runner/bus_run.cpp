@@ -192,21 +192,31 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
         return failed(r, 1, err);
     }
     hooks.check_nodes = [&procs] { return procs.poll_exited(); };
-    // Wait for every ECU to join its channel before the first frame is sent.
-    if (scheme == "ubus") {
-      const auto t0 = std::chrono::steady_clock::now();
-      for (int k = 1; k <= n; ++k) {
-        while (ubus_nodes_joined(channel_name(k)) < 2) {
-          if (auto dead = procs.poll_exited(); !dead.empty())
-            return failed(r, 1, fmt::format("ECU node {} {} before joining its channel", dead.front().node,
-                                            dead.front().why));
-          if (g_stop.load()) return failed(r, 1, "interrupted while waiting for the ECUs to attach");
-          if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > o.attach_timeout_s)
-            return failed(r, 1, fmt::format("ECU node {} did not join channel {} within {:.0f} s", k, channel_name(k),
-                                            o.attach_timeout_s));
-          const timespec step{0, 2'000'000};
-          nanosleep(&step, nullptr);
-        }
+  }
+  // Wait for every ECU to join its channel before the first frame is sent (a node that joins
+  // later would never see the first SimSync). Spawned: our processes; attached (HIL): ECUs
+  // someone else starts, before or after this host, up to attach_timeout_s. SocketCAN cannot
+  // tell who is on an interface: an absent ECU shows as a late first tick, named by node.
+  if (scheme == "ubus") {
+    if (o.attach) {
+      std::printf("attach: waiting up to %.0f s for the ECUs on ubus:%s..%s (greenwave-ecu --scenario %s --node K "
+                  "--bus ubus:gwKK --clock %s)\n",
+                  o.attach_timeout_s, channel_name(1).c_str(), channel_name(n).c_str(), o.scenario_arg.c_str(),
+                  to_string(cfg.clock));
+      std::fflush(stdout);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 1; k <= n; ++k) {
+      while (ubus_nodes_joined(channel_name(k)) < 2) {
+        if (auto dead = procs.poll_exited(); !dead.empty())
+          return failed(r, 1, fmt::format("ECU node {} {} before joining its channel", dead.front().node,
+                                          dead.front().why));
+        if (g_stop.load()) return failed(r, 1, "interrupted while waiting for the ECUs to attach");
+        if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > o.attach_timeout_s)
+          return failed(r, 1, fmt::format("ECU node {} did not join channel ubus:{} within {:.0f} s", k,
+                                          channel_name(k), o.attach_timeout_s));
+        const timespec step{0, 2'000'000};
+        nanosleep(&step, nullptr);
       }
     }
   }

@@ -82,7 +82,7 @@ RunOut run(const std::string& name, const std::vector<std::string>& extra) {
 
 // The per-vehicle table and platoon line of the printed summary, without the transport name.
 std::string table_of(const std::string& out) {
-  const auto b = out.find("scenario ");
+  const auto b = out.rfind("\nscenario ", out.find("platoon:")) + 1;  // the table's first line
   const auto e = out.find("\n", out.find("platoon:"));
   std::string t = out.substr(b, e - b);
   return std::regex_replace(t, std::regex("\\(transport: [a-z]+\\)"), "");
@@ -297,6 +297,56 @@ TEST(BusRun, RealtimeDelayedSyncIsReportedAsDeadlineMissByEveryEcu) {
     // (the exact count is proven on a fake clock in tests/ecu_node/ecu_node_realtime_test.cpp).
     EXPECT_GE(sync_late_of(out), 1) << out;
   }
+  cleanup(r);
+}
+
+// HIL: the ECUs are started by someone else (here: this test, before the host), the host
+// attaches to their channels; the outcome is that of the run that spawns them itself.
+TEST(BusRun, AttachedEcusStartedBySomeoneElseGiveTheSpawnedRunsResults) {
+  const RunOut ref = run("attach_ref", {"--bus", "ubus", "--deterministic"});
+  ASSERT_EQ(ref.code, 0) << ref.err;
+  const auto dir = fresh_dir("attach");
+  ::setenv("GREENWAVE_UBUS_DIR", (dir / "ubus").c_str(), 1);
+  std::vector<pid_t> ecus;
+  for (int k = 1; k <= kVehicles; ++k) {
+    std::vector<std::string> a{GW_ECU_BINARY, "--scenario", GW_SHORT_SCENARIO, "--node", std::to_string(k), "--bus",
+                               fmt::format("ubus:gw{:02}", k), "--clock", "lockstep", "--deterministic"};
+    std::vector<char*> argv;
+    for (auto& x : a) argv.push_back(x.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, (dir / fmt::format("ecu{}.out", k)).c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                     0644);
+    pid_t pid = -1;
+    ASSERT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
+    posix_spawn_file_actions_destroy(&fa);
+    ecus.push_back(pid);
+  }
+  const RunOut at = finish(start(dir, {"--bus", "ubus", "--attach", "--deterministic"}), dir);
+  ASSERT_EQ(at.code, 0) << at.err;
+  EXPECT_NE(at.out.find("attach: waiting"), std::string::npos) << at.out;
+  // The host's Stop ended every attached ECU normally.
+  for (std::size_t i = 0; i < ecus.size(); ++i) {
+    int st = 0;
+    ASSERT_EQ(::waitpid(ecus[i], &st, 0), ecus[i]);
+    EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << "ECU " << i + 1;
+  }
+  EXPECT_EQ(summary(ref.dir)["vehicles"], summary(at.dir)["vehicles"]);
+  EXPECT_EQ(table_of(ref.out), table_of(at.out));
+  for (int k = 1; k <= kVehicles; ++k) {
+    const auto name = fmt::format("can/gw{:02}.log", k);
+    EXPECT_EQ(first_difference(strip_timestamps(slurp(ref.dir / name)), strip_timestamps(slurp(at.dir / name))), "")
+        << name;
+  }
+  cleanup(ref);
+  cleanup(at);
+}
+
+TEST(BusRun, AttachWithoutTheEcusNamesTheFirstMissingNode) {
+  const RunOut r = run("attach_none", {"--bus", "ubus", "--attach", "--attach-timeout-s", "0.5"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("ECU node 1 did not join channel ubus:gw01 within"), std::string::npos) << r.err;
   cleanup(r);
 }
 
