@@ -12,7 +12,7 @@
 
 #include "sim_host/results/summary_writer.hpp"
 #include "sim_host/runner/baseline_run.hpp"
-#include "sim_host/runner/bus_run.hpp"
+#include "sim_host/bus_run/bus_run.hpp"
 #include "sim_host/runner/platoon_run.hpp"
 #include "sim_host/scenario/scenario_loader.hpp"
 
@@ -53,7 +53,7 @@ void write_results(const RunResult& r, const std::string& dir) {
   print_summary(r, txt);
 }
 
-// The platoon as ECUs on a bus (sim_host/runner/bus_run.hpp). Whatever happens, the results
+// The platoon as ECUs on a bus (sim_host/bus_run/bus_run.hpp). Whatever happens, the results
 // and traces recorded so far are written before returning.
 int run_on_bus(const RunOptions& opt, const Scenario& s, std::ostream& out, std::ostream& err) {
   BusRunOptions b;

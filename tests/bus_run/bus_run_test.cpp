@@ -154,6 +154,15 @@ TEST(BusRun, LockstepUbusProcessesGiveExactlyTheInprocResultsAndTraces) {
   EXPECT_EQ(a["vehicles"][3]["role"], "leader");
   EXPECT_EQ(a["vehicles"][3]["reason"], "condition2");
   EXPECT_EQ(a["vehicles"][1]["role"], "follower");
+  // Each decision carries the ECU's own numbers (as the in-process run states them) and the
+  // host's EcuStatus reading beside them, whichever the transport.
+  for (const auto* j : {&a, &b}) {
+    const std::string follower = (*j)["vehicles"][1]["decision"];
+    EXPECT_NE(follower.find("Avg(eta_tr)"), std::string::npos) << follower;
+    EXPECT_NE(follower.find("| EcuStatus at release: Mode Acc"), std::string::npos) << follower;
+    const std::string heavy = (*j)["vehicles"][3]["decision"];
+    EXPECT_NE(heavy.find("NEW LEADER (condition 2)"), std::string::npos) << heavy;
+  }
   // Same frames on every channel, apart from the timestamps: the bus adds nothing.
   for (int k = 1; k <= kVehicles; ++k) {
     const auto name = fmt::format("can/gw{:02}.log", k);
@@ -332,7 +341,18 @@ TEST(BusRun, AttachedEcusStartedBySomeoneElseGiveTheSpawnedRunsResults) {
     ASSERT_EQ(::waitpid(ecus[i], &st, 0), ecus[i]);
     EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << "ECU " << i + 1;
   }
-  EXPECT_EQ(summary(ref.dir)["vehicles"], summary(at.dir)["vehicles"]);
+  // Every number the same; the decision text of an attached ECU is the host's EcuStatus
+  // reading only (the host cannot read another's ECU log), so it is compared to that part.
+  auto va = summary(ref.dir)["vehicles"], vb = summary(at.dir)["vehicles"];
+  ASSERT_EQ(va.size(), vb.size());
+  for (std::size_t i = 0; i < va.size(); ++i) {
+    const std::string da = va[i]["decision"], db = vb[i]["decision"];
+    EXPECT_NE(da.find(" | EcuStatus at release"), std::string::npos) << da;
+    EXPECT_EQ(db.substr(db.find("EcuStatus at release")), da.substr(da.find("EcuStatus at release"))) << db;
+    va[i].erase("decision");
+    vb[i].erase("decision");
+  }
+  EXPECT_EQ(va, vb);
   EXPECT_EQ(table_of(ref.out), table_of(at.out));
   for (int k = 1; k <= kVehicles; ++k) {
     const auto name = fmt::format("can/gw{:02}.log", k);

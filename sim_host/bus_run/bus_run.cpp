@@ -1,4 +1,4 @@
-#include "sim_host/runner/bus_run.hpp"
+#include "sim_host/bus_run/bus_run.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <sstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -25,9 +26,11 @@
 #include "hal/ringbus/ring_layout.hpp"
 #include "hal/ringbus/ubus.hpp"
 #include "sim_host/host_sim/ecu_processes.hpp"
+#include "sim_host/host_sim/host_result.hpp"
 #include "sim_host/host_sim/host_simulator.hpp"
 #include "sim_host/host_sim/progress_line.hpp"
 #include "sim_host/runner/ecu_config.hpp"
+#include "sim_host/runner/platoon_run.hpp"
 
 namespace gw::sim {
 
@@ -232,6 +235,22 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
   line.finish();
   r.host.result.transport = scheme == "socketcan" ? o.bus : scheme;
   if (spawn) procs.reap_all(5.0);
+  // The role decision with the numbers behind it, as each ECU states it (describe_decision,
+  // the in-process run's text): in-process nodes are asked directly, spawned processes printed
+  // it at exit into <out>/ecu/gwNN.out. Attached ECUs keep the host's EcuStatus reading only.
+  auto& vehicles = r.host.result.vehicles;
+  for (int k = 0; k < n && k < static_cast<int>(vehicles.size()); ++k) {
+    std::string ecu_line;
+    if (scheme == "inproc" && nodes[static_cast<std::size_t>(k)]->ready()) {
+      ecu_line = describe_decision(s, k, nodes[static_cast<std::size_t>(k)]->app());
+    } else if (spawn) {
+      std::ifstream in(fmt::format("{}/ecu/{}.out", o.out_dir, channel_name(k + 1)));
+      std::stringstream text;
+      text << in.rdbuf();
+      ecu_line = decision_line_from_ecu_log(text.str(), k + 1);
+    }
+    vehicles[static_cast<std::size_t>(k)].decision = with_ecu_decision(ecu_line, vehicles[static_cast<std::size_t>(k)].decision);
+  }
   if (!r.host.ok) {
     r.exit_code = 1;
     r.error = r.host.error;
