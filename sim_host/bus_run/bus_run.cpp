@@ -14,6 +14,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <sstream>
 
@@ -77,6 +78,21 @@ long ubus_nodes_joined(const std::string& channel) {
   const long n = static_cast<long>(h->next_node_uid.load(std::memory_order_acquire)) - 1;
   ::munmap(p, sizeof(hal::ring::RingHeader));
   return n;
+}
+
+// Receivers registered on a SocketCAN interface (raw and can-isotp sockets), from the
+// kernel's receive lists /proc/net/can/rcvlist_{all,fil,inv,sff,eff,err}; -1 if unreadable.
+long socketcan_receivers(const std::string& ifname) {
+  long count = 0;
+  bool any = false;
+  for (const char* list : {"all", "fil", "inv", "sff", "eff", "err"}) {
+    std::ifstream in(fmt::format("/proc/net/can/rcvlist_{}", list));
+    if (!in) continue;
+    any = true;
+    std::string tok;
+    while (in >> tok) count += tok == ifname ? 1 : 0;
+  }
+  return any ? count : -1;
 }
 
 std::string probe_socketcan() {
@@ -165,6 +181,7 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
                                                                    : static_cast<const hal::Clock&>(posix_clock);
   std::vector<std::unique_ptr<gw::fw::EcuNode>> nodes;
   HostHooks hooks;
+  std::vector<long> rx_before;  // socketcan, spawned: receivers per interface before the ECUs started
   if (scheme == "inproc") {
     const auto opt = node_options(s, cfg.clock, o.deterministic);
     for (int i = 0; i < n; ++i) {
@@ -182,6 +199,8 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
       };
     }
   } else if (spawn) {
+    if (scheme == "socketcan")
+      for (int k = 1; k <= n; ++k) rx_before.push_back(socketcan_receivers(fmt::format("{}{}", prefix, k)));
     for (int k = 1; k <= n; ++k) {
       std::vector<std::string> args{"--scenario", o.scenario_arg, "--node", std::to_string(k), "--bus",
                                     uris[static_cast<std::size_t>(k - 1)], "--clock", to_string(cfg.clock)};
@@ -197,11 +216,19 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
     hooks.check_nodes = [&procs] { return procs.poll_exited(); };
   }
   // Wait for every ECU to join its channel before the first frame is sent (a node that joins
-  // later would never see the first SimSync). Spawned: our processes; attached (HIL): ECUs
-  // someone else starts, before or after this host, up to attach_timeout_s. SocketCAN cannot
-  // tell who is on an interface: an absent ECU shows as a late first tick, named by node.
-  if (scheme == "ubus") {
-    if (o.attach) {
+  // later would never see the first SimSync), up to attach_timeout_s. ubus: the ring counts
+  // its nodes; attached (HIL) ECUs may start before or after this host. SocketCAN, spawned:
+  // each interface has a receiver more than before our ECUs started (the kernel's receive
+  // lists). SocketCAN, attached: the host cannot tell who is on an interface, so an absent
+  // ECU shows as a late first tick, named by node.
+  std::function<bool(int)> joined;
+  if (scheme == "ubus") joined = [](int k) { return ubus_nodes_joined(channel_name(k)) >= 2; };
+  if (scheme == "socketcan" && spawn && !rx_before.empty() && rx_before.front() >= 0)
+    joined = [&](int k) {
+      return socketcan_receivers(fmt::format("{}{}", prefix, k)) > rx_before[static_cast<std::size_t>(k - 1)];
+    };
+  if (joined) {
+    if (o.attach && scheme == "ubus") {
       std::printf("attach: waiting up to %.0f s for the ECUs on ubus:%s..%s (greenwave-ecu --scenario %s --node K "
                   "--bus ubus:gwKK --clock %s)\n",
                   o.attach_timeout_s, channel_name(1).c_str(), channel_name(n).c_str(), o.scenario_arg.c_str(),
@@ -210,14 +237,14 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
     }
     const auto t0 = std::chrono::steady_clock::now();
     for (int k = 1; k <= n; ++k) {
-      while (ubus_nodes_joined(channel_name(k)) < 2) {
+      while (!joined(k)) {
         if (auto dead = procs.poll_exited(); !dead.empty())
           return failed(r, 1, fmt::format("ECU node {} {} before joining its channel", dead.front().node,
                                           dead.front().why));
         if (g_stop.load()) return failed(r, 1, "interrupted while waiting for the ECUs to attach");
         if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > o.attach_timeout_s)
-          return failed(r, 1, fmt::format("ECU node {} did not join channel ubus:{} within {:.0f} s", k,
-                                          channel_name(k), o.attach_timeout_s));
+          return failed(r, 1, fmt::format("ECU node {} did not join channel {} within {:.0f} s", k,
+                                          uris[static_cast<std::size_t>(k - 1)], o.attach_timeout_s));
         const timespec step{0, 2'000'000};
         nanosleep(&step, nullptr);
       }
