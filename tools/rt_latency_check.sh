@@ -13,11 +13,16 @@ cpus=$(nproc)
 hist=$(mktemp)
 trap 'rm -f "$hist"' EXIT
 # -h 40000: latency histogram in µs up to 40 ms (beyond: counted as overflows).
-cyclictest -m -p 90 -t "$cpus" -a -i 1000 -D "$secs" -q -h 40000 >"$hist" 2>/dev/null || {
-  echo "rt_latency_check: cyclictest failed (needs CAP_SYS_NICE for SCHED_FIFO and mlockall)" >&2
-  exit 2
-}
-awk -v secs="$secs" -v cpus="$cpus" '
+policy="SCHED_FIFO 90"
+if ! cyclictest -m -p 90 -t "$cpus" -a -i 1000 -D "$secs" -q -h 40000 >"$hist" 2>/dev/null; then
+  # Without CAP_SYS_NICE / a memlock limit: what a greenwave-ecu without privileges gets.
+  policy="SCHED_OTHER (SCHED_FIFO not permitted)"
+  cyclictest -t "$cpus" -a -i 1000 -D "$secs" -q -h 40000 >"$hist" 2>/dev/null || {
+    echo "rt_latency_check: cyclictest failed" >&2
+    exit 2
+  }
+fi
+awk -v secs="$secs" -v cpus="$cpus" -v policy="$policy" '
   /^# Max Latencies:/ { for (i = 4; i <= NF; i++) max[i - 3] = $i + 0 }
   /^# Avg Latencies:/ { for (i = 4; i <= NF; i++) avg[i - 3] = $i + 0 }
   /^# Histogram Overflows:/ { for (i = 4; i <= NF; i++) ovf[i - 3] = $i + 0 }
@@ -29,7 +34,7 @@ awk -v secs="$secs" -v cpus="$cpus" '
     }
   }
   END {
-    printf "rt_latency_check: %d s, %d CPU(s), SCHED_FIFO 90, 1 ms period\n", secs, cpus
+    printf "rt_latency_check: %d s, %d CPU(s), %s, 1 ms period\n", secs, cpus, policy
     printf "%5s %10s %10s %10s %12s %14s\n", "cpu", "samples", "avg [us]", "max [us]", ">= 1 ms", ">= 10 ms"
     for (c = 1; c <= cpus; c++) {
       o10 = over10[c] + ovf[c]
