@@ -196,30 +196,36 @@ TEST(BusRun, SameUbusRunTwiceGivesByteIdenticalTracesApartFromTimestamps) {
   cleanup(r2);
 }
 
-TEST(BusRun, KilledEcuIsNamedAndTheDataSoFarIsOnDisk) {
-  const auto dir = fresh_dir("kill");
-  const pid_t host = start(dir, {"--bus", "ubus", "--progress", "1"});
-  // Wait until the run phase shows on the progress line ("t = …"), then kill ECU node 3.
+// Starts a ubus run and waits until its run phase shows on the progress line; returns the
+// host's pid and sets `ecu` to the pid of its greenwave-ecu process for `node`.
+pid_t start_and_wait_for_run_phase(const fs::path& dir, const std::vector<std::string>& extra, int node, pid_t& ecu) {
+  const pid_t host = start(dir, extra);
   bool running = false;
   for (int i = 0; i < 6000 && !running; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     running = slurp(dir / "stdout").find("t = ") != std::string::npos;
   }
-  ASSERT_TRUE(running) << slurp(dir / "stderr");
-  pid_t victim = -1;
+  EXPECT_TRUE(running) << slurp(dir / "stderr");
+  ecu = -1;
+  const std::string node_arg = fmt::format("--node {} ", node);
   for (const auto& e : fs::directory_iterator("/proc")) {
-    const std::string cmd = slurp(e.path() / "cmdline");
-    std::string args = cmd;
+    std::string args = slurp(e.path() / "cmdline");
     std::replace(args.begin(), args.end(), '\0', ' ');
-    if (args.find(dir.string()) == std::string::npos && args.find("--node 3 ") != std::string::npos &&
-        args.find(GW_ECU_BINARY) != std::string::npos) {
+    if (args.find(node_arg) != std::string::npos && args.find(GW_ECU_BINARY) != std::string::npos) {
       const std::string stat = slurp(e.path() / "stat");
       const auto rp = stat.rfind(')');
       int ppid = 0;
       std::sscanf(stat.c_str() + rp + 2, "%*c %d", &ppid);
-      if (ppid == host) victim = std::stoi(e.path().filename().string());
+      if (ppid == host) ecu = std::stoi(e.path().filename().string());
     }
   }
+  return host;
+}
+
+TEST(BusRun, KilledEcuIsNamedAndTheDataSoFarIsOnDisk) {
+  const auto dir = fresh_dir("kill");
+  pid_t victim = -1;
+  const pid_t host = start_and_wait_for_run_phase(dir, {"--bus", "ubus", "--progress", "1"}, 3, victim);
   ASSERT_GT(victim, 0);
   ASSERT_EQ(::kill(victim, SIGKILL), 0);
   const RunOut r = finish(host, dir);
@@ -234,6 +240,30 @@ TEST(BusRun, KilledEcuIsNamedAndTheDataSoFarIsOnDisk) {
   EXPECT_EQ(rep["ok"], false);
   ASSERT_EQ(rep["failed_nodes"].size(), 1U);
   EXPECT_EQ(rep["failed_nodes"][0]["node"], 3);
+  for (int k = 1; k <= kVehicles; ++k)
+    EXPECT_GT(fs::file_size(r.dir / fmt::format("can/gw{:02}.log", k)), 1000U) << k;
+  cleanup(r);
+}
+
+// A silent ECU (alive, but answering nothing: SIGSTOP) is named as late by the lockstep
+// master after the tick timeout, and everything recorded so far is on disk.
+TEST(BusRun, SilentEcuIsNamedAsLateAndTheDataSoFarIsOnDisk) {
+  const auto dir = fresh_dir("silent");
+  pid_t victim = -1;
+  const pid_t host =
+      start_and_wait_for_run_phase(dir, {"--bus", "ubus", "--progress", "1", "--tick-timeout-s", "1"}, 2, victim);
+  ASSERT_GT(victim, 0);
+  ASSERT_EQ(::kill(victim, SIGSTOP), 0);
+  const RunOut r = finish(host, dir);
+  ::kill(victim, SIGKILL);  // the host ends its ECUs; this one may still be stopped
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("ECU node(s) 2 late: no EcuTickDone for tick"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("within 1.0 s"), std::string::npos) << r.err;
+  const auto rep = report(r.dir);
+  EXPECT_EQ(rep["ok"], false);
+  ASSERT_EQ(rep["failed_nodes"].size(), 1U);
+  EXPECT_EQ(rep["failed_nodes"][0]["node"], 2);
+  EXPECT_GT(summary(r.dir)["simulated_s"].get<double>(), 0.0);
   for (int k = 1; k <= kVehicles; ++k)
     EXPECT_GT(fs::file_size(r.dir / fmt::format("can/gw{:02}.log", k)), 1000U) << k;
   cleanup(r);
