@@ -26,6 +26,7 @@
 #include "hal/posix/posix_clock.hpp"
 #include "hal/ringbus/ring_layout.hpp"
 #include "hal/ringbus/ubus.hpp"
+#include "sim_host/ecu_main/ecu_stats_json.hpp"
 #include "sim_host/host_sim/ecu_processes.hpp"
 #include "sim_host/host_sim/host_result.hpp"
 #include "sim_host/host_sim/host_simulator.hpp"
@@ -205,6 +206,8 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
       std::vector<std::string> args{"--scenario", o.scenario_arg, "--node", std::to_string(k), "--bus",
                                     uris[static_cast<std::size_t>(k - 1)], "--clock", to_string(cfg.clock)};
       if (o.deterministic) args.push_back("--deterministic");
+      args.push_back("--stats-json");
+      args.push_back(fmt::format("{}/ecu/{}.json", o.out_dir, channel_name(k)));
       if (o.ecu_traces) {
         args.push_back("--trace");
         args.push_back(fmt::format("{}/ecu/{}.log", o.out_dir, channel_name(k)));
@@ -265,6 +268,17 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
   // The role decision with the numbers behind it, as each ECU states it (describe_decision,
   // the in-process run's text): in-process nodes are asked directly, spawned processes printed
   // it at exit into <out>/ecu/gwNN.out. Attached ECUs keep the host's EcuStatus reading only.
+  r.ecu_timing.assign(static_cast<std::size_t>(n), nlohmann::json());
+  for (int k = 0; k < n; ++k) {
+    auto& t = r.ecu_timing[static_cast<std::size_t>(k)];
+    if (scheme == "inproc") {
+      t = ecu_stats_json(*nodes[static_cast<std::size_t>(k)], 0);
+    } else if (spawn) {
+      std::ifstream in(fmt::format("{}/ecu/{}.json", o.out_dir, channel_name(k + 1)));
+      if (in) t = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+      if (t.is_discarded()) t = nlohmann::json();  // a killed ECU wrote none, or half of one
+    }
+  }
   auto& vehicles = r.host.result.vehicles;
   for (int k = 0; k < n && k < static_cast<int>(vehicles.size()); ++k) {
     std::string ecu_line;
@@ -311,11 +325,13 @@ void write_bus_report(const BusRunOutcome& r, const BusRunOptions& o, const std:
                     {"host_overruns", h.release.overruns}, {"sched_policy", h.release.sched_policy}};
   auto& es = j["ecus"] = nlohmann::json::array();
   for (const auto& e : h.ecus) {
+    const auto idx = static_cast<std::size_t>(e.node - 1);
     auto modes = nlohmann::json::array();
     for (const auto& m : e.modes) modes.push_back({{"t_s", m.t_s}, {"mode", dbc::to_string(static_cast<dbc::EcuStatusMode>(m.mode))}});
     es.push_back({{"node", e.node}, {"ready", e.ready}, {"leader", e.leader}, {"deadline_misses", e.deadline_misses},
                   {"overruns", e.overruns}, {"max_exec_us", e.max_exec_us}, {"e2e_errors", e.e2e_errors},
-                  {"rx_drops", e.rx_drops}, {"task_load_pct", e.task_load_pct}, {"modes", modes}});
+                  {"rx_drops", e.rx_drops}, {"task_load_pct", e.task_load_pct}, {"modes", modes},
+                  {"timing", idx < r.ecu_timing.size() ? r.ecu_timing[idx] : nlohmann::json()}});
   }
   std::ofstream(path) << j.dump(2) << "\n";
 }

@@ -10,6 +10,9 @@
 #pragma once
 
 #include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "sim_host/host_sim/host_config.hpp"
 #include "sim_host/scenario/scenario.hpp"
@@ -34,6 +37,9 @@ struct BusRunOutcome {
   std::string transport;
   int exit_code = 0;  // 0 ok, 1 run failed, 2 bad input
   std::string error;  // "" when ok
+  // Per vehicle: the ECU's task statistics (ecu_stats_json) — in-process nodes asked
+  // directly, spawned processes from their --stats-json file; null for attached ECUs.
+  std::vector<nlohmann::json> ecu_timing;
 };
 
 BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o);

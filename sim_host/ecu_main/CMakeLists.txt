@@ -1,5 +1,5 @@
 # greenwave-ecu: one ECU process (firmware EcuNode + HAL backends + calibration from a scenario).
-gw_host_library(gw_ecu_main SOURCES ecu_args.cpp ecu_loop.cpp traced_port.cpp
-  DEPS gw_ecu_node gw_trace gw_hal fmt::fmt)
+gw_host_library(gw_ecu_main SOURCES ecu_args.cpp ecu_loop.cpp ecu_stats_json.cpp traced_port.cpp
+  DEPS gw_ecu_node gw_trace gw_hal fmt::fmt nlohmann_json::nlohmann_json)
 gw_executable(greenwave-ecu SOURCES main.cpp
   DEPS gw_ecu_main gw_runner gw_scenario gw_hal_factory gw_hal_posix gw_trace fmt::fmt)

@@ -15,6 +15,7 @@ ArgsResult parse_ecu_args(const std::vector<std::string>& argv) {
   app.add_option("--clock", clock, "lockstep (host SimSync releases ticks) or realtime (CLOCK_MONOTONIC)")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--trace", a.trace_path, "candump log of every frame sent and received");
+  app.add_option("--stats-json", a.stats_json_path, "write the task statistics and counters as JSON at exit");
   app.add_option("--host-timeout", a.host_timeout_s, "exit when the host is silent this long [s]")
       ->check(CLI::PositiveNumber);
   app.add_flag("--deterministic", a.deterministic,

@@ -1,7 +1,7 @@
 // Command line of greenwave-ecu (one ECU process = firmware + HAL backends):
 //   greenwave-ecu --scenario <name|file> --node <1-based index> --bus <uri>
 //                 --clock lockstep|realtime [--trace file.log] [--host-timeout seconds]
-//                 [--deterministic] [--rt-priority N]
+//                 [--deterministic] [--rt-priority N] [--stats-json file.json]
 // Bad arguments and bad scenarios are reported as one clear message; the caller exits 2.
 #pragma once
 
@@ -19,6 +19,7 @@ struct EcuArgs {
   std::string bus;                 // ubus:gw01 | inproc:gw01 | socketcan:vcan1
   EcuClockMode clock = EcuClockMode::lockstep;
   std::string trace_path;          // empty: no trace
+  std::string stats_json_path;     // empty: no JSON statistics file at exit
   double host_timeout_s = 10.0;    // exit when nothing arrived from the host for this long
   bool deterministic = false;      // send 0 for host-clock measurements on the bus
   int rt_priority = 10;            // realtime clock: SCHED_FIFO priority (0 = stay SCHED_OTHER)

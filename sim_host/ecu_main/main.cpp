@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@
 #include "hal/posix/posix_clock.hpp"
 #include "sim_host/ecu_main/ecu_args.hpp"
 #include "sim_host/ecu_main/ecu_loop.hpp"
+#include "sim_host/ecu_main/ecu_stats_json.hpp"
 #include "sim_host/runner/platoon_run.hpp"
 #include "sim_host/ecu_main/traced_port.hpp"
 #include "sim_host/host_sim/rt_priority.hpp"
@@ -109,6 +111,11 @@ int main(int argc, char** argv) {
                                     : gw::sim::run_lockstep(g_node, port, clock, a.host_timeout_s, g_stop);
   if (writer) (void)writer->close();
   std::printf("%s\n", gw::sim::stats_summary(g_node, r).c_str());
+  if (!a.stats_json_path.empty()) {
+    std::ofstream js(a.stats_json_path);
+    js << gw::sim::ecu_stats_json(g_node, r.skipped_releases).dump(2) << "\n";
+    if (!js) std::fprintf(stderr, "greenwave-ecu node %d: cannot write --stats-json %s\n", a.node, a.stats_json_path.c_str());
+  }
   // The role decision with the numbers behind it (paper §3.3), as the in-process run logs it.
   if (g_node.ready()) std::printf("%s\n", gw::sim::describe_decision(scen, a.node - 1, g_node.app()).c_str());
   switch (r.exit) {

@@ -163,6 +163,17 @@ TEST(BusRun, LockstepUbusProcessesGiveExactlyTheInprocResultsAndTraces) {
     const std::string heavy = (*j)["vehicles"][3]["decision"];
     EXPECT_NE(heavy.find("NEW LEADER (condition 2)"), std::string::npos) << heavy;
   }
+  // Both report each ECU's task statistics; lockstep arms no deadlines.
+  for (const auto* rep : {&in.dir, &ub.dir}) {
+    const auto j = report(*rep);
+    ASSERT_EQ(j["ecus"].size(), static_cast<std::size_t>(kVehicles));
+    for (const auto& e : j["ecus"]) {
+      const auto& c = e["timing"]["tasks"]["control"];
+      EXPECT_GT(c["count"].get<int>(), 1000) << e;
+      EXPECT_EQ(c["deadline_misses"]["total"].get<int>(), 0) << e;
+      EXPECT_EQ(e["timing"]["counters"]["run_ticks"], c["count"]) << e;
+    }
+  }
   // Same frames on every channel, apart from the timestamps: the bus adds nothing.
   for (int k = 1; k <= kVehicles; ++k) {
     const auto name = fmt::format("can/gw{:02}.log", k);
@@ -335,6 +346,14 @@ TEST(BusRun, RealtimeDelayedSyncIsReportedAsDeadlineMissByEveryEcu) {
     // The delayed tick is one episode; host stalls > 10 ms on a loaded machine can add more
     // (the exact count is proven on a fake clock in tests/ecu_node/ecu_node_realtime_test.cpp).
     EXPECT_GE(sync_late_of(out), 1) << out;
+    // bus_report.json carries the ECU's own statistics (its --stats-json), misses by cause.
+    const auto& c = e["timing"]["tasks"]["control"];
+    EXPECT_EQ(c["deadline_misses"]["input_late"].get<int>(), sync_late_of(out)) << c;
+    EXPECT_EQ(c["deadline_misses"]["total"].get<int>(),
+              c["deadline_misses"]["late_start"].get<int>() + c["deadline_misses"]["long_execution"].get<int>() +
+                  c["deadline_misses"]["input_late"].get<int>())
+        << c;
+    EXPECT_GT(c["jitter_us"]["max"].get<double>(), 0.0) << c;
   }
   cleanup(r);
 }
