@@ -44,6 +44,7 @@ void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, const hal::Clo
 void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, const hal::Clock& clock,
                    const EcuNodeOptions& opt) {
   port_.bind(&port);
+  sent_at_tick_done_ = port_.sent();
   clock_ = &clock;
   opt_ = opt;
   if (opt_.beacon_every_ticks < 1) opt_.beacon_every_ticks = 1;

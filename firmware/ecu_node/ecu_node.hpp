@@ -167,6 +167,7 @@ class EcuNode {
   }
 
   PortRef port_;
+  std::uint32_t sent_at_tick_done_ = 0;  // port_.sent() after the last EcuTickDone
   isotp::Channel plan_rx_;
   isotp::Channel plan_tx_;
   EcuApp app_;

@@ -151,7 +151,9 @@ void EcuNode::send_tick_done(std::uint32_t tick, std::uint64_t control_exec_ns) 
   m.overrun = control_exec_ns > std::uint64_t{task_spec(TaskId::control).budget_us} * 1000U
                   ? dbc::EcuTickDoneOverrun::kOverrun
                   : dbc::EcuTickDoneOverrun::kInTime;
+  m.frames_sent = sat_cast<std::uint8_t>(port_.sent() - sent_at_tick_done_, 127U);
   send(m);
+  sent_at_tick_done_ = port_.sent();
 }
 
 // ---- ISO-TP plan transfer -------------------------------------------------------------------

@@ -15,8 +15,12 @@ class PortRef final : public hal::CanPort {
   bool bound() const { return target_ != nullptr; }
 
   hal::Status send(const hal::CanFrame& frame) override {
-    return target_ != nullptr ? target_->send(frame) : hal::Status::kClosed;
+    const hal::Status s = target_ != nullptr ? target_->send(frame) : hal::Status::kClosed;
+    if (s == hal::Status::kOk) ++sent_;
+    return s;
   }
+  // Frames sent successfully through this reference (wraps at 2^32; use differences).
+  std::uint32_t sent() const { return sent_; }
   hal::Status receive(hal::CanFrame& frame, std::uint64_t timeout_us) override {
     return target_ != nullptr ? target_->receive(frame, timeout_us) : hal::Status::kClosed;
   }
@@ -26,6 +30,7 @@ class PortRef final : public hal::CanPort {
 
  private:
   hal::CanPort* target_ = nullptr;
+  std::uint32_t sent_ = 0;
 };
 
 }  // namespace gw::fw

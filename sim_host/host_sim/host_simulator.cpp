@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "can_dbc/greenwave_dbc.hpp"
+#include "sim_host/host_sim/tick_barrier.hpp"
 #include "sim_host/host_sim/host_channel.hpp"
 #include "sim_host/host_sim/host_frames.hpp"
 #include "sim_host/host_sim/host_result.hpp"
@@ -70,6 +71,8 @@ struct HostSimulator::Impl {
   long seq = 0;  // SimSyncs sent, hold ticks included
   std::uint64_t start_ns = 0, rt_epoch_ns = 0;
   std::vector<std::uint64_t> last_seen_ns;
+  // Lockstep barrier: EcuTickDone.FramesSent of the tick's EcuTickDone, per channel.
+  std::vector<std::uint32_t> tick_frames_expected;
   double late_sum_us = 0.0;
 
   Impl(const Scenario& sc, HostConfig c, std::vector<std::unique_ptr<hal::CanPort>> ports, HostHooks h)
@@ -86,7 +89,8 @@ struct HostSimulator::Impl {
         reports(sc.platoon.size()),
         isotp_out(sc.platoon.size()),
         relay(static_cast<int>(sc.platoon.size()), cfg.v2v, sc.rates.control_period_s),
-        last_seen_ns(sc.platoon.size(), 0) {
+        last_seen_ns(sc.platoon.size(), 0),
+        tick_frames_expected(sc.platoon.size(), 0) {
     if (ports.size() != n) throw std::invalid_argument("HostSimulator: one port per vehicle is required");
     for (std::size_t k = 0; k < n; ++k) {
       const std::string iface = fmt::format("{}{:02}", cfg.channel_prefix, k + 1);
@@ -114,7 +118,10 @@ struct HostSimulator::Impl {
       if constexpr (std::is_same_v<M, dbc::SpeedCommand>) {
         commands[k] = m.desired_accel;
       } else if constexpr (std::is_same_v<M, dbc::EcuTickDone>) {
-        if (m.tick == static_cast<std::uint32_t>(tick) && m.node_id == k + 1) done = true;
+        if (m.tick == static_cast<std::uint32_t>(tick) && m.node_id == k + 1) {
+          done = true;
+          tick_frames_expected[k] = m.frames_sent;
+        }
         auto& rep = reports[k];
         if (m.overrun == dbc::EcuTickDoneOverrun::kOverrun) ++rep.overruns;
         rep.max_exec_us = std::max<std::uint32_t>(rep.max_exec_us, m.control_exec_time);
@@ -192,9 +199,19 @@ struct HostSimulator::Impl {
 
   bool stop_requested() const { return cfg.stop_flag && cfg.stop_flag->load(); }
 
-  // Lockstep: every ECU's frames up to its EcuTickDone(tick), or the failure naming who is late.
+  // Lockstep: every ECU's EcuTickDone(tick) and the frames it counts (TickBarrier), or the
+  // failure naming who is late.
   std::optional<Failure> gather_lockstep(long tick) {
     std::vector<bool> done(n, false);
+    std::vector<TickBarrier> barrier(n);
+    auto take = [&](std::size_t k, const hal::CanFrame& f) {
+      if (handle(k, f, tick)) {
+        barrier[k].on_tick_done(tick_frames_expected[k]);
+      } else {
+        barrier[k].on_frame();
+      }
+      done[k] = barrier[k].complete();
+    };
     const std::uint64_t deadline = mono_ns() + static_cast<std::uint64_t>(cfg.tick_timeout_s * 1e9);
     for (std::size_t k = 0; k < n; ++k) {
       while (!done[k]) {
@@ -203,7 +220,7 @@ struct HostSimulator::Impl {
         hal::CanFrame f;
         const auto slice = std::min<std::uint64_t>(kWaitSliceUs, (deadline - now) / 1000 + 1);
         if (ch[k]->receive(f, slice) == hal::Status::kOk) {
-          if (handle(k, f, tick)) done[k] = true;
+          take(k, f);
           continue;
         }
         if (stop_requested()) return Failure{"interrupted (stop requested)", {}};
@@ -216,11 +233,14 @@ struct HostSimulator::Impl {
     std::vector<NodeFailure> late;
     for (std::size_t k = 0; k < n; ++k) {
       hal::CanFrame f;
-      while (!done[k] && ch[k]->receive(f, 0) == hal::Status::kOk)
-        if (handle(k, f, tick)) done[k] = true;
+      while (!done[k] && ch[k]->receive(f, 0) == hal::Status::kOk) take(k, f);
       if (!done[k])
         late.push_back({static_cast<int>(k) + 1,
-                        fmt::format("no EcuTickDone for tick {} within {:.1f} s", tick, cfg.tick_timeout_s)});
+                        barrier[k].tick_done_seen()
+                            ? fmt::format("EcuTickDone for tick {} arrived, but only {} of the {} frames it counts "
+                                          "within {:.1f} s",
+                                          tick, barrier[k].received(), barrier[k].expected(), cfg.tick_timeout_s)
+                                     : fmt::format("no EcuTickDone for tick {} within {:.1f} s", tick, cfg.tick_timeout_s)});
     }
     if (late.empty()) return std::nullopt;
     if (hooks.check_nodes) {  // a late node may in fact be a dead one: say so

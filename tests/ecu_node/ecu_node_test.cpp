@@ -58,6 +58,10 @@ std::uint32_t hold_until_ready(EcuNode& node, TestChannel& ch, double s0, std::u
     EXPECT_EQ(done.size(), 1U);
     if (!done.empty()) {
       EXPECT_EQ(done[0].tick, h);
+      // It counts every frame it sent in the tick before it (plan-transfer frames included),
+      // so the host's lockstep barrier does not depend on the order the bus delivers them.
+      EXPECT_EQ(done[0].frames_sent, f.size() - 1);
+      EXPECT_EQ(f.back().id, dbc::EcuTickDone::kId);
     }
     const auto cmd = unpack_all<dbc::SpeedCommand>(f);
     EXPECT_EQ(cmd.size(), 1U);
@@ -138,6 +142,7 @@ TEST(EcuNode, LeaderHoldThenRunMatchesEcuAppAndCountsBadFrames) {
     const auto done = unpack_all<dbc::EcuTickDone>(f);
     ASSERT_EQ(done.size(), 1U);
     EXPECT_EQ(done[0].tick, n);
+    EXPECT_EQ(done[0].frames_sent, f.size() - 1);
     EXPECT_EQ(done[0].node_id, 1U);
     ASSERT_FALSE(f.empty());
     EXPECT_EQ(f.front().id, 0x200U);  // SpeedCommand first, EcuTickDone last

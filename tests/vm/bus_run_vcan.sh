@@ -1,8 +1,9 @@
 #!/bin/sh
 # Runs inside the VM: a short platoon scenario as 5 greenwave-ecu processes plus the host on
 # real SocketCAN (vcan1..vcan5), lockstep, while can-utils' candump records every interface.
-# Must show: the run completes; its per-vehicle results equal those of the same run on ubus;
-# candump (the kernel's view of each bus) saw exactly the frames the host logged.
+# Must show: the run completes; its per-vehicle results equal those of the same run on ubus,
+# and so do the frames on every channel; candump (the kernel's view of each bus) saw exactly
+# the frames the host logged, each once.
 #   bus_run_vcan.sh GREENWAVE GREENWAVE_ECU SCENARIO OUT_DIR
 set -eu
 . "$(dirname "$0")/can_receivers.sh"
@@ -43,17 +44,25 @@ if a["vehicles"] != b["vehicles"]:
     sys.exit("vehicle lists differ")
 def frames(path):  # "(ts) iface ID#DATA" -> "ID#DATA"
     return [l.split()[2] for l in open(path) if l.strip()]
+# vcan on an SMP kernel delivers per CPU, so two sockets can see frames of different senders
+# (and even of one sender that migrated between two writes) in a different order: the host's
+# log is in the order the host read and wrote them, candump's in the order its socket got
+# them. What must hold is that every frame is there, exactly once, in both.
+from collections import Counter
+moved = 0
 for k in range(1, n + 1):
     ours = frames(f"{out}/vcan/can/gw{k:02}.log")
     kernel = frames(f"{out}/candump/vcan{k}.log")
-    if ours != kernel:
-        i = next((i for i, (p, q) in enumerate(zip(ours, kernel)) if p != q), min(len(ours), len(kernel)))
-        sys.exit(f"vcan{k}: host log and candump differ at frame {i}: "
-                 f"{ours[i] if i < len(ours) else '<end>'} vs {kernel[i] if i < len(kernel) else '<end>'} "
-                 f"({len(ours)} vs {len(kernel)} frames)")
+    if Counter(ours) != Counter(kernel):
+        missing = Counter(ours) - Counter(kernel)
+        extra = Counter(kernel) - Counter(ours)
+        sys.exit(f"vcan{k}: candump and the host log differ ({len(ours)} vs {len(kernel)} frames): "
+                 f"only in the host log {list(missing.elements())[:5]}, only in candump {list(extra.elements())[:5]}")
+    moved += sum(1 for p, q in zip(ours, kernel) if p != q)
     ubus = frames(f"{out}/ubus/can/gw{k:02}.log")
-    if ours != ubus:
+    if Counter(ours) != Counter(ubus):
         sys.exit(f"vcan{k}: frames differ from the ubus run's ({len(ours)} vs {len(ubus)})")
-print(f"bus_run_vcan: {n} ECUs on vcan1..vcan{n}: results equal the ubus run; candump saw the host's "
-      f"{sum(len(frames(f'{out}/candump/vcan{k}.log')) for k in range(1, n + 1))} frames exactly")
+print(f"bus_run_vcan: {n} ECUs on vcan1..vcan{n}: results equal the ubus run's, and so do the frames; candump "
+      f"saw each of the host's {sum(len(frames(f'{out}/candump/vcan{k}.log')) for k in range(1, n + 1))} frames "
+      f"exactly once ({moved} at another position: SMP delivery order)")
 PY
