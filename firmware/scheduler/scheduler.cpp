@@ -53,11 +53,12 @@ std::uint64_t Scheduler::end(const Span& sp) {
   s.last_ns = exec;
   s.total_ns += exec;
   if (s.count < UINT32_MAX) ++s.count;
-  if (exec > task_spec(sp.id).budget_us * kNsPerUs && s.overruns < UINT32_MAX) ++s.overruns;
+  const bool over_budget = exec > task_spec(sp.id).budget_us * kNsPerUs;
+  if (over_budget && s.overruns < UINT32_MAX) ++s.overruns;
   if (mode_ == ScheduleMode::realtime && deadline_ns_[i] != 0 && clock_->now_ns() > deadline_ns_[i] &&
       s.deadline_misses < UINT32_MAX) {
     ++s.deadline_misses;
-    if (exec > task_spec(sp.id).budget_us * kNsPerUs) {
+    if (over_budget) {
       ++s.long_exec_misses;
     } else {
       ++s.late_start_misses;

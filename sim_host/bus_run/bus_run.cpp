@@ -16,7 +16,6 @@
 #include <fstream>
 #include <functional>
 #include <memory>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -265,32 +264,27 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
   line.finish();
   r.host.result.transport = scheme == "socketcan" ? o.bus : scheme;
   if (spawn) procs.reap_all(5.0);
-  // The role decision with the numbers behind it, as each ECU states it (describe_decision,
-  // the in-process run's text): in-process nodes are asked directly, spawned processes printed
-  // it at exit into <out>/ecu/gwNN.out. Attached ECUs keep the host's EcuStatus reading only.
+  // Each ECU's own statistics and its role decision with the numbers behind it (the in-process
+  // run's describe_decision text): in-process nodes are asked directly, spawned processes wrote
+  // both at exit (--stats-json). Attached ECUs: nothing to ask, the host's EcuStatus reading stays.
   r.ecu_timing.assign(static_cast<std::size_t>(n), nlohmann::json());
-  for (int k = 0; k < n; ++k) {
-    auto& t = r.ecu_timing[static_cast<std::size_t>(k)];
+  auto& vehicles = r.host.result.vehicles;
+  for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k) {
+    auto& t = r.ecu_timing[k];
+    std::string decision;
     if (scheme == "inproc") {
-      t = ecu_stats_json(*nodes[static_cast<std::size_t>(k)], 0);
+      t = ecu_stats_json(*nodes[k], 0);
+      if (nodes[k]->ready()) decision = describe_decision(s, static_cast<int>(k), nodes[k]->app());
     } else if (spawn) {
-      std::ifstream in(fmt::format("{}/ecu/{}.json", o.out_dir, channel_name(k + 1)));
+      std::ifstream in(fmt::format("{}/ecu/{}.json", o.out_dir, channel_name(static_cast<int>(k) + 1)));
       if (in) t = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
       if (t.is_discarded()) t = nlohmann::json();  // a killed ECU wrote none, or half of one
+      if (t.is_object() && t.contains("decision")) {
+        decision = t["decision"].get<std::string>();
+        t.erase("decision");  // it goes to summary.json, with the vehicle
+      }
     }
-  }
-  auto& vehicles = r.host.result.vehicles;
-  for (int k = 0; k < n && k < static_cast<int>(vehicles.size()); ++k) {
-    std::string ecu_line;
-    if (scheme == "inproc" && nodes[static_cast<std::size_t>(k)]->ready()) {
-      ecu_line = describe_decision(s, k, nodes[static_cast<std::size_t>(k)]->app());
-    } else if (spawn) {
-      std::ifstream in(fmt::format("{}/ecu/{}.out", o.out_dir, channel_name(k + 1)));
-      std::stringstream text;
-      text << in.rdbuf();
-      ecu_line = decision_line_from_ecu_log(text.str(), k + 1);
-    }
-    vehicles[static_cast<std::size_t>(k)].decision = with_ecu_decision(ecu_line, vehicles[static_cast<std::size_t>(k)].decision);
+    if (k < vehicles.size()) vehicles[k].decision = with_ecu_decision(decision, vehicles[k].decision);
   }
   if (!r.host.ok) {
     r.exit_code = 1;

@@ -111,13 +111,16 @@ int main(int argc, char** argv) {
                                     : gw::sim::run_lockstep(g_node, port, clock, a.host_timeout_s, g_stop);
   if (writer) (void)writer->close();
   std::printf("%s\n", gw::sim::stats_summary(g_node, r).c_str());
+  // The role decision with the numbers behind it (paper §3.3), as the in-process run logs it.
+  const std::string decision = g_node.ready() ? gw::sim::describe_decision(scen, a.node - 1, g_node.app()) : "";
+  if (!decision.empty()) std::printf("%s\n", decision.c_str());
   if (!a.stats_json_path.empty()) {
+    auto j = gw::sim::ecu_stats_json(g_node, r.skipped_releases);
+    j["decision"] = decision;
     std::ofstream js(a.stats_json_path);
-    js << gw::sim::ecu_stats_json(g_node, r.skipped_releases).dump(2) << "\n";
+    js << j.dump(2) << "\n";
     if (!js) std::fprintf(stderr, "greenwave-ecu node %d: cannot write --stats-json %s\n", a.node, a.stats_json_path.c_str());
   }
-  // The role decision with the numbers behind it (paper §3.3), as the in-process run logs it.
-  if (g_node.ready()) std::printf("%s\n", gw::sim::describe_decision(scen, a.node - 1, g_node.app()).c_str());
   switch (r.exit) {
     case gw::sim::EcuExit::stopped:
       return 0;

@@ -38,18 +38,6 @@ std::string with_ecu_decision(const std::string& ecu_line, const std::string& bu
   return at == std::string::npos ? ecu_line : ecu_line + " | " + bus_line.substr(at);
 }
 
-std::string decision_line_from_ecu_log(const std::string& log_text, int node) {
-  const std::string key = fmt::format("vehicle {}: ", node);
-  std::size_t pos = 0;
-  while (pos < log_text.size()) {
-    std::size_t eol = log_text.find('\n', pos);
-    if (eol == std::string::npos) eol = log_text.size();
-    if (log_text.compare(pos, key.size(), key) == 0) return log_text.substr(pos, eol - pos);
-    pos = eol + 1;
-  }
-  return "";
-}
-
 void build_run_result(const Scenario& s, const std::vector<VehiclePlant>& plants,
                       const std::vector<MetricsRecorder>& rec, const std::vector<EcuReport>& ecus, RunResult& r) {
   r.scenario = s.name;

@@ -27,7 +27,5 @@ std::string describe_bus_decision(const EcuReport& e);
 // followed by what the host read from its EcuStatus: "<ecu_line> | EcuStatus at release: …".
 // ecu_line "" (an attached ECU the host cannot ask) leaves bus_line as it is.
 std::string with_ecu_decision(const std::string& ecu_line, const std::string& bus_line);
-// The "vehicle <node>: …" decision line that greenwave-ecu printed at exit; "" if absent.
-std::string decision_line_from_ecu_log(const std::string& log_text, int node);
 
 }  // namespace gw::sim

@@ -71,8 +71,7 @@ struct HostSimulator::Impl {
   long seq = 0;  // SimSyncs sent, hold ticks included
   std::uint64_t start_ns = 0, rt_epoch_ns = 0;
   std::vector<std::uint64_t> last_seen_ns;
-  // Lockstep barrier: EcuTickDone.FramesSent of the tick's EcuTickDone, per channel.
-  std::vector<std::uint32_t> tick_frames_expected;
+  std::vector<TickBarrier> barrier;  // lockstep: this tick's barrier per channel (reset each tick)
   double late_sum_us = 0.0;
 
   Impl(const Scenario& sc, HostConfig c, std::vector<std::unique_ptr<hal::CanPort>> ports, HostHooks h)
@@ -90,7 +89,7 @@ struct HostSimulator::Impl {
         isotp_out(sc.platoon.size()),
         relay(static_cast<int>(sc.platoon.size()), cfg.v2v, sc.rates.control_period_s),
         last_seen_ns(sc.platoon.size(), 0),
-        tick_frames_expected(sc.platoon.size(), 0) {
+        barrier(sc.platoon.size()) {
     if (ports.size() != n) throw std::invalid_argument("HostSimulator: one port per vehicle is required");
     for (std::size_t k = 0; k < n; ++k) {
       const std::string iface = fmt::format("{}{:02}", cfg.channel_prefix, k + 1);
@@ -106,22 +105,20 @@ struct HostSimulator::Impl {
   double sim_now(long tick) const { return released ? static_cast<double>(tick) * tick_s : 0.0; }
   std::uint32_t now_ms(long tick) const { return static_cast<std::uint32_t>(std::lround(sim_now(tick) * 1000.0)); }
 
-  // One ECU frame received on channel k during `tick`. Returns true for EcuTickDone(tick).
-  bool handle(std::size_t k, const hal::CanFrame& f, long tick) {
+  // One ECU frame received on channel k during `tick`. For EcuTickDone(tick) returns the
+  // number of frames it counts (FramesSent), else nothing.
+  std::optional<std::uint32_t> handle(std::size_t k, const hal::CanFrame& f, long tick) {
     if (f.id == dbc::V2vBeaconTx::kId && f.len == dbc::V2vBeaconTx::kDlc && !f.extended) {
       // The radio carries the bytes as sent; the successor's E2E check judges them.
       relay.on_transmit(static_cast<int>(k), f, seq, sim_now(tick));
     }
-    bool done = false;
+    std::optional<std::uint32_t> done;
     const auto r = ch[k]->decoder().decode(f, now_ms(tick), [&](const auto& m) {
       using M = std::decay_t<decltype(m)>;
       if constexpr (std::is_same_v<M, dbc::SpeedCommand>) {
         commands[k] = m.desired_accel;
       } else if constexpr (std::is_same_v<M, dbc::EcuTickDone>) {
-        if (m.tick == static_cast<std::uint32_t>(tick) && m.node_id == k + 1) {
-          done = true;
-          tick_frames_expected[k] = m.frames_sent;
-        }
+        if (m.tick == static_cast<std::uint32_t>(tick) && m.node_id == k + 1) done = m.frames_sent;
         auto& rep = reports[k];
         if (m.overrun == dbc::EcuTickDoneOverrun::kOverrun) ++rep.overruns;
         rep.max_exec_us = std::max<std::uint32_t>(rep.max_exec_us, m.control_exec_time);
@@ -202,19 +199,17 @@ struct HostSimulator::Impl {
   // Lockstep: every ECU's EcuTickDone(tick) and the frames it counts (TickBarrier), or the
   // failure naming who is late.
   std::optional<Failure> gather_lockstep(long tick) {
-    std::vector<bool> done(n, false);
-    std::vector<TickBarrier> barrier(n);
+    std::fill(barrier.begin(), barrier.end(), TickBarrier{});
     auto take = [&](std::size_t k, const hal::CanFrame& f) {
-      if (handle(k, f, tick)) {
-        barrier[k].on_tick_done(tick_frames_expected[k]);
+      if (const auto counted = handle(k, f, tick)) {
+        barrier[k].on_tick_done(*counted);
       } else {
         barrier[k].on_frame();
       }
-      done[k] = barrier[k].complete();
     };
     const std::uint64_t deadline = mono_ns() + static_cast<std::uint64_t>(cfg.tick_timeout_s * 1e9);
     for (std::size_t k = 0; k < n; ++k) {
-      while (!done[k]) {
+      while (!barrier[k].complete()) {
         const std::uint64_t now = mono_ns();
         if (now >= deadline) break;
         hal::CanFrame f;
@@ -233,8 +228,8 @@ struct HostSimulator::Impl {
     std::vector<NodeFailure> late;
     for (std::size_t k = 0; k < n; ++k) {
       hal::CanFrame f;
-      while (!done[k] && ch[k]->receive(f, 0) == hal::Status::kOk) take(k, f);
-      if (!done[k])
+      while (!barrier[k].complete() && ch[k]->receive(f, 0) == hal::Status::kOk) take(k, f);
+      if (!barrier[k].complete())
         late.push_back({static_cast<int>(k) + 1,
                         barrier[k].tick_done_seen()
                             ? fmt::format("EcuTickDone for tick {} arrived, but only {} of the {} frames it counts "

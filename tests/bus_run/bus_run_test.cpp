@@ -50,23 +50,28 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
-// Starts greenwave with args; returns its pid. stdout/stderr go to dir/stdout, dir/stderr.
-pid_t start(const fs::path& dir, const std::vector<std::string>& extra) {
-  std::vector<std::string> a{GW_GREENWAVE, "run", "--scenario", GW_SHORT_SCENARIO, "--out", (dir / "out").string(),
-                             "--no-plots", "--ecu-binary", GW_ECU_BINARY};
-  a.insert(a.end(), extra.begin(), extra.end());
+// Starts argv[0] with its stdout (and, if given, stderr) to those files; returns its pid.
+pid_t spawn(std::vector<std::string> a, const fs::path& out, const fs::path& err = {}) {
   std::vector<char*> argv;
   for (auto& s : a) argv.push_back(s.data());
   argv.push_back(nullptr);
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, (dir / "stdout").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, (dir / "stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  ::setenv("GREENWAVE_UBUS_DIR", (dir / "ubus").c_str(), 1);
+  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (!err.empty()) posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid = -1;
   EXPECT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
   posix_spawn_file_actions_destroy(&fa);
   return pid;
+}
+
+// Starts greenwave with args; returns its pid. stdout/stderr go to dir/stdout, dir/stderr.
+pid_t start(const fs::path& dir, const std::vector<std::string>& extra) {
+  std::vector<std::string> a{GW_GREENWAVE, "run", "--scenario", GW_SHORT_SCENARIO, "--out", (dir / "out").string(),
+                             "--no-plots", "--ecu-binary", GW_ECU_BINARY};
+  a.insert(a.end(), extra.begin(), extra.end());
+  ::setenv("GREENWAVE_UBUS_DIR", (dir / "ubus").c_str(), 1);
+  return spawn(std::move(a), dir / "stdout", dir / "stderr");
 }
 
 RunOut finish(pid_t pid, const fs::path& dir) {
@@ -367,18 +372,10 @@ TEST(BusRun, AttachedEcusStartedBySomeoneElseGiveTheSpawnedRunsResults) {
   ::setenv("GREENWAVE_UBUS_DIR", (dir / "ubus").c_str(), 1);
   std::vector<pid_t> ecus;
   for (int k = 1; k <= kVehicles; ++k) {
-    std::vector<std::string> a{GW_ECU_BINARY, "--scenario", GW_SHORT_SCENARIO, "--node", std::to_string(k), "--bus",
-                               fmt::format("ubus:gw{:02}", k), "--clock", "lockstep", "--deterministic"};
-    std::vector<char*> argv;
-    for (auto& x : a) argv.push_back(x.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, (dir / fmt::format("ecu{}.out", k)).c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
-    pid_t pid = -1;
-    ASSERT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
-    posix_spawn_file_actions_destroy(&fa);
+    const pid_t pid = spawn({GW_ECU_BINARY, "--scenario", GW_SHORT_SCENARIO, "--node", std::to_string(k), "--bus",
+                             fmt::format("ubus:gw{:02}", k), "--clock", "lockstep", "--deterministic"},
+                            dir / fmt::format("ecu{}.out", k));
+    ASSERT_GT(pid, 0);
     ecus.push_back(pid);
   }
   const RunOut at = finish(start(dir, {"--bus", "ubus", "--attach", "--deterministic"}), dir);
