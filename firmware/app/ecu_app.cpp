@@ -2,6 +2,7 @@
 
 #include <array>
 
+#include "firmware/planner/route_grid.hpp"
 #include "firmware/strategy/min_arrival.hpp"
 
 namespace gw::fw {
@@ -125,20 +126,19 @@ PlanPhase EcuApp::plan_step(const MotionProfile* predecessor, int work_units) {
     }
     // The new leader's plan must keep it behind the vehicle ahead (paper eq. 6, t ≥ t_min,k).
     // The bound is placed at the stop lines, where it decides which green the plan can reach;
-    // between them the control task's spacing limit keeps the gap. (Bounding every point
-    // would also be exact in principle, but the time-class DP keeps one path per speed and
-    // class, mostly the fastest, so a bound at every metre prunes what a slower, feasible
-    // path needed.)
+    // between them the control task's spacing limit keeps the gap. The planner prices a
+    // bound at a light's point as part of that light's arrival constraint; a bound at every
+    // metre would only be checked on the DP's labels (price_search.hpp).
     fill_min_arrival_times(*predecessor, cal_.predecessor_length_m, cal_.cacc.standstill_m, cal_.cacc.headway_s,
                            cal_.s0_m, cal_.ds_m, kMaxSteps + 1, t_min_.data());
     t_min_count_ = 0;
+    std::array<bool, kMaxSteps + 1> at_light{};
+    for (int i = 0; i < cal_.light_count; ++i) {
+      const int k = light_point_index(cal_.lights[static_cast<unsigned>(i)].position_m, cal_.s0_m, cal_.ds_m);
+      if (k >= 1 && k <= kMaxSteps) at_light[static_cast<unsigned>(k)] = true;
+    }
     for (int k = 0; k <= kMaxSteps; ++k) {
-      const double pos = cal_.s0_m + cal_.ds_m * k;
-      bool at_light = false;
-      for (int i = 0; i < cal_.light_count; ++i)
-        at_light = at_light || (pos >= cal_.lights[static_cast<unsigned>(i)].position_m - 0.5 * cal_.ds_m &&
-                                pos < cal_.lights[static_cast<unsigned>(i)].position_m + 0.5 * cal_.ds_m);
-      if (at_light) t_min_count_ = k + 1;
+      if (at_light[static_cast<unsigned>(k)]) t_min_count_ = k + 1;
       else t_min_[static_cast<unsigned>(k)] = -1e300;
     }
     start_dp(cal_.s0_m, 0.0, 0.0);

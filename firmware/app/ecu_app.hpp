@@ -77,6 +77,8 @@ class EcuApp {
   const Prediction& prediction() const { return prediction_; }
   const MotionProfile& own_profile() const { return own_; }
   const PlanResult& plan() const { return planner_.result(); }
+  // The last planning problem this ECU started (its t_min points into this EcuApp).
+  const PlanningProblem& planning_problem() const { return problem_; }
   std::uint32_t plan_id() const { return plan_id_; }
   const EcuCalibration& calibration() const { return cal_; }
   const TrajectoryCache& cache() const { return cache_; }
@@ -110,7 +112,7 @@ class EcuApp {
   std::uint32_t plan_id_ = 0;
 };
 
-inline constexpr std::size_t kEcuAppRamBudget = std::size_t{5} * 1024U * 1024U;
+inline constexpr std::size_t kEcuAppRamBudget = std::size_t{1} * 1024U * 1024U;
 static_assert(sizeof(EcuApp) <= kEcuAppRamBudget, "EcuApp exceeds the ECU RAM budget");
 
 }  // namespace gw::fw

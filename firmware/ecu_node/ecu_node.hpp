@@ -202,7 +202,7 @@ class EcuNode {
 };
 
 // EcuApp (≈ 4.4 MB, DP workspace) + 2 × 16 kB plan buffers + tables and profiles.
-inline constexpr std::size_t kEcuNodeRamBudget = std::size_t{6} * 1024U * 1024U;
+inline constexpr std::size_t kEcuNodeRamBudget = std::size_t{1} * 1024U * 1024U;
 static_assert(sizeof(EcuNode) <= kEcuNodeRamBudget, "EcuNode exceeds the ECU RAM budget");
 
 }  // namespace gw::fw

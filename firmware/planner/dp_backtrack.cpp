@@ -1,5 +1,6 @@
-// Back-track of the DP planner: the cheapest final state, its path through the back-pointers,
-// the re-played profile, the cost breakdown and the light passes (or the stop-safe fallback).
+// Back-track of the DP planner: the best feasible pass's path, recovered block by block from
+// its checkpoints (last block first), the re-played profile, the cost breakdown and the light
+// passes.
 #include <limits>
 
 #include "firmware/planner/dp_planner.hpp"
@@ -8,75 +9,182 @@
 namespace gw::fw {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kEvaluateChunk = 256;
-constexpr int kV = kMaxVelocityPoints;
-
+constexpr double kInfCost = std::numeric_limits<double>::infinity();
 unsigned u(int i) { return static_cast<unsigned>(i); }
 }  // namespace
 
-void DpPlanner::backtrack() {
-  const std::array<double, kStates>& cost = cost_[u(steps_ & 1)];
-  final_state_ = -1;
-  final_cost_ = kInf;
-  for (int b = 0; b < kTimeClasses; ++b) {
-    const LiveRange& live = live_[u(steps_ & 1)][u(b)];  // the row is valid in its live range
-    for (int j = live.lo; j <= live.hi; ++j) {
-      if (cost[u(b * kV + j)] < final_cost_) {
-        final_cost_ = cost[u(b * kV + j)];
-        final_state_ = b * kV + j;
-      }
-    }
+void DpPlanner::begin_backtrack(int bank, std::uint8_t* path) {
+  bt_bank_ = bank;
+  bt_path_ = path;
+  path_j_ = banks_[u(bank)].final_j;
+  path[u(grid_.steps)] = static_cast<std::uint8_t>(path_j_);
+  // Blocks start at points 1, 1 + B, …; the last one ends at the route end.
+  cursor_ = grid_.steps >= 2 ? (grid_.steps - 2) / kCheckpointStride : -1;
+  phase_ = Phase::kBacktrack;
+  if (cursor_ < 0) after_backtrack();
+}
+
+void DpPlanner::backtrack_block() {
+  const int first = pass_.recompute_block(grid_, table_, banks_[u(bt_bank_)], cursor_);
+  const int last = first + kCheckpointStride < grid_.steps ? first + kCheckpointStride : grid_.steps;
+  for (int k = last - 1; k >= first; --k) {
+    path_j_ = pass_.back(k, path_j_);
+    bt_path_[u(k)] = static_cast<std::uint8_t>(path_j_);
   }
-  if (final_state_ < 0) {
-    result_.status = PlanStatus::kInfeasible;
-    double stop_at = problem_.route_length_m;
-    for (int l = 0; l < problem_.light_count; ++l) {
-      const double pos = problem_.lights[u(l)].position_m;
-      if (pos > problem_.s0_m && pos < stop_at) stop_at = pos;
+  if (--cursor_ < 0) after_backtrack();
+}
+
+void DpPlanner::after_backtrack() {
+  if (bt_path_ == path_.data()) {
+    plan_cost_ = best_cost_;  // +inf when path_ is the bracket's infeasible far end
+    if (near_bank_ >= 0) {
+      begin_backtrack(near_bank_, near_path_.data());
+      return;
     }
-    make_stop_fallback(stop_at);
-    finish();
+  } else {
+    phase_ = Phase::kSplice;
     return;
   }
-  int j = final_state_ % kV;
-  int b = final_state_ / kV;
-  path_[u(steps_)] = static_cast<std::uint8_t>(j);
-  for (int k = steps_ - 1; k >= 1; --k) {
-    const unsigned state = u(b * kV + j);
-    const int light = light_at_point(k + 1);
-    j -= back_[u(k)][state] - kMaxSpeedOffset;
-    if (light >= 0) b = light_back_[u(light)][state];
-    path_[u(k)] = static_cast<std::uint8_t>(j);
+  replay_path();
+  cursor_ = 0;
+  phase_ = Phase::kEvaluate;
+}
+
+double DpPlanner::path_step_cost(const std::uint8_t* path, int k, double& dt) const {
+  if (k == 0) {
+    const StepTerms s = step_terms(problem_, problem_.v0_mps, path[1] * grid_.dv);
+    dt = s.dt_s;
+    return weighted_cost(problem_.weights, s);
   }
-  // Re-play the path with the same table entries, so the times equal the DP's labels.
-  result_.point_count = steps_ + 1;
+  dt = table_.dt_of(path[u(k)], path[u(k + 1)]);
+  return table_.cost_of(path[u(k)], path[u(k + 1)]);
+}
+
+// Splices of the feasible path Q (path_) and the near-miss P (near_path_): X up to point m,
+// one valid step X[m] → Y[m+1], then Y, for (X, Y) = (P, Q) and (Q, P) and every m. A splice's
+// arrivals behind m are Y's, shifted by the difference of the two at point m + 1. Where T(ν)
+// jumps over the edge, P and Q differ along the whole stretch before the light, and moving m
+// trades their arrival times and costs almost linearly, so the splice lands on the chord
+// between them — where the bound lies. The cheapest splice that reaches every light in green,
+// respects t_min at every point and t_max, and is cheaper than Q becomes the plan. One work
+// unit: O(steps · lights) with no storage beyond the two paths.
+void DpPlanner::splice() {
+  const int n = grid_.steps;
+  const int lights = grid_.light_count;
+  std::array<const std::uint8_t*, 2> paths = {near_path_.data(), path_.data()};
+  std::array<double, 2> total{};
+  std::array<double, 2> end_time{};
+  std::array<std::array<double, kMaxLights>, 2> arrival{};
+  for (int x = 0; x < 2; ++x) {
+    double c = 0.0;
+    double t = problem_.t0_s;
+    for (int k = 0; k < n; ++k) {
+      double dt = 0.0;
+      c += path_step_cost(paths[u(x)], k, dt);
+      t += dt;
+      const int l = grid_.light_at(k + 1);
+      if (l >= 0) arrival[u(x)][u(l)] = t;
+    }
+    total[u(x)] = c;
+    end_time[u(x)] = t;
+  }
+  double best = plan_cost_;
+  int best_m = -1;
+  int best_first = 0;
+  for (int first = 0; first < 2; ++first) {
+    const std::uint8_t* xp = paths[u(first)];
+    const std::uint8_t* yp = paths[u(1 - first)];
+    double cx = 0.0;  // X's cost and time up to point m
+    double tx = problem_.t0_s;
+    double cy = 0.0;  // Y's up to point m + 1
+    double ty = problem_.t0_s;
+    double dt = 0.0;
+    cy += path_step_cost(yp, 0, dt);
+    ty += dt;
+    for (int m = 1; m < n; ++m) {
+      cx += path_step_cost(xp, m - 1, dt);
+      tx += dt;
+      cy += path_step_cost(yp, m, dt);
+      ty += dt;
+      if (!table_.valid(xp[u(m)], yp[u(m + 1)])) continue;
+      const double join_cost = table_.cost_of(xp[u(m)], yp[u(m + 1)]);
+      const double cost = cx + join_cost + (total[u(1 - first)] - cy);
+      if (!(cost < best)) continue;
+      const double t_join = tx + table_.dt_of(xp[u(m)], yp[u(m + 1)]);  // at point m + 1
+      const double shift = t_join - ty;
+      if (end_time[u(1 - first)] + shift > problem_.t_max_s) continue;
+      bool ok = true;
+      for (int l = 0; l < lights && ok; ++l) {
+        const int p = grid_.light_point[u(l)];
+        const double t = p <= m ? arrival[u(first)][u(l)] : arrival[u(1 - first)][u(l)] + shift;
+        ok = grid_.light(l).is_green(t) && t >= grid_.t_min_at(p);
+      }
+      if (!ok) continue;
+      // t_min behind m on Y's shifted times (X met it up to m in its own pass).
+      if (grid_.t_min_count > m + 1) {
+        double t = t_join;
+        ok = t >= grid_.t_min_at(m + 1);
+        for (int k = m + 1; k < n && k + 1 < grid_.t_min_count && ok; ++k) {
+          double d = 0.0;
+          path_step_cost(yp, k, d);
+          t += d;
+          ok = t >= grid_.t_min_at(k + 1);
+        }
+        if (!ok) continue;
+      }
+      best = cost;
+      best_m = m;
+      best_first = first;
+    }
+  }
+  splice_used_ = best_m >= 0;
+  if (!splice_used_ && !(plan_cost_ < kInfCost)) {
+    hard_window_pass();  // neither end nor any splice is feasible
+    return;
+  }
+  if (splice_used_) {
+    const std::uint8_t* xp = paths[u(best_first)];
+    const std::uint8_t* yp = paths[u(1 - best_first)];
+    if (xp != path_.data()) {
+      for (int k = 0; k <= best_m; ++k) path_[u(k)] = xp[u(k)];
+    } else {
+      for (int k = best_m + 1; k <= n; ++k) path_[u(k)] = yp[u(k)];
+    }
+    plan_cost_ = best;
+  }
+  replay_path();
+  cursor_ = 0;
+  phase_ = Phase::kEvaluate;
+}
+
+// Re-play the path with the same table entries, so the times equal the pass's labels.
+void DpPlanner::replay_path() {
+  const int steps = grid_.steps;
+  result_.point_count = steps + 1;
   result_.s0_m = problem_.s0_m;
   result_.ds_m = problem_.ds_m;
   result_.v_mps[0] = problem_.v0_mps;
-  const StepTerms first = step_terms(problem_, problem_.v0_mps, path_[1] * dv_);
+  const StepTerms first = step_terms(problem_, problem_.v0_mps, path_[1] * grid_.dv);
   result_.t_s[0] = problem_.t0_s;
   result_.t_s[1] = problem_.t0_s + first.dt_s;
-  for (int k = 1; k <= steps_; ++k) {
-    result_.v_mps[u(k)] = path_[u(k)] * dv_;
-    if (k < steps_) {
-      const int i = path_[u(k)];
-      result_.t_s[u(k + 1)] = result_.t_s[u(k)] + dt_at(i, path_[u(k + 1)]);
-    }
+  for (int k = 1; k <= steps; ++k) {
+    result_.v_mps[u(k)] = path_[u(k)] * grid_.dv;
+    if (k < steps) result_.t_s[u(k + 1)] = result_.t_s[u(k)] + table_.dt_of(path_[u(k)], path_[u(k + 1)]);
   }
-  for (int k = 0; k < steps_; ++k) {
+  for (int k = 0; k < steps; ++k) {
     const double v0 = result_.v_mps[u(k)];
     const double v1 = result_.v_mps[u(k + 1)];
     result_.a_mps2[u(k)] = (v1 * v1 - v0 * v0) / (2.0 * problem_.ds_m);
   }
-  result_.a_mps2[u(steps_)] = 0.0;
+  result_.a_mps2[u(steps)] = 0.0;
   result_.cost = PlanCost{};
-  phase_ = Phase::kEvaluate;
 }
 
 // Cost breakdown of the chosen profile, 256 steps per work unit.
 void DpPlanner::evaluate_chunk() {
-  const int end = cursor_ + kEvaluateChunk < steps_ ? cursor_ + kEvaluateChunk : steps_;
+  const int steps = grid_.steps;
+  const int end = cursor_ + kEvaluateChunk < steps ? cursor_ + kEvaluateChunk : steps;
   for (int k = cursor_; k < end; ++k) {
     const StepTerms s = step_terms(problem_, result_.v_mps[u(k)], result_.v_mps[u(k + 1)]);
     result_.cost.energy_wh += s.energy_wh;
@@ -84,44 +192,25 @@ void DpPlanner::evaluate_chunk() {
     result_.cost.comfort += s.comfort;
   }
   cursor_ = end;
-  if (cursor_ < steps_) return;
-  result_.cost.total = final_cost_;
+  if (cursor_ < steps) return;
+  result_.cost.total = plan_cost_;
   result_.light_count = problem_.light_count;
-  for (int l = 0; l < problem_.light_count; ++l) {
+  for (int l = 0; l < problem_.light_count; ++l) result_.lights[u(l)] = LightPass{};
+  for (int o = 0; o < grid_.light_count; ++o) {
+    const int l = grid_.light_index[u(o)];
     LightPass& pass = result_.lights[u(l)];
     const gw::model::SignalTiming& light = problem_.lights[u(l)];
-    pass = LightPass{};
-    pass.step = light_points_[u(l)];
-    if (pass.step < 0) continue;
+    pass.step = grid_.light_point[u(o)];
     pass.arrival_s = result_.t_s[u(pass.step)];
     pass.green = light.is_green(pass.arrival_s);
     pass.green_start_s = light.next_green_start(pass.arrival_s);
-    pass.green_end_s = pass.green_start_s + light.time_to_change(pass.green_start_s);
-    if (!pass.green) {
-      ++result_.cost.red_arrivals;
-      result_.cost.penalty += problem_.weights.red_penalty;
-    }
+    if (pass.green) pass.green_start_s = pass.arrival_s - light.cycle_time(pass.arrival_s);
+    pass.green_end_s = pass.green_start_s + light.green_s;
+    if (!pass.green) ++result_.cost.red_arrivals;
   }
   result_.optimal_cost = result_.cost;
-  if (result_.cost.red_arrivals == 0) {
-    result_.status = PlanStatus::kOptimal;
-  } else {
-    result_.status = PlanStatus::kRedUnavoidable;
-    double stop_at = problem_.route_length_m;
-    for (int l = 0; l < problem_.light_count; ++l) {
-      const LightPass& pass = result_.lights[u(l)];
-      if (pass.step >= 0 && !pass.green && problem_.lights[u(l)].position_m < stop_at) {
-        stop_at = problem_.lights[u(l)].position_m;
-      }
-    }
-    make_stop_fallback(stop_at);
-  }
+  result_.status = PlanStatus::kOptimal;
   finish();
-}
-
-void DpPlanner::finish() {
-  phase_ = Phase::kDone;
-  state_ = SolveState::kDone;
 }
 
 }  // namespace gw::fw

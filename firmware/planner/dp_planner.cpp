@@ -1,12 +1,9 @@
-// DpPlanner: problem latching, validation, the work-unit scheduler, the transition table and
-// the class time prices. The sweep is in dp_sweep.cpp, the back-track in dp_backtrack.cpp.
+// DpPlanner: problem latching, the work-unit scheduler, the passes of the price search and
+// their bookkeeping. The forward pass is priced_pass.cpp, the back-track dp_backtrack.cpp.
 #include "firmware/planner/dp_planner.hpp"
 
 #include <cmath>
 #include <limits>
-
-#include "firmware/planner/class_speeds.hpp"
-#include "firmware/planner/step_cost.hpp"
 
 namespace gw::fw {
 
@@ -29,82 +26,44 @@ void DpPlanner::start(const PlanningProblem& problem) {
   // t_min is copied now: the caller's array need not outlive start().
   problem_.t_min_s = nullptr;
   problem_.t_min_count = 0;
-  t_min_count_ = 0;
   result_.status = PlanStatus::kNone;
   result_.point_count = 0;
   result_.cost = PlanCost{};
   result_.optimal_cost = PlanCost{};
   result_.light_count = 0;
   transitions_ = 0;
-  final_state_ = -1;
-  final_cost_ = kInf;
+  passes_ = 0;
+  best_bank_ = -1;
+  near_bank_ = -1;
+  far_bank_ = -1;
+  best_cost_ = kInf;
+  plan_cost_ = kInf;
+  splice_used_ = false;
+  best_outcome_ = PassOutcome{};
+  any_path_ = false;
   cursor_ = 0;
   state_ = SolveState::kRunning;
-  if (!validate() || !latch_t_min(problem)) {
+  if (!grid_.build(problem_, t_min_.data(), 0) || !latch_t_min(problem) ||
+      !table_.layout(problem_, grid_.nv, grid_.dv)) {
     result_.status = PlanStatus::kInvalidProblem;
     phase_ = Phase::kDone;
     state_ = SolveState::kDone;
     return;
   }
+  grid_.t_min_count = problem_.t_min_count;
   phase_ = Phase::kTable;
 }
 
 bool DpPlanner::latch_t_min(const PlanningProblem& problem) {
   if (problem.t_min_count < 0 || (problem.t_min_count > 0 && problem.t_min_s == nullptr)) return false;
-  const int n = problem.t_min_count < steps_ + 1 ? problem.t_min_count : steps_ + 1;
+  const int n = problem.t_min_count < grid_.steps + 1 ? problem.t_min_count : grid_.steps + 1;
   for (int k = 0; k < n; ++k) {
     const double t = problem.t_min_s[u(k)];
     if (std::isnan(t)) return false;
     t_min_[u(k)] = k == 0 ? -kInf : t;
   }
-  t_min_count_ = n;
+  problem_.t_min_count = n;
   return true;
-}
-
-bool DpPlanner::validate() {
-  const PlanningProblem& p = problem_;
-  if (p.motor_map == nullptr) return false;
-  if (!(p.ds_m > 0.0) || !(p.velocity_step_mps > 0.0)) return false;
-  if (!(p.a_max_mps2 > 0.0) || !(p.a_min_mps2 < 0.0) || !(p.weights.v_des_mps > 0.0)) return false;
-  if (p.v0_mps < 0.0 || p.light_count < 0 || p.light_count > kMaxLights) return false;
-  if (p.zone_count < 0 || p.zone_count > kMaxSpeedZones) return false;
-  const double span = (p.route_length_m - p.s0_m) / p.ds_m;
-  if (!(span > 0.0) || span > kMaxSteps) return false;
-  steps_ = static_cast<int>(std::ceil(span - 1e-9));
-  if (steps_ < 1 || steps_ > kMaxSteps) return false;
-  // Top grid speed: the highest limit on the route.
-  double v_cap = p.speed_limit_mps;
-  for (int z = 0; z < p.zone_count; ++z) v_cap = std::fmax(v_cap, p.zones[u(z)].limit_mps);
-  dv_ = p.velocity_step_mps;
-  const double top = std::floor(v_cap / dv_ + 1e-9);
-  if (!(top >= 1.0) || top + 1.0 > kMaxVelocityPoints) return false;
-  nv_ = static_cast<int>(top) + 1;
-  v_top_ = (nv_ - 1) * dv_;
-  // One step may change speed by at most √(2·|a|·ds) (from standstill); the back-pointer
-  // holds offsets up to kMaxSpeedOffset grid points.
-  const double a_abs = std::fmax(p.a_max_mps2, -p.a_min_mps2);
-  if (std::sqrt(2.0 * a_abs * p.ds_m) / dv_ > kMaxSpeedOffset - 1e-9) return false;
-  for (int l = 0; l < p.light_count; ++l) {
-    const gw::model::SignalTiming& light = p.lights[u(l)];
-    if (!(light.green_s > 0.0) || light.red_s < 0.0) return false;
-    const double point = std::round((light.position_m - p.s0_m) / p.ds_m);
-    light_points_[u(l)] = (point >= 1.0 && point <= steps_) ? static_cast<int>(point) : -1;
-  }
-  return true;
-}
-
-int DpPlanner::speed_index_limit(int point) const {
-  const double limit = problem_.speed_limit_at(problem_.s0_m + point * problem_.ds_m);
-  const double idx = std::floor(limit / dv_ + 1e-9);
-  if (idx < 0.0) return -1;
-  return idx > nv_ - 1 ? nv_ - 1 : static_cast<int>(idx);
-}
-
-int DpPlanner::light_at_point(int point) const {
-  for (int l = 0; l < problem_.light_count; ++l) {
-    if (light_points_[u(l)] == point) return l;
-  }
-  return -1;
 }
 
 SolveState DpPlanner::advance(int max_work_units) {
@@ -113,25 +72,24 @@ SolveState DpPlanner::advance(int max_work_units) {
     --budget;
     switch (phase_) {
       case Phase::kTable:
-        build_table_row(cursor_);
-        if (++cursor_ == nv_) phase_ = Phase::kPrices;
+        table_.fill_row(problem_, cursor_);
+        if (++cursor_ == grid_.nv) {
+          search_.begin(grid_, table_);
+          begin_pass(search_.prices(), PassKind::kSearch);
+        }
         break;
-      case Phase::kPrices:
-        compute_prices();
-        phase_ = Phase::kFirstStep;
+      case Phase::kPass:
+        transitions_ += pass_.stage(cursor_);
+        if (++cursor_ == grid_.steps) phase_ = Phase::kUpdate;
         break;
-      case Phase::kFirstStep:
-        first_step();
-        cursor_ = kTimeClasses;  // stage 1, class 0 (cursor = stage·classes + class)
-        phase_ = steps_ > 1 ? Phase::kSweep : Phase::kBacktrack;
-        break;
-      case Phase::kSweep:
-        sweep_class(cursor_ / kTimeClasses, cursor_ % kTimeClasses);
-        if (++cursor_ == steps_ * kTimeClasses) phase_ = Phase::kBacktrack;
+      case Phase::kUpdate:
+        end_pass();
         break;
       case Phase::kBacktrack:
-        backtrack();
-        cursor_ = 0;
+        backtrack_block();
+        break;
+      case Phase::kSplice:
+        splice();
         break;
       case Phase::kEvaluate:
         evaluate_chunk();
@@ -144,53 +102,85 @@ SolveState DpPlanner::advance(int max_work_units) {
   return state_;
 }
 
-// Row i of the transition table: every grid speed v_j reachable from v_i in one step. Rows are
-// built in order i = 0, 1, …, so the per-offset valid ranges grow at their upper end.
-void DpPlanner::build_table_row(int i) {
-  if (i == 0) {
-    off_lo_.fill(static_cast<std::int16_t>(kMaxVelocityPoints));
-    off_hi_.fill(-1);
-    table_contiguous_ = true;
+void DpPlanner::begin_pass(const PassPrices& prices, PassKind kind) {
+  kind_ = kind;
+  run_bank_ = 0;
+  while (run_bank_ == best_bank_ || run_bank_ == near_bank_ || run_bank_ == far_bank_) ++run_bank_;
+  pass_.begin(grid_, table_, prices, &banks_[u(run_bank_)]);
+  ++passes_;
+  cursor_ = 0;
+  phase_ = Phase::kPass;
+}
+
+void DpPlanner::end_pass() {
+  const PassOutcome o = pass_.finish();
+  banks_[u(run_bank_)].final_j = o.final_j;
+  if (o.found) any_path_ = true;
+  if (arrivals_feasible(grid_, o) && o.cost < best_cost_) {
+    best_bank_ = run_bank_;
+    best_cost_ = o.cost;
+    best_outcome_ = o;
   }
-  for (int off = -kMaxSpeedOffset; off <= kMaxSpeedOffset; ++off) {
-    const int j = i + off;
-    const unsigned slot = u(off + kMaxSpeedOffset);
-    cost_table_[slot][u(i)] = kInf;
-    dt_table_[slot][u(i)] = 0.0;
-    if (j < 0 || j >= nv_) continue;
-    const StepTerms s = step_terms(problem_, i * dv_, j * dv_);
-    if (!s.valid) continue;
-    cost_table_[slot][u(i)] = weighted_cost(problem_.weights, s);
-    dt_table_[slot][u(i)] = s.dt_s;
-    if (off_hi_[slot] < 0) {
-      off_lo_[slot] = static_cast<std::int16_t>(i);
-    } else if (off_hi_[slot] != i - 1) {
-      table_contiguous_ = false;  // a gap: the sweep then checks every transition's time
+  switch (kind_) {
+    case PassKind::kSearch: {
+      const bool more = search_.update(o);
+      if (search_.restarted()) near_bank_ = far_bank_ = -1;
+      if (search_.took_infeasible_end() && run_bank_ != best_bank_) near_bank_ = run_bank_;
+      if (search_.took_feasible_end() && run_bank_ != best_bank_) far_bank_ = run_bank_;
+      if (more) {
+        begin_pass(search_.prices(), PassKind::kSearch);
+      } else {
+        after_search();
+      }
+      return;
     }
-    off_hi_[slot] = static_cast<std::int16_t>(i);
+    case PassKind::kHardWindows:
+      if (best_bank_ >= 0) {
+        near_bank_ = far_bank_ = -1;
+        begin_backtrack(best_bank_, path_.data());
+      } else {
+        fail(any_path_ ? PlanStatus::kRedUnavoidable : PlanStatus::kInfeasible);
+      }
+      return;
   }
 }
 
-// Time prices of the classes. Cruising at v_j costs c(j) per step and takes ds/v_j; minimising
-// c(v) + λ·ds/v gives c'(v) = λ·ds/v², so the price that makes v_t the best cruise speed is the
-// central difference λ = (c(j_t+1) − c(j_t−1)) / (ds/v_{j_t−1} − ds/v_{j_t+1}).
-void DpPlanner::compute_prices() {
-  lambda_.fill(0.0);
-  if (nv_ < 4) return;
-  auto cruise = [this](int j) { return cost_table_[u(kMaxSpeedOffset)][u(j)]; };
-  int best = 1;
-  for (int j = 2; j < nv_; ++j) {
-    if (cruise(j) < cruise(best)) best = j;
+// The search is over: recover the best feasible path (and the near-miss, for the splice), or,
+// without any feasible pass, ask for one with hard windows.
+void DpPlanner::after_search() {
+  if (best_bank_ >= 0) {
+    begin_backtrack(best_bank_, path_.data());
+  } else if (near_bank_ >= 0 && far_bank_ >= 0) {
+    // No feasible pass, but a bracket around the edge: a splice of its ends may be feasible.
+    begin_backtrack(far_bank_, path_.data());
+  } else {
+    hard_window_pass();
   }
-  const std::array<double, kTimeClasses> speeds = class_target_speeds(problem_, best * dv_, v_top_);
-  for (int c = 1; c < kTimeClasses; ++c) {
-    const double target = std::round(speeds[u(c)] / dv_);
-    const int jt = target < 2.0 ? 2 : (target > nv_ - 2 ? nv_ - 2 : static_cast<int>(target));
-    const double dc = cruise(jt + 1) - cruise(jt - 1);
-    const double dt = problem_.ds_m / ((jt - 1) * dv_) - problem_.ds_m / ((jt + 1) * dv_);
-    const double lambda = dc / dt;
-    lambda_[u(c)] = std::isfinite(lambda) ? lambda : 0.0;
+}
+
+void DpPlanner::hard_window_pass() {
+  near_bank_ = far_bank_ = -1;
+  PassPrices hard = search_.prices();
+  hard.check_windows = true;
+  begin_pass(hard, PassKind::kHardWindows);
+}
+
+void DpPlanner::fail(PlanStatus status) {
+  result_.status = status;
+  double stop_at = problem_.route_length_m;
+  for (int l = 0; l < problem_.light_count; ++l) {
+    const double pos = problem_.lights[u(l)].position_m;
+    if (pos > problem_.s0_m && pos < stop_at) stop_at = pos;
   }
+  make_stop_fallback(stop_at);
+  for (int l = 0; l < problem_.light_count; ++l) result_.lights[u(l)] = LightPass{};
+  result_.light_count = problem_.light_count;
+  finish();
+}
+
+void DpPlanner::finish() {
+  phase_ = Phase::kDone;
+  state_ = SolveState::kDone;
 }
 
 }  // namespace gw::fw

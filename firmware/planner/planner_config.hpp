@@ -1,9 +1,8 @@
-// Compile-time capacities of the DP planner (issue 3). The ECU holds one DpPlanner as a static
-// object, so every array below is sized here and the total is checked against kPlannerRamBudget.
+// Compile-time capacities of the DP planner. The ECU holds one DpPlanner as a static object, so
+// every array below is sized here and the total is checked against kPlannerRamBudget.
 #pragma once
 
 #include <cstddef>
-#include <array>
 #include <cstdint>
 
 namespace gw::fw {
@@ -13,29 +12,30 @@ inline constexpr int kMaxSteps = 2700;
 // Speed grid 0 .. v_max at ≥ 0.1 m/s: 60 km/h = 16.67 m/s → 167 points; 176 leaves room for
 // 63 km/h limits at 0.1 m/s (or coarser grids with higher limits).
 inline constexpr int kMaxVelocityPoints = 176;
-// Time-price classes per speed state (see dp_planner.hpp, "Time handling"): class c compares
-// paths by cost + λ_c·t; class 0 has λ = 0. The arrival time rides along as a label.
-inline constexpr int kTimeClasses = 8;
 inline constexpr int kMaxLights = 8;
 inline constexpr int kMaxSpeedZones = 8;
-// Back-pointers store the predecessor's speed as an offset + 31 in one byte (the class only
-// changes at light points, which keep the predecessor's class separately), so one step may
-// change speed by at most 31 grid points:
+// One step may change speed by at most kMaxSpeedOffset grid points:
 // √(2·|a|·ds)/dv ≤ 31 (light car, a = 4 m/s², ds = 1 m, dv = 0.1 m/s: 28.3).
 inline constexpr int kMaxSpeedOffset = 31;
 inline constexpr int kFanWidth = 2 * kMaxSpeedOffset + 1;
-// Speed of the class lineages relative to the unconstrained best cruise speed v* (class 0):
-// class c gets the time price λ_c that makes factor_c·v* the best cruise speed (dp_planner.cpp).
-inline constexpr std::array<double, kTimeClasses> kClassSpeedFactors = {1.0, 0.55, 0.67, 0.78, 0.89, 1.12, 1.3, 1.6};
-// Work unit of advance(): one (stage, class) sweep is at most kMaxVelocityPoints·kFanWidth
-// transitions; at light stages a unit also feeds every class (×kTimeClasses). The number the
-// ECU should pass per 10 ms period is kPlannerUnitsPerSlice (measured in planner_bench and
-// documented in firmware/planner/README.md).
+// Valid (from, to) speed pairs of one step, stored compactly per speed offset
+// (transition_table.hpp). The light car at dv = 0.1 m/s, ds = 1 m, |a| ≤ 4 m/s² has 2 214.
+inline constexpr int kMaxTransitions = 4096;
+// Back-pointers are kept for one block of kCheckpointStride stages at a time: the forward pass
+// stores its rows every kCheckpointStride stages, and the back-track recomputes each block from
+// its checkpoint (Hirschberg-style; dp_planner.hpp "Memory").
+inline constexpr int kCheckpointStride = 128;
+inline constexpr int kMaxCheckpoints = kMaxSteps / kCheckpointStride + 2;
+// Forward passes of one solve: the price search (price_search.hpp) stops at this many.
+inline constexpr int kMaxPlannerPasses = 24;
+// Work unit of advance(): one stage of one forward pass (≤ kMaxTransitions transitions), one
+// transition-table row, a price update, one block of the back-track, or 256 points of the cost
+// evaluation. The number the ECU passes per 10 ms period is kPlannerUnitsPerSlice (measured in
+// planner_bench and documented in firmware/planner/README.md).
 inline constexpr int kPlannerUnitsPerSlice = 100;
 
-inline constexpr int kStates = kMaxVelocityPoints * kTimeClasses;
-
-// RAM budget of the planner workspace (static object in the ECU image).
-inline constexpr std::size_t kPlannerRamBudget = std::size_t{4} * 1024U * 1024U;
+// RAM budget of the planner workspace (static object in the ECU image): 512 KiB, the SRAM of
+// the smaller automotive MCUs this firmware targets (NXP S32K3, STM32H7, RH850).
+inline constexpr std::size_t kPlannerRamBudget = std::size_t{512} * 1024U;
 
 }  // namespace gw::fw

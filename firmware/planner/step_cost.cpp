@@ -8,6 +8,12 @@ namespace {
 constexpr double kAccelTolerance = 1e-9;
 }  // namespace
 
+bool step_valid(const PlanningProblem& p, double v_from, double v_to) {
+  if (!(v_from + v_to > 0.0) || v_from < 0.0 || v_to < 0.0) return false;
+  const double a = (v_to * v_to - v_from * v_from) / (2.0 * p.ds_m);
+  return !(a > p.a_max_mps2 + kAccelTolerance || a < p.a_min_mps2 - kAccelTolerance);
+}
+
 StepTerms step_terms(const PlanningProblem& p, double v_from, double v_to) {
   StepTerms s;
   const double v_sum = v_from + v_to;

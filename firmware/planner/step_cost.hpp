@@ -20,6 +20,9 @@ struct StepTerms {
 // the step this gives the exact inertial work m·a·ds, where the start speed alone would not.
 StepTerms step_terms(const PlanningProblem& p, double v_from, double v_to);
 
+// Whether the step v_from → v_to is allowed (the validity of step_terms, without the energy model).
+bool step_valid(const PlanningProblem& p, double v_from, double v_to);
+
 // α·E + β·M + γ·C of eq. (6) (the red-light term is added by the caller at light steps).
 inline double weighted_cost(const PlanningWeights& w, const StepTerms& s) {
   return w.alpha * s.energy_wh + w.beta * s.mobility + w.gamma * s.comfort;

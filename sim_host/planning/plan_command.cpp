@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "firmware/planner/dp_planner.hpp"
+#include "firmware/planner/dual_bound.hpp"
 #include "sim_host/planning/planning_problem_builder.hpp"
 #include "sim_host/runner/platoon_layout.hpp"
 
@@ -41,6 +42,26 @@ void print_plan_summary(const gw::fw::PlanResult& plan, std::ostream& out) {
   }
 }
 
+void print_certificate(const gw::fw::PlanningProblem& problem, const gw::fw::DpPlanner& planner, std::ostream& out) {
+  const gw::fw::PlanResult& plan = planner.result();
+  std::array<double, gw::fw::kMaxLights> arrivals{};
+  const gw::fw::RouteGrid& grid = planner.grid();
+  for (int o = 0; o < grid.light_count; ++o) {
+    const auto i = static_cast<std::size_t>(o);
+    arrivals[i] = plan.t_s[static_cast<std::size_t>(grid.light_point[i])];
+  }
+  auto bound = std::make_unique<gw::fw::DualBound>();
+  const gw::fw::BoundResult& b = bound->compute(problem, plan.cost.total, planner.multipliers().data(), arrivals.data());
+  const double fixed = b.fixed_cost;
+  out << fmt::format("plan cost: {:.6f} ({} DP passes)\n", plan.cost.total, planner.passes());
+  out << fmt::format("lower bound: {:.6f} (Lagrangian dual over every green-window combination: {} nodes, {} passes)\n",
+                     b.bound, b.nodes, b.passes);
+  out << fmt::format("route-dependent cost: {:.6f} = cost - fixed part {:.6f} (beta*M(v0) of the first step, paid by every plan)\n",
+                     plan.cost.total - fixed, fixed);
+  out << fmt::format("gap: {:.3f} % of the route-dependent cost ((cost - bound) / (bound - fixed part))\n",
+                     100.0 * gw::fw::route_dependent_gap(plan.cost.total, b.bound, fixed));
+}
+
 int run_plan_command(const Scenario& scenario, int vehicle_index1, const std::string& out_csv, std::ostream& out) {
   const int index0 = vehicle_index1 - 1;
   if (index0 < 0 || static_cast<std::size_t>(index0) >= scenario.platoon.size()) {
@@ -56,7 +77,7 @@ int run_plan_command(const Scenario& scenario, int vehicle_index1, const std::st
     out << "error: " << e.what() << "\n";
     return 2;
   }
-  // ≈ 4 MB of workspace: on the heap here, a static object in the ECU image.
+  // Fixed workspaces (a static object in the ECU image): on the heap here.
   auto planner = std::make_unique<gw::fw::DpPlanner>();
   const gw::fw::PlanResult& plan = planner->solve(problem);
   out << fmt::format("vehicle {} ({}), start s0 = {:.2f} m, v0 = 0, t0 = 0; scenario {}\n", vehicle_index1,
@@ -67,6 +88,7 @@ int run_plan_command(const Scenario& scenario, int vehicle_index1, const std::st
     return 2;
   }
   print_plan_summary(plan, out);
+  if (plan.status == gw::fw::PlanStatus::kOptimal) print_certificate(problem, *planner, out);
   if (!out_csv.empty()) {
     std::ofstream file(out_csv);
     if (!file) {

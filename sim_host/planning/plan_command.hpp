@@ -5,6 +5,7 @@
 #include <iosfwd>
 #include <string>
 
+#include "firmware/planner/dp_planner.hpp"
 #include "firmware/planner/plan_result.hpp"
 #include "sim_host/scenario/scenario.hpp"
 
@@ -14,6 +15,9 @@ namespace gw::sim {
 void write_plan_csv(const gw::fw::PlanResult& plan, std::ostream& out);
 // Human-readable summary: status, cost breakdown, max speed, travel time, light passes.
 void print_plan_summary(const gw::fw::PlanResult& plan, std::ostream& out);
+// The plan's optimality certificate: its cost, the proven lower bound (dual_bound.hpp), the
+// route-dependent cost and the gap on it.
+void print_certificate(const gw::fw::PlanningProblem& problem, const gw::fw::DpPlanner& planner, std::ostream& out);
 
 // vehicle_index1 is 1-based (the CLI's numbering). The vehicle starts at its queue position
 // (SPEC §2: behind s = 0 at r + L spacing), at rest, at t = 0. Returns 0 on a plan whose

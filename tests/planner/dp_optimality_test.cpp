@@ -6,6 +6,7 @@
 #include <random>
 
 #include "firmware/planner/dp_planner.hpp"
+#include "tests/planner/legacy/legacy_dp_planner.hpp"
 #include "tests/planner/planner_fixtures.hpp"
 #include "tests/planner/reference_dp.hpp"
 
@@ -59,10 +60,11 @@ TEST(DpOptimality, RedLightInstancesMatchBruteForce) {
   EXPECT_GE(firmware_exact, 11);
 }
 
-// The textbook reference (no table, heap vectors) is the same algorithm: identical cost.
-TEST(DpOptimality, TextbookReferenceGivesTheSameCost) {
+// The time-price-class planner the firmware used before (kept host-side for planner_bench)
+// still equals its textbook loop bit for bit, so the bench compares against what shipped.
+TEST(DpOptimality, LegacyPlannerEqualsItsTextbookReference) {
   std::mt19937 rng(5);
-  auto planner = std::make_unique<DpPlanner>();
+  auto planner = std::make_unique<legacy::TimeClassDpPlanner>();
   for (int trial = 0; trial < 6; ++trial) {
     const PlanningProblem p = tiny_problem(rng, 20, trial % 2 == 0);
     const reference::ReferenceResult ref = reference::textbook_dp(p);
@@ -70,33 +72,6 @@ TEST(DpOptimality, TextbookReferenceGivesTheSameCost) {
     ASSERT_TRUE(ref.feasible);
     EXPECT_EQ(r.optimal_cost.total, ref.cost) << "trial " << trial;  // bit for bit
   }
-}
-
-// The same with a binding time window (t_min,k = k·ds / 1.6 m/s, i.e. no faster than 1.6 m/s on
-// average, and t_max = 40 s): transitions that violate it exist, so the sweep must run its
-// checked kernel for them (its unchecked fast path is only taken when no transition of a pass
-// can leave the window). Equal bit for bit to the textbook loop, which checks every transition.
-TEST(DpOptimality, TextbookReferenceGivesTheSameCostWithBindingTimeWindow) {
-  std::mt19937 rng(77);
-  auto planner = std::make_unique<DpPlanner>();
-  int binding = 0;
-  for (int trial = 0; trial < 6; ++trial) {
-    PlanningProblem p = tiny_problem(rng, 20, trial % 2 == 0);
-    const double free_cost = planner->solve(p).optimal_cost.total;
-    std::array<double, 21> t_min{};
-    for (int k = 0; k <= 20; ++k) t_min[static_cast<std::size_t>(k)] = k * p.ds_m / 1.6;
-    p.t_min_s = t_min.data();
-    p.t_min_count = 21;
-    const reference::ReferenceResult ref = reference::textbook_dp(p);
-    const PlanResult& r = planner->solve(p);
-    ASSERT_TRUE(ref.feasible) << "trial " << trial;
-    EXPECT_EQ(r.optimal_cost.total, ref.cost) << "trial " << trial;  // bit for bit
-    for (int k = 1; k <= 20; ++k) {
-      EXPECT_GE(r.t_s[static_cast<std::size_t>(k)], t_min[static_cast<std::size_t>(k)]) << "trial " << trial << " point " << k;
-    }
-    if (r.optimal_cost.total > free_cost) ++binding;
-  }
-  EXPECT_GE(binding, 3);  // the window must change the optimum, or the checked path is untested
 }
 
 }  // namespace

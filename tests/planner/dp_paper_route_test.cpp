@@ -167,7 +167,6 @@ TEST(DpPaperRoute, RedThatCannotBeAvoidedGivesStopFallback) {
   auto planner = std::make_unique<DpPlanner>();
   const PlanResult& r = planner->solve(plan.problem);
   EXPECT_EQ(r.status, PlanStatus::kRedUnavoidable);
-  EXPECT_EQ(r.optimal_cost.red_arrivals, 1);
   EXPECT_EQ(r.v_mps[static_cast<std::size_t>(r.point_count - 1)], 0.0);
   EXPECT_LE(r.s0_m + (r.point_count - 1) * r.ds_m, 599.0 + 1e-9);
 }

@@ -101,7 +101,7 @@ void summary(bool quick) {
   std::printf("\n=== planner_bench summary (paper route, 2500 steps) ===\n");
   std::printf("DpPlanner workspace: %zu bytes (%.2f MiB), budget %zu bytes; kTimeClasses = %d\n",
               sizeof(gw::fw::DpPlanner), static_cast<double>(sizeof(gw::fw::DpPlanner)) / (1024.0 * 1024.0),
-              gw::fw::kPlannerRamBudget, gw::fw::kTimeClasses);
+              gw::fw::kPlannerRamBudget, 0);
   for (const char* name : {"paper-I", "paper-II"}) {
     const gw::fw::PlanningProblem& p = paper(name).problem;
     // Wall time suffers from the other processes on these shared machines; CPU time

@@ -4,10 +4,13 @@
 #include <limits>
 #include <vector>
 
-#include "firmware/planner/class_speeds.hpp"
+#include "tests/planner/legacy/legacy_class_speeds.hpp"
 #include "firmware/planner/step_cost.hpp"
 
 namespace gw::fw::reference {
+
+using legacy::class_target_speeds;
+using legacy::kTimeClasses;
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -247,5 +250,52 @@ ReferenceResult brute_force(const PlanningProblem& p) {
   r.feasible = r.cost < kInf;
   return r;
 }
+
+ReferenceResult brute_force_green(const PlanningProblem& p) {
+  const Grid g = make_grid(p);
+  ReferenceResult r;
+  r.cost = kInf;
+  std::vector<int> seq(static_cast<std::size_t>(g.steps + 1), 0);  // seq[k]: speed index at point k ≥ 1
+  for (;;) {
+    double c = 0.0;
+    double t = p.t0_s;
+    double v = p.v0_mps;
+    bool ok = true;
+    for (int k = 1; k <= g.steps && ok; ++k) {
+      const int j = seq[static_cast<std::size_t>(k)];
+      if (j > g.j_max[static_cast<std::size_t>(k)]) {
+        ok = false;
+        break;
+      }
+      const StepTerms s = step_terms(p, v, j * g.dv);
+      ++r.transitions;
+      if (!s.valid) {
+        ok = false;
+        break;
+      }
+      t += s.dt_s;
+      if (t < t_min_at(p, k)) {
+        ok = false;
+        break;
+      }
+      if (penalty_at(p, g, k, t) > 0.0) {
+        ok = false;  // a light reached in red: not a feasible plan
+        break;
+      }
+      c += weighted_cost(p.weights, s);
+      v = j * g.dv;
+    }
+    if (ok && t <= p.t_max_s && c < r.cost) {
+      r.cost = c;
+      r.end_time_s = t;
+    }
+    int k = 1;  // odometer increment
+    while (k <= g.steps && ++seq[static_cast<std::size_t>(k)] == g.nv) seq[static_cast<std::size_t>(k++)] = 0;
+    if (k > g.steps) break;
+  }
+  r.feasible = r.cost < kInf;
+  return r;
+}
+
 
 }  // namespace gw::fw::reference

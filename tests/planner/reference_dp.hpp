@@ -22,5 +22,7 @@ struct ReferenceResult {
 ReferenceResult textbook_dp(const PlanningProblem& p);
 ReferenceResult exact_vt_dp(const PlanningProblem& p, double time_bin_s);
 ReferenceResult brute_force(const PlanningProblem& p);
+// The same over the feasible plans only: every light reached in green (hard), t_min, t_max.
+ReferenceResult brute_force_green(const PlanningProblem& p);
 
 }  // namespace gw::fw::reference

@@ -1,8 +1,8 @@
-#include "firmware/planner/class_speeds.hpp"
+#include "tests/planner/legacy/legacy_class_speeds.hpp"
 
 #include <cmath>
 
-namespace gw::fw {
+namespace gw::fw::legacy {
 
 namespace {
 constexpr int kMaxCandidates = 64;
@@ -53,4 +53,4 @@ std::array<double, kTimeClasses> class_target_speeds(const PlanningProblem& p, d
   return out;
 }
 
-}  // namespace gw::fw
+}  // namespace gw::fw::legacy

@@ -5,8 +5,9 @@
 #include <array>
 
 #include "firmware/planner/planning_problem.hpp"
+#include "tests/planner/legacy/legacy_config.hpp"
 
-namespace gw::fw {
+namespace gw::fw::legacy {
 
 // Class 0 is the free optimum v_star (λ = 0). The other classes first take the average speeds
 // that reach a light just inside one of its green windows from the start state (the start of a
@@ -14,4 +15,4 @@ namespace gw::fw {
 // to v_star first), then fill up with kClassSpeedFactors·v_star. Speeds are in m/s.
 std::array<double, kTimeClasses> class_target_speeds(const PlanningProblem& p, double v_star, double v_top);
 
-}  // namespace gw::fw
+}  // namespace gw::fw::legacy

@@ -3,10 +3,10 @@
 #include <cmath>
 #include <limits>
 
-#include "firmware/planner/dp_planner.hpp"
+#include "tests/planner/legacy/legacy_dp_planner.hpp"
 #include "firmware/planner/step_cost.hpp"
 
-namespace gw::fw {
+namespace gw::fw::legacy {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -70,7 +70,7 @@ void relax_checked(const double* __restrict c0, const double* __restrict t0, con
 
 // Stage 0 leaves the exact (possibly off-grid) start speed v0, so it is priced directly; every
 // class starts with the same paths.
-void DpPlanner::first_step() {
+void TimeClassDpPlanner::first_step() {
   std::array<double, kStates>& cost = cost_[1];
   std::array<double, kStates>& time = time_[1];
   cost.fill(kInf);
@@ -96,7 +96,7 @@ void DpPlanner::first_step() {
 }
 
 // Live range of class b in row (stage parity) `row`: finite-cost speeds and their time labels.
-void DpPlanner::scan_live(int row, int b) {
+void TimeClassDpPlanner::scan_live(int row, int b) {
   const double* cost = cost_[u(row)].data() + b * kV;
   const double* time = time_[u(row)].data() + b * kV;
   LiveRange live;
@@ -117,7 +117,7 @@ void DpPlanner::scan_live(int row, int b) {
 
 // Class b of stage k → k+1. The first class of a stage clears the next row; at a light's
 // point every class of the next row is fed (a path may change its time price there).
-void DpPlanner::sweep_class(int k, int b) {
+void TimeClassDpPlanner::sweep_class(int k, int b) {
   const int cur = k & 1;
   const int nxt = (k + 1) & 1;
   const double* cost = cost_[u(cur)].data() + b * kV;
@@ -192,9 +192,9 @@ void DpPlanner::sweep_class(int k, int b) {
   transitions_ += transitions;
 }
 
-}  // namespace gw::fw
+}  // namespace gw::fw::legacy
 
-namespace gw::fw {
+namespace gw::fw::legacy {
 
 // Class b of stage k → k+1 without a light: only class b of the next row is fed. Offset-major
 // ("pull by diagonal"): for each speed offset from +kMaxSpeedOffset down to −kMaxSpeedOffset,
@@ -206,7 +206,7 @@ namespace gw::fw {
 // source: Δt = 2·ds/(v_i + v_j) falls with i, and rounding is monotone) stays ≤ t_limit, and the
 // earliest plus the shortest step stays ≥ t_min, no transition of the pass can violate it and
 // the unchecked kernel runs; otherwise every transition is checked. Same decisions either way.
-std::uint64_t DpPlanner::sweep_plain(int k, int b, int i_max, int j_max, double t_limit, double t_min) {
+std::uint64_t TimeClassDpPlanner::sweep_plain(int k, int b, int i_max, int j_max, double t_limit, double t_min) {
   const int cur = k & 1;
   const int nxt = (k + 1) & 1;
   const LiveRange& live = live_[u(cur)][u(b)];
@@ -288,4 +288,4 @@ std::uint64_t DpPlanner::sweep_plain(int k, int b, int i_max, int j_max, double 
   return transitions;
 }
 
-}  // namespace gw::fw
+}  // namespace gw::fw::legacy

@@ -1,0 +1,250 @@
+#include "firmware/planner/dual_bound.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "firmware/planner/step_cost.hpp"
+
+namespace gw::fw {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kEnd = kMaxLights;  // index of the t_max multiplier
+constexpr int kLineIterations = 14;
+constexpr int kSweeps = 3;
+unsigned u(int i) { return static_cast<unsigned>(i); }
+}  // namespace
+
+double fixed_plan_cost(const PlanningProblem& p) {
+  const double m = p.ds_m / (p.v0_mps + 0.01) - p.ds_m / p.weights.v_des_mps;
+  return p.weights.beta * m * m;
+}
+
+double route_dependent_gap(double cost, double bound, double fixed_cost) {
+  const double base = bound - fixed_cost;
+  if (!(base > 0.0)) return cost - bound <= 0.0 ? 0.0 : kInf;
+  return (cost - bound) / base;
+}
+
+bool DualBound::window(int light, int index, Window& w) const {
+  const gw::model::SignalTiming& s = grid_.light(light);
+  const double t_min = grid_.t_min_at(grid_.light_point[u(light)]);
+  const double lo = earliest_[u(light)] > t_min ? earliest_[u(light)] : t_min;
+  const double cycle = s.cycle_s();
+  // First window that ends after lo, then the index-th after it.
+  const double n0 = std::floor((lo - s.offset_s) / cycle);
+  const double g0 = s.offset_s + (n0 + index) * cycle;
+  const double g1 = g0 + s.green_s;
+  if (g0 > latest_[u(light)]) return false;
+  w.a = g0 > lo ? g0 : lo;  // every path arrives at or after `lo`
+  w.b = g1;
+  return true;
+}
+
+double DualBound::evaluate(const std::array<double, kMaxLights + 1>& nu, int fixed, PassOutcome& o) {
+  PassPrices prices;
+  prices.cost_weight = 1.0;
+  double sum = nu[u(kEnd)];
+  for (int s = grid_.light_count; s >= 0; --s) {
+    if (s < grid_.light_count && s < fixed) sum += nu[u(s)];
+    prices.segment[u(s)] = sum;
+  }
+  pass_.begin(grid_, table_, prices, nullptr);
+  for (int k = 0; k < grid_.steps; ++k) pass_.stage(k);
+  o = pass_.finish();
+  ++result_.passes;
+  if (!o.found) return kInf;
+  const double t0 = problem_.t0_s;
+  double value = o.score + nu[u(kEnd)] * (t0 - problem_.t_max_s);
+  for (int l = 0; l < fixed; ++l) {
+    const double n = nu[u(l)];
+    const double h = n > 0.0 ? n * fixed_[u(l)].b : n * fixed_[u(l)].a;
+    value += n * t0 - h;
+  }
+  return value;
+}
+
+// ∂L/∂ν_c at ν (a subgradient at a kink: the one that points into the ascent direction).
+double DualBound::subgradient(int c, double nu, const PassOutcome& o, int fixed) const {
+  (void)fixed;
+  if (c == kEnd) {
+    const double g = o.end_time_s - problem_.t_max_s;
+    return nu > 0.0 ? g : (g > 0.0 ? g : 0.0);
+  }
+  const double t = o.light_time[u(c)];
+  const Window& w = fixed_[u(c)];
+  if (nu > 0.0) return t - w.b;
+  if (nu < 0.0) return t - w.a;
+  if (t > w.b) return t - w.b;
+  if (t < w.a) return t - w.a;
+  return 0.0;
+}
+
+double DualBound::maximise(std::array<double, kMaxLights + 1>& nu, int fixed, double stop_at) {
+  PassOutcome o;
+  double best = evaluate(nu, fixed, o);
+  PassOutcome best_o = o;
+  for (int sweep = 0; sweep < kSweeps && best < stop_at; ++sweep) {
+    bool moved = false;
+    for (int ci = 0; ci <= fixed && best < stop_at; ++ci) {
+      const int c = ci == fixed ? kEnd : ci;
+      const double nu0 = nu[u(c)];
+      const double g0 = subgradient(c, nu0, best_o, fixed);
+      if (g0 == 0.0 || (c == kEnd && g0 < 0.0 && nu0 <= 0.0)) continue;
+      const double dir = g0 > 0.0 ? 1.0 : -1.0;
+      // Bracket: `lo` keeps the ascent side (slope sign = dir), `hi` the far side.
+      double lo_nu = nu0;
+      double lo_val = best;
+      double lo_g = g0;
+      double hi_nu = 0.0;
+      double hi_val = 0.0;
+      double hi_g = 0.0;
+      bool bracketed = false;
+      double step = 0.05 * (1.0 + std::fabs(nu0));
+      std::array<double, kMaxLights + 1> trial = nu;
+      for (int it = 0; it < 40 && !bracketed && best < stop_at; ++it) {
+        double x = lo_nu + dir * step;
+        if (c == kEnd && x < 0.0) x = 0.0;
+        trial[u(c)] = x;
+        const double val = evaluate(trial, fixed, o);
+        const double g = subgradient(c, x, o, fixed);
+        if (val > best) {
+          best = val;
+          best_o = o;
+          nu = trial;
+          moved = true;
+        }
+        if (g * dir > 0.0 && !(c == kEnd && x == 0.0)) {
+          lo_nu = x;
+          lo_val = val;
+          lo_g = g;
+          step *= 2.0;
+        } else {
+          hi_nu = x;
+          hi_val = val;
+          hi_g = g;
+          bracketed = true;
+        }
+        if (!std::isfinite(val)) break;
+      }
+      for (int it = 0; bracketed && it < kLineIterations && best < stop_at; ++it) {
+        // Tangent lines at the bracket ends meet above the maximum of the concave L.
+        double x = 0.5 * (lo_nu + hi_nu);
+        if (lo_g != hi_g) {
+          const double cross = (hi_val - lo_val + lo_g * lo_nu - hi_g * hi_nu) / (lo_g - hi_g);
+          const double top = lo_val + lo_g * (cross - lo_nu);
+          if (top - best <= 1e-9 * (1.0 + std::fabs(best))) break;
+          const double lo_x = lo_nu < hi_nu ? lo_nu : hi_nu;
+          const double hi_x = lo_nu < hi_nu ? hi_nu : lo_nu;
+          if (cross > lo_x && cross < hi_x) x = cross;
+        }
+        trial[u(c)] = x;
+        const double val = evaluate(trial, fixed, o);
+        const double g = subgradient(c, x, o, fixed);
+        if (val > best) {
+          best = val;
+          best_o = o;
+          nu = trial;
+          moved = true;
+        }
+        if (g * dir > 0.0) {
+          lo_nu = x;
+          lo_val = val;
+          lo_g = g;
+        } else {
+          hi_nu = x;
+          hi_val = val;
+          hi_g = g;
+        }
+        if (g == 0.0) break;
+      }
+    }
+    if (!moved) break;
+  }
+  return best;
+}
+
+const BoundResult& DualBound::compute(const PlanningProblem& p, double incumbent, const double* hint_nu,
+                                      const double* hint_arrival) {
+  result_ = BoundResult{};
+  problem_ = p;
+  problem_.t_min_s = nullptr;
+  problem_.t_min_count = 0;
+  const int n_min = p.t_min_count > 0 && p.t_min_s != nullptr ? (p.t_min_count < kMaxSteps + 1 ? p.t_min_count : kMaxSteps + 1) : 0;
+  for (int k = 0; k < n_min; ++k) t_min_[u(k)] = k == 0 ? -kInf : p.t_min_s[u(k)];
+  if (!grid_.build(problem_, t_min_.data(), 0) || !table_.layout(problem_, grid_.nv, grid_.dv)) return result_;
+  grid_.t_min_count = n_min < grid_.steps + 1 ? n_min : grid_.steps + 1;
+  for (int i = 0; i < grid_.nv; ++i) table_.fill_row(problem_, i);
+  result_.valid = true;
+  result_.fixed_cost = fixed_plan_cost(problem_);
+  have_hint_ = hint_nu != nullptr && hint_arrival != nullptr;
+  for (int l = 0; l < grid_.light_count; ++l) {
+    hint_[u(l)] = have_hint_ ? hint_nu[l] : 0.0;
+    hint_arrival_[u(l)] = have_hint_ ? hint_arrival[l] : 0.0;
+  }
+
+  // Exact earliest arrival at every light over all grid paths: a minimum-time pass.
+  {
+    PassPrices time_only;
+    time_only.cost_weight = 0.0;
+    time_only.segment.fill(1.0);
+    pass_.begin(grid_, table_, time_only, nullptr);
+    for (int k = 0; k < grid_.steps; ++k) pass_.stage(k);
+    const PassOutcome o = pass_.finish();
+    ++result_.passes;
+    if (!o.found || o.score + problem_.t0_s > problem_.t_max_s) {
+      result_.bound = kInf;  // the route end cannot be reached by t_max at all
+      return result_;
+    }
+    for (int l = 0; l < grid_.light_count; ++l) {
+      earliest_[u(l)] = o.light_row_min[u(l)];
+      latest_[u(l)] = grid_.t_limit_at(grid_.light_point[u(l)]);
+    }
+  }
+  const double stop_at = incumbent * (1.0 + 1e-12) + 1e-12;
+  const int lights = grid_.light_count;
+  std::array<std::array<double, kMaxLights + 1>, kMaxLights + 1> nu{};  // per depth
+  for (auto& row : nu) row.fill(0.0);
+  if (lights == 0) {
+    result_.bound = maximise(nu[0], 0, kInf);
+    result_.nodes = 1;
+    return result_;
+  }
+  std::array<int, kMaxLights> index{};
+  double frontier = kInf;
+  int depth = 0;
+  index[0] = 0;
+  while (depth >= 0) {
+    Window w;
+    if (!window(depth, index[u(depth)], w)) {
+      // No further window of this light: back to the parent's next window.
+      --depth;
+      if (depth >= 0) ++index[u(depth)];
+      continue;
+    }
+    fixed_[u(depth)] = w;
+    nu[u(depth + 1)] = nu[u(depth)];
+    std::array<double, kMaxLights + 1>& x = nu[u(depth + 1)];
+    // Warm start: the planner's multiplier if its arrival window is this one, else 0.
+    x[u(depth)] = 0.0;
+    const double t_hint = hint_arrival_[u(depth)];
+    if (have_hint_ && t_hint >= w.a && t_hint < w.b) x[u(depth)] = hint_[u(depth)];
+    if (!(w.a < w.b)) {
+      ++index[u(depth)];
+      continue;
+    }
+    const double value = maximise(x, depth + 1, stop_at);
+    ++result_.nodes;
+    if (value >= stop_at || depth + 1 == lights) {
+      if (value < frontier) frontier = value;
+      ++index[u(depth)];
+      continue;
+    }
+    ++depth;
+    index[u(depth)] = 0;
+  }
+  result_.bound = frontier;
+  return result_;
+}
+
+}  // namespace gw::fw

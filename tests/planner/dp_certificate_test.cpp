@@ -1,0 +1,163 @@
+// The planner's optimality certificate (firmware/planner/dual_bound.hpp): the bound is below
+// every feasible plan, equals brute force where the relaxation is tight, and the paper plans
+// meet the gap target on the route-dependent cost.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "firmware/planner/dp_planner.hpp"
+#include "firmware/planner/dual_bound.hpp"
+#include "firmware/planner/step_cost.hpp"
+#include "sim_host/planning/planning_problem_builder.hpp"
+#include "sim_host/scenario/scenario_loader.hpp"
+#include "tests/planner/planner_fixtures.hpp"
+#include "tests/planner/reference_dp.hpp"
+
+namespace gw::fw {
+namespace {
+
+using testing::tiny_problem;
+
+double tol(double x) { return 1e-9 * (1.0 + std::abs(x)); }
+
+std::array<double, kMaxLights> arrivals(const DpPlanner& planner) {
+  std::array<double, kMaxLights> a{};
+  const RouteGrid& g = planner.grid();
+  for (int o = 0; o < g.light_count; ++o) {
+    a[static_cast<std::size_t>(o)] = planner.result().t_s[static_cast<std::size_t>(g.light_point[static_cast<std::size_t>(o)])];
+  }
+  return a;
+}
+
+// Tiny instances (7^6 speed sequences) with and without a light and a binding t_min at the
+// light: bound ≤ brute-force optimum over the feasible plans ≤ planner cost.
+TEST(DpCertificate, BoundBelowBruteForceBelowPlanOnTinyInstances) {
+  std::mt19937 rng(2024);
+  auto planner = std::make_unique<DpPlanner>();
+  auto bound = std::make_unique<DualBound>();
+  int exact = 0;
+  int feasible = 0;
+  int binding = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    PlanningProblem p = tiny_problem(rng, 6, trial % 3 != 0);
+    std::array<double, 7> t_min{};
+    for (double& t : t_min) t = -1e300;
+    if (trial % 3 == 2 && p.light_count == 1) {
+      const int k = light_point_index(p.lights[0].position_m, p.s0_m, p.ds_m);
+      t_min[static_cast<std::size_t>(k)] = k * p.ds_m / 1.5;  // no faster than 1.5 m/s on average to the light
+      p.t_min_s = t_min.data();
+      p.t_min_count = 7;
+    }
+    const reference::ReferenceResult brute = reference::brute_force_green(p);
+    const PlanResult& r = planner->solve(p);
+    const BoundResult& b = bound->compute(p, brute.feasible ? brute.cost : 1e300, nullptr, nullptr);
+    ASSERT_TRUE(b.valid);
+    if (!brute.feasible) {
+      EXPECT_NE(r.status, PlanStatus::kOptimal) << "trial " << trial;
+      continue;
+    }
+    ++feasible;
+    EXPECT_LE(b.bound, brute.cost + tol(brute.cost)) << "trial " << trial;
+    if (r.status == PlanStatus::kOptimal) {
+      EXPECT_GE(r.cost.total, brute.cost - tol(brute.cost)) << "trial " << trial;  // never beats the optimum
+      if (std::abs(r.cost.total - brute.cost) <= tol(brute.cost)) ++exact;
+    }
+    PlanningProblem free = p;
+    free.light_count = 0;
+    if (reference::brute_force_green(free).cost < brute.cost - tol(brute.cost)) ++binding;
+  }
+  EXPECT_GE(feasible, 16);
+  EXPECT_GE(binding, 4);  // the light must bind in some instances, or nothing about time is tested
+  // Measured: the planner is exact on 19 of the 22 feasible instances (a Lagrangian method
+  // misses plans off the lower convex hull of cost against arrival time on such coarse grids).
+  EXPECT_GE(exact, 16);
+}
+
+// Without lights or binding time limits the relaxation is the problem itself: bound = plan.
+TEST(DpCertificate, BoundEqualsPlanWithoutConstraints) {
+  std::mt19937 rng(11);
+  auto planner = std::make_unique<DpPlanner>();
+  auto bound = std::make_unique<DualBound>();
+  for (int trial = 0; trial < 6; ++trial) {
+    const PlanningProblem p = tiny_problem(rng, 6, false);
+    const PlanResult& r = planner->solve(p);
+    ASSERT_EQ(r.status, PlanStatus::kOptimal);
+    const BoundResult& b = bound->compute(p, r.cost.total, nullptr, nullptr);
+    EXPECT_NEAR(b.bound, r.cost.total, tol(r.cost.total)) << "trial " << trial;
+    EXPECT_NEAR(b.bound, reference::brute_force_green(p).cost, tol(r.cost.total)) << "trial " << trial;
+  }
+}
+
+// A hand-made feasible plan: 400 m from 8 m/s, a light at 300 m green [60, 80) only reachable
+// by slowing down. Driving 8 m/s, braking to 3.8 m/s and holding it reaches the light in green;
+// its cost (evaluated step by step) must be ≥ the bound, and so must the planner's.
+TEST(DpCertificate, BoundIsBelowAHandMadeFeasiblePlan) {
+  PlanningProblem p;
+  p.route_length_m = 400.0;
+  p.ds_m = 1.0;
+  p.speed_limit_mps = 12.0;
+  p.t_max_s = 200.0;
+  p.vehicle = testing::light_vehicle();
+  p.motor_map = &testing::light_map();
+  p.a_min_mps2 = -2.0;
+  p.a_max_mps2 = 2.0;
+  p.velocity_step_mps = 0.1;
+  p.v0_mps = 8.0;
+  p.light_count = 1;
+  p.lights[0] = gw::model::SignalTiming{300.0, 20.0, 40.0, 0.0};  // green [0, 20), [60, 80), …
+  p.weights = PlanningWeights{0.0, 1.0, 0.1, 1.0e6, 10.0};
+  // Hand-made: 8 m/s for 100 m, −0.1 m/s per metre to 4 m/s, then 3.8 m/s (arrival ≈ 62 s).
+  double cost = 0.0;
+  double t = 0.0;
+  double v = 8.0;
+  double t_light = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    const double next = k < 100 ? 8.0 : std::max(3.8, 8.0 - 0.1 * (k - 99));
+    const StepTerms s = step_terms(p, v, next);
+    ASSERT_TRUE(s.valid);
+    cost += weighted_cost(p.weights, s);
+    t += s.dt_s;
+    if (k + 1 == 300) t_light = t;
+    v = next;
+  }
+  ASSERT_TRUE(p.lights[0].is_green(t_light)) << t_light;
+  auto planner = std::make_unique<DpPlanner>();
+  const PlanResult& r = planner->solve(p);
+  ASSERT_EQ(r.status, PlanStatus::kOptimal);
+  EXPECT_TRUE(r.lights[0].green);
+  EXPECT_LE(r.cost.total, cost);  // the planner beats the hand-made plan
+  auto bound = std::make_unique<DualBound>();
+  const std::array<double, kMaxLights> a = arrivals(*planner);
+  const BoundResult& b = bound->compute(p, r.cost.total, planner->multipliers().data(), a.data());
+  EXPECT_LE(b.bound, cost);
+  EXPECT_LE(b.bound, r.cost.total + tol(r.cost.total));
+  // The light binds: the bound is well above the free optimum (the relaxation is not trivial).
+  PlanningProblem free = p;
+  free.light_count = 0;
+  EXPECT_GT(b.bound, planner->solve(free).cost.total + 0.1);
+  EXPECT_LT(route_dependent_gap(r.cost.total, b.bound, b.fixed_cost), 0.02);
+}
+
+// Vehicle 1 of both paper scenarios: gap ≤ 2 % of the route-dependent cost.
+TEST(DpCertificate, PaperLeadersMeetTheGapTarget) {
+  for (const char* name : {"paper-I", "paper-II"}) {
+    const gw::sim::Scenario s = gw::sim::load_scenario(name);
+    const gw::model::MotorMap map(s.vehicle(0).motor);
+    const PlanningProblem p = gw::sim::make_planning_problem(s, 0, 0.0, 0.0, 0.0, map);
+    auto planner = std::make_unique<DpPlanner>();
+    const PlanResult& r = planner->solve(p);
+    ASSERT_EQ(r.status, PlanStatus::kOptimal) << name;
+    auto bound = std::make_unique<DualBound>();
+    const std::array<double, kMaxLights> a = arrivals(*planner);
+    const BoundResult& b = bound->compute(p, r.cost.total, planner->multipliers().data(), a.data());
+    EXPECT_LE(b.bound, r.cost.total + tol(r.cost.total)) << name;
+    EXPECT_LE(route_dependent_gap(r.cost.total, b.bound, b.fixed_cost), 0.02) << name;
+    EXPECT_GT(b.bound - b.fixed_cost, 1.0) << name;  // the route-dependent part is what is compared
+  }
+}
+
+}  // namespace
+}  // namespace gw::fw
