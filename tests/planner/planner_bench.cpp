@@ -1,6 +1,8 @@
-// Paper-route benchmark of the firmware DP planner (issue 3): solve time, transitions, ns per
-// transition, workspace bytes, slice cost, speed-up over the textbook DP, and the cost gap to
-// the exact (v, t)-grid reference on a reduced grid. Figures are printed, never asserted.
+// Benchmark of the firmware DP planner: the old (time-price classes) and the new (Lagrangian)
+// planner in the same run on the paper leaders (vehicle 1 and every new leader the strategy
+// produces) and 50 generated instances: cost, certified lower bound, gap on the
+// route-dependent cost, CPU ms, workspace bytes; plus the slice cost. Figures are printed,
+// never asserted.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -12,7 +14,18 @@
 #include <vector>
 #include <memory>
 
+#include <fmt/format.h>
+
+#include <array>
+#include <cmath>
+#include <functional>
+#include <random>
+#include <string>
+
 #include "firmware/planner/dp_planner.hpp"
+#include "firmware/planner/dual_bound.hpp"
+#include "sim_host/runner/platoon_run.hpp"
+#include "tests/planner/legacy/legacy_dp_planner.hpp"
 #include "sim_host/planning/planning_problem_builder.hpp"
 #include "sim_host/scenario/scenario_loader.hpp"
 #include "tests/planner/reference_dp.hpp"
@@ -77,121 +90,155 @@ void BM_TextbookReference(benchmark::State& state) {
 }
 BENCHMARK(BM_TextbookReference)->Unit(benchmark::kMillisecond)->Iterations(2);
 
-// FNV-1a over the profile bytes: a before/after fingerprint proving a speed-up changed no result.
-std::uint64_t profile_hash(const gw::fw::PlanResult& r) {
-  std::uint64_t h = 1469598103934665603ULL;
-  const auto mix = [&h](const void* data, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ULL;
-  };
-  const std::size_t n = sizeof(double) * static_cast<std::size_t>(r.point_count);
-  mix(r.v_mps.data(), n);
-  mix(r.t_s.data(), n);
-  mix(r.a_mps2.data(), n);
-  mix(&r.cost.total, sizeof(double));
-  return h;
-}
-
-double ms_of(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 double cpu_ms(std::clock_t from, std::clock_t to) {
   return 1000.0 * static_cast<double>(to - from) / static_cast<double>(CLOCKS_PER_SEC);
 }
 
+// One instance of the comparison table: old (time-price classes) and new planner in the same
+// run, the new planner's certified bound, and both gaps on the route-dependent cost.
+struct Row {
+  std::string name;
+  gw::fw::PlanningProblem problem;
+};
+
+double cpu_of(const std::function<void()>& f, int reps) {
+  double best = 1e300;
+  for (int r = 0; r < reps; ++r) {
+    const std::clock_t c0 = std::clock();
+    f();
+    best = std::min(best, cpu_ms(c0, std::clock()));
+  }
+  return best;
+}
+
+struct Stats {
+  double worst_gap = 0.0;
+  double worst_cpu = 0.0;
+  int count = 0;
+  int infeasible = 0;
+};
+
+void print_row(const Row& row, int reps, Stats& st) {
+  static auto* legacy = new gw::fw::legacy::TimeClassDpPlanner();
+  static auto* bound = new gw::fw::DualBound();
+  const gw::fw::PlanningProblem& p = row.problem;
+  const double old_ms = cpu_of([&] { legacy->solve(p); }, reps);
+  const gw::fw::PlanResult& old_r = legacy->result();
+  const double old_cost = old_r.status == gw::fw::PlanStatus::kOptimal ? old_r.cost.total : NAN;
+  const double new_ms = cpu_of([&] { planner().solve(p); }, reps);
+  const gw::fw::PlanResult& r = planner().result();
+  if (r.status != gw::fw::PlanStatus::kOptimal) {
+    std::printf("%-28s %-14s old %12.4f  new: %s (%d passes)\n", row.name.c_str(), "", old_cost, gw::fw::to_string(r.status),
+                planner().passes());
+    ++st.infeasible;
+    return;
+  }
+  std::array<double, gw::fw::kMaxLights> arrivals{};
+  const gw::fw::RouteGrid& g = planner().grid();
+  for (int o = 0; o < g.light_count; ++o) arrivals[static_cast<std::size_t>(o)] = r.t_s[static_cast<std::size_t>(g.light_point[static_cast<std::size_t>(o)])];
+  const gw::fw::BoundResult& b = bound->compute(p, r.cost.total, planner().multipliers().data(), arrivals.data());
+  const double gap = gw::fw::route_dependent_gap(r.cost.total, b.bound, b.fixed_cost);
+  const double old_gap = std::isnan(old_cost) ? NAN : gw::fw::route_dependent_gap(old_cost, b.bound, b.fixed_cost);
+  std::printf("%-28s route-dep. %10.4f | old %12.4f gap %8.3f %% %6.1f ms | new %12.4f gap %7.3f %% %6.1f ms %2d passes%s | bound %12.4f (%d nodes)\n",
+              row.name.c_str(), b.bound - b.fixed_cost, old_cost, 100.0 * old_gap, old_ms, r.cost.total, 100.0 * gap, new_ms,
+              planner().passes(), planner().spliced() ? " spliced" : "        ", b.bound, b.nodes);
+  st.worst_gap = std::max(st.worst_gap, gap);
+  st.worst_cpu = std::max(st.worst_cpu, new_ms);
+  ++st.count;
+}
+
+// Generated instances: 1–4 lights at random positions with random cycles and offsets, both
+// vehicle classes, α = 0 and α > 0 with the motor maps, half of them starting mid-route with a
+// t_min at each light (a predecessor ahead at a random speed). Seeded: the same 50 every run.
+std::vector<Row> generated(const gw::sim::Scenario& s1, const gw::sim::Scenario& s2) {
+  static gw::model::MotorMap light_map(s2.vehicle(0).motor);
+  static gw::model::MotorMap heavy_map(s2.vehicle(15).motor);
+  static std::vector<std::vector<double>> t_mins;
+  std::mt19937 rng(20261216);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Row> rows;
+  t_mins.reserve(50);
+  for (int i = 0; i < 50; ++i) {
+    const bool heavy = i % 2 == 1;
+    const gw::sim::Scenario& s = i % 4 < 2 ? s1 : s2;  // α = 0 / α > 0
+    gw::fw::PlanningProblem p = gw::sim::make_planning_problem(s, heavy ? 15 : 0, 0.0, 0.0, 0.0, heavy ? heavy_map : light_map);
+    p.light_count = 1 + static_cast<int>(u(rng) * 4.0);
+    const bool mid = i % 5 >= 3;
+    if (mid) {
+      p.s0_m = 200.0 + 600.0 * u(rng);
+      p.v0_mps = 12.0 * u(rng);
+      p.t0_s = 20.0 + 60.0 * u(rng);
+    }
+    std::vector<double> pos;
+    for (int l = 0; l < p.light_count; ++l) pos.push_back(p.s0_m + 100.0 + (p.route_length_m - p.s0_m - 200.0) * u(rng));
+    std::sort(pos.begin(), pos.end());
+    for (int l = 0; l < p.light_count; ++l) {
+      const double green = 25.0 + 60.0 * u(rng);
+      const double red = 25.0 + 70.0 * u(rng);
+      const gw::model::SignalTiming raw{pos[static_cast<std::size_t>(l)], green, red, (green + red) * u(rng)};
+      p.lights[static_cast<std::size_t>(l)] = gw::model::shrink_green(raw, 1.0);
+    }
+    t_mins.emplace_back();
+    if (mid) {
+      // A predecessor 30 m ahead at the start, at a constant 6–12 m/s: t_min at each light.
+      std::vector<double>& t = t_mins.back();
+      t.assign(gw::fw::kMaxSteps + 1, -1e300);
+      const double v_pred = 6.0 + 6.0 * u(rng);
+      int count = 0;
+      for (int l = 0; l < p.light_count; ++l) {
+        const int k = gw::fw::light_point_index(pos[static_cast<std::size_t>(l)], p.s0_m, p.ds_m);
+        if (k < 1 || k > gw::fw::kMaxSteps) continue;
+        t[static_cast<std::size_t>(k)] = p.t0_s + (pos[static_cast<std::size_t>(l)] - p.s0_m - 30.0) / v_pred + 1.0;
+        count = std::max(count, k + 1);
+      }
+      p.t_min_s = t.data();
+      p.t_min_count = count;
+    }
+    rows.push_back({fmt::format("gen{:02d} {} {} L{}{}", i, heavy ? "HC" : "LC", &s == &s1 ? "a=0" : "a>0", p.light_count, mid ? " mid" : ""), p});
+  }
+  return rows;
+}
+
 void summary(bool quick) {
-  std::printf("\n=== planner_bench summary (paper route, 2500 steps) ===\n");
-  std::printf("DpPlanner workspace: %zu bytes (%.2f MiB), budget %zu bytes; kTimeClasses = %d\n",
-              sizeof(gw::fw::DpPlanner), static_cast<double>(sizeof(gw::fw::DpPlanner)) / (1024.0 * 1024.0),
-              gw::fw::kPlannerRamBudget, 0);
+  std::printf("\n=== planner_bench summary ===\n");
+  std::printf("workspace: new DpPlanner %zu B (budget %zu B), old time-class planner %zu B; EcuNode budget 1 MiB\n",
+              sizeof(gw::fw::DpPlanner), gw::fw::kPlannerRamBudget, sizeof(gw::fw::legacy::TimeClassDpPlanner));
+  std::printf("gap = (cost - bound) / (bound - fixed part), fixed part = beta*M(v0) of the first step; CPU = best of %d, std::clock\n",
+              quick ? 1 : 3);
+  const int reps = quick ? 1 : 3;
+  std::vector<Row> paper_rows;
+  for (const char* name : {"paper-I", "paper-II"}) {
+    const gw::sim::Scenario s = gw::sim::load_scenario(name);
+    gw::sim::PlatoonPlan plan = gw::sim::plan_platoon(s);
+    for (std::size_t i = 0; i < plan.ecus.size(); ++i) {
+      const gw::fw::EcuApp& e = *plan.ecus[i];
+      if (!e.decision().leader) continue;
+      static std::vector<std::unique_ptr<gw::fw::EcuApp>> keep;  // the problems' t_min live in the EcuApp
+      paper_rows.push_back({fmt::format("{} vehicle {}", name, i + 1), e.planning_problem()});
+      keep.push_back(std::move(plan.ecus[i]));
+    }
+  }
+  Stats leaders;
+  for (const Row& row : paper_rows) print_row(row, reps, leaders);
+  std::printf("paper leaders: %d plans, worst gap %.3f %%, worst CPU %.1f ms\n", leaders.count, 100.0 * leaders.worst_gap, leaders.worst_cpu);
+  Stats gen;
+  for (const Row& row : generated(gw::sim::load_scenario("paper-I"), gw::sim::load_scenario("paper-II"))) print_row(row, 1, gen);
+  std::printf("generated: %d plans (+%d without a feasible plan found), worst gap %.3f %%, worst CPU %.1f ms\n", gen.count,
+              gen.infeasible, 100.0 * gen.worst_gap, gen.worst_cpu);
+  // Slice cost on paper-II: CPU time of advance(kSliceUnits), and the slice count per solve.
   for (const char* name : {"paper-I", "paper-II"}) {
     const gw::fw::PlanningProblem& p = paper(name).problem;
-    // Wall time suffers from the other processes on these shared machines; CPU time
-    // (std::clock, this process) is the figure issue 3's target is checked against.
-    double best = 1e300;
-    double best_cpu = 1e300;
-    for (int rep = 0; rep < 5; ++rep) {
-      const auto t0 = Clock::now();
-      const std::clock_t c0 = std::clock();
-      planner().solve(p);
-      best_cpu = std::min(best_cpu, cpu_ms(c0, std::clock()));
-      best = std::min(best, ms_of(Clock::now() - t0));
-    }
-    const gw::fw::PlanResult& r = planner().result();
-    const double n = static_cast<double>(planner().transitions_evaluated());
-    std::printf("%s: dv %.2f m/s, %d speeds: solve %.2f ms CPU, %.2f ms wall (best of 5), %.4g transitions, "
-                "%.2f ns/transition (CPU); energy %.1f Wh, travel %.1f s, max %.1f km/h, cost %.17g, "
-                "profile hash %016llx\n",
-                name, p.velocity_step_mps, planner().velocity_points(), best_cpu, best, n, best_cpu * 1e6 / n,
-                r.cost.energy_wh, r.travel_time_s(), r.max_speed_mps() * 3.6, r.cost.total,
-                static_cast<unsigned long long>(profile_hash(r)));
-    // Slice cost: CPU time of advance(kSliceUnits) over three sliced solves (mean, median,
-    // max), and the wall-clock maximum, which includes preemption by other processes.
     std::vector<double> cpu;
-    double worst_wall = 0.0;
-    for (int rep = 0; rep < 3; ++rep) {
-      planner().start(p);
-      for (;;) {
-        const auto t0 = Clock::now();
-        const std::clock_t c0 = std::clock();
-        const gw::fw::SolveState st = planner().advance(kSliceUnits);
-        cpu.push_back(cpu_ms(c0, std::clock()));
-        worst_wall = std::max(worst_wall, ms_of(Clock::now() - t0));
-        if (st == gw::fw::SolveState::kDone) break;
-      }
-    }
-    // The largest single work unit (one advance(1)): a light stage's unit feeds all classes.
-    double unit_max = 0.0;
-    double unit_sum = 0.0;
-    int units = 0;
     planner().start(p);
     for (;;) {
       const std::clock_t c0 = std::clock();
-      const gw::fw::SolveState st = planner().advance(1);
-      const double ms = cpu_ms(c0, std::clock());
-      unit_max = std::max(unit_max, ms);
-      unit_sum += ms;
-      ++units;
+      const gw::fw::SolveState st = planner().advance(kSliceUnits);
+      cpu.push_back(cpu_ms(c0, std::clock()));
       if (st == gw::fw::SolveState::kDone) break;
     }
-    std::printf("  units: %d per solve, CPU mean %.2f us, max %.1f us\n", units, 1000.0 * unit_sum / units,
-                1000.0 * unit_max);
-    double total = 0.0;
-    for (double x : cpu) total += x;
     std::sort(cpu.begin(), cpu.end());
-    std::printf("  sliced: %zu slices of %d units per solve; slice CPU mean %.3f ms, median %.3f ms, max %.3f ms; "
-                "wall max %.3f ms\n",
-                cpu.size() / 3, kSliceUnits, total / static_cast<double>(cpu.size()), cpu[cpu.size() / 2],
-                cpu.back(), worst_wall);
-  }
-  if (quick) return;  // --quick: skip the slow references (textbook DP, exact (v, t) DP)
-  {
-    const gw::fw::PlanningProblem& p = paper("paper-I").problem;
-    const auto t0 = Clock::now();
-    const auto ref = gw::fw::reference::textbook_dp(p);
-    const double t_ref = ms_of(Clock::now() - t0);
-    double best = 1e300;
-    for (int rep = 0; rep < 3; ++rep) {
-      const auto t1 = Clock::now();
-      planner().solve(p);
-      best = std::min(best, ms_of(Clock::now() - t1));
-    }
-    std::printf("textbook reference DP (heap vectors, step cost in the loop): %.1f ms, cost %s firmware's "
-                "(%.17g vs %.17g); speed-up %.1fx\n",
-                t_ref, ref.cost == planner().result().cost.total ? "==" : "!=", ref.cost,
-                planner().result().cost.total, t_ref / best);
-  }
-  // Optimality gap on a reduced grid (dv = 0.25 m/s) against the (v, t)-grid DP, 0.5 s bins
-  // (itself not a strict lower bound: it merges within its bins, so the gap can be < 0).
-  for (const char* name : {"paper-I", "paper-II"}) {
-    gw::fw::PlanningProblem p = paper(name).problem;
-    p.velocity_step_mps = 0.25;  // at 0.5 m/s, ds = 1 m and |a| ≤ 4 no speed change is possible above ~8 m/s
-    const gw::fw::PlanResult& r = planner().solve(p);
-    const auto t0 = Clock::now();
-    const auto exact = gw::fw::reference::exact_vt_dp(p, 0.5);
-    const double t_exact = ms_of(Clock::now() - t0);
-    std::printf("%s, reduced grid dv 0.25 m/s: firmware cost %.8g (%s), exact (v,t) DP (0.5 s bins) %.8g, gap to exact %+.4f %% "
-                "(exact DP took %.0f ms, %.3g transitions)\n",
-                name, r.optimal_cost.total, gw::fw::to_string(r.status), exact.cost, 100.0 * (r.optimal_cost.total - exact.cost) / exact.cost, t_exact,
-                static_cast<double>(exact.transitions));
+    std::printf("%s vehicle 1 sliced: %zu slices of %d units; slice CPU median %.3f ms, max %.3f ms\n", name, cpu.size(),
+                kSliceUnits, cpu[cpu.size() / 2], cpu.back());
   }
 }
 
