@@ -26,13 +26,13 @@ bool HostChannel::send(const hal::CanFrame& f) {
     ++send_failures_;
     return false;
   }
-  if (trace_ && trace_->ok()) trace_->record(wall_clock_us(), f);
+  if (trace_ && trace_->ok()) trace_->record(trace_time_us(), f);
   return true;
 }
 
 hal::Status HostChannel::receive(hal::CanFrame& f, std::uint64_t timeout_us) {
   const hal::Status st = port_->receive(f, timeout_us);
-  if (st == hal::Status::kOk && trace_ && trace_->ok()) trace_->record(wall_clock_us(), f);
+  if (st == hal::Status::kOk && trace_ && trace_->ok()) trace_->record(trace_time_us(), f);
   return st;
 }
 

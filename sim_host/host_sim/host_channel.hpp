@@ -13,6 +13,9 @@
 
 namespace gw::sim {
 
+// Wall-clock timestamp of a log line, µs since the Unix epoch (as candump -l).
+std::uint64_t wall_clock_us();
+
 class HostChannel {
  public:
   // trace_path "" = no log. iface: the name in the log lines (gw01 …).
@@ -24,6 +27,14 @@ class HostChannel {
   // Receives one frame (timeout 0 = poll) and logs it.
   hal::Status receive(hal::CanFrame& f, std::uint64_t timeout_us);
   void flush_trace();
+  // Lockstep: the log's timestamps become bus time, `tick_start_us` for the tick's first
+  // frame on this channel and one µs more for each next one (docs/trace_inspection.md).
+  // Without a call the log carries wall-clock time (real-time runs).
+  void begin_trace_tick(std::uint64_t tick_start_us) {
+    simulated_time_ = true;
+    tick_start_us_ = tick_start_us;
+    in_tick_ = 0;
+  }
 
   gw::fw::FrameEncoder& encoder() { return encoder_; }
   gw::fw::FrameDecoder& decoder() { return decoder_; }
@@ -37,9 +48,11 @@ class HostChannel {
   gw::fw::FrameEncoder encoder_;
   gw::fw::FrameDecoder decoder_{dbc::Node::kHost};
   std::uint64_t send_failures_ = 0;
+  bool simulated_time_ = false;
+  std::uint64_t tick_start_us_ = 0;
+  std::uint64_t in_tick_ = 0;
+  std::uint64_t trace_time_us() { return simulated_time_ ? tick_start_us_ + in_tick_++ : wall_clock_us(); }
 };
 
-// Wall-clock timestamp of a log line, µs since the Unix epoch (as candump -l).
-std::uint64_t wall_clock_us();
 
 }  // namespace gw::sim

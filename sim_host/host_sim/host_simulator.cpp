@@ -19,6 +19,7 @@
 #include "sim_host/host_sim/rt_priority.hpp"
 #include "sim_host/host_sim/v2v_relay.hpp"
 #include "sim_host/runner/platoon_layout.hpp"
+#include "sim_host/trace/trace_clock.hpp"
 
 namespace gw::sim {
 
@@ -69,7 +70,7 @@ struct HostSimulator::Impl {
   HostOutcome out;
   bool released = false;
   long seq = 0;  // SimSyncs sent, hold ticks included
-  std::uint64_t start_ns = 0, rt_epoch_ns = 0;
+  std::uint64_t start_ns = 0, rt_epoch_ns = 0, wall_start_us = 0;
   std::vector<std::uint64_t> last_seen_ns;
   std::vector<TickBarrier> barrier;  // lockstep: this tick's barrier per channel (reset each tick)
   double late_sum_us = 0.0;
@@ -171,8 +172,16 @@ struct HostSimulator::Impl {
     }
   }
 
+  // Lockstep traces carry bus time: SimSync number × period (docs/trace_inspection.md).
+  void begin_trace_tick() {
+    if (cfg.clock != ClockMode::lockstep) return;
+    const auto us = static_cast<std::uint64_t>(std::llround(static_cast<double>(seq) * tick_s * 1e6));
+    for (auto& c : ch) c->begin_trace_tick(us);
+  }
+
   void send_tick(long tick, SyncCommand cmd) {
     const double t = sim_now(tick);
+    begin_trace_tick();
     for (std::size_t k = 0; k < n; ++k) {
       auto& c = *ch[k];
       const auto& x = plants[k].state();
@@ -337,6 +346,7 @@ struct HostSimulator::Impl {
   HostOutcome run() {
     if (cfg.clock == ClockMode::realtime) out.release.sched_policy = apply_rt_priority(cfg.rt_priority);
     start_ns = mono_ns();
+    wall_start_us = wall_clock_us();
     rt_epoch_ns = start_ns;
     std::fill(last_seen_ns.begin(), last_seen_ns.end(), start_ns);
     out.ok = true;
@@ -379,9 +389,13 @@ struct HostSimulator::Impl {
       }
     }
     // Stop every ECU (a dead one simply does not read it) and keep everything recorded.
+    begin_trace_tick();
     for (auto& c : ch) c->send(sim_sync_frame(static_cast<std::uint32_t>(out.run_ticks), tick_s, SyncCommand::stop));
     if (hooks.after_send) hooks.after_send();
     for (auto& c : ch) c->flush_trace();
+    if (!cfg.trace_dir.empty())
+      trace::write_trace_clock(cfg.trace_dir, {cfg.clock == ClockMode::lockstep, tick_s, out.hold_ticks, wall_start_us,
+                                               wall_clock_us()});
     if (cfg.clock == ClockMode::realtime && cfg.rt_priority > 0) {
       const sched_param sp{};  // back to SCHED_OTHER for the result writing that follows
       (void)sched_setscheduler(0, SCHED_OTHER, &sp);

@@ -1,3 +1,5 @@
-# candump logs, pcap (LINKTYPE_CAN_SOCKETCAN) and bus-load statistics.
+# candump logs (every text form, plain or gzip), pcap (LINKTYPE_CAN_SOCKETCAN) and bus load.
+find_package(ZLIB REQUIRED)
 gw_host_library(gw_trace SOURCES candump_format.cpp candump_writer.cpp candump_reader.cpp pcap_writer.cpp bus_load.cpp
-                DEPS gw_hal)
+                trace_line.cpp line_source.cpp trace_clock.cpp
+                DEPS gw_hal ZLIB::ZLIB)

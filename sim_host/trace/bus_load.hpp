@@ -43,3 +43,14 @@ class BusLoad {
 };
 
 }  // namespace gw::sim::trace
+
+namespace gw::sim::trace {
+
+// Exact length in bits of a classic CAN frame on the wire, bit stuffing included (ISO
+// 11898-1:2015 §10.4: SOF … CRC field stuffed after five equal bits; CRC-15 polynomial
+// 0x4599; then CRC delimiter, ACK slot and delimiter, 7-bit EOF and 3-bit intermission).
+// CAN FD frames return 0: their exact length needs the FD stuff-count and CRC-17/21 rules
+// and the data-phase bit rate, which this function does not model.
+std::uint32_t exact_bits(const hal::CanFrame& f);
+
+}  // namespace gw::sim::trace

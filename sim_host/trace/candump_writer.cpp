@@ -11,6 +11,7 @@
 
 #include "hal/can_status.hpp"
 #include "sim_host/trace/candump_format.hpp"
+#include "sim_host/trace/trace_line.hpp"
 
 namespace gw::sim::trace {
 namespace {
@@ -72,12 +73,11 @@ bool CandumpWriter::record(std::uint64_t timestamp_us, const hal::CanFrame& f) {
     ++rejected_;
     return false;
   }
-  std::string line = format_candump_line(timestamp_us, iface_, f);
-  line += '\n';
-  if (committed_.load() + line.size() > kBufferBytes && !flush()) return false;
+  if (committed_.load() + kMaxCandumpLine > kBufferBytes && !flush()) return false;
   const std::size_t at = committed_.load();
-  std::memcpy(buffer_ + at, line.data(), line.size());
-  committed_.store(at + line.size());  // only now can the signal handler see the line
+  // Formatted in place, no allocation per frame.
+  const std::size_t n = format_candump_line_to(buffer_ + at, timestamp_us, iface_, f);
+  committed_.store(at + n);  // only now can the signal handler see the line
   ++lines_;
   return true;
 }

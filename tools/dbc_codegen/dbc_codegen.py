@@ -117,12 +117,17 @@ def emit_signal_helpers(out: list[str], msg: Message) -> None:
             out.append("  std::int64_t raw = 0;")
         out.append(f"  return {range_check(sig, 'v')};")
         out.append("}")
+    for sig in msg.signals:
+        if sig.values:
+            items = ", ".join(f"{{{v}, \"{t}\"}}" for v, t in sorted(sig.values.items()))
+            out.append(f"inline constexpr ValueName k{sig.name}Values[] = {{{items}}};  // VAL_")
     out.append(f"inline constexpr SignalInfo kSignals[] = {{")
     for sig in msg.signals:
         out.append(f"    {{\"{sig.name}\", {sig.start_bit}, {sig.length}, {'true' if sig.big_endian else 'false'}, "
                    f"{'true' if sig.signed else 'false'}, {fnum(sig.factor)}, {fnum(sig.offset)}, "
                    f"{fnum(sig.minimum)}, {fnum(sig.maximum)}, {lit(sig.raw_min)}, {lit(sig.raw_max)}, "
-                   f"\"{sig.unit}\", {'true' if sig.values else 'false'}}},")
+                   f"\"{sig.unit}\", {'true' if sig.values else 'false'}, "
+                   f"{f'k{sig.name}Values' if sig.values else 'nullptr'}, {len(sig.values)}}},")
     out.append("};")
     out.append(f"}}  // namespace {ns}")
     out.append("")
@@ -228,6 +233,11 @@ enum class Node : std::uint8_t {{
 {nodes}
 }};
 
+struct ValueName {{  // one VAL_ entry
+  std::int64_t raw;
+  const char* name;
+}};
+
 struct SignalInfo {{
   const char* name;
   std::uint16_t start_bit;  // DBC start bit: LSB for Intel, MSB (sawtooth) for Motorola
@@ -242,6 +252,8 @@ struct SignalInfo {{
   std::int64_t raw_max;
   const char* unit;
   bool has_value_table;
+  const ValueName* values;  // VAL_ table sorted by raw value, nullptr without one
+  std::size_t value_count;
 }};
 
 struct MessageInfo {{

@@ -1,2 +1,16 @@
-gw_executable(greenwave-trace SOURCES main.cpp decode_command.cpp bus_commands.cpp
-  DEPS gw_trace gw_dbc gw_hal_factory)
+gw_executable(greenwave-trace SOURCES main.cpp decode_command.cpp stats_command.cpp e2e_command.cpp asc_commands.cpp signal_decode.cpp id_list.cpp
+  bus_commands.cpp
+  DEPS gw_trace gw_dbc gw_e2e gw_hal_factory)
+
+# The Wireshark Lua dissector, generated from the DBC with the trace tool
+# (tshark -X lua_script:<build>/generated/wireshark/greenwave.lua).
+set(GW_WIRESHARK_LUA ${PROJECT_BINARY_DIR}/generated/wireshark/greenwave.lua CACHE INTERNAL "generated dissector")
+add_custom_command(
+  OUTPUT ${GW_WIRESHARK_LUA}
+  COMMAND ${GREENWAVE_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/tools/dbc_codegen/dbc_wireshark.py --dbc ${GW_DBC_FILE}
+          --display-name can_dbc/greenwave.dbc --output ${GW_WIRESHARK_LUA}
+  DEPENDS ${GW_DBC_FILE} ${PROJECT_SOURCE_DIR}/tools/dbc_codegen/dbc_wireshark.py ${GW_DBC_CODEGEN_MODULES}
+  COMMENT "Generating the Wireshark dissector greenwave.lua from greenwave.dbc"
+  VERBATIM)
+add_custom_target(gw_wireshark_dissector ALL DEPENDS ${GW_WIRESHARK_LUA})
+add_dependencies(greenwave-trace gw_wireshark_dissector)

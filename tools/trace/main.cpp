@@ -1,138 +1,187 @@
-// greenwave-trace: inspect candump logs.
-//   greenwave-trace stats [--bitrate 500000] <log>     frames, rate and worst-case load per ID
-//   greenwave-trace filter --id 0x123[,0x456] <log>    matching lines to stdout
-//   greenwave-trace export --pcap out.pcap | --csv out.csv <log>
-//   greenwave-trace decode <log>                        every frame decoded with the DBC
-//   greenwave-trace record --bus <uri> <log>            candump for any bus URI (ubus:, socketcan:)
-//   greenwave-trace replay --bus <uri> <log>            canplayer for any bus URI
-// Malformed lines are reported on stderr with their line number and skipped; the exit
-// status is 1 if there were any. (DBC decoding plugs in at the record loop: every command
-// iterates CandumpRecords, so a decode command is one more subcommand.)
+// greenwave-trace: inspect CAN traces (candump text in any of its forms, plain, stdin "-"
+// or .gz). docs/trace_inspection.md describes every command and which timestamps a trace
+// carries.
+//   stats   [--bitrate B] LOG            per channel/message periods, jitter, missing/late, load
+//   filter  --id 200[,0x201] LOG          the matching lines, unchanged, to stdout
+//   decode  [filters] [--format text|csv|jsonl] LOG
+//   e2e     [--quiet] LOG                 E2E audit with the firmware's receiver
+//   export  --pcap F | --csv F | --asc F [--channels a,b] LOG
+//   import  ASC [-o LOG]                  Vector ASC to candump
+//   record / replay --bus URI LOG         candump / canplayer for any greenwave bus URI
+// Malformed lines are reported as FILE:LINE: what, and skipped; the exit status is then 1.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <set>
-#include <sstream>
 
-#include "sim_host/trace/bus_load.hpp"
-#include "sim_host/trace/candump_reader.hpp"
 #include "sim_host/trace/pcap_writer.hpp"
+#include "tools/trace/asc_commands.hpp"
 #include "tools/trace/bus_commands.hpp"
 #include "tools/trace/decode_command.hpp"
+#include "tools/trace/e2e_command.hpp"
+#include "tools/trace/id_list.hpp"
+#include "tools/trace/out_buffer.hpp"
+#include "tools/trace/stats_command.hpp"
+#include "tools/trace/trace_input.hpp"
 
 namespace {
 
-using gw::sim::trace::CandumpReader;
-using gw::sim::trace::CandumpRecord;
+using gw::tools::TraceInput;
 
-int report(const CandumpReader& r) {
-  for (const auto& e : r.errors()) std::cerr << "line " << e.line << ": " << e.message << '\n';
-  if (r.malformed() > r.errors().size()) std::cerr << "... " << r.malformed() - r.errors().size() << " more\n";
-  if (r.malformed() != 0) std::cerr << r.malformed() << " malformed line(s) skipped\n";
-  return r.malformed() == 0 ? 0 : 1;
+int open_failed(const TraceInput& in) {
+  std::fprintf(stderr, "greenwave-trace: %s\n", in.error().c_str());
+  return 2;
 }
 
-std::set<std::uint32_t> parse_ids(const std::string& list) {
-  std::set<std::uint32_t> ids;
-  std::stringstream ss(list);
-  std::string item;
-  while (std::getline(ss, item, ',')) ids.insert(static_cast<std::uint32_t>(std::stoul(item, nullptr, 0)));
-  return ids;
-}
-
-int stats(std::istream& in, double bitrate) {
-  CandumpReader reader(in);
-  gw::sim::trace::BusLoad load;
-  CandumpRecord rec;
-  while (reader.next(rec)) load.add(rec.timestamp_us, rec.frame);
-  const double d = load.duration_s();
-  std::printf("%-10s %10s %10s %10s\n", "id", "frames", "rate_hz", "load_%");
-  for (const auto& [key, s] : load.per_id()) {
-    char id[16];
-    std::snprintf(id, sizeof id, key.first ? "%08X" : "%03X", key.second);
-    const double rate = d > 0 ? static_cast<double>(s.frames) / d : 0.0;
-    const double pct = d > 0 ? 100.0 * static_cast<double>(s.bits) / (d * bitrate) : 0.0;
-    std::printf("%-10s %10llu %10.2f %10.3f\n", id, static_cast<unsigned long long>(s.frames), rate, pct);
+int filter(const std::string& log, const std::set<std::uint32_t>& ids) {
+  TraceInput in(log);
+  if (!in.ok()) return open_failed(in);
+  gw::tools::OutBuffer out(stdout);
+  gw::sim::trace::TraceLine rec;
+  gw::sim::trace::LineKind kind;
+  char line[gw::sim::trace::kMaxCandumpLine];
+  while (in.next(rec, kind)) {
+    if (kind != gw::sim::trace::LineKind::kFrame || ids.count(rec.frame.id) == 0) continue;
+    out.reserve();
+    out.put(std::string_view(line, gw::sim::trace::format_candump_line_to(line, rec.timestamp_us, rec.iface, rec.frame)));
   }
-  std::printf("total %llu frames over %.6f s, worst-case bus load %.3f %% at %.0f bit/s\n",
-              static_cast<unsigned long long>(load.frames()), d, 100.0 * load.load(bitrate), bitrate);
-  return report(reader);
+  out.flush();
+  return in.finish() ? 0 : 1;
 }
 
-int filter(std::istream& in, const std::set<std::uint32_t>& ids) {
-  CandumpReader reader(in);
-  CandumpRecord rec;
-  while (reader.next(rec)) {
-    if (ids.count(rec.frame.id) != 0) {
-      std::cout << gw::sim::trace::format_candump_line(rec.timestamp_us, rec.iface, rec.frame) << '\n';
-    }
-  }
-  return report(reader);
-}
-
-int export_pcap(std::istream& in, const std::string& path) {
+int export_pcap(const std::string& log, const std::string& path) {
+  TraceInput in(log);
+  if (!in.ok()) return open_failed(in);
   gw::sim::trace::PcapWriter out(path);
   if (!out.ok()) {
-    std::cerr << out.error() << '\n';
+    std::fprintf(stderr, "greenwave-trace: %s\n", out.error().c_str());
     return 2;
   }
-  CandumpReader reader(in);
-  CandumpRecord rec;
-  while (reader.next(rec)) out.write(rec.timestamp_us, rec.frame);
-  out.close();
-  return report(reader);
+  gw::sim::trace::TraceLine rec;
+  gw::sim::trace::LineKind kind;
+  std::uint64_t errors = 0;
+  while (in.next(rec, kind)) {
+    if (kind == gw::sim::trace::LineKind::kError) {
+      ++errors;
+      continue;
+    }
+    out.write(rec.timestamp_us, rec.frame);
+  }
+  if (!out.close()) {
+    std::fprintf(stderr, "greenwave-trace: %s: write error\n", path.c_str());
+    return 2;
+  }
+  if (errors) std::fprintf(stderr, "%llu error frame(s) not exported\n", static_cast<unsigned long long>(errors));
+  return in.finish() ? 0 : 1;
 }
 
-int export_csv(std::istream& in, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) {
-    std::cerr << "csv: cannot open " << path << '\n';
+int export_csv(const std::string& log, const std::string& path) {
+  TraceInput in(log);
+  if (!in.ok()) return open_failed(in);
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) {
+    std::fprintf(stderr, "greenwave-trace: %s: cannot open for writing\n", path.c_str());
     return 2;
   }
-  out << "timestamp,iface,id,extended,rtr,fd,brs,esi,len,data\n";
-  CandumpReader reader(in);
-  CandumpRecord rec;
-  while (reader.next(rec)) {
-    const auto& f = rec.frame;
-    char ts[32], id[16];
-    std::snprintf(ts, sizeof ts, "%llu.%06llu", static_cast<unsigned long long>(rec.timestamp_us / 1000000),
-                  static_cast<unsigned long long>(rec.timestamp_us % 1000000));
-    std::snprintf(id, sizeof id, f.extended ? "0x%08X" : "0x%03X", f.id);
-    std::string data;
-    for (int i = 0; i < (f.rtr ? 0 : f.len); ++i) {
-      char b[3];
-      std::snprintf(b, sizeof b, "%02X", f.data[i]);
-      data += b;
+  bool ok = true;
+  {
+    gw::tools::OutBuffer out(f);
+    out.put("timestamp,iface,id,extended,rtr,fd,brs,esi,len,data\n");
+    gw::sim::trace::TraceLine rec;
+    gw::sim::trace::LineKind kind;
+    while (in.next(rec, kind)) {
+      if (kind == gw::sim::trace::LineKind::kError) continue;
+      const auto& fr = rec.frame;
+      out.reserve();
+      out.put_time_us(rec.timestamp_us);
+      out.put(',');
+      out.put(rec.iface);
+      out.put(",0x");
+      out.put_hex(fr.id, fr.extended ? 8 : 3);
+      out.put(fr.extended ? ",1" : ",0");
+      out.put(fr.rtr ? ",1" : ",0");
+      out.put(fr.fd ? ",1" : ",0");
+      out.put((fr.fd_flags & 1) ? ",1" : ",0");
+      out.put((fr.fd_flags & 2) ? ",1," : ",0,");
+      out.put_uint(fr.len);
+      out.put(',');
+      if (!fr.rtr)
+        for (std::uint8_t i = 0; i < fr.len; ++i) out.put_hex(fr.data[i], 2);
+      out.put('\n');
     }
-    out << ts << ',' << rec.iface << ',' << id << ',' << f.extended << ',' << f.rtr << ',' << f.fd << ','
-        << ((f.fd_flags & 1) != 0) << ',' << ((f.fd_flags & 2) != 0) << ',' << int(f.len) << ',' << data << '\n';
+    ok = out.flush();
   }
-  return report(reader);
+  ok = std::fclose(f) == 0 && ok;
+  if (!ok) {
+    std::fprintf(stderr, "greenwave-trace: %s: write error\n", path.c_str());
+    return 2;
+  }
+  return in.finish() ? 0 : 1;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"greenwave-trace: statistics, filtering and export of candump logs"};
+  CLI::App app{"greenwave-trace: inspection of CAN traces (candump forms, stdin '-', .gz)"};
   app.require_subcommand(1);
   std::string log;
-  double bitrate = 500000;
-  auto* st = app.add_subcommand("stats", "frames, rate and worst-case bus load per ID");
-  st->add_option("--bitrate", bitrate, "nominal bit rate in bit/s")->capture_default_str();
-  st->add_option("log", log, "candump log")->required();
+  const std::string log_help = "trace: candump text (-l/-L or stdout form), '-' for stdin, .gz accepted";
+
+  gw::tools::StatsOptions so;
+  auto* st = app.add_subcommand("stats", "per channel and message: periods vs GenMsgCycleTime, jitter, missing/late, bus load");
+  st->add_option("--bitrate", so.bitrate, "nominal bit rate in bit/s")->capture_default_str()->check(CLI::PositiveNumber);
+  st->add_option("--late-tolerance", so.late_tolerance, "a period above (1 + this) x cycle is late")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.5));
+  st->add_option("log", log, log_help)->required();
+
   std::string ids;
-  auto* fi = app.add_subcommand("filter", "print the lines of the given IDs");
-  fi->add_option("--id", ids, "comma-separated IDs, e.g. 0x123,0x1ABCDEF0")->required();
-  fi->add_option("log", log, "candump log")->required();
-  std::string pcap, csv;
-  auto* ex = app.add_subcommand("export", "write pcap (LINKTYPE_CAN_SOCKETCAN) or CSV");
+  auto* fi = app.add_subcommand("filter", "print the lines of the given IDs (candump -l form)");
+  fi->add_option("--id", ids, "comma-separated hexadecimal IDs, with or without 0x: 200,0x1ABCDEF0")->required();
+  fi->add_option("log", log, log_help)->required();
+
+  std::string pcap, csv, asc;
+  std::vector<std::string> asc_channels;
+  auto* ex = app.add_subcommand("export", "write pcap (LINKTYPE_CAN_SOCKETCAN), CSV or Vector ASC (as log2asc)");
   auto* op = ex->add_option("--pcap", pcap, "output pcap file");
-  ex->add_option("--csv", csv, "output CSV file")->excludes(op);
-  ex->add_option("log", log, "candump log")->required();
-  auto* de = app.add_subcommand("decode", "decode every frame with the project's DBC");
-  de->add_option("log", log, "candump log")->required();
+  auto* oc = ex->add_option("--csv", csv, "output CSV file")->excludes(op);
+  auto* oa = ex->add_option("--asc", asc, "output ASC file ('-' = stdout)")->excludes(op)->excludes(oc);
+  ex->add_option("--channels", asc_channels, "ASC channels 1, 2, ... in this order (default: order of appearance)")
+      ->delimiter(',')
+      ->needs(oa);
+  ex->add_option("log", log, log_help)->required();
+
+  std::string asc_in, import_out = "-", prefix = "can";
+  double base_s = 0;
+  auto* im = app.add_subcommand("import", "Vector ASC (a CANalyzer/CANoe log) to a candump -l log");
+  im->add_option("asc", asc_in, "ASC file ('-' = stdin, .gz accepted)")->required();
+  im->add_option("-o,--out", import_out, "candump log to write ('-' = stdout)")->capture_default_str();
+  im->add_option("--prefix", prefix, "interface name of ASC channel N: <prefix><N-1>")->capture_default_str();
+  im->add_option("--base", base_s, "seconds added to the ASC times")->check(CLI::NonNegativeNumber);
+
+  gw::tools::DecodeOptions dopt;
+  std::string format = "text", dids;
+  double from_s = -1, to_s = -1;
+  auto* de = app.add_subcommand("decode", "decode frames with the project's DBC");
+  de->add_option("--channel", dopt.filter.channels, "interface name glob (repeatable), e.g. 'gw0*'");
+  de->add_option("--id", dids, "comma-separated hexadecimal IDs, with or without 0x");
+  de->add_option("--message", dopt.filter.messages, "DBC message name glob (repeatable)");
+  de->add_option("--signal", dopt.filter.signals, "signal name glob (repeatable): only these signals are printed");
+  de->add_option("--node", dopt.filter.nodes, "DBC transmitter (HOST, ECU; repeatable)");
+  de->add_option("--from", from_s, "first timestamp [s] (as in the trace)")->check(CLI::NonNegativeNumber);
+  de->add_option("--to", to_s, "last timestamp [s]")->check(CLI::NonNegativeNumber);
+  de->add_option("--format", format, "text (aligned), csv (one row per frame, one column per signal), jsonl")
+      ->check(CLI::IsMember({"text", "csv", "jsonl"}))
+      ->capture_default_str();
+  de->add_flag("!--no-unknown", dopt.show_unknown, "do not print frames of IDs the DBC lacks (still counted)");
+  de->add_option("log", log, log_help)->required();
+
+  bool e2e_quiet = false;
+  auto* e2 = app.add_subcommand("e2e", "audit CRC, counter and data ID of every E2E-protected frame (exit 1 on any fault)");
+  e2->add_flag("--quiet", e2e_quiet, "only the totals, not one line per fault");
+  e2->add_option("log", log, log_help)->required();
+
   std::string uri;
   std::uint64_t max_frames = 0;
   double seconds = 0;
@@ -149,22 +198,47 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (rc->parsed()) return gw::tools::record_bus(uri, log, max_frames, seconds);
   if (rp->parsed()) return gw::tools::replay_log(log, uri, fast);
-
-  std::ifstream in(log);
-  if (!in) {
-    std::cerr << "greenwave-trace: cannot open " << log << '\n';
-    return 2;
-  }
   try {
-    if (st->parsed()) return stats(in, bitrate);
-    if (de->parsed()) return gw::tools::decode_trace(in, std::cout, std::cerr);
-    if (fi->parsed()) return filter(in, parse_ids(ids));
-    if (!pcap.empty()) return export_pcap(in, pcap);
-    if (!csv.empty()) return export_csv(in, csv);
-    std::cerr << "export: give --pcap <file> or --csv <file>\n";
+    if (st->parsed()) return gw::tools::trace_stats(log, so);
+    if (e2->parsed()) return gw::tools::trace_e2e(log, e2e_quiet);
+    if (fi->parsed()) {
+      std::string error;
+      const auto set = gw::tools::parse_id_list(ids, error);
+      if (!set) {
+        std::fprintf(stderr, "greenwave-trace filter: --id: %s\n", error.c_str());
+        return 2;
+      }
+      return filter(log, *set);
+    }
+    if (de->parsed()) {
+      if (!dids.empty()) {
+        std::string error;
+        const auto set = gw::tools::parse_id_list(dids, error);
+        if (!set) {
+          std::fprintf(stderr, "greenwave-trace decode: --id: %s\n", error.c_str());
+          return 2;
+        }
+        dopt.filter.ids = *set;
+      }
+      if (from_s >= 0) dopt.filter.from_s = from_s;
+      if (to_s >= 0) dopt.filter.to_s = to_s;
+      if (dopt.filter.from_s && dopt.filter.to_s && *dopt.filter.to_s < *dopt.filter.from_s) {
+        std::fprintf(stderr, "greenwave-trace decode: --to %g is before --from %g\n", to_s, from_s);
+        return 2;
+      }
+      dopt.format = format == "csv" ? gw::tools::DecodeFormat::kCsv
+                    : format == "jsonl" ? gw::tools::DecodeFormat::kJsonl
+                                        : gw::tools::DecodeFormat::kText;
+      return gw::tools::decode_trace(log, dopt);
+    }
+    if (im->parsed()) return gw::tools::import_asc(asc_in, import_out, prefix, base_s);
+    if (!asc.empty()) return gw::tools::export_asc(log, asc, asc_channels);
+    if (!pcap.empty()) return export_pcap(log, pcap);
+    if (!csv.empty()) return export_csv(log, csv);
+    std::fprintf(stderr, "greenwave-trace export: give --pcap <file>, --csv <file> or --asc <file>\n");
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "greenwave-trace: " << e.what() << '\n';
+    std::fprintf(stderr, "greenwave-trace: %s\n", e.what());
     return 2;
   }
 }

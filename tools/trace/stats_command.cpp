@@ -1,0 +1,161 @@
+#include "tools/trace/stats_command.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "can_dbc/greenwave_dbc.hpp"
+#include "sim_host/trace/bus_load.hpp"
+#include "tools/trace/trace_input.hpp"
+
+namespace gw::tools {
+
+namespace {
+
+using gw::dbc::kMessageCount;
+using gw::dbc::kMessages;
+
+struct Series {
+  std::uint64_t frames = 0;
+  std::uint64_t first_us = 0, last_us = 0;
+  // Welford running mean and variance of the inter-arrival period (µs).
+  double mean = 0.0, m2 = 0.0;
+  std::uint64_t periods = 0;
+  double max_dev_us = 0.0;  // max |period − cycle| over the periods without missing frames
+  std::uint64_t missing = 0, late = 0;
+  std::uint64_t first_missing_us = 0, first_late_us = 0;
+
+  void add(std::uint64_t t, double cycle_us, double tol) {
+    if (frames++ == 0) {
+      first_us = last_us = t;
+      return;
+    }
+    const double p = t >= last_us ? static_cast<double>(t - last_us) : -static_cast<double>(last_us - t);
+    last_us = t;
+    ++periods;
+    const double d = p - mean;
+    mean += d / static_cast<double>(periods);
+    m2 += d * (p - mean);
+    if (cycle_us <= 0) return;
+    const double k = std::floor(p / cycle_us + 0.5) - 1.0;  // frames that should lie between
+    if (k >= 1.0) {
+      if (missing == 0) first_missing_us = t;
+      missing += static_cast<std::uint64_t>(k);
+      return;
+    }
+    max_dev_us = std::max(max_dev_us, std::fabs(p - cycle_us));
+    if (p > (1.0 + tol) * cycle_us) {
+      if (late == 0) first_late_us = t;
+      ++late;
+    }
+  }
+  double jitter_us() const { return periods > 1 ? std::sqrt(m2 / static_cast<double>(periods - 1)) : 0.0; }
+};
+
+struct Channel {
+  Series msg[kMessageCount];
+  std::map<std::pair<bool, std::uint32_t>, Series> unknown;
+  std::uint64_t frames = 0, error_frames = 0, fd_frames = 0;
+  std::uint64_t worst_bits = 0, exact_bits = 0;
+  std::uint64_t first_us = 0, last_us = 0;
+};
+
+std::string ts(std::uint64_t us) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%llu.%06llu", static_cast<unsigned long long>(us / 1000000),
+                static_cast<unsigned long long>(us % 1000000));
+  return b;
+}
+
+}  // namespace
+
+int trace_stats(const std::string& path, const StatsOptions& opt) {
+  TraceInput in(path);
+  if (!in.ok()) {
+    std::fprintf(stderr, "greenwave-trace: %s\n", in.error().c_str());
+    return 2;
+  }
+  std::map<std::string, std::unique_ptr<Channel>> channels;
+  Channel* cur = nullptr;
+  std::string cur_name;
+  sim::trace::TraceLine rec;
+  sim::trace::LineKind kind;
+  while (in.next(rec, kind)) {
+    if (cur == nullptr || rec.iface != cur_name) {
+      cur_name.assign(rec.iface);
+      auto& slot = channels[cur_name];
+      if (!slot) slot = std::make_unique<Channel>();
+      cur = slot.get();
+    }
+    Channel& c = *cur;
+    if (c.frames++ == 0) c.first_us = rec.timestamp_us;
+    c.last_us = rec.timestamp_us;
+    if (kind == sim::trace::LineKind::kError) {
+      ++c.error_frames;
+      continue;
+    }
+    const auto& f = rec.frame;
+    c.worst_bits += sim::trace::worst_case_bits(f);
+    c.exact_bits += f.fd ? sim::trace::worst_case_bits(f) : sim::trace::exact_bits(f);
+    if (f.fd) ++c.fd_frames;
+    const int index = f.extended ? -1 : gw::dbc::find_message_index(f.id);
+    if (index < 0) {
+      c.unknown[{f.extended, f.id}].add(rec.timestamp_us, 0, 0);
+      continue;
+    }
+    c.msg[index].add(rec.timestamp_us, kMessages[index].cycle_time_ms * 1000.0, opt.late_tolerance);
+  }
+  if (in.untimed() != 0)
+    std::fprintf(stderr, "%s: %llu frame(s) have no timestamp: periods and load are meaningless for them\n",
+                 in.name().c_str(), static_cast<unsigned long long>(in.untimed()));
+  std::uint64_t total = 0;
+  for (const auto& [name, cp] : channels) {
+    const Channel& c = *cp;
+    total += c.frames;
+    const double dur = c.last_us > c.first_us ? static_cast<double>(c.last_us - c.first_us) * 1e-6 : 0.0;
+    std::printf("channel %s: %llu frames over %.6f s (%s .. %s)", name.c_str(), static_cast<unsigned long long>(c.frames),
+                dur, ts(c.first_us).c_str(), ts(c.last_us).c_str());
+    if (dur > 0)
+      std::printf(", bus load %.3f %% worst case, %.3f %% exact at %.0f bit/s\n",
+                  100.0 * static_cast<double>(c.worst_bits) / (dur * opt.bitrate),
+                  100.0 * static_cast<double>(c.exact_bits) / (dur * opt.bitrate), opt.bitrate);
+    else
+      std::printf(", bus load n/a (needs two timestamps)\n");
+    if (c.error_frames) std::printf("  %llu error frame(s)\n", static_cast<unsigned long long>(c.error_frames));
+    if (c.fd_frames)
+      std::printf("  %llu CAN FD frame(s): counted with the classic worst case in both loads\n",
+                  static_cast<unsigned long long>(c.fd_frames));
+    std::printf("  %-5s %-16s %9s %10s %9s %10s %10s %8s %6s %-18s %-18s\n", "id", "message", "frames", "period_ms",
+                "cycle_ms", "jitter_ms", "maxdev_ms", "missing", "late", "first_missing", "first_late");
+    for (std::size_t k = 0; k < kMessageCount; ++k) {
+      const Series& s = c.msg[k];
+      if (s.frames == 0) continue;
+      const auto& m = kMessages[k];
+      char cyc[16];
+      if (m.cycle_time_ms) std::snprintf(cyc, sizeof cyc, "%u", m.cycle_time_ms);
+      else std::snprintf(cyc, sizeof cyc, "event");
+      std::printf("  %03X   %-16s %9llu %10.4f %9s %10.4f %10.4f %8llu %6llu %-18s %-18s\n", m.id, m.name,
+                  static_cast<unsigned long long>(s.frames), s.mean / 1000.0, cyc, s.jitter_us() / 1000.0,
+                  m.cycle_time_ms ? s.max_dev_us / 1000.0 : 0.0, static_cast<unsigned long long>(s.missing),
+                  static_cast<unsigned long long>(s.late), s.missing ? ts(s.first_missing_us).c_str() : "-",
+                  s.late ? ts(s.first_late_us).c_str() : "-");
+    }
+    for (const auto& [key, s] : c.unknown) {
+      char id[16];
+      std::snprintf(id, sizeof id, key.first ? "%08X" : "%03X", key.second);
+      std::printf("  %-5s %-16s %9llu %10.4f %9s  (ID not in the DBC, first at %s)\n", id, "?",
+                  static_cast<unsigned long long>(s.frames), s.mean / 1000.0, "-", ts(s.first_us).c_str());
+    }
+  }
+  std::printf("total %llu frames on %zu channel(s)\n", static_cast<unsigned long long>(total), channels.size());
+  const bool ok = in.finish();
+  if (total == 0 && in.malformed() == 0) {
+    std::fprintf(stderr, "%s: no frames\n", in.name().c_str());
+    return 1;
+  }
+  return ok ? 0 : 1;
+}
+
+}  // namespace gw::tools

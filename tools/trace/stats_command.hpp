@@ -1,0 +1,22 @@
+// greenwave-trace stats: per channel and message, the frames, mean period and jitter
+// against the DBC's GenMsgCycleTime, missing and late frames (with the first timestamps),
+// unknown IDs, and the bus load of each channel, worst case (canbusload's 55 + 10·n) and
+// exact (bit stuffing of every frame counted). The trace's timestamps are read as they are:
+// simulated time for the host's lockstep logs, capture time for anyone else's.
+#pragma once
+
+#include <string>
+
+namespace gw::tools {
+
+struct StatsOptions {
+  double bitrate = 500000;
+  // A period longer than (1 + late_tolerance) × cycle makes the frame late; one of
+  // (k + 0.5) × cycle or more counts k missing frames before it.
+  double late_tolerance = 0.10;
+};
+
+// 0 = every line parsed, 1 = lines were skipped, 2 = the input could not be read.
+int trace_stats(const std::string& path, const StatsOptions& opt);
+
+}  // namespace gw::tools
