@@ -5,3 +5,10 @@ gw_test(trace_cli_test SOURCES trace_cli_test.cpp)
 target_compile_definitions(trace_cli_test PRIVATE GW_TRACE_CLI="$<TARGET_FILE:greenwave-trace>"
   GW_SYSTEM_PYTHON="${GREENWAVE_SYSTEM_PYTHON}" GW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(trace_cli_test greenwave-trace)
+
+# greenwave-trace on a real (short) bus log against canmatrix, log2asc and tshark.
+add_test(NAME trace_tools_test
+  COMMAND ${GREENWAVE_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/trace_tools_test.py $<TARGET_FILE:greenwave>
+          $<TARGET_FILE:greenwave-trace> ${GW_WIRESHARK_LUA} ${GW_DBC_FILE}
+          ${PROJECT_SOURCE_DIR}/tests/bus_run/short.toml ${CMAKE_CURRENT_BINARY_DIR}/trace_tools_work)
+set_tests_properties(trace_tools_test PROPERTIES TIMEOUT 300)

@@ -134,6 +134,8 @@ int main(int argc, char** argv) {
   st->add_option("--late-tolerance", so.late_tolerance, "a period above (1 + this) x cycle is late")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.5));
+  st->add_option("--from", so.from_s, "first timestamp [s] (as in the trace)")->check(CLI::NonNegativeNumber);
+  st->add_option("--to", so.to_s, "last timestamp [s]")->check(CLI::NonNegativeNumber);
   st->add_option("log", log, log_help)->required();
 
   std::string ids;

@@ -82,7 +82,10 @@ int trace_stats(const std::string& path, const StatsOptions& opt) {
   std::string cur_name;
   sim::trace::TraceLine rec;
   sim::trace::LineKind kind;
+  const std::uint64_t from_us = opt.from_s >= 0 ? static_cast<std::uint64_t>(opt.from_s * 1e6 + 0.5) : 0;
+  const std::uint64_t to_us = opt.to_s >= 0 ? static_cast<std::uint64_t>(opt.to_s * 1e6 + 0.5) : UINT64_MAX;
   while (in.next(rec, kind)) {
+    if (rec.timestamp_us < from_us || rec.timestamp_us > to_us) continue;
     if (cur == nullptr || rec.iface != cur_name) {
       cur_name.assign(rec.iface);
       auto& slot = channels[cur_name];

@@ -7,6 +7,7 @@
 
 #include <string>
 
+
 namespace gw::tools {
 
 struct StatsOptions {
@@ -14,6 +15,9 @@ struct StatsOptions {
   // A period longer than (1 + late_tolerance) × cycle makes the frame late; one of
   // (k + 0.5) × cycle or more counts k missing frames before it.
   double late_tolerance = 0.10;
+  // Time window [from, to] in the trace's seconds (e.g. the run phase of a lockstep log,
+  // after clock.json's release_offset_s); negative = open.
+  double from_s = -1, to_s = -1;
 };
 
 // 0 = every line parsed, 1 = lines were skipped, 2 = the input could not be read.

@@ -1,0 +1,261 @@
+#!/usr/bin/python3
+"""greenwave-trace on a real bus log: one short lockstep bus run (tests/bus_run/short.toml,
+5 ECUs in process), then, on its full channel logs:
+  - stats: every periodic message at its GenMsgCycleTime in bus time, nothing missing;
+  - decode equals python3-canmatrix on every frame of a channel (all messages, every signal,
+    VAL_ names), in text, CSV and JSON lines, from a file, stdin and .gz;
+  - export --asc equals can-utils log2asc byte for byte;
+  - the generated Wireshark dissector (tshark -X lua_script:... -V) equals decode on >= 1000 frames;
+  - e2e finds exactly the faults planted in a copy (CRC, repeat, drop) and none in the original;
+  - malformed lines are reported with their line numbers, the rest decodes the same.
+Usage: trace_tools_test.py GREENWAVE GREENWAVE_TRACE LUA DBC SCENARIO WORKDIR
+"""
+import gzip
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import unittest
+from decimal import Decimal
+
+GREENWAVE, TRACE, LUA, DBC, SCENARIO, WORK = sys.argv[1:7]
+del sys.argv[1:7]
+RUN = os.path.join(WORK, "run")
+LOG = os.path.join(RUN, "can", "gw02.log")  # a follower: every message kind, V2V relayed
+
+
+def trace(*args, stdin=None, check_rc=None):
+    p = subprocess.run([TRACE, *args], input=stdin, capture_output=True)
+    if check_rc is not None and p.returncode != check_rc:
+        raise AssertionError(f"greenwave-trace {' '.join(args)}: rc {p.returncode}\n{p.stderr.decode()[-2000:]}")
+    return p
+
+
+def setUpModule():
+    shutil.rmtree(WORK, ignore_errors=True)
+    os.makedirs(WORK)
+    p = subprocess.run([GREENWAVE, "run", "--scenario", SCENARIO, "--out", RUN, "--bus", "inproc", "--no-plots"],
+                       capture_output=True)
+    if p.returncode != 0:
+        raise RuntimeError(f"bus run failed: {p.stderr.decode()[-2000:]}")
+
+
+def candump_frames(path):
+    rx = re.compile(r"^\((\d+)\.(\d{6})\) (\S+) ([0-9A-F]{3}|[0-9A-F]{8})#([0-9A-F]*)$")
+    out = []
+    with open(path) as f:
+        for line in f:
+            m = rx.match(line.strip())
+            assert m, line
+            out.append((int(m[1]) * 1000000 + int(m[2]), m[3], int(m[4], 16), bytes.fromhex(m[5])))
+    return out
+
+
+class BusLogTest(unittest.TestCase):
+    def test_clock_is_simulated_and_stats_match_the_dbc(self):
+        with open(os.path.join(RUN, "can", "clock.json")) as f:
+            clock = json.load(f)
+        self.assertEqual(clock["timestamps"], "simulated")
+        self.assertAlmostEqual(clock["period_s"], 0.01)
+        # The run phase: SpaT is sent on the run's tick numbers, which restart at release,
+        # and EcuStatus also on mode changes during planning.
+        out = trace("stats", "--from", str(clock["release_offset_s"] + 0.001), LOG, check_rc=0).stdout.decode()
+        rows = {}
+        for line in out.splitlines():
+            m = re.match(r"^\s+([0-9A-F]{3})\s+(\w+)\s+(\d+)\s+([\d.]+)\s+(\d+|event)\s+([\d.]+)\s+([\d.]+)\s+(\d+)\s+(\d+)", line)
+            if m:
+                rows[m[2]] = m
+        # The host's and the ECU's periodic messages: mean period = cycle, jitter and max
+        # deviation within a few in-tick microseconds (docs/trace_inspection.md), none missing.
+        for name in ("VehicleState", "Radar", "SimSync", "SpeedCommand", "EcuTickDone", "SpatLight0", "EcuStatus"):
+            self.assertIn(name, rows, out)
+            r = rows[name]
+            cycle = float(r[5])
+            self.assertAlmostEqual(float(r[4]), cycle, delta=0.01, msg=out)
+            self.assertLess(float(r[7]), 0.05, msg=out)  # max deviation < 50 µs
+            self.assertEqual(r[8], "0", msg=out)
+        load = re.search(r"bus load ([\d.]+) % worst case, ([\d.]+) % exact", out)
+        self.assertTrue(0 < float(load[2]) <= float(load[1]) < 100, out)
+
+    def test_decode_equals_canmatrix_on_every_frame(self):
+        import canmatrix
+        import canmatrix.formats
+        db = canmatrix.formats.loadp_flat(DBC)
+        frames = candump_frames(LOG)
+        out = trace("decode", "--format", "jsonl", LOG, check_rc=0).stdout.decode().splitlines()
+        self.assertEqual(len(out), len(frames))
+        values = 0
+        ids = set()
+        for (ts, iface, fid, data), line in zip(frames, out):
+            j = json.loads(line, parse_float=Decimal, parse_int=Decimal)
+            self.assertEqual(int(j["id"], 16), fid)
+            self.assertEqual(Decimal(j["t"]), Decimal(ts) / 1000000)
+            ref = db.frame_by_id(canmatrix.ArbitrationId(fid))
+            self.assertIsNotNone(ref, hex(fid))
+            self.assertEqual(j["message"], ref.name)
+            dec = ref.decode(data)
+            self.assertEqual(list(j["signals"]), list(dec), ref.name)
+            for name, d in dec.items():
+                self.assertEqual(Decimal(j["signals"][name]), Decimal(d.phys_value), f"{ref.name}.{name} {data.hex()}")
+                if isinstance(d.named_value, str):
+                    self.assertEqual(j["names"][name], d.named_value)
+                values += 1
+            ids.add(fid)
+        self.assertGreaterEqual(len(ids), 10)  # every kind of message on the channel
+        print(f"\ndecode = canmatrix: {len(frames)} frames, {len(ids)} messages, {values} signal values", file=sys.stderr)
+
+    def test_text_csv_stdin_gz_agree(self):
+        text = trace("decode", LOG, check_rc=0).stdout
+        with open(LOG, "rb") as f:
+            raw = f.read()
+        self.assertEqual(trace("decode", "-", stdin=raw, check_rc=0).stdout, text)
+        gz = os.path.join(WORK, "gw02.log.gz")
+        with gzip.open(gz, "wb") as f:
+            f.write(raw)
+        self.assertEqual(trace("decode", gz, check_rc=0).stdout, text)
+        csv = trace("decode", "--format", "csv", "--message", "VehicleState", "--signal", "Speed", "--signal", "Pos*",
+                    LOG, check_rc=0).stdout.decode().splitlines()
+        self.assertEqual(csv[0], "timestamp,channel,id,message,VehicleState.Speed,VehicleState.Position,data")
+        speeds = [l for l in text.decode().splitlines() if " VehicleState " in l]
+        self.assertEqual(len(csv) - 1, len(speeds))
+        m = re.search(r"Speed=(\S+) m/s Accel=\S+ m/s2 Position=(\S+) m", speeds[-1])
+        self.assertEqual(csv[-1].split(",")[4:6], [m[1], m[2]])
+        # Value-table names in the text form, node and time filters.
+        spat = trace("decode", "--message", "SpatLight*", "--signal", "Phase", LOG, check_rc=0).stdout.decode()
+        self.assertRegex(spat.splitlines()[0], r" SpatLight0 Phase=\d \((Red|Green|Yellow|Dark)\)$")
+        ecu = trace("decode", "--node", "ECU", "--from", "1.0", "--to", "1.5", LOG, check_rc=0).stdout.decode().splitlines()
+        self.assertTrue(ecu)
+        for l in ecu:
+            t = float(l[1:l.index(")")])
+            self.assertTrue(1.0 <= t <= 1.5, l)
+            self.assertRegex(l, r" (SpeedCommand|V2vBeaconTx|EcuStatus|EcuTickDone|IsoTpPlan\w+) ")
+        self.assertEqual(trace("decode", "--channel", "gw9*", LOG, check_rc=0).stdout, b"")
+
+    def test_malformed_lines_are_numbered_and_skipped(self):
+        with open(LOG) as f:
+            lines = f.read().splitlines()
+        bad = list(lines[:100])
+        bad[9] = bad[9].replace("#", "#Z")          # line 10: bad hex
+        bad[19] = bad[19] + "00"                    # line 20: too long for classic CAN
+        bad[29] = "garbage"                         # line 30
+        bad.append(lines[100][:12])                 # line 101: truncated last line, no '\n'
+        path = os.path.join(WORK, "bad.log")
+        with open(path, "w") as f:
+            f.write("\n".join(bad))
+        p = trace("decode", path, check_rc=1)
+        err = p.stderr.decode()
+        for n in (10, 20, 30, 101):
+            self.assertIn(f"bad.log:{n}: ", err)
+        self.assertIn("4 malformed line(s) skipped", err)
+        good = os.path.join(WORK, "good.log")
+        with open(good, "w") as f:
+            f.write("\n".join(l for i, l in enumerate(lines[:100]) if i not in (9, 19, 29)) + "\n")
+        self.assertEqual(p.stdout, trace("decode", good, check_rc=0).stdout)
+
+    def test_export_asc_equals_log2asc(self):
+        ours = trace("export", "--asc", "-", LOG, check_rc=0).stdout
+        ref = subprocess.run(["log2asc", "-I", LOG, "gw02"], capture_output=True, check=True).stdout
+        self.assertGreater(len(ours), 1000)
+        # log2asc 2020.11 starts over (banner and time base) at every frame while the first
+        # frame's seconds are 0 (it tests start_tv.tv_sec for 0), and lockstep logs start at
+        # 0.000000: there, only the frame columns can be compared, line by line.
+        ref_frames = [l[12:] for l in ref.splitlines() if not re.match(rb"^(date |base hex|no internal)", l)]
+        our_frames = [l[12:] for l in ours.splitlines()[3:]]
+        self.assertEqual(len(our_frames), len(ref_frames))
+        bad = next((i for i, (a, b) in enumerate(zip(our_frames, ref_frames)) if a != b), None)
+        self.assertIsNone(bad, bad is not None and (our_frames[bad], ref_frames[bad]))
+        # On the same frames at capture-time timestamps (a foreign log), equal as a whole.
+        shifted = os.path.join(WORK, "gw02_epoch.log")
+        with open(shifted, "w") as f:
+            for ts, iface, fid, data in candump_frames(LOG):
+                t = ts + 1700000000123456
+                f.write("(%d.%06d) %s %03X#%s\n" % (t // 1000000, t % 1000000, iface, fid, data.hex().upper()))
+        ours = trace("export", "--asc", "-", shifted, check_rc=0).stdout
+        ref = subprocess.run(["log2asc", "-I", shifted, "gw02"], capture_output=True, check=True).stdout
+        self.assertEqual(len(ours), len(ref))
+        self.assertTrue(ours == ref, "export --asc differs from log2asc on the epoch-shifted log")
+        # And back: import gives the same frames and times.
+        asc = os.path.join(WORK, "gw02.asc")
+        with open(asc, "wb") as f:
+            f.write(ours)
+        back = trace("import", asc, "--prefix", "gw0", check_rc=0).stdout.decode().splitlines()
+        with open(LOG) as f:
+            orig = f.read().splitlines()
+        t0 = candump_frames(LOG)[0][0]
+        self.assertEqual(len(back), len(orig))
+        for a, (ts, iface, fid, data) in zip(back, candump_frames(LOG)):
+            rel = ts - t0
+            want = "(%d.%06d) gw00 " % (rel // 1000000, rel % 1000000)
+            self.assertTrue(a.startswith(want), (a, want))
+        self.assertEqual([l.split(" ")[2] for l in back], [l.split(" ")[2] for l in orig])
+
+    def test_wireshark_dissector_equals_decode(self):
+        if shutil.which("tshark") is None:
+            self.fail("tshark is not installed (tools/bootstrap installs it)")
+        pcap = os.path.join(WORK, "gw02.pcap")
+        trace("export", "--pcap", pcap, LOG, check_rc=0)
+        n = 1500
+        p = subprocess.run(["tshark", "-r", pcap, "-c", str(n), "-X", f"lua_script:{LUA}", "-V"], capture_output=True,
+                           env=dict(os.environ, HOME=WORK))
+        self.assertEqual(p.returncode, 0, p.stderr.decode()[-2000:])
+        # Per frame: the dissector's "greenwave <Msg> (0x...)" subtree and its "Name [unit]: value" lines.
+        ws = []
+        for block in p.stdout.decode().split("\nFrame ")[0:]:
+            m = re.search(r"^greenwave (\w+) \(0x[0-9A-F]+\)\n((?:    .*\n?)*)", block, re.M)
+            if not m:
+                continue
+            sig = {}
+            for l in m[2].splitlines():
+                mm = re.match(r"^    (\w+)(?: \[[^\]]*\])?: (\S+)(?: \((\w+)\))?", l)
+                if mm:
+                    sig[mm[1]] = (mm[3], mm[2]) if mm[3] else mm[2]
+            ws.append((m[1], sig))
+        dec = [json.loads(l) for l in trace("decode", "--format", "jsonl", LOG, check_rc=0).stdout.decode().splitlines()[:n]]
+        self.assertEqual(len(ws), n)
+        compared = 0
+        for (name, sig), d in zip(ws, dec):
+            self.assertEqual(name, d["message"])
+            self.assertEqual(list(sig), list(d["signals"]))
+            for k, v in d["signals"].items():
+                if isinstance(sig[k], tuple):  # value table: "Green (1)" in Wireshark's form
+                    self.assertEqual(sig[k], (str(v), d["names"][k]))
+                else:
+                    self.assertAlmostEqual(float(sig[k]), float(v), delta=1e-9 * max(1.0, abs(float(v))))
+                compared += 1
+        print(f"\ntshark dissector = decode: {len(ws)} frames, {compared} values", file=sys.stderr)
+
+    def test_e2e_finds_every_planted_fault(self):
+        p = trace("e2e", LOG, check_rc=0)
+        self.assertIn("no E2E fault", p.stdout.decode())
+        with open(LOG) as f:
+            lines = f.read().splitlines()
+        vs = [i for i, l in enumerate(lines) if " 100#" in l]  # VehicleState frames (E2E protected)
+        crc_i, rep_i, drop_i = vs[100], vs[200], vs[300]
+        out = []
+        for i, l in enumerate(lines):
+            if i == drop_i:
+                continue  # dropped: the next frame is OKSOMELOST (max delta counter 2)
+            if i == crc_i:
+                head, data = l.split("#")
+                l = head + "#" + ("%02X" % (int(data[:2], 16) ^ 0x5A)) + data[2:]
+            out.append(l)
+            if i == rep_i:
+                out.append(l)  # repeated
+        path = os.path.join(WORK, "faulty.log")
+        with open(path, "w") as f:
+            f.write("\n".join(out) + "\n")
+        p = trace("e2e", path, check_rc=1)
+        txt = p.stdout.decode()
+        ts = lambda i: lines[i][1:lines[i].index(")")]
+        self.assertRegex(txt, re.escape(ts(crc_i)) + r" gw02 VehicleState +WRONGCRC")
+        self.assertRegex(txt, re.escape(ts(rep_i)) + r" gw02 VehicleState +REPEATED")
+        self.assertRegex(txt, re.escape(ts(vs[301])) + r" gw02 VehicleState +OKSOMELOST .*1 frame\(s\) lost")
+        # The frame with the bad CRC is not usable, so the next one also finds one frame lost.
+        self.assertRegex(txt, re.escape(ts(vs[101])) + r" gw02 VehicleState +OKSOMELOST .*1 frame\(s\) lost")
+        self.assertIn("2 OKSOMELOST, 1 REPEATED, 1 WRONGCRC", txt)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
