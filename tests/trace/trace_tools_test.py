@@ -17,6 +17,7 @@ import re
 import shutil
 import subprocess
 import sys
+import time
 import unittest
 from decimal import Decimal
 
@@ -255,6 +256,67 @@ class BusLogTest(unittest.TestCase):
         # The frame with the bad CRC is not usable, so the next one also finds one frame lost.
         self.assertRegex(txt, re.escape(ts(vs[101])) + r" gw02 VehicleState +OKSOMELOST .*1 frame\(s\) lost")
         self.assertIn("2 OKSOMELOST, 1 REPEATED, 1 WRONGCRC", txt)
+
+    def test_isotp_reassembles_the_plan_tables(self):
+        out = trace("isotp", LOG, check_rc=0).stdout.decode()
+        # gw02 receives its predecessor's table (host -> ECU) and sends its own on (ECU -> host).
+        self.assertRegex(out, r"gw02 IsoTpPlanRx HOST -> ECU .* complete\n +trajectory table v1, .* CRC-32 ok")
+        self.assertRegex(out, r"gw02 IsoTpPlanTx ECU -> HOST .* complete\n +trajectory table v1, .* CRC-32 ok")
+        self.assertIn("2 transfer(s) complete, 0 incomplete", out)
+        # One consecutive frame lost: a sequence error, exit 1.
+        with open(LOG) as f:
+            lines = f.read().splitlines()
+        cf = [i for i, l in enumerate(lines) if " 600#2" in l]
+        path = os.path.join(WORK, "isotp_cut.log")
+        with open(path, "w") as f:
+            f.write("\n".join(l for i, l in enumerate(lines) if i != cf[40]) + "\n")
+        out = trace("isotp", path, check_rc=1).stdout.decode()
+        self.assertRegex(out, r"IsoTpPlanRx .* SEQUENCE ERROR")
+
+    def test_plot_draws_every_channel(self):
+        png = os.path.join(WORK, "speed.png")
+        logs = sorted(os.path.join(RUN, "can", f) for f in os.listdir(os.path.join(RUN, "can")) if f.endswith(".log"))
+        p = trace("plot", "--signal", "Speed", "--message", "VehicleState", "-o", png, *logs, check_rc=0)
+        self.assertIn("plot: 1 signal(s)", p.stderr.decode())
+        with open(png, "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+        self.assertEqual(trace("plot", "--signal", "Speed", "-o", os.path.join(WORK, "x.pdf"), LOG).returncode, 2)
+
+    def test_monitor_under_tmux(self):
+        if shutil.which("tmux") is None:
+            self.fail("tmux is not installed (tools/bootstrap installs it)")
+        ubus = os.path.join(WORK, "ubus")
+        os.makedirs(ubus, exist_ok=True)
+        env = dict(os.environ, GREENWAVE_UBUS_DIR=ubus)
+        session = f"gwmon{os.getpid()}"
+        subprocess.run(["tmux", "new-session", "-d", "-s", session, "-x", "200", "-y", "40",
+                        f"GREENWAVE_UBUS_DIR={ubus} {TRACE} monitor --bus ubus:mon1 --refresh-ms 200 --seconds 30"],
+                       check=True, env=env)
+        try:
+            time.sleep(1.0)
+            # Replay 4 s of the run phase at its own pace (bus time = real time here).
+            with open(os.path.join(RUN, "can", "clock.json")) as f:
+                t0 = int(json.load(f)["release_offset_s"] * 1e6)
+            part = os.path.join(WORK, "part.log")
+            with open(LOG) as f, open(part, "w") as out:
+                for line in f:
+                    t = int(line[1:line.index(".")]) * 1000000 + int(line[line.index(".") + 1:line.index(")")])
+                    if t0 <= t < t0 + 4000000:
+                        out.write(line)
+            replay = subprocess.Popen([TRACE, "replay", "--bus", "ubus:mon1", part], env=env, stderr=subprocess.PIPE)
+            time.sleep(2.5)
+            screen = subprocess.run(["tmux", "capture-pane", "-p", "-t", session], capture_output=True, check=True).stdout.decode()
+            replay.wait(timeout=30)
+        finally:
+            subprocess.run(["tmux", "kill-session", "-t", session])
+        self.assertIn("greenwave-trace monitor", screen)
+        rows = {m[2]: m for m in re.finditer(r"^mon1 +([0-9A-F]{3}) +(\w+) +([\d.]+) +(\S+) +(.*)$", screen, re.M)}
+        for name in ("VehicleState", "SpeedCommand", "SimSync"):
+            self.assertIn(name, rows, screen)
+            self.assertTrue(50 <= float(rows[name][3]) <= 150, screen)  # 100 Hz on a shared machine
+        self.assertTrue(rows["VehicleState"][4].startswith("OK/0"), screen)
+        self.assertRegex(rows["VehicleState"][5], r"Speed=[\d.]+ Accel=\S+ Position=\S+")
+        self.assertRegex(rows["SpeedCommand"][5], r"Mode=(DpTracking|Cacc|Acc) ")
 
 
 if __name__ == "__main__":

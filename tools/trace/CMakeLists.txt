@@ -1,6 +1,6 @@
-gw_executable(greenwave-trace SOURCES main.cpp decode_command.cpp stats_command.cpp e2e_command.cpp asc_commands.cpp signal_decode.cpp id_list.cpp
+gw_executable(greenwave-trace SOURCES main.cpp decode_command.cpp stats_command.cpp e2e_command.cpp isotp_command.cpp monitor_command.cpp asc_commands.cpp signal_decode.cpp id_list.cpp
   bus_commands.cpp
-  DEPS gw_trace gw_dbc gw_e2e gw_hal_factory)
+  DEPS gw_trace gw_dbc gw_e2e gw_isotp gw_traj_cache gw_hal_factory)
 
 # The Wireshark Lua dissector, generated from the DBC with the trace tool
 # (tshark -X lua_script:<build>/generated/wireshark/greenwave.lua).
@@ -14,3 +14,4 @@ add_custom_command(
   VERBATIM)
 add_custom_target(gw_wireshark_dissector ALL DEPENDS ${GW_WIRESHARK_LUA})
 add_dependencies(greenwave-trace gw_wireshark_dissector)
+target_compile_definitions(greenwave-trace PRIVATE GW_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_signals.py")

@@ -28,8 +28,8 @@ unsigned fd_len(unsigned dlc) {
 
 }  // namespace
 
-int export_asc(const std::string& log, const std::string& out_path, const std::vector<std::string>& channels) {
-  TraceInput in(log);
+int export_asc(const std::vector<std::string>& logs, const std::string& out_path, const std::vector<std::string>& channels) {
+  TraceInput in(logs);
   if (!in.ok()) {
     std::fprintf(stderr, "greenwave-trace: %s\n", in.error().c_str());
     return 2;

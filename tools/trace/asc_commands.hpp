@@ -16,7 +16,7 @@
 
 namespace gw::tools {
 
-int export_asc(const std::string& log, const std::string& out_path, const std::vector<std::string>& channels);
+int export_asc(const std::vector<std::string>& logs, const std::string& out_path, const std::vector<std::string>& channels);
 int import_asc(const std::string& asc, const std::string& out_path, const std::string& prefix, double base_s);
 
 }  // namespace gw::tools

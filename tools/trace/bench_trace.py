@@ -80,6 +80,7 @@ import can, canmatrix, canmatrix.formats, itertools, time
 db = canmatrix.formats.loadp_flat({dbc!r})
 cache = {{}}
 t0 = time.perf_counter()
+c0 = time.process_time()
 n = 0
 for msg in itertools.islice(can.CanutilsLogReader({path!r}), {frames}):
     f = cache.get(msg.arbitration_id)
@@ -89,10 +90,10 @@ for msg in itertools.islice(can.CanutilsLogReader({path!r}), {frames}):
         d = f.decode(bytes(msg.data))
         line = " ".join(f"{{k}}={{v.phys_value}}" for k, v in d.items())
     n += 1
-print(n, time.perf_counter() - t0)
+print(n, time.perf_counter() - t0, time.process_time() - c0)
 """
     out = subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True, check=True).stdout.split()
-    return int(out[0]), float(out[1])
+    return int(out[0]), float(out[1]), float(out[2])
 
 
 def main():
@@ -133,17 +134,19 @@ def main():
     ]:
         wall, cpu = best(cmd, a.repeat)
         rows.append((name, a.frames, wall, cpu))
-    n, wall = python_rate(log, os.path.abspath(a.dbc), a.python_frames)
-    rows.append(("python-can + canmatrix decode", n, wall, float("nan")))
-    print(f"{'tool':40s} {'frames':>10s} {'wall_s':>8s} {'cpu_s':>8s} {'frames/s':>12s}")
-    rate = {}
+    runs = [python_rate(log, os.path.abspath(a.dbc), a.python_frames) for _ in range(a.repeat)]
+    n, wall, cpu = min(runs, key=lambda r: r[1])
+    rows.append(("python-can + canmatrix decode", n, wall, cpu))
+    print(f"{'tool':40s} {'frames':>10s} {'wall_s':>8s} {'cpu_s':>8s} {'frames/s':>12s} {'frames/cpu_s':>12s}")
+    rate, crate = {}, {}
     for name, n, wall, cpu in rows:
-        rate[name] = n / wall
-        print(f"{name:40s} {n:10d} {wall:8.2f} {cpu:8.2f} {n / wall:12,.0f}")
-    l2a = rate["log2asc (can-utils, parses only)"]
-    py = rate["python-can + canmatrix decode"]
+        rate[name], crate[name] = n / wall, n / cpu
+        mark = "  (preempted: wall > 1.5 x CPU)" if wall > 1.5 * cpu else ""
+        print(f"{name:40s} {n:10d} {wall:8.2f} {cpu:8.2f} {n / wall:12,.0f} {n / cpu:12,.0f}{mark}")
+    l2a, py = "log2asc (can-utils, parses only)", "python-can + canmatrix decode"
     for name in list(rate)[:3]:
-        print(f"{name}: {rate[name] / l2a:.2f}x log2asc, {rate[name] / py:.1f}x python-can+canmatrix")
+        print(f"{name}: wall {rate[name] / rate[l2a]:.2f}x log2asc, {rate[name] / rate[py]:.1f}x python; "
+              f"CPU {crate[name] / crate[l2a]:.2f}x log2asc, {crate[name] / crate[py]:.1f}x python")
     os.remove(log)
 
 

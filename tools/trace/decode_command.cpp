@@ -1,9 +1,11 @@
 #include "tools/trace/decode_command.hpp"
 
 #include <fnmatch.h>
+#include <stdlib.h>
 #include <strings.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 
 #include "can_dbc/greenwave_dbc.hpp"
@@ -80,13 +82,14 @@ bool filter_matches_message(const FrameFilter& f, int index) {
   return true;
 }
 
-int decode_trace(const std::string& path, const DecodeOptions& opt) {
-  TraceInput in(path);
+int decode_trace(const std::vector<std::string>& paths, const DecodeOptions& opt, std::FILE* out_file) {
+  TraceInput in(paths);
   if (!in.ok()) {
     std::fprintf(stderr, "greenwave-trace: %s\n", in.error().c_str());
     return 2;
   }
-  static Selection sel;  // large tables: static, built once
+  static Selection sel;  // large tables: static
+  sel = Selection{};
   for (std::size_t k = 0; k < kMessageCount; ++k) {
     const auto& m = kMessages[k];
     sel.message[k] = filter_matches_message(opt.filter, static_cast<int>(k));
@@ -104,7 +107,7 @@ int decode_trace(const std::string& path, const DecodeOptions& opt) {
   const std::uint64_t from_us = f.from_s ? static_cast<std::uint64_t>(*f.from_s * 1e6 + 0.5) : 0;
   const std::uint64_t to_us = f.to_s ? static_cast<std::uint64_t>(*f.to_s * 1e6 + 0.5) : UINT64_MAX;
 
-  OutBuffer out(stdout);
+  OutBuffer out(out_file);
   if (opt.format == DecodeFormat::kCsv) {
     out.put("timestamp,channel,id,message");
     for (std::size_t k = 0; k < kMessageCount; ++k)
@@ -291,6 +294,46 @@ int decode_trace(const std::string& path, const DecodeOptions& opt) {
     return 2;
   }
   return parsed && failed == 0 ? 0 : 1;
+}
+
+}  // namespace gw::tools
+
+namespace gw::tools {
+
+int plot_signals(const std::vector<std::string>& paths, DecodeOptions opt, const std::string& out, const std::string& title) {
+  if (!(out.size() > 4 && (out.compare(out.size() - 4, 4, ".png") == 0 || out.compare(out.size() - 4, 4, ".svg") == 0))) {
+    std::fprintf(stderr, "greenwave-trace plot: -o %s: the output must end in .png or .svg\n", out.c_str());
+    return 2;
+  }
+  char tmpl[] = "/tmp/greenwave-plot-XXXXXX";
+  const int fd = mkstemp(tmpl);
+  std::FILE* f = fd >= 0 ? fdopen(fd, "w") : nullptr;
+  if (f == nullptr) {
+    std::fprintf(stderr, "greenwave-trace plot: cannot create a temporary file\n");
+    return 2;
+  }
+  opt.format = DecodeFormat::kCsv;
+  opt.show_unknown = false;
+  const int rc = decode_trace(paths, opt, f);
+  std::fclose(f);
+  if (rc == 2) {
+    std::remove(tmpl);
+    return 2;
+  }
+  auto quote = [](const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+  };
+  const std::string cmd = std::string("/usr/bin/python3 ") + GW_PLOT_SCRIPT + " " + quote(tmpl) + " " + quote(out) +
+                          (title.empty() ? "" : " --title " + quote(title));
+  const int st = std::system(cmd.c_str());
+  std::remove(tmpl);
+  if (st != 0) {
+    std::fprintf(stderr, "greenwave-trace plot: the plot script failed\n");
+    return 2;
+  }
+  return rc;
 }
 
 }  // namespace gw::tools

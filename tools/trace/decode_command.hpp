@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <optional>
 #include <set>
 #include <string>
@@ -30,7 +31,11 @@ struct DecodeOptions {
 
 // Returns 0 when every line parsed and every selected frame decoded, 1 when some line was
 // skipped or some frame failed to decode (each counted on stderr), 2 on an I/O error.
-int decode_trace(const std::string& path, const DecodeOptions& opt);
+int decode_trace(const std::vector<std::string>& paths, const DecodeOptions& opt, std::FILE* out = stdout);
+
+// Decodes into a temporary CSV and draws it with tools/trace/plot_signals.py (matplotlib,
+// /usr/bin/python3). Returns the decode's status, or 2 if the plot failed.
+int plot_signals(const std::vector<std::string>& paths, DecodeOptions opt, const std::string& out, const std::string& title);
 
 // True when the channel/message/node/ID/time part of the filter lets the frame through;
 // message_index is -1 for an unknown ID.

@@ -32,8 +32,8 @@ void ts(char* b, std::size_t n, std::uint64_t us) {
 
 }  // namespace
 
-int trace_e2e(const std::string& path, bool quiet) {
-  TraceInput in(path);
+int trace_e2e(const std::vector<std::string>& paths, bool quiet) {
+  TraceInput in(paths);
   if (!in.ok()) {
     std::fprintf(stderr, "greenwave-trace: %s\n", in.error().c_str());
     return 2;

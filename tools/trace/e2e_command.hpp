@@ -6,10 +6,11 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace gw::tools {
 
 // 0 = no fault, 1 = at least one fault (or skipped lines), 2 = the input could not be read.
-int trace_e2e(const std::string& path, bool quiet);
+int trace_e2e(const std::vector<std::string>& paths, bool quiet);
 
 }  // namespace gw::tools

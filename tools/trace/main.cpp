@@ -5,8 +5,11 @@
 //   filter  --id 200[,0x201] LOG          the matching lines, unchanged, to stdout
 //   decode  [filters] [--format text|csv|jsonl] LOG
 //   e2e     [--quiet] LOG                 E2E audit with the firmware's receiver
+//   isotp   LOG                           ISO-TP transfers, trajectory-table headers
+//   plot    --signal GLOB -o F.png LOG    signals against time (tools/trace/plot_signals.py)
 //   export  --pcap F | --csv F | --asc F [--channels a,b] LOG
 //   import  ASC [-o LOG]                  Vector ASC to candump
+//   monitor --bus URI [--bus URI ...]     live view (cantools monitor style)
 //   record / replay --bus URI LOG         candump / canplayer for any greenwave bus URI
 // Malformed lines are reported as FILE:LINE: what, and skipped; the exit status is then 1.
 #include <CLI/CLI.hpp>
@@ -21,6 +24,8 @@
 #include "tools/trace/decode_command.hpp"
 #include "tools/trace/e2e_command.hpp"
 #include "tools/trace/id_list.hpp"
+#include "tools/trace/isotp_command.hpp"
+#include "tools/trace/monitor_command.hpp"
 #include "tools/trace/out_buffer.hpp"
 #include "tools/trace/stats_command.hpp"
 #include "tools/trace/trace_input.hpp"
@@ -34,7 +39,7 @@ int open_failed(const TraceInput& in) {
   return 2;
 }
 
-int filter(const std::string& log, const std::set<std::uint32_t>& ids) {
+int filter(const std::vector<std::string>& log, const std::set<std::uint32_t>& ids) {
   TraceInput in(log);
   if (!in.ok()) return open_failed(in);
   gw::tools::OutBuffer out(stdout);
@@ -50,7 +55,7 @@ int filter(const std::string& log, const std::set<std::uint32_t>& ids) {
   return in.finish() ? 0 : 1;
 }
 
-int export_pcap(const std::string& log, const std::string& path) {
+int export_pcap(const std::vector<std::string>& log, const std::string& path) {
   TraceInput in(log);
   if (!in.ok()) return open_failed(in);
   gw::sim::trace::PcapWriter out(path);
@@ -76,7 +81,7 @@ int export_pcap(const std::string& log, const std::string& path) {
   return in.finish() ? 0 : 1;
 }
 
-int export_csv(const std::string& log, const std::string& path) {
+int export_csv(const std::vector<std::string>& log, const std::string& path) {
   TraceInput in(log);
   if (!in.ok()) return open_failed(in);
   std::FILE* f = std::fopen(path.c_str(), "w");
@@ -125,8 +130,9 @@ int export_csv(const std::string& log, const std::string& path) {
 int main(int argc, char** argv) {
   CLI::App app{"greenwave-trace: inspection of CAN traces (candump forms, stdin '-', .gz)"};
   app.require_subcommand(1);
-  std::string log;
-  const std::string log_help = "trace: candump text (-l/-L or stdout form), '-' for stdin, .gz accepted";
+  std::string log;                // record / replay
+  std::vector<std::string> logs;  // the inspecting commands: one or more traces, read in turn
+  const std::string log_help = "traces: candump text (-l/-L or stdout form), '-' for stdin, .gz accepted; several are read in turn";
 
   gw::tools::StatsOptions so;
   auto* st = app.add_subcommand("stats", "per channel and message: periods vs GenMsgCycleTime, jitter, missing/late, bus load");
@@ -136,12 +142,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 0.5));
   st->add_option("--from", so.from_s, "first timestamp [s] (as in the trace)")->check(CLI::NonNegativeNumber);
   st->add_option("--to", so.to_s, "last timestamp [s]")->check(CLI::NonNegativeNumber);
-  st->add_option("log", log, log_help)->required();
+  st->add_option("log", logs, log_help)->required();
 
   std::string ids;
   auto* fi = app.add_subcommand("filter", "print the lines of the given IDs (candump -l form)");
   fi->add_option("--id", ids, "comma-separated hexadecimal IDs, with or without 0x: 200,0x1ABCDEF0")->required();
-  fi->add_option("log", log, log_help)->required();
+  fi->add_option("log", logs, log_help)->required();
 
   std::string pcap, csv, asc;
   std::vector<std::string> asc_channels;
@@ -152,7 +158,7 @@ int main(int argc, char** argv) {
   ex->add_option("--channels", asc_channels, "ASC channels 1, 2, ... in this order (default: order of appearance)")
       ->delimiter(',')
       ->needs(oa);
-  ex->add_option("log", log, log_help)->required();
+  ex->add_option("log", logs, log_help)->required();
 
   std::string asc_in, import_out = "-", prefix = "can";
   double base_s = 0;
@@ -177,12 +183,34 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"text", "csv", "jsonl"}))
       ->capture_default_str();
   de->add_flag("!--no-unknown", dopt.show_unknown, "do not print frames of IDs the DBC lacks (still counted)");
-  de->add_option("log", log, log_help)->required();
+  de->add_option("log", logs, log_help)->required();
 
   bool e2e_quiet = false;
   auto* e2 = app.add_subcommand("e2e", "audit CRC, counter and data ID of every E2E-protected frame (exit 1 on any fault)");
   e2->add_flag("--quiet", e2e_quiet, "only the totals, not one line per fault");
-  e2->add_option("log", log, log_help)->required();
+  e2->add_option("log", logs, log_help)->required();
+
+  auto* tp = app.add_subcommand("isotp", "reassemble ISO-TP transfers (both directions, flow control, timing, table header)");
+  tp->add_option("log", logs, log_help)->required();
+
+  gw::tools::DecodeOptions popt;
+  std::string plot_out, plot_title;
+  auto* pl = app.add_subcommand("plot", "chosen signals against time as PNG/SVG (matplotlib), one line per channel");
+  pl->add_option("--signal", popt.filter.signals, "signal name glob (repeatable), e.g. Speed, 'Gap*'")->required();
+  pl->add_option("--channel", popt.filter.channels, "interface name glob (repeatable)");
+  pl->add_option("--message", popt.filter.messages, "DBC message name glob (repeatable)");
+  pl->add_option("--node", popt.filter.nodes, "DBC transmitter (HOST, ECU)");
+  pl->add_option("--from", from_s, "first timestamp [s]")->check(CLI::NonNegativeNumber);
+  pl->add_option("--to", to_s, "last timestamp [s]")->check(CLI::NonNegativeNumber);
+  pl->add_option("--title", plot_title, "figure title");
+  pl->add_option("-o,--out", plot_out, "output .png or .svg")->required();
+  pl->add_option("log", logs, log_help)->required();
+
+  gw::tools::MonitorOptions mopt;
+  auto* mo = app.add_subcommand("monitor", "live view of buses: latest signals, rate and E2E state per message");
+  mo->add_option("--bus", mopt.uris, "bus URI (repeatable): ubus:gw01, socketcan:vcan0, ...")->required();
+  mo->add_option("--seconds", mopt.seconds, "stop after this long (0: until Ctrl-C)")->check(CLI::NonNegativeNumber);
+  mo->add_option("--refresh-ms", mopt.refresh_ms, "redraw interval")->capture_default_str()->check(CLI::Range(20, 10000));
 
   std::string uri;
   std::uint64_t max_frames = 0;
@@ -199,10 +227,12 @@ int main(int argc, char** argv) {
   rp->add_option("log", log, "candump log")->required();
   CLI11_PARSE(app, argc, argv);
   if (rc->parsed()) return gw::tools::record_bus(uri, log, max_frames, seconds);
+  if (mo->parsed()) return gw::tools::monitor_buses(mopt);
   if (rp->parsed()) return gw::tools::replay_log(log, uri, fast);
   try {
-    if (st->parsed()) return gw::tools::trace_stats(log, so);
-    if (e2->parsed()) return gw::tools::trace_e2e(log, e2e_quiet);
+    if (st->parsed()) return gw::tools::trace_stats(logs, so);
+    if (e2->parsed()) return gw::tools::trace_e2e(logs, e2e_quiet);
+    if (tp->parsed()) return gw::tools::trace_isotp(logs);
     if (fi->parsed()) {
       std::string error;
       const auto set = gw::tools::parse_id_list(ids, error);
@@ -210,7 +240,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "greenwave-trace filter: --id: %s\n", error.c_str());
         return 2;
       }
-      return filter(log, *set);
+      return filter(logs, *set);
     }
     if (de->parsed()) {
       if (!dids.empty()) {
@@ -231,12 +261,17 @@ int main(int argc, char** argv) {
       dopt.format = format == "csv" ? gw::tools::DecodeFormat::kCsv
                     : format == "jsonl" ? gw::tools::DecodeFormat::kJsonl
                                         : gw::tools::DecodeFormat::kText;
-      return gw::tools::decode_trace(log, dopt);
+      return gw::tools::decode_trace(logs, dopt);
     }
     if (im->parsed()) return gw::tools::import_asc(asc_in, import_out, prefix, base_s);
-    if (!asc.empty()) return gw::tools::export_asc(log, asc, asc_channels);
-    if (!pcap.empty()) return export_pcap(log, pcap);
-    if (!csv.empty()) return export_csv(log, csv);
+    if (!asc.empty()) return gw::tools::export_asc(logs, asc, asc_channels);
+    if (pl->parsed()) {
+      if (from_s >= 0) popt.filter.from_s = from_s;
+      if (to_s >= 0) popt.filter.to_s = to_s;
+      return gw::tools::plot_signals(logs, popt, plot_out, plot_title);
+    }
+    if (!pcap.empty()) return export_pcap(logs, pcap);
+    if (!csv.empty()) return export_csv(logs, csv);
     std::fprintf(stderr, "greenwave-trace export: give --pcap <file>, --csv <file> or --asc <file>\n");
     return 2;
   } catch (const std::exception& e) {

@@ -71,8 +71,8 @@ std::string ts(std::uint64_t us) {
 
 }  // namespace
 
-int trace_stats(const std::string& path, const StatsOptions& opt) {
-  TraceInput in(path);
+int trace_stats(const std::vector<std::string>& paths, const StatsOptions& opt) {
+  TraceInput in(paths);
   if (!in.ok()) {
     std::fprintf(stderr, "greenwave-trace: %s\n", in.error().c_str());
     return 2;
@@ -155,7 +155,7 @@ int trace_stats(const std::string& path, const StatsOptions& opt) {
   std::printf("total %llu frames on %zu channel(s)\n", static_cast<unsigned long long>(total), channels.size());
   const bool ok = in.finish();
   if (total == 0 && in.malformed() == 0) {
-    std::fprintf(stderr, "%s: no frames\n", in.name().c_str());
+    std::fprintf(stderr, "greenwave-trace stats: no frames\n");
     return 1;
   }
   return ok ? 0 : 1;

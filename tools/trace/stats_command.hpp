@@ -6,6 +6,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 
 namespace gw::tools {
@@ -21,6 +22,6 @@ struct StatsOptions {
 };
 
 // 0 = every line parsed, 1 = lines were skipped, 2 = the input could not be read.
-int trace_stats(const std::string& path, const StatsOptions& opt);
+int trace_stats(const std::vector<std::string>& paths, const StatsOptions& opt);
 
 }  // namespace gw::tools
