@@ -1,4 +1,5 @@
-// greenwave-trace end to end on a small log with one bad line.
+// greenwave-trace end to end on small synthetic logs: stats against GenMsgCycleTime,
+// filter's ID syntax, and the errors a user meets first.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -25,40 +26,67 @@ class TraceCli : public ::testing::Test {
   void SetUp() override {
     log_ = ::testing::TempDir() + "gw_cli_" + std::to_string(getpid()) + ".log";
     std::ofstream out(log_);
-    // 0x100 every 10 ms for 1 s (101 frames, 8 bytes), 0x200 every 100 ms (11 frames, 2 bytes).
+    auto line = [&](long us, const char* frame) {
+      char b[96];
+      std::snprintf(b, sizeof b, "(%ld.%06ld) gw01 %s\n", 1700000000 + us / 1000000, us % 1000000, frame);
+      out << b;
+    };
+    // VehicleState (0x100, GenMsgCycleTime 10 ms) for 1 s: frame 50 missing, frame 70 2 ms late.
     for (int i = 0; i <= 100; ++i) {
-      char line[96];
-      const int sec = 1700000000 + i * 10000 / 1000000;
-      const int usec = i * 10000 % 1000000;
-      std::snprintf(line, sizeof line, "(%d.%06d) vcan0 100#0102030405060708\n", sec, usec);
-      out << line;
-      if (i % 10 == 0) {
-        std::snprintf(line, sizeof line, "(%d.%06d) vcan0 200#ABCD\n", sec, usec);
-        out << line;
-      }
+      if (i != 50) line(i * 10000L + (i == 70 ? 2000 : 0), "100#0102030405060708");
+      if (i % 10 == 0) line(i * 10000L + 1, "500#0000000000000000");  // EcuStatus, 100 ms
     }
-    out << "(1700000001.500000) vcan0 900#00\n";  // bad: standard id > 0x7FF
+    line(300000, "7AB#01");
+    line(600000, "7AB#01");
+    out << "(1700000001.500000) gw01 900#00\n";  // line 114: standard ID > 0x7FF
   }
   std::string log_;
 };
 
-TEST_F(TraceCli, StatsReportsRatesAndCanbusloadLoad) {
+TEST_F(TraceCli, StatsAgainstTheDbcCycleTimes) {
   int status = 0;
   const std::string out = run(std::string(GW_TRACE_CLI) + " stats " + log_ + " 2>&1", status);
   EXPECT_EQ(status, 1) << out;  // one malformed line
-  // Over the trace's 1 s: 0x100 101 frames = 101 Hz, 101·135 / 500000 = 2.727 %; 0x200
-  // 11 frames, 11·(55 + 20) / 500000 = 0.165 %; total 2.892 %.
-  EXPECT_NE(out.find("100               101     101.00      2.727"), std::string::npos) << out;
-  EXPECT_NE(out.find("200                11      11.00      0.165"), std::string::npos) << out;
-  EXPECT_NE(out.find("worst-case bus load 2.892 % at 500000 bit/s"), std::string::npos) << out;
-  EXPECT_NE(out.find("line 113: standard id > 0x7FF"), std::string::npos) << out;
+  // 100 frames over 1 s; periods: 98 of 10 ms, one of 20 ms (a missing frame), one of 12
+  // and one of 8 ms (the late frame): mean 10.101 ms; maximum deviation 2 ms.
+  EXPECT_NE(out.find("100   VehicleState           100    10.1010        10"), std::string::npos) << out;
+  EXPECT_NE(out.find("2.0000        1      1 1700000000.510000  1700000000.702000"), std::string::npos) << out;
+  EXPECT_NE(out.find("500   EcuStatus               11   100.0000       100"), std::string::npos) << out;
+  EXPECT_NE(out.find("7AB   ?                        2   300.0000         -  (ID not in the DBC, first at 1700000000.300000)"),
+            std::string::npos)
+      << out;
+  // Worst case: 100·135 + 11·135 + 2·65 bits over 1 s at 500 kbit/s = 3.023 %.
+  EXPECT_NE(out.find("bus load 3.023 % worst case"), std::string::npos) << out;
+  EXPECT_NE(out.find(":114: standard id > 0x7FF"), std::string::npos) << out;
 }
 
-TEST_F(TraceCli, FilterAndCsvExport) {
+TEST_F(TraceCli, FilterTakesIdsAsStatsPrintsThem) {
   int status = 0;
-  const std::string out = run(std::string(GW_TRACE_CLI) + " filter --id 0x200 " + log_ + " 2>/dev/null", status);
-  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 11);
-  EXPECT_EQ(out.substr(0, 40), "(1700000000.000000) vcan0 200#ABCD\n(1700");
+  const std::string a = run(std::string(GW_TRACE_CLI) + " filter --id 500 " + log_ + " 2>/dev/null", status);
+  EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 11);
+  EXPECT_EQ(a.substr(0, 46), "(1700000000.000001) gw01 500#0000000000000000\n");
+  EXPECT_EQ(run(std::string(GW_TRACE_CLI) + " filter --id 0x500 " + log_ + " 2>/dev/null", status), a);
+  const std::string bad = run(std::string(GW_TRACE_CLI) + " filter --id zz " + log_ + " 2>&1", status);
+  EXPECT_EQ(status, 2);
+  EXPECT_NE(bad.find("'zz' is not a CAN ID"), std::string::npos) << bad;
+}
+
+TEST_F(TraceCli, FoldersAndMissingFilesAreErrors) {
+  int status = 0;
+  const std::string dir = run(std::string(GW_TRACE_CLI) + " stats " + ::testing::TempDir() + " 2>&1", status);
+  EXPECT_EQ(status, 2);
+  EXPECT_NE(dir.find("is a directory"), std::string::npos) << dir;
+  const std::string missing = run(std::string(GW_TRACE_CLI) + " decode /nonexistent.log 2>&1", status);
+  EXPECT_EQ(status, 2);
+  EXPECT_NE(missing.find("/nonexistent.log: cannot open"), std::string::npos) << missing;
+  const std::string empty = ::testing::TempDir() + "gw_cli_empty.log";
+  std::ofstream(empty).close();
+  run(std::string(GW_TRACE_CLI) + " stats " + empty + " 2>&1", status);
+  EXPECT_EQ(status, 1);  // no frames is not a clean result
+}
+
+TEST_F(TraceCli, CsvAndPcapExport) {
+  int status = 0;
   const std::string csv = log_ + ".csv";
   run(std::string(GW_TRACE_CLI) + " export --csv " + csv + " " + log_ + " 2>/dev/null", status);
   std::ifstream in(csv);
@@ -66,11 +94,11 @@ TEST_F(TraceCli, FilterAndCsvExport) {
   std::getline(in, header);
   std::getline(in, first);
   EXPECT_EQ(header, "timestamp,iface,id,extended,rtr,fd,brs,esi,len,data");
-  EXPECT_EQ(first, "1700000000.000000,vcan0,0x100,0,0,0,0,0,8,0102030405060708");
+  EXPECT_EQ(first, "1700000000.000000,gw01,0x100,0,0,0,0,0,8,0102030405060708");
   const std::string pcap = log_ + ".pcap";
   run(std::string(GW_TRACE_CLI) + " export --pcap " + pcap + " " + log_ + " 2>/dev/null", status);
   std::ifstream p(pcap, std::ios::binary | std::ios::ate);
-  EXPECT_EQ(static_cast<long>(p.tellg()), 24 + 112 * 32);  // 112 classic frames, 16 + 16 bytes each
+  EXPECT_EQ(static_cast<long>(p.tellg()), 24 + 113 * 32);  // 113 classic frames, 16 + 16 bytes each
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "tools/trace/stats_command.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -93,8 +94,10 @@ int trace_stats(const std::vector<std::string>& paths, const StatsOptions& opt) 
       cur = slot.get();
     }
     Channel& c = *cur;
-    if (c.frames++ == 0) c.first_us = rec.timestamp_us;
-    c.last_us = rec.timestamp_us;
+    // The span of the channel's timestamps (a merged log need not be in time order).
+    if (c.frames++ == 0) c.first_us = c.last_us = rec.timestamp_us;
+    c.first_us = std::min(c.first_us, rec.timestamp_us);
+    c.last_us = std::max(c.last_us, rec.timestamp_us);
     if (kind == sim::trace::LineKind::kError) {
       ++c.error_frames;
       continue;
