@@ -95,8 +95,8 @@ std::string table_of(const std::string& out) {
 
 // With --deterministic the ECUs put 0 in the frame fields that carry host-clock measurements
 // (STYLE 10: execution time is measured on CLOCK_MONOTONIC_RAW whatever the clock mode):
-// EcuTickDone ControlExecTime + Overrun, EcuStatus TaskLoad + DeadlineMisses. Then only the
-// candump timestamps differ between two runs, and everything else must be byte-identical.
+// EcuTickDone ControlExecTime + Overrun, EcuStatus TaskLoad + DeadlineMisses. Then two
+// lockstep runs must give byte-identical logs, their bus-time timestamps included.
 // First differing line of two logs ("" if equal); gtest's own string diff of multi-MB logs
 // would need gigabytes.
 std::string first_difference(const std::string& a, const std::string& b) {
@@ -191,7 +191,7 @@ TEST(BusRun, LockstepUbusProcessesGiveExactlyTheInprocResultsAndTraces) {
   cleanup(ub);
 }
 
-TEST(BusRun, SameUbusRunTwiceGivesByteIdenticalTracesApartFromTimestamps) {
+TEST(BusRun, SameUbusRunTwiceGivesByteIdenticalTraces) {
   const std::vector<std::string> args{"--bus", "ubus", "--v2v-loss", "0.2", "--v2v-jitter-ms", "30", "--seed", "7",
                                       "--deterministic"};
   const RunOut r1 = run("twice1", args);
@@ -201,9 +201,8 @@ TEST(BusRun, SameUbusRunTwiceGivesByteIdenticalTracesApartFromTimestamps) {
   for (int k = 1; k <= kVehicles; ++k) {
     const auto name = fmt::format("can/gw{:02}.log", k);
     const std::string a = slurp(r1.dir / name), b = slurp(r2.dir / name);
-    EXPECT_TRUE(a != b) << "wall-clock timestamps should differ";
-    EXPECT_EQ(first_difference(strip_timestamps(a), strip_timestamps(b)), "")
-        << name;
+    // Lockstep traces carry bus time (docs/trace_inspection.md): timestamps included.
+    EXPECT_EQ(first_difference(a, b), "") << name;
   }
   // Loss is seeded: both runs lost the same beacons, and some were lost (20 %).
   EXPECT_EQ(report(r1.dir)["v2v"]["lost"], report(r2.dir)["v2v"]["lost"]);
