@@ -91,12 +91,10 @@ int trace_isotp(const std::vector<std::string>& paths) {
   bool tables_ok = true;
   auto finish = [&](const std::string& ch, int k, Transfer& t, const char* how, bool ok) {
     const auto& m = kMessages[k];
-    const auto& fc = fc_of[k] >= 0 ? kMessages[fc_of[k]].name : "-";
     std::printf("%s %-5s %s -> %s  %s .. %s  %8.3f ms  %5u/%5u bytes  %4u CF  %3u FC%s", ch.c_str(), m.name,
                 node_name(m.sender), fc_of[k] >= 0 ? node_name(kMessages[fc_of[k]].sender) : "?", ts(t.start_us).c_str(),
                 ts(t.last_us).c_str(), static_cast<double>(t.last_us - t.start_us) / 1000.0,
                 static_cast<unsigned>(t.data.size()), t.size, t.cfs, t.fcs, t.waits ? " (WAIT)" : "");
-    (void)fc;
     if (t.bs >= 0) std::printf("  BS %d STmin %u us", t.bs, tp::st_min_to_us(static_cast<std::uint8_t>(t.stmin_raw)));
     if (t.min_gap_us != UINT64_MAX) std::printf("  min CF gap %llu us", static_cast<unsigned long long>(t.min_gap_us));
     if (t.too_fast) std::printf(" (%u below STmin)", t.too_fast);
