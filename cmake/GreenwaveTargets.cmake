@@ -15,6 +15,17 @@ if(GREENWAVE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(GREENWAVE_FUZZ)
+  # The libFuzzer build (tests/fuzz): clang, every library instrumented for coverage and
+  # checked by ASan + UBSan; the fuzz executables add -fsanitize=fuzzer (libFuzzer's main).
+  # Warnings stay on but are not errors here: clang's set differs from GCC's, and the GCC
+  # builds (dev, release) are the ones that hold the code to -Werror.
+  list(REMOVE_ITEM GW_COMMON_WARNINGS -Werror)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Repository root is the include root: #include "firmware/model/energy_model.hpp".
 function(_gw_common target)
   target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)

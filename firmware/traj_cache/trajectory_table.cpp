@@ -134,6 +134,10 @@ TableError TrajectoryTable::deserialize(const std::uint8_t* buf, std::size_t len
   if (get32(buf + size - kTableCrcBytes) != crc32(buf, size - kTableCrcBytes)) return TableError::kCrcMismatch;
   const std::uint16_t ds = get16(buf + 12);
   if (ds == 0) return TableError::kValueOutOfRange;
+  // The format's fixed fields: reserved = 0, and the first point carries no time step (its
+  // time is t0). Anything else is not a table this format writes, so it is refused rather
+  // than read with a meaning the sender did not give it.
+  if (get16(buf + 14) != 0 || get16(buf + kTableHeaderBytes + 4) != 0) return TableError::kValueOutOfRange;
   status_ = buf[5];
   s0_mm_ = static_cast<std::int32_t>(get32(buf + 8));
   ds_mm_ = ds;
@@ -143,7 +147,9 @@ TableError TrajectoryTable::deserialize(const std::uint8_t* buf, std::size_t len
     const auto i = static_cast<std::size_t>(k);
     v_[i] = get16(p);
     a_[i] = static_cast<std::int16_t>(get16(p + 2));
-    t += get16(p + 4);
+    const std::uint32_t dt = get16(p + 4);
+    if (t > UINT32_MAX - dt) return TableError::kValueOutOfRange;  // past the u32 ms range
+    t += dt;
     t_[i] = t;
   }
   count_ = points;

@@ -1,1 +1,1 @@
-gw_host_library(gw_hal_factory SOURCES can_port_factory.cpp DEPS gw_hal_socketcan gw_hal_ubus gw_hal_inproc)
+gw_host_library(gw_hal_factory SOURCES can_port_factory.cpp bus_uri.cpp DEPS gw_hal_socketcan gw_hal_ubus gw_hal_inproc)

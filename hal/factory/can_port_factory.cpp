@@ -1,5 +1,6 @@
 #include "hal/factory/can_port_factory.hpp"
 
+#include "hal/factory/bus_uri.hpp"
 #include "hal/ringbus/inproc_bus.hpp"
 #include "hal/ringbus/ubus.hpp"
 #include "hal/socketcan/socketcan_port.hpp"
@@ -7,17 +8,13 @@
 namespace gw::hal {
 
 std::unique_ptr<CanPort> open_can_port(const std::string& uri, std::string& error) {
-  const auto colon = uri.find(':');
-  if (colon == std::string::npos) {
-    error = "bus URI '" + uri + "' has no scheme (expected socketcan:<if>, ubus:<channel> or inproc:<channel>)";
-    return nullptr;
+  BusUri u;
+  if (!parse_bus_uri(uri, u, error)) return nullptr;
+  switch (u.scheme) {
+    case BusScheme::kSocketCan: return open_socketcan_port(u.name, error);
+    case BusScheme::kUbus: return open_ubus_port(u.name, error);
+    case BusScheme::kInproc: return open_inproc_port(u.name, error);
   }
-  const std::string scheme = uri.substr(0, colon);
-  const std::string rest = uri.substr(colon + 1);
-  if (scheme == "socketcan") return open_socketcan_port(rest, error);
-  if (scheme == "ubus") return open_ubus_port(rest, error);
-  if (scheme == "inproc") return open_inproc_port(rest, error);
-  error = "bus URI '" + uri + "': unknown scheme '" + scheme + "' (expected socketcan, ubus or inproc)";
   return nullptr;
 }
 

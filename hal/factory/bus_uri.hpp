@@ -1,0 +1,28 @@
+// The bus URI grammar, parsed without opening anything:
+//   socketcan:<ifname>   a Linux interface name: 1..15 bytes (IFNAMSIZ − 1), no '/', no
+//                        whitespace, not "." or ".." (the kernel's dev_valid_name rules)
+//   ubus:<channel>       [A-Za-z0-9_.-]{1,64}, not "." or ".." (a file name under the ubus dir)
+//   inproc:<channel>     any non-empty name
+// On failure parse_bus_uri returns false and `error` names the URI and what is wrong.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace gw::hal {
+
+enum class BusScheme { kSocketCan, kUbus, kInproc };
+
+struct BusUri {
+  BusScheme scheme = BusScheme::kUbus;
+  std::string name;  // interface or channel
+};
+
+const char* to_string(BusScheme s);
+bool parse_bus_uri(std::string_view uri, BusUri& out, std::string& error);
+// The canonical text form, "<scheme>:<name>" (parse_bus_uri(format_bus_uri(u)) gives u).
+std::string format_bus_uri(const BusUri& u);
+// The channel-name rule of ubus (see above).
+bool valid_ubus_channel(std::string_view channel);
+
+}  // namespace gw::hal
