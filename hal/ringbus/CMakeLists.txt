@@ -2,4 +2,4 @@
 # embedded default) and inproc: (heap, unit tests).
 gw_host_library(gw_hal_ring SOURCES ring_layout.cpp ring_port.cpp DEPS gw_hal Threads::Threads)
 gw_host_library(gw_hal_inproc SOURCES inproc_bus.cpp DEPS gw_hal_ring)
-gw_host_library(gw_hal_ubus SOURCES ubus.cpp DEPS gw_hal_ring)
+gw_host_library(gw_hal_ubus SOURCES ubus.cpp DEPS gw_hal_ring gw_bus_uri)

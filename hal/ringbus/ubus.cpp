@@ -10,55 +10,54 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "hal/factory/bus_uri.hpp"
 #include "hal/ringbus/ring_port.hpp"
 
 namespace gw::hal {
 namespace {
 
+// The mapping and the open file that holds this port's shared flock on the channel: every
+// live port holds one, so "nobody holds a lock" means every user of the file has gone.
 class MappedRing final : public ring::RingMemory {
  public:
-  MappedRing(void* base, std::size_t bytes) : bytes_(bytes) {
+  MappedRing(void* base, std::size_t bytes, int fd) : bytes_(bytes), fd_(fd) {
     header_ = static_cast<ring::RingHeader*>(base);
     process_shared_ = true;
   }
-  ~MappedRing() override { munmap(header_, bytes_); }
+  ~MappedRing() override {
+    munmap(header_, bytes_);
+    close(fd_);  // drops the shared lock
+  }
   MappedRing(const MappedRing&) = delete;
   MappedRing& operator=(const MappedRing&) = delete;
 
  private:
   std::size_t bytes_;
+  int fd_;
 };
-
-bool valid_channel(const std::string& c) {
-  if (c.empty() || c.size() > 64) return false;
-  for (char ch : c) {
-    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' ||
-                    ch == '-' || ch == '.';
-    if (!ok) return false;
-  }
-  return c != "." && c != "..";
-}
 
 std::string sys_error(const std::string& what, const std::string& path) {
   return "ubus: " + what + " " + path + ": " + std::strerror(errno);
 }
 
-// Unlocks and closes on every exit path. The explicit LOCK_UN matters: the mapping keeps
-// the open file description alive, so close() alone would leave the flock held.
+// Closes on every failure path (which drops any flock taken on it); release() hands the
+// descriptor to the mapping on success.
 struct FdGuard {
   int fd;
   ~FdGuard() {
-    if (fd >= 0) {
-      flock(fd, LOCK_UN);
-      close(fd);
-    }
+    if (fd >= 0) close(fd);
+  }
+  int release() {
+    const int f = fd;
+    fd = -1;
+    return f;
   }
 };
 
 }  // namespace
 
 std::string ubus_path(const std::string& channel) {
-  if (!valid_channel(channel)) return "";
+  if (!valid_ubus_channel(channel)) return "";
   const char* dir = std::getenv("GREENWAVE_UBUS_DIR");
   return std::string(dir != nullptr && *dir != '\0' ? dir : "/dev/shm") + "/greenwave-ubus-" + channel;
 }
@@ -76,13 +75,16 @@ std::unique_ptr<CanPort> open_ubus_port(const std::string& channel, std::string&
   }
   const std::uint32_t capacity = ring::kDefaultCapacity;
   const std::size_t bytes = ring::ring_bytes(capacity);
-  FdGuard fd{open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666)};
+  // 0600: a channel is private to the user who created it (frames steer vehicles).
+  FdGuard fd{open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0600)};
   if (fd.fd < 0) {
+    struct stat other {};
+    if (errno == EACCES && stat(path.c_str(), &other) == 0 && other.st_uid != geteuid()) {
+      error = "ubus: " + path + " belongs to another user (uid " + std::to_string(other.st_uid) +
+              "): choose another channel name or GREENWAVE_UBUS_DIR";
+      return nullptr;
+    }
     error = sys_error("cannot open", path);
-    return nullptr;
-  }
-  if (flock(fd.fd, LOCK_EX) != 0) {
-    error = sys_error("cannot lock", path);
     return nullptr;
   }
   struct stat st {};
@@ -90,14 +92,38 @@ std::unique_ptr<CanPort> open_ubus_port(const std::string& channel, std::string&
     error = sys_error("cannot stat", path);
     return nullptr;
   }
-  const bool fresh = st.st_size == 0;
-  if (fresh && ftruncate(fd.fd, static_cast<off_t>(bytes)) != 0) {
-    error = sys_error("cannot size", path);
+  if (st.st_uid != geteuid()) {
+    error = "ubus: " + path + " belongs to another user (uid " + std::to_string(st.st_uid) +
+            "): choose another channel name or GREENWAVE_UBUS_DIR";
     return nullptr;
   }
-  if (!fresh && static_cast<std::size_t>(st.st_size) != bytes) {
+  // Every live port holds a shared flock on the file. Whoever gets the exclusive lock is
+  // alone on the channel: a fresh file is initialised, and a file left by a run whose
+  // processes have all gone is recognised as stale and initialised again (its nodes, cursor
+  // and frames mean nothing now). Everyone else waits for the shared lock, which the
+  // initialiser takes in turn once the ring is ready, and joins at the current end.
+  bool alone = flock(fd.fd, LOCK_EX | LOCK_NB) == 0;
+  if (!alone && errno != EWOULDBLOCK) {
+    error = sys_error("cannot lock", path);
+    return nullptr;
+  }
+  if (!alone && flock(fd.fd, LOCK_SH) != 0) {
+    error = sys_error("cannot lock", path);
+    return nullptr;
+  }
+  if (fstat(fd.fd, &st) != 0) {
+    error = sys_error("cannot stat", path);
+    return nullptr;
+  }
+  if (alone && static_cast<std::size_t>(st.st_size) != bytes) {
+    // Fresh (size 0), or stale with another layout: size it anew (contents zeroed).
+    if (ftruncate(fd.fd, 0) != 0 || ftruncate(fd.fd, static_cast<off_t>(bytes)) != 0) {
+      error = sys_error("cannot size", path);
+      return nullptr;
+    }
+  } else if (static_cast<std::size_t>(st.st_size) != bytes) {
     error = "ubus: " + path + " has size " + std::to_string(st.st_size) + ", expected " + std::to_string(bytes) +
-            " (left by another greenwave version? remove it)";
+            " while in use (another greenwave version on the same channel?)";
     return nullptr;
   }
   void* base = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_SHARED, fd.fd, 0);
@@ -105,10 +131,16 @@ std::unique_ptr<CanPort> open_ubus_port(const std::string& channel, std::string&
     error = sys_error("cannot map", path);
     return nullptr;
   }
-  auto memory = std::make_shared<MappedRing>(base, bytes);
-  // magic == 0 with the right size: a creator died before finishing; we hold the lock, so
-  // no one else can be using it yet — initialise it again.
-  if (memory->header()->magic.load(std::memory_order_acquire) == 0) ring::ring_init(base, capacity, true);
+  const int lock_fd = fd.fd;
+  auto memory = std::make_shared<MappedRing>(base, bytes, fd.release());
+  if (alone) {
+    ring::ring_init(base, capacity, true);
+    // Down to the shared lock every live port holds: the openers waiting for it proceed.
+    if (flock(lock_fd, LOCK_SH) != 0) {
+      error = sys_error("cannot lock", path);
+      return nullptr;
+    }
+  }
   const std::string problem = ring::ring_check(*memory->header(), bytes);
   if (!problem.empty()) {
     error = "ubus: " + path + ": " + problem;

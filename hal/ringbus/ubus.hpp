@@ -2,13 +2,15 @@
 // no CONFIG_CAN (SPEC 3.2). Every process that opens the same channel maps the same ring
 // (ring_layout.hpp) from $GREENWAVE_UBUS_DIR (default /dev/shm) as greenwave-ubus-<channel>.
 //
-// Discovery: there is none to do — the file IS the bus. The first opener creates and
-// initialises it under flock(); later openers map it and start reading at the current end
-// (a node sees the frames published after it joined, as with vcan). A node that dies just
-// stops reading; its cursor is private, so no one waits for it. A node killed while
-// publishing leaves the robust mutex EOWNERDEAD and an unpublished slot, which the next
-// writer recovers. The file outlives the processes (harmless: the next run joins at the
-// end); ubus_remove() deletes it. No root is needed.
+// Discovery: there is none to do — the file IS the bus. Every open port holds a shared
+// flock() on it. An opener that gets the exclusive lock instead is alone on the channel and
+// (re)initialises the ring: a fresh file, or one left by a run whose processes have all
+// gone (stale: never silently reused). Other openers map it and start reading at the
+// current end (a node sees the frames published after it joined, as with vcan). A node that
+// dies just stops reading; its cursor is private, so no one waits for it. A node killed
+// while publishing leaves the robust mutex EOWNERDEAD and an unpublished slot, which the
+// next writer recovers. Files are created 0600 and refused when another user owns them;
+// ubus_remove() deletes one (greenwave run removes its channels at exit). No root is needed.
 #pragma once
 
 #include <memory>

@@ -1,6 +1,7 @@
 #include "sim_host/bus_run/bus_run.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <signal.h>
 #include <sys/mman.h>
 #include <sys/socket.h>
@@ -61,7 +62,52 @@ class StopSignals {
   struct sigaction old_int_ {}, old_term_ {};
 };
 
+// Per-vehicle file names inside the results folder (can/, ecu/): gwNN whatever the bus.
 std::string channel_name(int k) { return fmt::format("gw{:02}", k); }
+
+// The ubus channels of one run: <namespace><NN>, and a lock file held for the whole run so a
+// second run on the same names is refused instead of mixed in. At exit the channels and the
+// lock go (a run killed with SIGKILL leaves them; the next run finds the lock free and the
+// channels unused, so it initialises them again — hal/ringbus/ubus.hpp).
+class UbusNamespace {
+ public:
+  ~UbusNamespace() {
+    if (fd_ < 0) return;
+    for (const auto& c : channels_) hal::ubus_remove(c);
+    ::unlink(lock_path_.c_str());
+    ::close(fd_);
+  }
+  // "" on success, else why the namespace cannot be used.
+  std::string claim(const std::string& ns, int n) {
+    for (int k = 1; k <= n; ++k) channels_.push_back(fmt::format("{}{:02}", ns, k));
+    lock_path_ = hal::ubus_path(ns + "lock");
+    if (lock_path_.empty() || hal::ubus_path(channels_.back()).empty())
+      return fmt::format("--bus ubus:{}: invalid channel namespace (letters, digits, _ - ., at most 60)", ns);
+    fd_ = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0600);
+    if (fd_ < 0)
+      return fmt::format("ubus namespace '{}': cannot open its lock {}: {}", ns, lock_path_, std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      char pid[32] = {};
+      const ssize_t got = ::pread(fd_, pid, sizeof pid - 1, 0);
+      ::close(fd_);
+      fd_ = -1;
+      channels_.clear();
+      return fmt::format("ubus namespace '{}' (channels {}01..{}{:02}) is in use by a live run{}; choose another "
+                         "with --bus ubus:NAME",
+                         ns, ns, ns, n, got > 0 ? fmt::format(" (pid {})", std::string(pid, static_cast<std::size_t>(got))) : "");
+    }
+    const std::string me = std::to_string(::getpid());
+    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, me.data(), me.size(), 0) != static_cast<ssize_t>(me.size()))
+      return fmt::format("ubus namespace '{}': cannot write its lock {}: {}", ns, lock_path_, std::strerror(errno));
+    return {};
+  }
+  const std::string& channel(int k) const { return channels_[static_cast<std::size_t>(k - 1)]; }
+
+ private:
+  int fd_ = -1;
+  std::string lock_path_;
+  std::vector<std::string> channels_;
+};
 
 // Ports ever opened on a ubus channel, from the ring header's node-uid counter (which starts
 // at 1, ring_layout.cpp); -1 if unreadable. A fresh ring the host created reads 1, 2 once the
@@ -139,6 +185,16 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
     if (auto e = probe_socketcan(); !e.empty()) return failed(r, 1, e);
   }
   if (scheme == "inproc" && o.attach) return failed(r, 2, "--attach needs a shared bus (ubus or socketcan)");
+  if (scheme == "inproc" && !prefix.empty()) return failed(r, 2, fmt::format("--bus {}: inproc takes no name", o.bus));
+
+  // ubus channel names: --bus ubus:NAME gives NAME01..NAMENN; plain ubus gives this run's
+  // own gw<pid>-01.. (spawned) or gw01.. (attached: the names the HIL ECUs are told).
+  UbusNamespace ubus_ns;
+  if (scheme == "ubus") {
+    const std::string ns = !prefix.empty() ? prefix : o.attach ? std::string("gw") : fmt::format("gw{}-", ::getpid());
+    if (auto e = ubus_ns.claim(ns, n); !e.empty()) return failed(r, 2, e);
+  }
+  auto bus_channel = [&](int k) { return scheme == "ubus" ? ubus_ns.channel(k) : channel_name(k); };
 
   const bool spawn = scheme != "inproc" && !o.attach;
   std::string ecu_binary = o.ecu_binary.empty() ? default_ecu_binary() : o.ecu_binary;
@@ -156,7 +212,7 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
   std::vector<std::unique_ptr<hal::CanPort>> host_ports, ecu_ports;
   std::vector<std::string> uris;
   for (int k = 1; k <= n; ++k) {
-    const std::string ch = channel_name(k);
+    const std::string ch = bus_channel(k);
     std::string uri = scheme == "socketcan" ? fmt::format("socketcan:{}{}", prefix, k) : fmt::format("{}:{}", scheme, ch);
     if (scheme == "ubus" && spawn) hal::ubus_remove(ch);
     std::string err;
@@ -224,17 +280,18 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
   // lists). SocketCAN, attached: the host cannot tell who is on an interface, so an absent
   // ECU shows as a late first tick, named by node.
   std::function<bool(int)> joined;
-  if (scheme == "ubus") joined = [](int k) { return ubus_nodes_joined(channel_name(k)) >= 2; };
+  if (scheme == "ubus") joined = [&](int k) { return ubus_nodes_joined(bus_channel(k)) >= 2; };
   if (scheme == "socketcan" && spawn && !rx_before.empty() && rx_before.front() >= 0)
     joined = [&](int k) {
       return socketcan_receivers(fmt::format("{}{}", prefix, k)) > rx_before[static_cast<std::size_t>(k - 1)];
     };
   if (joined) {
     if (o.attach && scheme == "ubus") {
+      const std::string first = bus_channel(1);
       std::printf("attach: waiting up to %.0f s for the ECUs on ubus:%s..%s (greenwave-ecu --scenario %s --node K "
-                  "--bus ubus:gwKK --clock %s)\n",
-                  o.attach_timeout_s, channel_name(1).c_str(), channel_name(n).c_str(), o.scenario_arg.c_str(),
-                  to_string(cfg.clock));
+                  "--bus ubus:%sKK --clock %s)\n",
+                  o.attach_timeout_s, first.c_str(), bus_channel(n).c_str(), o.scenario_arg.c_str(),
+                  first.substr(0, first.size() - 2).c_str(), to_string(cfg.clock));
       std::fflush(stdout);
     }
     const auto t0 = std::chrono::steady_clock::now();
@@ -252,15 +309,20 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
       }
     }
   }
-  ProgressLine line(stdout, o.progress, [&] {
+  ProgressLine line(stderr, o.progress, [&] {
     std::vector<double> p;
     for (const auto& l : s.lights) p.push_back(l.position_m);
     return p;
   }());
   if (o.progress) hooks.progress = [&line](const Progress& p) { line.update(p); };
 
-  HostSimulator host(s, cfg, std::move(host_ports), hooks);
-  r.host = host.run();
+  std::unique_ptr<HostSimulator> host;
+  try {
+    host = std::make_unique<HostSimulator>(s, cfg, std::move(host_ports), hooks);
+  } catch (const std::exception& e) {  // a trace file that cannot be created
+    return failed(r, 1, e.what());
+  }
+  r.host = host->run();
   line.finish();
   r.host.result.transport = scheme == "socketcan" ? o.bus : scheme;
   if (spawn) procs.reap_all(5.0);
@@ -327,7 +389,10 @@ void write_bus_report(const BusRunOutcome& r, const BusRunOptions& o, const std:
                   {"rx_drops", e.rx_drops}, {"task_load_pct", e.task_load_pct}, {"modes", modes},
                   {"timing", idx < r.ecu_timing.size() ? r.ecu_timing[idx] : nlohmann::json()}});
   }
-  std::ofstream(path) << j.dump(2) << "\n";
+  std::ofstream f(path);
+  f << j.dump(2) << "\n";
+  f.flush();
+  if (!f) throw std::runtime_error(fmt::format("{}: write failed: {}", path, std::strerror(errno)));
 }
 
 }  // namespace gw::sim

@@ -1,6 +1,7 @@
 // `greenwave run --bus …`: the platoon as ECUs on CAN channels with the host simulator as
 // lockstep master (docs/bus_protocol.md). Transports:
-//   ubus              (default) one greenwave-ecu process per vehicle on ubus:gwNN, spawned
+//   ubus[:NAME]       (default) one greenwave-ecu process per vehicle on ubus:NAMENN (default
+//                     NAME: gw<pid>- spawned, gw attached), spawned
 //                     here (or, with attach, started by someone else: the HIL case);
 //   inproc            the same HostSimulator with the EcuNodes in this process on inproc:gwNN,
 //                     serviced after each tick's frames — exactly the code of the process run;
@@ -27,7 +28,7 @@ struct BusRunOptions {
   std::string out_dir;        // results folder: can/, ecu/ and bus_report.json go here
   HostConfig host;            // clock mode, V2V link, timeouts, faults (trace_dir is set here)
   double attach_timeout_s = 60.0;
-  bool progress = false;      // live progress line on stdout (the caller checks isatty)
+  bool progress = false;      // live progress line on stderr (the caller checks isatty)
   bool ecu_traces = false;    // also let every ECU write its own candump log (--trace)
   bool deterministic = false; // ECUs send 0 for host-clock measurements (greenwave-ecu --deterministic)
 };

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "sim_host/analysis/stability_report.hpp"
+#include "sim_host/cli/cli_checks.hpp"
 #include "sim_host/cli/compare_command.hpp"
 #include "sim_host/cli/run_command.hpp"
 #include "sim_host/planning/plan_command.hpp"
@@ -28,9 +29,17 @@ int plan_main(const std::string& scenario, int vehicle, const std::string& out_c
   return gw::sim::run_plan_command(s, vehicle, out_csv, std::cout);
 }
 
-int stability_main(const std::string& preset, double kp, double kd, double ka, double h, double tau, double delay,
-                   double acc_h, const std::string& csv) {
+int stability_main(const std::string& preset, int gains_given, double kp, double kd, double ka, double h, double tau,
+                   double delay, double acc_h, const std::string& csv) {
   gw::sim::CaccGains g{kp, kd, ka};
+  if (preset == "custom" && gains_given != 3) {
+    fmt::print(stderr, "greenwave: --gains custom needs --kp, --kd and --ka\n");
+    return 2;
+  }
+  if (preset != "custom" && gains_given > 0) {
+    fmt::print(stderr, "greenwave: --kp/--kd/--ka apply only with --gains custom (the preset '{}' has its own)\n", preset);
+    return 2;
+  }
   if (preset != "custom") {
     const auto* p = gw::sim::find_gain_preset(preset);
     if (!p) {
@@ -46,8 +55,12 @@ int stability_main(const std::string& preset, double kp, double kd, double ka, d
 }  // namespace
 
 int main(int argc, char** argv) {
+  using gw::cli::Bound;
+  using gw::cli::finite_number;
   CLI::App app{"greenwave — Eco-CACC platoon firmware and host simulator"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "greenwave " GREENWAVE_VERSION);
+  auto* help_cmd = app.add_subcommand("help", "print this help (greenwave <command> --help for one command)");
 
   gw::sim::RunOptions run;
   auto* run_cmd = app.add_subcommand("run", "run a scenario end to end and write its results folder");
@@ -62,20 +75,29 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--attach", run.attach, "do not start the ECUs: attach to ECUs started by someone else (HIL)");
   run_cmd->add_option("--attach-timeout-s", run.attach_timeout_s,
                       "ubus: wait this long for every ECU to join its channel (spawned or attached)")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_number(Bound::positive));
   run_cmd->add_option("--ecu-binary", run.ecu_binary, "the ECU executable to start (default: greenwave-ecu next to greenwave)");
-  run_cmd->add_option("--v2v-latency-ms", run.v2v_latency_ms, "V2V relay latency beyond the one-tick minimum [ms]");
-  run_cmd->add_option("--v2v-jitter-ms", run.v2v_jitter_ms, "uniform V2V jitter on top of the latency [ms]");
-  run_cmd->add_option("--v2v-loss", run.v2v_loss, "probability that a V2V beacon is lost [0..1]");
-  run_cmd->add_option("--seed", run.seed, "seed of the V2V loss/jitter draws (same seed, same run)");
+  run_cmd->add_option("--v2v-latency-ms", run.v2v_latency_ms, "V2V relay latency beyond the one-tick minimum [ms]")
+      ->check(finite_number(Bound::non_negative));
+  run_cmd->add_option("--v2v-jitter-ms", run.v2v_jitter_ms, "uniform V2V jitter on top of the latency [ms]")
+      ->check(finite_number(Bound::non_negative));
+  run_cmd->add_option("--v2v-loss", run.v2v_loss, "probability that a V2V beacon is lost [0..1]")
+      ->check(finite_number(Bound::unit_interval));
+  run_cmd->add_option("--seed", run.seed, "seed of the V2V loss/jitter draws (same seed, same run)")
+      ->check(gw::cli::decimal_unsigned());
   run_cmd->add_option("--v2v-outage", run.v2v_outage, "fault: every beacon sent in <start_s>:<end_s> is lost");
   run_cmd->add_option("--delay-sync", run.delay_sync, "fault: hold run tick <tick> back by <ms> (<tick>:<ms>)");
-  run_cmd->add_option("--tick-timeout-s", run.tick_timeout_s, "lockstep: wait this long for every EcuTickDone");
+  run_cmd->add_option("--tick-timeout-s", run.tick_timeout_s, "lockstep: wait this long for every EcuTickDone")
+      ->check(finite_number(Bound::positive));
   run_cmd->add_flag("--ecu-traces", run.ecu_traces, "every ECU process also writes its own candump log");
+  run_cmd->add_flag("--allow-unstable", run.allow_unstable,
+                    "run even when the scenario's CACC gains are not internally stable (greenwave stability)");
   run_cmd->add_flag("--deterministic", run.deterministic,
                     "ECUs put 0 in the host-clock measurement fields (EcuTickDone exec time/overrun, EcuStatus "
                     "load/misses): two lockstep runs then give byte-identical traces apart from timestamps");
-  run_cmd->add_option("--progress", run.progress, "live progress line: -1 auto (terminal only), 0 off, 1 on");
+  run_cmd->add_option("--progress", run.progress,
+                      "live progress line on stderr: -1 auto (only when stderr is a terminal), 0 off, 1 on")
+      ->check(CLI::IsMember({-1, 0, 1}));
 
   std::string plan_scenario, plan_csv;
   int plan_vehicle = 1;
@@ -88,13 +110,13 @@ int main(int argc, char** argv) {
   double kp = 0.0, kd = 0.0, ka = 0.0, h = 0.7, tau = 0.1, delay = 0.0, acc_h = 0.0;
   auto* stab_cmd = app.add_subcommand("stability", "internal and string stability of a CACC gain set");
   stab_cmd->add_option("--gains", preset, "paper, tuned or custom (with --kp --kd --ka)");
-  stab_cmd->add_option("--kp", kp);
-  stab_cmd->add_option("--kd", kd);
-  stab_cmd->add_option("--ka", ka);
-  stab_cmd->add_option("--headway", h, "time headway h [s]");
-  stab_cmd->add_option("--lag", tau, "driveline lag tau [s]");
-  stab_cmd->add_option("--delay", delay, "V2V delay theta [s]");
-  stab_cmd->add_option("--acc-headway", acc_h, "also analyse the radar-only ACC fallback at this headway [s]");
+  auto* kp_opt = stab_cmd->add_option("--kp", kp, "custom gain (with --gains custom)")->check(gw::cli::finite_any());
+  auto* kd_opt = stab_cmd->add_option("--kd", kd, "custom gain (with --gains custom)")->check(gw::cli::finite_any());
+  auto* ka_opt = stab_cmd->add_option("--ka", ka, "custom gain (with --gains custom)")->check(gw::cli::finite_any());
+  stab_cmd->add_option("--headway", h, "time headway h [s]")->check(finite_number(Bound::positive));
+  stab_cmd->add_option("--lag", tau, "driveline lag tau [s]")->check(finite_number(Bound::positive));
+  stab_cmd->add_option("--delay", delay, "V2V delay theta [s]")->check(finite_number(Bound::non_negative));
+  stab_cmd->add_option("--acc-headway", acc_h, "also analyse the radar-only ACC fallback at this headway [s]")->check(finite_number(Bound::non_negative));
   stab_cmd->add_option("--csv", stab_csv, "write |Gamma(jw)| to this CSV (plot with tools/plot_stability.py)");
 
   std::string cmp_ref, cmp_other;
@@ -108,9 +130,19 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
+  if (*help_cmd) {
+    std::cout << app.get_formatter()->make_help(&app, "greenwave", CLI::AppFormatMode::Normal);
+    return 0;
+  }
+  // Which options were given on the command line: an option that does not apply to the
+  // chosen mode is refused (run_command), not ignored.
+  for (const auto* o : run_cmd->get_options())
+    if (o->count() > 0 && !o->get_lnames().empty()) run.given.insert("--" + o->get_lnames().front());
   if (*run_cmd) return gw::sim::run_command(run, std::cout, std::cerr);
   if (*cmp_cmd) return gw::sim::compare_command(cmp_ref, cmp_other, std::cout, std::cerr);
   if (*plan_cmd) return plan_main(plan_scenario, plan_vehicle, plan_csv);
-  if (*stab_cmd) return stability_main(preset, kp, kd, ka, h, tau, delay, acc_h, stab_csv);
+  if (*stab_cmd)
+    return stability_main(preset, static_cast<int>((kp_opt->count() > 0) + (kd_opt->count() > 0) + (ka_opt->count() > 0)), kp, kd, ka, h, tau, delay,
+                          acc_h, stab_csv);
   return 2;
 }

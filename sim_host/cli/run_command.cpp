@@ -1,6 +1,10 @@
 #include "sim_host/cli/run_command.hpp"
 
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +14,7 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include "sim_host/analysis/stability_analysis.hpp"
 #include "sim_host/results/summary_writer.hpp"
 #include "sim_host/runner/baseline_run.hpp"
 #include "sim_host/bus_run/bus_run.hpp"
@@ -45,12 +50,75 @@ bool parse_pair(const std::string& text, double& a, double& b) {
   }
 }
 
-void write_results(const RunResult& r, const std::string& dir) {
-  std::filesystem::create_directories(dir);
-  write_summary_json(r, dir + "/summary.json");
-  write_timeseries_csv(r, dir + "/timeseries");
-  std::ofstream txt(dir + "/summary.txt");
-  print_summary(r, txt);
+// summary.json first (it says whether the run is complete), then the rest. "" or the
+// reason nothing more could be written (a full disk, a folder removed under us).
+std::string write_results(const RunResult& r, const std::string& dir) {
+  try {
+    write_summary_json(r, dir + "/summary.json");
+    write_timeseries_csv(r, dir + "/timeseries");
+    write_summary_txt(r, dir + "/summary.txt");
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return {};
+}
+
+bool given(const RunOptions& o, const char* name) { return o.given.count(name) > 0; }
+
+// The first of `names` that was given, or nullptr.
+const char* first_given(const RunOptions& o, std::initializer_list<const char*> names) {
+  for (const char* n : names)
+    if (given(o, n)) return n;
+  return nullptr;
+}
+
+// Options that only a run with frames between the host and the ECUs uses.
+constexpr std::initializer_list<const char*> kBusOptions = {
+    "--clock",    "--attach",     "--attach-timeout-s", "--ecu-binary",     "--v2v-latency-ms",
+    "--v2v-jitter-ms", "--v2v-loss", "--seed",          "--v2v-outage",     "--delay-sync",
+    "--tick-timeout-s", "--ecu-traces", "--deterministic", "--progress"};
+
+// The output folder: created if needed, must be a writable directory, and not the source
+// tree (or a folder of it) — results are written over whatever is there.
+std::string prepare_out_dir(const std::string& dir) {
+  namespace fs = std::filesystem;
+  if (dir.empty()) return "--out: empty path";
+  std::error_code ec;
+  const fs::path out(dir);
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec))
+    return fmt::format("--out {}: exists and is not a directory", dir);
+  const fs::path src = fs::weakly_canonical(GREENWAVE_SOURCE_DIR, ec);
+  const fs::path target = fs::weakly_canonical(fs::absolute(out, ec), ec);
+  if (!src.empty() && !target.empty()) {
+    const auto rel = target.lexically_relative(src);
+    const std::string first = rel.empty() ? std::string() : rel.begin()->string();
+    const bool in_sources = first == "." || first == "firmware" || first == "hal" || first == "sim_host" ||
+                            first == "tests" || first == "tools" || first == "docs" || first == "can_dbc" ||
+                            first == "cmake" || first == ".git";
+    if (in_sources)
+      return fmt::format("--out {}: is the source tree or one of its folders ({}); write results elsewhere, "
+                         "e.g. results/NAME",
+                         dir, src.string());
+  }
+  fs::create_directories(out, ec);
+  if (ec) return fmt::format("--out {}: cannot create the directory: {}", dir, ec.message());
+  const fs::path probe = out / ".greenwave-write-test";
+  {
+    std::ofstream f(probe);
+    f << "x";
+    f.flush();
+    if (!f) return fmt::format("--out {}: directory is not writable: {}", dir, std::strerror(errno));
+  }
+  fs::remove(probe, ec);
+  return {};
+}
+
+bool parse_unsigned(const std::string& text, long& out) {
+  if (text.empty() || text.size() > 12) return false;
+  for (char c : text)
+    if (c < '0' || c > '9') return false;
+  out = std::stol(text);
+  return true;
 }
 
 // The platoon as ECUs on a bus (sim_host/bus_run/bus_run.hpp). Whatever happens, the results
@@ -65,54 +133,70 @@ int run_on_bus(const RunOptions& opt, const Scenario& s, std::ostream& out, std:
   b.out_dir = opt.out_dir;
   b.ecu_traces = opt.ecu_traces;
   b.deterministic = opt.deterministic;
-  b.progress = opt.progress < 0 ? ::isatty(STDOUT_FILENO) != 0 : opt.progress > 0;
-  if (opt.clock == "lockstep") {
-    b.host.clock = ClockMode::lockstep;
-  } else if (opt.clock == "realtime") {
-    b.host.clock = ClockMode::realtime;
-  } else {
-    fmt::print(err, "greenwave: --clock must be lockstep or realtime, not '{}'\n", opt.clock);
-    return 2;
-  }
-  if (opt.v2v_loss < 0.0 || opt.v2v_loss > 1.0 || opt.v2v_latency_ms < 0.0 || opt.v2v_jitter_ms < 0.0) {
-    fmt::print(err, "greenwave: --v2v-loss must be in [0, 1], latency and jitter ≥ 0\n");
-    return 2;
-  }
+  b.progress = opt.progress < 0 ? ::isatty(STDERR_FILENO) != 0 : opt.progress > 0;
+  b.host.clock = opt.clock == "realtime" ? ClockMode::realtime : ClockMode::lockstep;
   b.host.v2v.latency_s = opt.v2v_latency_ms / 1000.0;
   b.host.v2v.jitter_s = opt.v2v_jitter_ms / 1000.0;
   b.host.v2v.loss = opt.v2v_loss;
   b.host.v2v.seed = opt.seed;
   b.host.tick_timeout_s = opt.tick_timeout_s;
-  if (!opt.v2v_outage.empty() &&
-      !parse_pair(opt.v2v_outage, b.host.v2v.loss_window_start_s, b.host.v2v.loss_window_end_s)) {
-    fmt::print(err, "greenwave: --v2v-outage expects <start_s>:<end_s>, not '{}'\n", opt.v2v_outage);
-    return 2;
-  }
+  if (!opt.v2v_outage.empty())
+    (void)parse_pair(opt.v2v_outage, b.host.v2v.loss_window_start_s, b.host.v2v.loss_window_end_s);
   if (!opt.delay_sync.empty()) {
-    double tick = 0.0, ms = 0.0;
-    if (!parse_pair(opt.delay_sync, tick, ms) || tick < 0.0 || ms < 0.0) {
-      fmt::print(err, "greenwave: --delay-sync expects <tick>:<ms>, not '{}'\n", opt.delay_sync);
-      return 2;
-    }
-    b.host.delay_sync_tick = static_cast<long>(tick);
-    b.host.delay_sync_s = ms / 1000.0;
+    const auto c = opt.delay_sync.find(':');
+    long tick = 0;
+    (void)parse_unsigned(opt.delay_sync.substr(0, c), tick);
+    b.host.delay_sync_tick = tick;
+    b.host.delay_sync_s = std::stod(opt.delay_sync.substr(c + 1)) / 1000.0;
   }
-  std::filesystem::create_directories(opt.out_dir);
+  {
+    // A summary that says "not complete" from the start: if the host itself dies (SIGKILL,
+    // OOM) or the disk fills before the end, this is what the results folder shows.
+    RunResult pending;
+    pending.scenario = s.name;
+    pending.controller = "Eco-CACC (DP leaders, PID-CACC followers)";
+    pending.transport = opt.bus;
+    pending.route_length_m = s.route.length_m;
+    pending.lights = s.lights;
+    pending.complete = false;
+    pending.incomplete_reason = "the run is in progress, or its host process was killed before writing the results";
+    try {
+      write_summary_json(pending, opt.out_dir + "/summary.json");
+    } catch (const std::exception& e) {
+      fmt::print(err, "greenwave: {}\n", e.what());
+      return 1;
+    }
+  }
   BusRunOutcome o = run_bus(s, b);
   if (o.exit_code == 2) {
     fmt::print(err, "greenwave: {}\n", o.error);
     return 2;
   }
   const bool ran = o.host.hold_ticks > 0 || o.host.run_ticks > 0;
+  std::string write_error;
   if (ran) {
-    write_results(o.host.result, opt.out_dir);
-    write_bus_report(o, b, opt.out_dir + "/bus_report.json");
+    o.host.result.complete = o.exit_code == 0;
+    o.host.result.incomplete_reason = o.error;
+    write_error = write_results(o.host.result, opt.out_dir);
+    if (write_error.empty()) {
+      try {
+        write_bus_report(o, b, opt.out_dir + "/bus_report.json");
+      } catch (const std::exception& e) {
+        write_error = e.what();
+      }
+    }
   }
   if (o.exit_code != 0) {
     fmt::print(err, "greenwave: run failed: {}\n", o.error);
-    if (ran)
-      fmt::print(err, "greenwave: results up to t = {:.2f} s and the candump traces are in {}\n",
+    if (ran && write_error.empty())
+      fmt::print(err, "greenwave: results up to t = {:.2f} s (summary.json \"complete\": false) and the candump "
+                      "traces are in {}\n",
                  o.host.result.simulated_s, opt.out_dir);
+    if (!write_error.empty()) fmt::print(err, "greenwave: {}\n", write_error);
+    return 1;
+  }
+  if (!write_error.empty()) {
+    fmt::print(err, "greenwave: the run completed but its results could not be written: {}\n", write_error);
     return 1;
   }
   for (const auto& v : o.host.result.vehicles) fmt::print(out, "{}\n", v.decision);
@@ -134,6 +218,81 @@ int run_on_bus(const RunOptions& opt, const Scenario& s, std::ostream& out, std:
 
 }  // namespace
 
+std::string unstable_gains(const Scenario& s) {
+  for (const auto& cls : s.classes) {
+    if (std::find(s.platoon.begin(), s.platoon.end(), &cls - s.classes.data()) == s.platoon.end()) continue;
+    const auto& g = s.cacc.gains;
+    const StabilityReport rep = analyse_stability(g, s.cacc.headway_s, cls.params.driveline_lag_s, 0.0);
+    if (!rep.internally_stable)
+      return fmt::format("{}: cacc gains kp = {}, kd = {}, ka = {} are not internally stable for vehicle class '{}' "
+                         "(headway {} s, driveline lag {} s: slowest pole {:.3g}{:+.3g}i); see greenwave stability "
+                         "--gains custom --kp {} --kd {} --ka {} --headway {} --lag {}, or run anyway with "
+                         "--allow-unstable",
+                         s.source_path, g.kp, g.kd, g.ka, cls.name, s.cacc.headway_s, cls.params.driveline_lag_s,
+                         rep.dominant.s.real(), rep.dominant.s.imag(), g.kp, g.kd, g.ka, s.cacc.headway_s,
+                         cls.params.driveline_lag_s);
+  }
+  return {};
+}
+
+std::string validate_run_options(const RunOptions& o) {
+  if (o.controller != "eco-cacc" && o.controller != "baseline")
+    return fmt::format("--controller must be eco-cacc or baseline, not '{}'", o.controller);
+  std::string scheme = o.bus, name;
+  if (const auto c = o.bus.find(':'); c != std::string::npos) {
+    scheme = o.bus.substr(0, c);
+    name = o.bus.substr(c + 1);
+  }
+  if (scheme != "direct" && scheme != "ubus" && scheme != "inproc" && scheme != "socketcan")
+    return fmt::format("--bus must be ubus, ubus:NAME, inproc, socketcan:<prefix> or direct, not '{}'", o.bus);
+  if ((scheme == "direct" || scheme == "inproc") && o.bus.find(':') != std::string::npos)
+    return fmt::format("--bus {}: {} takes no name", o.bus, scheme);
+  if (o.controller == "baseline" && given(o, "--bus") && scheme != "direct")
+    return fmt::format("--controller baseline runs without frames: --bus {} does not apply (omit it or use direct)", o.bus);
+  const bool frames = o.controller == "eco-cacc" && scheme != "direct";
+  if (!frames) {
+    if (const char* opt = first_given(o, kBusOptions))
+      return fmt::format("{} applies only to a run on a bus (ubus, inproc, socketcan), not to {}", opt,
+                         o.controller == "baseline" ? "--controller baseline" : "--bus direct");
+  }
+  if (scheme == "inproc")
+    if (const char* opt = first_given(o, {"--attach", "--attach-timeout-s", "--ecu-binary", "--ecu-traces"}))
+      return fmt::format("{} does not apply to --bus inproc (the ECUs run inside this process)", opt);
+  if (o.attach && given(o, "--ecu-binary")) return "--ecu-binary does not apply with --attach (no ECU is started)";
+  if (o.attach && given(o, "--ecu-traces")) return "--ecu-traces does not apply with --attach (no ECU is started)";
+  if (scheme == "socketcan" && o.attach && given(o, "--attach-timeout-s"))
+    return "--attach-timeout-s does not apply to --bus socketcan with --attach (the host cannot see who is on an "
+           "interface; an absent ECU shows as a late first tick)";
+  if (o.clock != "lockstep" && o.clock != "realtime")
+    return fmt::format("--clock must be lockstep or realtime, not '{}'", o.clock);
+  if (o.clock == "realtime" && given(o, "--tick-timeout-s"))
+    return "--tick-timeout-s applies only to --clock lockstep";
+  if (!std::isfinite(o.v2v_loss) || o.v2v_loss < 0.0 || o.v2v_loss > 1.0)
+    return fmt::format("--v2v-loss must be a probability in [0, 1], not {}", o.v2v_loss);
+  if (!std::isfinite(o.v2v_latency_ms) || o.v2v_latency_ms < 0.0 || !std::isfinite(o.v2v_jitter_ms) ||
+      o.v2v_jitter_ms < 0.0)
+    return "--v2v-latency-ms and --v2v-jitter-ms must be finite and >= 0";
+  if (given(o, "--seed") && o.v2v_loss == 0.0 && o.v2v_jitter_ms == 0.0)
+    return "--seed seeds the V2V loss and jitter draws: it needs --v2v-loss or --v2v-jitter-ms";
+  if (!o.v2v_outage.empty()) {
+    double a = 0.0, b = 0.0;
+    if (!parse_pair(o.v2v_outage, a, b) || !std::isfinite(a) || !std::isfinite(b) || a < 0.0 || b <= a)
+      return fmt::format("--v2v-outage expects <start_s>:<end_s> with 0 <= start < end, not '{}'", o.v2v_outage);
+  }
+  if (!o.delay_sync.empty()) {
+    const auto c = o.delay_sync.find(':');
+    long tick = 0;
+    double tick_d = 0.0, ms = 0.0;
+    if (c == std::string::npos || !parse_unsigned(o.delay_sync.substr(0, c), tick) ||
+        !parse_pair(o.delay_sync, tick_d, ms) || !std::isfinite(ms) || ms <= 0.0)
+      return fmt::format("--delay-sync expects <tick>:<ms> (tick an integer >= 0, ms > 0), not '{}'", o.delay_sync);
+  }
+  if (!std::isfinite(o.attach_timeout_s) || o.attach_timeout_s <= 0.0) return "--attach-timeout-s must be > 0";
+  if (!std::isfinite(o.tick_timeout_s) || o.tick_timeout_s <= 0.0) return "--tick-timeout-s must be > 0";
+  if (o.progress < -1 || o.progress > 1) return "--progress must be -1 (auto), 0 or 1";
+  return prepare_out_dir(o.out_dir);
+}
+
 int run_command(const RunOptions& opt, std::ostream& out, std::ostream& err) {
   Scenario s;
   try {
@@ -142,10 +301,20 @@ int run_command(const RunOptions& opt, std::ostream& out, std::ostream& err) {
     fmt::print(err, "greenwave: scenario error: {}\n", e.what());
     return 2;
   }
+  if (const std::string e = validate_run_options(opt); !e.empty()) {
+    fmt::print(err, "greenwave: {}\n", e);
+    return 2;
+  }
+  if (opt.controller == "eco-cacc" && !opt.allow_unstable)
+    if (const std::string e = unstable_gains(s); !e.empty()) {
+      fmt::print(err, "greenwave: {}\n", e);
+      return 2;
+    }
   RunResult r;
   if (opt.controller == "baseline") {
     r = run_baseline(s, s.route.t_max_s);
-  } else if (opt.controller == "eco-cacc" && opt.bus == "direct") {
+    r.transport = "direct";
+  } else if (opt.bus == "direct") {
     try {
       r = run_platoon(s);
     } catch (const std::runtime_error& e) {
@@ -154,18 +323,12 @@ int run_command(const RunOptions& opt, std::ostream& out, std::ostream& err) {
     }
     r.transport = "direct";
     for (const auto& v : r.vehicles) fmt::print(out, "{}\n", v.decision);
-  } else if (opt.controller == "eco-cacc") {
-    return run_on_bus(opt, s, out, err);
   } else {
-    fmt::print(err, "greenwave: unknown controller '{}'\n", opt.controller);
-    return 2;
+    return run_on_bus(opt, s, out, err);
   }
-  std::filesystem::create_directories(opt.out_dir);
-  write_summary_json(r, opt.out_dir + "/summary.json");
-  write_timeseries_csv(r, opt.out_dir + "/timeseries");
-  {
-    std::ofstream txt(opt.out_dir + "/summary.txt");
-    print_summary(r, txt);
+  if (const std::string e = write_results(r, opt.out_dir); !e.empty()) {
+    fmt::print(err, "greenwave: the run completed but its results could not be written: {}\n", e);
+    return 1;
   }
   print_summary(r, out);
   fmt::print(out, "results: {}/summary.json, summary.txt, timeseries/\n", opt.out_dir);

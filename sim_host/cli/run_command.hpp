@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <ostream>
+#include <set>
 #include <string>
 
 namespace gw::sim {
@@ -29,8 +30,20 @@ struct RunOptions {
   double tick_timeout_s = 10.0;    // lockstep wait for EcuTickDone before naming late ECUs
   bool ecu_traces = false;         // every ECU process also writes its own candump log
   bool deterministic = false;      // ECUs send 0 for host-clock measurements (byte-identical traces)
-  int progress = -1;               // live progress line: -1 auto (isatty), 0 off, 1 on
+  bool allow_unstable = false;     // run even if the scenario's CACC gains are not internally stable
+  int progress = -1;               // live progress line on stderr: -1 auto (isatty), 0 off, 1 on
+  // The options given on the command line ("--v2v-loss", ...): one that does not apply to the
+  // chosen controller/transport is refused rather than ignored.
+  std::set<std::string> given;
 };
+
+// Checks the options against each other and the output folder (created here); "" when the
+// run may start, else the message (exit 2).
+std::string validate_run_options(const RunOptions& opt);
+// "" when the scenario's CACC gains are internally stable for every vehicle class of the
+// platoon (sim_host/analysis, as `greenwave stability` computes it), else the message.
+struct Scenario;
+std::string unstable_gains(const Scenario& s);
 
 // Returns the process exit code (0 ok, 1 run failed, 2 bad input).
 int run_command(const RunOptions& opt, std::ostream& out, std::ostream& err);

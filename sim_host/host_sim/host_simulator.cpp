@@ -196,6 +196,14 @@ struct HostSimulator::Impl {
 
   bool stop_requested() const { return cfg.stop_flag && cfg.stop_flag->load(); }
 
+  // A candump log that can no longer be written (full disk): the run stops, since a run
+  // whose trace silently ends is not a run one can inspect.
+  std::optional<Failure> trace_failure() const {
+    for (const auto& c : ch)
+      if (auto e = c->trace_error(); !e.empty()) return Failure{e, {}};
+    return std::nullopt;
+  }
+
   // Lockstep: every ECU's EcuTickDone(tick) and the frames it counts (TickBarrier), or the
   // failure naming who is late.
   std::optional<Failure> gather_lockstep(long tick) {
@@ -302,8 +310,10 @@ struct HostSimulator::Impl {
       const double prev_s = plants[i].state().s_m;
       for (int j = 0; j < substeps; ++j) plants[i].step(commands[i]);
       const double gap = i > 0 ? bumper_gap(plants[i - 1], plants[i]) : std::numeric_limits<double>::infinity();
+      const bool was_finished = rec[i].finished();
       rec[i].observe(t + tick_s, prev_s, plants[i].state(), gap, plants[i].energy());
-      if ((tick + 1) % record_every == 0) {
+      // Each vehicle's series runs up to its own crossing of the route end, that tick included.
+      if (!was_finished && ((tick + 1) % record_every == 0 || rec[i].finished())) {
         const auto& x = plants[i].state();
         out.result.series[i].push_back({t + tick_s, x.s_m, x.v_mps, x.a_mps2, commands[i],
                                         plants[i].energy().total_wh, std::isfinite(gap) ? gap : std::nan("")});
@@ -354,6 +364,7 @@ struct HostSimulator::Impl {
         break;
       }
       if (auto f = exchange(hold, SyncCommand::hold)) fail(std::move(*f));
+      else if (auto t = trace_failure()) fail(std::move(*t));
       ++hold;
       if (hold % 100 == 0) report_progress(hold, 0.0);
     }
@@ -366,6 +377,10 @@ struct HostSimulator::Impl {
       for (long k = 0; k < ticks; ++k) {
         if (stop_requested()) {
           fail({"interrupted (stop requested)", {}});
+          break;
+        }
+        if (auto t = trace_failure()) {
+          fail(std::move(*t));
           break;
         }
         if (auto f = exchange(k, SyncCommand::run)) {

@@ -22,7 +22,7 @@ void write_plan_csv(const gw::fw::PlanResult& plan, std::ostream& out) {
   }
 }
 
-void print_plan_summary(const gw::fw::PlanResult& plan, std::ostream& out) {
+void print_plan_summary(const gw::fw::PlanResult& plan, const Scenario& scenario, std::ostream& out) {
   out << fmt::format("status: {}\n", gw::fw::to_string(plan.status));
   const gw::fw::PlanCost& c = plan.optimal_cost;
   out << fmt::format("cost breakdown (DP optimum): energy {:.3f} Wh, mobility {:.4f} s^2, comfort {:.4f} (m/s^2)^2, "
@@ -36,8 +36,16 @@ void print_plan_summary(const gw::fw::PlanResult& plan, std::ostream& out) {
       out << fmt::format("light {}: not on the planned stretch\n", l + 1);
       continue;
     }
-    out << fmt::format("light {} (step {}): arrival {:.2f} s, {} ; planning window [{:.1f}, {:.1f}) s (green less the margin)\n", l + 1, p.step,
-                       p.arrival_s, p.green ? "GREEN" : "RED", p.green_start_s, p.green_end_s);
+    // The light's own green window around the arrival: the one it falls in, or the next one.
+    const auto& light = scenario.lights[static_cast<std::size_t>(l)];
+    const double green_start = light.is_green(p.arrival_s) ? p.arrival_s - light.cycle_time(p.arrival_s)
+                                                            : light.next_green_start(p.arrival_s);
+    const double green_end = green_start + light.green_s;
+    const double m = scenario.planner.green_margin_s;
+    out << fmt::format("light {} (step {}): arrival {:.2f} s, {}; green [{:.2f}, {:.2f}) s, planning window "
+                       "[{:.2f}, {:.2f}) s (green less the {:.2f} s margin at both ends)\n",
+                       l + 1, p.step, p.arrival_s, p.green ? "GREEN" : "RED", green_start, green_end, green_start + m,
+                       green_end - m, m);
   }
 }
 
@@ -66,7 +74,7 @@ int run_plan_command(const Scenario& scenario, int vehicle_index1, const std::st
     out << "error: the planning problem is outside the planner's limits (grid, steps, accelerations)\n";
     return 2;
   }
-  print_plan_summary(plan, out);
+  print_plan_summary(plan, scenario, out);
   if (!out_csv.empty()) {
     std::ofstream file(out_csv);
     if (!file) {

@@ -13,7 +13,9 @@ namespace gw::sim {
 // Writes `s_m,v_mps,t_s,a_mps2`, one row per point of the plan.
 void write_plan_csv(const gw::fw::PlanResult& plan, std::ostream& out);
 // Human-readable summary: status, cost breakdown, max speed, travel time, light passes.
-void print_plan_summary(const gw::fw::PlanResult& plan, std::ostream& out);
+// Each light pass shows the green window that contains (or follows) the arrival, and the
+// planning window inside it: green less green_margin_s at both ends.
+void print_plan_summary(const gw::fw::PlanResult& plan, const Scenario& scenario, std::ostream& out);
 
 // vehicle_index1 is 1-based (the CLI's numbering). The vehicle starts at its queue position
 // (SPEC §2: behind s = 0 at r + L spacing), at rest, at t = 0. Returns 0 on a plan whose

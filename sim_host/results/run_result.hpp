@@ -27,7 +27,12 @@ struct RunResult {
   double route_length_m = 0.0;
   std::vector<gw::model::SignalTiming> lights;  // for figures and reports
   std::vector<VehicleResult> vehicles;
-  std::vector<std::vector<TimeSeriesSample>> series;  // per vehicle, at the recording rate
+  // Per vehicle, at the recording rate, up to and including the tick it crosses the route end.
+  std::vector<std::vector<TimeSeriesSample>> series;
+  // false when the run stopped early (interrupted, an ECU lost, a timeout): the figures are
+  // those up to simulated_s, and incomplete_reason says why.
+  bool complete = true;
+  std::string incomplete_reason;
 
   double avg_energy_wh() const;
   double avg_travel_time_s() const;

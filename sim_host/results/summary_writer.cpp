@@ -1,6 +1,8 @@
 #include "sim_host/results/summary_writer.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -31,14 +33,24 @@ nlohmann::json finite_or_null(double x) { return std::isfinite(x) ? nlohmann::js
 
 std::ofstream open_out(const std::string& path) {
   std::ofstream f(path);
-  if (!f) throw std::runtime_error(fmt::format("{}: cannot write", path));
+  if (!f) throw std::runtime_error(fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
   return f;
+}
+
+// Flushes and checks: a full disk shows here (ENOSPC), not as a silently short file.
+void close_checked(std::ofstream& f, const std::string& path) {
+  f.flush();
+  if (!f) throw std::runtime_error(fmt::format("{}: write failed: {}", path, std::strerror(errno)));
+  f.close();
+  if (f.fail()) throw std::runtime_error(fmt::format("{}: write failed: {}", path, std::strerror(errno)));
 }
 }  // namespace
 
 void write_summary_json(const RunResult& r, const std::string& path) {
   nlohmann::json j;
   j["schema_version"] = 1;
+  j["complete"] = r.complete;
+  if (!r.complete) j["incomplete_reason"] = r.incomplete_reason;
   j["scenario"] = r.scenario;
   j["controller"] = r.controller;
   j["transport"] = r.transport;
@@ -69,18 +81,35 @@ void write_summary_json(const RunResult& r, const std::string& path) {
                   {"decision", v.decision}});
   }
   j["platoon"] = {{"avg_energy_wh", r.avg_energy_wh()}, {"avg_travel_time_s", r.avg_travel_time_s()}};
+  // Written beside and renamed over: summary.json is either the previous file or a whole new
+  // one, never half of one (a full disk, a kill mid-write).
+  const std::string tmp = path + ".tmp";
+  {
+    auto f = open_out(tmp);
+    f << j.dump(2) << '\n';
+    close_checked(f, tmp);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error(fmt::format("{}: cannot rename {} over it: {}", path, tmp, std::strerror(errno)));
+}
+
+void write_summary_txt(const RunResult& r, const std::string& path) {
   auto f = open_out(path);
-  f << j.dump(2) << '\n';
+  print_summary(r, f);
+  close_checked(f, path);
 }
 
 void write_timeseries_csv(const RunResult& r, const std::string& dir) {
-  std::filesystem::create_directories(dir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(fmt::format("{}: cannot create: {}", dir, ec.message()));
   for (std::size_t i = 0; i < r.series.size(); ++i) {
     auto f = open_out(fmt::format("{}/vehicle_{:02d}.csv", dir, i + 1));
     f << "t_s,s_m,v_mps,a_mps2,u_mps2,energy_wh,gap_m\n";
     for (const auto& x : r.series[i])
       f << fmt::format("{:.2f},{:.3f},{:.4f},{:.4f},{:.4f},{:.5f},{:.3f}\n", x.t_s, x.s_m, x.v_mps, x.a_mps2,
                        x.u_mps2, x.energy_wh, x.gap_m);
+    close_checked(f, fmt::format("{}/vehicle_{:02d}.csv", dir, i + 1));
   }
 }
 

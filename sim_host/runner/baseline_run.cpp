@@ -34,8 +34,10 @@ RunResult run_baseline(const Scenario& s, double horizon_s) {
                                   std::min(kBaselineAccelMps2, p.params().accel_max_mps2));
       const double prev_s = x.s_m;
       for (int j = 0; j < substeps; ++j) p.step(u);
+      const bool was_finished = rec[i].finished();
       rec[i].observe(t, prev_s, p.state(), i > 0 ? bumper_gap(plants[i - 1], p) : gap, p.energy());
-      if (k % record_every == 0)
+      // Each vehicle's series runs up to its own crossing of the route end, that tick included.
+      if (!was_finished && (k % record_every == 0 || rec[i].finished()))
         out.series[i].push_back({t, p.state().s_m, p.state().v_mps, p.state().a_mps2, u, p.energy().total_wh,
                                  i > 0 ? bumper_gap(plants[i - 1], p) : std::nan("")});
     }

@@ -52,11 +52,22 @@ std::string describe_decision(const Scenario& s, int index0, const gw::fw::EcuAp
   for (int i = 0; i < d.light_count; ++i) {
     const auto& l = s.lights[static_cast<std::size_t>(i)];
     const double t = d.arrival_s[static_cast<std::size_t>(i)];
-    const double green_start = t >= 0 ? l.next_green_start(t) : 0.0;
+    // Not "in green" for the strategy means outside the green less the planner's margin: say
+    // whether the arrival is in the red itself or within the margin of a green edge.
+    std::string verdict_at_light = "in green";
+    if (!d.arrival_green[static_cast<std::size_t>(i)]) {
+      const double m = s.planner.green_margin_s;
+      if (t >= 0 && l.is_green(t)) {
+        const double into = l.cycle_time(t);
+        verdict_at_light = into < m ? fmt::format("within the {:.1f} s margin after green starts at {:.2f} s", m, t - into)
+                                    : fmt::format("within the {:.1f} s margin before red at {:.2f} s", m,
+                                                  t - into + l.green_s);
+      } else {
+        verdict_at_light = fmt::format("in RED (next green at {:.2f} s)", t >= 0 ? l.next_green_start(t) : 0.0);
+      }
+    }
     lights += fmt::format("{}light {} @{:.0f} m: arrival {:.2f} s {} ", lights.empty() ? "" : "; ", i + 1,
-                          l.position_m, t, d.arrival_green[static_cast<std::size_t>(i)]
-                                               ? "in green"
-                                               : fmt::format("in RED (next green at {:.0f} s)", green_start));
+                          l.position_m, t, verdict_at_light);
   }
   const char* verdict = !d.leader && d.reason == gw::fw::RoleReason::none ? "follower" : (d.reason == gw::fw::RoleReason::condition1 ? "NEW LEADER (condition 1)"
                                                                                               : "NEW LEADER (condition 2)");
@@ -138,8 +149,10 @@ RunResult run_platoon(const Scenario& s) {
       const double prev_s = plants[i].state().s_m;
       for (int j = 0; j < substeps; ++j) plants[i].step(commands[i]);
       const double gap = i > 0 ? bumper_gap(plants[i - 1], plants[i]) : std::numeric_limits<double>::infinity();
+      const bool was_finished = rec[i].finished();
       rec[i].observe(t + tick, prev_s, plants[i].state(), gap, plants[i].energy());
-      if ((k + 1) % record_every == 0) {
+      // Each vehicle's series runs up to its own crossing of the route end, that tick included.
+      if (!was_finished && ((k + 1) % record_every == 0 || rec[i].finished())) {
         const auto& x = plants[i].state();
         out.series[i].push_back({t + tick, x.s_m, x.v_mps, x.a_mps2, commands[i], plants[i].energy().total_wh,
                                  std::isfinite(gap) ? gap : std::nan("")});

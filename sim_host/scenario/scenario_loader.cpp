@@ -183,6 +183,25 @@ void read_classes_and_platoon(const TomlTableReader& root, Scenario& s) {
   p.reject_unknown_keys();
 }
 
+// t_max_s must leave at least the fastest trip any vehicle of the platoon can make: from
+// rest at its accel_max_mps2 up to the speed limit, then at the limit to the route end
+// (constant-acceleration kinematics). Below that the DP can only answer "infeasible".
+void check_trip_time(const Scenario& s, const TomlTableReader& route) {
+  const double v = s.route.speed_limit_mps, length = s.route.length_m;
+  double slowest = 0.0;
+  std::string which;
+  for (int c : s.platoon) {
+    const auto& cls = s.classes[static_cast<std::size_t>(c)];
+    const double a = cls.params.accel_max_mps2;
+    const double t = length >= v * v / (2.0 * a) ? v / a + (length - v * v / (2.0 * a)) / v : std::sqrt(2.0 * length / a);
+    if (t > slowest) slowest = t, which = cls.name;
+  }
+  route.require(s.route.t_max_s >= slowest, "t_max_s",
+                fmt::format("{} s is shorter than the fastest possible trip, {:.1f} s ({} m from rest at the "
+                            "accel_max_mps2 of class '{}', then at speed_limit_kmh)",
+                            s.route.t_max_s, slowest, length, which));
+}
+
 }  // namespace
 
 Scenario parse_scenario(const std::string& toml_text, const std::string& source_name) {
@@ -229,6 +248,7 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& source_
   }
   read_classes_and_platoon(root, s);
   root.reject_unknown_keys();
+  check_trip_time(s, root.sub("route"));
   return s;
 }
 
@@ -240,7 +260,12 @@ std::string scenario_directory() {
 Scenario load_scenario(const std::string& name_or_path) {
   namespace fs = std::filesystem;
   fs::path path(name_or_path);
-  if (!fs::exists(path)) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    throw ScenarioError(fmt::format("{}: is a directory, not a scenario file (give a .toml file or a bundled name; "
+                                    "bundled scenarios live in {})",
+                                    name_or_path, scenario_directory()));
+  if (!fs::exists(path, ec)) {
     const fs::path bundled = fs::path(scenario_directory()) / (name_or_path + ".toml");
     if (path.extension() == ".toml" || !fs::exists(bundled))
       throw ScenarioError(fmt::format("{}: no such scenario file (bundled scenarios live in {})", name_or_path,

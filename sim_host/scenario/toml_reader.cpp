@@ -1,5 +1,9 @@
 #include "sim_host/scenario/toml_reader.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include <fmt/format.h>
 
 #include "sim_host/scenario/scenario_loader.hpp"
@@ -18,7 +22,37 @@ std::string type_name(const toml::node& n) {
     default: return "a date/time";
   }
 }
+// Levenshtein distance, for "did you mean" hints on short key names.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// A name close enough to `key` to be a typo of it (at most a third of its letters differ).
+bool looks_like_typo(const std::string& key, const std::string& other) {
+  return key != other && edit_distance(key, other) <= std::max<std::size_t>(1, key.size() / 3);
+}
+
 }  // namespace
+
+std::string TomlTableReader::typo_hint_for_missing(const std::string& key) const {
+  for (const auto& [k, v] : table_) {
+    const std::string present(k.str());
+    if (!seen_.count(present) && looks_like_typo(key, present))
+      return fmt::format(" (line {} has the unknown key '{}': a typo of '{}'?)", v.source().begin.line, present, key);
+  }
+  return "";
+}
 
 TomlTableReader::TomlTableReader(const toml::table& table, std::string source, std::string prefix)
     : table_(table), source_(std::move(source)), prefix_(std::move(prefix)) {}
@@ -47,8 +81,11 @@ void TomlTableReader::require(bool ok, const std::string& key, const std::string
 
 double TomlTableReader::number(const std::string& key) const {
   const auto* n = find(key);
-  if (!n) fail(key, "missing required number");
-  if (auto v = n->value_exact<double>()) return *v;
+  if (!n) fail(key, "missing required number" + typo_hint_for_missing(key));
+  if (auto v = n->value_exact<double>()) {
+    if (!std::isfinite(*v)) fail_at(*n, key, fmt::format("must be a finite number, not {}", *v));
+    return *v;
+  }
   if (auto i = n->value_exact<int64_t>()) return static_cast<double>(*i);
   fail_at(*n, key, fmt::format("expected a number, got {}", type_name(*n)));
 }
@@ -59,7 +96,7 @@ double TomlTableReader::number_or(const std::string& key, double fallback) const
 
 std::string TomlTableReader::string(const std::string& key) const {
   const auto* n = find(key);
-  if (!n) fail(key, "missing required string");
+  if (!n) fail(key, "missing required string" + typo_hint_for_missing(key));
   if (auto v = n->value_exact<std::string>()) return *v;
   fail_at(*n, key, fmt::format("expected a string, got {}", type_name(*n)));
 }
@@ -70,14 +107,14 @@ std::string TomlTableReader::string_or(const std::string& key, const std::string
 
 const toml::table& TomlTableReader::table(const std::string& key) const {
   const auto* n = find(key);
-  if (!n) fail(key, "missing required table");
+  if (!n) fail(key, "missing required table" + typo_hint_for_missing(key));
   if (const auto* t = n->as_table()) return *t;
   fail_at(*n, key, fmt::format("expected a table, got {}", type_name(*n)));
 }
 
 const toml::array& TomlTableReader::array(const std::string& key) const {
   const auto* n = find(key);
-  if (!n) fail(key, "missing required array");
+  if (!n) fail(key, "missing required array" + typo_hint_for_missing(key));
   if (const auto* a = n->as_array()) return *a;
   fail_at(*n, key, fmt::format("expected an array, got {}", type_name(*n)));
 }
@@ -89,7 +126,11 @@ TomlTableReader TomlTableReader::sub(const std::string& key) const {
 void TomlTableReader::reject_unknown_keys() const {
   for (const auto& [k, v] : table_) {
     const std::string key(k.str());
-    if (!seen_.count(key)) fail_at(v, key, "unknown key");
+    if (seen_.count(key)) continue;
+    std::string hint;
+    for (const auto& known : seen_)
+      if (!table_.get(known) && looks_like_typo(known, key)) hint = fmt::format(" (did you mean '{}'?)", known);
+    fail_at(v, key, "unknown key" + hint);
   }
 }
 

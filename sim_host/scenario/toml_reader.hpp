@@ -35,6 +35,8 @@ class TomlTableReader {
 
  private:
   const toml::node* find(const std::string& key) const;
+  // " (line N has the unknown key 'lenght_m': a typo of 'length_m'?)" or "".
+  std::string typo_hint_for_missing(const std::string& key) const;
   const toml::table& table_;
   std::string source_;
   std::string prefix_;

@@ -55,7 +55,7 @@ extern "C" void trace_signal_handler(int sig) {
 
 }  // namespace
 
-CandumpWriter::CandumpWriter(const std::string& path, std::string iface) : iface_(std::move(iface)) {
+CandumpWriter::CandumpWriter(const std::string& path, std::string iface) : iface_(std::move(iface)), path_(path) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) {
     error_ = "candump: cannot open " + path + ": " + std::strerror(errno);
@@ -83,16 +83,25 @@ bool CandumpWriter::record(std::uint64_t timestamp_us, const hal::CanFrame& f) {
 }
 
 bool CandumpWriter::flush() {
-  if (fd_ < 0) return false;
+  if (fd_ < 0 || failed_) return false;
   const std::size_t n = committed_.load();
   const bool ok = write_all(fd_, buffer_, n);
   committed_.store(0);
-  return ok;
+  if (ok) {
+    on_disk_ += n;
+    return true;
+  }
+  // A full disk (ENOSPC, EFBIG, EIO): keep the log a whole number of lines — cut it back to
+  // what was on disk before this chunk — and record nothing more. error() says why.
+  error_ = "candump: " + path_ + ": write failed: " + std::strerror(errno);
+  failed_ = true;
+  if (::ftruncate(fd_, static_cast<off_t>(on_disk_)) != 0) error_ += " (and the partial chunk could not be cut off)";
+  return false;
 }
 
 void CandumpWriter::flush_from_signal() {
   const std::size_t n = committed_.exchange(0);
-  if (fd_ >= 0) write_all(fd_, buffer_, n);
+  if (fd_ >= 0 && !failed_ && !write_all(fd_, buffer_, n)) (void)::ftruncate(fd_, static_cast<off_t>(on_disk_));
 }
 
 bool CandumpWriter::close() {

@@ -24,7 +24,9 @@ class CandumpWriter {
   CandumpWriter(const CandumpWriter&) = delete;
   CandumpWriter& operator=(const CandumpWriter&) = delete;
 
-  bool ok() const { return fd_ >= 0; }
+  // false when the file could not be opened, or a write failed (the disk is full): the log
+  // then holds every line up to the last chunk written whole, and nothing after.
+  bool ok() const { return fd_ >= 0 && !failed_; }
   const std::string& error() const { return error_; }
   // Appends one line. Invalid frames are not written but counted (rejected()).
   bool record(std::uint64_t timestamp_us, const hal::CanFrame& f);
@@ -39,11 +41,14 @@ class CandumpWriter {
  private:
   int fd_ = -1;
   std::string iface_;
+  std::string path_;
   std::string error_;
   char buffer_[kBufferBytes];
   std::atomic<std::size_t> committed_{0};  // bytes of complete lines in buffer_
   std::uint64_t lines_ = 0;
   std::uint64_t rejected_ = 0;
+  std::uint64_t on_disk_ = 0;  // bytes written whole (always a line boundary)
+  bool failed_ = false;
 };
 
 void flush_all_trace_writers();

@@ -219,7 +219,7 @@ pid_t start_and_wait_for_run_phase(const fs::path& dir, const std::vector<std::s
   bool running = false;
   for (int i = 0; i < 6000 && !running; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    running = slurp(dir / "stdout").find("t = ") != std::string::npos;
+    running = slurp(dir / "stderr").find("t = ") != std::string::npos;  // the progress line
   }
   EXPECT_TRUE(running) << slurp(dir / "stderr");
   ecu = -1;
@@ -331,7 +331,7 @@ TEST(BusRun, RealtimeDelayedSyncIsReportedAsDeadlineMissByEveryEcu) {
   bool past = false;
   for (int i = 0; i < 4500 && !past; ++i) {  // ≤ 45 s: planning (a few s) + 3.5 s of run
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    past = last_progress_s(slurp(dir / "stdout")) >= 3.5;
+    past = last_progress_s(slurp(dir / "stderr")) >= 3.5;
   }
   ASSERT_TRUE(past) << slurp(dir / "stdout") << slurp(dir / "stderr");
   ASSERT_EQ(::kill(host, SIGINT), 0);

@@ -10,3 +10,4 @@ add_dependencies(hal_ubus_multiprocess_test hal_ubus_node_helper)
 
 gw_benchmark(hal_ubus_lockstep_bench SOURCES ubus_lockstep_bench.cpp DEPS gw_hal_ubus)
 gw_test(hal_wakeup_filter_test SOURCES wakeup_filter_test.cpp DEPS gw_hal_factory gw_hal_ubus fmt::fmt)
+gw_test(hal_ubus_safety_test SOURCES ubus_safety_test.cpp DEPS gw_hal_ubus)

@@ -5,7 +5,10 @@
 // with file, line and key.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <string>
+
+#include <fmt/format.h>
 
 #include "sim_host/cli/run_command.hpp"
 #include "sim_host/scenario/scenario_loader.hpp"
@@ -105,4 +108,47 @@ TEST(RunCommand, BadScenarioExitsTwoBeforeRunning) {
   EXPECT_EQ(run_command(opt, out, err), 2);
   EXPECT_NE(err.str().find("lights[0].green_s: duration must be > 0"), std::string::npos) << err.str();
   EXPECT_TRUE(out.str().empty());
+}
+
+TEST(ScenarioLoader, MissingKeyNamesTheTypoBesideIt) {
+  const std::string text = replace(paper_text(), "length_m = 2500", "lenght_m = 2500");
+  const std::string e = error_of(text);
+  EXPECT_NE(e.find("route.length_m: missing required number"), std::string::npos) << e;
+  EXPECT_NE(e.find(fmt::format("line {} has the unknown key 'lenght_m': a typo of 'length_m'?",
+                               line_of(text, "lenght_m"))),
+            std::string::npos)
+      << e;
+}
+
+TEST(ScenarioLoader, UnknownOptionalKeySuggestsTheKnownOne) {
+  const std::string text = replace(paper_text(), "offset_s", "ofset_s");
+  const std::string e = error_of(text);
+  EXPECT_NE(e.find("ofset_s: unknown key (did you mean 'offset_s'?)"), std::string::npos) << e;
+}
+
+TEST(ScenarioLoader, InfinityAndNanAreRefusedWhereTheyStand) {
+  for (const char* bad : {"inf", "nan", "-inf", "+inf"}) {
+    const std::string text = replace(paper_text(), "speed_limit_kmh = 60.0", std::string("speed_limit_kmh = ") + bad);
+    const std::string e = error_of(text);
+    EXPECT_NE(e.find(fmt::format("bad.toml:{}: route.speed_limit_kmh: must be a finite number",
+                                 line_of(text, "speed_limit_kmh"))),
+              std::string::npos)
+        << bad << ": " << e;
+  }
+}
+
+TEST(ScenarioLoader, TooShortTimeLimitNamesTheFastestTrip) {
+  const std::string text = replace(paper_text(), "t_max_s = ", "t_max_s = 20.0 #");
+  const std::string e = error_of(text);
+  EXPECT_NE(e.find("route.t_max_s: 20 s is shorter than the fastest possible trip"), std::string::npos) << e;
+  EXPECT_NE(e.find("accel_max_mps2 of class"), std::string::npos) << e;
+}
+
+TEST(ScenarioLoader, FolderIsNotAScenario) {
+  try {
+    load_scenario(std::string(std::getenv("GREENWAVE_SOURCE_DIR")) + "/tests");
+    FAIL() << "a directory was loaded";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory, not a scenario file"), std::string::npos) << e.what();
+  }
 }

@@ -1,0 +1,12 @@
+# Bad input and interruption: docs/errors.md row by row, and "nothing lost" on SIGINT,
+# SIGTERM, an ECU crash and a full disk (ubus runs with greenwave-ecu processes).
+add_test(NAME errors.table
+  COMMAND ${GREENWAVE_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_errors_md.py --bin-dir ${PROJECT_BINARY_DIR}
+          --src ${PROJECT_SOURCE_DIR})
+set_tests_properties(errors.table PROPERTIES TIMEOUT 600 LABELS errors)
+foreach(c sigint sigterm ecu_crash disk_full)
+  add_test(NAME errors.nothing_lost.${c}
+    COMMAND ${GREENWAVE_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/interruption_test.py --bin-dir ${PROJECT_BINARY_DIR}
+            --case ${c})
+  set_tests_properties(errors.nothing_lost.${c} PROPERTIES TIMEOUT 400 LABELS errors)
+endforeach()
