@@ -41,7 +41,7 @@ for t in "${targets[@]}"; do
   last=$(grep -E '^#[0-9]+' "$log" | tail -1)
   cov=$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$last")
   ft=$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$last")
-  crashes=$(find "$out" -maxdepth 1 -name "$t-*" | wc -l)
+  crashes=$(find "$out" -maxdepth 1 \( -name "$t-crash-*" -o -name "$t-leak-*" -o -name "$t-timeout-*" -o -name "$t-oom-*" \) | wc -l)
   printf '%-16s %12s %8s %9s %6s %7s %s%s\n' "$t" "${execs:-?}" "$wall" "${rate:-?}" "${cov:-?}" "${ft:-?}" "$crashes" \
     "$([[ $rc -ne 0 ]] && echo " (exit $rc, see $log)")"
 done

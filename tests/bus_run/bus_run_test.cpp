@@ -68,8 +68,13 @@ pid_t spawn(std::vector<std::string> a, const fs::path& out, const fs::path& err
 // Starts greenwave with args; returns its pid. stdout/stderr go to dir/stdout, dir/stderr.
 pid_t start(const fs::path& dir, const std::vector<std::string>& extra) {
   std::vector<std::string> a{GW_GREENWAVE, "run", "--scenario", GW_SHORT_SCENARIO, "--out", (dir / "out").string(),
-                             "--no-plots", "--ecu-binary", GW_ECU_BINARY};
+                             "--no-plots"};
   a.insert(a.end(), extra.begin(), extra.end());
+  // The ECU executable only where the host starts ECU processes (greenwave refuses the
+  // option for inproc and attached runs).
+  const bool spawns = std::find(extra.begin(), extra.end(), "inproc") == extra.end() &&
+                      std::find(extra.begin(), extra.end(), "--attach") == extra.end();
+  if (spawns) a.insert(a.end(), {"--ecu-binary", GW_ECU_BINARY});
   ::setenv("GREENWAVE_UBUS_DIR", (dir / "ubus").c_str(), 1);
   return spawn(std::move(a), dir / "stdout", dir / "stderr");
 }
