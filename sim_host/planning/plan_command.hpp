@@ -14,7 +14,9 @@ namespace gw::sim {
 // Writes `s_m,v_mps,t_s,a_mps2`, one row per point of the plan.
 void write_plan_csv(const gw::fw::PlanResult& plan, std::ostream& out);
 // Human-readable summary: status, cost breakdown, max speed, travel time, light passes.
-void print_plan_summary(const gw::fw::PlanResult& plan, std::ostream& out);
+// Each light pass shows the green window that contains (or follows) the arrival, and the
+// planning window inside it: green less green_margin_s at both ends.
+void print_plan_summary(const gw::fw::PlanResult& plan, const Scenario& scenario, std::ostream& out);
 // The plan's optimality certificate: its cost, the proven lower bound (dual_bound.hpp), the
 // route-dependent cost and the gap on it.
 void print_certificate(const gw::fw::PlanningProblem& problem, const gw::fw::DpPlanner& planner, std::ostream& out);

@@ -68,8 +68,13 @@ pid_t spawn(std::vector<std::string> a, const fs::path& out, const fs::path& err
 // Starts greenwave with args; returns its pid. stdout/stderr go to dir/stdout, dir/stderr.
 pid_t start(const fs::path& dir, const std::vector<std::string>& extra) {
   std::vector<std::string> a{GW_GREENWAVE, "run", "--scenario", GW_SHORT_SCENARIO, "--out", (dir / "out").string(),
-                             "--no-plots", "--ecu-binary", GW_ECU_BINARY};
+                             "--no-plots"};
   a.insert(a.end(), extra.begin(), extra.end());
+  // The ECU executable only where the host starts ECU processes (greenwave refuses the
+  // option for inproc and attached runs).
+  const bool spawns = std::find(extra.begin(), extra.end(), "inproc") == extra.end() &&
+                      std::find(extra.begin(), extra.end(), "--attach") == extra.end();
+  if (spawns) a.insert(a.end(), {"--ecu-binary", GW_ECU_BINARY});
   ::setenv("GREENWAVE_UBUS_DIR", (dir / "ubus").c_str(), 1);
   return spawn(std::move(a), dir / "stdout", dir / "stderr");
 }
@@ -218,7 +223,7 @@ pid_t start_and_wait_for_run_phase(const fs::path& dir, const std::vector<std::s
   bool running = false;
   for (int i = 0; i < 6000 && !running; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    running = slurp(dir / "stdout").find("t = ") != std::string::npos;
+    running = slurp(dir / "stderr").find("t = ") != std::string::npos;  // the progress line
   }
   EXPECT_TRUE(running) << slurp(dir / "stderr");
   ecu = -1;
@@ -330,7 +335,7 @@ TEST(BusRun, RealtimeDelayedSyncIsReportedAsDeadlineMissByEveryEcu) {
   bool past = false;
   for (int i = 0; i < 4500 && !past; ++i) {  // ≤ 45 s: planning (a few s) + 3.5 s of run
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    past = last_progress_s(slurp(dir / "stdout")) >= 3.5;
+    past = last_progress_s(slurp(dir / "stderr")) >= 3.5;
   }
   ASSERT_TRUE(past) << slurp(dir / "stdout") << slurp(dir / "stderr");
   ASSERT_EQ(::kill(host, SIGINT), 0);
