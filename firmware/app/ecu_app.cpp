@@ -15,6 +15,13 @@ void EcuApp::init(const EcuCalibration& cal) {
   decision_ = RoleDecision{};
   phase_ = PlanPhase::waiting_for_predecessor;
   active_ = nullptr;
+  recovering_ = false;
+  lag_replans_ = 0;
+  midrun_plan_ = false;
+  radar_seen_ = false;
+  radar_was_lost_ = false;
+  radar_lost_since_plan_ = false;
+  t_min_count_ = 0;
   if (cal.node_index == 1) {
     decision_.leader = true;
     decision_.reason = RoleReason::initial;
@@ -47,8 +54,13 @@ void EcuApp::start_dp(double s0_m, double v0_mps, double t0_s) {
   p.a_max_mps2 = cal_.vehicle.accel_max_mps2;
   p.velocity_step_mps = cal_.velocity_step_mps;
   if (t_min_count_ > 0) {
-    p.t_min_s = t_min_.data();
-    p.t_min_count = t_min_count_;
+    // t_min_ is indexed from the calibrated start s0 (point k at s0 + k·ds); a plan from
+    // further along the route (SPaT change, lag re-plan) starts `off` points into it.
+    const int off = s0_m > cal_.s0_m ? static_cast<int>((s0_m - cal_.s0_m) / cal_.ds_m + 0.5) : 0;
+    if (off < t_min_count_) {
+      p.t_min_s = t_min_.data() + off;
+      p.t_min_count = t_min_count_ - off;
+    }
   }
   key_ = make_plan_key(p, cal_.departure_bucket_s);
   if (const TrajectoryTable* hit = cache_.find(key_)) {
@@ -92,8 +104,30 @@ bool EcuApp::update_spat(const gw::model::SignalTiming* lights, int count, doubl
   for (int i = 0; i < count; ++i) probe.lights[static_cast<unsigned>(i)] = shrink_green(lights[i], cal_.green_margin_s);
   probe.light_count = count;
   cache_.invalidate_spat(spat_hash(probe));
-  if (decision_.leader && phase_ == PlanPhase::ready) start_dp(position_m, speed_mps, now_s);
+  if (decision_.leader && phase_ == PlanPhase::ready) {
+    midrun_plan_ = true;
+    start_dp(position_m, speed_mps, now_s);
+  }
   return true;
+}
+
+void EcuApp::resume_in_run(double now_s, double position_m, double speed_mps, double accel_mps2) {
+  recovering_ = true;
+  cacc_.reset(accel_mps2, speed_mps < 0.1);  // ACC headway first, bumpless from the plant's a
+  t_min_count_ = 0;
+  if (cal_.node_index == 1) {
+    decision_ = RoleDecision{};
+    decision_.leader = true;
+    decision_.reason = RoleReason::initial;
+    midrun_plan_ = true;
+    start_dp(position_m, speed_mps, now_s);
+    return;
+  }
+  // A follower needs no table of its own to follow; its successor already has the prediction
+  // it planned with.
+  decision_ = RoleDecision{};
+  own_ = MotionProfile{};
+  publish_profile();
 }
 
 PlanPhase EcuApp::plan_step(const MotionProfile* predecessor, int work_units) {
@@ -147,7 +181,7 @@ PlanPhase EcuApp::plan_step(const MotionProfile* predecessor, int work_units) {
   if (phase_ == PlanPhase::planning) {
     if (planner_.advance(work_units) == SolveState::kDone) {
       const PlanResult& r = planner_.result();
-      if (cal_.node_index > 1 && r.status != PlanStatus::kOptimal) {
+      if (cal_.node_index > 1 && r.status != PlanStatus::kOptimal && !midrun_plan_) {
         // A would-be new leader whose own DP reaches no feasible all-green plan behind its
         // predecessor cannot do better than following: it stays a follower, on the profile it
         // predicted (still in own_), and reports why.
@@ -182,8 +216,31 @@ TrackerReference EcuApp::reference_at(double position_m) const {
   return ref;
 }
 
-ControlOutputs EcuApp::control_step(const ControlInputs& in) {
+ControlOutputs EcuApp::control_step(const ControlInputs& in_raw) {
   ControlOutputs out;
+  ControlInputs in = in_raw;
+  // Radar hold (kRadarHoldS): a vehicle with a predecessor always has a target, so a missing
+  // reading is a sensor dropout, not free road.
+  bool radar_lost = false;
+  if (in.radar_valid) {
+    if (radar_was_lost_) cacc_.reset(in.accel_mps2);  // in ACC headway first, from the plant's a
+    radar_was_lost_ = false;
+    radar_seen_ = true;
+    radar_gap_m_ = in.gap_m;
+    radar_rate_mps_ = in.gap_rate_mps;
+    radar_t_s_ = in.now_s;
+  } else if (cal_.node_index > 1) {
+    const double dt = in.now_s - radar_t_s_;
+    if (radar_seen_ && dt <= kRadarHoldS) {
+      in.radar_valid = true;
+      in.gap_m = radar_gap_m_ + radar_rate_mps_ * dt;
+      in.gap_rate_mps = radar_rate_mps_;
+    } else {
+      radar_lost = true;
+      radar_was_lost_ = true;
+      radar_lost_since_plan_ = true;
+    }
+  }
   // The CACC runs in every mode so that its filter state is always current: a leader's safety
   // limit and a hand-over to following are then bumpless.
   CaccInputs ci;
@@ -197,6 +254,13 @@ ControlOutputs EcuApp::control_step(const ControlInputs& in) {
   ci.pred_accel_mps2 = in.pred_accel_mps2;
   const CaccOutput c = cacc_.step(ci);
   out.cacc_mode = c.mode;
+  if (active_ == nullptr && recovering_) {
+    // Restarted initial leader, re-planning: a gentle stop until the plan is ready.
+    out.mode = DriveMode::leader;
+    out.command_mps2 = in.speed_mps > 0.0 ? kRecoveryDecelMps2 : 0.0;
+    out.target_speed_mps = 0.0;
+    return out;
+  }
   if (active_ == nullptr) {
     // No profile yet (not released): hold at standstill.
     out.command_mps2 = cal_.vehicle.accel_min_mps2;
@@ -207,11 +271,28 @@ ControlOutputs EcuApp::control_step(const ControlInputs& in) {
   if (drive_mode() == DriveMode::follower) {
     out.mode = DriveMode::follower;
     out.command_mps2 = c.command_mps2;
+    if (radar_lost) {
+      // No gap to follow: slow down, at least as hard as the predecessor says it brakes.
+      double u = in.speed_mps > 0.0 ? kRadarLostDecelMps2 : 0.0;
+      if (in.beacon_received && in.beacon_age_s <= cal_.cacc.beacon_timeout_s && in.pred_command_mps2 < u)
+        u = in.pred_command_mps2;
+      out.command_mps2 = u;
+      out.safety_override = true;
+    }
     out.target_speed_mps = in.speed_mps + c.command_mps2 * cal_.cacc.period_s;
     return out;
   }
   out.mode = DriveMode::leader;
   const TrackerReference ref = reference_at(in.position_m);
+  if (phase_ == PlanPhase::ready && radar_lost_since_plan_ && !radar_lost && in.now_s - ref.time_s > kReplanLagS &&
+      in.position_m < cal_.route_length_m) {
+    // Far behind schedule: a new plan from here (the old one is tracked until it is ready).
+    // Not while the radar is lost: the leader is held below its plan on purpose then.
+    if (lag_replans_ < UINT32_MAX) ++lag_replans_;
+    midrun_plan_ = true;
+    radar_lost_since_plan_ = false;
+    start_dp(in.position_m, in.speed_mps, in.now_s);
+  }
   const TrackerOutput t = tracker_.step(ref, in.speed_mps, in.now_s);
   out.command_mps2 = t.command_mps2;
   out.target_speed_mps = ref.speed_mps;
@@ -224,6 +305,12 @@ ControlOutputs EcuApp::control_step(const ControlInputs& in) {
       c.spacing_error_m + (in.gap_rate_mps - c.headway_s * in.accel_mps2) * c.headway_s;
   if (in.radar_valid && e_ahead < kLeaderSpacingMarginM && c.command_mps2 < out.command_mps2) {
     out.command_mps2 = c.command_mps2;
+    out.safety_override = true;
+  }
+  if (radar_lost && out.command_mps2 > kRadarLostDecelMps2 && in.speed_mps > 0.0) {
+    // A new leader without its radar cannot keep the spacing limit: it slows down as a
+    // follower would, so the vehicle ahead (slowing for the same reason) is not run into.
+    out.command_mps2 = kRadarLostDecelMps2;
     out.safety_override = true;
   }
   return out;

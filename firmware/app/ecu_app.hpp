@@ -28,6 +28,25 @@ namespace gw::fw {
 // limits its command (see control_step).
 inline constexpr double kLeaderSpacingMarginM = 0.5;
 
+// A restarted ECU mid-route (docs/campaigns.md "ECU restart"): the initial leader decelerates
+// at this rate (a comfortable service brake, named default) while it re-plans from where it is.
+inline constexpr double kRecoveryDecelMps2 = -1.0;
+
+// Radar dropout of a vehicle with a predecessor (docs/campaigns.md "Radar"): for up to
+// kRadarHoldS after the last valid reading the gap is extrapolated at the last gap rate
+// (constant relative speed); after that the gap is unknown and a follower decelerates at
+// kRadarLostDecelMps2 (or brakes harder if the predecessor's beacon says it does) until the
+// radar is back; a new leader (a leader with a predecessor) caps its tracking command there. Named defaults: the paper does not treat sensor faults.
+inline constexpr double kRadarHoldS = 0.3;
+inline constexpr double kRadarLostDecelMps2 = -1.0;
+
+// A leader that lost its radar since its plan was made and is now more than this far behind
+// the plan's schedule (t − t*(s) at its position) re-plans its DP from where it is, as on a
+// SPaT change, instead of racing to catch up with a plan whose green windows it can no longer
+// make. Named default, 5 s: beyond what the tracker recovers at its schedule gain. (Without a
+// radar loss a new leader held back by its spacing limit keeps its plan, as in the paper.)
+inline constexpr double kReplanLagS = 5.0;
+
 enum class PlanPhase : std::uint8_t { waiting_for_predecessor, planning, ready, failed };
 enum class DriveMode : std::uint8_t { follower = 0, leader = 1 };
 
@@ -62,6 +81,16 @@ class EcuApp {
   PlanPhase plan_step(const MotionProfile* predecessor, int work_units);
 
   ControlOutputs control_step(const ControlInputs& in);
+
+  // The ECU came up (power cycle) while the platoon is already driving: its RAM holds no role
+  // and no plan, and the predecessor's table went by before it was there. A vehicle with a
+  // predecessor becomes a safe follower at once (CACC, falling back to ACC on radar when no
+  // beacon arrives); the initial leader re-plans its DP from its current state (the planner's
+  // s0, v0, t0) and decelerates at kRecoveryDecelMps2 until the plan is ready.
+  void resume_in_run(double now_s, double position_m, double speed_mps, double accel_mps2);
+  bool recovering() const { return recovering_; }
+  // Re-plans started because the leader fell kReplanLagS behind its schedule.
+  std::uint32_t lag_replans() const { return lag_replans_; }
 
   // SPaT received at run time. If it differs from the plan's signal timing, the cache slots
   // planned for the old timing are invalidated and a leader re-plans from its current state
@@ -108,6 +137,16 @@ class EcuApp {
   PlanPhase phase_ = PlanPhase::waiting_for_predecessor;
   PlanStatus leader_plan_rejected_ = PlanStatus::kNone;
   std::uint32_t plan_id_ = 0;
+  bool recovering_ = false;  // resume_in_run: no plan from the planning phase
+  std::uint32_t lag_replans_ = 0;
+  // The DP running is a re-plan of a driving leader (SPaT change, lag, restart): a plan that
+  // is not optimal is then the planner's stop-safe fallback and is tracked, not refused.
+  bool midrun_plan_ = false;
+  // The last valid radar reading (kRadarHoldS extrapolation).
+  bool radar_seen_ = false;
+  bool radar_was_lost_ = false;  // the CACC restarts bumpless when the radar is back
+  bool radar_lost_since_plan_ = false;  // arms the kReplanLagS re-plan
+  double radar_gap_m_ = 0.0, radar_rate_mps_ = 0.0, radar_t_s_ = 0.0;
 };
 
 inline constexpr std::size_t kEcuAppRamBudget = std::size_t{5} * 1024U * 1024U;

@@ -145,6 +145,11 @@ void EcuNode::run_tick(bool run, std::uint32_t tick, std::uint64_t release_ns) {
     in_.beacon_fresh = false;
   }
   std::uint64_t control_ns = 0;
+  if (run && counters_.hold_ticks == 0 && counters_.restarts_without_plan == 0 && !ready()) {
+    sat_inc(counters_.restarts_without_plan);
+    app_.resume_in_run(now_s, in_.vehicle.position, in_.vehicle.speed, in_.vehicle.accel);
+    plan_tx_started_ = true;  // the successor planned long ago: no table to send mid-run
+  }
   if (run) {
     control_ns = control_task(now_s, release_index);
   } else {

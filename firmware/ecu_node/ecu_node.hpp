@@ -72,6 +72,9 @@ struct EcuNodeCounters {
   std::uint32_t isotp_queue_overflows = 0;
   std::uint32_t tx_failures = 0;      // port refused a frame
   std::uint32_t spat_changes = 0;     // SPaT differed from the planned timing: EcuApp::update_spat
+  // A Run tick came before any Hold tick: the node started (was restarted) mid-run without
+  // its planning phase (EcuApp::resume_in_run).
+  std::uint32_t restarts_without_plan = 0;
   TableError last_table_error = TableError::kOk;
   isotp::Result last_plan_tx_result = isotp::Result::kOk;
 };

@@ -119,6 +119,8 @@ void EcuNode::send_status() {
   const PlanPhase phase = app_.plan_phase();
   if (phase == PlanPhase::failed) {
     m.mode = dbc::EcuStatusMode::kSafeStop;
+  } else if (phase != PlanPhase::ready && app_.recovering()) {
+    m.mode = dbc::EcuStatusMode::kAcc;  // restarted initial leader stopping while it re-plans
   } else if (phase != PlanPhase::ready) {
     m.mode = dbc::EcuStatusMode::kStandby;
   } else if (app_.drive_mode() == DriveMode::leader) {

@@ -188,6 +188,13 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
       nodes.push_back(std::make_unique<gw::fw::EcuNode>());
       nodes.back()->init(make_ecu_calibration(s, i), *ecu_ports[static_cast<std::size_t>(i)], node_clock, opt);
     }
+    // A power cycle: the node's RAM starts over from init() (a fresh image), on its channel.
+    hooks.restart_node = [&, opt](int node) {
+      auto& nd = *nodes[static_cast<std::size_t>(node - 1)];
+      r.ecu_e2e_bad_crc += nd.decoder().drops(gw::fw::DropReason::kBadCrc);
+      r.ecu_e2e_bad_sequence += nd.decoder().drops(gw::fw::DropReason::kBadSequence);
+      nd.init(make_ecu_calibration(s, node - 1), *ecu_ports[static_cast<std::size_t>(node - 1)], node_clock, opt);
+    };
     if (cfg.clock == ClockMode::lockstep) {
       hooks.after_send = [&nodes] {
         for (auto& nd : nodes) nd->service();
@@ -286,6 +293,16 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
     }
     if (k < vehicles.size()) vehicles[k].decision = with_ecu_decision(decision, vehicles[k].decision);
   }
+  r.ecu_e2e_known = true;
+  for (const auto& t : r.ecu_timing) {
+    if (!t.is_object() || !t.contains("counters") || !t["counters"].contains("rx_drops_by_reason")) {
+      r.ecu_e2e_known = false;
+      continue;
+    }
+    const auto& d = t["counters"]["rx_drops_by_reason"];
+    r.ecu_e2e_bad_crc += d.value("bad_crc", std::uint64_t{0});
+    r.ecu_e2e_bad_sequence += d.value("bad_sequence", std::uint64_t{0});
+  }
   if (!r.host.ok) {
     r.exit_code = 1;
     r.error = r.host.error;
@@ -313,6 +330,17 @@ void write_bus_report(const BusRunOutcome& r, const BusRunOptions& o, const std:
               {"seed", o.host.v2v.seed}, {"sent", h.v2v_sent}, {"lost", h.v2v_lost}, {"delivered", h.v2v_delivered}};
   j["isotp_frames_relayed"] = h.isotp_relayed;
   j["host_rx_drops"] = h.host_rx_drops;
+  j["e2e_rejected"] = {{"by_host", {{"bad_crc", h.host_e2e_bad_crc}, {"bad_sequence", h.host_e2e_bad_sequence}}},
+                       {"by_ecus", r.ecu_e2e_known ? nlohmann::json{{"bad_crc", r.ecu_e2e_bad_crc},
+                                                                    {"bad_sequence", r.ecu_e2e_bad_sequence}}
+                                                   : nlohmann::json()}};
+  if (!r.faults.is_null()) j["faults"] = r.faults;
+  auto& rs = j["restarts"] = nlohmann::json::array();
+  for (const auto& x : h.restarts)
+    rs.push_back({{"node", x.node}, {"t_s", x.t_s},
+                  {"mode_before", dbc::to_string(static_cast<dbc::EcuStatusMode>(x.mode_before))},
+                  {"first_status_t_s", x.first_status_t_s}, {"controlled_t_s", x.controlled_t_s},
+                  {"plan_t_s", x.plan_t_s}});
   if (o.host.clock == ClockMode::realtime)
     j["release"] = {{"ticks", h.release.ticks},         {"max_late_us", h.release.max_late_us},
                     {"mean_late_us", h.release.mean_late_us}, {"late_over_1ms", h.release.late_over_1ms},

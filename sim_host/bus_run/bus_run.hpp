@@ -40,6 +40,12 @@ struct BusRunOutcome {
   // Per vehicle: the ECU's task statistics (ecu_stats_json) — in-process nodes asked
   // directly, spawned processes from their --stats-json file; null for attached ECUs.
   std::vector<nlohmann::json> ecu_timing;
+  // Frames the ECUs' decoders rejected in their E2E check, summed over every ECU and every
+  // power cycle: WRONGCRC, and REPEATED / WRONGSEQUENCE (from ecu_timing's rx_drops_by_reason,
+  // plus what in-process nodes counted before a restart).
+  std::uint64_t ecu_e2e_bad_crc = 0, ecu_e2e_bad_sequence = 0;
+  bool ecu_e2e_known = false;  // false: an ECU's statistics are missing (attached, killed)
+  nlohmann::json faults;       // the caller's fault report (spec, seed, injected), null = none
 };
 
 BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o);

@@ -70,6 +70,10 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--seed", run.seed, "seed of the V2V loss/jitter draws (same seed, same run)");
   run_cmd->add_option("--v2v-outage", run.v2v_outage, "fault: every beacon sent in <start_s>:<end_s> is lost");
   run_cmd->add_option("--delay-sync", run.delay_sync, "fault: hold run tick <tick> back by <ms> (<tick>:<ms>)");
+  run_cmd->add_option("--faults", run.faults,
+                      "fault spec key=value,... (seeded by --seed; docs/campaigns.md): CAN drop/dup/delay/flip/crc/"
+                      "counter per direction, babble, silence, V2V bursts/reorder/stale, SPaT loss/outage, radar "
+                      "dropout/noise, ecu.restart=<node>@<t_s>");
   run_cmd->add_option("--tick-timeout-s", run.tick_timeout_s, "lockstep: wait this long for every EcuTickDone");
   run_cmd->add_flag("--ecu-traces", run.ecu_traces, "every ECU process also writes its own candump log");
   run_cmd->add_flag("--deterministic", run.deterministic,

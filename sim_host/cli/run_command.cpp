@@ -1,6 +1,8 @@
 #include "sim_host/cli/run_command.hpp"
 
+#include <cmath>
 #include <cstdlib>
+#include <memory>
 #include <iostream>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +12,7 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include "sim_host/faults/fault_injector.hpp"
 #include "sim_host/results/summary_writer.hpp"
 #include "sim_host/runner/baseline_run.hpp"
 #include "sim_host/bus_run/bus_run.hpp"
@@ -51,6 +54,59 @@ void write_results(const RunResult& r, const std::string& dir) {
   write_timeseries_csv(r, dir + "/timeseries");
   std::ofstream txt(dir + "/summary.txt");
   print_summary(r, txt);
+}
+
+// The command that replays a faulted run: the same scenario, transport, seed and faults.
+std::string replay_command(const RunOptions& opt, const FaultSpec& f) {
+  std::string cmd = fmt::format("greenwave run --scenario '{}' --out '{}' --bus {} --clock {} --seed {}", opt.scenario,
+                                opt.out_dir, opt.bus, opt.clock, opt.seed);
+  if (opt.v2v_latency_ms > 0) cmd += fmt::format(" --v2v-latency-ms {}", opt.v2v_latency_ms);
+  if (opt.v2v_jitter_ms > 0) cmd += fmt::format(" --v2v-jitter-ms {}", opt.v2v_jitter_ms);
+  if (opt.v2v_loss > 0) cmd += fmt::format(" --v2v-loss {}", opt.v2v_loss);
+  if (!opt.v2v_outage.empty()) cmd += fmt::format(" --v2v-outage {}", opt.v2v_outage);
+  if (!opt.delay_sync.empty()) cmd += fmt::format(" --delay-sync {}", opt.delay_sync);
+  return cmd + fmt::format(" --faults '{}'", to_text(f));
+}
+
+// --faults: parsed, checked against the scenario and the transport, the V2V keys applied to
+// the radio, and the injector put at the host's fault seam.
+bool prepare_faults(const RunOptions& opt, const Scenario& s, BusRunOptions& b, std::shared_ptr<FaultInjector>& inj,
+                    std::string& error) {
+  auto spec = parse_fault_spec(opt.faults, error);
+  if (!spec) return false;
+  const int n = static_cast<int>(s.platoon.size());
+  for (const auto& [key, ch] : {std::pair{"can.channel", spec->can_channel}, std::pair{"can.babble_channel", spec->babble_channel},
+                                std::pair{"can.silence_channel", spec->silence_channel},
+                                std::pair{"radar.channel", spec->radar_channel}, std::pair{"ecu.restart", spec->restart_node}})
+    if (ch > n) {
+      error = fmt::format("--faults {}: node {} is outside the platoon (1..{})", key, ch, n);
+      return false;
+    }
+  if (spec->restart_node > 0 && b.bus != "inproc") {
+    error = fmt::format("--faults ecu.restart needs --bus inproc (the in-process ECUs are power-cycled between ticks), "
+                        "not --bus {}", b.bus);
+    return false;
+  }
+  auto both = [&](const char* key, bool spec_has, bool flag_has) {
+    if (spec_has && flag_has) error = fmt::format("--faults {} and its command-line flag are both given; use one", key);
+    return !(spec_has && flag_has);
+  };
+  if (!both("v2v.loss", spec->v2v_loss.has_value(), opt.v2v_loss > 0) ||
+      !both("v2v.latency_ms", spec->v2v_latency_ms.has_value(), opt.v2v_latency_ms > 0) ||
+      !both("v2v.jitter_ms", spec->v2v_jitter_ms.has_value(), opt.v2v_jitter_ms > 0) ||
+      !both("v2v.outage", spec->v2v_outage.has_value(), !opt.v2v_outage.empty()))
+    return false;
+  if (spec->v2v_loss) b.host.v2v.loss = *spec->v2v_loss;
+  if (spec->v2v_latency_ms) b.host.v2v.latency_s = *spec->v2v_latency_ms / 1000.0;
+  if (spec->v2v_jitter_ms) b.host.v2v.jitter_s = *spec->v2v_jitter_ms / 1000.0;
+  if (spec->v2v_outage) {
+    b.host.v2v.loss_window_start_s = spec->v2v_outage->start_s;
+    b.host.v2v.loss_window_end_s = spec->v2v_outage->end_s;
+  }
+  const int beacon_every = static_cast<int>(std::max(1L, std::lround(1.0 / (s.rates.v2v_hz * s.rates.control_period_s))));
+  inj = std::make_shared<FaultInjector>(*spec, n, opt.seed, beacon_every);
+  b.host.faults = inj;
+  return true;
 }
 
 // The platoon as ECUs on a bus (sim_host/bus_run/bus_run.hpp). Whatever happens, the results
@@ -97,8 +153,32 @@ int run_on_bus(const RunOptions& opt, const Scenario& s, std::ostream& out, std:
     b.host.delay_sync_tick = static_cast<long>(tick);
     b.host.delay_sync_s = ms / 1000.0;
   }
+  std::shared_ptr<FaultInjector> injector;
+  if (!opt.faults.empty()) {
+    std::string ferr;
+    if (!prepare_faults(opt, s, b, injector, ferr)) {
+      fmt::print(err, "greenwave: {}\n", ferr);
+      return 2;
+    }
+    fmt::print(out, "faults: {} (seed {})\nreplay: {}\n", to_text(injector->spec()), opt.seed, replay_command(opt, injector->spec()));
+  }
   std::filesystem::create_directories(opt.out_dir);
   BusRunOutcome o = run_bus(s, b);
+  if (injector) {
+    o.faults = {{"spec", to_text(injector->spec())}, {"seed", opt.seed}, {"replay", replay_command(opt, injector->spec())},
+                {"injected", to_json(injector->counts())}};
+    const auto& c = injector->counts();
+    fmt::print(out,
+               "faults injected: host->ECU {} corrupted, {} dropped, {} duplicated, {} delayed; ECU->host {} corrupted, "
+               "{} dropped, {} duplicated, {} delayed; {} silenced, {} babble, V2V {} burst-lost {} reordered {} stale, "
+               "SPaT {} lost, radar {} dropouts, {} restarts\n",
+               c.corrupted(0), c.dropped[0], c.duplicated[0], c.delayed[0], c.corrupted(1), c.dropped[1], c.duplicated[1],
+               c.delayed[1], c.silenced, c.babble_frames, c.v2v_burst_lost, c.v2v_reordered, c.v2v_stale, c.spat_lost,
+               c.radar_dropouts, c.restarts);
+    fmt::print(out, "E2E rejected: by the ECUs {} (must: >= {}), by the host {} (must: >= {})\n",
+               o.ecu_e2e_known ? std::to_string(o.ecu_e2e_bad_crc + o.ecu_e2e_bad_sequence) : std::string("unknown"),
+               c.e2e_must_reject(0), o.host.host_e2e_bad_crc + o.host.host_e2e_bad_sequence, c.e2e_must_reject(1));
+  }
   if (o.exit_code == 2) {
     fmt::print(err, "greenwave: {}\n", o.error);
     return 2;
@@ -140,6 +220,11 @@ int run_command(const RunOptions& opt, std::ostream& out, std::ostream& err) {
     s = load_scenario(opt.scenario);
   } catch (const ScenarioError& e) {
     fmt::print(err, "greenwave: scenario error: {}\n", e.what());
+    return 2;
+  }
+  if (!opt.faults.empty() && (opt.controller == "baseline" || opt.bus == "direct")) {
+    fmt::print(err, "greenwave: --faults acts on the frames of a bus run; it does not apply to {}\n",
+               opt.controller == "baseline" ? "--controller baseline" : "--bus direct");
     return 2;
   }
   RunResult r;

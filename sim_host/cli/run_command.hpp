@@ -26,6 +26,7 @@ struct RunOptions {
   std::uint64_t seed = 1;
   std::string v2v_outage;          // "<start_s>:<end_s>": every beacon sent in it is lost
   std::string delay_sync;          // "<tick>:<ms>": the host holds tick <tick> back by <ms>
+  std::string faults;              // fault spec "key=value,…" (sim_host/faults/fault_spec.hpp), seeded by seed
   double tick_timeout_s = 10.0;    // lockstep wait for EcuTickDone before naming late ECUs
   bool ecu_traces = false;         // every ECU process also writes its own candump log
   bool deterministic = false;      // ECUs send 0 for host-clock measurements (byte-identical traces)

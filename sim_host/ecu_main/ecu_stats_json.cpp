@@ -24,6 +24,11 @@ nlohmann::json ecu_stats_json(const gw::fw::EcuNode& node, std::uint64_t skipped
     };
   }
   const auto& k = node.counters();
+  nlohmann::json by_reason = nlohmann::json::object();
+  for (std::size_t i = 0; i < static_cast<std::size_t>(gw::fw::DropReason::kCount); ++i) {
+    const auto reason = static_cast<gw::fw::DropReason>(i);
+    by_reason[gw::fw::to_string(reason)] = node.decoder().drops(reason);
+  }
   return {
       {"tasks", tasks},
       {"skipped_releases", skipped_releases},
@@ -40,7 +45,9 @@ nlohmann::json ecu_stats_json(const gw::fw::EcuNode& node, std::uint64_t skipped
         {"plan_tx_ok", k.plan_tx_ok},
         {"plan_tx_failed", k.plan_tx_failed},
         {"tx_failures", k.tx_failures},
-        {"rx_drops", node.decoder().total_drops()}}},
+        {"rx_drops", node.decoder().total_drops()},
+        {"rx_drops_by_reason", by_reason},
+        {"restarts_without_plan", k.restarts_without_plan}}},
   };
 }
 

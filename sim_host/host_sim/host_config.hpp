@@ -4,9 +4,11 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "sim_host/host_sim/frame_faults.hpp"
 #include "sim_host/host_sim/v2v_relay.hpp"
 #include "sim_host/results/run_result.hpp"
 
@@ -30,6 +32,9 @@ struct HostConfig {
   // Fault injection: before run tick `delay_sync_tick` the host sleeps `delay_sync_s`.
   long delay_sync_tick = -1;
   double delay_sync_s = 0.0;
+  // Every other fault (frames, radio, radar, SPaT, ECU restarts) enters through this seam;
+  // null = none (sim_host/faults builds one from --faults).
+  std::shared_ptr<FrameFaults> faults;
   // Real time: SCHED_FIFO priority of the host during the run, best effort (rt_priority.hpp;
   // 0 = stay SCHED_OTHER). Above the ECUs' (kEcuRtPriority).
   int rt_priority = 20;
@@ -80,6 +85,19 @@ struct HostHooks {
   // Polled while waiting: nodes whose process has gone (empty when all are alive).
   std::function<std::vector<NodeFailure>()> check_nodes;
   std::function<void(const Progress&)> progress;
+  // Power-cycles ECU `node` (1-based) now, between two ticks (FrameFaults::restart_due);
+  // unset = the transport cannot.
+  std::function<void(int node)> restart_node;
+};
+
+// One ECU power cycle during the run and what the host saw of it afterwards (EcuStatus).
+struct RestartRecord {
+  int node = 0;
+  double t_s = 0.0;
+  int mode_before = 0;             // EcuStatus.Mode before the restart
+  double first_status_t_s = -1.0;  // first EcuStatus after it (-1: none)
+  double controlled_t_s = -1.0;    // first Mode Acc, Cacc or DpTracking after it (-1: never)
+  double plan_t_s = -1.0;          // first Mode DpTracking after it: a plan again (-1: never)
 };
 
 struct ReleaseStats {
@@ -105,6 +123,9 @@ struct HostOutcome {
   std::uint64_t v2v_sent = 0, v2v_lost = 0, v2v_delivered = 0;
   std::uint64_t isotp_relayed = 0;
   std::uint64_t host_rx_drops = 0;  // ECU frames the host's decoders rejected
+  // Of those, the E2E rejections: WRONGCRC, and REPEATED / WRONGSEQUENCE.
+  std::uint64_t host_e2e_bad_crc = 0, host_e2e_bad_sequence = 0;
+  std::vector<RestartRecord> restarts;
 };
 
 }  // namespace gw::sim

@@ -73,6 +73,8 @@ struct HostSimulator::Impl {
   std::vector<std::uint64_t> last_seen_ns;
   std::vector<TickBarrier> barrier;  // lockstep: this tick's barrier per channel (reset each tick)
   double late_sum_us = 0.0;
+  FrameFaults* faults = nullptr;     // cfg.faults, or null
+  std::vector<hal::CanFrame> wire;   // scratch: what the fault seam lets through for one frame
 
   Impl(const Scenario& sc, HostConfig c, std::vector<std::unique_ptr<hal::CanPort>> ports, HostHooks h)
       : s(sc),
@@ -89,7 +91,8 @@ struct HostSimulator::Impl {
         isotp_out(sc.platoon.size()),
         relay(static_cast<int>(sc.platoon.size()), cfg.v2v, sc.rates.control_period_s),
         last_seen_ns(sc.platoon.size(), 0),
-        barrier(sc.platoon.size()) {
+        barrier(sc.platoon.size()),
+        faults(cfg.faults.get()) {
     if (ports.size() != n) throw std::invalid_argument("HostSimulator: one port per vehicle is required");
     for (std::size_t k = 0; k < n; ++k) {
       const std::string iface = fmt::format("{}{:02}", cfg.channel_prefix, k + 1);
@@ -108,7 +111,8 @@ struct HostSimulator::Impl {
   // One ECU frame received on channel k during `tick`. For EcuTickDone(tick) returns the
   // number of frames it counts (FramesSent), else nothing.
   std::optional<std::uint32_t> handle(std::size_t k, const hal::CanFrame& f, long tick) {
-    if (f.id == dbc::V2vBeaconTx::kId && f.len == dbc::V2vBeaconTx::kDlc && !f.extended) {
+    if (f.id == dbc::V2vBeaconTx::kId && f.len == dbc::V2vBeaconTx::kDlc && !f.extended &&
+        !(faults && faults->v2v_lost(k, sim_now(tick)))) {
       // The radio carries the bytes as sent; the successor's E2E check judges them.
       relay.on_transmit(static_cast<int>(k), f, seq, sim_now(tick));
     }
@@ -154,9 +158,48 @@ struct HostSimulator::Impl {
     return done;
   }
 
+  // One frame as it came off channel k: the lockstep barrier counts it as sent; the fault
+  // seam decides what of it the host receives. Returns what handle() returns for it.
+  std::optional<std::uint32_t> take_frame(std::size_t k, const hal::CanFrame& f, long tick) {
+    if (!faults || f.id == dbc::EcuTickDone::kId) return handle(k, f, tick);
+    wire.clear();
+    faults->up(k, f, tick, sim_now(tick), wire);
+    for (const auto& g : std::vector<hal::CanFrame>(wire)) (void)handle(k, g, tick);
+    return std::nullopt;
+  }
+
+  // Frames the fault seam held back and releases now, received before this tick's own.
+  void take_held(long tick) {
+    if (!faults) return;
+    for (std::size_t k = 0; k < n; ++k) {
+      wire.clear();
+      faults->up_due(k, tick, wire);
+      for (const auto& g : std::vector<hal::CanFrame>(wire)) (void)handle(k, g, tick);
+    }
+  }
+
+  // Sends one host frame on channel k through the fault seam.
+  void put(std::size_t k, const hal::CanFrame& f, long tick) {
+    if (!faults) {
+      ch[k]->send(f);
+      return;
+    }
+    wire.clear();
+    faults->down(k, f, tick, sim_now(tick), wire);
+    for (const auto& g : wire) ch[k]->send(g);
+  }
+
   void on_status(std::size_t k, const dbc::EcuStatus& m, long tick) {
     auto& rep = reports[k];
     const int mode = static_cast<int>(m.mode);
+    for (auto& r : out.restarts) {
+      if (r.node != static_cast<int>(k) + 1 || !released) continue;
+      if (r.first_status_t_s < 0) r.first_status_t_s = sim_now(tick);
+      const bool controlled = m.mode == dbc::EcuStatusMode::kAcc || m.mode == dbc::EcuStatusMode::kCacc ||
+                              m.mode == dbc::EcuStatusMode::kDpTracking;
+      if (controlled && r.controlled_t_s < 0) r.controlled_t_s = sim_now(tick);
+      if (m.mode == dbc::EcuStatusMode::kDpTracking && r.plan_t_s < 0) r.plan_t_s = sim_now(tick);
+    }
     if (released && mode != rep.mode) rep.modes.push_back({sim_now(tick), mode});
     rep.mode = mode;
     rep.deadline_misses = m.deadline_misses;
@@ -175,18 +218,21 @@ struct HostSimulator::Impl {
     const double t = sim_now(tick);
     for (std::size_t k = 0; k < n; ++k) {
       auto& c = *ch[k];
-      const auto& x = plants[k].state();
-      c.send(vehicle_state_frame(c.encoder(), x));
-      if (k == 0) {
-        c.send(radar_frame(c.encoder(), false, 0.0, 0.0));
-      } else {
-        c.send(radar_frame(c.encoder(), true, bumper_gap(plants[k - 1], plants[k]),
-                           plants[k - 1].state().v_mps - x.v_mps));
+      if (faults) {
+        wire.clear();
+        faults->down_due(k, tick, t, wire);
+        for (const auto& g : wire) c.send(g);
       }
+      const auto& x = plants[k].state();
+      put(k, vehicle_state_frame(c.encoder(), x), tick);
+      bool radar_valid = k > 0;
+      double gap = k > 0 ? bumper_gap(plants[k - 1], plants[k]) : 0.0;
+      if (faults) faults->radar(k, t, radar_valid, gap);
+      put(k, radar_frame(c.encoder(), radar_valid, gap, radar_valid ? plants[k - 1].state().v_mps - x.v_mps : 0.0), tick);
       if (tick % spat_every == 0)
-        for (std::size_t j = 0; j < s.lights.size(); ++j) c.send(spat_frame(c.encoder(), j, s.lights[j], t));
-      for (const auto& b : relay.due(static_cast<int>(k), seq)) c.send(b);
-      for (const auto& f : isotp_out[k]) c.send(f);
+        for (std::size_t j = 0; j < s.lights.size(); ++j) put(k, spat_frame(c.encoder(), j, s.lights[j], t), tick);
+      for (const auto& b : relay.due(static_cast<int>(k), seq)) put(k, b, tick);
+      for (const auto& f : isotp_out[k]) put(k, f, tick);
       isotp_out[k].clear();
       c.send(sim_sync_frame(static_cast<std::uint32_t>(tick), tick_s, cmd));
     }
@@ -200,8 +246,9 @@ struct HostSimulator::Impl {
   // failure naming who is late.
   std::optional<Failure> gather_lockstep(long tick) {
     std::fill(barrier.begin(), barrier.end(), TickBarrier{});
+    take_held(tick);
     auto take = [&](std::size_t k, const hal::CanFrame& f) {
-      if (const auto counted = handle(k, f, tick)) {
+      if (const auto counted = take_frame(k, f, tick)) {
         barrier[k].on_tick_done(*counted);
       } else {
         barrier[k].on_frame();
@@ -257,9 +304,10 @@ struct HostSimulator::Impl {
     rs.max_late_us = std::max(rs.max_late_us, late_us);
     rs.mean_late_us = late_sum_us / static_cast<double>(rs.ticks);
     if (late_us > 1000.0) ++rs.late_over_1ms;
+    take_held(tick);
     for (std::size_t k = 0; k < n; ++k) {
       hal::CanFrame f;
-      while (ch[k]->receive(f, 0) == hal::Status::kOk) handle(k, f, tick);
+      while (ch[k]->receive(f, 0) == hal::Status::kOk) (void)take_frame(k, f, tick);
     }
     if (stop_requested()) return Failure{"interrupted (stop requested)", {}};
     if (hooks.check_nodes) {
@@ -328,6 +376,15 @@ struct HostSimulator::Impl {
     hooks.progress(p);
   }
 
+  // An ECU power cycle the fault seam asks for, between ticks (the node then sees its first
+  // SimSync as a fresh image: Run, mid-route).
+  void restart_if_due(long tick) {
+    const int node = faults->restart_due(sim_now(tick));
+    if (node < 1 || node > static_cast<int>(n) || !hooks.restart_node) return;
+    hooks.restart_node(node);
+    out.restarts.push_back({node, sim_now(tick), reports[static_cast<std::size_t>(node - 1)].mode, -1.0, -1.0, -1.0});
+  }
+
   void fail(Failure f) {
     out.ok = false;
     out.error = std::move(f.error);
@@ -361,6 +418,7 @@ struct HostSimulator::Impl {
     out.planning_wall_s = static_cast<double>(mono_ns() - start_ns) / 1e9;
     if (out.ok) {
       released = true;
+      if (faults) faults->on_release();
       for (auto& r : reports) r.modes.push_back({0.0, r.mode});
       const auto ticks = static_cast<long>(std::ceil(s.route.t_max_s / tick_s));
       for (long k = 0; k < ticks; ++k) {
@@ -368,6 +426,7 @@ struct HostSimulator::Impl {
           fail({"interrupted (stop requested)", {}});
           break;
         }
+        if (faults) restart_if_due(k);
         if (auto f = exchange(k, SyncCommand::run)) {
           fail(std::move(*f));
           break;
@@ -391,6 +450,10 @@ struct HostSimulator::Impl {
     out.v2v_sent = relay.sent();
     out.v2v_lost = relay.lost();
     out.v2v_delivered = relay.delivered();
+    for (const auto& c : ch) {
+      out.host_e2e_bad_crc += c->decoder().drops(gw::fw::DropReason::kBadCrc);
+      out.host_e2e_bad_sequence += c->decoder().drops(gw::fw::DropReason::kBadSequence);
+    }
     build_run_result(s, plants, rec, reports, out.result);
     return std::move(out);
   }
