@@ -1,0 +1,106 @@
+#!/usr/bin/python3
+"""One run of a fault campaign: draws nothing, decides nothing — it runs `greenwave run` with
+the faults and seed it is given and turns the results folder into one CSV row. The engines
+(local pool, Dask workers) call run_one(); it only needs the greenwave binary at the same
+path on every worker (docs/campaigns.md "Engines")."""
+
+import json
+import os
+import shlex
+import signal
+import subprocess
+import time
+
+
+def replay_command(task):
+    return " ".join(
+        shlex.quote(a)
+        for a in ["greenwave", "run", "--scenario", task["scenario"], "--out", task["out"], "--bus",
+                  task["transport"], "--seed", str(task["seed"])] + (["--faults", task["faults"]] if task["faults"] else []))
+
+
+def _vehicle_metrics(summary):
+    vs = summary["vehicles"]
+
+    def finite(xs):
+        return [x for x in xs if isinstance(x, (int, float))]
+
+    gaps = finite([v.get("min_gap_m") for v in vs])
+    tgaps = finite([v.get("min_time_gap_s") for v in vs])
+    return {
+        "min_gap_m": min(gaps) if gaps else float("nan"),
+        "min_time_gap_s": min(tgaps) if tgaps else float("nan"),
+        "collisions": sum(int(v.get("collisions", 0)) for v in vs),
+        "red_crossings": sum(int(v.get("red_crossings", 0)) for v in vs),
+        "stops": sum(int(v.get("stops", 0)) for v in vs),
+        "unfinished": sum(0 if v.get("finished", False) else 1 for v in vs),
+        "avg_energy_wh": summary["platoon"]["avg_energy_wh"],
+        "avg_travel_time_s": summary["platoon"]["avg_travel_time_s"],
+    }
+
+
+def run_one(task):
+    """task: dict(run, seed, scenario, transport, faults, out, greenwave, timeout_s).
+    Returns the row (dict); never raises for a failed, crashed or hung run."""
+    row = {"run": task["run"], "seed": task["seed"], "faults": task["faults"], "status": "ok", "exit_code": 0,
+           "error": "", "wall_s": 0.0, "replay": replay_command(task)}
+    os.makedirs(task["out"], exist_ok=True)
+    cmd = [task["greenwave"], "run", "--scenario", task["scenario"], "--out", task["out"], "--bus", task["transport"],
+           "--no-plots", "--progress", "0", "--seed", str(task["seed"])]
+    if task["faults"]:
+        cmd += ["--faults", task["faults"]]
+    env = dict(os.environ)
+    if task.get("ubus_dir"):
+        env["GREENWAVE_UBUS_DIR"] = task["ubus_dir"]
+        os.makedirs(task["ubus_dir"], exist_ok=True)
+    t0 = time.monotonic()
+    with open(os.path.join(task["out"], "run.log"), "w") as log:
+        # Its own process group: a timeout ends the run and every ECU process it started.
+        p = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
+        try:
+            rc = p.wait(timeout=task["timeout_s"])
+        except subprocess.TimeoutExpired:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
+            rc = None
+    row["wall_s"] = round(time.monotonic() - t0, 3)
+    if rc is None:
+        row.update(status="timeout", exit_code=-1, error=f"no result within {task['timeout_s']} s")
+    elif rc < 0:
+        row.update(status="crash", exit_code=rc, error=f"killed by signal {-rc}")
+    elif rc != 0:
+        row.update(status="failed", exit_code=rc)
+        try:
+            with open(os.path.join(task["out"], "run.log")) as f:
+                lines = [l.strip() for l in f if "greenwave:" in l]
+            row["error"] = lines[0] if lines else f"exit code {rc}"
+        except OSError:
+            row["error"] = f"exit code {rc}"
+    try:
+        with open(os.path.join(task["out"], "summary.json")) as f:
+            row.update(_vehicle_metrics(json.load(f)))
+    except (OSError, ValueError, KeyError):
+        pass
+    try:
+        with open(os.path.join(task["out"], "bus_report.json")) as f:
+            rep = json.load(f)
+        inj = (rep.get("faults") or {}).get("injected") or {}
+        corrupted = sum((inj.get(d) or {}).get("corrupted", 0) for d in ("host_to_ecu", "ecu_to_host"))
+        rej = rep.get("e2e_rejected") or {}
+        by_ecus = rej.get("by_ecus") or {}
+        by_host = rej.get("by_host") or {}
+        row["frames_corrupted"] = corrupted
+        row["frames_corrupted_to_ecus"] = (inj.get("host_to_ecu") or {}).get("corrupted", 0)
+        row["frames_corrupted_to_host"] = (inj.get("ecu_to_host") or {}).get("corrupted", 0)
+        row["e2e_rejected_by_ecus"] = by_ecus.get("bad_crc", 0) + by_ecus.get("bad_sequence", 0) if by_ecus else ""
+        row["e2e_rejected_by_host"] = by_host.get("bad_crc", 0) + by_host.get("bad_sequence", 0)
+        row["frames_dropped"] = sum((inj.get(d) or {}).get("dropped", 0) for d in ("host_to_ecu", "ecu_to_host"))
+        row["v2v_lost"] = rep.get("v2v", {}).get("lost", 0) + inj.get("v2v_burst_lost", 0)
+        row["spat_lost"] = inj.get("spat_lost", 0)
+        row["radar_dropouts"] = inj.get("radar_dropouts", 0)
+        restarts = rep.get("restarts") or []
+        row["ecu_restarts"] = len(restarts)
+        row["ecu_restarts_recovered"] = sum(1 for r in restarts if r.get("controlled_t_s", -1) >= 0)
+    except (OSError, ValueError):
+        pass
+    return row
