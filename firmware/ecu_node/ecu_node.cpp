@@ -75,6 +75,10 @@ void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, const hal::Clo
   run_seen_ = false;
   stale_run_releases_ = 0;
   frames_received_ = 0;
+  for (int i = 0; i < kMaxLights; ++i) {
+    spat_candidate_[i] = gw::model::SignalTiming{};
+    spat_agree_[i] = 0;
+  }
   isotp_queued_ = 0;
   rx_abort_total_ = 0;
 }
@@ -144,6 +148,11 @@ void EcuNode::run_tick(bool run, std::uint32_t tick, std::uint64_t release_ns) {
     in_.beacon_rx_s = now_s;
     in_.beacon_fresh = false;
   }
+  for (int i = 0; i < kMaxLights; ++i) {
+    if (!in_.spat_new[i]) continue;
+    in_.spat_rx_s[i] = now_s;
+    in_.spat_new[i] = false;
+  }
   std::uint64_t control_ns = 0;
   if (run && counters_.hold_ticks == 0 && counters_.restarts_without_plan == 0 && !ready()) {
     sat_inc(counters_.restarts_without_plan);
@@ -194,7 +203,8 @@ void EcuNode::planning_task(bool run, double now_s) {
 }
 
 // SPaT of the calibrated lights → EcuApp::update_spat when one differs beyond the frame's
-// resolution (spat_input.hpp); EcuApp then invalidates its cache and a leader re-plans.
+// resolution (spat_input.hpp) in kSpatConfirmSamples samples in a row; EcuApp then
+// invalidates its cache and a leader re-plans.
 void EcuNode::apply_spat(double now_s) {
   if (!in_.spat_fresh) return;
   in_.spat_fresh = false;
@@ -205,10 +215,22 @@ void EcuNode::apply_spat(double now_s) {
     const auto k = static_cast<std::size_t>(i);
     lights[k] = cal.lights[k];
     if (!in_.spat[k].valid) continue;
-    const gw::model::SignalTiming t = timing_from_spat(in_.spat[k], now_s);
-    if (!same_signal_timing(t, cal.lights[k])) {
+    // Dated when it arrived: the time to change counts from then, not from this task's release.
+    const gw::model::SignalTiming t = timing_from_spat(in_.spat[k], in_.spat_rx_s[k]);
+    if (same_signal_timing(t, cal.lights[k])) {
+      spat_agree_[k] = 0;
+      continue;
+    }
+    if (spat_agree_[k] > 0 && same_signal_timing(t, spat_candidate_[k])) {
+      ++spat_agree_[k];
+    } else {
+      spat_candidate_[k] = t;
+      spat_agree_[k] = 1;
+    }
+    if (spat_agree_[k] >= kSpatConfirmSamples) {
       lights[k] = t;
       changed = true;
+      spat_agree_[k] = 0;
     }
   }
   if (changed && app_.update_spat(lights, cal.light_count, now_s, in_.vehicle.position, in_.vehicle.speed)) {

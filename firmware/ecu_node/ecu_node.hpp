@@ -89,6 +89,11 @@ inline constexpr std::uint32_t kLateSyncReleases = 2;
 // Real time: STmin announced by our receiver (can_dbc/README.md: STmin ≥ 2 ms).
 inline constexpr std::uint8_t kRealtimeStMinRaw = 2;  // ISO 15765-2 §9.6.5.4: 0x02 = 2 ms
 inline constexpr std::size_t kIsoTpQueueCapacity = 32;
+// A light counts as changed (EcuApp::update_spat, a leader re-plans) only when this many
+// SPaT samples in a row agree on the same new timing: one late or stale frame (a bus delay
+// shifts its time-to-change) must not make every leader re-plan. Named default: 3 samples,
+// 0.3 s at the 10 Hz SPaT rate.
+inline constexpr std::uint8_t kSpatConfirmSamples = 3;
 
 class EcuNode {
  public:
@@ -143,6 +148,8 @@ class EcuNode {
     dbc::SimSync sync{};
     SpatSample spat[kMaxLights] = {};
     bool spat_fresh = false;
+    bool spat_new[kMaxLights] = {};   // arrived since the last tick
+    double spat_rx_s[kMaxLights] = {};  // simulated time of the tick in which it arrived
   };
 
   // Returns true when the frame was an accepted SimSync (the caller then runs the tick).
@@ -195,6 +202,8 @@ class EcuNode {
   bool run_seen_ = false;
   std::uint32_t stale_run_releases_ = 0;  // real time: Run releases in a row without a new tick
   std::uint32_t frames_received_ = 0;
+  gw::model::SignalTiming spat_candidate_[kMaxLights] = {};  // a change seen, not yet confirmed
+  std::uint8_t spat_agree_[kMaxLights] = {};                 // samples in a row agreeing on it
   std::uint64_t last_control_exec_ns_ = 0;
   std::uint32_t rx_abort_total_ = 0;
   hal::CanFrame isotp_queue_[kIsoTpQueueCapacity] = {};

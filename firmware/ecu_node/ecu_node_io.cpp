@@ -49,6 +49,7 @@ bool EcuNode::handle_frame(const hal::CanFrame& f) {
         sp.green_s = m.green_duration;
         sp.red_s = m.red_duration;
         in_.spat_fresh = true;
+        in_.spat_new[k] = true;  // dated with this tick's time in run_tick
       }
     }
   });

@@ -179,6 +179,7 @@ def engine_local(tasks, workers, on_row):
         except KeyboardInterrupt:
             for f in futs:
                 f.cancel()
+            campaign_run.stop_all()  # the runs in flight are not finished rows
             raise
 
 

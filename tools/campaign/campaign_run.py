@@ -12,6 +12,18 @@ import subprocess
 import time
 
 
+# The greenwave processes this process is waiting on (the local engine ends them on an interrupt).
+RUNNING = set()
+
+
+def stop_all():
+    for p in list(RUNNING):
+        try:
+            os.killpg(p.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+
+
 def replay_command(task):
     return " ".join(
         shlex.quote(a)
@@ -57,12 +69,15 @@ def run_one(task):
     with open(os.path.join(task["out"], "run.log"), "w") as log:
         # Its own process group: a timeout ends the run and every ECU process it started.
         p = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
+        RUNNING.add(p)
         try:
             rc = p.wait(timeout=task["timeout_s"])
         except subprocess.TimeoutExpired:
             os.killpg(p.pid, signal.SIGKILL)
             p.wait()
             rc = None
+        finally:
+            RUNNING.discard(p)
     row["wall_s"] = round(time.monotonic() - t0, 3)
     if rc is None:
         row.update(status="timeout", exit_code=-1, error=f"no result within {task['timeout_s']} s")
