@@ -188,12 +188,14 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
       nodes.push_back(std::make_unique<gw::fw::EcuNode>());
       nodes.back()->init(make_ecu_calibration(s, i), *ecu_ports[static_cast<std::size_t>(i)], node_clock, opt);
     }
-    // A power cycle: the node's RAM starts over from init() (a fresh image), on its channel.
+    // A power cycle: the node's RAM is lost (trajectory cache included) and a fresh image
+    // starts from init() on its channel.
     hooks.restart_node = [&, opt](int node) {
-      auto& nd = *nodes[static_cast<std::size_t>(node - 1)];
-      r.ecu_e2e_bad_crc += nd.decoder().drops(gw::fw::DropReason::kBadCrc);
-      r.ecu_e2e_bad_sequence += nd.decoder().drops(gw::fw::DropReason::kBadSequence);
-      nd.init(make_ecu_calibration(s, node - 1), *ecu_ports[static_cast<std::size_t>(node - 1)], node_clock, opt);
+      auto& slot = nodes[static_cast<std::size_t>(node - 1)];
+      r.ecu_e2e_bad_crc += slot->decoder().drops(gw::fw::DropReason::kBadCrc);
+      r.ecu_e2e_bad_sequence += slot->decoder().drops(gw::fw::DropReason::kBadSequence);
+      slot = std::make_unique<gw::fw::EcuNode>();
+      slot->init(make_ecu_calibration(s, node - 1), *ecu_ports[static_cast<std::size_t>(node - 1)], node_clock, opt);
     };
     if (cfg.clock == ClockMode::lockstep) {
       hooks.after_send = [&nodes] {

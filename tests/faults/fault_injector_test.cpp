@@ -101,7 +101,9 @@ TEST(FaultInjector, EveryCorruptedProtectedFrameIsRejectedByTheReceiversE2eCheck
     const auto r = l.dec.decode(out[0], static_cast<std::uint32_t>(t * 10));
     ++delivered;
     if (corrupt && r.accepted) ++accepted_corrupt;
-    if (corrupt) EXPECT_NE(std::memcmp(out[0].data, f.data, 8), 0);
+    if (corrupt) {
+      EXPECT_NE(std::memcmp(out[0].data, f.data, 8), 0);
+    }
   }
   const auto& c = inj.counts();
   EXPECT_GT(c.bit_flips[0], 300U);
@@ -162,6 +164,7 @@ TEST(FaultInjector, SilenceBabbleSpatOutageAndRadarWindows) {
   inj.radar(1, 7.5, valid, gap);
   EXPECT_FALSE(valid);
   valid = true;
+  gap = 12.0;
   inj.radar(1, 8.5, valid, gap);
   EXPECT_TRUE(valid);
   EXPECT_DOUBLE_EQ(gap, 12.0);

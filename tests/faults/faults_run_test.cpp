@@ -20,7 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
+struct Faulted {
   int code = -1;
   std::string out;
   fs::path dir;
@@ -36,8 +36,8 @@ std::string slurp(const fs::path& p) {
 
 std::string quote(const std::string& s) { return "'" + s + "'"; }
 
-Run run(const std::string& name, const std::string& faults, std::uint64_t seed = 1, const std::string& bus = "inproc") {
-  Run r;
+Faulted run(const std::string& name, const std::string& faults, std::uint64_t seed = 1, const std::string& bus = "inproc") {
+  Faulted r;
   r.dir = fs::temp_directory_path() / fmt::format("gw_faults_{}_{}", name, ::getpid());
   fs::remove_all(r.dir);
   fs::create_directories(r.dir);
@@ -60,12 +60,12 @@ int total(const nlohmann::json& summary, const char* key) {
   return n;
 }
 
-void cleanup(const Run& r) {
+void cleanup(const Faulted& r) {
   if (!::testing::Test::HasFailure()) fs::remove_all(r.dir);
 }
 
 TEST(FaultsRun, EveryCorruptedFrameIsRejectedInBothDirectionsAndThePlatoonIsSafe) {
-  const Run r = run("corrupt", "can.flip=0.005,can.crc=0.005,can.counter=0.005", 3);
+  const Faulted r = run("corrupt", "can.flip=0.005,can.crc=0.005,can.counter=0.005", 3);
   ASSERT_EQ(r.code, 0) << r.out;
   const auto& inj = r.report["faults"]["injected"];
   const auto down = inj["host_to_ecu"]["corrupted"].get<std::uint64_t>();
@@ -85,7 +85,7 @@ TEST(FaultsRun, EveryCorruptedFrameIsRejectedInBothDirectionsAndThePlatoonIsSafe
 
 TEST(FaultsRun, TheSeedAndTheSpecReplayTheRunExactly) {
   const std::string f = "can.drop=0.01,can.dup=0.01,can.delay=0.01,v2v.loss=0.3,v2v.ge=0.05:0.2:1,radar.noise_m=0.2";
-  const Run a = run("replay_a", f, 42), b = run("replay_b", f, 42), c = run("replay_c", f, 43);
+  const Faulted a = run("replay_a", f, 42), b = run("replay_b", f, 42), c = run("replay_c", f, 43);
   ASSERT_EQ(a.code, 0) << a.out;
   ASSERT_EQ(b.code, 0) << b.out;
   ASSERT_EQ(c.code, 0) << c.out;
@@ -100,13 +100,15 @@ TEST(FaultsRun, TheSeedAndTheSpecReplayTheRunExactly) {
 // Radar outage on every follower: a follower must not read "no target" as free road (it did,
 // and ran into the vehicle ahead), and a new leader must slow down with the others.
 TEST(FaultsRun, RadarOutageSlowsTheFollowersDownInsteadOfCrashing) {
-  const Run r = run("radar", "radar.outage=40:45,radar.dropout=0.3");
+  const Faulted r = run("radar", "radar.outage=40:45,radar.dropout=0.3");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_GT(r.report["faults"]["injected"]["radar_dropouts"].get<int>(), 1000);
   EXPECT_EQ(total(r.summary, "collisions"), 0);
   EXPECT_EQ(total(r.summary, "red_crossings"), 0);
   for (const auto& v : r.summary["vehicles"])
-    if (v["min_gap_m"].is_number()) EXPECT_GE(v["min_gap_m"].get<double>(), 1.9) << v["index"];
+    if (v["min_gap_m"].is_number()) {
+      EXPECT_GE(v["min_gap_m"].get<double>(), 1.9) << v["index"];
+    }
   cleanup(r);
 }
 
@@ -114,7 +116,7 @@ TEST(FaultsRun, RadarOutageSlowsTheFollowersDownInsteadOfCrashing) {
 // back under control at once (ACC/CACC or its re-planned DP), nobody collides or runs a red.
 TEST(FaultsRun, RestartedEcusComeBackSafeMidRun) {
   for (const char* f : {"ecu.restart=1@30", "ecu.restart=3@40", "ecu.restart=4@50"}) {
-    const Run r = run(fmt::format("restart{}", f[12]), f);
+    const Faulted r = run(fmt::format("restart{}", f[12]), f);
     ASSERT_EQ(r.code, 0) << f << "\n" << r.out;
     ASSERT_EQ(r.report["restarts"].size(), 1U) << f;
     const auto& x = r.report["restarts"][0];
@@ -122,7 +124,9 @@ TEST(FaultsRun, RestartedEcusComeBackSafeMidRun) {
     EXPECT_LE(x["controlled_t_s"].get<double>(), x["t_s"].get<double>() + 0.2) << f;
     const int node = x["node"].get<int>();
     EXPECT_EQ(r.report["ecus"][node - 1]["timing"]["counters"]["restarts_without_plan"].get<int>(), 1) << f;
-    if (node == 1) EXPECT_GE(x["plan_t_s"].get<double>(), x["t_s"].get<double>()) << "the leader re-plans";
+    if (node == 1) {
+      EXPECT_GE(x["plan_t_s"].get<double>(), x["t_s"].get<double>()) << "the leader re-plans";
+    }
     EXPECT_EQ(total(r.summary, "collisions"), 0) << f;
     EXPECT_EQ(total(r.summary, "red_crossings"), 0) << f;
     for (const auto& v : r.summary["vehicles"]) EXPECT_TRUE(v["finished"].get<bool>()) << f << " " << v["index"];
@@ -131,7 +135,7 @@ TEST(FaultsRun, RestartedEcusComeBackSafeMidRun) {
 }
 
 TEST(FaultsRun, SpatLossAndOutageAndBusFaultsKeepThePlatoonSafe) {
-  const Run r = run("spat", "spat.loss=0.5,spat.outage=20:60,can.babble=30:40,can.silence=50:51", 5);
+  const Faulted r = run("spat", "spat.loss=0.5,spat.outage=20:60,can.babble=30:40,can.silence=50:51", 5);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_GT(r.report["faults"]["injected"]["spat_lost"].get<int>(), 1000);
   EXPECT_GT(r.report["faults"]["injected"]["babble_frames"].get<int>(), 1000);
@@ -142,16 +146,16 @@ TEST(FaultsRun, SpatLossAndOutageAndBusFaultsKeepThePlatoonSafe) {
 }
 
 TEST(FaultsRun, OptionsThatDoNotApplyAreRefused) {
-  const Run a = run("bad_key", "can.flop=1");
+  const Faulted a = run("bad_key", "can.flop=1");
   EXPECT_EQ(a.code, 2);
   EXPECT_NE(a.out.find("unknown key 'can.flop'"), std::string::npos) << a.out;
-  const Run b = run("restart_ubus", "ecu.restart=2@10", 1, "ubus");
+  const Faulted b = run("restart_ubus", "ecu.restart=2@10", 1, "ubus");
   EXPECT_EQ(b.code, 2);
   EXPECT_NE(b.out.find("ecu.restart needs --bus inproc"), std::string::npos) << b.out;
-  const Run c = run("direct", "can.drop=0.1", 1, "direct");
+  const Faulted c = run("direct", "can.drop=0.1", 1, "direct");
   EXPECT_EQ(c.code, 2);
   EXPECT_NE(c.out.find("does not apply to --bus direct"), std::string::npos) << c.out;
-  const Run d = run("channel", "radar.channel=9");
+  const Faulted d = run("channel", "radar.channel=9");
   EXPECT_EQ(d.code, 2);
   EXPECT_NE(d.out.find("radar.channel: node 9 is outside the platoon (1..5)"), std::string::npos) << d.out;
   for (const auto* r : {&a, &b, &c, &d}) cleanup(*r);
