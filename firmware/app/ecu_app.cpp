@@ -17,12 +17,10 @@ void EcuApp::init(const EcuCalibration& cal) {
   active_ = nullptr;
   recovering_ = false;
   lag_replans_ = 0;
-  stop_guard_steps_ = 0;
-  stop_guard_light_ = -1;
   midrun_plan_ = false;
   radar_seen_ = false;
   radar_was_lost_ = false;
-  held_since_plan_ = false;
+  radar_lost_since_plan_ = false;
   t_min_count_ = 0;
   if (cal.node_index == 1) {
     decision_.leader = true;
@@ -218,36 +216,6 @@ TrackerReference EcuApp::reference_at(double position_m) const {
   return ref;
 }
 
-double EcuApp::stop_guard(const ControlInputs& in) {
-  // The next stop line ahead of the front bumper.
-  int next = -1;
-  for (int i = 0; i < cal_.light_count; ++i) {
-    const double pos = cal_.lights[static_cast<unsigned>(i)].position_m;
-    if (pos > in.position_m && (next < 0 || pos < cal_.lights[static_cast<unsigned>(next)].position_m)) next = i;
-  }
-  if (next != stop_guard_light_) stop_guard_light_ = -1;
-  if (next < 0) return 1e9;
-  const gw::model::SignalTiming& l = cal_.lights[static_cast<unsigned>(next)];
-  const double dist = l.position_m - kStopLineMarginM - in.position_m;
-  const double v = in.speed_mps > 0.0 ? in.speed_mps : 0.0;
-  const bool green_now = l.is_green(in.now_s);
-  // Arrival at the line at the current speed (kinematics, constant speed).
-  const bool red_on_arrival = !green_now || (v > 0.1 && !l.is_green(in.now_s + (dist + kStopLineMarginM) / v));
-  if (!red_on_arrival) {
-    stop_guard_light_ = -1;
-    return 1e9;
-  }
-  // Deceleration to stop at dist: v² = 2·a·d.
-  const double a_req = dist > 0.05 ? v * v / (2.0 * dist) : (v > 0.05 ? kStopGuardMaxDecelMps2 : 0.0);
-  if (stop_guard_light_ != next) {
-    if (a_req < kStopGuardEngageDecelMps2 || (a_req > kStopGuardMaxDecelMps2 && dist > 0.05) || dist <= 0.0)
-      return 1e9;  // not yet needed, or the dilemma zone: go on
-    stop_guard_light_ = next;
-  }
-  if (stop_guard_steps_ < UINT32_MAX) ++stop_guard_steps_;
-  return v > 0.05 ? -a_req : -0.5;  // at the line: hold
-}
-
 ControlOutputs EcuApp::control_step(const ControlInputs& in_raw) {
   ControlOutputs out;
   ControlInputs in = in_raw;
@@ -270,7 +238,7 @@ ControlOutputs EcuApp::control_step(const ControlInputs& in_raw) {
     } else {
       radar_lost = true;
       radar_was_lost_ = true;
-      held_since_plan_ = true;
+      radar_lost_since_plan_ = true;
     }
   }
   // The CACC runs in every mode so that its filter state is always current: a leader's safety
@@ -291,8 +259,6 @@ ControlOutputs EcuApp::control_step(const ControlInputs& in_raw) {
     out.mode = DriveMode::leader;
     out.command_mps2 = in.speed_mps > 0.0 ? kRecoveryDecelMps2 : 0.0;
     out.target_speed_mps = 0.0;
-    const double guard = stop_guard(in);
-    if (guard < out.command_mps2) out.command_mps2 = guard;
     return out;
   }
   if (active_ == nullptr) {
@@ -313,23 +279,18 @@ ControlOutputs EcuApp::control_step(const ControlInputs& in_raw) {
       out.command_mps2 = u;
       out.safety_override = true;
     }
-    const double guard = stop_guard(in);
-    if (guard < out.command_mps2) {
-      out.command_mps2 = guard;
-      out.safety_override = true;
-    }
     out.target_speed_mps = in.speed_mps + c.command_mps2 * cal_.cacc.period_s;
     return out;
   }
   out.mode = DriveMode::leader;
   const TrackerReference ref = reference_at(in.position_m);
-  if (phase_ == PlanPhase::ready && held_since_plan_ && !radar_lost && in.now_s - ref.time_s > kReplanLagS &&
+  if (phase_ == PlanPhase::ready && radar_lost_since_plan_ && !radar_lost && in.now_s - ref.time_s > kReplanLagS &&
       in.position_m < cal_.route_length_m) {
     // Far behind schedule: a new plan from here (the old one is tracked until it is ready).
     // Not while the radar is lost: the leader is held below its plan on purpose then.
     if (lag_replans_ < UINT32_MAX) ++lag_replans_;
     midrun_plan_ = true;
-    held_since_plan_ = false;
+    radar_lost_since_plan_ = false;
     start_dp(in.position_m, in.speed_mps, in.now_s);
   }
   const TrackerOutput t = tracker_.step(ref, in.speed_mps, in.now_s);
@@ -351,12 +312,6 @@ ControlOutputs EcuApp::control_step(const ControlInputs& in_raw) {
     // follower would, so the vehicle ahead (slowing for the same reason) is not run into.
     out.command_mps2 = kRadarLostDecelMps2;
     out.safety_override = true;
-  }
-  const double guard = stop_guard(in);
-  if (guard < out.command_mps2) {
-    out.command_mps2 = guard;
-    out.safety_override = true;
-    held_since_plan_ = true;
   }
   return out;
 }

@@ -40,24 +40,12 @@ inline constexpr double kRecoveryDecelMps2 = -1.0;
 inline constexpr double kRadarHoldS = 0.3;
 inline constexpr double kRadarLostDecelMps2 = -1.0;
 
-// A leader that lost its radar or was stopped by the stop-line guard since its plan was made
-// and is now more than this far behind
+// A leader that lost its radar since its plan was made and is now more than this far behind
 // the plan's schedule (t − t*(s) at its position) re-plans its DP from where it is, as on a
 // SPaT change, instead of racing to catch up with a plan whose green windows it can no longer
 // make. Named default, 5 s: beyond what the tracker recovers at its schedule gain. (Without a
 // radar loss a new leader held back by its spacing limit keeps its plan, as in the paper.)
 inline constexpr double kReplanLagS = 5.0;
-
-// Stop-line guard (docs/campaigns.md "Red lights"): the strategy lets followers follow and
-// leaders keep their spacing limit, which is safe only while the platoon keeps the timing it
-// was planned with. Whatever the mode, a vehicle that at its current speed would reach the next
-// stop line after its green has ended (or while it is red) brakes to stop kStopLineMarginM
-// before the line as soon as that needs kStopGuardEngageDecelMps2, and keeps stopping until
-// the light is green; if it first finds it would need more than kStopGuardMaxDecelMps2 (the
-// dilemma zone) it goes on. Named defaults: the paper's vehicles never meet a red light.
-inline constexpr double kStopLineMarginM = 1.0;
-inline constexpr double kStopGuardEngageDecelMps2 = 1.0;
-inline constexpr double kStopGuardMaxDecelMps2 = 3.0;
 
 enum class PlanPhase : std::uint8_t { waiting_for_predecessor, planning, ready, failed };
 enum class DriveMode : std::uint8_t { follower = 0, leader = 1 };
@@ -101,8 +89,6 @@ class EcuApp {
   // s0, v0, t0) and decelerates at kRecoveryDecelMps2 until the plan is ready.
   void resume_in_run(double now_s, double position_m, double speed_mps, double accel_mps2);
   bool recovering() const { return recovering_; }
-  // Control steps in which the stop-line guard limited the command.
-  std::uint32_t stop_guard_steps() const { return stop_guard_steps_; }
   // Re-plans started because the leader fell kReplanLagS behind its schedule.
   std::uint32_t lag_replans() const { return lag_replans_; }
 
@@ -131,8 +117,6 @@ class EcuApp {
   void start_dp(double s0_m, double v0_mps, double t0_s);
   void publish_profile();
   TrackerReference reference_at(double position_m) const;
-  // The stop-line guard's command limit for this step (+inf when it does not act).
-  double stop_guard(const ControlInputs& in);
 
   EcuCalibration cal_{};
   gw::model::MotorMap map_{};
@@ -155,17 +139,13 @@ class EcuApp {
   std::uint32_t plan_id_ = 0;
   bool recovering_ = false;  // resume_in_run: no plan from the planning phase
   std::uint32_t lag_replans_ = 0;
-  std::uint32_t stop_guard_steps_ = 0;
-  int stop_guard_light_ = -1;  // the light the guard is stopping for (-1: none)
   // The DP running is a re-plan of a driving leader (SPaT change, lag, restart): a plan that
   // is not optimal is then the planner's stop-safe fallback and is tracked, not refused.
   bool midrun_plan_ = false;
   // The last valid radar reading (kRadarHoldS extrapolation).
   bool radar_seen_ = false;
   bool radar_was_lost_ = false;  // the CACC restarts bumpless when the radar is back
-  // The radar was lost or the stop-line guard acted since the plan was made: arms the
-  // kReplanLagS re-plan.
-  bool held_since_plan_ = false;
+  bool radar_lost_since_plan_ = false;  // arms the kReplanLagS re-plan
   double radar_gap_m_ = 0.0, radar_rate_mps_ = 0.0, radar_t_s_ = 0.0;
 };
 

@@ -283,10 +283,23 @@ TEST(EcuNode, SpatChangeOverCanMakesTheLeaderReplan) {
   }
   EXPECT_EQ(node->counters().spat_changes, 0U);
   EXPECT_EQ(node->app().plan_phase(), PlanPhase::ready);
-  ch.state(cal.s0_m, 0, 0);
-  spat(0.3, 35.0);  // red now 35 s: the plan's signal timing is out of date
-  ch.sync(30, dbc::SimSyncCommand::kRun);
-  ASSERT_EQ(node->service(), 1);
+  // Red now 35 s: the plan's signal timing is out of date. One sample is not enough (a late
+  // frame looks like a change); kSpatConfirmSamples in a row agreeing on it are.
+  for (std::uint32_t i = 0; i < kSpatConfirmSamples; ++i) {
+    const std::uint32_t n = 30 + 10 * i;
+    for (std::uint32_t k = n - 9; k < n; ++k) {
+      ch.state(cal.s0_m, 0, 0);
+      ch.sync(k, dbc::SimSyncCommand::kRun);
+      ASSERT_EQ(node->service(), 1);
+      (void)ch.drain();
+    }
+    EXPECT_EQ(node->counters().spat_changes, 0U) << i;
+    ch.state(cal.s0_m, 0, 0);
+    spat(n * 0.01, 35.0);
+    ch.sync(n, dbc::SimSyncCommand::kRun);
+    ASSERT_EQ(node->service(), 1);
+    if (i + 1 < kSpatConfirmSamples) (void)ch.drain();
+  }
   EXPECT_EQ(node->counters().spat_changes, 1U);
   EXPECT_DOUBLE_EQ(node->app().calibration().lights[0].red_s, 35.0);
   EXPECT_EQ(node->app().plan_phase(), PlanPhase::planning);  // the leader re-plans from here
