@@ -1,6 +1,6 @@
 // Faulted bus runs end to end (greenwave run --faults, in-process ECUs, the short scenario):
 // detection of every corrupted frame, replay from the seed, and the platoon staying safe
-// through a radar outage and ECU restarts (each of these failed before the firmware handled it).
+// through a radar outage, SPaT and bus faults and ECU restarts.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -97,8 +97,8 @@ TEST(FaultsRun, TheSeedAndTheSpecReplayTheRunExactly) {
   cleanup(c);
 }
 
-// Radar outage on every follower: a follower must not read "no target" as free road (it did,
-// and ran into the vehicle ahead), and a new leader must slow down with the others.
+// Radar outage on every follower: a follower must not read "no target" as free road (it
+// would run into the vehicle ahead), and a new leader must slow down with the others.
 TEST(FaultsRun, RadarOutageSlowsTheFollowersDownInsteadOfCrashing) {
   const Faulted r = run("radar", "radar.outage=40:45,radar.dropout=0.3");
   ASSERT_EQ(r.code, 0) << r.out;
