@@ -7,6 +7,7 @@ path on every worker (docs/campaigns.md "Engines")."""
 import json
 import os
 import shlex
+import shutil
 import signal
 import subprocess
 import time
@@ -53,7 +54,15 @@ def _vehicle_metrics(summary):
 
 def run_one(task):
     """task: dict(run, seed, scenario, transport, faults, out, greenwave, timeout_s).
-    Returns the row (dict); never raises for a failed, crashed or hung run."""
+    Returns the row (dict); never raises for a failed, crashed or hung run, nor for a full disk."""
+    try:
+        return _run_one(task)
+    except OSError as e:
+        return {"run": task["run"], "seed": task["seed"], "faults": task["faults"], "status": "failed",
+                "exit_code": -1, "error": f"campaign: {e}", "wall_s": 0.0, "replay": replay_command(task)}
+
+
+def _run_one(task):
     row = {"run": task["run"], "seed": task["seed"], "faults": task["faults"], "status": "ok", "exit_code": 0,
            "error": "", "wall_s": 0.0, "replay": replay_command(task)}
     os.makedirs(task["out"], exist_ok=True)
@@ -118,4 +127,7 @@ def run_one(task):
         row["ecu_restarts_recovered"] = sum(1 for r in restarts if r.get("controlled_t_s", -1) >= 0)
     except (OSError, ValueError):
         pass
+    if not task.get("keep_traces"):
+        # A paper-II run's candump logs are ≈ 200 MB: the row needs none of them.
+        shutil.rmtree(os.path.join(task["out"], "can"), ignore_errors=True)
     return row
