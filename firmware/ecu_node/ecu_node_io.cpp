@@ -49,6 +49,7 @@ bool EcuNode::handle_frame(const hal::CanFrame& f) {
         sp.green_s = m.green_duration;
         sp.red_s = m.red_duration;
         in_.spat_fresh = true;
+        in_.spat_new[k] = true;  // dated with this tick's time in run_tick
       }
     }
   });
@@ -119,6 +120,8 @@ void EcuNode::send_status() {
   const PlanPhase phase = app_.plan_phase();
   if (phase == PlanPhase::failed) {
     m.mode = dbc::EcuStatusMode::kSafeStop;
+  } else if (phase != PlanPhase::ready && app_.recovering()) {
+    m.mode = dbc::EcuStatusMode::kAcc;  // restarted initial leader stopping while it re-plans
   } else if (phase != PlanPhase::ready) {
     m.mode = dbc::EcuStatusMode::kStandby;
   } else if (app_.drive_mode() == DriveMode::leader) {
