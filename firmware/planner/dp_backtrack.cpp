@@ -21,17 +21,29 @@ void DpPlanner::begin_backtrack(int bank, std::uint8_t* path) {
   path[u(grid_.steps)] = static_cast<std::uint8_t>(path_j_);
   // Blocks start at points 1, 1 + B, …; the last one ends at the route end.
   cursor_ = grid_.steps >= 2 ? (grid_.steps - 2) / kCheckpointStride : -1;
+  bt_stage_ = -1;
   phase_ = Phase::kBacktrack;
   if (cursor_ < 0) after_backtrack();
 }
 
+// One work unit: the block's checkpoint restored, or one stage of its recomputation, or (after
+// its last stage) the trace back through the block.
 void DpPlanner::backtrack_block() {
-  const int first = pass_.recompute_block(grid_, table_, banks_[u(bt_bank_)], cursor_);
-  const int last = first + kCheckpointStride < grid_.steps ? first + kCheckpointStride : grid_.steps;
-  for (int k = last - 1; k >= first; --k) {
+  if (bt_stage_ < 0) {
+    bt_first_ = pass_.begin_block(grid_, table_, banks_[u(bt_bank_)], cursor_);
+    bt_last_ = bt_first_ + kCheckpointStride < grid_.steps ? bt_first_ + kCheckpointStride : grid_.steps;
+    bt_stage_ = bt_first_;
+    return;
+  }
+  if (bt_stage_ < bt_last_) {
+    pass_.stage(bt_stage_++);
+    return;
+  }
+  for (int k = bt_last_ - 1; k >= bt_first_; --k) {
     path_j_ = pass_.back(k, path_j_);
     bt_path_[u(k)] = static_cast<std::uint8_t>(path_j_);
   }
+  bt_stage_ = -1;
   if (--cursor_ < 0) after_backtrack();
 }
 

@@ -23,8 +23,9 @@
 // block first, recording back-pointers for that block only (Hirschberg-style checkpointing:
 // one extra pass of work per path recovered).
 //
-// Slicing: a work unit is one transition-table row, one stage of a pass, a price update, one
-// back-track block, or 256 points of the cost evaluation. A solve split into any slices does
+// Slicing: a work unit is one transition-table row, one stage of a pass or of a back-track
+// block's recomputation, a price update, a block's restore or trace, the splice, or 256 points
+// of the cost evaluation. A solve split into any slices does
 // exactly the same arithmetic in the same order as a one-shot solve, so the results are equal
 // bit for bit. kPlannerUnitsPerSlice units fit the idle time of one 10 ms period (README).
 #pragma once
@@ -112,7 +113,10 @@ class DpPlanner {
   int passes_ = 0;
   std::uint64_t transitions_ = 0;
   int path_j_ = 0;  // back-track: speed index at the current block's end
-  int bt_bank_ = 0;  // back-track: the bank and the path it fills
+  int bt_bank_ = 0;  // back-track: the bank and the path it fills, the block's stages
+  int bt_first_ = 0;
+  int bt_last_ = 0;
+  int bt_stage_ = -1;  // next stage to recompute, −1 before the block's checkpoint is restored
   std::uint8_t* bt_path_ = nullptr;
   std::array<double, kMaxSteps + 1> t_min_{};
   std::array<std::uint8_t, kMaxSteps + 1> path_{};       // the plan's speed indices per point

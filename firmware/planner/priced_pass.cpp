@@ -314,7 +314,7 @@ PassOutcome PricedPass::finish() const {
   return out;
 }
 
-int PricedPass::recompute_block(const RouteGrid& grid, TransitionTable& table, const CheckpointBank& bank, int c) {
+int PricedPass::begin_block(const RouteGrid& grid, TransitionTable& table, const CheckpointBank& bank, int c) {
   grid_ = &grid;
   table_ = &table;
   prices_ = bank.prices;
@@ -330,8 +330,6 @@ int PricedPass::recompute_block(const RouteGrid& grid, TransitionTable& table, c
   // Costs and light labels are not needed to repeat the decisions (they depend on score, time
   // and the live range only).
   cost_[u(row)].fill(0.0);
-  const int last = first + kCheckpointStride < grid.steps ? first + kCheckpointStride : grid.steps;
-  for (int k = first; k < last; ++k) sweep(k);
   return first;
 }
 

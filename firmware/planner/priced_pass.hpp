@@ -74,9 +74,9 @@ class PricedPass {
   // After the last stage: the best final state and its labels.
   PassOutcome finish() const;
 
-  // Back-track support: restores the rows of checkpoint c from `bank` and runs its block of
-  // stages while recording back-pointers. Returns the first point of the block.
-  int recompute_block(const RouteGrid& grid, TransitionTable& table, const CheckpointBank& bank, int c);
+  // Back-track support: restores the rows of checkpoint c from `bank` and returns the first
+  // point of its block; stage(k) for the block's stages, in order, then records back-pointers.
+  int begin_block(const RouteGrid& grid, TransitionTable& table, const CheckpointBank& bank, int c);
   // Predecessor speed of speed j at point k + 1, for k inside the block just recomputed.
   int back(int k, int j) const {
     return j - (back_[static_cast<unsigned>(k - block_first_)][static_cast<unsigned>(j)] - kMaxSpeedOffset);
