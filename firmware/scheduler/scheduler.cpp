@@ -15,6 +15,8 @@ void Scheduler::init(const hal::Clock& clock, ScheduleMode mode) {
   slice_worst_ns_ = 0;
   busy_window_ns_ = 0;
   busy_last_window_ns_ = 0;
+  first_begin_raw_ns_ = 0;
+  last_end_raw_ns_ = 0;
 }
 
 void Scheduler::on_release(std::uint64_t tick, std::uint64_t release_ns, bool deadlines) {
@@ -39,22 +41,38 @@ void Scheduler::on_release(std::uint64_t tick, std::uint64_t release_ns, bool de
 }
 
 Scheduler::Span Scheduler::begin(TaskId id) const {
-  return Span{id, clock_ != nullptr ? clock_->monotonic_raw_ns() : 0};
+  if (clock_ == nullptr) return Span{id, 0, 0};
+  // The switch count first, the start time last: the read is outside the measured span.
+  const std::uint64_t sw = clock_->involuntary_switches();
+  const std::uint64_t t0 = clock_->monotonic_raw_ns();
+  if (first_begin_raw_ns_ == 0) first_begin_raw_ns_ = t0;
+  return Span{id, t0, sw};
 }
 
 std::uint64_t Scheduler::end(const Span& sp) {
   if (clock_ == nullptr) return 0;
   const std::uint64_t now_raw = clock_->monotonic_raw_ns();
+  const bool preempted = clock_->involuntary_switches() != sp.start_switches;
   const std::uint64_t exec = now_raw > sp.start_raw_ns ? now_raw - sp.start_raw_ns : 0;
+  last_end_raw_ns_ = now_raw;
   const auto i = static_cast<std::size_t>(sp.id);
   TaskStats& s = stats_[i];
+  s.hist.add(exec);
+  if (preempted) {
+    if (s.preempted < UINT32_MAX) ++s.preempted;
+  } else {
+    s.hist_clean.add(exec);
+  }
   if (s.count == 0 || exec < s.min_ns) s.min_ns = exec;
   if (exec > s.max_ns) s.max_ns = exec;
   s.last_ns = exec;
   s.total_ns += exec;
   if (s.count < UINT32_MAX) ++s.count;
   const bool over_budget = exec > task_spec(sp.id).budget_us * kNsPerUs;
-  if (over_budget && s.overruns < UINT32_MAX) ++s.overruns;
+  if (over_budget && s.overruns < UINT32_MAX) {
+    ++s.overruns;
+    if (preempted) ++s.overruns_preempted;
+  }
   if (mode_ == ScheduleMode::realtime && deadline_ns_[i] != 0 && clock_->now_ns() > deadline_ns_[i] &&
       s.deadline_misses < UINT32_MAX) {
     ++s.deadline_misses;

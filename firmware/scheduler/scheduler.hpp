@@ -5,12 +5,17 @@
 // Clocks (STYLE 10): execution time is CLOCK_MONOTONIC_RAW (Clock::monotonic_raw_ns) around
 // each task body, never simulated time. Release jitter and deadlines are on the scheduler time
 // base Clock::now_ns (CLOCK_MONOTONIC in real time): jitter = actual start − nominal release.
+// Preemption: the thread's involuntary context switches (Clock::involuntary_switches) are read
+// just outside each measured span; a release during which the count moved is "preempted" —
+// its time includes other threads' work — and is kept out of the "clean" histogram, so the
+// code's own worst case is told from the shared machine's.
 // No OS, no heap: a test injects a fake Clock.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 
+#include "firmware/scheduler/exec_histogram.hpp"
 #include "firmware/scheduler/task_table.hpp"
 #include "hal/clock.hpp"
 
@@ -23,6 +28,8 @@ struct TaskStats {
   std::uint64_t max_ns = 0;
   std::uint64_t total_ns = 0;        // for the mean; 2^64 ns ≈ 584 years, no overflow
   std::uint32_t overruns = 0;        // executions longer than the task's budget
+  std::uint32_t overruns_preempted = 0;  // of those, preempted (overruns − this = the code's own)
+  std::uint32_t preempted = 0;       // executions during which the thread was switched out
   std::uint32_t deadline_misses = 0; // real time: finished after the next release
   // Why (deadline_misses = late_start + long_exec + input_late), so that a miss caused by
   // the platform is told from one caused by the task's own code:
@@ -35,7 +42,11 @@ struct TaskStats {
   std::uint64_t jitter_max_ns = 0;
   std::uint64_t jitter_total_ns = 0;
 
+  ExecHistogram hist;        // every execution
+  ExecHistogram hist_clean;  // executions not preempted
+
   std::uint64_t mean_ns() const { return count > 0 ? total_ns / count : 0; }
+  std::uint32_t overruns_clean() const { return overruns - overruns_preempted; }
   std::uint64_t jitter_mean_ns() const { return jitter_count > 0 ? jitter_total_ns / jitter_count : 0; }
 };
 
@@ -53,6 +64,7 @@ class Scheduler {
   struct Span {
     TaskId id = TaskId::control;
     std::uint64_t start_raw_ns = 0;
+    std::uint64_t start_switches = 0;  // Clock::involuntary_switches() before the start
   };
 
   void init(const hal::Clock& clock, ScheduleMode mode);
@@ -93,6 +105,9 @@ class Scheduler {
   std::uint64_t busy_ns_last_window() const { return busy_last_window_ns_; }
   // Task load of the last window in percent of its length.
   double load_percent() const;
+  // Host-clock span from the first begin() to the last end() [ns], for the CPU load of each
+  // task over the whole run (TaskStats::total_ns / this).
+  std::uint64_t measured_span_ns() const { return last_end_raw_ns_ > first_begin_raw_ns_ ? last_end_raw_ns_ - first_begin_raw_ns_ : 0; }
 
  private:
   const hal::Clock* clock_ = nullptr;
@@ -103,9 +118,12 @@ class Scheduler {
   std::uint64_t slice_worst_ns_ = 0;  // decaying max of dp_slice exec times (end())
   std::uint64_t busy_window_ns_ = 0;
   std::uint64_t busy_last_window_ns_ = 0;
+  mutable std::uint64_t first_begin_raw_ns_ = 0;  // set by the first begin()
+  std::uint64_t last_end_raw_ns_ = 0;
 };
 
-inline constexpr std::size_t kSchedulerBudgetBytes = 512;
+// Two ExecHistograms per task (1.7 kB each) and the counters.
+inline constexpr std::size_t kSchedulerBudgetBytes = 12 * 1024;
 static_assert(sizeof(Scheduler) <= kSchedulerBudgetBytes, "Scheduler over its RAM budget");
 
 }  // namespace gw::fw

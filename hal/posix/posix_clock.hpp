@@ -13,6 +13,7 @@ namespace gw::hal {
 
 std::uint64_t monotonic_raw_now_ns();   // CLOCK_MONOTONIC_RAW
 std::uint64_t thread_cpu_now_ns();      // CLOCK_THREAD_CPUTIME_ID
+std::uint64_t thread_involuntary_switches();  // getrusage(RUSAGE_THREAD).ru_nivcsw
 
 // Real time: now_ns() is CLOCK_MONOTONIC; sleep_until_ns() is clock_nanosleep(TIMER_ABSTIME),
 // so a periodic task released at k·T does not accumulate drift (retried on EINTR).
@@ -22,6 +23,7 @@ class PosixClock final : public Clock {
   bool sleep_until_ns(std::uint64_t deadline_ns) override;
   std::uint64_t monotonic_raw_ns() const override { return monotonic_raw_now_ns(); }
   std::uint64_t thread_cpu_time_ns() const override { return thread_cpu_now_ns(); }
+  std::uint64_t involuntary_switches() const override { return thread_involuntary_switches(); }
 };
 
 // Lockstep: now_ns() is the last time the host released (advance_to). sleep_until_ns()
@@ -44,6 +46,7 @@ class LockstepClock final : public Clock {
   bool sleep_until_ns(std::uint64_t deadline_ns) override;
   std::uint64_t monotonic_raw_ns() const override { return monotonic_raw_now_ns(); }
   std::uint64_t thread_cpu_time_ns() const override { return thread_cpu_now_ns(); }
+  std::uint64_t involuntary_switches() const override { return thread_involuntary_switches(); }
 
  private:
   mutable std::mutex mutex_;

@@ -4,17 +4,54 @@
 
 namespace gw::sim {
 
+namespace {
+
+// min / p50 / p90 / p99 / p99.9 / max [µs] and count of one histogram (exec_histogram.hpp).
+nlohmann::json percentiles_us(const gw::fw::ExecHistogram& h) {
+  return {{"count", h.count()},
+          {"min", h.min() / 1e3},
+          {"p50", h.percentile(0.50) / 1e3},
+          {"p90", h.percentile(0.90) / 1e3},
+          {"p99", h.percentile(0.99) / 1e3},
+          {"p99_9", h.percentile(0.999) / 1e3},
+          {"max", h.max() / 1e3}};
+}
+
+// Non-empty buckets as [lower edge µs, upper edge µs, count], for the histogram figure.
+nlohmann::json buckets_us(const gw::fw::ExecHistogram& h) {
+  nlohmann::json b = nlohmann::json::array();
+  for (std::size_t k = 0; k < gw::fw::ExecHistogram::kBuckets; ++k) {
+    if (h.bucket_count(k) == 0) continue;
+    b.push_back({gw::fw::ExecHistogram::lower_edge(k) / 1e3,
+                 (gw::fw::ExecHistogram::upper_edge(k) + 1.0) / 1e3, h.bucket_count(k)});
+  }
+  return b;
+}
+
+}  // namespace
+
 nlohmann::json ecu_stats_json(const gw::fw::EcuNode& node, std::uint64_t skipped_releases) {
   using gw::fw::kTaskTable;
   nlohmann::json tasks = nlohmann::json::object();
+  const std::uint64_t span = node.scheduler().measured_span_ns();
+  std::uint64_t busy = 0;
   for (std::size_t i = 0; i < gw::fw::kTaskCount; ++i) {
     const auto& spec = kTaskTable[i];
     const auto& t = node.task_stats(static_cast<gw::fw::TaskId>(i));
+    busy += t.total_ns;
     tasks[spec.name] = {
         {"count", t.count},
         {"exec_us", {{"min", t.count ? t.min_ns / 1e3 : 0.0}, {"mean", t.mean_ns() / 1e3}, {"max", t.max_ns / 1e3}}},
         {"budget_us", spec.budget_us},
         {"overruns", t.overruns},
+        {"overruns_preempted", t.overruns_preempted},
+        {"preempted", t.preempted},
+        {"exec_pct_us", percentiles_us(t.hist)},
+        {"exec_clean_pct_us", percentiles_us(t.hist_clean)},
+        {"hist_us", buckets_us(t.hist)},
+        {"hist_clean_us", buckets_us(t.hist_clean)},
+        {"total_exec_us", t.total_ns / 1e3},
+        {"cpu_load_pct", span > 0 ? 100.0 * static_cast<double>(t.total_ns) / static_cast<double>(span) : 0.0},
         {"deadline_misses",
          {{"total", t.deadline_misses},
           {"late_start", t.late_start_misses},
@@ -27,6 +64,8 @@ nlohmann::json ecu_stats_json(const gw::fw::EcuNode& node, std::uint64_t skipped
   return {
       {"tasks", tasks},
       {"skipped_releases", skipped_releases},
+      {"measured_span_s", span / 1e9},
+      {"cpu_load_pct", span > 0 ? 100.0 * static_cast<double>(busy) / static_cast<double>(span) : 0.0},
       {"counters",
        {{"ticks", k.ticks},
         {"hold_ticks", k.hold_ticks},

@@ -23,6 +23,7 @@
 #include "sim_host/ecu_main/ecu_stats_json.hpp"
 #include "sim_host/runner/platoon_run.hpp"
 #include "sim_host/ecu_main/traced_port.hpp"
+#include "sim_host/heap_guard/heap_guard.hpp"
 #include "sim_host/host_sim/rt_priority.hpp"
 #include "sim_host/runner/ecu_config.hpp"
 #include "sim_host/scenario/scenario_loader.hpp"
@@ -106,17 +107,27 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
   install_signal_handlers();
 
+  // Init is over: from here to the end of the loop every allocation is counted (the firmware
+  // allows none; the HAL backends and the trace writer must not need any either).
+  gw::sim::heap_guard::arm();
   const gw::sim::LoopResult r = opt.mode == gw::fw::ScheduleMode::realtime
                                     ? gw::sim::run_realtime(g_node, clock, a.host_timeout_s, g_stop)
                                     : gw::sim::run_lockstep(g_node, port, clock, a.host_timeout_s, g_stop);
+  gw::sim::heap_guard::disarm();
   if (writer) (void)writer->close();
   std::printf("%s\n", gw::sim::stats_summary(g_node, r).c_str());
+  std::printf("heap: %llu allocations after init (%llu B)\n",
+              static_cast<unsigned long long>(gw::sim::heap_guard::allocations()),
+              static_cast<unsigned long long>(gw::sim::heap_guard::bytes()));
   // The role decision with the numbers behind it (paper §3.3), as the in-process run logs it.
   const std::string decision = g_node.ready() ? gw::sim::describe_decision(scen, a.node - 1, g_node.app()) : "";
   if (!decision.empty()) std::printf("%s\n", decision.c_str());
   if (!a.stats_json_path.empty()) {
     auto j = gw::sim::ecu_stats_json(g_node, r.skipped_releases);
     j["decision"] = decision;
+    j["heap"] = {{"allocs_after_init", gw::sim::heap_guard::allocations()},
+                 {"bytes_after_init", gw::sim::heap_guard::bytes()},
+                 {"first_after_init", gw::sim::heap_guard::first_allocation()}};
     std::ofstream js(a.stats_json_path);
     js << j.dump(2) << "\n";
     if (!js) std::fprintf(stderr, "greenwave-ecu node %d: cannot write --stats-json %s\n", a.node, a.stats_json_path.c_str());

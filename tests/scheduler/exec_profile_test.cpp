@@ -1,0 +1,169 @@
+// Execution-time profile of the scheduler: the log-scale histogram and its percentiles, the
+// preemption label (involuntary context switches read around each span), overruns split into
+// preempted and the code's own — on a fake clock — and a task that really busy-waits past its
+// budget on the host clock (a lower bound: it cannot pass by chance).
+#include <gtest/gtest.h>
+
+#include <cstdint>
+
+#include "firmware/scheduler/exec_histogram.hpp"
+#include "firmware/scheduler/scheduler.hpp"
+#include "hal/posix/posix_clock.hpp"
+
+namespace gw::fw {
+namespace {
+
+// Raw time moves by `tick_ns` at every read (a busy-wait loop makes progress); switches are
+// set by the test.
+class FakeClock final : public hal::Clock {
+ public:
+  std::uint64_t now_ns() const override { return raw; }
+  bool sleep_until_ns(std::uint64_t) override { return true; }
+  std::uint64_t monotonic_raw_ns() const override {
+    raw += tick_ns;
+    return raw;
+  }
+  std::uint64_t thread_cpu_time_ns() const override { return raw; }
+  std::uint64_t involuntary_switches() const override { return switches; }
+  mutable std::uint64_t raw = 1'000'000;
+  std::uint64_t tick_ns = 0;
+  std::uint64_t switches = 0;
+};
+
+TEST(ExecHistogram, BucketsCoverEveryValueContiguously) {
+  for (std::size_t b = 0; b + 1 < ExecHistogram::kBuckets; ++b) {
+    ASSERT_EQ(ExecHistogram::upper_edge(b) + 1, ExecHistogram::lower_edge(b + 1)) << b;
+    ASSERT_EQ(ExecHistogram::bucket_of(ExecHistogram::lower_edge(b)), b);
+    ASSERT_EQ(ExecHistogram::bucket_of(ExecHistogram::upper_edge(b)), b);
+  }
+  // Relative width ≤ 1/16 above the exact range.
+  for (std::size_t b = ExecHistogram::kSub; b + 1 < ExecHistogram::kBuckets; ++b) {
+    const double lo = static_cast<double>(ExecHistogram::lower_edge(b));
+    const double w = static_cast<double>(ExecHistogram::upper_edge(b)) - lo + 1.0;
+    ASSERT_LE(w / lo, 1.0 / 16.0 + 1e-12) << b;
+  }
+  EXPECT_EQ(ExecHistogram::bucket_of(std::uint64_t{1} << 40), ExecHistogram::kBuckets - 1);
+}
+
+TEST(ExecHistogram, PercentilesByNearestRankWithinOneBucket) {
+  ExecHistogram h;
+  EXPECT_EQ(h.percentile(0.5), 0U);
+  // 1000 samples: 1..1000 µs.
+  for (std::uint64_t k = 1; k <= 1000; ++k) h.add(k * 1000);
+  EXPECT_EQ(h.count(), 1000U);
+  EXPECT_EQ(h.min(), 1000U);
+  EXPECT_EQ(h.max(), 1'000'000U);
+  const struct {
+    double q;
+    std::uint64_t exact;
+  } cases[] = {{0.5, 500'000}, {0.9, 900'000}, {0.99, 990'000}, {0.999, 999'000}};
+  for (const auto& c : cases) {
+    const std::uint64_t p = h.percentile(c.q);
+    EXPECT_GE(p, c.exact) << c.q;  // never below the true quantile
+    EXPECT_LE(static_cast<double>(p), static_cast<double>(c.exact) * (1.0 + 1.0 / 16.0)) << c.q;
+  }
+  EXPECT_EQ(h.percentile(1.0), 1'000'000U);
+  // One outlier moves the max and p99.9 of 1000, not p99.
+  h.add(300'000'000);
+  EXPECT_EQ(h.max(), 300'000'000U);
+  EXPECT_LE(h.percentile(0.99), 1'000'000U + 1'000'000U / 16);
+  h.clear();
+  EXPECT_EQ(h.count(), 0U);
+}
+
+TEST(ExecProfile, BusyWaitPastTheBudgetIsAnOverrunOfTheCode) {
+  FakeClock clk;
+  clk.tick_ns = 1000;  // every clock read costs 1 µs of "time"
+  Scheduler s;
+  s.init(clk, ScheduleMode::lockstep);
+  const std::uint64_t budget_ns = task_spec(TaskId::control).budget_us * 1000ULL;
+  for (int rel = 0; rel < 10; ++rel) {
+    s.on_release(static_cast<std::uint64_t>(rel), 0);
+    const auto sp = s.begin(TaskId::control);
+    // Release 7 busy-waits 1.5 budgets; the others 100 µs.
+    const std::uint64_t spin = rel == 7 ? budget_ns * 3 / 2 : 100'000;
+    const std::uint64_t t0 = clk.monotonic_raw_ns();
+    while (clk.monotonic_raw_ns() - t0 < spin) {
+    }
+    (void)s.end(sp);
+  }
+  const TaskStats& st = s.stats(TaskId::control);
+  EXPECT_EQ(st.count, 10U);
+  EXPECT_EQ(st.overruns, 1U);
+  EXPECT_EQ(st.overruns_preempted, 0U);
+  EXPECT_EQ(st.overruns_clean(), 1U);
+  EXPECT_EQ(st.preempted, 0U);
+  EXPECT_GE(st.hist_clean.max(), budget_ns * 3 / 2);
+  EXPECT_EQ(st.hist_clean.count(), 10U);
+  EXPECT_LT(st.hist.percentile(0.5), 200'000U);
+}
+
+TEST(ExecProfile, PreemptedReleasesAreLabelledAndKeptOutOfTheCleanHistogram) {
+  FakeClock clk;
+  Scheduler s;
+  s.init(clk, ScheduleMode::lockstep);
+  for (int rel = 0; rel < 100; ++rel) {
+    s.on_release(static_cast<std::uint64_t>(rel), 0);
+    const auto sp = s.begin(TaskId::control);
+    if (rel % 25 == 3) {
+      clk.raw += 5'000'000;  // the OS ran someone else for 5 ms
+      ++clk.switches;
+    } else {
+      clk.raw += 2'000;
+    }
+    (void)s.end(sp);
+  }
+  const TaskStats& st = s.stats(TaskId::control);
+  EXPECT_EQ(st.preempted, 4U);
+  EXPECT_EQ(st.overruns, 4U);
+  EXPECT_EQ(st.overruns_preempted, 4U);
+  EXPECT_EQ(st.overruns_clean(), 0U);
+  EXPECT_EQ(st.hist.max(), 5'000'000U);
+  EXPECT_EQ(st.hist_clean.count(), 96U);
+  EXPECT_EQ(st.hist_clean.max(), 2'000U);
+  // The switch count is read outside the span: a switch between two releases labels neither.
+  ++clk.switches;
+  s.on_release(100, 0);
+  const auto sp = s.begin(TaskId::control);
+  clk.raw += 2'000;
+  (void)s.end(sp);
+  EXPECT_EQ(s.stats(TaskId::control).preempted, 4U);
+}
+
+TEST(ExecProfile, RealBusyWaitOnTheHostClockIsReportedAsOverrun) {
+  hal::PosixClock clk;
+  Scheduler s;
+  s.init(clk, ScheduleMode::lockstep);
+  const std::uint64_t budget_ns = task_spec(TaskId::dp_slice).budget_us * 1000ULL;
+  s.on_release(0, 0);
+  const auto sp = s.begin(TaskId::dp_slice);
+  const std::uint64_t t0 = clk.monotonic_raw_ns();
+  while (clk.monotonic_raw_ns() - t0 < budget_ns + 200'000) {
+  }
+  (void)s.end(sp);
+  const TaskStats& st = s.stats(TaskId::dp_slice);
+  EXPECT_EQ(st.overruns, 1U);  // ran at least budget + 200 µs: an overrun whatever the load
+  EXPECT_GE(st.hist.max(), budget_ns + 200'000);
+  // Whether it is the code's own or preempted depends on the machine; the two add up.
+  EXPECT_EQ(st.overruns_clean() + st.overruns_preempted, 1U);
+  EXPECT_EQ(st.hist_clean.count() + st.preempted, 1U);
+}
+
+TEST(ExecProfile, CpuSpanFromFirstBeginToLastEnd) {
+  FakeClock clk;
+  Scheduler s;
+  s.init(clk, ScheduleMode::lockstep);
+  EXPECT_EQ(s.measured_span_ns(), 0U);
+  auto a = s.begin(TaskId::control);
+  clk.raw += 1'000;
+  (void)s.end(a);
+  clk.raw += 9'000;
+  auto b = s.begin(TaskId::planning);
+  clk.raw += 3'000;
+  (void)s.end(b);
+  EXPECT_EQ(s.measured_span_ns(), 13'000U);
+  EXPECT_EQ(s.stats(TaskId::control).total_ns + s.stats(TaskId::planning).total_ns, 4'000U);
+}
+
+}  // namespace
+}  // namespace gw::fw
