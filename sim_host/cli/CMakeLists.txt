@@ -1,3 +1,3 @@
 gw_host_library(gw_cli SOURCES run_command.cpp compare_command.cpp DEPS gw_bus_run gw_runner gw_results gw_scenario fmt::fmt)
 target_compile_definitions(gw_cli PRIVATE GREENWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gw_executable(greenwave SOURCES main.cpp DEPS gw_cli gw_planning gw_analysis)
+gw_executable(greenwave SOURCES main.cpp DEPS gw_cli gw_planning gw_analysis gw_profile)

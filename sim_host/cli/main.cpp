@@ -8,6 +8,7 @@
 #include "sim_host/cli/compare_command.hpp"
 #include "sim_host/cli/run_command.hpp"
 #include "sim_host/planning/plan_command.hpp"
+#include "sim_host/profile/profile_report.hpp"
 #include "sim_host/scenario/gain_presets.hpp"
 #include "sim_host/scenario/scenario_loader.hpp"
 
@@ -102,6 +103,10 @@ int main(int argc, char** argv) {
   cmp_cmd->add_option("reference", cmp_ref, "results folder of the reference run (paper-I)")->required();
   cmp_cmd->add_option("other", cmp_other, "results folder of the other run (paper-II)")->required();
 
+  std::string prof_dir;
+  auto* prof_cmd = app.add_subcommand("profile", "timing and memory profile of a bus run's ECUs, PASS/FAIL against the task table");
+  prof_cmd->add_option("run_dir", prof_dir, "results folder of a bus run (its ecu/*.json)")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -110,6 +115,7 @@ int main(int argc, char** argv) {
   }
   if (*run_cmd) return gw::sim::run_command(run, std::cout, std::cerr);
   if (*cmp_cmd) return gw::sim::compare_command(cmp_ref, cmp_other, std::cout, std::cerr);
+  if (*prof_cmd) return gw::sim::profile_command(prof_dir, std::cout, std::cerr);
   if (*plan_cmd) return plan_main(plan_scenario, plan_vehicle, plan_csv);
   if (*stab_cmd) return stability_main(preset, kp, kd, ka, h, tau, delay, acc_h, stab_csv);
   return 2;

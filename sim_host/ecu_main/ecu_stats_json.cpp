@@ -64,6 +64,18 @@ nlohmann::json ecu_stats_json(const gw::fw::EcuNode& node, std::uint64_t skipped
   return {
       {"tasks", tasks},
       {"skipped_releases", skipped_releases},
+      // Static RAM of the image's parts (sizeof, bytes) against the compile-time budgets.
+      {"ram",
+       {{"ecu_node", sizeof(gw::fw::EcuNode)},
+        {"ecu_node_budget", gw::fw::kEcuNodeRamBudget},
+        {"ecu_app", sizeof(gw::fw::EcuApp)},
+        {"scheduler", sizeof(gw::fw::Scheduler)},
+        {"scheduler_budget", gw::fw::kSchedulerBudgetBytes},
+        {"frame_decoder", sizeof(gw::fw::FrameDecoder)},
+        {"frame_encoder", sizeof(gw::fw::FrameEncoder)},
+        {"isotp_channel", sizeof(gw::fw::isotp::Channel)},
+        {"trajectory_table", sizeof(gw::fw::TrajectoryTable)},
+        {"motion_profile", sizeof(gw::fw::MotionProfile)}}},
       {"measured_span_s", span / 1e9},
       {"cpu_load_pct", span > 0 ? 100.0 * static_cast<double>(busy) / static_cast<double>(span) : 0.0},
       {"counters",
