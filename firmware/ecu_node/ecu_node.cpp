@@ -146,12 +146,17 @@ void EcuNode::run_tick(bool run, std::uint32_t tick, std::uint64_t release_ns) {
   }
   std::uint64_t control_ns = 0;
   if (run) {
-    control_ns = control_task(now_s, release_index);
+    auto control = [&] { control_ns = control_task(now_s, release_index); };
+    run_task(TaskId::control, control);
   } else {
     hold_command();
   }
-  if (!run || released_at(task_spec(TaskId::planning), release_index)) planning_task(run, now_s);
-  dp_slices();
+  if (!run || released_at(task_spec(TaskId::planning), release_index)) {
+    auto planning = [&] { planning_task(run, now_s); };
+    run_task(TaskId::planning, planning);
+  }
+  auto dp = [&] { dp_slices(); };
+  run_task(TaskId::dp_slice, dp);
   isotp_step();
   send_tick_done(tick, control_ns);
 }

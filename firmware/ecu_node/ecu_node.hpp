@@ -33,6 +33,7 @@
 #include "firmware/traj_cache/trajectory_table.hpp"
 #include "hal/can_port.hpp"
 #include "hal/clock.hpp"
+#include "hal/task_stacks.hpp"
 
 namespace gw::fw {
 
@@ -49,6 +50,9 @@ struct EcuNodeOptions {
   // differ between two identical runs; false sends 0 there (the node's stats keep them) so
   // that traces compare byte for byte.
   bool measured_fields_on_bus = true;
+  // Where the task bodies run: each on its own stack (the platform measures its depth), or,
+  // when null, on the caller's. Must outlive the node.
+  hal::TaskStacks* stacks = nullptr;
 };
 
 // Saturating diagnostic counters of the node (the E2E / decoder drops are in decoder()).
@@ -145,6 +149,15 @@ class EcuNode {
   // Returns true when the frame was an accepted SimSync (the caller then runs the tick).
   bool handle_frame(const hal::CanFrame& f);
   void run_tick(bool run, std::uint32_t tick, std::uint64_t release_ns);
+  // Runs f() as task `id`: on its own stack when opt_.stacks is set.
+  template <class F>
+  void run_task(TaskId id, F& f) {
+    if (opt_.stacks == nullptr) {
+      f();
+      return;
+    }
+    opt_.stacks->run(static_cast<std::size_t>(id), [](void* p) { (*static_cast<F*>(p))(); }, &f);
+  }
   void note_run_sync(std::uint32_t tick);
   std::uint64_t control_task(double now_s, std::uint64_t release_index);
   void hold_command();

@@ -41,25 +41,30 @@ void Scheduler::on_release(std::uint64_t tick, std::uint64_t release_ns, bool de
 }
 
 Scheduler::Span Scheduler::begin(TaskId id) const {
-  if (clock_ == nullptr) return Span{id, 0, 0};
-  // The switch count first, the start time last: the read is outside the measured span.
+  if (clock_ == nullptr) return Span{id, 0, 0, 0};
+  // The switch count and CPU time first, the start time last: the reads are outside the span.
   const std::uint64_t sw = clock_->involuntary_switches();
+  const std::uint64_t cpu = clock_->thread_cpu_time_ns();
   const std::uint64_t t0 = clock_->monotonic_raw_ns();
   if (first_begin_raw_ns_ == 0) first_begin_raw_ns_ = t0;
-  return Span{id, t0, sw};
+  return Span{id, t0, sw, cpu};
 }
 
 std::uint64_t Scheduler::end(const Span& sp) {
   if (clock_ == nullptr) return 0;
   const std::uint64_t now_raw = clock_->monotonic_raw_ns();
-  const bool preempted = clock_->involuntary_switches() != sp.start_switches;
+  const std::uint64_t cpu_end = clock_->thread_cpu_time_ns();
+  const bool switched = clock_->involuntary_switches() != sp.start_switches;
   const std::uint64_t exec = now_raw > sp.start_raw_ns ? now_raw - sp.start_raw_ns : 0;
+  const std::uint64_t cpu = cpu_end > sp.start_cpu_ns ? cpu_end - sp.start_cpu_ns : 0;
+  const bool preempted = switched || exec > cpu + kStolenTimeThresholdNs;
   last_end_raw_ns_ = now_raw;
   const auto i = static_cast<std::size_t>(sp.id);
   TaskStats& s = stats_[i];
   s.hist.add(exec);
   if (preempted) {
     if (s.preempted < UINT32_MAX) ++s.preempted;
+    if (switched && s.preempted_by_switch < UINT32_MAX) ++s.preempted_by_switch;
   } else {
     s.hist_clean.add(exec);
   }

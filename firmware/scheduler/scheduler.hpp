@@ -5,10 +5,13 @@
 // Clocks (STYLE 10): execution time is CLOCK_MONOTONIC_RAW (Clock::monotonic_raw_ns) around
 // each task body, never simulated time. Release jitter and deadlines are on the scheduler time
 // base Clock::now_ns (CLOCK_MONOTONIC in real time): jitter = actual start − nominal release.
-// Preemption: the thread's involuntary context switches (Clock::involuntary_switches) are read
-// just outside each measured span; a release during which the count moved is "preempted" —
-// its time includes other threads' work — and is kept out of the "clean" histogram, so the
-// code's own worst case is told from the shared machine's.
+// Preemption: the thread's involuntary context switches (Clock::involuntary_switches) and its
+// CPU time (Clock::thread_cpu_time_ns) are read just outside each measured span. A release is
+// "preempted" — its time includes work that is not this task's — when the switch count moved
+// (the OS ran another thread) or when the span's host time exceeds the thread's CPU time over
+// it by more than kStolenTimeThresholdNs (interrupts, or a hypervisor running another guest:
+// no context switch of the thread, but the time was not spent on it). Preempted releases are
+// kept out of the "clean" histogram, so the code's own worst case is told from the machine's.
 // No OS, no heap: a test injects a fake Clock.
 #pragma once
 
@@ -29,7 +32,8 @@ struct TaskStats {
   std::uint64_t total_ns = 0;        // for the mean; 2^64 ns ≈ 584 years, no overflow
   std::uint32_t overruns = 0;        // executions longer than the task's budget
   std::uint32_t overruns_preempted = 0;  // of those, preempted (overruns − this = the code's own)
-  std::uint32_t preempted = 0;       // executions during which the thread was switched out
+  std::uint32_t preempted = 0;       // executions during which the thread was switched out or lost time
+  std::uint32_t preempted_by_switch = 0;  // of those, with an involuntary context switch
   std::uint32_t deadline_misses = 0; // real time: finished after the next release
   // Why (deadline_misses = late_start + long_exec + input_late), so that a miss caused by
   // the platform is told from one caused by the task's own code:
@@ -56,6 +60,10 @@ struct TaskStats {
 inline constexpr std::uint32_t kRealtimeReleaseGuardUs = 1'000;
 inline constexpr std::uint32_t kRealtimeMaxSlicesPerPeriod = 200;
 
+// Host time of a span minus the thread's CPU time over it beyond which the span is labelled
+// preempted: well above the CPU clock's read cost (< 1 µs), well below the control budget.
+inline constexpr std::uint64_t kStolenTimeThresholdNs = 5'000;
+
 enum class ScheduleMode : std::uint8_t { lockstep = 0, realtime = 1 };
 
 class Scheduler {
@@ -65,6 +73,7 @@ class Scheduler {
     TaskId id = TaskId::control;
     std::uint64_t start_raw_ns = 0;
     std::uint64_t start_switches = 0;  // Clock::involuntary_switches() before the start
+    std::uint64_t start_cpu_ns = 0;    // Clock::thread_cpu_time_ns() before the start
   };
 
   void init(const hal::Clock& clock, ScheduleMode mode);

@@ -4,6 +4,7 @@
 // bus; 3 the host went silent (--host-timeout); 128 + signal after SIGINT/SIGTERM (the tick
 // is finished and the trace flushed first).
 #include <atomic>
+#include <cstdint>
 #include <csignal>
 #include <cstdio>
 #include <exception>
@@ -22,6 +23,7 @@
 #include "sim_host/ecu_main/ecu_loop.hpp"
 #include "sim_host/ecu_main/ecu_stats_json.hpp"
 #include "sim_host/runner/platoon_run.hpp"
+#include "sim_host/ecu_main/task_stacks.hpp"
 #include "sim_host/ecu_main/traced_port.hpp"
 #include "sim_host/heap_guard/heap_guard.hpp"
 #include "sim_host/host_sim/rt_priority.hpp"
@@ -33,6 +35,8 @@ namespace {
 
 // The ECU image's one node: static, as on the target (≈ 4.5 MB, mostly the DP workspace).
 gw::fw::EcuNode g_node;
+// Each task's own stack, static; painted at start, its high-water mark read at the end.
+alignas(64) std::uint8_t g_task_stacks[gw::fw::kTaskCount][gw::sim::kPhysicalStackBytes];
 
 std::atomic<bool> g_stop{false};
 volatile std::sig_atomic_t g_signal = 0;
@@ -96,6 +100,8 @@ int main(int argc, char** argv) {
   const double beacon_period = 1.0 / (scen.rates.v2v_hz * scen.rates.control_period_s);
   opt.beacon_every_ticks = beacon_period < 1.0 ? 1 : static_cast<int>(beacon_period + 0.5);
   opt.measured_fields_on_bus = !a.deterministic;
+  gw::sim::UcontextTaskStacks stacks(g_task_stacks);
+  opt.stacks = &stacks;
   gw::hal::PosixClock clock;
   g_node.init(gw::sim::make_ecu_calibration(scen, a.node - 1), port, clock, opt);
 
@@ -116,6 +122,9 @@ int main(int argc, char** argv) {
   gw::sim::heap_guard::disarm();
   if (writer) (void)writer->close();
   std::printf("%s\n", gw::sim::stats_summary(g_node, r).c_str());
+  std::printf("stack high-water marks: control %zu B, planning %zu B, dp_slice %zu B (budgets %u/%u/%u B)\n",
+              stacks.high_water(0), stacks.high_water(1), stacks.high_water(2), gw::fw::kTaskTable[0].stack_bytes,
+              gw::fw::kTaskTable[1].stack_bytes, gw::fw::kTaskTable[2].stack_bytes);
   std::printf("heap: %llu allocations after init (%llu B)\n",
               static_cast<unsigned long long>(gw::sim::heap_guard::allocations()),
               static_cast<unsigned long long>(gw::sim::heap_guard::bytes()));
@@ -125,6 +134,12 @@ int main(int argc, char** argv) {
   if (!a.stats_json_path.empty()) {
     auto j = gw::sim::ecu_stats_json(g_node, r.skipped_releases);
     j["decision"] = decision;
+    for (std::size_t k = 0; k < gw::fw::kTaskCount; ++k) {
+      auto& t = j["tasks"][gw::fw::kTaskTable[k].name];
+      t["stack_hwm_bytes"] = stacks.high_water(k);
+      t["stack_budget_bytes"] = gw::fw::kTaskTable[k].stack_bytes;
+      t["stack_runs"] = stacks.runs(k);
+    }
     j["heap"] = {{"allocs_after_init", gw::sim::heap_guard::allocations()},
                  {"bytes_after_init", gw::sim::heap_guard::bytes()},
                  {"first_after_init", gw::sim::heap_guard::first_allocation()}};

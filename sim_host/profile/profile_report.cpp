@@ -70,9 +70,9 @@ int profile_command(const std::string& run_dir, std::ostream& out, std::ostream&
 
   std::vector<std::string> failures;
   json report = json::object();
-  out << fmt::format("{:<5} {:<9} {:>7} {:>8} {:>8} {:>9} {:>8} {:>9} {:>10} {:>7} {:>11} {:>13} {:>10} {:>6}\n",
+  out << fmt::format("{:<5} {:<9} {:>7} {:>8} {:>8} {:>9} {:>8} {:>9} {:>10} {:>7} {:>11} {:>13} {:>13} {:>10} {:>6}\n",
                      "ECU", "task", "count", "p50 us", "p99 us", "max us", "np99 us", "npmax us", "instr/rel",
-                     "budget", "ovr own/pre", "miss ls/le/il", "RAM B", "heap");
+                     "budget", "ovr own/pre", "miss ls/le/il", "stack B", "RAM B", "heap");
   for (const auto& e : ecus) {
     const json& t = e.stats["tasks"];
     const double ram = num(e.stats, "ram", "ecu_node");
@@ -96,14 +96,21 @@ int profile_command(const std::string& run_dir, std::ostream& out, std::ostream&
       const double ls = num(k, "deadline_misses", "late_start");
       const double le = num(k, "deadline_misses", "long_execution");
       const double il = num(k, "deadline_misses", "input_late");
+      const double hwm = num(k, "stack_hwm_bytes");
+      if (!k.contains("stack_hwm_bytes"))
+        failures.push_back(fmt::format("{} {}: stack high-water mark not measured", e.name, spec.name));
+      else if (hwm > spec.stack_bytes)
+        failures.push_back(fmt::format("{} {}: stack high-water mark {:.0f} B over its {} B budget", e.name, spec.name,
+                                       hwm, spec.stack_bytes));
       std::string ins = "-";
       if (instr.is_object() && instr.contains(spec.name) && instr[spec.name].contains("worst_per_release"))
         ins = fmt::format("{:.0f}", instr[spec.name]["worst_per_release"].get<double>());
       out << fmt::format(
-          "{:<5} {:<9} {:>7.0f} {:>8.1f} {:>8.1f} {:>9.1f} {:>8.1f} {:>9.1f} {:>10} {:>7} {:>11} {:>13} {:>10} {:>6}\n",
+          "{:<5} {:<9} {:>7.0f} {:>8.1f} {:>8.1f} {:>9.1f} {:>8.1f} {:>9.1f} {:>10} {:>7} {:>11} {:>13} {:>13} {:>10} {:>6}\n",
           e.name, spec.name, num(k, "count"), num(k, "exec_pct_us", "p50"), num(k, "exec_pct_us", "p99"),
           num(k, "exec_pct_us", "max"), num(k, "exec_clean_pct_us", "p99"), num(k, "exec_clean_pct_us", "max"), ins,
           spec.budget_us, fmt::format("{:.0f}/{:.0f}", own, pre), fmt::format("{:.0f}/{:.0f}/{:.0f}", ls, le, il),
+          k.contains("stack_hwm_bytes") ? fmt::format("{:.0f}/{}", hwm, spec.stack_bytes) : std::string("-"),
           spec.id == gw::fw::TaskId::control ? fmt::format("{:.0f}", ram) : "", spec.id == gw::fw::TaskId::control ? fmt::format("{:.0f}", heap) : "");
       if (own > 0)
         failures.push_back(fmt::format("{} {}: {:.0f} overruns of the {} us budget not preempted", e.name, spec.name,
@@ -114,7 +121,7 @@ int profile_command(const std::string& run_dir, std::ostream& out, std::ostream&
                                    {"max_us", num(k, "exec_pct_us", "max")},
                                    {"not_preempted_p99_us", num(k, "exec_clean_pct_us", "p99")},
                                    {"not_preempted_max_us", num(k, "exec_clean_pct_us", "max")},
-                                   {"budget_us", spec.budget_us}, {"overruns_own", own}, {"overruns_preempted", pre},
+                                   {"budget_us", spec.budget_us}, {"stack_hwm_bytes", hwm}, {"stack_budget_bytes", spec.stack_bytes}, {"overruns_own", own}, {"overruns_preempted", pre},
                                    {"misses", {{"late_start", ls}, {"long_execution", le}, {"input_late", il}}}};
     }
     report[e.name]["ram_bytes"] = ram;
@@ -138,7 +145,7 @@ int profile_command(const std::string& run_dir, std::ostream& out, std::ostream&
   for (const auto& f : failures) out << "  FAIL: " << f << "\n";
   out << (failures.empty() ? "PROFILE PASS" : "PROFILE FAIL")
       << fmt::format(" ({} ECUs against the task table: no overrun that is not preempted, no long-execution miss, "
-                     "0 heap allocations after init, static RAM within budget)\n",
+                     "stack high-water marks within budget, 0 heap allocations after init, static RAM within budget)\n",
                      ecus.size());
   return failures.empty() ? 0 : 1;
 }

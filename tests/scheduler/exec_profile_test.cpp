@@ -23,9 +23,11 @@ class FakeClock final : public hal::Clock {
     raw += tick_ns;
     return raw;
   }
-  std::uint64_t thread_cpu_time_ns() const override { return raw; }
+  // CPU time follows the raw clock less what the test says was stolen.
+  std::uint64_t thread_cpu_time_ns() const override { return raw - stolen; }
   std::uint64_t involuntary_switches() const override { return switches; }
   mutable std::uint64_t raw = 1'000'000;
+  std::uint64_t stolen = 0;
   std::uint64_t tick_ns = 0;
   std::uint64_t switches = 0;
 };
@@ -115,6 +117,7 @@ TEST(ExecProfile, PreemptedReleasesAreLabelledAndKeptOutOfTheCleanHistogram) {
   }
   const TaskStats& st = s.stats(TaskId::control);
   EXPECT_EQ(st.preempted, 4U);
+  EXPECT_EQ(st.preempted_by_switch, 4U);
   EXPECT_EQ(st.overruns, 4U);
   EXPECT_EQ(st.overruns_preempted, 4U);
   EXPECT_EQ(st.overruns_clean(), 0U);
@@ -128,6 +131,27 @@ TEST(ExecProfile, PreemptedReleasesAreLabelledAndKeptOutOfTheCleanHistogram) {
   clk.raw += 2'000;
   (void)s.end(sp);
   EXPECT_EQ(s.stats(TaskId::control).preempted, 4U);
+}
+
+TEST(ExecProfile, TimeStolenWithoutAContextSwitchIsLabelledPreempted) {
+  FakeClock clk;
+  Scheduler s;
+  s.init(clk, ScheduleMode::lockstep);
+  auto run = [&](std::uint64_t exec_ns, std::uint64_t stolen_ns) {
+    const auto sp = s.begin(TaskId::control);
+    clk.raw += exec_ns;
+    clk.stolen += stolen_ns;  // host time passed that the thread's CPU clock did not see
+    (void)s.end(sp);
+  };
+  run(3'000, 0);
+  run(40'000, 38'000);  // an interrupt or another guest took 38 µs: preempted
+  run(9'000, kStolenTimeThresholdNs);  // at the threshold: the code's own
+  const TaskStats& st = s.stats(TaskId::control);
+  EXPECT_EQ(st.preempted, 1U);
+  EXPECT_EQ(st.preempted_by_switch, 0U);
+  EXPECT_EQ(st.hist_clean.count(), 2U);
+  EXPECT_EQ(st.hist_clean.max(), 9'000U);
+  EXPECT_EQ(st.hist.max(), 40'000U);
 }
 
 TEST(ExecProfile, RealBusyWaitOnTheHostClockIsReportedAsOverrun) {
