@@ -159,11 +159,13 @@ class EcuNode {
     opt_.stacks->run(static_cast<std::size_t>(id), [](void* p) { (*static_cast<F*>(p))(); }, &f);
   }
   void note_run_sync(std::uint32_t tick);
-  std::uint64_t control_task(double now_s, std::uint64_t release_index);
+  // The task entry points are never inlined: each is one symbol, where an instruction
+  // counter (tools/callgrind_tasks.py) or a debugger finds the task.
+  [[gnu::noinline]] std::uint64_t control_task(double now_s, std::uint64_t release_index);
   void hold_command();
-  void planning_task(bool run, double now_s);
+  [[gnu::noinline]] void planning_task(bool run, double now_s);
   void apply_spat(double now_s);
-  void dp_slices();
+  [[gnu::noinline]] void dp_slices();
   void isotp_step();
   void on_plan_received();
   void start_plan_tx();

@@ -86,11 +86,9 @@ class ExecHistogram {
   }
 
  private:
-  static unsigned msb(std::uint64_t v) {
-    unsigned e = 0;
-    while (v >>= 1U) ++e;
-    return e;
-  }
+  // Index of the highest set bit, v > 0 (constant time: the cost of add() does not depend
+  // on the value measured).
+  static unsigned msb(std::uint64_t v) { return 63U - static_cast<unsigned>(__builtin_clzll(v)); }
 
   std::uint32_t counts_[kBuckets] = {};
   std::uint32_t count_ = 0;
