@@ -16,6 +16,11 @@ class TaskStacks {
   // Runs body(arg) to completion on the stack of task `task` (the task table index) and
   // returns on the caller's stack.
   virtual void run(std::size_t task, Body body, void* arg) = 0;
+  // Deepest use of task `task`'s stack so far [bytes]; 0 where the platform cannot tell.
+  virtual std::size_t high_water(std::size_t task) const {
+    (void)task;
+    return 0;
+  }
 };
 
 }  // namespace gw::hal

@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/bootstrap
 cmake --preset release >/dev/null
-cmake --build --preset release -j "$(nproc)" --target greenwave greenwave-ecu
+cmake --build --preset release -j "$(nproc)" --target greenwave greenwave-ecu gw_instr_workload
 gw=./build/release/sim_host/cli/greenwave
 if [[ $# -gt 0 ]]; then
   name=$(basename "$1" .toml)
@@ -19,3 +19,10 @@ fi
 echo
 echo "== Scenario I -> II, ours beside the paper's =="
 "$gw" compare results/paper-I results/paper-II
+echo
+echo "== Profile of the paper-II ECUs (docs/profiling.md) =="
+tools/callgrind_tasks.py --workload ./build/release/tests/profiling/gw_instr_workload \
+  --out results/paper-II/instructions.json
+tools/static_ram.py build/release --out results/paper-II/static_ram.json
+tools/plot_exec_histogram.py results/paper-II results/paper-II/exec_histogram.png
+"$gw" profile results/paper-II || echo "profile: FAIL (see the lines above and results/paper-II/profile.json)"

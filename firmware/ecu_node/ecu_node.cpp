@@ -77,6 +77,7 @@ void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, const hal::Clo
   frames_received_ = 0;
   isotp_queued_ = 0;
   rx_abort_total_ = 0;
+  diag_countdown_ = 0;
 }
 
 int EcuNode::service() {
@@ -191,6 +192,11 @@ void EcuNode::planning_task(bool run, double now_s) {
   if (run) apply_spat(now_s);
   send_status();
   (void)sched_.end(span);
+  // Once a second after release (the DBC's cycle time): the timing and stack diagnostics.
+  if (run && ++diag_countdown_ >= kDiagEveryPlanningReleases) {
+    diag_countdown_ = 0;
+    send_diag();
+  }
 }
 
 // SPaT of the calibrated lights → EcuApp::update_spat when one differs beyond the frame's

@@ -9,7 +9,8 @@
 //   2. Run ticks: control task (ControlInputs → EcuApp::control_step → SpeedCommand TX, and
 //      V2vBeaconTx every beacon_every_ticks); Hold ticks: SpeedCommand "Standby, hold"
 //      without touching the controller state;
-//   3. every 10th Run tick and every Hold tick: planning task (EcuStatus); then the DP slices
+//   3. every 10th Run tick and every Hold tick: planning task (EcuStatus; every 100th Run tick
+//      also EcuDiag, outside the task's measured time: it reads the stack marks); then the DP slices
 //      of the task table (EcuApp::plan_step) while planning is not done;
 //   4. ISO-TP: queued frames to the channels, the own plan started when ready, poll
 //      (≤ kPlanCfPerTick consecutive frames per tick);
@@ -90,6 +91,9 @@ inline constexpr std::uint32_t kLateSyncReleases = 2;
 // Real time: STmin announced by our receiver (can_dbc/README.md: STmin ≥ 2 ms).
 inline constexpr std::uint8_t kRealtimeStMinRaw = 2;  // ISO 15765-2 §9.6.5.4: 0x02 = 2 ms
 inline constexpr std::size_t kIsoTpQueueCapacity = 32;
+// EcuDiag every this many Run planning releases: 10 × 100 ms = the DBC's 1000 ms cycle.
+inline constexpr std::uint32_t kDiagEveryPlanningReleases =
+    dbc::EcuDiag::kCycleTimeMs * 1000U / task_spec(TaskId::planning).period_us;
 
 class EcuNode {
  public:
@@ -172,6 +176,7 @@ class EcuNode {
   void send_speed_command();
   void send_beacon();
   void send_status();
+  void send_diag();
   void send_tick_done(std::uint32_t tick, std::uint64_t control_exec_ns);
   template <class Msg>
   void send(const Msg& m);
@@ -209,6 +214,7 @@ class EcuNode {
   std::uint32_t frames_received_ = 0;
   std::uint64_t last_control_exec_ns_ = 0;
   std::uint32_t rx_abort_total_ = 0;
+  std::uint32_t diag_countdown_ = 0;  // Run planning releases since the last EcuDiag
   hal::CanFrame isotp_queue_[kIsoTpQueueCapacity] = {};
   std::size_t isotp_queued_ = 0;
   std::uint8_t plan_rx_buf_[kMaxSerializedTableBytes] = {};

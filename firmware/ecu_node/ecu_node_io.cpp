@@ -141,6 +141,24 @@ void EcuNode::send_status() {
   send(m);
 }
 
+void EcuNode::send_diag() {
+  dbc::EcuDiag m;
+  const int node = app_.calibration().node_index;
+  m.node_id = static_cast<std::uint8_t>(node < 0 ? 0 : (node > 254 ? 254 : node));
+  std::size_t hwm = 0;
+  std::uint64_t own_overruns = 0;
+  for (std::size_t i = 0; i < kTaskCount; ++i) {
+    if (opt_.stacks != nullptr && opt_.stacks->high_water(i) > hwm) hwm = opt_.stacks->high_water(i);
+    own_overruns += sched_.stats(static_cast<TaskId>(i)).overruns_clean();
+  }
+  const bool measured = opt_.measured_fields_on_bus;
+  m.control_max_exec = sat_cast<std::uint16_t>(measured ? sched_.stats(TaskId::control).max_ns / 1000U : 0U, 65535U);
+  m.dp_slice_max_exec = sat_cast<std::uint16_t>(measured ? sched_.stats(TaskId::dp_slice).max_ns / 1000U : 0U, 65535U);
+  m.stack_hwm_max = sat_cast<std::uint16_t>(measured ? hwm : 0U, 65535U);
+  m.own_overruns = sat_cast<std::uint8_t>(measured ? own_overruns : 0U, 255U);
+  send(m);
+}
+
 void EcuNode::send_tick_done(std::uint32_t tick, std::uint64_t control_exec_ns) {
   if (!opt_.measured_fields_on_bus) control_exec_ns = 0;
   dbc::EcuTickDone m;

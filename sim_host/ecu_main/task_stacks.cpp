@@ -59,8 +59,15 @@ void UcontextTaskStacks::run(std::size_t task, Body body, void* arg) {
 std::size_t UcontextTaskStacks::high_water(std::size_t task) const {
   if (task >= gw::fw::kTaskCount) return 0;
   // The stack grows down (x86-64, AArch64): the untouched paint is at the low addresses.
+  // Word by word while the whole word is paint, then the bytes of the first touched word.
   const std::uint8_t* s = stacks_[task];
+  std::uint64_t paint_word = 0;
+  std::memset(&paint_word, kPaint, sizeof(paint_word));
   std::size_t k = 0;
+  for (std::uint64_t w = 0; k + sizeof(w) <= kPhysicalStackBytes; k += sizeof(w)) {
+    std::memcpy(&w, s + k, sizeof(w));
+    if (w != paint_word) break;
+  }
   while (k < kPhysicalStackBytes && s[k] == kPaint) ++k;
   return kPhysicalStackBytes - k;
 }

@@ -28,7 +28,7 @@ class UcontextTaskStacks final : public hal::TaskStacks {
   void run(std::size_t task, Body body, void* arg) override;
 
   // Deepest use of task k's stack so far [bytes] (painted bytes overwritten, from the top).
-  std::size_t high_water(std::size_t task) const;
+  std::size_t high_water(std::size_t task) const override;
   std::uint64_t runs(std::size_t task) const { return task < gw::fw::kTaskCount ? runs_[task] : 0; }
 
  private:

@@ -137,6 +137,17 @@ int profile_command(const std::string& run_dir, std::ostream& out, std::ostream&
   out << fmt::format("control over {} ECUs, not preempted: worst p99 {:.1f} us, worst max {:.1f} us; heap allocations "
                      "after init {:.0f}\n",
                      ecus.size(), np99, npmax, heap_total);
+  // Static RAM of the linked image by firmware folder (tools/static_ram.py), optional.
+  {
+    std::ifstream in(fs::path(run_dir) / "static_ram.json");
+    json sr = in ? json::parse(in, nullptr, false) : json();
+    if (sr.is_object() && sr.contains("groups")) {
+      out << "static RAM of the linked greenwave-ecu (nm, per image):";
+      for (const auto& [g, v] : sr["groups"].items()) out << fmt::format(" {} {:.0f} B;", g, num(v, "ram"));
+      out << fmt::format(" total {:.0f} B\n", num(sr, "total_ram_symbols"));
+      report["static_ram"] = sr;
+    }
+  }
   report["control_not_preempted_worst_p99_us"] = np99;
   report["control_not_preempted_worst_max_us"] = npmax;
   report["failures"] = failures;
