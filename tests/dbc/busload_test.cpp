@@ -16,9 +16,10 @@ TEST(Busload, CanbusloadFrameLength) {
 TEST(Busload, DefaultRatesStayUnderHalf) {
   const ChannelLoad load = channel_load(ChannelConfig{});
   // Control: SimSync, EcuTickDone, VehicleState, Radar, SpeedCommand at 100 Hz -> 5*100*135 = 67500
-  // V2V tx + rx at 10 Hz -> 2700; SPaT 2 lights at 10 Hz -> 2700; EcuStatus 10 Hz -> 1350.
-  EXPECT_DOUBLE_EQ(load.bits_per_s, 74250.0);
-  EXPECT_DOUBLE_EQ(load.load_percent, 14.85);
+  // V2V tx + rx at 10 Hz -> 2700; SPaT 2 lights at 10 Hz -> 2700; EcuStatus 10 Hz -> 1350;
+  // EcuDiag 1 Hz -> 135.
+  EXPECT_DOUBLE_EQ(load.bits_per_s, 74385.0);
+  EXPECT_DOUBLE_EQ(load.load_percent, 14.877);
   EXPECT_LT(load.load_percent, 50.0);
 }
 
@@ -26,8 +27,8 @@ TEST(Busload, V2vAtControlRateStaysUnderHalf) {
   ChannelConfig c;
   c.v2v_rate_hz = 100.0;
   const ChannelLoad load = channel_load(c);
-  EXPECT_DOUBLE_EQ(load.bits_per_s, 74250.0 - 2700.0 + 27000.0);  // 98550
-  EXPECT_NEAR(load.load_percent, 19.71, 1e-9);
+  EXPECT_DOUBLE_EQ(load.bits_per_s, 74385.0 - 2700.0 + 27000.0);  // 98685
+  EXPECT_NEAR(load.load_percent, 19.737, 1e-9);
   EXPECT_LT(load.load_percent, 50.0);
 }
 
@@ -37,15 +38,15 @@ TEST(Busload, PlanTransferInBothDirectionsStaysUnderHalf) {
   c.spat_lights = 8;
   c.iso_tp_transfer = true;  // STmin 5 ms, BS 8: data 2*200*135 = 54000, FC 2*25*135 = 6750
   const ChannelLoad load = channel_load(c);
-  EXPECT_NEAR(load.bits_per_s, 98550.0 + 6.0 * 1350.0 + 54000.0 + 6750.0, 1e-6);  // 167400
-  EXPECT_NEAR(load.load_percent, 33.48, 1e-9);
+  EXPECT_NEAR(load.bits_per_s, 98685.0 + 6.0 * 1350.0 + 54000.0 + 6750.0, 1e-6);  // 167535
+  EXPECT_NEAR(load.load_percent, 33.507, 1e-9);
   EXPECT_LT(load.load_percent, 50.0);
 }
 
 TEST(Busload, LightsBeyondTheConfiguredCountAreAbsent) {
   ChannelConfig c;
   c.spat_lights = 0;
-  EXPECT_DOUBLE_EQ(channel_load(c).bits_per_s, 74250.0 - 2700.0);
+  EXPECT_DOUBLE_EQ(channel_load(c).bits_per_s, 74385.0 - 2700.0);
 }
 
 }  // namespace

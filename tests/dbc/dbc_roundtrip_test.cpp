@@ -47,7 +47,7 @@ TEST(DbcRoundTrip, EveryMessageRandomValuesInRange) {
 }
 
 TEST(DbcRoundTrip, TableMatchesTheDbc) {
-  EXPECT_EQ(kMessageCount, 20U);
+  EXPECT_EQ(kMessageCount, 21U);
   EXPECT_EQ(kBitrate, 500000U);
   EXPECT_EQ(SimSync::kId, 0x010U);
   EXPECT_EQ(VehicleState::kId, 0x100U);
