@@ -81,6 +81,7 @@ void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, const hal::Clo
   }
   isotp_queued_ = 0;
   rx_abort_total_ = 0;
+  diag_countdown_ = 0;
 }
 
 int EcuNode::service() {
@@ -160,12 +161,17 @@ void EcuNode::run_tick(bool run, std::uint32_t tick, std::uint64_t release_ns) {
     plan_tx_started_ = true;  // the successor planned long ago: no table to send mid-run
   }
   if (run) {
-    control_ns = control_task(now_s, release_index);
+    auto control = [&] { control_ns = control_task(now_s, release_index); };
+    run_task(TaskId::control, control);
   } else {
     hold_command();
   }
-  if (!run || released_at(task_spec(TaskId::planning), release_index)) planning_task(run, now_s);
-  dp_slices();
+  if (!run || released_at(task_spec(TaskId::planning), release_index)) {
+    auto planning = [&] { planning_task(run, now_s); };
+    run_task(TaskId::planning, planning);
+  }
+  auto dp = [&] { dp_slices(); };
+  run_task(TaskId::dp_slice, dp);
   isotp_step();
   send_tick_done(tick, control_ns);
 }
@@ -200,6 +206,11 @@ void EcuNode::planning_task(bool run, double now_s) {
   if (run) apply_spat(now_s);
   send_status();
   (void)sched_.end(span);
+  // Once a second after release (the DBC's cycle time): the timing and stack diagnostics.
+  if (run && ++diag_countdown_ >= kDiagEveryPlanningReleases) {
+    diag_countdown_ = 0;
+    send_diag();
+  }
 }
 
 // SPaT of the calibrated lights → EcuApp::update_spat when one differs beyond the frame's

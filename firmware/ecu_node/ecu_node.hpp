@@ -9,7 +9,8 @@
 //   2. Run ticks: control task (ControlInputs → EcuApp::control_step → SpeedCommand TX, and
 //      V2vBeaconTx every beacon_every_ticks); Hold ticks: SpeedCommand "Standby, hold"
 //      without touching the controller state;
-//   3. every 10th Run tick and every Hold tick: planning task (EcuStatus); then the DP slices
+//   3. every 10th Run tick and every Hold tick: planning task (EcuStatus; every 100th Run tick
+//      also EcuDiag, outside the task's measured time: it reads the stack marks); then the DP slices
 //      of the task table (EcuApp::plan_step) while planning is not done;
 //   4. ISO-TP: queued frames to the channels, the own plan started when ready, poll
 //      (≤ kPlanCfPerTick consecutive frames per tick);
@@ -33,6 +34,7 @@
 #include "firmware/traj_cache/trajectory_table.hpp"
 #include "hal/can_port.hpp"
 #include "hal/clock.hpp"
+#include "hal/task_stacks.hpp"
 
 namespace gw::fw {
 
@@ -49,6 +51,9 @@ struct EcuNodeOptions {
   // differ between two identical runs; false sends 0 there (the node's stats keep them) so
   // that traces compare byte for byte.
   bool measured_fields_on_bus = true;
+  // Where the task bodies run: each on its own stack (the platform measures its depth), or,
+  // when null, on the caller's. Must outlive the node.
+  hal::TaskStacks* stacks = nullptr;
 };
 
 // Saturating diagnostic counters of the node (the E2E / decoder drops are in decoder()).
@@ -94,6 +99,9 @@ inline constexpr std::size_t kIsoTpQueueCapacity = 32;
 // shifts its time-to-change) must not make every leader re-plan. Named default: 3 samples,
 // 0.3 s at the 10 Hz SPaT rate.
 inline constexpr std::uint8_t kSpatConfirmSamples = 3;
+// EcuDiag every this many Run planning releases: 10 × 100 ms = the DBC's 1000 ms cycle.
+inline constexpr std::uint32_t kDiagEveryPlanningReleases =
+    dbc::EcuDiag::kCycleTimeMs * 1000U / task_spec(TaskId::planning).period_us;
 
 class EcuNode {
  public:
@@ -155,18 +163,30 @@ class EcuNode {
   // Returns true when the frame was an accepted SimSync (the caller then runs the tick).
   bool handle_frame(const hal::CanFrame& f);
   void run_tick(bool run, std::uint32_t tick, std::uint64_t release_ns);
+  // Runs f() as task `id`: on its own stack when opt_.stacks is set.
+  template <class F>
+  void run_task(TaskId id, F& f) {
+    if (opt_.stacks == nullptr) {
+      f();
+      return;
+    }
+    opt_.stacks->run(static_cast<std::size_t>(id), [](void* p) { (*static_cast<F*>(p))(); }, &f);
+  }
   void note_run_sync(std::uint32_t tick);
-  std::uint64_t control_task(double now_s, std::uint64_t release_index);
+  // The task entry points are never inlined: each is one symbol, where an instruction
+  // counter (tools/callgrind_tasks.py) or a debugger finds the task.
+  [[gnu::noinline]] std::uint64_t control_task(double now_s, std::uint64_t release_index);
   void hold_command();
-  void planning_task(bool run, double now_s);
+  [[gnu::noinline]] void planning_task(bool run, double now_s);
   void apply_spat(double now_s);
-  void dp_slices();
+  [[gnu::noinline]] void dp_slices();
   void isotp_step();
   void on_plan_received();
   void start_plan_tx();
   void send_speed_command();
   void send_beacon();
   void send_status();
+  void send_diag();
   void send_tick_done(std::uint32_t tick, std::uint64_t control_exec_ns);
   template <class Msg>
   void send(const Msg& m);
@@ -206,6 +226,7 @@ class EcuNode {
   std::uint8_t spat_agree_[kMaxLights] = {};                 // samples in a row agreeing on it
   std::uint64_t last_control_exec_ns_ = 0;
   std::uint32_t rx_abort_total_ = 0;
+  std::uint32_t diag_countdown_ = 0;  // Run planning releases since the last EcuDiag
   hal::CanFrame isotp_queue_[kIsoTpQueueCapacity] = {};
   std::size_t isotp_queued_ = 0;
   std::uint8_t plan_rx_buf_[kMaxSerializedTableBytes] = {};

@@ -5,12 +5,20 @@
 // Clocks (STYLE 10): execution time is CLOCK_MONOTONIC_RAW (Clock::monotonic_raw_ns) around
 // each task body, never simulated time. Release jitter and deadlines are on the scheduler time
 // base Clock::now_ns (CLOCK_MONOTONIC in real time): jitter = actual start − nominal release.
+// Preemption: the thread's involuntary context switches (Clock::involuntary_switches) and its
+// CPU time (Clock::thread_cpu_time_ns) are read just outside each measured span. A release is
+// "preempted" — its time includes work that is not this task's — when the switch count moved
+// (the OS ran another thread) or when the span's host time exceeds the thread's CPU time over
+// it by more than kStolenTimeThresholdNs (interrupts, or a hypervisor running another guest:
+// no context switch of the thread, but the time was not spent on it). Preempted releases are
+// kept out of the "clean" histogram, so the code's own worst case is told from the machine's.
 // No OS, no heap: a test injects a fake Clock.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 
+#include "firmware/scheduler/exec_histogram.hpp"
 #include "firmware/scheduler/task_table.hpp"
 #include "hal/clock.hpp"
 
@@ -23,6 +31,9 @@ struct TaskStats {
   std::uint64_t max_ns = 0;
   std::uint64_t total_ns = 0;        // for the mean; 2^64 ns ≈ 584 years, no overflow
   std::uint32_t overruns = 0;        // executions longer than the task's budget
+  std::uint32_t overruns_preempted = 0;  // of those, preempted (overruns − this = the code's own)
+  std::uint32_t preempted = 0;       // executions during which the thread was switched out or lost time
+  std::uint32_t preempted_by_switch = 0;  // of those, with an involuntary context switch
   std::uint32_t deadline_misses = 0; // real time: finished after the next release
   // Why (deadline_misses = late_start + long_exec + input_late), so that a miss caused by
   // the platform is told from one caused by the task's own code:
@@ -35,7 +46,11 @@ struct TaskStats {
   std::uint64_t jitter_max_ns = 0;
   std::uint64_t jitter_total_ns = 0;
 
+  ExecHistogram hist;        // every execution
+  ExecHistogram hist_clean;  // executions not preempted
+
   std::uint64_t mean_ns() const { return count > 0 ? total_ns / count : 0; }
+  std::uint32_t overruns_clean() const { return overruns - overruns_preempted; }
   std::uint64_t jitter_mean_ns() const { return jitter_count > 0 ? jitter_total_ns / jitter_count : 0; }
 };
 
@@ -45,6 +60,10 @@ struct TaskStats {
 inline constexpr std::uint32_t kRealtimeReleaseGuardUs = 1'000;
 inline constexpr std::uint32_t kRealtimeMaxSlicesPerPeriod = 200;
 
+// Host time of a span minus the thread's CPU time over it beyond which the span is labelled
+// preempted: well above the CPU clock's read cost (< 1 µs), well below the control budget.
+inline constexpr std::uint64_t kStolenTimeThresholdNs = 5'000;
+
 enum class ScheduleMode : std::uint8_t { lockstep = 0, realtime = 1 };
 
 class Scheduler {
@@ -53,6 +72,8 @@ class Scheduler {
   struct Span {
     TaskId id = TaskId::control;
     std::uint64_t start_raw_ns = 0;
+    std::uint64_t start_switches = 0;  // Clock::involuntary_switches() before the start
+    std::uint64_t start_cpu_ns = 0;    // Clock::thread_cpu_time_ns() before the start
   };
 
   void init(const hal::Clock& clock, ScheduleMode mode);
@@ -93,6 +114,9 @@ class Scheduler {
   std::uint64_t busy_ns_last_window() const { return busy_last_window_ns_; }
   // Task load of the last window in percent of its length.
   double load_percent() const;
+  // Host-clock span from the first begin() to the last end() [ns], for the CPU load of each
+  // task over the whole run (TaskStats::total_ns / this).
+  std::uint64_t measured_span_ns() const { return last_end_raw_ns_ > first_begin_raw_ns_ ? last_end_raw_ns_ - first_begin_raw_ns_ : 0; }
 
  private:
   const hal::Clock* clock_ = nullptr;
@@ -103,9 +127,12 @@ class Scheduler {
   std::uint64_t slice_worst_ns_ = 0;  // decaying max of dp_slice exec times (end())
   std::uint64_t busy_window_ns_ = 0;
   std::uint64_t busy_last_window_ns_ = 0;
+  mutable std::uint64_t first_begin_raw_ns_ = 0;  // set by the first begin()
+  std::uint64_t last_end_raw_ns_ = 0;
 };
 
-inline constexpr std::size_t kSchedulerBudgetBytes = 512;
+// Two ExecHistograms per task (1.7 kB each) and the counters.
+inline constexpr std::size_t kSchedulerBudgetBytes = 12 * 1024;
 static_assert(sizeof(Scheduler) <= kSchedulerBudgetBytes, "Scheduler over its RAM budget");
 
 }  // namespace gw::fw
