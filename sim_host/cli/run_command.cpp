@@ -330,6 +330,9 @@ std::string validate_run_options(const RunOptions& o) {
     return fmt::format("--controller baseline runs without frames: --bus {} does not apply (omit it or use direct)", o.bus);
   const bool frames = o.controller == "eco-cacc" && scheme != "direct";
   if (!frames) {
+    if (!o.faults.empty())
+      return fmt::format("--faults acts on the frames of a bus run; it does not apply to {}",
+                         o.controller == "baseline" ? "--controller baseline" : "--bus direct");
     if (const char* opt = first_given(o, kBusOptions))
       return fmt::format("{} applies only to a run on a bus (ubus, inproc, socketcan), not to {}", opt,
                          o.controller == "baseline" ? "--controller baseline" : "--bus direct");
@@ -351,8 +354,8 @@ std::string validate_run_options(const RunOptions& o) {
   if (!std::isfinite(o.v2v_latency_ms) || o.v2v_latency_ms < 0.0 || !std::isfinite(o.v2v_jitter_ms) ||
       o.v2v_jitter_ms < 0.0)
     return "--v2v-latency-ms and --v2v-jitter-ms must be finite and >= 0";
-  if (given(o, "--seed") && o.v2v_loss == 0.0 && o.v2v_jitter_ms == 0.0)
-    return "--seed seeds the V2V loss and jitter draws: it needs --v2v-loss or --v2v-jitter-ms";
+  if (given(o, "--seed") && o.v2v_loss == 0.0 && o.v2v_jitter_ms == 0.0 && o.faults.empty())
+    return "--seed seeds the V2V loss and jitter draws and the --faults: it needs --v2v-loss, --v2v-jitter-ms or --faults";
   if (!o.v2v_outage.empty()) {
     double a = 0.0, b = 0.0;
     if (!parse_pair(o.v2v_outage, a, b) || !std::isfinite(a) || !std::isfinite(b) || a < 0.0 || b <= a)

@@ -75,7 +75,10 @@ def check_results(trace_tool, out, ubus, problems, expect_traces=True):
         if data and not data.endswith(b"\n"):
             problems.append(f"{log}: last line is cut")
         r = subprocess.run([trace_tool, "stats", log], capture_output=True, text=True)
-        if r.returncode != 0:
+        # An empty log (the disk was full before its first frame) is whole; stats says
+        # "no frames" with exit 1 for it.
+        empty_ok = not data and r.returncode == 1 and "no frames" in r.stderr
+        if r.returncode != 0 and not empty_ok:
             problems.append(f"{log}: greenwave-trace stats exit {r.returncode}: {r.stderr.strip()[:300]}")
         frames += data.count(b"\n")
     left = glob.glob(os.path.join(ubus, "greenwave-ubus-*"))

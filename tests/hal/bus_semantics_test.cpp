@@ -117,7 +117,7 @@ TEST(HalFactory, BadUrisGiveClearErrors) {
   EXPECT_EQ(open_can_port("ubus:../etc", error), nullptr);
   EXPECT_NE(error.find("invalid channel name"), std::string::npos) << error;
   EXPECT_EQ(open_can_port("inproc:", error), nullptr);
-  EXPECT_NE(error.find("empty channel"), std::string::npos) << error;
+  EXPECT_NE(error.find("missing channel name"), std::string::npos) << error;
 }
 
 }  // namespace

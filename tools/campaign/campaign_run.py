@@ -29,7 +29,7 @@ def replay_command(task):
     return " ".join(
         shlex.quote(a)
         for a in ["greenwave", "run", "--scenario", task["scenario"], "--out", task["out"], "--bus",
-                  task["transport"], "--seed", str(task["seed"])] + (["--faults", task["faults"]] if task["faults"] else []))
+                  task["transport"]] + (["--seed", str(task["seed"]), "--faults", task["faults"]] if task["faults"] else []))
 
 
 def _vehicle_metrics(summary):
@@ -67,9 +67,9 @@ def _run_one(task):
            "error": "", "wall_s": 0.0, "replay": replay_command(task)}
     os.makedirs(task["out"], exist_ok=True)
     cmd = [task["greenwave"], "run", "--scenario", task["scenario"], "--out", task["out"], "--bus", task["transport"],
-           "--no-plots", "--progress", "0", "--seed", str(task["seed"])]
-    if task["faults"]:
-        cmd += ["--faults", task["faults"]]
+           "--no-plots", "--progress", "0"]
+    if task["faults"]:  # the seed draws the faults; a fault-free run takes none (greenwave refuses it)
+        cmd += ["--seed", str(task["seed"]), "--faults", task["faults"]]
     env = dict(os.environ)
     if task.get("ubus_dir"):
         env["GREENWAVE_UBUS_DIR"] = task["ubus_dir"]
