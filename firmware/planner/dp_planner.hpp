@@ -64,6 +64,14 @@ class DpPlanner {
   // The multipliers of the plan's pass (per light, position order), for the bound's warm start.
   const std::array<double, kMaxLights>& multipliers() const { return search_.multipliers(); }
   const RouteGrid& grid() const { return grid_; }
+  // The plan's arrival time at each light on the route (position order), the bound's warm start.
+  std::array<double, kMaxLights> light_arrivals() const {
+    std::array<double, kMaxLights> a{};
+    for (int o = 0; o < grid_.light_count; ++o) {
+      a[static_cast<unsigned>(o)] = result_.t_s[static_cast<unsigned>(grid_.light_point[static_cast<unsigned>(o)])];
+    }
+    return a;
+  }
 
  private:
   enum class Phase : std::uint8_t { kTable, kPass, kUpdate, kBacktrack, kSplice, kEvaluate, kDone };

@@ -65,8 +65,7 @@ double DualBound::evaluate(const std::array<double, kMaxLights + 1>& nu, int fix
 }
 
 // ∂L/∂ν_c at ν (a subgradient at a kink: the one that points into the ascent direction).
-double DualBound::subgradient(int c, double nu, const PassOutcome& o, int fixed) const {
-  (void)fixed;
+double DualBound::subgradient(int c, double nu, const PassOutcome& o) const {
   if (c == kEnd) {
     const double g = o.end_time_s - problem_.t_max_s;
     return nu > 0.0 ? g : (g > 0.0 ? g : 0.0);
@@ -89,7 +88,7 @@ double DualBound::maximise(std::array<double, kMaxLights + 1>& nu, int fixed, do
     for (int ci = 0; ci <= fixed && best < stop_at; ++ci) {
       const int c = ci == fixed ? kEnd : ci;
       const double nu0 = nu[u(c)];
-      const double g0 = subgradient(c, nu0, best_o, fixed);
+      const double g0 = subgradient(c, nu0, best_o);
       if (g0 == 0.0 || (c == kEnd && g0 < 0.0 && nu0 <= 0.0)) continue;
       const double dir = g0 > 0.0 ? 1.0 : -1.0;
       // Bracket: `lo` keeps the ascent side (slope sign = dir), `hi` the far side.
@@ -107,7 +106,7 @@ double DualBound::maximise(std::array<double, kMaxLights + 1>& nu, int fixed, do
         if (c == kEnd && x < 0.0) x = 0.0;
         trial[u(c)] = x;
         const double val = evaluate(trial, fixed, o);
-        const double g = subgradient(c, x, o, fixed);
+        const double g = subgradient(c, x, o);
         if (val > best) {
           best = val;
           best_o = o;
@@ -140,7 +139,7 @@ double DualBound::maximise(std::array<double, kMaxLights + 1>& nu, int fixed, do
         }
         trial[u(c)] = x;
         const double val = evaluate(trial, fixed, o);
-        const double g = subgradient(c, x, o, fixed);
+        const double g = subgradient(c, x, o);
         if (val > best) {
           best = val;
           best_o = o;

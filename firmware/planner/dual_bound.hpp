@@ -68,7 +68,7 @@ class DualBound {
   };
   double evaluate(const std::array<double, kMaxLights + 1>& nu, int fixed, PassOutcome& o);
   double maximise(std::array<double, kMaxLights + 1>& nu, int fixed, double stop_at);
-  double subgradient(int c, double nu, const PassOutcome& o, int fixed) const;
+  double subgradient(int c, double nu, const PassOutcome& o) const;
   bool window(int light, int index, Window& w) const;
 
   PlanningProblem problem_{};

@@ -264,7 +264,6 @@ bool PriceSearch::step_tuning(const PassOutcome& o) {
   bool lost = std::fabs(nu) > kMaxMultiplier || !o.found;
   if (close || spliceable || jump || (tn.iterations >= kMaxTuneIterations && tn.have_feasible) ||
       (lost && tn.have_feasible)) {
-    if (!tn.have_feasible) return false;  // the search found no feasible arrival
     nu_[u(l)] = tn.nu_feasible;
     side_[u(l)] = tn.side;
     target_[u(l)] = tn.target;

@@ -65,7 +65,7 @@ void TransitionTable::fill_row(const PlanningProblem& p, int i) {
 
 void TransitionTable::price(double cost_weight, double lambda) {
   for (int e = 0; e < used_; ++e) {
-    priced_[u(e)] = cost_weight == 1.0 ? cost_[u(e)] + lambda * dt_[u(e)] : cost_weight * cost_[u(e)] + lambda * dt_[u(e)];
+    priced_[u(e)] = cost_weight * cost_[u(e)] + lambda * dt_[u(e)];
   }
 }
 

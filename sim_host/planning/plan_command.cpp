@@ -52,12 +52,7 @@ void print_plan_summary(const gw::fw::PlanResult& plan, const Scenario& scenario
 
 void print_certificate(const gw::fw::PlanningProblem& problem, const gw::fw::DpPlanner& planner, std::ostream& out) {
   const gw::fw::PlanResult& plan = planner.result();
-  std::array<double, gw::fw::kMaxLights> arrivals{};
-  const gw::fw::RouteGrid& grid = planner.grid();
-  for (int o = 0; o < grid.light_count; ++o) {
-    const auto i = static_cast<std::size_t>(o);
-    arrivals[i] = plan.t_s[static_cast<std::size_t>(grid.light_point[i])];
-  }
+  const std::array<double, gw::fw::kMaxLights> arrivals = planner.light_arrivals();
   auto bound = std::make_unique<gw::fw::DualBound>();
   const gw::fw::BoundResult& b = bound->compute(problem, plan.cost.total, planner.multipliers().data(), arrivals.data());
   const double fixed = b.fixed_cost;

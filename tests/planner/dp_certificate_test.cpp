@@ -23,15 +23,6 @@ using testing::tiny_problem;
 
 double tol(double x) { return 1e-9 * (1.0 + std::abs(x)); }
 
-std::array<double, kMaxLights> arrivals(const DpPlanner& planner) {
-  std::array<double, kMaxLights> a{};
-  const RouteGrid& g = planner.grid();
-  for (int o = 0; o < g.light_count; ++o) {
-    a[static_cast<std::size_t>(o)] = planner.result().t_s[static_cast<std::size_t>(g.light_point[static_cast<std::size_t>(o)])];
-  }
-  return a;
-}
-
 // Tiny instances (7^6 speed sequences) with and without a light and a binding t_min at the
 // light: bound ≤ brute-force optimum over the feasible plans ≤ planner cost.
 TEST(DpCertificate, BoundBelowBruteForceBelowPlanOnTinyInstances) {
@@ -130,7 +121,7 @@ TEST(DpCertificate, BoundIsBelowAHandMadeFeasiblePlan) {
   EXPECT_TRUE(r.lights[0].green);
   EXPECT_LE(r.cost.total, cost);  // the planner beats the hand-made plan
   auto bound = std::make_unique<DualBound>();
-  const std::array<double, kMaxLights> a = arrivals(*planner);
+  const std::array<double, kMaxLights> a = planner->light_arrivals();
   const BoundResult& b = bound->compute(p, r.cost.total, planner->multipliers().data(), a.data());
   EXPECT_LE(b.bound, cost);
   EXPECT_LE(b.bound, r.cost.total + tol(r.cost.total));
@@ -151,7 +142,7 @@ TEST(DpCertificate, PaperLeadersMeetTheGapTarget) {
     const PlanResult& r = planner->solve(p);
     ASSERT_EQ(r.status, PlanStatus::kOptimal) << name;
     auto bound = std::make_unique<DualBound>();
-    const std::array<double, kMaxLights> a = arrivals(*planner);
+    const std::array<double, kMaxLights> a = planner->light_arrivals();
     const BoundResult& b = bound->compute(p, r.cost.total, planner->multipliers().data(), a.data());
     EXPECT_LE(b.bound, r.cost.total + tol(r.cost.total)) << name;
     EXPECT_LE(route_dependent_gap(r.cost.total, b.bound, b.fixed_cost), 0.02) << name;

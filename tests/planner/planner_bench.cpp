@@ -133,9 +133,7 @@ void print_row(const Row& row, int reps, Stats& st) {
     ++st.infeasible;
     return;
   }
-  std::array<double, gw::fw::kMaxLights> arrivals{};
-  const gw::fw::RouteGrid& g = planner().grid();
-  for (int o = 0; o < g.light_count; ++o) arrivals[static_cast<std::size_t>(o)] = r.t_s[static_cast<std::size_t>(g.light_point[static_cast<std::size_t>(o)])];
+  const std::array<double, gw::fw::kMaxLights> arrivals = planner().light_arrivals();
   const gw::fw::BoundResult& b = bound->compute(p, r.cost.total, planner().multipliers().data(), arrivals.data());
   const double gap = gw::fw::route_dependent_gap(r.cost.total, b.bound, b.fixed_cost);
   const double old_gap = std::isnan(old_cost) ? NAN : gw::fw::route_dependent_gap(old_cost, b.bound, b.fixed_cost);
