@@ -39,6 +39,7 @@ void DpPlanner::start(const PlanningProblem& problem) {
   best_cost_ = kInf;
   plan_cost_ = kInf;
   splice_used_ = false;
+  polish_ = 0;
   best_outcome_ = PassOutcome{};
   any_path_ = false;
   cursor_ = 0;
@@ -134,6 +135,9 @@ void DpPlanner::end_pass() {
       }
       return;
     }
+    case PassKind::kPolish:
+      if (!polish_pass()) recover_best();
+      return;
     case PassKind::kHardWindows:
       if (best_bank_ >= 0) {
         near_bank_ = far_bank_ = -1;
@@ -149,7 +153,7 @@ void DpPlanner::end_pass() {
 // without any feasible pass, ask for one with hard windows.
 void DpPlanner::after_search() {
   if (best_bank_ >= 0) {
-    begin_backtrack(best_bank_, path_.data());
+    if (passes_ <= kPolishAfterPasses || !polish_pass()) recover_best();
   } else if (near_bank_ >= 0 && far_bank_ >= 0) {
     // No feasible pass, but a bracket around the edge: a splice of its ends may be feasible.
     begin_backtrack(far_bank_, path_.data());
@@ -157,6 +161,26 @@ void DpPlanner::after_search() {
     hard_window_pass();
   }
 }
+
+bool DpPlanner::polish_pass() {
+  // Candidate 0: the search's final prices; candidate 1 + l: the uniform price that cruises to
+  // light l's tuned edge (a path that spreads the wait over the whole route).
+  while (polish_ <= grid_.light_count) {
+    PassPrices p = search_.prices();
+    const int c = polish_++;
+    if (c > 0) {
+      double lambda = 0.0;
+      if (!search_.uniform_price_for(c - 1, lambda)) continue;
+      p.segment.fill(lambda);
+    }
+    p.check_windows = true;
+    begin_pass(p, PassKind::kPolish);
+    return true;
+  }
+  return false;
+}
+
+void DpPlanner::recover_best() { begin_backtrack(best_bank_, path_.data()); }
 
 void DpPlanner::hard_window_pass() {
   near_bank_ = far_bank_ = -1;

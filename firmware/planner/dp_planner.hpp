@@ -13,7 +13,8 @@
 // feasible path Q meet at some point with the same speed; P up to that point and Q after it
 // (or Q then P) is a valid grid path whose arrival lies between theirs. The cheapest splice
 // that meets every constraint replaces Q if it is cheaper (a local repair at the binding light).
-// Without any feasible pass, one pass with the green windows as hard label checks is tried.
+// Without any feasible pass, one pass with the green windows as hard label checks is tried; after
+// a long search (coupled lights), the same polish passes are tried beside its best path.
 // dual_bound.hpp computes, from the same passes without checks, a proven lower bound over every
 // feasible grid plan, so each plan's optimality gap is known.
 //
@@ -76,13 +77,18 @@ class DpPlanner {
  private:
   enum class Phase : std::uint8_t { kTable, kPass, kUpdate, kBacktrack, kSplice, kEvaluate, kDone };
   // Why the current pass runs.
-  enum class PassKind : std::uint8_t { kSearch, kHardWindows };
+  enum class PassKind : std::uint8_t { kSearch, kHardWindows, kPolish };
 
   bool latch_t_min(const PlanningProblem& problem);
   void begin_pass(const PassPrices& prices, PassKind kind);
   void end_pass();
   void after_search();
   void hard_window_pass();
+  // After a feasible search of more than kPolishAfterPasses passes: passes with the green
+  // windows as hard label checks, at the search's final prices and at the uniform price that
+  // cruises to each tuned light's edge; the cheapest feasible path of all is the plan.
+  bool polish_pass();
+  void recover_best();
   void begin_backtrack(int bank, std::uint8_t* path);
   void backtrack_block();
   void after_backtrack();
@@ -111,6 +117,7 @@ class DpPlanner {
   double best_cost_ = 0.0;
   double plan_cost_ = 0.0;  // the cost of the final path (best pass, or the splice)
   bool splice_used_ = false;
+  int polish_ = 0;  // polish passes begun (polish_pass)
   PassOutcome best_outcome_{};
   bool any_path_ = false;  // some pass reached the route end (ignoring the windows)
 

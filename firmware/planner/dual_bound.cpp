@@ -204,9 +204,13 @@ const BoundResult& DualBound::compute(const PlanningProblem& p, double incumbent
   const int lights = grid_.light_count;
   std::array<std::array<double, kMaxLights + 1>, kMaxLights + 1> nu{};  // per depth
   for (auto& row : nu) row.fill(0.0);
+  // The root: no window fixed, only t_max priced. Its value bounds every plan, and a node's
+  // plans are a subset of its parent's, so each node's bound is at least its parent's.
+  std::array<double, kMaxLights + 1> parent{};
+  parent[0] = maximise(nu[0], 0, kInf);
+  result_.nodes = 1;
   if (lights == 0) {
-    result_.bound = maximise(nu[0], 0, kInf);
-    result_.nodes = 1;
+    result_.bound = parent[0];
     return result_;
   }
   std::array<int, kMaxLights> index{};
@@ -232,7 +236,8 @@ const BoundResult& DualBound::compute(const PlanningProblem& p, double incumbent
       ++index[u(depth)];
       continue;
     }
-    const double value = maximise(x, depth + 1, stop_at);
+    const double ascent = maximise(x, depth + 1, stop_at);
+    const double value = ascent > parent[u(depth)] ? ascent : parent[u(depth)];
     ++result_.nodes;
     if (value >= stop_at || depth + 1 == lights) {
       if (value < frontier) frontier = value;
@@ -240,6 +245,7 @@ const BoundResult& DualBound::compute(const PlanningProblem& p, double incumbent
       continue;
     }
     ++depth;
+    parent[u(depth)] = value;
     index[u(depth)] = 0;
   }
   result_.bound = frontier;

@@ -28,6 +28,11 @@ inline constexpr int kCheckpointStride = 128;
 inline constexpr int kMaxCheckpoints = kMaxSteps / kCheckpointStride + 2;
 // Forward passes of one solve: the price search (price_search.hpp) stops at this many.
 inline constexpr int kMaxPlannerPasses = 24;
+// A search that needed more passes than this (coupled lights, a jump it could not bracket)
+// is followed by polish passes with the windows as hard label checks (dp_planner.hpp). On the
+// bench's instances they lower two gaps from 133 % and 21 % to 20 % and 3 %, and cost one pass
+// plus one per tuned light; a search that ends sooner has met its edges and is not polished.
+inline constexpr int kPolishAfterPasses = 12;
 // Work unit of advance(): one stage of one forward pass (≤ kMaxTransitions transitions), one
 // transition-table row, a price update, one block of the back-track, or 256 points of the cost
 // evaluation. The number the ECU passes per 10 ms period is kPlannerUnitsPerSlice (measured in

@@ -63,6 +63,15 @@ double PriceSearch::cruise_price(double v) const {
   return slope * vi * vi / g.problem->ds_m;
 }
 
+bool PriceSearch::uniform_price_for(int l, double& lambda) const {
+  if (l < 0 || l >= grid_->light_count || side_[u(l)] == EdgeSide::none) return false;
+  const PlanningProblem& p = *grid_->problem;
+  const double dt = target_[u(l)] - p.t0_s;
+  if (!(dt > 0.0)) return false;
+  lambda = cruise_price(grid_->light_point[u(l)] * p.ds_m / dt);
+  return std::isfinite(lambda);
+}
+
 // Lower bound on the arrival at light l: full acceleration to the top speed from the start,
 // and no earlier than a lower edge already targeted at an earlier light plus the stretch
 // between them at top speed.

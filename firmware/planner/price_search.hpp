@@ -66,6 +66,9 @@ class PriceSearch {
   // ... or its other end (on the constraint's side of the edge; it may still miss the green).
   bool took_feasible_end() const { return last_feasible_end_; }
   bool restarted() const { return restarted_; }
+  // The uniform price (the same λ on every segment) whose cheapest cruise speed reaches light l
+  // at the window edge the search last tuned it to; false if light l was never tuned.
+  bool uniform_price_for(int l, double& lambda) const;
   int passes() const { return passes_; }
 
  private:

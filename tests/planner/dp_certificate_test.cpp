@@ -7,12 +7,14 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <vector>
 
 #include "firmware/planner/dp_planner.hpp"
 #include "firmware/planner/dual_bound.hpp"
 #include "firmware/planner/step_cost.hpp"
 #include "sim_host/planning/planning_problem_builder.hpp"
 #include "sim_host/scenario/scenario_loader.hpp"
+#include "tests/planner/generated_instances.hpp"
 #include "tests/planner/planner_fixtures.hpp"
 #include "tests/planner/reference_dp.hpp"
 
@@ -130,6 +132,33 @@ TEST(DpCertificate, BoundIsBelowAHandMadeFeasiblePlan) {
   free.light_count = 0;
   EXPECT_GT(b.bound, planner->solve(free).cost.total + 0.1);
   EXPECT_LT(route_dependent_gap(r.cost.total, b.bound, b.fixed_cost), 0.02);
+}
+
+// Generated instances 13 and 24 of the bench (a mid-route start with t_min at two or three
+// lights, two of them close together): the inherited multipliers of a node's parent can leave
+// its ascent far below the root, so each node keeps at least its parent's bound (its plans are
+// a subset of the parent's). The bound is never below the relaxation without lights, and never
+// above the planner's feasible plan.
+TEST(DpCertificate, BoundIsMonotoneInTheBranchAndBound) {
+  const std::vector<testing::GeneratedInstance> all =
+      testing::generated_instances(gw::sim::load_scenario("paper-I"), gw::sim::load_scenario("paper-II"));
+  auto planner = std::make_unique<DpPlanner>();
+  auto bound = std::make_unique<DualBound>();
+  for (const std::size_t i : {std::size_t{13}, std::size_t{24}}) {
+    const PlanningProblem& p = all[i].problem;
+    PlanningProblem free = p;
+    free.light_count = 0;
+    free.t_min_s = nullptr;
+    free.t_min_count = 0;
+    const double root = bound->compute(free, 1e300, nullptr, nullptr).bound;
+    const PlanResult& r = planner->solve(p);
+    ASSERT_EQ(r.status, PlanStatus::kOptimal) << all[i].name;
+    const std::array<double, kMaxLights> a = planner->light_arrivals();
+    const BoundResult& b = bound->compute(p, r.cost.total, planner->multipliers().data(), a.data());
+    ASSERT_TRUE(b.valid) << all[i].name;
+    EXPECT_GE(b.bound, root - tol(root)) << all[i].name;
+    EXPECT_LE(b.bound, r.cost.total + tol(r.cost.total)) << all[i].name;
+  }
 }
 
 // Vehicle 1 of both paper scenarios: gap ≤ 2 % of the route-dependent cost.

@@ -28,6 +28,7 @@
 #include "tests/planner/legacy/legacy_dp_planner.hpp"
 #include "sim_host/planning/planning_problem_builder.hpp"
 #include "sim_host/scenario/scenario_loader.hpp"
+#include "tests/planner/generated_instances.hpp"
 #include "tests/planner/reference_dp.hpp"
 
 namespace {
@@ -96,10 +97,7 @@ double cpu_ms(std::clock_t from, std::clock_t to) {
 
 // One instance of the comparison table: old (time-price classes) and new planner in the same
 // run, the new planner's certified bound, and both gaps on the route-dependent cost.
-struct Row {
-  std::string name;
-  gw::fw::PlanningProblem problem;
-};
+using Row = gw::fw::testing::GeneratedInstance;
 
 double cpu_of(const std::function<void()>& f, int reps) {
   double best = 1e300;
@@ -145,57 +143,10 @@ void print_row(const Row& row, int reps, Stats& st) {
   ++st.count;
 }
 
-// Generated instances: 1–4 lights at random positions with random cycles and offsets, both
-// vehicle classes, α = 0 and α > 0 with the motor maps, half of them starting mid-route with a
-// t_min at each light (a predecessor ahead at a random speed). Seeded: the same 50 every run.
-std::vector<Row> generated(const gw::sim::Scenario& s1, const gw::sim::Scenario& s2) {
-  static gw::model::MotorMap light_map(s2.vehicle(0).motor);
-  static gw::model::MotorMap heavy_map(s2.vehicle(15).motor);
-  static std::vector<std::vector<double>> t_mins;
-  std::mt19937 rng(20261216);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<Row> rows;
-  t_mins.reserve(50);
-  for (int i = 0; i < 50; ++i) {
-    const bool heavy = i % 2 == 1;
-    const gw::sim::Scenario& s = i % 4 < 2 ? s1 : s2;  // α = 0 / α > 0
-    gw::fw::PlanningProblem p = gw::sim::make_planning_problem(s, heavy ? 15 : 0, 0.0, 0.0, 0.0, heavy ? heavy_map : light_map);
-    p.light_count = 1 + static_cast<int>(u(rng) * 4.0);
-    const bool mid = i % 5 >= 3;
-    if (mid) {
-      p.s0_m = 200.0 + 600.0 * u(rng);
-      p.v0_mps = 12.0 * u(rng);
-      p.t0_s = 20.0 + 60.0 * u(rng);
-    }
-    std::vector<double> pos;
-    for (int l = 0; l < p.light_count; ++l) pos.push_back(p.s0_m + 100.0 + (p.route_length_m - p.s0_m - 200.0) * u(rng));
-    std::sort(pos.begin(), pos.end());
-    for (int l = 0; l < p.light_count; ++l) {
-      const double green = 25.0 + 60.0 * u(rng);
-      const double red = 25.0 + 70.0 * u(rng);
-      const gw::model::SignalTiming raw{pos[static_cast<std::size_t>(l)], green, red, (green + red) * u(rng)};
-      p.lights[static_cast<std::size_t>(l)] = gw::model::shrink_green(raw, 1.0);
-    }
-    t_mins.emplace_back();
-    if (mid) {
-      // A predecessor 30 m ahead at the start, at a constant 6–12 m/s: t_min at each light.
-      std::vector<double>& t = t_mins.back();
-      t.assign(gw::fw::kMaxSteps + 1, -1e300);
-      const double v_pred = 6.0 + 6.0 * u(rng);
-      int count = 0;
-      for (int l = 0; l < p.light_count; ++l) {
-        const int k = gw::fw::light_point_index(pos[static_cast<std::size_t>(l)], p.s0_m, p.ds_m);
-        if (k < 1 || k > gw::fw::kMaxSteps) continue;
-        t[static_cast<std::size_t>(k)] = p.t0_s + (pos[static_cast<std::size_t>(l)] - p.s0_m - 30.0) / v_pred + 1.0;
-        count = std::max(count, k + 1);
-      }
-      p.t_min_s = t.data();
-      p.t_min_count = count;
-    }
-    rows.push_back({fmt::format("gen{:02d} {} {} L{}{}", i, heavy ? "HC" : "LC", &s == &s1 ? "a=0" : "a>0", p.light_count, mid ? " mid" : ""), p});
-  }
-  return rows;
-}
+
+// --only TEXT: the rows whose name contains TEXT (empty: all).
+std::string g_only;
+bool wanted(const Row& row) { return g_only.empty() || row.name.find(g_only) != std::string::npos; }
 
 void summary(bool quick) {
   std::printf("\n=== planner_bench summary ===\n");
@@ -217,10 +168,14 @@ void summary(bool quick) {
     }
   }
   Stats leaders;
-  for (const Row& row : paper_rows) print_row(row, reps, leaders);
+  for (const Row& row : paper_rows) {
+    if (wanted(row)) print_row(row, reps, leaders);
+  }
   std::printf("paper leaders: %d plans, worst gap %.3f %%, worst CPU %.1f ms\n", leaders.count, 100.0 * leaders.worst_gap, leaders.worst_cpu);
   Stats gen;
-  for (const Row& row : generated(gw::sim::load_scenario("paper-I"), gw::sim::load_scenario("paper-II"))) print_row(row, 1, gen);
+  for (const Row& row : gw::fw::testing::generated_instances(gw::sim::load_scenario("paper-I"), gw::sim::load_scenario("paper-II"))) {
+    if (wanted(row)) print_row(row, 1, gen);
+  }
   std::printf("generated: %d plans (+%d without a feasible plan found), worst gap %.3f %%, worst CPU %.1f ms\n", gen.count,
               gen.infeasible, 100.0 * gen.worst_gap, gen.worst_cpu);
   // Slice cost on paper-II: CPU time of advance(kSliceUnits), and the slice count per solve.
@@ -248,6 +203,8 @@ int main(int argc, char** argv) {
   for (int a = 1; a < argc; ++a) {
     if (std::strcmp(argv[a], "--quick") == 0) {
       quick = true;
+    } else if (std::strcmp(argv[a], "--only") == 0 && a + 1 < argc) {
+      g_only = argv[++a];
     } else {
       argv[kept++] = argv[a];
     }
