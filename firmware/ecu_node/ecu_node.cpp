@@ -10,13 +10,15 @@ namespace {
 
 // The plan channels of docs/bus_protocol.md: we receive the predecessor's plan on 0x600 and
 // flow-control it on 0x601; we send ours on 0x602 and get its flow control on 0x603.
-isotp::Config plan_rx_config(ScheduleMode mode) {
+// STmin needs time that passes between frames: on a stepped clock (lockstep) the channel is
+// paced by frames per release instead, and our receiver asks for none.
+isotp::Config plan_rx_config(bool free_running_clock) {
   isotp::Config c;
   c.rx_id = dbc::IsoTpPlanRx::kId;
   c.tx_id = dbc::IsoTpPlanRxFc::kId;
   c.padding = true;  // the DBC declares 8-byte ISO-TP frames
   c.block_size = 0;  // one FC per transfer; pacing is by STmin / frames per tick
-  c.st_min_raw = mode == ScheduleMode::realtime ? kRealtimeStMinRaw : 0;
+  c.st_min_raw = free_running_clock ? kRealtimeStMinRaw : 0;
   c.max_frames_per_poll = kPlanCfPerTick;
   return c;
 }
@@ -33,15 +35,15 @@ isotp::Config plan_tx_config() {
 }  // namespace
 
 EcuNode::EcuNode()
-    : plan_rx_(plan_rx_config(ScheduleMode::lockstep), port_, plan_rx_buf_, sizeof(plan_rx_buf_)),
+    : plan_rx_(plan_rx_config(false), port_, plan_rx_buf_, sizeof(plan_rx_buf_)),
       plan_tx_(plan_tx_config(), port_, plan_tx_fc_buf_, sizeof(plan_tx_fc_buf_)),
       decoder_(dbc::Node::kEcu) {}
 
-void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, const hal::Clock& clock) {
+void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, hal::Clock& clock) {
   init(cal, port, clock, EcuNodeOptions{});
 }
 
-void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, const hal::Clock& clock,
+void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, hal::Clock& clock,
                    const EcuNodeOptions& opt) {
   port_.bind(&port);
   sent_at_tick_done_ = port_.sent();
@@ -49,16 +51,16 @@ void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, const hal::Clo
   opt_ = opt;
   if (opt_.beacon_every_ticks < 1) opt_.beacon_every_ticks = 1;
   // The channels fix their configuration at construction (isotp::Channel is not assignable);
-  // the STmin our receiver announces depends on the clock mode, so they are rebuilt in place.
+  // the STmin our receiver announces depends on the clock, so they are rebuilt in place.
   // Placement new: no heap, the storage is the member itself; the destructor is trivial.
   plan_rx_.~Channel();
-  new (&plan_rx_) isotp::Channel(plan_rx_config(opt_.mode), port_, plan_rx_buf_, sizeof(plan_rx_buf_));  // init-only placement, no heap
+  new (&plan_rx_) isotp::Channel(plan_rx_config(clock.free_running()), port_, plan_rx_buf_, sizeof(plan_rx_buf_));  // init-only placement, no heap
   plan_tx_.~Channel();
   new (&plan_tx_) isotp::Channel(plan_tx_config(), port_, plan_tx_fc_buf_, sizeof(plan_tx_fc_buf_));  // init-only placement, no heap
   app_.init(cal);
   decoder_ = FrameDecoder(dbc::Node::kEcu);
   encoder_ = FrameEncoder();
-  sched_.init(clock, opt_.mode);
+  sched_.init(clock);
   in_ = Latched{};
   last_out_ = ControlOutputs{};
   counters_ = EcuNodeCounters{};
@@ -69,8 +71,6 @@ void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, const hal::Clo
   plan_tx_busy_ = false;
   stop_ = false;
   period_ms_ = static_cast<std::uint8_t>(kBasePeriodUs / 1000U);
-  node_ticks_ = 0;
-  hold_ticks_ = 0;
   last_tick_ = 0;
   run_seen_ = false;
   stale_run_releases_ = 0;
@@ -80,49 +80,49 @@ void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, const hal::Clo
     spat_agree_[i] = 0;
   }
   isotp_queued_ = 0;
+  last_control_exec_ns_ = 0;
+  release_start_us_ = 0;
   rx_abort_total_ = 0;
   diag_countdown_ = 0;
 }
 
-int EcuNode::service() {
-  hal::CanFrame f;
-  while (!stop_ && port_.receive(f, 0) == hal::Status::kOk) {
-    if (!handle_frame(f)) continue;
-    // Everything the host sent before this SimSync has arrived (order per sender).
-    const dbc::SimSync& s = in_.sync;
-    if (s.command == dbc::SimSyncCommand::kStop) {
-      stop_ = true;
+int EcuNode::step(std::uint64_t timeout_us) {
+  hal::Release r;
+  switch (clock_->wait_release(r, timeout_us)) {
+    case hal::Wake::release:
+      return service_release(r);
+    case hal::Wake::frames:
+      drain();
       return 0;
-    }
-    const bool run = s.command == dbc::SimSyncCommand::kRun;
-    if (run) {
-      if (run_seen_ && s.tick != last_tick_ + 1U) sat_inc(counters_.tick_gaps);
-      run_seen_ = true;
-    }
-    last_tick_ = s.tick;
-    run_tick(run, s.tick, clock_->now_ns());
-    return 1;
+    case hal::Wake::none:
+      break;
   }
   return 0;
 }
 
-int EcuNode::service_release(std::uint64_t release_ns) {
+void EcuNode::drain() {
   hal::CanFrame f;
   while (!stop_ && port_.receive(f, 0) == hal::Status::kOk) {
     if (handle_frame(f) && in_.sync.command == dbc::SimSyncCommand::kStop) stop_ = true;
   }
+}
+
+int EcuNode::service_release(const hal::Release& r) {
+  drain();
   if (stop_) return 0;
   const bool run = in_.sync_seen && in_.sync.command == dbc::SimSyncCommand::kRun;
   if (run) note_run_sync(in_.sync.tick);
   last_tick_ = in_.sync.tick;
-  run_tick(run, in_.sync.tick, release_ns);
+  run_tick(run, in_.sync.tick, r);
   return 1;
 }
 
-// Real time: the ECU releases itself; the host's tick must keep up. A Run release without a
-// new tick means the control task runs on the previous tick's inputs; kLateSyncReleases of
-// them in a row (the host is late by more than a period) is the host sync overrun the ECU
-// reports: counted once per episode in sync_late and as a control deadline miss.
+// A Run SimSync whose Tick is not the previous one + 1 is a tick gap. On a free-running
+// clock the ECU releases itself and the host's tick must keep up: a Run release without a new
+// tick means the control task runs on the previous tick's inputs; kLateSyncReleases of them in
+// a row (the host is late by more than a period) is the host sync overrun the ECU reports:
+// counted once per episode in sync_late and as a control deadline miss. (On the lockstep
+// clock every release is a new SimSync, so this never counts there.)
 void EcuNode::note_run_sync(std::uint32_t tick) {
   const bool fresh = !run_seen_ || tick != last_tick_;
   if (run_seen_ && fresh && tick != last_tick_ + 1U) sat_inc(counters_.tick_gaps);
@@ -134,16 +134,13 @@ void EcuNode::note_run_sync(std::uint32_t tick) {
   }
 }
 
-void EcuNode::run_tick(bool run, std::uint32_t tick, std::uint64_t release_ns) {
-  ++node_ticks_;
+void EcuNode::run_tick(bool run, std::uint32_t tick, const hal::Release& release) {
   sat_inc(counters_.ticks);
   sat_inc(run ? counters_.run_ticks : counters_.hold_ticks);
-  // Release index of the task table: the host's tick in lockstep Run (so the 100 ms tasks fall
-  // on the ticks the in-process run uses), the Hold count before release, the own release
-  // count in real time.
-  std::uint64_t release_index = node_ticks_ - 1;
-  if (opt_.mode == ScheduleMode::lockstep) release_index = run ? tick : hold_ticks_++;
-  sched_.on_release(release_index, release_ns, run);
+  // Release number of the task table, as the clock counts them (hal/clock.hpp).
+  const std::uint64_t release_index = release.index;
+  release_start_us_ = local_time_us();
+  sched_.on_release(release_index, release.time_ns, run);
   const double now_s = static_cast<double>(tick) * (period_ms_ / 1000.0);
   if (in_.beacon_fresh) {
     in_.beacon_rx_s = now_s;
@@ -259,8 +256,9 @@ void EcuNode::dp_slices() {
     const Scheduler::Span span = sched_.begin(TaskId::dp_slice);
     (void)app_.plan_step(have_pred_ ? &pred_profile_ : nullptr, units);
     (void)sched_.end(span);
-    // Real time: the DP may fill the period; plan-transfer CFs keep their STmin pace.
-    if (opt_.mode == ScheduleMode::realtime) plan_tx_.sender().poll(local_time_us());
+    // When time passes during the release (real time), the DP may fill the period; the
+    // plan-transfer CFs keep their STmin pace meanwhile.
+    if (local_time_us() != release_start_us_) poll_plan_tx();
   }
   if (n > 0) {
     sat_inc(counters_.dp_releases);
@@ -269,10 +267,10 @@ void EcuNode::dp_slices() {
   }
 }
 
-std::uint64_t EcuNode::local_time_us() const {
-  if (opt_.mode == ScheduleMode::realtime && clock_ != nullptr) return clock_->now_ns() / 1000U;
-  return node_ticks_ * kBasePeriodUs;
-}
+void EcuNode::poll_plan_tx() { plan_tx_.sender().poll(local_time_us()); }
+
+// The ISO-TP and E2E time base: the clock's (lockstep: one base period per SimSync).
+std::uint64_t EcuNode::local_time_us() const { return clock_ != nullptr ? clock_->now_ns() / 1000U : 0U; }
 
 std::uint32_t EcuNode::local_time_ms() const { return static_cast<std::uint32_t>(local_time_us() / 1000U); }
 

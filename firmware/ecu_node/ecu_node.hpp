@@ -1,20 +1,23 @@
 // One vehicle's ECU on its CAN channel: EcuApp (strategy + control) wrapped by the task table,
 // the frame codecs and the ISO-TP plan transfer (docs/bus_protocol.md is the contract).
 //
-// Per serviced SimSync (lockstep) or per 10 ms release (real time) the node
+// The node runs the releases its clock hands out (hal::Clock::wait_release): a real-time
+// clock releases every 10 ms, the lockstep clock on each SimSync (hal/lockstep); the node does
+// not know which. Per release it
 //   1. drains the port: every frame through FrameDecoder (E2E, DLC, range; bad frames counted
-//      and dropped, never acted on); the latest VehicleState / Radar / V2vBeaconRx / SPaT are
-//      latched (SPaT is only checked: the plan uses the calibrated signal plan); ISO-TP
-//      frames are queued for step 4;
-//   2. Run ticks: control task (ControlInputs → EcuApp::control_step → SpeedCommand TX, and
-//      V2vBeaconTx every beacon_every_ticks); Hold ticks: SpeedCommand "Standby, hold"
-//      without touching the controller state;
-//   3. every 10th Run tick and every Hold tick: planning task (EcuStatus; every 100th Run tick
-//      also EcuDiag, outside the task's measured time: it reads the stack marks); then the DP slices
-//      of the task table (EcuApp::plan_step) while planning is not done;
+//      and dropped, never acted on); the latest VehicleState / Radar / V2vBeaconRx / SPaT /
+//      SimSync are latched (SPaT is only checked: the plan uses the calibrated signal plan);
+//      ISO-TP frames are queued for step 4;
+//   2. Run releases (latest SimSync Command = Run): control task (ControlInputs →
+//      EcuApp::control_step → SpeedCommand TX, and V2vBeaconTx every beacon_every_ticks);
+//      Hold releases (no SimSync yet, or Hold): SpeedCommand "Standby, hold" without touching
+//      the controller state;
+//   3. every 10th Run release and every Hold release: planning task (EcuStatus; every 100th
+//      Run release also EcuDiag, outside the task's measured time: it reads the stack marks);
+//      then the DP slices of the task table (EcuApp::plan_step) while planning is not done;
 //   4. ISO-TP: queued frames to the channels, the own plan started when ready, poll
-//      (≤ kPlanCfPerTick consecutive frames per tick);
-//   5. EcuTickDone (the Tick of the (latest) SimSync, in both modes).
+//      (≤ kPlanCfPerTick consecutive frames per release);
+//   5. EcuTickDone (the Tick of the latest SimSync).
 // Firmware rules: no heap, no exceptions, no OS headers. The object is large (the DP
 // workspace inside EcuApp): the ECU image has one static instance, tests allocate it once.
 #pragma once
@@ -39,7 +42,6 @@
 namespace gw::fw {
 
 struct EcuNodeOptions {
-  ScheduleMode mode = ScheduleMode::lockstep;
   // Beacon age (docs/bus_protocol.md "V2V beacon age"): a beacon carries no timestamp; it is
   // taken as sampled one control period before the tick in which it first arrived (the
   // protocol's minimum latency) plus this configured nominal extra latency.
@@ -109,22 +111,24 @@ class EcuNode {
   EcuNode(const EcuNode&) = delete;
   EcuNode& operator=(const EcuNode&) = delete;
 
-  // cal: the ECU's calibration (firmware/app/ecu_calibration.hpp); port: its channel.
-  // Port and clock must outlive the node. Lockstep, default options.
-  void init(const EcuCalibration& cal, hal::CanPort& port, const hal::Clock& clock);
-  void init(const EcuCalibration& cal, hal::CanPort& port, const hal::Clock& clock, const EcuNodeOptions& opt);
+  // cal: the ECU's calibration (firmware/app/ecu_calibration.hpp); port: its channel (for
+  // the lockstep clock, hal::LockstepClock::port()); clock: the releases and the time base.
+  // Port and clock must outlive the node. Default options.
+  void init(const EcuCalibration& cal, hal::CanPort& port, hal::Clock& clock);
+  void init(const EcuCalibration& cal, hal::CanPort& port, hal::Clock& clock, const EcuNodeOptions& opt);
 
-  // Lockstep: reads every frame waiting on the port (receive with timeout 0) and, on a
-  // SimSync, runs that tick and answers. Returns the number of ticks completed (0 or 1
-  // normally; frames after a SimSync in the same call belong to the next tick and wait).
-  int service();
-  // Real time: one release of the 10 ms base period, nominally at release_ns (clock time
-  // base). Drains the port, runs the tick per the latest SimSync command (Hold / Run; no
-  // SimSync yet counts as Hold) and answers. Returns 1.
-  int service_release(std::uint64_t release_ns);
-  // Real time, between releases: sends the plan-transfer consecutive frames that STmin now
-  // allows (the 10 ms tick alone would pace a 15 kB table at one CF per tick).
-  void poll_transport() { plan_tx_.sender().poll(local_time_us()); }
+  // Waits up to timeout_us (0 = poll) for the clock's next release and runs it. Frames that
+  // come before any release is due are drained (decoded and latched) without running a task.
+  // Returns the number of releases run (0 or 1).
+  int step(std::uint64_t timeout_us);
+  int service() { return step(0); }
+  // Runs release r now: drains the port, runs the tasks due per the latest SimSync command
+  // (Hold / Run; no SimSync yet counts as Hold) and answers. Returns 1 (0 after a Stop).
+  int service_release(const hal::Release& r);
+  // Between releases (only a free-running clock has time there): sends the plan-transfer
+  // consecutive frames that STmin now allows (the 10 ms release alone would pace a 15 kB
+  // table at one CF per release).
+  void poll_transport() { poll_plan_tx(); }
   bool transport_busy() const { return plan_tx_busy_; }
 
   // SimSync Command = Stop was received (the main loop exits).
@@ -162,7 +166,8 @@ class EcuNode {
 
   // Returns true when the frame was an accepted SimSync (the caller then runs the tick).
   bool handle_frame(const hal::CanFrame& f);
-  void run_tick(bool run, std::uint32_t tick, std::uint64_t release_ns);
+  void drain();
+  void run_tick(bool run, std::uint32_t tick, const hal::Release& release);
   // Runs f() as task `id`: on its own stack when opt_.stacks is set.
   template <class F>
   void run_task(TaskId id, F& f) {
@@ -181,6 +186,7 @@ class EcuNode {
   void apply_spat(double now_s);
   [[gnu::noinline]] void dp_slices();
   void isotp_step();
+  void poll_plan_tx();
   void on_plan_received();
   void start_plan_tx();
   void send_speed_command();
@@ -204,7 +210,7 @@ class EcuNode {
   FrameDecoder decoder_;
   FrameEncoder encoder_;
   Scheduler sched_;
-  const hal::Clock* clock_ = nullptr;
+  hal::Clock* clock_ = nullptr;
   EcuNodeOptions opt_{};
   Latched in_{};
   ControlOutputs last_out_{};
@@ -216,8 +222,6 @@ class EcuNode {
   bool plan_tx_busy_ = false;
   bool stop_ = false;
   std::uint8_t period_ms_ = 10;
-  std::uint64_t node_ticks_ = 0;  // serviced ticks: the lockstep ISO-TP / E2E time base
-  std::uint64_t hold_ticks_ = 0;
   std::uint32_t last_tick_ = 0;
   bool run_seen_ = false;
   std::uint32_t stale_run_releases_ = 0;  // real time: Run releases in a row without a new tick
@@ -225,6 +229,7 @@ class EcuNode {
   gw::model::SignalTiming spat_candidate_[kMaxLights] = {};  // a change seen, not yet confirmed
   std::uint8_t spat_agree_[kMaxLights] = {};                 // samples in a row agreeing on it
   std::uint64_t last_control_exec_ns_ = 0;
+  std::uint64_t release_start_us_ = 0;  // local time at the start of the current release
   std::uint32_t rx_abort_total_ = 0;
   std::uint32_t diag_countdown_ = 0;  // Run planning releases since the last EcuDiag
   hal::CanFrame isotp_queue_[kIsoTpQueueCapacity] = {};

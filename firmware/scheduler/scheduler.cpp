@@ -6,9 +6,9 @@ namespace {
 constexpr std::uint64_t kNsPerUs = 1000;
 }
 
-void Scheduler::init(const hal::Clock& clock, ScheduleMode mode) {
+void Scheduler::init(const hal::Clock& clock) {
   clock_ = &clock;
-  mode_ = mode;
+  free_running_ = clock.free_running();
   for (auto& s : stats_) s = TaskStats{};
   for (auto& d : deadline_ns_) d = 0;
   next_release_ns_ = 0;
@@ -24,7 +24,7 @@ void Scheduler::on_release(std::uint64_t tick, std::uint64_t release_ns, bool de
     busy_last_window_ns_ = busy_window_ns_;
     busy_window_ns_ = 0;
   }
-  if (mode_ != ScheduleMode::realtime || clock_ == nullptr) return;
+  if (!free_running_ || clock_ == nullptr) return;
   const std::uint64_t now = clock_->now_ns();
   const std::uint64_t jitter = now > release_ns ? now - release_ns : 0;
   next_release_ns_ = release_ns + kBasePeriodUs * kNsPerUs;
@@ -78,7 +78,7 @@ std::uint64_t Scheduler::end(const Span& sp) {
     ++s.overruns;
     if (preempted) ++s.overruns_preempted;
   }
-  if (mode_ == ScheduleMode::realtime && deadline_ns_[i] != 0 && clock_->now_ns() > deadline_ns_[i] &&
+  if (free_running_ && deadline_ns_[i] != 0 && clock_->now_ns() > deadline_ns_[i] &&
       s.deadline_misses < UINT32_MAX) {
     ++s.deadline_misses;
     if (over_budget) {
@@ -98,7 +98,7 @@ std::uint64_t Scheduler::end(const Span& sp) {
 
 void Scheduler::input_deadline_miss(TaskId id) {
   TaskStats& s = stats_[static_cast<std::size_t>(id)];
-  if (mode_ == ScheduleMode::realtime && s.deadline_misses < UINT32_MAX) {
+  if (free_running_ && s.deadline_misses < UINT32_MAX) {
     ++s.deadline_misses;
     ++s.input_late_misses;
   }
@@ -106,7 +106,7 @@ void Scheduler::input_deadline_miss(TaskId id) {
 
 bool Scheduler::may_run_slice(int slices_done_this_tick) const {
   const TaskSpec& t = task_spec(TaskId::dp_slice);
-  if (mode_ != ScheduleMode::realtime || clock_ == nullptr) return slices_done_this_tick < static_cast<int>(t.max_slices);
+  if (!free_running_ || clock_ == nullptr) return slices_done_this_tick < static_cast<int>(t.max_slices);
   // Real time: the DP takes the period's idle time — slices back to back while the worst
   // slice seen so far (at least the table budget) plus a guard for the wake-up of the next
   // release still ends before that release. The control task is released on time, so its

@@ -64,8 +64,6 @@ inline constexpr std::uint32_t kRealtimeMaxSlicesPerPeriod = 200;
 // preempted: well above the CPU clock's read cost (< 1 µs), well below the control budget.
 inline constexpr std::uint64_t kStolenTimeThresholdNs = 5'000;
 
-enum class ScheduleMode : std::uint8_t { lockstep = 0, realtime = 1 };
-
 class Scheduler {
  public:
   // One measured execution; returned by begin(), closed by end().
@@ -76,9 +74,13 @@ class Scheduler {
     std::uint64_t start_cpu_ns = 0;    // Clock::thread_cpu_time_ns() before the start
   };
 
-  void init(const hal::Clock& clock, ScheduleMode mode);
+  // The policies below follow the clock: on a free-running clock (hal::Clock::free_running,
+  // real time) releases have jitter and deadlines and the DP fills the idle time; on a
+  // stepped one (lockstep) time stands still in a release, so there are neither, and the DP
+  // runs a fixed number of slices (deterministic runs).
+  void init(const hal::Clock& clock);
 
-  // Base tick `tick` starts (both modes; call before its first begin()). Real time: it was
+  // Base tick `tick` starts (call before its first begin()). Free-running clock: it was
   // nominally released at release_ns (scheduler time base); records the release jitter
   // (now_ns() − release_ns) of every task released at this tick and sets their deadlines to
   // the next release. Also rolls the task-load window every planning period.
@@ -91,8 +93,8 @@ class Scheduler {
   // if now_ns() is past the task's deadline. Returns the exec time [ns].
   std::uint64_t end(const Span& s);
 
-  // DP slice policy: may one more slice start now? Lockstep: at most max_slices per tick, a
-  // fixed count so that runs are deterministic. Real time: as many as fit — a slice starts
+  // DP slice policy: may one more slice start now? Stepped clock: at most max_slices per
+  // tick, a fixed count so that runs are deterministic. Free-running: as many as fit — a slice starts
   // only if realtime_slice_reserve_ns() still ends before the next control release (the
   // control deadline is never put at risk), at most kRealtimeMaxSlicesPerPeriod.
   bool may_run_slice(int slices_done_this_tick) const;
@@ -108,7 +110,8 @@ class Scheduler {
   void input_deadline_miss(TaskId id);
 
   const TaskStats& stats(TaskId id) const { return stats_[static_cast<std::size_t>(id)]; }
-  ScheduleMode mode() const { return mode_; }
+  // The clock runs on during a release (real time): see init().
+  bool free_running() const { return free_running_; }
   // Sum of exec times in the current / last completed planning period (100 ms), for the
   // EcuStatus task load.
   std::uint64_t busy_ns_last_window() const { return busy_last_window_ns_; }
@@ -120,7 +123,7 @@ class Scheduler {
 
  private:
   const hal::Clock* clock_ = nullptr;
-  ScheduleMode mode_ = ScheduleMode::lockstep;
+  bool free_running_ = false;
   TaskStats stats_[kTaskCount] = {};
   std::uint64_t deadline_ns_[kTaskCount] = {};
   std::uint64_t next_release_ns_ = 0;

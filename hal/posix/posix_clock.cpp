@@ -37,37 +37,39 @@ bool PosixClock::sleep_until_ns(std::uint64_t deadline_ns) {
   return rc == 0;
 }
 
-void LockstepClock::advance_to(std::uint64_t ns) {
-  {
-    std::lock_guard lock(mutex_);
-    if (ns > now_) now_ = ns;
-  }
-  advanced_.notify_all();
-}
-
-void LockstepClock::shutdown() {
-  {
-    std::lock_guard lock(mutex_);
-    shutdown_ = true;
-  }
-  advanced_.notify_all();
-}
-
-std::uint64_t LockstepClock::now_ns() const {
-  std::lock_guard lock(mutex_);
-  return now_;
-}
-
-bool LockstepClock::sleep_until_ns(std::uint64_t deadline_ns) {
-  if (pump_) {
-    while (now_ns() < deadline_ns) {
-      if (!pump_()) return false;
+std::uint64_t PosixClock::next_release_ns() {
+  const std::uint64_t now = now_ns();
+  if (!started_) {
+    started_ = true;
+    next_ = now + period_ns_;
+  } else if (handed_out_) {
+    handed_out_ = false;
+    next_ += period_ns_;
+    while (next_ + period_ns_ <= now) {
+      next_ += period_ns_;
+      ++skipped_;
     }
-    return true;
   }
-  std::unique_lock lock(mutex_);
-  advanced_.wait(lock, [&] { return shutdown_ || now_ >= deadline_ns; });
-  return now_ >= deadline_ns;
+  return next_;
+}
+
+Wake PosixClock::wait_release(Release& r, std::uint64_t timeout_us) {
+  if (period_ns_ == 0) return Wake::none;
+  const std::uint64_t release = next_release_ns();
+  const std::uint64_t limit = now_ns() + timeout_us * 1000U;
+  if (limit < release) {
+    (void)sleep_until_ns(limit);
+    return Wake::none;
+  }
+  if (!sleep_until_ns(release)) return Wake::none;
+  handed_out_ = true;
+  r = Release{released_++, release};
+  return Wake::release;
+}
+
+bool PosixClock::idle_until_ns(std::uint64_t t_ns, std::uint64_t margin_ns) {
+  if (period_ns_ == 0 || t_ns + margin_ns >= next_release_ns()) return false;
+  return sleep_until_ns(t_ns);
 }
 
 }  // namespace gw::hal

@@ -1,11 +1,8 @@
-// Clock backends on POSIX: real time (CLOCK_MONOTONIC, absolute-deadline sleeps) and
-// lockstep (time moves only when the host's sync frame says so).
+// The real-time clock backend on POSIX: CLOCK_MONOTONIC, absolute-deadline sleeps, and a
+// release every base period (the lockstep backend is hal/lockstep/lockstep_clock.hpp).
 #pragma once
 
-#include <condition_variable>
 #include <cstdint>
-#include <functional>
-#include <mutex>
 
 #include "hal/clock.hpp"
 
@@ -15,45 +12,41 @@ std::uint64_t monotonic_raw_now_ns();   // CLOCK_MONOTONIC_RAW
 std::uint64_t thread_cpu_now_ns();      // CLOCK_THREAD_CPUTIME_ID
 std::uint64_t thread_involuntary_switches();  // getrusage(RUSAGE_THREAD).ru_nivcsw
 
-// Real time: now_ns() is CLOCK_MONOTONIC; sleep_until_ns() is clock_nanosleep(TIMER_ABSTIME),
-// so a periodic task released at k·T does not accumulate drift (retried on EINTR).
+// now_ns() is CLOCK_MONOTONIC; sleep_until_ns() is clock_nanosleep(TIMER_ABSTIME), so a
+// periodic task released at k·T does not accumulate drift (retried on EINTR).
+// With period_ns > 0, wait_release() releases at k·period_ns from the first call: absolute,
+// no drift. A release that comes when a whole period has already passed since the one it
+// follows is dropped (counted in skipped_releases()) rather than run back to back; release
+// numbers count the releases handed out. With period_ns = 0 (measurement only) there are no
+// releases.
 class PosixClock final : public Clock {
  public:
-  std::uint64_t now_ns() const override;
-  bool sleep_until_ns(std::uint64_t deadline_ns) override;
-  std::uint64_t monotonic_raw_ns() const override { return monotonic_raw_now_ns(); }
-  std::uint64_t thread_cpu_time_ns() const override { return thread_cpu_now_ns(); }
-  std::uint64_t involuntary_switches() const override { return thread_involuntary_switches(); }
-};
-
-// Lockstep: now_ns() is the last time the host released (advance_to). sleep_until_ns()
-// waits until advance_to() reaches the deadline. If a pump is set, the sleeping thread
-// itself calls it repeatedly (e.g. to read the bus and call advance_to on a sync frame),
-// so a single-threaded ECU needs no second thread; the pump returns false to give up.
-// Otherwise sleep_until_ns() blocks on a condition variable until another thread advances
-// time or calls shutdown(). Time never moves backwards: advance_to(t < now) is ignored.
-class LockstepClock final : public Clock {
- public:
-  using Pump = std::function<bool()>;
-
-  explicit LockstepClock(std::uint64_t start_ns = 0) : now_(start_ns) {}
-  void set_pump(Pump pump) { pump_ = std::move(pump); }
-
-  void advance_to(std::uint64_t ns);
-  void shutdown();  // wakes sleepers; they return false
+  explicit PosixClock(std::uint64_t period_ns = 0) : period_ns_(period_ns) {}
 
   std::uint64_t now_ns() const override;
   bool sleep_until_ns(std::uint64_t deadline_ns) override;
+  Wake wait_release(Release& r, std::uint64_t timeout_us) override;
+  bool idle_until_ns(std::uint64_t t_ns, std::uint64_t margin_ns) override;
+  bool free_running() const override { return true; }
   std::uint64_t monotonic_raw_ns() const override { return monotonic_raw_now_ns(); }
   std::uint64_t thread_cpu_time_ns() const override { return thread_cpu_now_ns(); }
   std::uint64_t involuntary_switches() const override { return thread_involuntary_switches(); }
+
+  // Real time in one process beside the host (inproc runs): a release now, numbered after
+  // the previous one, outside any schedule.
+  Release release_now() { return Release{released_++, now_ns()}; }
+  std::uint64_t skipped_releases() const { return skipped_; }
 
  private:
-  mutable std::mutex mutex_;
-  std::condition_variable advanced_;
-  std::uint64_t now_;
-  bool shutdown_ = false;
-  Pump pump_;
+  // The release that follows the last one handed out (or the first: one period from now).
+  std::uint64_t next_release_ns();
+
+  std::uint64_t period_ns_;
+  bool started_ = false;
+  bool handed_out_ = false;  // next_ was handed out: the following one is due next
+  std::uint64_t next_ = 0;
+  std::uint64_t released_ = 0;
+  std::uint64_t skipped_ = 0;
 };
 
 }  // namespace gw::hal

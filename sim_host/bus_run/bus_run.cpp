@@ -153,10 +153,9 @@ std::string probe_socketcan() {
       std::strerror(errno));
 }
 
-gw::fw::EcuNodeOptions node_options(const Scenario& s, ClockMode clock, bool deterministic) {
+gw::fw::EcuNodeOptions node_options(const Scenario& s, bool deterministic) {
   gw::fw::EcuNodeOptions o;
   o.measured_fields_on_bus = !deterministic;
-  o.mode = clock == ClockMode::lockstep ? gw::fw::ScheduleMode::lockstep : gw::fw::ScheduleMode::realtime;
   o.beacon_every_ticks = static_cast<int>(std::max(1L, std::lround(1.0 / (s.rates.v2v_hz * s.rates.control_period_s))));
   return o;
 }
@@ -230,19 +229,18 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
   StopSignals signals;
   cfg.stop_flag = &g_stop;
   EcuProcesses procs;
-  // In-process ECUs: one EcuNode per vehicle (each holds its DP workspace, ~5 MB, on the heap).
-  hal::LockstepClock lockstep_clock;
-  hal::PosixClock posix_clock;
-  const hal::Clock& node_clock = cfg.clock == ClockMode::lockstep ? static_cast<const hal::Clock&>(lockstep_clock)
-                                                                   : static_cast<const hal::Clock&>(posix_clock);
+  // In-process ECUs: one EcuNode per vehicle (each holds its DP workspace, ~5 MB, on the heap),
+  // each on its own clock over its channel.
+  std::vector<std::unique_ptr<EcuClock>> clocks;
   std::vector<std::unique_ptr<gw::fw::EcuNode>> nodes;
   HostHooks hooks;
   std::vector<long> rx_before;  // socketcan, spawned: receivers per interface before the ECUs started
   if (scheme == "inproc") {
-    const auto opt = node_options(s, cfg.clock, o.deterministic);
+    const auto opt = node_options(s, o.deterministic);
     for (int i = 0; i < n; ++i) {
+      clocks.push_back(std::make_unique<EcuClock>(cfg.clock, *ecu_ports[static_cast<std::size_t>(i)]));
       nodes.push_back(std::make_unique<gw::fw::EcuNode>());
-      nodes.back()->init(make_ecu_calibration(s, i), *ecu_ports[static_cast<std::size_t>(i)], node_clock, opt);
+      nodes.back()->init(make_ecu_calibration(s, i), clocks.back()->port(), clocks.back()->clock(), opt);
     }
     // A power cycle: the node's RAM is lost (trajectory cache included) and a fresh image
     // starts from init() on its channel.
@@ -250,8 +248,10 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
       auto& slot = nodes[static_cast<std::size_t>(node - 1)];
       r.ecu_e2e_bad_crc += slot->decoder().drops(gw::fw::DropReason::kBadCrc);
       r.ecu_e2e_bad_sequence += slot->decoder().drops(gw::fw::DropReason::kBadSequence);
+      auto& clock = clocks[static_cast<std::size_t>(node - 1)];
+      clock = std::make_unique<EcuClock>(cfg.clock, *ecu_ports[static_cast<std::size_t>(node - 1)]);
       slot = std::make_unique<gw::fw::EcuNode>();
-      slot->init(make_ecu_calibration(s, node - 1), *ecu_ports[static_cast<std::size_t>(node - 1)], node_clock, opt);
+      slot->init(make_ecu_calibration(s, node - 1), clock->port(), clock->clock(), opt);
     };
     if (cfg.clock == ClockMode::lockstep) {
       hooks.after_send = [&nodes] {
@@ -259,8 +259,8 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
       };
     } else {
       // Real time in one process: each node's release follows the host's tick.
-      hooks.after_send = [&nodes, &posix_clock] {
-        for (auto& nd : nodes) nd->service_release(posix_clock.now_ns());
+      hooks.after_send = [&nodes, &clocks] {
+        for (std::size_t i = 0; i < nodes.size(); ++i) nodes[i]->service_release(clocks[i]->release_now());
       };
     }
   } else if (spawn) {

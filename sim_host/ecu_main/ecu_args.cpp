@@ -37,7 +37,7 @@ ArgsResult parse_ecu_args(const std::vector<std::string>& argv) {
     r.message = std::string("greenwave-ecu: ") + e.what() + "\nRun with --help for usage.";
     return r;
   }
-  a.clock = clock == "realtime" ? EcuClockMode::realtime : EcuClockMode::lockstep;
+  a.clock = parse_clock_mode(clock).value_or(ClockMode::lockstep);  // CLI11 checked the set
   r.args = a;
   return r;
 }

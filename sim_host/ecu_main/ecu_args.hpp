@@ -9,15 +9,15 @@
 #include <string>
 #include <vector>
 
-namespace gw::sim {
+#include "sim_host/clock_mode/clock_mode.hpp"
 
-enum class EcuClockMode { lockstep, realtime };
+namespace gw::sim {
 
 struct EcuArgs {
   std::string scenario;
   int node = 0;                    // 1-based platoon index
   std::string bus;                 // ubus:gw01 | inproc:gw01 | socketcan:vcan1
-  EcuClockMode clock = EcuClockMode::lockstep;
+  ClockMode clock = ClockMode::lockstep;
   std::string trace_path;          // empty: no trace
   std::string stats_json_path;     // empty: no JSON statistics file at exit
   double host_timeout_s = 10.0;    // exit when nothing arrived from the host for this long

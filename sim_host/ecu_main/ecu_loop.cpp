@@ -5,52 +5,24 @@
 namespace gw::sim {
 
 namespace {
-constexpr std::uint64_t kPeriodNs = std::uint64_t{gw::fw::kBasePeriodUs} * 1000U;
 // While a plan transfer runs: poll every 1 ms so that CFs leave at the 2 ms STmin the
 // receiver announced (a 2 ms poll would often miss by a hair and wait for the next one).
 constexpr std::uint64_t kTransportPollNs = 1'000'000;
 constexpr std::uint64_t kWaitSliceUs = 50'000;         // stop flag / host timeout checked this often
 }  // namespace
 
-LoopResult run_lockstep(gw::fw::EcuNode& node, TracedPort& port, hal::Clock& clock, double host_timeout_s,
-                        const std::atomic<bool>& stop) {
+LoopResult run_ecu(gw::fw::EcuNode& node, hal::Clock& clock, double host_timeout_s, const std::atomic<bool>& stop) {
   LoopResult r;
   const auto timeout_ns = static_cast<std::uint64_t>(host_timeout_s * 1e9);
   std::uint64_t last_heard = clock.monotonic_raw_ns();
-  while (!node.stop_requested()) {
-    if (stop.load()) {
-      r.exit = EcuExit::signalled;
-      return r;
-    }
-    if (port.wait_for_frame(kWaitSliceUs)) {
-      last_heard = clock.monotonic_raw_ns();
-      // service() runs at most one tick per call; frames after that SimSync wait for the next.
-      while (node.service() > 0 && !node.stop_requested() && !stop.load()) {
-      }
-    } else if (clock.monotonic_raw_ns() - last_heard > timeout_ns) {
-      r.exit = EcuExit::host_gone;
-      return r;
-    }
-  }
-  r.exit = EcuExit::stopped;
-  return r;
-}
-
-LoopResult run_realtime(gw::fw::EcuNode& node, hal::Clock& clock, double host_timeout_s,
-                        const std::atomic<bool>& stop) {
-  LoopResult r;
-  const auto timeout_ns = static_cast<std::uint64_t>(host_timeout_s * 1e9);
-  std::uint64_t release = clock.now_ns() + kPeriodNs;
-  std::uint64_t last_heard = clock.now_ns();
   std::uint32_t frames_seen = node.frames_received();
   while (!node.stop_requested()) {
-    if (!clock.sleep_until_ns(release)) break;
     if (stop.load()) {
       r.exit = EcuExit::signalled;
       return r;
     }
-    (void)node.service_release(release);
-    const std::uint64_t now = clock.now_ns();
+    (void)node.step(kWaitSliceUs);
+    const std::uint64_t now = clock.monotonic_raw_ns();
     if (node.frames_received() != frames_seen) {
       frames_seen = node.frames_received();
       last_heard = now;
@@ -58,17 +30,10 @@ LoopResult run_realtime(gw::fw::EcuNode& node, hal::Clock& clock, double host_ti
       r.exit = EcuExit::host_gone;
       return r;
     }
-    // Absolute releases k·T from the start: no drift. A tick that ran past whole periods
-    // drops those releases (counted) rather than running them back to back.
-    release += kPeriodNs;
-    while (release + kPeriodNs <= now) {
-      release += kPeriodNs;
-      ++r.skipped_releases;
-    }
-    // Between releases: plan-transfer frames at STmin (only while a transfer runs).
-    for (std::uint64_t t = now + kTransportPollNs; node.transport_busy() && t + kTransportPollNs / 2 < release;
-         t += kTransportPollNs) {
-      if (!clock.sleep_until_ns(t)) break;
+    // Between releases: plan-transfer frames at STmin (only while a transfer runs, and only
+    // where the clock has idle time before the next release).
+    for (std::uint64_t t = clock.now_ns() + kTransportPollNs;
+         node.transport_busy() && clock.idle_until_ns(t, kTransportPollNs / 2); t += kTransportPollNs) {
       node.poll_transport();
     }
   }

@@ -18,7 +18,7 @@
 #include "can_dbc/greenwave_dbc.hpp"
 #include "firmware/ecu_node/ecu_node.hpp"
 #include "hal/factory/can_port_factory.hpp"
-#include "hal/posix/posix_clock.hpp"
+#include "sim_host/clock_mode/clock_mode.hpp"
 #include "sim_host/ecu_main/ecu_args.hpp"
 #include "sim_host/ecu_main/ecu_loop.hpp"
 #include "sim_host/ecu_main/ecu_stats_json.hpp"
@@ -89,23 +89,21 @@ int main(int argc, char** argv) {
   }
   // Lockstep: the ECU sleeps until its SimSync (the tick release); the host's earlier frames
   // of the tick are queued, not one wake-up each. Real time releases on the clock instead.
-  if (a.clock == gw::sim::EcuClockMode::lockstep)
+  if (a.clock == gw::sim::ClockMode::lockstep)
     backend->set_wakeup_filter(gw::hal::CanFilter{gw::dbc::SimSync::kId, gw::hal::kCanSffMask | gw::hal::kCanEffFlag |
                                                                             gw::hal::kCanRtrFlag});
   gw::sim::TracedPort port(std::move(backend), writer.get());
 
   gw::fw::EcuNodeOptions opt;
-  opt.mode = a.clock == gw::sim::EcuClockMode::realtime ? gw::fw::ScheduleMode::realtime
-                                                        : gw::fw::ScheduleMode::lockstep;
   const double beacon_period = 1.0 / (scen.rates.v2v_hz * scen.rates.control_period_s);
   opt.beacon_every_ticks = beacon_period < 1.0 ? 1 : static_cast<int>(beacon_period + 0.5);
   opt.measured_fields_on_bus = !a.deterministic;
   gw::sim::UcontextTaskStacks stacks(g_task_stacks);
   opt.stacks = &stacks;
-  gw::hal::PosixClock clock;
-  g_node.init(gw::sim::make_ecu_calibration(scen, a.node - 1), port, clock, opt);
+  gw::sim::EcuClock clock(a.clock, port);
+  g_node.init(gw::sim::make_ecu_calibration(scen, a.node - 1), clock.port(), clock.clock(), opt);
 
-  const bool rt = a.clock == gw::sim::EcuClockMode::realtime;
+  const bool rt = a.clock == gw::sim::ClockMode::realtime;
   const std::string policy = rt ? gw::sim::apply_rt_priority(a.rt_priority) + ", " + gw::sim::lock_current_memory()
                                 : std::string("SCHED_OTHER");
   std::printf("greenwave-ecu node %d/%d of '%s' on %s, %s clock, %s\n%s\n", a.node, n, scen.name.c_str(),
@@ -116,9 +114,8 @@ int main(int argc, char** argv) {
   // Init is over: from here to the end of the loop every allocation is counted (the firmware
   // allows none; the HAL backends and the trace writer must not need any either).
   gw::sim::heap_guard::arm();
-  const gw::sim::LoopResult r = opt.mode == gw::fw::ScheduleMode::realtime
-                                    ? gw::sim::run_realtime(g_node, clock, a.host_timeout_s, g_stop)
-                                    : gw::sim::run_lockstep(g_node, port, clock, a.host_timeout_s, g_stop);
+  gw::sim::LoopResult r = gw::sim::run_ecu(g_node, clock.clock(), a.host_timeout_s, g_stop);
+  r.skipped_releases = clock.skipped_releases();
   gw::sim::heap_guard::disarm();
   if (writer) (void)writer->close();
   std::printf("%s\n", gw::sim::stats_summary(g_node, r).c_str());

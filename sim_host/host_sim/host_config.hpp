@@ -8,14 +8,12 @@
 #include <string>
 #include <vector>
 
+#include "sim_host/clock_mode/clock_mode.hpp"
 #include "sim_host/host_sim/frame_faults.hpp"
 #include "sim_host/host_sim/v2v_relay.hpp"
 #include "sim_host/results/run_result.hpp"
 
 namespace gw::sim {
-
-enum class ClockMode : std::uint8_t { lockstep, realtime };
-const char* to_string(ClockMode m);
 
 struct HostConfig {
   ClockMode clock = ClockMode::lockstep;

@@ -23,8 +23,6 @@
 
 namespace gw::sim {
 
-const char* to_string(ClockMode m) { return m == ClockMode::lockstep ? "lockstep" : "realtime"; }
-
 namespace {
 
 std::uint64_t mono_ns() {

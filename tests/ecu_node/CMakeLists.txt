@@ -1,6 +1,6 @@
 # EcuNode against a test host on inproc channels (the test plays the host simulator).
 gw_test(gw_ecu_node_test SOURCES ecu_node_test.cpp ecu_node_plan_test.cpp ecu_node_realtime_test.cpp
-  DEPS gw_ecu_node gw_runner gw_scenario gw_hal_inproc gw_hal_posix)
+  DEPS gw_ecu_node gw_runner gw_scenario gw_hal_inproc gw_hal_posix gw_hal_lockstep)
 
 # greenwave-ecu exit codes and messages (bad arguments → 2, silent host → 3).
 add_test(NAME ecu_node.greenwave_ecu_args
@@ -14,4 +14,4 @@ add_dependencies(gw_ecu_process_test greenwave-ecu)
 
 # Per-task execution times on a real scenario (figures printed, not a test).
 gw_executable(gw_ecu_node_profile SOURCES ecu_node_profile.cpp
-  DEPS gw_ecu_node gw_runner gw_scenario gw_hal_inproc gw_hal_posix)
+  DEPS gw_ecu_node gw_runner gw_scenario gw_hal_inproc gw_hal_posix gw_hal_lockstep)

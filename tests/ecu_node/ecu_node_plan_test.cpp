@@ -46,8 +46,8 @@ struct TwoNodes {
   int max_iso_per_tick = 0;
 
   TwoNodes() {
-    n1->init(cal1, *ch1.node, clock);
-    n2->init(cal2, *ch2.node, clock);
+    n1->init(cal1, ch1.ecu_port(), ch1.ecu_clock());
+    n2->init(cal2, ch2.ecu_port(), ch2.ecu_clock());
   }
 
   // One Hold tick on both channels, then the relay of what the nodes sent.

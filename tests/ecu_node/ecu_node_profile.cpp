@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
     x.ch = std::make_unique<fw::test::TestChannel>("profile_" + std::to_string(i + 1));
     x.node = std::make_unique<fw::EcuNode>();
     x.cal = sim::make_ecu_calibration(scen, i);
-    x.node->init(x.cal, *x.ch->node, clock);
+    x.node->init(x.cal, x.ch->ecu_port(), x.ch->ecu_clock());
     x.s = x.cal.s0_m;
   }
   auto tick = [&](std::uint32_t t, dbc::SimSyncCommand cmd) {

@@ -17,6 +17,8 @@ namespace {
 
 class FakeClock final : public hal::Clock {
  public:
+  bool free_running() const override { return running; }
+  bool running = true;  // real time (free-running) or lockstep (stepped)
   std::uint64_t now_ns() const override { return now; }
   bool sleep_until_ns(std::uint64_t t) override {
     if (t > now) now = t;
@@ -40,12 +42,12 @@ TEST(EcuNodeRealtime, HostTickOverdueByMoreThanAPeriodIsOneDeadlineMiss) {
   FakeClock clk;
   static EcuNode node;  // ≈ 4.5 MB: static, as in the ECU image
   EcuNodeOptions opt;
-  opt.mode = ScheduleMode::realtime;
   node.init(gw::sim::make_ecu_calibration(scen, 1), *ch.node, clk, opt);
   std::uint64_t release = 0;
+  std::uint64_t index = 0;
   auto release_once = [&]() {
     clk.now = release;  // released exactly on time; no time passes in the tick
-    EXPECT_EQ(node.service_release(release), 1);
+    EXPECT_EQ(node.service_release(hal::Release{index++, release}), 1);
     (void)ch.drain();
     release += kT;
   };

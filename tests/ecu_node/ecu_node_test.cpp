@@ -81,7 +81,7 @@ TEST(EcuNode, LeaderHoldThenRunMatchesEcuAppAndCountsBadFrames) {
   const EcuCalibration cal = gw::sim::make_ecu_calibration(fx.scen, 0);
   auto node = std::make_unique<EcuNode>();
   TestChannel ch("ecu_node_test_leader");
-  node->init(cal, *ch.node, fx.clock);
+  node->init(cal, ch.ecu_port(), ch.ecu_clock());
   EXPECT_FALSE(node->ready());
 
   const std::uint32_t holds = hold_until_ready(*node, ch, cal.s0_m, 2000);
@@ -178,7 +178,7 @@ TEST(EcuNode, StopEndsWithoutATick) {
   Fixture fx;
   auto node = std::make_unique<EcuNode>();
   TestChannel ch("ecu_node_test_stop");
-  node->init(gw::sim::make_ecu_calibration(fx.scen, 1), *ch.node, fx.clock);
+  node->init(gw::sim::make_ecu_calibration(fx.scen, 1), ch.ecu_port(), ch.ecu_clock());
   ch.sync(0, dbc::SimSyncCommand::kHold);
   EXPECT_EQ(node->service(), 1);
   (void)ch.drain();
@@ -195,6 +195,7 @@ TEST(EcuNode, StopEndsWithoutATick) {
 // exactly 5 ms, whatever the machine does.
 class SteppingClock final : public hal::Clock {
  public:
+  bool free_running() const override { return false; }
   std::uint64_t now_ns() const override { return 0; }
   bool sleep_until_ns(std::uint64_t) override { return true; }
   std::uint64_t monotonic_raw_ns() const override { return raw_ += 5'000'000; }
@@ -212,7 +213,8 @@ TEST(EcuNode, MeasuredExecTimeOnTheBusOrZeroForDeterministicTraces) {
     TestChannel ch(on_bus ? "ecu_node_test_meas1" : "ecu_node_test_meas0");
     EcuNodeOptions opt;
     opt.measured_fields_on_bus = on_bus;
-    node->init(gw::sim::make_ecu_calibration(fx.scen, 1), *ch.node, clk, opt);
+    ch.use_host_clock(clk);
+    node->init(gw::sim::make_ecu_calibration(fx.scen, 1), ch.ecu_port(), ch.ecu_clock(), opt);
     std::vector<hal::CanFrame> f;
     for (std::uint32_t n = 0; n < 11; ++n) {  // Run ticks 0..10: the window closes at tick 10
       ch.state(-6.5, 0, 0);
@@ -259,7 +261,7 @@ TEST(EcuNode, SpatChangeOverCanMakesTheLeaderReplan) {
   const EcuCalibration cal = gw::sim::make_ecu_calibration(fx.scen, 0);
   auto node = std::make_unique<EcuNode>();
   TestChannel ch("ecu_node_test_spat");
-  node->init(cal, *ch.node, fx.clock);
+  node->init(cal, ch.ecu_port(), ch.ecu_clock());
   (void)hold_until_ready(*node, ch, cal.s0_m, 2000);
   ASSERT_TRUE(node->ready());
   auto spat = [&](double t, double red_s) {

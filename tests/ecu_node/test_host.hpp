@@ -10,6 +10,8 @@
 #include "can_dbc/greenwave_dbc.hpp"
 #include "firmware/can_codec/frame_encoder.hpp"
 #include "hal/can_frame.hpp"
+#include "hal/lockstep/lockstep_clock.hpp"
+#include "hal/posix/posix_clock.hpp"
 #include "hal/ringbus/inproc_bus.hpp"
 
 namespace gw::fw::test {
@@ -31,13 +33,23 @@ struct TestChannel {
   std::unique_ptr<hal::CanPort> host;
   std::unique_ptr<hal::CanPort> node;
   FrameEncoder enc;  // the host's E2E counters on this channel
+  hal::PosixClock host_clock;  // measurement clocks of the node's lockstep clock
+  std::unique_ptr<hal::LockstepClock> lockstep;
 
   explicit TestChannel(const std::string& name) {
     std::string err;
     host = hal::open_inproc_port(name, err);
     node = hal::open_inproc_port(name, err);
     if (!host || !node) throw std::runtime_error("inproc: " + err);
+    use_host_clock(host_clock);
   }
+  // The node's side in lockstep, as the ECU image has it: the SimSync clock over the node's
+  // port, with execution time measured on `measure`.
+  void use_host_clock(const hal::Clock& measure) {
+    lockstep = std::make_unique<hal::LockstepClock>(*node, measure, std::uint64_t{10'000'000});
+  }
+  hal::CanPort& ecu_port() { return lockstep->port(); }
+  hal::LockstepClock& ecu_clock() { return *lockstep; }
 
   template <class Msg>
   hal::CanFrame frame(const Msg& m) {

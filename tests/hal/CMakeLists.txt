@@ -1,7 +1,7 @@
 gw_test(hal_frame_rules_test SOURCES frame_rules_test.cpp DEPS gw_hal)
 gw_test(hal_bus_semantics_test SOURCES bus_semantics_test.cpp DEPS gw_hal_factory fmt::fmt)
 gw_test(hal_socketcan_test SOURCES socketcan_test.cpp DEPS gw_hal_factory fmt::fmt)
-gw_test(hal_clock_test SOURCES clock_test.cpp DEPS gw_hal_posix)
+gw_test(hal_clock_test SOURCES clock_test.cpp DEPS gw_hal_posix gw_hal_lockstep gw_hal_inproc)
 
 gw_executable(hal_ubus_node_helper SOURCES ubus_node_helper.cpp DEPS gw_hal_ubus)
 gw_test(hal_ubus_multiprocess_test SOURCES ubus_multiprocess_test.cpp DEPS gw_hal_ubus)

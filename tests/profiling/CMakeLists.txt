@@ -1,14 +1,14 @@
 # Profiling of the ECU image: heap after init, stacks, instruction counts.
 gw_test(gw_ecu_heap_test SOURCES ecu_heap_test.cpp
-  DEPS gw_heap_guard gw_ecu_node gw_runner gw_scenario gw_hal_inproc gw_hal_posix)
+  DEPS gw_heap_guard gw_ecu_node gw_runner gw_scenario gw_hal_inproc gw_hal_posix gw_hal_lockstep)
 set_target_properties(gw_ecu_heap_test PROPERTIES ENABLE_EXPORTS ON)
 
 gw_test(gw_task_stacks_test SOURCES task_stacks_test.cpp
-  DEPS gw_ecu_main gw_ecu_node gw_runner gw_scenario gw_hal_inproc gw_hal_posix)
+  DEPS gw_ecu_main gw_ecu_node gw_runner gw_scenario gw_hal_inproc gw_hal_posix gw_hal_lockstep)
 
 # Fixed workloads for callgrind instruction counts (tools/callgrind_tasks.py).
 gw_executable(gw_instr_workload SOURCES instr_workload.cpp
-  DEPS gw_ecu_node gw_runner gw_scenario gw_hal_inproc gw_hal_posix)
+  DEPS gw_ecu_node gw_runner gw_scenario gw_hal_inproc gw_hal_posix gw_hal_lockstep)
 # Callgrind counts of a fixed workload are equal in two runs (machine-load independent).
 # Valgrind cannot run a sanitizer build: registered in the release (non-sanitized) build.
 if(NOT GREENWAVE_SANITIZE)

@@ -91,8 +91,8 @@ struct Platoon {
   std::vector<hal::CanFrame> to1, to2;
 
   Platoon() {
-    n1->init(cal1, *ch1.node, clock);
-    n2->init(cal2, *ch2.node, clock);
+    n1->init(cal1, ch1.ecu_port(), ch1.ecu_clock());
+    n2->init(cal2, ch2.ecu_port(), ch2.ecu_clock());
     to1.reserve(64);
     to2.reserve(64);
   }

@@ -48,8 +48,8 @@ struct Platoon {
   explicit Platoon(const std::string& path) : scen(sim::load_scenario(path)) {
     cal1 = sim::make_ecu_calibration(scen, 0);
     cal2 = sim::make_ecu_calibration(scen, 1);
-    n1->init(cal1, *ch1.node, clock);
-    n2->init(cal2, *ch2.node, clock);
+    n1->init(cal1, ch1.ecu_port(), ch1.ecu_clock());
+    n2->init(cal2, ch2.ecu_port(), ch2.ecu_clock());
   }
 
   void relay() {

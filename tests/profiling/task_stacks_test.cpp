@@ -70,7 +70,7 @@ TEST(TaskStacks, EveryEcuTaskRunsOnItsOwnStack) {
   gw::fw::EcuNodeOptions opt;
   opt.stacks = &st;
   auto node = std::make_unique<gw::fw::EcuNode>();
-  node->init(cal, *ch.node, clock, opt);
+  node->init(cal, ch.ecu_port(), ch.ecu_clock(), opt);
   std::uint32_t h = 0;
   for (; h < 2000 && !node->ready(); ++h) {
     ch.state(cal.s0_m, 0, 0);

@@ -17,6 +17,8 @@ namespace {
 // set by the test.
 class FakeClock final : public hal::Clock {
  public:
+  bool free_running() const override { return running; }
+  bool running = true;  // real time (free-running) or lockstep (stepped)
   std::uint64_t now_ns() const override { return raw; }
   bool sleep_until_ns(std::uint64_t) override { return true; }
   std::uint64_t monotonic_raw_ns() const override {
@@ -30,6 +32,16 @@ class FakeClock final : public hal::Clock {
   std::uint64_t stolen = 0;
   std::uint64_t tick_ns = 0;
   std::uint64_t switches = 0;
+};
+
+// The host's measurement clocks on a stepped time base (as the lockstep clock has them).
+class HostClock final : public hal::Clock {
+ public:
+  std::uint64_t now_ns() const override { return 0; }
+  bool sleep_until_ns(std::uint64_t) override { return true; }
+  bool free_running() const override { return false; }
+  std::uint64_t monotonic_raw_ns() const override { return hal::monotonic_raw_now_ns(); }
+  std::uint64_t thread_cpu_time_ns() const override { return hal::thread_cpu_now_ns(); }
 };
 
 TEST(ExecHistogram, BucketsCoverEveryValueContiguously) {
@@ -77,7 +89,8 @@ TEST(ExecProfile, BusyWaitPastTheBudgetIsAnOverrunOfTheCode) {
   FakeClock clk;
   clk.tick_ns = 1000;  // every clock read costs 1 µs of "time"
   Scheduler s;
-  s.init(clk, ScheduleMode::lockstep);
+  clk.running = false;
+  s.init(clk);
   const std::uint64_t budget_ns = task_spec(TaskId::control).budget_us * 1000ULL;
   for (int rel = 0; rel < 10; ++rel) {
     s.on_release(static_cast<std::uint64_t>(rel), 0);
@@ -103,7 +116,8 @@ TEST(ExecProfile, BusyWaitPastTheBudgetIsAnOverrunOfTheCode) {
 TEST(ExecProfile, PreemptedReleasesAreLabelledAndKeptOutOfTheCleanHistogram) {
   FakeClock clk;
   Scheduler s;
-  s.init(clk, ScheduleMode::lockstep);
+  clk.running = false;
+  s.init(clk);
   for (int rel = 0; rel < 100; ++rel) {
     s.on_release(static_cast<std::uint64_t>(rel), 0);
     const auto sp = s.begin(TaskId::control);
@@ -136,7 +150,8 @@ TEST(ExecProfile, PreemptedReleasesAreLabelledAndKeptOutOfTheCleanHistogram) {
 TEST(ExecProfile, TimeStolenWithoutAContextSwitchIsLabelledPreempted) {
   FakeClock clk;
   Scheduler s;
-  s.init(clk, ScheduleMode::lockstep);
+  clk.running = false;
+  s.init(clk);
   auto run = [&](std::uint64_t exec_ns, std::uint64_t stolen_ns) {
     const auto sp = s.begin(TaskId::control);
     clk.raw += exec_ns;
@@ -155,9 +170,9 @@ TEST(ExecProfile, TimeStolenWithoutAContextSwitchIsLabelledPreempted) {
 }
 
 TEST(ExecProfile, RealBusyWaitOnTheHostClockIsReportedAsOverrun) {
-  hal::PosixClock clk;
+  HostClock clk;
   Scheduler s;
-  s.init(clk, ScheduleMode::lockstep);
+  s.init(clk);
   const std::uint64_t budget_ns = task_spec(TaskId::dp_slice).budget_us * 1000ULL;
   s.on_release(0, 0);
   const auto sp = s.begin(TaskId::dp_slice);
@@ -176,7 +191,8 @@ TEST(ExecProfile, RealBusyWaitOnTheHostClockIsReportedAsOverrun) {
 TEST(ExecProfile, CpuSpanFromFirstBeginToLastEnd) {
   FakeClock clk;
   Scheduler s;
-  s.init(clk, ScheduleMode::lockstep);
+  clk.running = false;
+  s.init(clk);
   EXPECT_EQ(s.measured_span_ns(), 0U);
   auto a = s.begin(TaskId::control);
   clk.raw += 1'000;

@@ -12,6 +12,8 @@ namespace {
 
 class FakeClock final : public hal::Clock {
  public:
+  bool free_running() const override { return running; }
+  bool running = true;  // real time (free-running) or lockstep (stepped)
   std::uint64_t now_ns() const override { return now; }
   bool sleep_until_ns(std::uint64_t deadline_ns) override {
     if (deadline_ns > now) now = deadline_ns;
@@ -55,7 +57,8 @@ TEST(TaskTable, ReleasePatternOver25Ticks) {
 TEST(Scheduler, ExecStatsMinMaxMeanAndOverruns) {
   FakeClock clk;
   Scheduler s;
-  s.init(clk, ScheduleMode::lockstep);
+  clk.running = false;
+  s.init(clk);
   const std::uint64_t exec_us[] = {500, 1500, 2500, 1000};  // budget 2000 µs: one overrun
   for (std::uint64_t n = 0; n < 4; ++n) {
     s.on_release(n, clk.now);
@@ -78,7 +81,7 @@ TEST(Scheduler, ExecStatsMinMaxMeanAndOverruns) {
 TEST(Scheduler, RealtimeJitterAndDeadlineMisses) {
   FakeClock clk;
   Scheduler s;
-  s.init(clk, ScheduleMode::realtime);
+  s.init(clk);
   const std::uint64_t T = 10'000'000;  // 10 ms in ns
   // Release n nominally at n·T; the task starts 30, 10, 50 µs late and runs 1, 1, 12 ms.
   const std::uint64_t late_us[] = {30, 10, 50};
@@ -108,7 +111,7 @@ TEST(Scheduler, RealtimeJitterAndDeadlineMisses) {
 TEST(Scheduler, HoldTicksArmNoDeadlinesButCountOverruns) {
   FakeClock clk;
   Scheduler s;
-  s.init(clk, ScheduleMode::realtime);
+  s.init(clk);
   s.on_release(0, 0, /*deadlines=*/false);  // planning phase: the vehicle is held
   auto sp = s.begin(TaskId::dp_slice);
   clk.spend(15'000'000);  // 15 ms: past the next release, 25× the 600 µs slice budget
@@ -127,7 +130,7 @@ TEST(Scheduler, HoldTicksArmNoDeadlinesButCountOverruns) {
 TEST(Scheduler, DeadlineMissesAreSplitByCause) {
   FakeClock clk;
   Scheduler s;
-  s.init(clk, ScheduleMode::realtime);
+  s.init(clk);
   const std::uint64_t T = 10'000'000;
   // Release 0 starts 9.5 ms late (a stalled CPU) and runs 1 ms, within its 2 ms budget.
   clk.now = 9'500'000;
@@ -160,7 +163,8 @@ TEST(Scheduler, DeadlineMissesAreSplitByCause) {
 TEST(Scheduler, SlicePolicyLockstepFixedRealtimeByRemainingTime) {
   FakeClock clk;
   Scheduler lock;
-  lock.init(clk, ScheduleMode::lockstep);
+  clk.running = false;
+  lock.init(clk);
   lock.on_release(0, 0);
   EXPECT_TRUE(lock.may_run_slice(4));
   EXPECT_FALSE(lock.may_run_slice(5));  // max_slices = 5 whatever the time
@@ -169,7 +173,7 @@ TEST(Scheduler, SlicePolicyLockstepFixedRealtimeByRemainingTime) {
 
   FakeClock rc;
   Scheduler rt;
-  rt.init(rc, ScheduleMode::realtime);
+  rt.init(rc);
   rt.on_release(0, 0);
   EXPECT_EQ(rt.next_release_ns(), 10'000'000U);
   // Reserve = slice budget 600 µs + release guard 1000 µs = 1.6 ms.
@@ -189,7 +193,7 @@ TEST(Scheduler, RealtimeDpFillsThePeriodIdleTime) {
   // period (the old policy: 5 slices, 0.5 ms).
   FakeClock clk;
   Scheduler s;
-  s.init(clk, ScheduleMode::realtime);
+  s.init(clk);
   s.on_release(0, 0);
   int n = 0;
   for (; s.may_run_slice(n); ++n) {
@@ -206,7 +210,7 @@ TEST(Scheduler, RealtimeDpFillsThePeriodIdleTime) {
 TEST(Scheduler, RealtimeReserveFollowsTheRecentWorstSlice) {
   FakeClock clk;
   Scheduler s;
-  s.init(clk, ScheduleMode::realtime);
+  s.init(clk);
   s.on_release(0, 0, /*deadlines=*/false);
   auto sp = s.begin(TaskId::dp_slice);
   clk.spend(3'200'000);  // one 3.2 ms slice (e.g. a role decision)
@@ -226,7 +230,8 @@ TEST(Scheduler, RealtimeReserveFollowsTheRecentWorstSlice) {
 TEST(Scheduler, LoadWindowRollsEveryPlanningPeriod) {
   FakeClock clk;
   Scheduler s;
-  s.init(clk, ScheduleMode::lockstep);
+  clk.running = false;
+  s.init(clk);
   for (std::uint64_t n = 0; n < 10; ++n) {  // ticks 0..9: 1 ms of control each
     s.on_release(n, 0);
     auto sp = s.begin(TaskId::control);
