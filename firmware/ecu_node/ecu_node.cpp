@@ -151,29 +151,23 @@ void EcuNode::run_tick(bool run, std::uint32_t tick, const hal::Release& release
     in_.spat_rx_s[i] = now_s;
     in_.spat_new[i] = false;
   }
-  std::uint64_t control_ns = 0;
   if (run && counters_.hold_ticks == 0 && counters_.restarts_without_plan == 0 && !ready()) {
     sat_inc(counters_.restarts_without_plan);
     app_.resume_in_run(now_s, in_.vehicle.position, in_.vehicle.speed, in_.vehicle.accel);
     plan_tx_started_ = true;  // the successor planned long ago: no table to send mid-run
   }
-  if (run) {
-    auto control = [&] { control_ns = control_task(now_s, release_index); };
-    run_task(TaskId::control, control);
-  } else {
-    hold_command();
-  }
-  if (!run || released_at(task_spec(TaskId::planning), release_index)) {
-    auto planning = [&] { planning_task(run, now_s); };
-    run_task(TaskId::planning, planning);
-  }
-  auto dp = [&] { dp_slices(); };
-  run_task(TaskId::dp_slice, dp);
+  // Hold: the standstill command stands in for the control task (not a task: it does not
+  // touch the controller).
+  if (!run) hold_command();
+  last_control_exec_ns_ = 0;
+  sched_.run_release(tasks_, TaskRelease{release_index, run, now_s}, opt_.stacks);
+  const std::uint64_t control_ns = last_control_exec_ns_;
   isotp_step();
   send_tick_done(tick, control_ns);
 }
 
-std::uint64_t EcuNode::control_task(double now_s, std::uint64_t release_index) {
+void EcuNode::control_task(const TaskRelease& r) {
+  const double now_s = r.now_s;
   const Scheduler::Span span = sched_.begin(TaskId::control);
   ControlInputs ci;
   ci.now_s = now_s;
@@ -192,15 +186,15 @@ std::uint64_t EcuNode::control_task(double now_s, std::uint64_t release_index) {
   }
   last_out_ = app_.control_step(ci);
   send_speed_command();
-  if (release_index % static_cast<std::uint64_t>(opt_.beacon_every_ticks) == 0) send_beacon();
+  if (r.index % static_cast<std::uint64_t>(opt_.beacon_every_ticks) == 0) send_beacon();
   last_control_exec_ns_ = sched_.end(span);
-  return last_control_exec_ns_;
 }
 
-void EcuNode::planning_task(bool run, double now_s) {
+void EcuNode::planning_task(const TaskRelease& r) {
+  const bool run = r.run;
   const Scheduler::Span span = sched_.begin(TaskId::planning);
   // SPaT only after release: Hold ticks carry no simulated time to date a phase with.
-  if (run) apply_spat(now_s);
+  if (run) apply_spat(r.now_s);
   send_status();
   (void)sched_.end(span);
   // Once a second after release (the DBC's cycle time): the timing and stack diagnostics.
@@ -246,7 +240,7 @@ void EcuNode::apply_spat(double now_s) {
   }
 }
 
-void EcuNode::dp_slices() {
+void EcuNode::dp_slices(const TaskRelease&) {
   const int units = static_cast<int>(task_spec(TaskId::dp_slice).work_units);
   int n = 0;
   for (; sched_.may_run_slice(n); ++n) {

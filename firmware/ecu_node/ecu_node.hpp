@@ -168,23 +168,27 @@ class EcuNode {
   bool handle_frame(const hal::CanFrame& f);
   void drain();
   void run_tick(bool run, std::uint32_t tick, const hal::Release& release);
-  // Runs f() as task `id`: on its own stack when opt_.stacks is set.
-  template <class F>
-  void run_task(TaskId id, F& f) {
-    if (opt_.stacks == nullptr) {
-      f();
-      return;
-    }
-    opt_.stacks->run(static_cast<std::size_t>(id), [](void* p) { (*static_cast<F*>(p))(); }, &f);
-  }
   void note_run_sync(std::uint32_t tick);
-  // The task entry points are never inlined: each is one symbol, where an instruction
-  // counter (tools/callgrind_tasks.py) or a debugger finds the task.
-  [[gnu::noinline]] std::uint64_t control_task(double now_s, std::uint64_t release_index);
+  // The task entry points (the rows of kTaskTable name them; Scheduler::run_release calls
+  // them) are never inlined: each is one symbol, where an instruction counter
+  // (tools/callgrind_tasks.py) or a debugger finds the task.
+  [[gnu::noinline]] void control_task(const TaskRelease& r);
+  [[gnu::noinline]] void planning_task(const TaskRelease& r);
+  [[gnu::noinline]] void dp_slices(const TaskRelease& r);
+  // The rows' entry points (TaskBodies) on this node. Every virtual is inline (no key
+  // function), so host code built with RTTI gets the type info this firmware library omits.
+  class Tasks final : public TaskBodies {
+   public:
+    explicit Tasks(EcuNode& n) : node_(&n) {}
+    void control_task(const TaskRelease& r) override { node_->control_task(r); }
+    void planning_task(const TaskRelease& r) override { node_->planning_task(r); }
+    void dp_slices(const TaskRelease& r) override { node_->dp_slices(r); }
+
+   private:
+    EcuNode* node_;
+  };
   void hold_command();
-  [[gnu::noinline]] void planning_task(bool run, double now_s);
   void apply_spat(double now_s);
-  [[gnu::noinline]] void dp_slices();
   void isotp_step();
   void poll_plan_tx();
   void on_plan_received();
@@ -203,6 +207,7 @@ class EcuNode {
   }
 
   PortRef port_;
+  Tasks tasks_{*this};
   std::uint32_t sent_at_tick_done_ = 0;  // port_.sent() after the last EcuTickDone
   isotp::Channel plan_rx_;
   isotp::Channel plan_tx_;

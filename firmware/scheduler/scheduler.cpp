@@ -19,6 +19,27 @@ void Scheduler::init(const hal::Clock& clock) {
   last_end_raw_ns_ = 0;
 }
 
+void Scheduler::run_release(TaskBodies& app, const TaskRelease& r, hal::TaskStacks* stacks) const {
+  struct Call {
+    TaskBodies* app;
+    TaskEntry entry;
+    const TaskRelease* release;
+  };
+  for (const std::size_t i : kTaskOrder) {
+    const TaskSpec& t = kTaskTable[i];
+    if (!due(t, r)) continue;
+    if (stacks == nullptr) {
+      (app.*t.entry)(r);
+      continue;
+    }
+    Call c{&app, t.entry, &r};
+    stacks->run(i, [](void* p) {
+      const Call* call = static_cast<const Call*>(p);
+      (call->app->*call->entry)(*call->release);
+    }, &c);
+  }
+}
+
 void Scheduler::on_release(std::uint64_t tick, std::uint64_t release_ns, bool deadlines) {
   if (released_at(task_spec(TaskId::planning), tick)) {
     busy_last_window_ns_ = busy_window_ns_;

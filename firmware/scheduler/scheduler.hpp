@@ -1,6 +1,7 @@
-// Release bookkeeping and execution-time measurement for the task table (task_table.hpp).
-// The ECU node decides WHAT runs in a tick (released_at + the DP slice policy below); this
-// class is where every measurement point sits, so the later profiling issue reads one place.
+// Runs the task table (task_table.hpp) release by release, and keeps its release bookkeeping
+// and execution-time measurement: run_release() calls the entry points of the rows due, by
+// priority; the DP slice policy below bounds the dp_slice task; every measurement point sits
+// here, so the profiler reads one place.
 //
 // Clocks (STYLE 10): execution time is CLOCK_MONOTONIC_RAW (Clock::monotonic_raw_ns) around
 // each task body, never simulated time. Release jitter and deadlines are on the scheduler time
@@ -21,6 +22,7 @@
 #include "firmware/scheduler/exec_histogram.hpp"
 #include "firmware/scheduler/task_table.hpp"
 #include "hal/clock.hpp"
+#include "hal/task_stacks.hpp"
 
 namespace gw::fw {
 
@@ -87,6 +89,11 @@ class Scheduler {
   // deadlines = false (the planning phase before release: the vehicle is held, there is no
   // control deadline to protect) records jitter but arms no deadline; overruns still count.
   void on_release(std::uint64_t tick, std::uint64_t release_ns, bool deadlines = true);
+
+  // Runs the rows of kTaskTable due at release r (task_table.hpp due()), highest priority
+  // first (kTaskOrder): each row's entry point on `app`, on the task's own stack when stacks
+  // is given (the platform measures its depth), else on the caller's.
+  void run_release(TaskBodies& app, const TaskRelease& r, hal::TaskStacks* stacks) const;
 
   Span begin(TaskId id) const;
   // Closes the span: exec time, overrun against the budget, and in real time a deadline miss

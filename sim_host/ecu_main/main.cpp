@@ -120,8 +120,10 @@ int main(int argc, char** argv) {
   if (writer) (void)writer->close();
   std::printf("%s\n", gw::sim::stats_summary(g_node, r).c_str());
   std::printf("stack high-water marks: control %zu B, planning %zu B, dp_slice %zu B (budgets %u/%u/%u B)\n",
-              stacks.high_water(0), stacks.high_water(1), stacks.high_water(2), gw::fw::kTaskTable[0].stack_bytes,
-              gw::fw::kTaskTable[1].stack_bytes, gw::fw::kTaskTable[2].stack_bytes);
+              stacks.high_water(static_cast<std::size_t>(gw::fw::TaskId::control)),
+              stacks.high_water(static_cast<std::size_t>(gw::fw::TaskId::planning)),
+              stacks.high_water(static_cast<std::size_t>(gw::fw::TaskId::dp_slice)), gw::fw::kControlTask.stack_bytes,
+              gw::fw::kPlanningTask.stack_bytes, gw::fw::kDpSliceTask.stack_bytes);
   std::printf("heap: %llu allocations after init (%llu B)\n",
               static_cast<unsigned long long>(gw::sim::heap_guard::allocations()),
               static_cast<unsigned long long>(gw::sim::heap_guard::bytes()));
