@@ -9,11 +9,17 @@ namespace gw::fw {
 
 namespace {
 
-double clampd(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
-
+// A count into an integer signal: saturated at the signal's DBC maximum (max).
 template <class T>
-T sat_cast(std::uint64_t v, std::uint64_t max) {
+T sat_cast(std::uint64_t v, T max) {
   return static_cast<T>(v > max ? max : v);
+}
+
+// The node id as the DBC's NodeId signals carry it: [kNodeIdMin, kNodeIdMax] of `Msg`.
+template <class Msg>
+std::uint8_t node_id(int node) {
+  if (node < static_cast<int>(Msg::kNodeIdMin)) return Msg::kNodeIdMin;
+  return node > static_cast<int>(Msg::kNodeIdMax) ? Msg::kNodeIdMax : static_cast<std::uint8_t>(node);
 }
 
 }  // namespace
@@ -38,16 +44,17 @@ bool EcuNode::handle_frame(const hal::CanFrame& f) {
       in_.beacon_fresh = true;
       sat_inc(counters_.beacons_received);
     }
-    if constexpr (requires { m.time_to_change; m.stop_line_position; }) {  // SpatLight0..7
-      const std::uint32_t k = M::kId - dbc::SpatLight0::kId;
-      if (k < static_cast<std::uint32_t>(kMaxLights)) {
+    if constexpr (dbc::SpatLightFamily<M>::kMember) {  // SpatLight0..7: light = member number
+      const std::size_t k = dbc::SpatLightFamily<M>::kNumber;
+      if (k < static_cast<std::size_t>(kMaxLights)) {
+        const dbc::SpatLight0 light = dbc::to_spat_light0(m);
         SpatSample& sp = in_.spat[k];
         sp.valid = true;
-        sp.green = static_cast<int>(m.phase) == 1;  // VAL_ 1 "Green"
-        sp.time_to_change_s = m.time_to_change;
-        sp.stop_line_m = m.stop_line_position;
-        sp.green_s = m.green_duration;
-        sp.red_s = m.red_duration;
+        sp.green = light.phase == dbc::SpatLight0Phase::kGreen;
+        sp.time_to_change_s = light.time_to_change;
+        sp.stop_line_m = light.stop_line_position;
+        sp.green_s = light.green_duration;
+        sp.red_s = light.red_duration;
         in_.spat_fresh = true;
         in_.spat_new[k] = true;  // dated with this tick's time in run_tick
       }
@@ -83,9 +90,9 @@ void EcuNode::send_speed_command() {
     m.mode = app_.plan_phase() == PlanPhase::failed ? dbc::SpeedCommandMode::kSafeStop
                                                     : dbc::SpeedCommandMode::kStandby;
   }
-  m.target_speed = clampd(last_out_.target_speed_mps, 0.0, 40.95);
-  m.desired_accel = clampd(last_out_.command_mps2, -8.0, 8.0);
-  send(m);
+  m.target_speed = last_out_.target_speed_mps;
+  m.desired_accel = last_out_.command_mps2;
+  send(dbc::saturated(m));
 }
 
 // Before release (Hold): the plant holds anyway; the command says "standstill" without
@@ -94,8 +101,8 @@ void EcuNode::hold_command() {
   dbc::SpeedCommand m;
   m.mode = app_.plan_phase() == PlanPhase::failed ? dbc::SpeedCommandMode::kSafeStop : dbc::SpeedCommandMode::kStandby;
   m.target_speed = 0.0;
-  m.desired_accel = clampd(app_.calibration().vehicle.accel_min_mps2, -8.0, 8.0);
-  send(m);
+  m.desired_accel = app_.calibration().vehicle.accel_min_mps2;
+  send(dbc::saturated(m));
 }
 
 void EcuNode::send_beacon() {
@@ -107,12 +114,12 @@ void EcuNode::send_beacon() {
   } else {
     m.role = last_out_.cacc_mode == CaccMode::acc ? dbc::V2vBeaconTxRole::kAccFallback : dbc::V2vBeaconTxRole::kFollower;
   }
-  m.plan_id = static_cast<std::uint8_t>(app_.plan_id() & 0x0FU);
-  m.input = clampd(last_out_.command_mps2, -5.0, 5.0);
-  m.accel = clampd(in_.vehicle.accel, -5.0, 5.0);
-  m.speed = clampd(in_.vehicle.speed, 0.0, 40.94);
-  m.position = clampd(in_.vehicle.position, -200.0, 6353.5);
-  send(m);
+  m.plan_id = static_cast<std::uint8_t>(app_.plan_id() & 0x0FU);  // 4-bit plan counter
+  m.input = last_out_.command_mps2;
+  m.accel = in_.vehicle.accel;
+  m.speed = in_.vehicle.speed;
+  m.position = in_.vehicle.position;
+  send(dbc::saturated(m));
 }
 
 void EcuNode::send_status() {
@@ -133,32 +140,31 @@ void EcuNode::send_status() {
   const RoleDecision& d = app_.decision();
   m.condition1 = d.condition1_ok ? dbc::EcuStatusCondition1::kNotMet : dbc::EcuStatusCondition1::kMet;
   m.condition2 = d.condition2_ok ? dbc::EcuStatusCondition2::kNotMet : dbc::EcuStatusCondition2::kMet;
-  const int node = app_.calibration().node_index;
-  m.node_id = static_cast<std::uint8_t>(node < 0 ? 0 : (node > 254 ? 254 : node));
-  m.task_load = opt_.measured_fields_on_bus ? clampd(sched_.load_percent(), 0.0, 127.5) : 0.0;
+  m.node_id = node_id<dbc::EcuStatus>(app_.calibration().node_index);
+  m.task_load = opt_.measured_fields_on_bus ? sched_.load_percent() : 0.0;
   std::uint64_t misses = 0;
-  for (std::size_t i = 0; i < kTaskCount; ++i) misses += sched_.stats(static_cast<TaskId>(i)).deadline_misses;
-  m.deadline_misses = sat_cast<std::uint16_t>(opt_.measured_fields_on_bus ? misses : 0U, 65535U);
-  m.e2e_errors = sat_cast<std::uint16_t>(decoder_.e2e_error_total(), 65535U);
-  m.rx_drops = sat_cast<std::uint8_t>(decoder_.total_drops(), 255U);
-  send(m);
+  for (const TaskSpec& t : kTaskTable) misses += sched_.stats(t.id).deadline_misses;
+  m.deadline_misses = sat_cast(opt_.measured_fields_on_bus ? misses : 0U, dbc::EcuStatus::kDeadlineMissesMax);
+  m.e2e_errors = sat_cast(decoder_.e2e_error_total(), dbc::EcuStatus::kE2eErrorsMax);
+  m.rx_drops = sat_cast(decoder_.total_drops(), dbc::EcuStatus::kRxDropsMax);
+  send(dbc::saturated(m));
 }
 
 void EcuNode::send_diag() {
   dbc::EcuDiag m;
-  const int node = app_.calibration().node_index;
-  m.node_id = static_cast<std::uint8_t>(node < 0 ? 0 : (node > 254 ? 254 : node));
+  m.node_id = node_id<dbc::EcuDiag>(app_.calibration().node_index);
   std::size_t hwm = 0;
   std::uint64_t own_overruns = 0;
   for (std::size_t i = 0; i < kTaskCount; ++i) {
     if (opt_.stacks != nullptr && opt_.stacks->high_water(i) > hwm) hwm = opt_.stacks->high_water(i);
-    own_overruns += sched_.stats(static_cast<TaskId>(i)).overruns_clean();
+    own_overruns += sched_.stats(kTaskTable[i].id).overruns_clean();
   }
   const bool measured = opt_.measured_fields_on_bus;
-  m.control_max_exec = sat_cast<std::uint16_t>(measured ? sched_.stats(TaskId::control).max_ns / 1000U : 0U, 65535U);
-  m.dp_slice_max_exec = sat_cast<std::uint16_t>(measured ? sched_.stats(TaskId::dp_slice).max_ns / 1000U : 0U, 65535U);
-  m.stack_hwm_max = sat_cast<std::uint16_t>(measured ? hwm : 0U, 65535U);
-  m.own_overruns = sat_cast<std::uint8_t>(measured ? own_overruns : 0U, 255U);
+  m.control_max_exec = sat_cast(measured ? sched_.stats(TaskId::control).max_ns / 1000U : 0U, dbc::EcuDiag::kControlMaxExecMax);
+  m.dp_slice_max_exec =
+      sat_cast(measured ? sched_.stats(TaskId::dp_slice).max_ns / 1000U : 0U, dbc::EcuDiag::kDpSliceMaxExecMax);
+  m.stack_hwm_max = sat_cast(measured ? hwm : 0U, dbc::EcuDiag::kStackHwmMaxMax);
+  m.own_overruns = sat_cast(measured ? own_overruns : 0U, dbc::EcuDiag::kOwnOverrunsMax);
   send(m);
 }
 
@@ -166,13 +172,12 @@ void EcuNode::send_tick_done(std::uint32_t tick, std::uint64_t control_exec_ns) 
   if (!opt_.measured_fields_on_bus) control_exec_ns = 0;
   dbc::EcuTickDone m;
   m.tick = tick;
-  const int node = app_.calibration().node_index;
-  m.node_id = static_cast<std::uint8_t>(node < 0 ? 0 : (node > 254 ? 254 : node));
-  m.control_exec_time = sat_cast<std::uint16_t>(control_exec_ns / 1000U, 65535U);
+  m.node_id = node_id<dbc::EcuTickDone>(app_.calibration().node_index);
+  m.control_exec_time = sat_cast(control_exec_ns / 1000U, dbc::EcuTickDone::kControlExecTimeMax);
   m.overrun = control_exec_ns > std::uint64_t{task_spec(TaskId::control).budget_us} * 1000U
                   ? dbc::EcuTickDoneOverrun::kOverrun
                   : dbc::EcuTickDoneOverrun::kInTime;
-  m.frames_sent = sat_cast<std::uint8_t>(port_.sent() - sent_at_tick_done_, 127U);
+  m.frames_sent = sat_cast(std::uint64_t{port_.sent() - sent_at_tick_done_}, dbc::EcuTickDone::kFramesSentMax);
   send(m);
   sent_at_tick_done_ = port_.sent();
 }

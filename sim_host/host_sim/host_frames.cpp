@@ -12,8 +12,6 @@ namespace gw::sim {
 
 namespace {
 
-double clamp(double v, double lo, double hi) { return std::min(std::max(v, lo), hi); }
-
 template <class Msg>
 hal::CanFrame encode_or_throw(gw::fw::FrameEncoder& enc, const Msg& m) {
   hal::CanFrame f;
@@ -39,7 +37,8 @@ constexpr E hold_value() {
 hal::CanFrame sim_sync_frame(std::uint32_t tick, double period_s, SyncCommand cmd) {
   dbc::SimSync m;
   m.tick = tick;
-  m.period_ms = static_cast<std::uint8_t>(clamp(std::lround(period_s * 1000.0), 1, 255));
+  m.period_ms = static_cast<std::uint8_t>(std::clamp(std::lround(period_s * 1000.0), long{dbc::SimSync::kPeriodMsMin},
+                                                     long{dbc::SimSync::kPeriodMsMax}));
   m.command = cmd == SyncCommand::run    ? dbc::SimSyncCommand::kRun
               : cmd == SyncCommand::stop ? dbc::SimSyncCommand::kStop
                                          : hold_value<dbc::SimSyncCommand>();
@@ -52,30 +51,32 @@ hal::CanFrame sim_sync_frame(std::uint32_t tick, double period_s, SyncCommand cm
 
 hal::CanFrame vehicle_state_frame(gw::fw::FrameEncoder& enc, const PlantState& x) {
   dbc::VehicleState m;
-  m.speed = clamp(x.v_mps, 0.0, 40.95);
-  m.accel = clamp(x.a_mps2, -10.0, 10.0);
-  m.position = clamp(x.s_m, -200.0, 10000.0);
-  return encode_or_throw(enc, m);
+  m.speed = x.v_mps;
+  m.accel = x.a_mps2;
+  m.position = x.s_m;
+  return encode_or_throw(enc, dbc::saturated(m));
 }
 
 hal::CanFrame radar_frame(gw::fw::FrameEncoder& enc, bool valid, double gap_m, double rel_speed_mps) {
   dbc::Radar m;
   m.valid = valid ? dbc::RadarValid::kValid : dbc::RadarValid::kNoTarget;
-  m.gap = valid ? clamp(gap_m, 0.0, 250.0) : 0.0;
-  m.rel_speed = valid ? clamp(rel_speed_mps, -40.0, 40.0) : 0.0;
-  return encode_or_throw(enc, m);
+  m.gap = valid ? gap_m : 0.0;
+  m.rel_speed = valid ? rel_speed_mps : 0.0;
+  return encode_or_throw(enc, dbc::saturated(m));
 }
 
 hal::CanFrame spat_frame(gw::fw::FrameEncoder& enc, std::size_t light, const gw::model::SignalTiming& timing,
                          double t_s) {
   dbc::SpatLight0 m;
   m.phase = timing.is_green(t_s) ? dbc::SpatLight0Phase::kGreen : dbc::SpatLight0Phase::kRed;
-  m.time_to_change = clamp(timing.time_to_change(t_s), 0.0, 204.7);
-  m.stop_line_position = static_cast<std::uint16_t>(clamp(std::lround(timing.position_m), 0, 10000));
-  m.green_duration = clamp(timing.green_s, 0.0, 204.7);
-  m.red_duration = clamp(timing.red_s, 0.0, 204.7);
+  m.time_to_change = timing.time_to_change(t_s);
+  m.stop_line_position = static_cast<std::uint16_t>(std::clamp(std::lround(timing.position_m),
+                                                               long{dbc::SpatLight0::kStopLinePositionMin},
+                                                               long{dbc::SpatLight0::kStopLinePositionMax}));
+  m.green_duration = timing.green_s;
+  m.red_duration = timing.red_s;
   hal::CanFrame f;
-  const auto st = enc.encode_spat_light(light, m, f);
+  const auto st = enc.encode_spat_light(light, dbc::saturated(m), f);
   if (st != dbc::Status::kOk)
     throw std::logic_error(fmt::format("host: cannot encode SpatLight{}: {}", light, dbc::to_string(st)));
   return f;

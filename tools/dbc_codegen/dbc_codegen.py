@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""DBC -> C++ header generator for greenwave (SPEC 3.4: the DBC is the single source of truth).
+"""DBC -> C++ header generator for greenwave (docs/spec.md §3.4: the DBC is the single source of truth).
 
 Usage: dbc_codegen.py --dbc can_dbc/greenwave.dbc --output build/generated/can_dbc/greenwave_dbc.hpp
 
@@ -23,6 +23,7 @@ from dbc_model import Database, DbcError, Message, Signal  # noqa: E402
 from dbc_validate import load  # noqa: E402
 from dbc_names import const_name, enum_name, field_type, fnum, int_type, lit, snake  # noqa: E402
 from dbc_families import emit_families  # noqa: E402
+from dbc_limits import emit_saturated, limit_members  # noqa: E402
 
 
 def default_value(msg: Message, sig: Signal) -> str:
@@ -85,6 +86,7 @@ def emit_struct(out: list[str], db: Database, msg: Message, index: int) -> None:
         out.append(f"  {field_type(msg, sig)} {snake(sig.name)} = {default_value(msg, sig)};  // "
                    f"{sig.start_bit}|{sig.length}{order} {sign}, x{fnum(sig.factor)} +{fnum(sig.offset)}, "
                    f"[{fnum(sig.minimum)}, {fnum(sig.maximum)}]{unit}")
+    out.extend(limit_members(msg))
     out.append("};")
     out.append("")
 
@@ -288,6 +290,7 @@ def generate(db: Database, dbc_display: str) -> str:
         emit_struct(out, db, msg, index)
         emit_signal_helpers(out, msg)
         emit_pack_unpack(out, msg)
+        emit_saturated(out, msg)
     emit_families(out, db)
     out.append(f"inline constexpr std::size_t kMessageCount = {len(db.messages)};")
     out.append("inline constexpr MessageInfo kMessages[kMessageCount] = {")
