@@ -1,6 +1,6 @@
 gw_add_subdirectories()
 
-# DBC -> C++ codecs at build time (SPEC 3.4). The DBC is the single source of truth; the
+# DBC -> C++ codecs at build time (docs/spec.md §3.4). The DBC is the single source of truth; the
 # header is never edited by hand. A DBC error stops the build with file:line: error: ...
 set(GW_DBC_FILE ${CMAKE_CURRENT_SOURCE_DIR}/greenwave.dbc CACHE INTERNAL "greenwave DBC")
 set(GW_DBC_CODEGEN ${PROJECT_SOURCE_DIR}/tools/dbc_codegen/dbc_codegen.py CACHE INTERNAL "DBC generator")

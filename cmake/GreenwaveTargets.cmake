@@ -2,7 +2,7 @@
 # warning and language rules are stated once.
 
 set(GW_COMMON_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow -Wnon-virtual-dtor)
-# Firmware: the rules of a fixed-memory ECU image (SPEC 3.1).
+# Firmware: the rules of a fixed-memory ECU image (docs/spec.md §3.1).
 set(GW_FIRMWARE_FLAGS -fno-exceptions -fno-rtti -Wconversion -Wold-style-cast -Wdouble-promotion
     -fno-threadsafe-statics)
 

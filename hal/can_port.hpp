@@ -1,4 +1,4 @@
-// The CAN port interface: the only way firmware talks to a bus (SPEC 3.2). Backends
+// The CAN port interface: the only way firmware talks to a bus (docs/spec.md §3.2). Backends
 // (SocketCAN, the user-space bus, the in-process bus) implement it on the host side; the
 // firmware sees only this header, which pulls in no OS header.
 #pragma once

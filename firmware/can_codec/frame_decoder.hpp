@@ -1,6 +1,6 @@
 // Receive-side gate for every CAN frame: identify the message, check format and DLC, run the
 // E2E check, unpack with range checks, and only then hand the typed message to the caller.
-// Anything else is dropped and counted by reason (issue 5, "Bad input"): never acted on,
+// Anything else is dropped and counted by reason (docs/errors.md, "Bad input"): never acted on,
 // never a crash. Firmware-safe: fixed arrays, no heap, no exceptions.
 #pragma once
 

@@ -103,7 +103,7 @@ class CaccController {
   CaccMode mode_ = CaccMode::acc;
 };
 
-// RAM budget of one controller instance (SPEC §3.1: sizeof reported and asserted).
+// RAM budget of one controller instance (docs/spec.md §3.1: sizeof reported and asserted).
 inline constexpr std::size_t kCaccControllerBudgetBytes = 192;
 static_assert(sizeof(CaccController) <= kCaccControllerBudgetBytes,
               "CaccController exceeds its RAM budget");

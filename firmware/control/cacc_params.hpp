@@ -1,6 +1,6 @@
 // Calibration of the PID-CACC (paper §3.2, eqs. 7–11, after Ploeg et al. 2011) and its
 // degraded modes. Plain data: the values come from the scenario file ([cacc], [rates] and the
-// vehicle class), never from code; the defaults below are SPEC §2's.
+// vehicle class), never from code; the defaults below are docs/spec.md §2's.
 #pragma once
 
 #include "firmware/model/vehicle_params.hpp"
@@ -31,7 +31,7 @@ inline constexpr CaccGainSet kPloeg2011Gains{0.2, 0.7, 0.0};
 
 struct CaccParams {
   CaccGainSet gains = kPaperGains;
-  double headway_s = 0.7;        // h   (eq. 7, SPEC §2: Ploeg et al. 2011)
+  double headway_s = 0.7;        // h   (eq. 7, docs/spec.md §2: Ploeg et al. 2011)
   double standstill_m = 2.0;     // r_i (eq. 7)
   // L_i of eq. (9). The controller itself works on the radar's bumper-to-bumper gap d_i and
   // never needs L; it is kept here so that gap_from_positions() states the convention once.
@@ -40,9 +40,9 @@ struct CaccParams {
   // Predecessor's driveline lag, used only to extrapolate its acceleration between beacons.
   // Unknown to a real follower unless broadcast; the default assumes a homogeneous string.
   double predecessor_lag_s = 0.1;
-  double accel_min_mps2 = -4.0;  // saturation limits of the command u (SPEC §2)
+  double accel_min_mps2 = -4.0;  // saturation limits of the command u (docs/spec.md §2)
   double accel_max_mps2 = 4.0;
-  double period_s = 0.01;        // control period T (SPEC §2: 10 ms)
+  double period_s = 0.01;        // control period T (docs/spec.md §2: 10 ms)
   double acc_headway_s = 1.4;    // radar-only ACC fallback headway ([cacc] acc_headway_s)
   double beacon_hold_s = 0.3;    // age ≤ hold: CACC on the (extrapolated) latest beacon
   double beacon_timeout_s = 1.0; // hold < age ≤ timeout: CaccHold (fade); beyond: ACC

@@ -1,7 +1,7 @@
 // CRC-8 SAE J1850 (polynomial 0x1D, MSB first, no reflection), as used by AUTOSAR E2E
 // profile 1/11. Two parameter sets matter:
 //   - greenwave / E2E profile 1: init 0x00, no final XOR. Check value of "123456789" = 0x37
-//     (SPEC 3.4). E2E profile 1 specifies the CRC with start value 0x00 and no final XOR (it
+//     (docs/spec.md §3.4). E2E profile 1 specifies the CRC with start value 0x00 and no final XOR (it
 //     calls the AUTOSAR Crc library with 0x00 ^ 0xFF and undoes the library's final XOR).
 //   - AUTOSAR Crc_CalculateCRC8 / SAE J1850 proper: init 0xFF, final XOR 0xFF, check 0x4B.
 // greenwave's E2E uses the first; the second is provided for tools and is tested too.

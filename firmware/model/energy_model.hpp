@@ -7,7 +7,7 @@
 
 namespace gw::model {
 
-// Which recuperation formula to use (SPEC §1, "Recuperation").
+// Which recuperation formula to use (docs/spec.md §1, "Recuperation").
 enum class RecuperationModel : unsigned char {
   // E = P·Δt/3600·η_re: the wheels' (negative) power, reduced by the recuperation
   // efficiency. Physically consistent; the default.

@@ -1,4 +1,4 @@
-// Loss model of a traction motor, from which the efficiency map is generated (SPEC §2):
+// Loss model of a traction motor, from which the efficiency map is generated (docs/spec.md §2):
 //   η(T, ω) = Tω / (Tω + k_c·T² + k_i·ω + k_w·ω³ + C)
 // k_c: copper (I²R) losses, torque ∝ current → ∝ T²            [W/(N·m)²]
 // k_i: iron (hysteresis) losses ∝ ω                              [W·s/rad]

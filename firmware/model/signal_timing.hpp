@@ -11,7 +11,7 @@ struct SignalTiming {
   double position_m = 0.0;
   double green_s = 0.0;
   double red_s = 0.0;
-  double offset_s = 0.0;  // time at which a green phase starts (SPEC §2 default: 0)
+  double offset_s = 0.0;  // time at which a green phase starts (docs/spec.md §2 default: 0)
 
   double cycle_s() const { return green_s + red_s; }
   // Seconds into the current cycle, in [0, cycle).

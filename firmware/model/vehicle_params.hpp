@@ -1,5 +1,5 @@
 // Vehicle parameter set (paper §2, Table 1) plus the limits and CACC geometry the paper
-// leaves open (SPEC §2). Plain data: values come from the scenario file (the ECU's
+// leaves open (docs/spec.md §2). Plain data: values come from the scenario file (the ECU's
 // calibration), never from code.
 #pragma once
 
@@ -20,7 +20,7 @@ struct VehicleParams {
   double wheel_radius_m = 0.0;   // r
   double driveline_eff = 0.0;    // η_d
   double accel_max_mps2 = 0.0;   // paper §4: 4 (light), 2.5 (heavy)
-  double accel_min_mps2 = 0.0;   // SPEC §2 default: −a_max
+  double accel_min_mps2 = 0.0;   // docs/spec.md §2 default: −a_max
   double length_m = 0.0;         // L (Ploeg et al. 2011 default 4.5 / 6.5)
   double driveline_lag_s = 0.0;  // τ in ȧ = (u − a)/τ
   MotorLossModel motor{};        // loss model the motor map is generated from

@@ -1,4 +1,4 @@
-// Fixed-slot cache of trajectory tables (SPEC §3.1), keyed by the planning inputs. LRU reuse;
+// Fixed-slot cache of trajectory tables (docs/spec.md §3.1), keyed by the planning inputs. LRU reuse;
 // a SPaT change invalidates the slots planned under another SPaT; hits, misses, evictions and
 // invalidations are counted. Run by the 100 ms planning task; no heap.
 #pragma once

@@ -1,4 +1,4 @@
-// A finished DP plan as a lookup table over distance (SPEC §3.1): per point s_k = s0 + k·ds
+// A finished DP plan as a lookup table over distance (docs/spec.md §3.1): per point s_k = s0 + k·ds
 // the planned speed v*, arrival time t* and acceleration a* (of the step leaving s_k), in
 // fixed point:
 //   v: uint16, 0.001 m/s per LSB   (0 … 65.535 m/s)

@@ -1,5 +1,5 @@
 // ubus:<channel> — the user-space virtual bus, the embedded default where the kernel has
-// no CONFIG_CAN (SPEC 3.2). Every process that opens the same channel maps the same ring
+// no CONFIG_CAN (docs/spec.md §3.2). Every process that opens the same channel maps the same ring
 // (ring_layout.hpp) from $GREENWAVE_UBUS_DIR (default /dev/shm) as greenwave-ubus-<channel>.
 //
 // Discovery: there is none to do — the file IS the bus. Every open port holds a shared

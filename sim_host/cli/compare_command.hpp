@@ -1,4 +1,4 @@
-// `greenwave compare`: our Scenario I → II changes beside the paper's (SPEC §1: compare the
+// `greenwave compare`: our Scenario I → II changes beside the paper's (docs/spec.md §1: compare the
 // relative changes and the leader structure, not the absolute Wh).
 #pragma once
 

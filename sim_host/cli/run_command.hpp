@@ -13,7 +13,7 @@ struct RunOptions {
   std::string out_dir;
   std::string controller = "eco-cacc";
   bool plots = true;
-  // Transport (issue 6): ubus (default, one greenwave-ecu process per vehicle), inproc (the
+  // Transport: ubus (default, one greenwave-ecu process per vehicle), inproc (the
   // same ECU nodes in this process), socketcan:<prefix>, or direct (EcuApps stepped without
   // frames, the reference run of the strategy issue).
   std::string bus = "ubus";

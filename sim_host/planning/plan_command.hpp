@@ -22,7 +22,7 @@ void print_plan_summary(const gw::fw::PlanResult& plan, const Scenario& scenario
 void print_certificate(const gw::fw::PlanningProblem& problem, const gw::fw::DpPlanner& planner, std::ostream& out);
 
 // vehicle_index1 is 1-based (the CLI's numbering). The vehicle starts at its queue position
-// (SPEC §2: behind s = 0 at r + L spacing), at rest, at t = 0. Returns 0 on a plan whose
+// (docs/spec.md §2: behind s = 0 at r + L spacing), at rest, at t = 0. Returns 0 on a plan whose
 // status is optimal, 1 on a fallback (red unavoidable / infeasible), 2 on invalid input.
 // An empty out_csv writes no file.
 int run_plan_command(const Scenario& scenario, int vehicle_index1, const std::string& out_csv, std::ostream& out);

@@ -1,5 +1,5 @@
 // The paper's reported figures (Zhen et al. 2022, §4 and Table 2), printed beside ours.
-// Absolute Wh are not comparable (SPEC §1: the paper's Wh are about 10× the model's own);
+// Absolute Wh are not comparable (docs/spec.md §1: the paper's Wh are about 10× the model's own);
 // relative I→II changes and the leader structure are.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Initial platoon (SPEC §2): at standstill, queued behind s = 0 with bumper-to-bumper spacing
+// Initial platoon (docs/spec.md §2): at standstill, queued behind s = 0 with bumper-to-bumper spacing
 // r + extra, the first vehicle's front at s = 0, all released at t = 0.
 #pragma once
 

@@ -1,6 +1,6 @@
 // A scenario: every parameter of one simulation study, as loaded from a TOML file under
 // sim_host/scenarios/. Each field documents its file key; defaults the paper leaves open are
-// explained in the scenario files themselves (SPEC §2).
+// explained in the scenario files themselves (docs/spec.md §2).
 #pragma once
 
 #include <string>
@@ -80,7 +80,7 @@ struct Scenario {
   gw::model::RecuperationModel recuperation = gw::model::RecuperationModel::fiori2016;
   std::vector<VehicleClassConfig> classes;
   std::vector<int> platoon;        // class index per vehicle, front to back
-  double initial_spacing_extra_m = 0.0;  // queue spacing beyond r + L (SPEC default 0)
+  double initial_spacing_extra_m = 0.0;  // queue spacing beyond r + L (docs/spec.md §2 default 0)
 
   const gw::model::VehicleParams& vehicle(int index0) const {
     return classes[static_cast<std::size_t>(platoon[static_cast<std::size_t>(index0)])].params;

@@ -1,6 +1,6 @@
 // Per-ID statistics and worst-case bus load of a trace. Bits per frame follow can-utils
 // canbusload's worst case (bit stuffing included): 55 + 10·n for an 11-bit ID with n data
-// bytes (SPEC 3.4), 80 + 10·n for a 29-bit ID. CAN FD frames are counted with the same
+// bytes (docs/spec.md §3.4), 80 + 10·n for a 29-bit ID. CAN FD frames are counted with the same
 // nominal-rate formula (an upper bound when BRS is set).
 #pragma once
 

@@ -1,4 +1,4 @@
-// The candump log line (SPEC §4), as can-utils lib.c sprint_canframe() writes and
+// The candump log line (docs/spec.md §4), as can-utils lib.c sprint_canframe() writes and
 // parse_canframe() reads it:
 //   (1700000000.123456) vcan0 123#DEADBEEF      classic, 3 hex digits standard / 8 extended
 //   (1700000000.123456) vcan0 321#R  / 321#R3   remote frame (with DLC digit when len > 0)

@@ -1,5 +1,5 @@
 // Worst-case load of one greenwave vehicle channel, computed from the generated DBC table
-// (IDs, DLCs, GenMsgCycleTime) and the configured rates (SPEC 3.4: each channel < 50 % at
+// (IDs, DLCs, GenMsgCycleTime) and the configured rates (docs/spec.md §3.4: each channel < 50 % at
 // 500 kbit/s).
 //
 // Frame length: can-utils canbusload (canframelen.c, mode CFL_WORSTCASE, the default of
@@ -19,10 +19,10 @@ constexpr unsigned worst_case_frame_bits(unsigned data_bytes, bool extended_id) 
 }
 
 struct ChannelConfig {
-  double control_period_ms = 10.0;  // SPEC 2: 10 ms control task; scales the 10 ms messages
+  double control_period_ms = 10.0;  // docs/spec.md §2: 10 ms control task; scales the 10 ms messages
   unsigned spat_lights = 2;         // paper section 4: two lights
-  double spat_rate_hz = 10.0;       // SPEC 2: 10 Hz per light
-  double v2v_rate_hz = 10.0;        // SPEC 2: 10 Hz DSRC beacons (configurable up to 100 Hz)
+  double spat_rate_hz = 10.0;       // docs/spec.md §2: 10 Hz per light
+  double v2v_rate_hz = 10.0;        // docs/spec.md §2: 10 Hz DSRC beacons (configurable up to 100 Hz)
   // A plan transfer in progress in BOTH directions at once (predecessor -> this ECU and this
   // ECU -> successor): consecutive frames every STmin, one flow control per block.
   bool iso_tp_transfer = false;

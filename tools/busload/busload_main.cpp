@@ -1,4 +1,4 @@
-// greenwave-busload: worst-case load of one vehicle channel from the DBC (SPEC 3.4).
+// greenwave-busload: worst-case load of one vehicle channel from the DBC (docs/spec.md §3.4).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
