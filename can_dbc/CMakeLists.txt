@@ -17,5 +17,5 @@ add_custom_target(gw_dbc_generate DEPENDS ${GW_DBC_HEADER})
 
 # Header-only codecs: link gw_dbc and #include "can_dbc/greenwave_dbc.hpp".
 add_library(gw_dbc INTERFACE)
-target_include_directories(gw_dbc INTERFACE ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+target_include_directories(gw_dbc INTERFACE ${GW_FIRMWARE_INCLUDE_ROOT} ${PROJECT_BINARY_DIR}/generated)
 add_dependencies(gw_dbc gw_dbc_generate)

@@ -26,7 +26,16 @@ if(GREENWAVE_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Repository root is the include root: #include "firmware/model/energy_model.hpp".
+# Repository root is the include root: #include "firmware/model/energy_model.hpp". Firmware
+# targets get a narrower root instead: GW_FIRMWARE_INCLUDE_ROOT holds only firmware/, hal/ and
+# can_dbc/ (links into the source tree), so firmware cannot include sim_host/, tools/ or tests/
+# (tests/layering proves it).
+set(GW_FIRMWARE_INCLUDE_ROOT ${PROJECT_BINARY_DIR}/firmware_include)
+file(MAKE_DIRECTORY ${GW_FIRMWARE_INCLUDE_ROOT})
+foreach(_gw_layer firmware hal can_dbc)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${_gw_layer} ${GW_FIRMWARE_INCLUDE_ROOT}/${_gw_layer} SYMBOLIC)
+endforeach()
+
 function(_gw_common target)
   target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
   target_compile_options(${target} PRIVATE ${GW_COMMON_WARNINGS})
@@ -37,12 +46,12 @@ function(gw_firmware_library name)
   cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
   if(A_SOURCES)
     add_library(${name} STATIC ${A_SOURCES})
-    _gw_common(${name})
-    target_compile_options(${name} PRIVATE ${GW_FIRMWARE_FLAGS})
+    target_include_directories(${name} PUBLIC ${GW_FIRMWARE_INCLUDE_ROOT} ${PROJECT_BINARY_DIR}/generated)
+    target_compile_options(${name} PRIVATE ${GW_COMMON_WARNINGS} ${GW_FIRMWARE_FLAGS})
     target_link_libraries(${name} PUBLIC ${A_DEPS})
   else()
     add_library(${name} INTERFACE)
-    target_include_directories(${name} INTERFACE ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+    target_include_directories(${name} INTERFACE ${GW_FIRMWARE_INCLUDE_ROOT} ${PROJECT_BINARY_DIR}/generated)
     target_link_libraries(${name} INTERFACE ${A_DEPS})
   endif()
 endfunction()
