@@ -1,43 +1,11 @@
-// EcuNode: the tick — which tasks run, in which order, measured where (task_table.hpp).
-// Frame handling, encoding and the ISO-TP plan transfer are in ecu_node_io.cpp.
+// EcuNode: the releases — the task table's rows run by the scheduler, the task bodies, the
+// SimSync state (Hold / Run, tick gaps, late host ticks). Frames in and out are in
+// ecu_node_io.cpp, the ISO-TP plan transfer in plan_transfer.cpp.
 #include "firmware/ecu_node/ecu_node.hpp"
-
-#include <new>
 
 namespace gw::fw {
 
-namespace {
-
-// The plan channels of docs/bus_protocol.md: we receive the predecessor's plan on 0x600 and
-// flow-control it on 0x601; we send ours on 0x602 and get its flow control on 0x603.
-// STmin needs time that passes between frames: on a stepped clock (lockstep) the channel is
-// paced by frames per release instead, and our receiver asks for none.
-isotp::Config plan_rx_config(bool free_running_clock) {
-  isotp::Config c;
-  c.rx_id = dbc::IsoTpPlanRx::kId;
-  c.tx_id = dbc::IsoTpPlanRxFc::kId;
-  c.padding = true;  // the DBC declares 8-byte ISO-TP frames
-  c.block_size = 0;  // one FC per transfer; pacing is by STmin / frames per tick
-  c.st_min_raw = free_running_clock ? kRealtimeStMinRaw : 0;
-  c.max_frames_per_poll = kPlanCfPerTick;
-  return c;
-}
-
-isotp::Config plan_tx_config() {
-  isotp::Config c;
-  c.tx_id = dbc::IsoTpPlanTx::kId;
-  c.rx_id = dbc::IsoTpPlanTxFc::kId;
-  c.padding = true;
-  c.max_frames_per_poll = kPlanCfPerTick;
-  return c;
-}
-
-}  // namespace
-
-EcuNode::EcuNode()
-    : plan_rx_(plan_rx_config(false), port_, plan_rx_buf_, sizeof(plan_rx_buf_)),
-      plan_tx_(plan_tx_config(), port_, plan_tx_fc_buf_, sizeof(plan_tx_fc_buf_)),
-      decoder_(dbc::Node::kEcu) {}
+EcuNode::EcuNode() : plan_(port_), decoder_(dbc::Node::kEcu) {}
 
 void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, hal::Clock& clock) {
   init(cal, port, clock, EcuNodeOptions{});
@@ -46,44 +14,16 @@ void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, hal::Clock& cl
 void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, hal::Clock& clock,
                    const EcuNodeOptions& opt) {
   port_.bind(&port);
-  sent_at_tick_done_ = port_.sent();
   clock_ = &clock;
   opt_ = opt;
   if (opt_.beacon_every_ticks < 1) opt_.beacon_every_ticks = 1;
-  // The channels fix their configuration at construction (isotp::Channel is not assignable);
-  // the STmin our receiver announces depends on the clock, so they are rebuilt in place.
-  // Placement new: no heap, the storage is the member itself; the destructor is trivial.
-  plan_rx_.~Channel();
-  new (&plan_rx_) isotp::Channel(plan_rx_config(clock.free_running()), port_, plan_rx_buf_, sizeof(plan_rx_buf_));  // init-only placement, no heap
-  plan_tx_.~Channel();
-  new (&plan_tx_) isotp::Channel(plan_tx_config(), port_, plan_tx_fc_buf_, sizeof(plan_tx_fc_buf_));  // init-only placement, no heap
+  plan_.init(clock.free_running());
   app_.init(cal);
   decoder_ = FrameDecoder(dbc::Node::kEcu);
   encoder_ = FrameEncoder();
   sched_.init(clock);
-  in_ = Latched{};
-  last_out_ = ControlOutputs{};
-  counters_ = EcuNodeCounters{};
-  table_.clear();
-  pred_profile_ = MotionProfile{};
-  have_pred_ = false;
-  plan_tx_started_ = false;
-  plan_tx_busy_ = false;
-  stop_ = false;
-  period_ms_ = static_cast<std::uint8_t>(kBasePeriodUs / 1000U);
-  last_tick_ = 0;
-  run_seen_ = false;
-  stale_run_releases_ = 0;
-  frames_received_ = 0;
-  for (int i = 0; i < kMaxLights; ++i) {
-    spat_candidate_[i] = gw::model::SignalTiming{};
-    spat_agree_[i] = 0;
-  }
-  isotp_queued_ = 0;
-  last_control_exec_ns_ = 0;
-  release_start_us_ = 0;
-  rx_abort_total_ = 0;
-  diag_countdown_ = 0;
+  state_ = {};
+  state_.sent_at_tick_done = port_.sent();
 }
 
 int EcuNode::step(std::uint64_t timeout_us) {
@@ -102,18 +42,18 @@ int EcuNode::step(std::uint64_t timeout_us) {
 
 void EcuNode::drain() {
   hal::CanFrame f;
-  while (!stop_ && port_.receive(f, 0) == hal::Status::kOk) {
-    if (handle_frame(f) && in_.sync.command == dbc::SimSyncCommand::kStop) stop_ = true;
+  while (!state_.stop && port_.receive(f, 0) == hal::Status::kOk) {
+    if (handle_frame(f) && state_.in.sync.command == dbc::SimSyncCommand::kStop) state_.stop = true;
   }
 }
 
 int EcuNode::service_release(const hal::Release& r) {
   drain();
-  if (stop_) return 0;
-  const bool run = in_.sync_seen && in_.sync.command == dbc::SimSyncCommand::kRun;
-  if (run) note_run_sync(in_.sync.tick);
-  last_tick_ = in_.sync.tick;
-  run_tick(run, in_.sync.tick, r);
+  if (state_.stop) return 0;
+  const bool run = state_.in.sync_seen && state_.in.sync.command == dbc::SimSyncCommand::kRun;
+  if (run) note_run_sync(state_.in.sync.tick);
+  state_.last_tick = state_.in.sync.tick;
+  run_tick(run, state_.in.sync.tick, r);
   return 1;
 }
 
@@ -124,44 +64,44 @@ int EcuNode::service_release(const hal::Release& r) {
 // counted once per episode in sync_late and as a control deadline miss. (On the lockstep
 // clock every release is a new SimSync, so this never counts there.)
 void EcuNode::note_run_sync(std::uint32_t tick) {
-  const bool fresh = !run_seen_ || tick != last_tick_;
-  if (run_seen_ && fresh && tick != last_tick_ + 1U) sat_inc(counters_.tick_gaps);
-  run_seen_ = true;
-  stale_run_releases_ = fresh ? 0U : stale_run_releases_ + 1U;
-  if (stale_run_releases_ == kLateSyncReleases) {
-    sat_inc(counters_.sync_late);
+  const bool fresh = !state_.run_seen || tick != state_.last_tick;
+  if (state_.run_seen && fresh && tick != state_.last_tick + 1U) sat_inc(state_.counters.tick_gaps);
+  state_.run_seen = true;
+  state_.stale_run_releases = fresh ? 0U : state_.stale_run_releases + 1U;
+  if (state_.stale_run_releases == kLateSyncReleases) {
+    sat_inc(state_.counters.sync_late);
     sched_.input_deadline_miss(TaskId::control);
   }
 }
 
 void EcuNode::run_tick(bool run, std::uint32_t tick, const hal::Release& release) {
-  sat_inc(counters_.ticks);
-  sat_inc(run ? counters_.run_ticks : counters_.hold_ticks);
+  sat_inc(state_.counters.ticks);
+  sat_inc(run ? state_.counters.run_ticks : state_.counters.hold_ticks);
   // Release number of the task table, as the clock counts them (hal/clock.hpp).
   const std::uint64_t release_index = release.index;
-  release_start_us_ = local_time_us();
+  state_.release_start_us = local_time_us();
   sched_.on_release(release_index, release.time_ns, run);
-  const double now_s = static_cast<double>(tick) * (period_ms_ / 1000.0);
-  if (in_.beacon_fresh) {
-    in_.beacon_rx_s = now_s;
-    in_.beacon_fresh = false;
+  const double now_s = static_cast<double>(tick) * (state_.period_ms / 1000.0);
+  if (state_.in.beacon_fresh) {
+    state_.in.beacon_rx_s = now_s;
+    state_.in.beacon_fresh = false;
   }
   for (int i = 0; i < kMaxLights; ++i) {
-    if (!in_.spat_new[i]) continue;
-    in_.spat_rx_s[i] = now_s;
-    in_.spat_new[i] = false;
+    if (!state_.in.spat_new[i]) continue;
+    state_.in.spat_rx_s[i] = now_s;
+    state_.in.spat_new[i] = false;
   }
-  if (run && counters_.hold_ticks == 0 && counters_.restarts_without_plan == 0 && !ready()) {
-    sat_inc(counters_.restarts_without_plan);
-    app_.resume_in_run(now_s, in_.vehicle.position, in_.vehicle.speed, in_.vehicle.accel);
-    plan_tx_started_ = true;  // the successor planned long ago: no table to send mid-run
+  if (run && state_.counters.hold_ticks == 0 && state_.counters.restarts_without_plan == 0 && !ready()) {
+    sat_inc(state_.counters.restarts_without_plan);
+    app_.resume_in_run(now_s, state_.in.vehicle.position, state_.in.vehicle.speed, state_.in.vehicle.accel);
+    plan_.skip_tx();  // the successor planned long ago: no table to send mid-run
   }
   // Hold: the standstill command stands in for the control task (not a task: it does not
   // touch the controller).
   if (!run) hold_command();
-  last_control_exec_ns_ = 0;
+  state_.last_control_exec_ns = 0;
   sched_.run_release(tasks_, TaskRelease{release_index, run, now_s}, opt_.stacks);
-  const std::uint64_t control_ns = last_control_exec_ns_;
+  const std::uint64_t control_ns = state_.last_control_exec_ns;
   isotp_step();
   send_tick_done(tick, control_ns);
 }
@@ -171,23 +111,23 @@ void EcuNode::control_task(const TaskRelease& r) {
   const Scheduler::Span span = sched_.begin(TaskId::control);
   ControlInputs ci;
   ci.now_s = now_s;
-  ci.position_m = in_.vehicle.position;
-  ci.speed_mps = in_.vehicle.speed;
-  ci.accel_mps2 = in_.vehicle.accel;
-  ci.radar_valid = in_.radar.valid == dbc::RadarValid::kValid;
-  ci.gap_m = in_.radar.gap;
-  ci.gap_rate_mps = in_.radar.rel_speed;
-  ci.beacon_received = in_.beacon_valid;
-  if (in_.beacon_valid) {
+  ci.position_m = state_.in.vehicle.position;
+  ci.speed_mps = state_.in.vehicle.speed;
+  ci.accel_mps2 = state_.in.vehicle.accel;
+  ci.radar_valid = state_.in.radar.valid == dbc::RadarValid::kValid;
+  ci.gap_m = state_.in.radar.gap;
+  ci.gap_rate_mps = state_.in.radar.rel_speed;
+  ci.beacon_received = state_.in.beacon_valid;
+  if (state_.in.beacon_valid) {
     // docs/bus_protocol.md "V2V beacon age": sampled one period before its arrival tick.
-    ci.beacon_age_s = now_s - in_.beacon_rx_s + period_ms_ / 1000.0 + opt_.beacon_nominal_latency_s;
-    ci.pred_command_mps2 = in_.beacon.input;
-    ci.pred_accel_mps2 = in_.beacon.accel;
+    ci.beacon_age_s = now_s - state_.in.beacon_rx_s + state_.period_ms / 1000.0 + opt_.beacon_nominal_latency_s;
+    ci.pred_command_mps2 = state_.in.beacon.input;
+    ci.pred_accel_mps2 = state_.in.beacon.accel;
   }
-  last_out_ = app_.control_step(ci);
+  state_.last_out = app_.control_step(ci);
   send_speed_command();
   if (r.index % static_cast<std::uint64_t>(opt_.beacon_every_ticks) == 0) send_beacon();
-  last_control_exec_ns_ = sched_.end(span);
+  state_.last_control_exec_ns = sched_.end(span);
 }
 
 void EcuNode::planning_task(const TaskRelease& r) {
@@ -198,8 +138,8 @@ void EcuNode::planning_task(const TaskRelease& r) {
   send_status();
   (void)sched_.end(span);
   // Once a second after release (the DBC's cycle time): the timing and stack diagnostics.
-  if (run && ++diag_countdown_ >= kDiagEveryPlanningReleases) {
-    diag_countdown_ = 0;
+  if (run && ++state_.diag_countdown >= kDiagEveryPlanningReleases) {
+    state_.diag_countdown = 0;
     send_diag();
   }
 }
@@ -208,35 +148,35 @@ void EcuNode::planning_task(const TaskRelease& r) {
 // resolution (spat_input.hpp) in kSpatConfirmSamples samples in a row; EcuApp then
 // invalidates its cache and a leader re-plans.
 void EcuNode::apply_spat(double now_s) {
-  if (!in_.spat_fresh) return;
-  in_.spat_fresh = false;
+  if (!state_.in.spat_fresh) return;
+  state_.in.spat_fresh = false;
   const EcuCalibration& cal = app_.calibration();
   gw::model::SignalTiming lights[kMaxLights] = {};
   bool changed = false;
   for (int i = 0; i < cal.light_count && i < kMaxLights; ++i) {
     const auto k = static_cast<std::size_t>(i);
     lights[k] = cal.lights[k];
-    if (!in_.spat[k].valid) continue;
+    if (!state_.in.spat[k].valid) continue;
     // Dated when it arrived: the time to change counts from then, not from this task's release.
-    const gw::model::SignalTiming t = timing_from_spat(in_.spat[k], in_.spat_rx_s[k]);
+    const gw::model::SignalTiming t = timing_from_spat(state_.in.spat[k], state_.in.spat_rx_s[k]);
     if (same_signal_timing(t, cal.lights[k])) {
-      spat_agree_[k] = 0;
+      state_.spat_agree[k] = 0;
       continue;
     }
-    if (spat_agree_[k] > 0 && same_signal_timing(t, spat_candidate_[k])) {
-      ++spat_agree_[k];
+    if (state_.spat_agree[k] > 0 && same_signal_timing(t, state_.spat_candidate[k])) {
+      ++state_.spat_agree[k];
     } else {
-      spat_candidate_[k] = t;
-      spat_agree_[k] = 1;
+      state_.spat_candidate[k] = t;
+      state_.spat_agree[k] = 1;
     }
-    if (spat_agree_[k] >= kSpatConfirmSamples) {
+    if (state_.spat_agree[k] >= kSpatConfirmSamples) {
       lights[k] = t;
       changed = true;
-      spat_agree_[k] = 0;
+      state_.spat_agree[k] = 0;
     }
   }
-  if (changed && app_.update_spat(lights, cal.light_count, now_s, in_.vehicle.position, in_.vehicle.speed)) {
-    sat_inc(counters_.spat_changes);
+  if (changed && app_.update_spat(lights, cal.light_count, now_s, state_.in.vehicle.position, state_.in.vehicle.speed)) {
+    sat_inc(state_.counters.spat_changes);
   }
 }
 
@@ -246,22 +186,22 @@ void EcuNode::dp_slices(const TaskRelease&) {
   for (; sched_.may_run_slice(n); ++n) {
     const PlanPhase phase = app_.plan_phase();
     if (phase == PlanPhase::ready || phase == PlanPhase::failed) break;
-    if (phase == PlanPhase::waiting_for_predecessor && !have_pred_) break;
+    if (phase == PlanPhase::waiting_for_predecessor && plan_.predecessor() == nullptr) break;
     const Scheduler::Span span = sched_.begin(TaskId::dp_slice);
-    (void)app_.plan_step(have_pred_ ? &pred_profile_ : nullptr, units);
+    (void)app_.plan_step(plan_.predecessor(), units);
     (void)sched_.end(span);
     // When time passes during the release (real time), the DP may fill the period; the
     // plan-transfer CFs keep their STmin pace meanwhile.
-    if (local_time_us() != release_start_us_) poll_plan_tx();
+    if (local_time_us() != state_.release_start_us) poll_plan_tx();
   }
   if (n > 0) {
-    sat_inc(counters_.dp_releases);
-    if (static_cast<std::uint32_t>(n) > counters_.dp_slices_max_per_release)
-      counters_.dp_slices_max_per_release = static_cast<std::uint32_t>(n);
+    sat_inc(state_.counters.dp_releases);
+    if (static_cast<std::uint32_t>(n) > state_.counters.dp_slices_max_per_release)
+      state_.counters.dp_slices_max_per_release = static_cast<std::uint32_t>(n);
   }
 }
 
-void EcuNode::poll_plan_tx() { plan_tx_.sender().poll(local_time_us()); }
+void EcuNode::poll_plan_tx() { plan_.poll(local_time_us()); }
 
 // The ISO-TP and E2E time base: the clock's (lockstep: one base period per SimSync).
 std::uint64_t EcuNode::local_time_us() const { return clock_ != nullptr ? clock_->now_ns() / 1000U : 0U; }

@@ -29,9 +29,9 @@
 #include "firmware/app/ecu_app.hpp"
 #include "firmware/can_codec/frame_decoder.hpp"
 #include "firmware/can_codec/frame_encoder.hpp"
+#include "firmware/ecu_node/plan_transfer.hpp"
 #include "firmware/ecu_node/port_ref.hpp"
 #include "firmware/ecu_node/spat_input.hpp"
-#include "firmware/isotp/isotp_channel.hpp"
 #include "firmware/scheduler/scheduler.hpp"
 #include "firmware/strategy/motion_profile.hpp"
 #include "firmware/traj_cache/trajectory_table.hpp"
@@ -58,8 +58,9 @@ struct EcuNodeOptions {
   hal::TaskStacks* stacks = nullptr;
 };
 
-// Saturating diagnostic counters of the node (the E2E / decoder drops are in decoder()).
-struct EcuNodeCounters {
+// Saturating diagnostic counters of the node (the E2E / decoder drops are in decoder(); the
+// plan transfer's own, PlanTransferCounters, are copied in after each release).
+struct EcuNodeCounters : PlanTransferCounters {
   std::uint32_t ticks = 0;            // serviced ticks, Hold + Run
   std::uint32_t hold_ticks = 0;
   std::uint32_t run_ticks = 0;
@@ -70,32 +71,16 @@ struct EcuNodeCounters {
   std::uint32_t dp_releases = 0;                // releases (ticks) that ran at least one DP slice
   std::uint32_t dp_slices_max_per_release = 0;  // most DP slices in one release
   std::uint32_t beacons_received = 0;
-  std::uint32_t plan_rx_ok = 0;       // predecessor tables received, CRC-checked and handed over
-  std::uint32_t plan_rx_bad = 0;      // received but failed deserialize (CRC, magic, length)
-  std::uint32_t plan_rx_isotp_errors = 0;  // ISO-TP receptions aborted (N_Cr, wrong SN, ...)
-  std::uint32_t plan_tx_started = 0;
-  std::uint32_t plan_tx_ok = 0;
-  std::uint32_t plan_tx_failed = 0;   // N_Bs timeout (nobody answered), N_As, overflow, ...
-  std::uint32_t isotp_queue_overflows = 0;
   std::uint32_t tx_failures = 0;      // port refused a frame
   std::uint32_t spat_changes = 0;     // SPaT differed from the planned timing: EcuApp::update_spat
   // A Run tick came before any Hold tick: the node started (was restarted) mid-run without
   // its planning phase (EcuApp::resume_in_run).
   std::uint32_t restarts_without_plan = 0;
-  TableError last_table_error = TableError::kOk;
-  isotp::Result last_plan_tx_result = isotp::Result::kOk;
 };
 
-// Lockstep plan-transfer pacing: our receiver announces BS = 0, STmin = 0 (no FC after the
-// first), and the sender is polled once per tick with at most this many frames per poll, so a
-// channel carries ≤ kPlanCfPerTick · 135 bit per 10 ms of ISO-TP (21.6 % of 500 kbit/s at 8).
-inline constexpr std::uint16_t kPlanCfPerTick = 8;
 // Real time: this many Run releases in a row without a new SimSync tick = the host's tick is
 // overdue by more than one period (one stale release is ordinary host/ECU phase jitter).
 inline constexpr std::uint32_t kLateSyncReleases = 2;
-// Real time: STmin announced by our receiver (can_dbc/README.md: STmin ≥ 2 ms).
-inline constexpr std::uint8_t kRealtimeStMinRaw = 2;  // ISO 15765-2 §9.6.5.4: 0x02 = 2 ms
-inline constexpr std::size_t kIsoTpQueueCapacity = 32;
 // A light counts as changed (EcuApp::update_spat, a leader re-plans) only when this many
 // SPaT samples in a row agree on the same new timing: one late or stale frame (a bus delay
 // shifts its time-to-change) must not make every leader re-plan. Named default: 3 samples,
@@ -129,24 +114,26 @@ class EcuNode {
   // consecutive frames that STmin now allows (the 10 ms release alone would pace a 15 kB
   // table at one CF per release).
   void poll_transport() { poll_plan_tx(); }
-  bool transport_busy() const { return plan_tx_busy_; }
+  bool transport_busy() const { return plan_.busy(); }
 
   // SimSync Command = Stop was received (the main loop exits).
-  bool stop_requested() const { return stop_; }
+  bool stop_requested() const { return state_.stop; }
   // Own profile ready (EcuStatus.Mode has left Standby).
   bool ready() const { return app_.plan_phase() == PlanPhase::ready; }
-  std::uint32_t last_tick() const { return last_tick_; }
-  std::uint32_t frames_received() const { return frames_received_; }
+  std::uint32_t last_tick() const { return state_.last_tick; }
+  std::uint32_t frames_received() const { return state_.frames_received; }
 
   // Diagnostics for the profiler and the tests.
   const EcuApp& app() const { return app_; }
   const TaskStats& task_stats(TaskId id) const { return sched_.stats(id); }
   const Scheduler& scheduler() const { return sched_; }
   const FrameDecoder& decoder() const { return decoder_; }
-  const EcuNodeCounters& counters() const { return counters_; }
-  const ControlOutputs& last_outputs() const { return last_out_; }
-  const MotionProfile& predecessor_profile() const { return pred_profile_; }
-  bool has_predecessor_profile() const { return have_pred_; }
+  const EcuNodeCounters& counters() const { return state_.counters; }
+  const ControlOutputs& last_outputs() const { return state_.last_out; }
+  const MotionProfile& predecessor_profile() const {
+    return plan_.predecessor() != nullptr ? *plan_.predecessor() : no_profile_;
+  }
+  bool has_predecessor_profile() const { return plan_.predecessor() != nullptr; }
 
  private:
   struct Latched {
@@ -191,8 +178,6 @@ class EcuNode {
   void apply_spat(double now_s);
   void isotp_step();
   void poll_plan_tx();
-  void on_plan_received();
-  void start_plan_tx();
   void send_speed_command();
   void send_beacon();
   void send_status();
@@ -208,40 +193,33 @@ class EcuNode {
 
   PortRef port_;
   Tasks tasks_{*this};
-  std::uint32_t sent_at_tick_done_ = 0;  // port_.sent() after the last EcuTickDone
-  isotp::Channel plan_rx_;
-  isotp::Channel plan_tx_;
+  PlanTransfer plan_;
   EcuApp app_;
   FrameDecoder decoder_;
   FrameEncoder encoder_;
   Scheduler sched_;
   hal::Clock* clock_ = nullptr;
   EcuNodeOptions opt_{};
-  Latched in_{};
-  ControlOutputs last_out_{};
-  EcuNodeCounters counters_{};
-  TrajectoryTable table_{};
-  MotionProfile pred_profile_{};
-  bool have_pred_ = false;
-  bool plan_tx_started_ = false;
-  bool plan_tx_busy_ = false;
-  bool stop_ = false;
-  std::uint8_t period_ms_ = 10;
-  std::uint32_t last_tick_ = 0;
-  bool run_seen_ = false;
-  std::uint32_t stale_run_releases_ = 0;  // real time: Run releases in a row without a new tick
-  std::uint32_t frames_received_ = 0;
-  gw::model::SignalTiming spat_candidate_[kMaxLights] = {};  // a change seen, not yet confirmed
-  std::uint8_t spat_agree_[kMaxLights] = {};                 // samples in a row agreeing on it
-  std::uint64_t last_control_exec_ns_ = 0;
-  std::uint64_t release_start_us_ = 0;  // local time at the start of the current release
-  std::uint32_t rx_abort_total_ = 0;
-  std::uint32_t diag_countdown_ = 0;  // Run planning releases since the last EcuDiag
-  hal::CanFrame isotp_queue_[kIsoTpQueueCapacity] = {};
-  std::size_t isotp_queued_ = 0;
-  std::uint8_t plan_rx_buf_[kMaxSerializedTableBytes] = {};
-  std::uint8_t plan_tx_buf_[kMaxSerializedTableBytes] = {};
-  std::uint8_t plan_tx_fc_buf_[8] = {};  // the TX channel's receiver never gets data (FC only)
+  MotionProfile no_profile_{};  // predecessor_profile() before one came
+  // Power-on state: reset as one by init() (state_ = {}).
+  struct State {
+    std::uint32_t sent_at_tick_done = 0;  // port_.sent() after the last EcuTickDone
+    Latched in{};
+    ControlOutputs last_out{};
+    EcuNodeCounters counters{};
+    bool stop = false;
+    std::uint8_t period_ms = static_cast<std::uint8_t>(kBasePeriodUs / 1000U);
+    std::uint32_t last_tick = 0;
+    bool run_seen = false;
+    std::uint32_t stale_run_releases = 0;  // free-running clock: Run releases in a row without a new tick
+    std::uint32_t frames_received = 0;
+    gw::model::SignalTiming spat_candidate[kMaxLights] = {};  // a change seen, not yet confirmed
+    std::uint8_t spat_agree[kMaxLights] = {};                 // samples in a row agreeing on it
+    std::uint64_t last_control_exec_ns = 0;
+    std::uint64_t release_start_us = 0;  // local time at the start of the current release
+    std::uint32_t diag_countdown = 0;    // Run planning releases since the last EcuDiag
+  };
+  State state_{};
 };
 
 // EcuApp (≈ 4.4 MB, DP workspace) + 2 × 16 kB plan buffers + tables and profiles.

@@ -1,9 +1,8 @@
-// EcuNode: frames in (decode, latch, queue ISO-TP), frames out (encode with E2E), and the
-// ISO-TP plan transfer. The tick itself is in ecu_node.cpp.
+// EcuNode: frames in (decode, latch, ISO-TP to the plan transfer), frames out (encode with
+// E2E, saturated into the DBC's limits). The releases are in ecu_node.cpp.
 #include <type_traits>
 
 #include "firmware/ecu_node/ecu_node.hpp"
-#include "firmware/app/profile_table.hpp"
 
 namespace gw::fw {
 
@@ -25,48 +24,44 @@ std::uint8_t node_id(int node) {
 }  // namespace
 
 bool EcuNode::handle_frame(const hal::CanFrame& f) {
-  sat_inc(frames_received_);
+  sat_inc(state_.frames_received);
   bool is_sync = false;
   const DecodeResult r = decoder_.decode(f, local_time_ms(), [&](const auto& m) {
     using M = std::decay_t<decltype(m)>;
     if constexpr (std::is_same_v<M, dbc::SimSync>) {
-      in_.sync = m;
-      in_.sync_seen = true;
-      period_ms_ = m.period_ms;
+      state_.in.sync = m;
+      state_.in.sync_seen = true;
+      state_.period_ms = m.period_ms;
       is_sync = true;
     } else if constexpr (std::is_same_v<M, dbc::VehicleState>) {
-      in_.vehicle = m;
+      state_.in.vehicle = m;
     } else if constexpr (std::is_same_v<M, dbc::Radar>) {
-      in_.radar = m;
+      state_.in.radar = m;
     } else if constexpr (std::is_same_v<M, dbc::V2vBeaconRx>) {
-      in_.beacon = m;
-      in_.beacon_valid = true;
-      in_.beacon_fresh = true;
-      sat_inc(counters_.beacons_received);
+      state_.in.beacon = m;
+      state_.in.beacon_valid = true;
+      state_.in.beacon_fresh = true;
+      sat_inc(state_.counters.beacons_received);
     }
     if constexpr (dbc::SpatLightFamily<M>::kMember) {  // SpatLight0..7: light = member number
       const std::size_t k = dbc::SpatLightFamily<M>::kNumber;
       if (k < static_cast<std::size_t>(kMaxLights)) {
         const dbc::SpatLight0 light = dbc::to_spat_light0(m);
-        SpatSample& sp = in_.spat[k];
+        SpatSample& sp = state_.in.spat[k];
         sp.valid = true;
         sp.green = light.phase == dbc::SpatLight0Phase::kGreen;
         sp.time_to_change_s = light.time_to_change;
         sp.stop_line_m = light.stop_line_position;
         sp.green_s = light.green_duration;
         sp.red_s = light.red_duration;
-        in_.spat_fresh = true;
-        in_.spat_new[k] = true;  // dated with this tick's time in run_tick
+        state_.in.spat_fresh = true;
+        state_.in.spat_new[k] = true;  // dated with this tick's time in run_tick
       }
     }
   });
   if (r.accepted && r.iso_tp) {
-    // Handled in the tick's ISO-TP step, after the control TX (docs/bus_protocol.md order).
-    if (isotp_queued_ < kIsoTpQueueCapacity) {
-      isotp_queue_[isotp_queued_++] = f;
-    } else {
-      sat_inc(counters_.isotp_queue_overflows);
-    }
+    // Handled in the release's ISO-TP step, after the control TX (docs/bus_protocol.md order).
+    plan_.queue(f);
   }
   return r.accepted && is_sync;
 }
@@ -75,23 +70,23 @@ template <class Msg>
 void EcuNode::send(const Msg& m) {
   hal::CanFrame f;
   if (encoder_.encode(m, f) != dbc::Status::kOk || port_.send(f) != hal::Status::kOk) {
-    sat_inc(counters_.tx_failures);
+    sat_inc(state_.counters.tx_failures);
   }
 }
 
 void EcuNode::send_speed_command() {
   dbc::SpeedCommand m;
-  if (last_out_.mode == DriveMode::leader) {
+  if (state_.last_out.mode == DriveMode::leader) {
     m.mode = dbc::SpeedCommandMode::kDpTracking;
   } else {
-    m.mode = last_out_.cacc_mode == CaccMode::acc ? dbc::SpeedCommandMode::kAcc : dbc::SpeedCommandMode::kCacc;
+    m.mode = state_.last_out.cacc_mode == CaccMode::acc ? dbc::SpeedCommandMode::kAcc : dbc::SpeedCommandMode::kCacc;
   }
   if (app_.plan_phase() != PlanPhase::ready) {
     m.mode = app_.plan_phase() == PlanPhase::failed ? dbc::SpeedCommandMode::kSafeStop
                                                     : dbc::SpeedCommandMode::kStandby;
   }
-  m.target_speed = last_out_.target_speed_mps;
-  m.desired_accel = last_out_.command_mps2;
+  m.target_speed = state_.last_out.target_speed_mps;
+  m.desired_accel = state_.last_out.command_mps2;
   send(dbc::saturated(m));
 }
 
@@ -112,13 +107,13 @@ void EcuNode::send_beacon() {
   } else if (app_.drive_mode() == DriveMode::leader) {
     m.role = dbc::V2vBeaconTxRole::kLeader;
   } else {
-    m.role = last_out_.cacc_mode == CaccMode::acc ? dbc::V2vBeaconTxRole::kAccFallback : dbc::V2vBeaconTxRole::kFollower;
+    m.role = state_.last_out.cacc_mode == CaccMode::acc ? dbc::V2vBeaconTxRole::kAccFallback : dbc::V2vBeaconTxRole::kFollower;
   }
   m.plan_id = static_cast<std::uint8_t>(app_.plan_id() & 0x0FU);  // 4-bit plan counter
-  m.input = last_out_.command_mps2;
-  m.accel = in_.vehicle.accel;
-  m.speed = in_.vehicle.speed;
-  m.position = in_.vehicle.position;
+  m.input = state_.last_out.command_mps2;
+  m.accel = state_.in.vehicle.accel;
+  m.speed = state_.in.vehicle.speed;
+  m.position = state_.in.vehicle.position;
   send(dbc::saturated(m));
 }
 
@@ -134,7 +129,7 @@ void EcuNode::send_status() {
   } else if (app_.drive_mode() == DriveMode::leader) {
     m.mode = dbc::EcuStatusMode::kDpTracking;
   } else {
-    m.mode = last_out_.cacc_mode == CaccMode::acc ? dbc::EcuStatusMode::kAcc : dbc::EcuStatusMode::kCacc;
+    m.mode = state_.last_out.cacc_mode == CaccMode::acc ? dbc::EcuStatusMode::kAcc : dbc::EcuStatusMode::kCacc;
   }
   // Paper §3.3: a condition is "met" when following would violate it (the new-leader triggers).
   const RoleDecision& d = app_.decision();
@@ -177,86 +172,15 @@ void EcuNode::send_tick_done(std::uint32_t tick, std::uint64_t control_exec_ns) 
   m.overrun = control_exec_ns > std::uint64_t{task_spec(TaskId::control).budget_us} * 1000U
                   ? dbc::EcuTickDoneOverrun::kOverrun
                   : dbc::EcuTickDoneOverrun::kInTime;
-  m.frames_sent = sat_cast(std::uint64_t{port_.sent() - sent_at_tick_done_}, dbc::EcuTickDone::kFramesSentMax);
+  m.frames_sent = sat_cast(std::uint64_t{port_.sent() - state_.sent_at_tick_done}, dbc::EcuTickDone::kFramesSentMax);
   send(m);
-  sent_at_tick_done_ = port_.sent();
+  state_.sent_at_tick_done = port_.sent();
 }
 
-// ---- ISO-TP plan transfer -------------------------------------------------------------------
-
+// The plan transfer's step, and its counters carried on in the node's.
 void EcuNode::isotp_step() {
-  const std::uint64_t now = local_time_us();
-  bool fc_polled = false;
-  for (std::size_t i = 0; i < isotp_queued_; ++i) {
-    const hal::CanFrame& f = isotp_queue_[i];
-    if (f.id == dbc::IsoTpPlanRx::kId) {
-      (void)plan_rx_.on_frame(f, now);
-    } else if (f.id == dbc::IsoTpPlanTxFc::kId) {
-      // A CTS makes the sender poll at once (up to kPlanCfPerTick CFs): no second poll then.
-      fc_polled = plan_tx_.on_frame(f, now) || fc_polled;
-    }
-  }
-  isotp_queued_ = 0;
-  plan_rx_.receiver().poll(now);
-  const isotp::ReceiverStats& rs = plan_rx_.receiver().stats();
-  const std::uint32_t aborts = rs.timeouts_cr + rs.wrong_sn + rs.unexpected_pdu + rs.overflows + rs.wft_overruns;
-  if (aborts != rx_abort_total_) {
-    counters_.plan_rx_isotp_errors += aborts - rx_abort_total_;
-    rx_abort_total_ = aborts;
-  }
-  if (plan_rx_.receiver().has_message()) on_plan_received();
-  if (!plan_tx_started_ && app_.plan_phase() == PlanPhase::ready) start_plan_tx();
-  if (!fc_polled) plan_tx_.sender().poll(now);
-  if (plan_tx_busy_ && !plan_tx_.sender().busy()) {
-    plan_tx_busy_ = false;
-    counters_.last_plan_tx_result = plan_tx_.sender().result();
-    sat_inc(counters_.last_plan_tx_result == isotp::Result::kOk ? counters_.plan_tx_ok : counters_.plan_tx_failed);
-  }
-}
-
-// The predecessor's table: CRC-checked by deserialize. A bad one is counted and dropped; the
-// node keeps waiting (EcuStatus stays Standby) and the host's planning-phase timeout names it
-// (docs/bus_protocol.md "Plan transfer"). Only the first good table is used: EcuApp decides
-// its role once.
-void EcuNode::on_plan_received() {
-  const TableError e = table_.deserialize(plan_rx_.receiver().data(), plan_rx_.receiver().size());
-  plan_rx_.receiver().release(local_time_us());
-  if (e != TableError::kOk) {
-    counters_.last_table_error = e;
-    sat_inc(counters_.plan_rx_bad);
-    return;
-  }
-  if (have_pred_) return;
-  if (table_.count() < 2) {  // nothing a follower could predict on
-    counters_.last_table_error = TableError::kEmpty;
-    sat_inc(counters_.plan_rx_bad);
-    return;
-  }
-  // The same conversion the in-process run uses (firmware/app/profile_table.hpp): both see
-  // exactly the numbers of the predecessor's fixed-point table.
-  profile_from_table(table_, pred_profile_);
-  have_pred_ = true;
-  sat_inc(counters_.plan_rx_ok);
-}
-
-// The table EcuApp publishes for its successor (a leader's DP plan from the trajectory cache,
-// a follower's predicted profile), serialised as it is.
-void EcuNode::start_plan_tx() {
-  plan_tx_started_ = true;
-  std::size_t written = 0;
-  const TrajectoryTable* t = app_.active_table();
-  const TableError e = t != nullptr ? t->serialize(plan_tx_buf_, sizeof(plan_tx_buf_), &written) : TableError::kEmpty;
-  if (e != TableError::kOk) {
-    counters_.last_table_error = e;
-    sat_inc(counters_.plan_tx_failed);
-    return;
-  }
-  if (plan_tx_.sender().start(plan_tx_buf_, static_cast<std::uint32_t>(written), local_time_us())) {
-    plan_tx_busy_ = true;
-    sat_inc(counters_.plan_tx_started);
-  } else {
-    sat_inc(counters_.plan_tx_failed);
-  }
+  plan_.step(local_time_us(), app_);
+  static_cast<PlanTransferCounters&>(state_.counters) = plan_.counters();
 }
 
 }  // namespace gw::fw

@@ -1,0 +1,138 @@
+#include "firmware/ecu_node/plan_transfer.hpp"
+
+#include <new>
+
+#include "can_dbc/greenwave_dbc.hpp"
+#include "firmware/app/profile_table.hpp"
+
+namespace gw::fw {
+
+namespace {
+
+void sat_inc(std::uint32_t& c) {
+  if (c < UINT32_MAX) ++c;
+}
+
+// The plan channels of docs/bus_protocol.md: we receive the predecessor's plan on 0x600 and
+// flow-control it on 0x601; we send ours on 0x602 and get its flow control on 0x603.
+isotp::Config rx_config(bool free_running_clock) {
+  isotp::Config c;
+  c.rx_id = dbc::IsoTpPlanRx::kId;
+  c.tx_id = dbc::IsoTpPlanRxFc::kId;
+  c.padding = true;  // the DBC declares 8-byte ISO-TP frames
+  c.block_size = 0;  // one FC per transfer; pacing is by STmin / frames per release
+  c.st_min_raw = free_running_clock ? kRealtimeStMinRaw : 0;
+  c.max_frames_per_poll = kPlanCfPerTick;
+  return c;
+}
+
+isotp::Config tx_config() {
+  isotp::Config c;
+  c.tx_id = dbc::IsoTpPlanTx::kId;
+  c.rx_id = dbc::IsoTpPlanTxFc::kId;
+  c.padding = true;
+  c.max_frames_per_poll = kPlanCfPerTick;
+  return c;
+}
+
+}  // namespace
+
+PlanTransfer::PlanTransfer(hal::CanPort& port)
+    : port_(&port),
+      rx_(rx_config(false), port, rx_buf_, sizeof(rx_buf_)),
+      tx_(tx_config(), port, tx_fc_buf_, sizeof(tx_fc_buf_)) {}
+
+void PlanTransfer::init(bool free_running_clock) {
+  // The channels fix their configuration at construction (isotp::Channel is not assignable);
+  // the STmin our receiver announces depends on the clock, so they are rebuilt in place.
+  // Placement new: no heap, the storage is the member itself; the destructor is trivial.
+  rx_.~Channel();
+  new (&rx_) isotp::Channel(rx_config(free_running_clock), *port_, rx_buf_, sizeof(rx_buf_));  // init-only placement, no heap
+  tx_.~Channel();
+  new (&tx_) isotp::Channel(tx_config(), *port_, tx_fc_buf_, sizeof(tx_fc_buf_));  // init-only placement, no heap
+  s_ = {};
+}
+
+void PlanTransfer::queue(const hal::CanFrame& f) {
+  if (s_.queued < kIsoTpQueueCapacity) {
+    s_.queue[s_.queued++] = f;
+  } else {
+    sat_inc(s_.counters.isotp_queue_overflows);
+  }
+}
+
+void PlanTransfer::step(std::uint64_t now, const EcuApp& app) {
+  bool fc_polled = false;
+  for (std::size_t i = 0; i < s_.queued; ++i) {
+    const hal::CanFrame& f = s_.queue[i];
+    if (f.id == dbc::IsoTpPlanRx::kId) {
+      (void)rx_.on_frame(f, now);
+    } else if (f.id == dbc::IsoTpPlanTxFc::kId) {
+      // A CTS makes the sender poll at once (up to kPlanCfPerTick CFs): no second poll then.
+      fc_polled = tx_.on_frame(f, now) || fc_polled;
+    }
+  }
+  s_.queued = 0;
+  rx_.receiver().poll(now);
+  const isotp::ReceiverStats& rs = rx_.receiver().stats();
+  const std::uint32_t aborts = rs.timeouts_cr + rs.wrong_sn + rs.unexpected_pdu + rs.overflows + rs.wft_overruns;
+  if (aborts != s_.rx_abort_total) {
+    s_.counters.plan_rx_isotp_errors += aborts - s_.rx_abort_total;
+    s_.rx_abort_total = aborts;
+  }
+  if (rx_.receiver().has_message()) on_received(now);
+  if (!s_.tx_started && app.plan_phase() == PlanPhase::ready) start_tx(now, app);
+  if (!fc_polled) tx_.sender().poll(now);
+  if (s_.tx_busy && !tx_.sender().busy()) {
+    s_.tx_busy = false;
+    s_.counters.last_plan_tx_result = tx_.sender().result();
+    sat_inc(s_.counters.last_plan_tx_result == isotp::Result::kOk ? s_.counters.plan_tx_ok : s_.counters.plan_tx_failed);
+  }
+}
+
+// The predecessor's table: CRC-checked by deserialize. A bad one is counted and dropped; the
+// node keeps waiting (EcuStatus stays Standby) and the host's planning-phase timeout names it
+// (docs/bus_protocol.md "Plan transfer"). Only the first good table is used: EcuApp decides
+// its role once.
+void PlanTransfer::on_received(std::uint64_t now) {
+  const TableError e = s_.table.deserialize(rx_.receiver().data(), rx_.receiver().size());
+  rx_.receiver().release(now);
+  if (e != TableError::kOk) {
+    s_.counters.last_table_error = e;
+    sat_inc(s_.counters.plan_rx_bad);
+    return;
+  }
+  if (s_.have_pred) return;
+  if (s_.table.count() < 2) {  // nothing a follower could predict on
+    s_.counters.last_table_error = TableError::kEmpty;
+    sat_inc(s_.counters.plan_rx_bad);
+    return;
+  }
+  // The same conversion the in-process run uses (firmware/app/profile_table.hpp): both see
+  // exactly the numbers of the predecessor's fixed-point table.
+  profile_from_table(s_.table, s_.pred_profile);
+  s_.have_pred = true;
+  sat_inc(s_.counters.plan_rx_ok);
+}
+
+// The table EcuApp publishes for its successor (a leader's DP plan from the trajectory cache,
+// a follower's predicted profile), serialised as it is.
+void PlanTransfer::start_tx(std::uint64_t now, const EcuApp& app) {
+  s_.tx_started = true;
+  std::size_t written = 0;
+  const TrajectoryTable* t = app.active_table();
+  const TableError e = t != nullptr ? t->serialize(tx_buf_, sizeof(tx_buf_), &written) : TableError::kEmpty;
+  if (e != TableError::kOk) {
+    s_.counters.last_table_error = e;
+    sat_inc(s_.counters.plan_tx_failed);
+    return;
+  }
+  if (tx_.sender().start(tx_buf_, static_cast<std::uint32_t>(written), now)) {
+    s_.tx_busy = true;
+    sat_inc(s_.counters.plan_tx_started);
+  } else {
+    sat_inc(s_.counters.plan_tx_failed);
+  }
+}
+
+}  // namespace gw::fw

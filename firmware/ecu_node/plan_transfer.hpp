@@ -1,0 +1,94 @@
+// The ECU's ISO-TP plan transfer (docs/bus_protocol.md "Plan transfer"): the predecessor's
+// trajectory table in on 0x600 (flow control out on 0x601), the own table out on 0x602 (its
+// flow control in on 0x603), through the firmware's ISO-TP stack (firmware/isotp). ISO-TP
+// frames are queued as they are decoded and handled in the release's ISO-TP step, after the
+// control TX (the bus protocol's order). Firmware rules: no heap; the buffers are inline.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "firmware/app/ecu_app.hpp"
+#include "firmware/isotp/isotp_channel.hpp"
+#include "firmware/strategy/motion_profile.hpp"
+#include "firmware/traj_cache/trajectory_table.hpp"
+#include "hal/can_port.hpp"
+
+namespace gw::fw {
+
+// Lockstep plan-transfer pacing: our receiver announces BS = 0, STmin = 0 (no FC after the
+// first), and the sender is polled once per release with at most this many frames per poll,
+// so a channel carries ≤ kPlanCfPerTick · 135 bit per 10 ms of ISO-TP (21.6 % of 500 kbit/s
+// at 8).
+inline constexpr std::uint16_t kPlanCfPerTick = 8;
+// Free-running clock: STmin announced by our receiver (can_dbc/README.md: STmin ≥ 2 ms).
+inline constexpr std::uint8_t kRealtimeStMinRaw = 2;  // ISO 15765-2 §9.6.5.4: 0x02 = 2 ms
+inline constexpr std::size_t kIsoTpQueueCapacity = 32;
+
+// Saturating counters of the transfer (EcuNodeCounters carries them on).
+struct PlanTransferCounters {
+  std::uint32_t plan_rx_ok = 0;       // predecessor tables received, CRC-checked and handed over
+  std::uint32_t plan_rx_bad = 0;      // received but failed deserialize (CRC, magic, length)
+  std::uint32_t plan_rx_isotp_errors = 0;  // ISO-TP receptions aborted (N_Cr, wrong SN, ...)
+  std::uint32_t plan_tx_started = 0;
+  std::uint32_t plan_tx_ok = 0;
+  std::uint32_t plan_tx_failed = 0;   // N_Bs timeout (nobody answered), N_As, overflow, ...
+  std::uint32_t isotp_queue_overflows = 0;
+  TableError last_table_error = TableError::kOk;
+  isotp::Result last_plan_tx_result = isotp::Result::kOk;
+};
+
+class PlanTransfer {
+ public:
+  // port: the node's channel (must outlive the transfer).
+  explicit PlanTransfer(hal::CanPort& port);
+  PlanTransfer(const PlanTransfer&) = delete;
+  PlanTransfer& operator=(const PlanTransfer&) = delete;
+
+  // Back to power-on state. STmin needs time that passes between frames: on a stepped clock
+  // (lockstep) the channel is paced by frames per release instead, and our receiver asks for
+  // none.
+  void init(bool free_running_clock);
+
+  // An accepted ISO-TP frame of the release (FrameDecoder said iso_tp), for step().
+  void queue(const hal::CanFrame& f);
+  // The release's ISO-TP step: queued frames to the channels, a received table checked and
+  // handed over, the own table (app.active_table) started once the app is ready, the sender
+  // polled (≤ kPlanCfPerTick consecutive frames).
+  void step(std::uint64_t now_us, const EcuApp& app);
+  // Between releases / between DP slices: consecutive frames as STmin allows.
+  void poll(std::uint64_t now_us) { tx_.sender().poll(now_us); }
+  // A node restarted mid-run: its successor planned long ago, no table to send.
+  void skip_tx() { s_.tx_started = true; }
+
+  bool busy() const { return s_.tx_busy; }
+  // The predecessor's profile (the first good table), or null while none came.
+  const MotionProfile* predecessor() const { return s_.have_pred ? &s_.pred_profile : nullptr; }
+  const PlanTransferCounters& counters() const { return s_.counters; }
+
+ private:
+  void on_received(std::uint64_t now_us);
+  void start_tx(std::uint64_t now_us, const EcuApp& app);
+
+  hal::CanPort* port_;
+  isotp::Channel rx_;
+  isotp::Channel tx_;
+  // Power-on state: reset as one by init().
+  struct State {
+    TrajectoryTable table{};
+    MotionProfile pred_profile{};
+    bool have_pred = false;
+    bool tx_started = false;
+    bool tx_busy = false;
+    std::uint32_t rx_abort_total = 0;
+    std::size_t queued = 0;
+    hal::CanFrame queue[kIsoTpQueueCapacity] = {};
+    PlanTransferCounters counters{};
+  };
+  State s_{};
+  std::uint8_t rx_buf_[kMaxSerializedTableBytes] = {};
+  std::uint8_t tx_buf_[kMaxSerializedTableBytes] = {};
+  std::uint8_t tx_fc_buf_[8] = {};  // the TX channel's receiver never gets data (FC only)
+};
+
+}  // namespace gw::fw
