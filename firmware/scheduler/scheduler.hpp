@@ -1,6 +1,7 @@
-// Release bookkeeping and execution-time measurement for the task table (task_table.hpp).
-// The ECU node decides WHAT runs in a tick (released_at + the DP slice policy below); this
-// class is where every measurement point sits, so the later profiling issue reads one place.
+// Runs the task table (task_table.hpp) release by release, and keeps its release bookkeeping
+// and execution-time measurement: run_release() calls the entry points of the rows due, by
+// priority; the DP slice policy below bounds the dp_slice task; every measurement point sits
+// here, so the profiler reads one place.
 //
 // Clocks (STYLE 10): execution time is CLOCK_MONOTONIC_RAW (Clock::monotonic_raw_ns) around
 // each task body, never simulated time. Release jitter and deadlines are on the scheduler time
@@ -21,6 +22,7 @@
 #include "firmware/scheduler/exec_histogram.hpp"
 #include "firmware/scheduler/task_table.hpp"
 #include "hal/clock.hpp"
+#include "hal/task_stacks.hpp"
 
 namespace gw::fw {
 
@@ -64,8 +66,6 @@ inline constexpr std::uint32_t kRealtimeMaxSlicesPerPeriod = 200;
 // preempted: well above the CPU clock's read cost (< 1 µs), well below the control budget.
 inline constexpr std::uint64_t kStolenTimeThresholdNs = 5'000;
 
-enum class ScheduleMode : std::uint8_t { lockstep = 0, realtime = 1 };
-
 class Scheduler {
  public:
   // One measured execution; returned by begin(), closed by end().
@@ -76,9 +76,13 @@ class Scheduler {
     std::uint64_t start_cpu_ns = 0;    // Clock::thread_cpu_time_ns() before the start
   };
 
-  void init(const hal::Clock& clock, ScheduleMode mode);
+  // The policies below follow the clock: on a free-running clock (hal::Clock::free_running,
+  // real time) releases have jitter and deadlines and the DP fills the idle time; on a
+  // stepped one (lockstep) time stands still in a release, so there are neither, and the DP
+  // runs a fixed number of slices (deterministic runs).
+  void init(const hal::Clock& clock);
 
-  // Base tick `tick` starts (both modes; call before its first begin()). Real time: it was
+  // Base tick `tick` starts (call before its first begin()). Free-running clock: it was
   // nominally released at release_ns (scheduler time base); records the release jitter
   // (now_ns() − release_ns) of every task released at this tick and sets their deadlines to
   // the next release. Also rolls the task-load window every planning period.
@@ -86,13 +90,18 @@ class Scheduler {
   // control deadline to protect) records jitter but arms no deadline; overruns still count.
   void on_release(std::uint64_t tick, std::uint64_t release_ns, bool deadlines = true);
 
+  // Runs the rows of kTaskTable due at release r (task_table.hpp due()), highest priority
+  // first (kTaskOrder): each row's entry point on `app`, on the task's own stack when stacks
+  // is given (the platform measures its depth), else on the caller's.
+  void run_release(TaskBodies& app, const TaskRelease& r, hal::TaskStacks* stacks) const;
+
   Span begin(TaskId id) const;
   // Closes the span: exec time, overrun against the budget, and in real time a deadline miss
   // if now_ns() is past the task's deadline. Returns the exec time [ns].
   std::uint64_t end(const Span& s);
 
-  // DP slice policy: may one more slice start now? Lockstep: at most max_slices per tick, a
-  // fixed count so that runs are deterministic. Real time: as many as fit — a slice starts
+  // DP slice policy: may one more slice start now? Stepped clock: at most max_slices per
+  // tick, a fixed count so that runs are deterministic. Free-running: as many as fit — a slice starts
   // only if realtime_slice_reserve_ns() still ends before the next control release (the
   // control deadline is never put at risk), at most kRealtimeMaxSlicesPerPeriod.
   bool may_run_slice(int slices_done_this_tick) const;
@@ -108,7 +117,8 @@ class Scheduler {
   void input_deadline_miss(TaskId id);
 
   const TaskStats& stats(TaskId id) const { return stats_[static_cast<std::size_t>(id)]; }
-  ScheduleMode mode() const { return mode_; }
+  // The clock runs on during a release (real time): see init().
+  bool free_running() const { return free_running_; }
   // Sum of exec times in the current / last completed planning period (100 ms), for the
   // EcuStatus task load.
   std::uint64_t busy_ns_last_window() const { return busy_last_window_ns_; }
@@ -120,7 +130,7 @@ class Scheduler {
 
  private:
   const hal::Clock* clock_ = nullptr;
-  ScheduleMode mode_ = ScheduleMode::lockstep;
+  bool free_running_ = false;
   TaskStats stats_[kTaskCount] = {};
   std::uint64_t deadline_ns_[kTaskCount] = {};
   std::uint64_t next_release_ns_ = 0;
