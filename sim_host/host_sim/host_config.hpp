@@ -11,6 +11,7 @@
 #include "sim_host/host_sim/frame_faults.hpp"
 #include "sim_host/host_sim/v2v_relay.hpp"
 #include "sim_host/results/run_result.hpp"
+#include "sim_host/world/plant.hpp"
 
 namespace gw::sim {
 
@@ -38,6 +39,8 @@ struct HostConfig {
   // Real time: SCHED_FIFO priority of the host during the run, best effort (rt_priority.hpp;
   // 0 = stay SCHED_OTHER). Above the ECUs' (kEcuRtPriority).
   int rt_priority = 20;
+  // The World's plant (sim_host/world/plant.hpp); null = greenwave's built-in plant.
+  std::function<std::unique_ptr<Plant>()> plant;
   // Set (e.g. by a SIGINT handler) to end the run cleanly with what is recorded.
   const std::atomic<bool>* stop_flag = nullptr;
 };

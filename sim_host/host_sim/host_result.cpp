@@ -38,14 +38,13 @@ std::string with_ecu_decision(const std::string& ecu_line, const std::string& bu
   return at == std::string::npos ? ecu_line : ecu_line + " | " + bus_line.substr(at);
 }
 
-void build_run_result(const Scenario& s, const std::vector<VehiclePlant>& plants,
-                      const std::vector<MetricsRecorder>& rec, const std::vector<EcuReport>& ecus, RunResult& r) {
+void build_run_result(const Scenario& s, const World& world, const std::vector<EcuReport>& ecus, RunResult& r) {
   r.scenario = s.name;
   r.route_length_m = s.route.length_m;
   r.lights = s.lights;
   r.controller = kBusController;
   r.vehicles.clear();
-  for (std::size_t i = 0; i < plants.size(); ++i) {
+  for (std::size_t i = 0; i < world.size(); ++i) {
     const EcuReport& e = ecus[i];
     VehicleResult v;
     v.index = static_cast<int>(i) + 1;
@@ -54,7 +53,7 @@ void build_run_result(const Scenario& s, const std::vector<VehiclePlant>& plants
     v.reason = reason_of(e);
     v.follows = e.leader ? 0 : v.index - 1;
     v.decision = describe_bus_decision(e);
-    rec[i].finish(plants[i].energy(), v);
+    world.finish(i, v);
     r.vehicles.push_back(v);
   }
 }

@@ -1,4 +1,4 @@
-// Turns what the host measured (plants, metric recorders) and what the ECUs said about
+// Turns what the host measured (the World's plant and metrics) and what the ECUs said about
 // themselves on the bus (EcuStatus) into the transport-independent RunResult. Roles come
 // from the bus only, so a process run and an in-process run describe them identically.
 #pragma once
@@ -7,10 +7,9 @@
 #include <vector>
 
 #include "sim_host/host_sim/host_config.hpp"
-#include "sim_host/plant/vehicle_plant.hpp"
 #include "sim_host/results/run_result.hpp"
-#include "sim_host/results/vehicle_metrics.hpp"
 #include "sim_host/scenario/scenario.hpp"
+#include "sim_host/world/world.hpp"
 
 namespace gw::sim {
 
@@ -18,8 +17,7 @@ inline constexpr const char* kBusController = "Eco-CACC ECUs on the bus (DP lead
 
 // Fills r.scenario, route, lights, controller and r.vehicles (series and simulated_s are the
 // caller's).
-void build_run_result(const Scenario& s, const std::vector<VehiclePlant>& plants,
-                      const std::vector<MetricsRecorder>& rec, const std::vector<EcuReport>& ecus, RunResult& r);
+void build_run_result(const Scenario& s, const World& world, const std::vector<EcuReport>& ecus, RunResult& r);
 
 // "vehicle 12: NEW LEADER (condition 1) — EcuStatus at release: Mode DpTracking, …".
 std::string describe_bus_decision(const EcuReport& e);

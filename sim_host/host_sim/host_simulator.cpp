@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <type_traits>
@@ -18,7 +17,8 @@
 #include "sim_host/host_sim/host_result.hpp"
 #include "sim_host/host_sim/rt_priority.hpp"
 #include "sim_host/host_sim/v2v_relay.hpp"
-#include "sim_host/runner/platoon_layout.hpp"
+#include "sim_host/world/builtin_plant.hpp"
+#include "sim_host/world/world.hpp"
 #include "sim_host/trace/trace_clock.hpp"
 
 namespace gw::sim {
@@ -58,11 +58,8 @@ struct HostSimulator::Impl {
   std::vector<std::unique_ptr<HostChannel>> ch;
   std::size_t n = 0;
   double tick_s = 0.01;
-  int substeps = 10;
   long spat_every = 10;
-  long record_every = 10;
-  std::vector<VehiclePlant> plants;
-  std::vector<MetricsRecorder> rec;
+  World world;
   std::vector<double> commands;
   std::vector<EcuReport> reports;
   std::vector<std::vector<hal::CanFrame>> isotp_out;  // relayed frames due on each channel next tick
@@ -83,10 +80,8 @@ struct HostSimulator::Impl {
         hooks(std::move(h)),
         n(sc.platoon.size()),
         tick_s(sc.rates.control_period_s),
-        substeps(static_cast<int>(sc.rates.plant_substeps)),
         spat_every(std::max(1L, std::lround(1.0 / (sc.rates.spat_hz * sc.rates.control_period_s)))),
-        record_every(std::max(1L, std::lround(0.1 / sc.rates.control_period_s))),
-        plants(make_platoon_plants(sc)),
+        world(sc, cfg.plant ? cfg.plant() : std::make_unique<BuiltinPlant>(sc), kBusController),
         commands(sc.platoon.size(), 0.0),
         reports(sc.platoon.size()),
         isotp_out(sc.platoon.size()),
@@ -101,9 +96,7 @@ struct HostSimulator::Impl {
       ch.push_back(std::make_unique<HostChannel>(static_cast<int>(k) + 1, std::move(ports[k]), path, iface));
       if (!ch.back()->trace_error().empty()) throw std::runtime_error(ch.back()->trace_error());
       reports[k].node = static_cast<int>(k) + 1;
-      rec.emplace_back(s.lights, s.route.length_m, tick_s);
     }
-    out.result.series.resize(n);
   }
 
   double sim_now(long tick) const { return released ? static_cast<double>(tick) * tick_s : 0.0; }
@@ -232,14 +225,14 @@ struct HostSimulator::Impl {
         faults->down_due(k, tick, t, wire);
         for (const auto& g : wire) c.send(g);
       }
-      const auto& x = plants[k].state();
-      put(k, vehicle_state_frame(c.encoder(), x), tick);
-      bool radar_valid = k > 0;
-      double gap = k > 0 ? bumper_gap(plants[k - 1], plants[k]) : 0.0;
+      put(k, vehicle_state_frame(c.encoder(), world.state(k)), tick);
+      const RadarReading radar = world.radar(k);
+      bool radar_valid = radar.valid;
+      double gap = radar.valid ? radar.gap_m : 0.0;
       if (faults) faults->radar(k, t, radar_valid, gap);
-      put(k, radar_frame(c.encoder(), radar_valid, gap, radar_valid ? plants[k - 1].state().v_mps - x.v_mps : 0.0), tick);
+      put(k, radar_frame(c.encoder(), radar_valid, gap, radar_valid ? radar.rel_speed_mps : 0.0), tick);
       if (tick % spat_every == 0)
-        for (std::size_t j = 0; j < s.lights.size(); ++j) put(k, spat_frame(c.encoder(), j, s.lights[j], t), tick);
+        for (std::size_t j = 0; j < world.light_count(); ++j) put(k, spat_frame(c.encoder(), j, world.light(j, t), t), tick);
       for (const auto& b : relay.due(static_cast<int>(k), seq)) put(k, b, tick);
       for (const auto& f : isotp_out[k]) put(k, f, tick);
       isotp_out[k].clear();
@@ -361,24 +354,6 @@ struct HostSimulator::Impl {
     return cfg.clock == ClockMode::lockstep ? gather_lockstep(tick) : gather_realtime(tick);
   }
 
-  void step_plants(long tick) {
-    const double t = static_cast<double>(tick) * tick_s;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double prev_s = plants[i].state().s_m;
-      for (int j = 0; j < substeps; ++j) plants[i].step(commands[i]);
-      const double gap = i > 0 ? bumper_gap(plants[i - 1], plants[i]) : std::numeric_limits<double>::infinity();
-      const bool was_finished = rec[i].finished();
-      rec[i].observe(t + tick_s, prev_s, plants[i].state(), gap, plants[i].energy());
-      // Each vehicle's series runs up to its own crossing of the route end, that tick included.
-      if (!was_finished && ((tick + 1) % record_every == 0 || rec[i].finished())) {
-        const auto& x = plants[i].state();
-        out.result.series[i].push_back({t + tick_s, x.s_m, x.v_mps, x.a_mps2, commands[i],
-                                        plants[i].energy().total_wh, std::isfinite(gap) ? gap : std::nan("")});
-      }
-    }
-    out.result.simulated_s = t + tick_s;
-  }
-
   void report_progress(long hold, double sim_s) {
     if (!hooks.progress) return;
     Progress p;
@@ -389,7 +364,7 @@ struct HostSimulator::Impl {
     p.vehicles = static_cast<int>(n);
     for (const auto& l : s.lights) {
       int c = 0;
-      for (const auto& pl : plants) c += pl.state().s_m > l.position_m ? 1 : 0;
+      for (std::size_t i = 0; i < n; ++i) c += world.state(i).s_m > l.position_m ? 1 : 0;
       p.past_light.push_back(c);
     }
     hooks.progress(p);
@@ -456,10 +431,10 @@ struct HostSimulator::Impl {
           fail(std::move(*f));
           break;
         }
-        step_plants(k);
+        world.step(k, commands);
         out.run_ticks = k + 1;
-        report_progress(hold, out.result.simulated_s);
-        if (std::all_of(rec.begin(), rec.end(), [](const auto& r) { return r.finished(); })) break;
+        report_progress(hold, world.result().simulated_s);
+        if (world.all_finished()) break;
       }
     }
     // Stop every ECU (a dead one simply does not read it) and keep everything recorded.
@@ -483,7 +458,8 @@ struct HostSimulator::Impl {
       out.host_e2e_bad_crc += c->decoder().drops(gw::fw::DropReason::kBadCrc);
       out.host_e2e_bad_sequence += c->decoder().drops(gw::fw::DropReason::kBadSequence);
     }
-    build_run_result(s, plants, rec, reports, out.result);
+    out.result = world.take_result();
+    build_run_result(s, world, reports, out.result);
     return std::move(out);
   }
 };

@@ -10,7 +10,7 @@
 #include "firmware/planner/dp_planner.hpp"
 #include "firmware/planner/dual_bound.hpp"
 #include "sim_host/planning/planning_problem_builder.hpp"
-#include "sim_host/runner/platoon_layout.hpp"
+#include "sim_host/world/platoon_layout.hpp"
 
 namespace gw::sim {
 

@@ -1,6 +1,6 @@
 #include "sim_host/runner/ecu_config.hpp"
 
-#include "sim_host/runner/platoon_layout.hpp"
+#include "sim_host/world/platoon_layout.hpp"
 
 namespace gw::sim {
 

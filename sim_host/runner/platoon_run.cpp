@@ -2,14 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "firmware/app/profile_table.hpp"
 #include "sim_host/runner/ecu_config.hpp"
-#include "sim_host/runner/platoon_layout.hpp"
+#include "sim_host/world/world.hpp"
 
 namespace gw::sim {
 
@@ -107,34 +106,31 @@ PlatoonPlan plan_platoon(const Scenario& s) {
   return plan;
 }
 
-RunResult run_platoon(const Scenario& s) {
+RunResult run_platoon(const Scenario& s, std::unique_ptr<Plant> plant) {
   PlatoonPlan plan = plan_platoon(s);
-  PlatoonWorld world = make_platoon_world(s, "Eco-CACC (DP leaders, PID-CACC followers)");
-  RunResult& out = world.out;
-  auto& plants = world.plants;
-  auto& rec = world.recorders;
+  const char* controller = "Eco-CACC (DP leaders, PID-CACC followers)";
+  World world = plant ? World(s, std::move(plant), controller) : make_builtin_world(s, controller);
   const double tick = s.rates.control_period_s;
-  const int substeps = static_cast<int>(s.rates.plant_substeps);
   const std::size_t n = s.platoon.size();
   std::vector<Beacon> beacons(n);
   std::vector<double> commands(n, 0.0);
   const long beacon_every = std::max(1L, std::lround(1.0 / (s.rates.v2v_hz * tick)));
-  const long record_every = std::max(1L, std::lround(0.1 / tick));
   const auto ticks = static_cast<long>(std::ceil(s.route.t_max_s / tick));
   for (long k = 0; k < ticks; ++k) {
     const double t = static_cast<double>(k) * tick;
     // Sense and decide on the state at the start of the tick (order-independent).
     for (std::size_t i = 0; i < n; ++i) {
-      const auto& x = plants[i].state();
+      const auto& x = world.state(i);
       gw::fw::ControlInputs in;
       in.now_s = t;
       in.position_m = x.s_m;
       in.speed_mps = x.v_mps;
       in.accel_mps2 = x.a_mps2;
       if (i > 0) {
-        in.radar_valid = true;
-        in.gap_m = bumper_gap(plants[i - 1], plants[i]);
-        in.gap_rate_mps = plants[i - 1].state().v_mps - x.v_mps;
+        const RadarReading r = world.radar(i);
+        in.radar_valid = r.valid;
+        in.gap_m = r.gap_m;
+        in.gap_rate_mps = r.rel_speed_mps;
         const Beacon& b = beacons[i - 1];
         in.beacon_received = b.valid;
         in.beacon_age_s = t - b.sent_s;
@@ -144,23 +140,11 @@ RunResult run_platoon(const Scenario& s) {
       commands[i] = plan.ecus[i]->control_step(in).command_mps2;
     }
     if (k % beacon_every == 0)
-      for (std::size_t i = 0; i < n; ++i) beacons[i] = {true, t, commands[i], plants[i].state().a_mps2};
-    for (std::size_t i = 0; i < n; ++i) {
-      const double prev_s = plants[i].state().s_m;
-      for (int j = 0; j < substeps; ++j) plants[i].step(commands[i]);
-      const double gap = i > 0 ? bumper_gap(plants[i - 1], plants[i]) : std::numeric_limits<double>::infinity();
-      const bool was_finished = rec[i].finished();
-      rec[i].observe(t + tick, prev_s, plants[i].state(), gap, plants[i].energy());
-      // Each vehicle's series runs up to its own crossing of the route end, that tick included.
-      if (!was_finished && ((k + 1) % record_every == 0 || rec[i].finished())) {
-        const auto& x = plants[i].state();
-        out.series[i].push_back({t + tick, x.s_m, x.v_mps, x.a_mps2, commands[i], plants[i].energy().total_wh,
-                                 std::isfinite(gap) ? gap : std::nan("")});
-      }
-    }
-    out.simulated_s = t + tick;
-    if (std::all_of(rec.begin(), rec.end(), [](const auto& r) { return r.finished(); })) break;
+      for (std::size_t i = 0; i < n; ++i) beacons[i] = {true, t, commands[i], world.state(i).a_mps2};
+    world.step(k, commands);
+    if (world.all_finished()) break;
   }
+  RunResult out = world.take_result();
   for (std::size_t i = 0; i < n; ++i) {
     const auto& ecu = *plan.ecus[i];
     VehicleResult v;
@@ -170,10 +154,10 @@ RunResult run_platoon(const Scenario& s) {
     v.reason = v.role == Role::leader ? to_reason(ecu.decision().reason) : LeaderReason::none;
     v.follows = v.role == Role::leader ? 0 : v.index - 1;
     v.decision = plan.decisions[i];
-    rec[i].finish(plants[i].energy(), v);
+    world.finish(i, v);
     out.vehicles.push_back(v);
   }
-  return std::move(world.out);
+  return out;
 }
 
 }  // namespace gw::sim

@@ -10,6 +10,7 @@
 #include "firmware/app/ecu_app.hpp"
 #include "sim_host/results/run_result.hpp"
 #include "sim_host/scenario/scenario.hpp"
+#include "sim_host/world/plant.hpp"
 
 namespace gw::sim {
 
@@ -27,7 +28,8 @@ struct PlatoonPlan {
 PlatoonPlan plan_platoon(const Scenario& s);
 
 // Full run: plan, release, simulate until every vehicle has crossed the route end (or t_max).
-RunResult run_platoon(const Scenario& s);
+// `plant` null = the built-in plant (sim_host/world).
+RunResult run_platoon(const Scenario& s, std::unique_ptr<Plant> plant = nullptr);
 
 // Human-readable decision line for vehicle index0 (used by every transport).
 std::string describe_decision(const Scenario& s, int index0, const gw::fw::EcuApp& ecu);

@@ -5,7 +5,6 @@
 #include <vector>
 
 #include "sim_host/plant/vehicle_plant.hpp"
-#include "sim_host/results/run_result.hpp"
 #include "sim_host/scenario/scenario.hpp"
 
 namespace gw::sim {
@@ -14,14 +13,6 @@ namespace gw::sim {
 std::vector<double> initial_positions(const Scenario& s);
 // One plant per vehicle at its initial position, stepping at control_period / plant_substeps.
 std::vector<VehiclePlant> make_platoon_plants(const Scenario& s);
-// The host side of an in-process run at release: one plant and one metrics recorder per
-// vehicle, and the result header. (The recorders refer to s.lights: s must outlive it.)
-struct PlatoonWorld {
-  RunResult out;
-  std::vector<VehiclePlant> plants;
-  std::vector<MetricsRecorder> recorders;
-};
-PlatoonWorld make_platoon_world(const Scenario& s, std::string controller);
 
 // Bumper-to-bumper gap from follower's front to predecessor's rear.
 double bumper_gap(const VehiclePlant& predecessor, const VehiclePlant& follower);

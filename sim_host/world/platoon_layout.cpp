@@ -1,4 +1,4 @@
-#include "sim_host/runner/platoon_layout.hpp"
+#include "sim_host/world/platoon_layout.hpp"
 
 namespace gw::sim {
 
@@ -21,19 +21,6 @@ std::vector<VehiclePlant> make_platoon_plants(const Scenario& s) {
     plants.emplace_back(s.vehicle(static_cast<int>(i)), s.recuperation, dt, s.route.grade_rad,
                         PlantState{pos[i], 0.0, 0.0});
   return plants;
-}
-
-PlatoonWorld make_platoon_world(const Scenario& s, std::string controller) {
-  PlatoonWorld w;
-  w.out.scenario = s.name;
-  w.out.route_length_m = s.route.length_m;
-  w.out.lights = s.lights;
-  w.out.controller = std::move(controller);
-  w.out.series.resize(s.platoon.size());
-  w.plants = make_platoon_plants(s);
-  for (std::size_t i = 0; i < s.platoon.size(); ++i)
-    w.recorders.emplace_back(s.lights, s.route.length_m, s.rates.control_period_s);
-  return w;
 }
 
 double bumper_gap(const VehiclePlant& predecessor, const VehiclePlant& follower) {
