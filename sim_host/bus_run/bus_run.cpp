@@ -331,7 +331,11 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
   } catch (const std::exception& e) {  // a trace file that cannot be created
     return failed(r, 1, e.what());
   }
-  r.host = host->run();
+  try {
+    r.host = host->run();
+  } catch (const std::exception& e) {  // the plant failed mid-run (a SUMO server gone)
+    return failed(r, 1, e.what());
+  }
   line.finish();
   r.host.result.transport = scheme == "socketcan" ? o.bus : scheme;
   if (spawn) procs.reap_all(5.0);

@@ -94,6 +94,11 @@ int main(int argc, char** argv) {
                       "dropout/noise, ecu.restart=<node>@<t_s>");
   run_cmd->add_option("--tick-timeout-s", run.tick_timeout_s, "lockstep: wait this long for every EcuTickDone")
       ->check(finite_number(Bound::positive));
+  run_cmd->add_option("--plant", run.plant, "builtin (default), sumo (embedded libsumo) or traci:HOST:PORT (docs/sumo.md)");
+  run_cmd->add_option("--sumo-cfg", run.sumo_cfg, "SUMO config of your own network (default: the scenario's corridor)");
+  run_cmd->add_option("--sumo-route", run.sumo_route, "route the platoon drives in the SUMO network (default: platoon)");
+  run_cmd->add_flag("--sumo-gui", run.sumo_gui, "with --plant sumo: run sumo-gui (through libtraci) instead of embedded SUMO");
+  run_cmd->add_option("--sumo-screenshot", run.sumo_screenshot, "with --sumo-gui: save the view to this image at the end");
   run_cmd->add_flag("--ecu-traces", run.ecu_traces, "every ECU process also writes its own candump log");
   run_cmd->add_flag("--allow-unstable", run.allow_unstable,
                     "run even when the scenario's CACC gains are not internally stable (greenwave stability)");

@@ -20,6 +20,8 @@
 #include "sim_host/results/summary_writer.hpp"
 #include "sim_host/runner/baseline_run.hpp"
 #include "sim_host/bus_run/bus_run.hpp"
+#include "sim_host/cli/plant_options.hpp"
+#include "sim_host/world/sumo_plant.hpp"
 #include "sim_host/runner/platoon_run.hpp"
 #include "sim_host/scenario/scenario_loader.hpp"
 
@@ -195,6 +197,7 @@ int run_on_bus(const RunOptions& opt, const Scenario& s, std::ostream& out, std:
   b.host.v2v.loss = opt.v2v_loss;
   b.host.v2v.seed = opt.seed;
   b.host.tick_timeout_s = opt.tick_timeout_s;
+  b.host.plant = plant_factory(opt, s);
   if (!opt.v2v_outage.empty())
     (void)parse_pair(opt.v2v_outage, b.host.v2v.loss_window_start_s, b.host.v2v.loss_window_end_s);
   if (!opt.delay_sync.empty()) {
@@ -372,6 +375,7 @@ std::string validate_run_options(const RunOptions& o) {
   if (!std::isfinite(o.attach_timeout_s) || o.attach_timeout_s <= 0.0) return "--attach-timeout-s must be > 0";
   if (!std::isfinite(o.tick_timeout_s) || o.tick_timeout_s <= 0.0) return "--tick-timeout-s must be > 0";
   if (o.progress < -1 || o.progress > 1) return "--progress must be -1 (auto), 0 or 1";
+  if (std::string e = validate_plant_options(o); !e.empty()) return e;
   return prepare_out_dir(o.out_dir);
 }
 
@@ -397,13 +401,18 @@ int run_command(const RunOptions& opt, std::ostream& out, std::ostream& err) {
                opt.controller == "baseline" ? "--controller baseline" : "--bus direct");
     return 2;
   }
+  if (opt.plant != "builtin") fmt::print(out, "plant: {}{}\n", opt.plant, opt.sumo_gui ? " (sumo-gui)" : "");
   RunResult r;
   if (opt.controller == "baseline") {
     r = run_baseline(s, s.route.t_max_s);
     r.transport = "direct";
   } else if (opt.bus == "direct") {
     try {
-      r = run_platoon(s);
+      const auto plant = plant_factory(opt, s);
+      r = run_platoon(s, plant ? plant() : nullptr);
+    } catch (const SumoError& e) {
+      fmt::print(err, "greenwave: {}\n", e.what());
+      return 1;
     } catch (const std::runtime_error& e) {
       fmt::print(err, "greenwave: run failed: {}\n", e.what());
       return 1;

@@ -32,7 +32,15 @@ struct RunOptions {
   bool ecu_traces = false;         // every ECU process also writes its own candump log
   bool deterministic = false;      // ECUs send 0 for host-clock measurements (byte-identical traces)
   bool allow_unstable = false;     // run even if the scenario's CACC gains are not internally stable
-  int progress = -1;               // live progress line on stderr: -1 auto (isatty), 0 off, 1 on
+  int progress = -1;
+  // The World's plant (cli/plant_options.hpp, docs/sumo.md): builtin, sumo (embedded libsumo)
+  // or traci:HOST:PORT (a SUMO server); the SUMO network (--sumo-cfg, default the scenario's
+  // corridor), the platoon's route in it, sumo-gui instead of embedded SUMO, and a screenshot.
+  std::string plant = "builtin";
+  std::string sumo_cfg;
+  std::string sumo_route = "platoon";
+  bool sumo_gui = false;
+  std::string sumo_screenshot;               // live progress line on stderr: -1 auto (isatty), 0 off, 1 on
   // The options given on the command line ("--v2v-loss", ...): one that does not apply to the
   // chosen controller/transport is refused rather than ignored.
   std::set<std::string> given;
