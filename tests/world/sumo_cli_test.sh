@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# greenwave run --plant sumo / traci:HOST:PORT end to end through the command line: a paper
-# run on embedded libsumo, the same run against a separate `sumo` process over TraCI (it must
-# give the same vehicles to the last digit), a bus run (inproc) on SUMO, and every option
-# that does not apply refused with exit 2. Offline: Debian's sumo, netconvert and loopback.
+# greenwave run --plant sumo / traci:HOST:PORT end to end through the command line, on the
+# short bus-test scenario (the paper runs on SUMO are sumo_plant_test's): a run on embedded
+# libsumo, the same run against a separate `sumo` process over TraCI (it must give the same
+# vehicles to the last digit), a bus run (inproc) on SUMO, and every option that does not
+# apply refused with exit 2. Offline: Debian's sumo, netconvert and loopback.
 set -euo pipefail
 GW="$1"
 T=$(mktemp -d)
@@ -26,8 +27,9 @@ refused "--sumo-cfg does not apply to --plant traci" --plant traci:127.0.0.1:1 -
 refused "--sumo-screenshot needs --sumo-gui" --plant sumo --sumo-screenshot "$T/x.png"
 refused "--sumo-cfg $T/none.sumocfg: no such file" --plant sumo --sumo-cfg "$T/none.sumocfg"
 
+SHORT="$GREENWAVE_SOURCE_DIR/tests/bus_run/short.toml"
 # Embedded libsumo on the generated corridor.
-"$GW" run --scenario paper-I --bus direct --plant sumo --out "$T/sumo" --no-plots > "$T/sumo.txt"
+"$GW" run --scenario "$SHORT" --bus direct --plant sumo --out "$T/sumo" --no-plots > "$T/sumo.txt"
 grep -q "plant: sumo" "$T/sumo.txt" || fail "no plant line in the run's output"
 [[ -f "$T/sumo/sumo/corridor.net.xml" ]] || fail "no corridor network"
 
@@ -37,7 +39,7 @@ sumo -c "$T/sumo/sumo/corridor.sumocfg" --remote-port "$PORT" --step-length 0.01
   --time-to-teleport -1 --collision.action warn --xml-validation never --no-step-log true --no-warnings true \
   > "$T/sumo_server.log" 2>&1 &
 SUMO_PID=$!
-"$GW" run --scenario paper-I --bus direct --plant "traci:127.0.0.1:$PORT" --out "$T/traci" --no-plots > "$T/traci.txt"
+"$GW" run --scenario "$SHORT" --bus direct --plant "traci:127.0.0.1:$PORT" --out "$T/traci" --no-plots > "$T/traci.txt"
 wait "$SUMO_PID" || true
 SUMO_PID=""
 /usr/bin/python3 - "$T/sumo/summary.json" "$T/traci/summary.json" <<'PY'
@@ -48,7 +50,7 @@ if a["vehicles"] != b["vehicles"]:
 PY
 
 # A bus run (the ECU nodes in this process, frames on the in-process bus) on SUMO.
-"$GW" run --scenario "$GREENWAVE_SOURCE_DIR/tests/bus_run/short.toml" --bus inproc --plant sumo --out "$T/inproc" --no-plots > "$T/inproc.txt"
+"$GW" run --scenario "$SHORT" --bus inproc --plant sumo --out "$T/inproc" --no-plots > "$T/inproc.txt"
 /usr/bin/python3 - "$T/inproc/summary.json" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
