@@ -24,6 +24,9 @@ struct RunResult {
   std::string controller;  // what drove the vehicles, printed with every table
   std::string transport = "inproc";
   double simulated_s = 0.0;
+  // Collisions the plant itself detected (SUMO: with any vehicle, platoon or not; the built-in
+  // plant detects none), beside the platoon collisions of the per-vehicle metrics.
+  int plant_collisions = 0;
   double route_length_m = 0.0;
   std::vector<gw::model::SignalTiming> lights;  // for figures and reports
   std::vector<VehicleResult> vehicles;

@@ -54,7 +54,8 @@ class Plant {
   // and the time to the next change are those of the plant's own signal controller.
   virtual gw::model::SignalTiming light(std::size_t j, double t_s) const = 0;
   virtual std::size_t light_count() const = 0;
-  // Collisions the plant itself detected so far (0 for a plant that does not detect them;
+  // Collision reports of the plant so far: vehicles colliding, summed over steps (0 for a plant
+  // that does not detect them;
   // the World's metrics count platoon collisions from the gaps in any case).
   virtual int plant_collisions() const { return 0; }
   // "built-in", "sumo", "traci:HOST:PORT".

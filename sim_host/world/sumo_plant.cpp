@@ -13,3 +13,10 @@ std::unique_ptr<Plant> make_sumo_plant(const Scenario& s, const SumoPlantOptions
 }
 
 }  // namespace gw::sim
+
+#if defined(__SANITIZE_ADDRESS__)
+// LeakSanitizer (sanitizer builds only): SUMO's XML reader (Xerces-C) and its ICU converter
+// keep allocations for the process lifetime that LSan cannot reach from a root; only these two
+// libraries' allocations are exempt.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libxerces-c\nleak:libicuuc\n"; }
+#endif

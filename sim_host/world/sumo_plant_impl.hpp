@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -140,6 +141,9 @@ class SumoPlantT final : public Plant {
       args = {o_.link == SumoPlantOptions::Link::gui ? "sumo-gui" : "sumo", "-c", cfg};
       for (auto& a : common_sumo_args(dt_)) args.push_back(a);
       if (!o_.work_dir.empty()) {
+        std::error_code ec;
+        std::filesystem::create_directories(o_.work_dir, ec);
+        if (ec) throw SumoError(fmt::format("cannot create {}: {}", o_.work_dir, ec.message()));
         args.push_back("--log");
         args.push_back(o_.work_dir + "/sumo.log");
       }

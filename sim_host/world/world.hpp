@@ -43,7 +43,10 @@ class World {
   void finish(std::size_t i, VehicleResult& v) const;
   // The result so far: header, series, simulated_s (vehicles are the caller's).
   RunResult& result() { return out_; }
-  RunResult take_result() { return std::move(out_); }
+  RunResult take_result() {
+    out_.plant_collisions = plant_->plant_collisions();
+    return std::move(out_);
+  }
 
  private:
   const Scenario& s_;

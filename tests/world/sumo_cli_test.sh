@@ -31,6 +31,7 @@ SHORT="$GREENWAVE_SOURCE_DIR/tests/bus_run/short.toml"
 # Embedded libsumo on the generated corridor.
 "$GW" run --scenario "$SHORT" --bus direct --plant sumo --out "$T/sumo" --no-plots > "$T/sumo.txt"
 grep -q "plant: sumo" "$T/sumo.txt" || fail "no plant line in the run's output"
+grep -q "SUMO collision reports (vehicles colliding, summed over steps): 0" "$T/sumo.txt" || fail "SUMO saw a collision on the empty corridor"
 [[ -f "$T/sumo/sumo/corridor.net.xml" ]] || fail "no corridor network"
 
 # The same run against a SUMO server over TraCI, on the network the first run generated.

@@ -22,8 +22,18 @@ using namespace gw::sim;
 
 namespace {
 
+// A scratch folder per test, removed when the test binary exits.
 std::string temp_dir(const std::string& tag) {
-  const auto d = std::filesystem::temp_directory_path() / ("gw_sumo_" + tag + "_" + std::to_string(::getpid()));
+  struct Root {
+    std::filesystem::path path =
+        std::filesystem::temp_directory_path() / ("gw_sumo_test_" + std::to_string(::getpid()));
+    ~Root() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static Root root;
+  const auto d = root.path / tag;
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d.string();
