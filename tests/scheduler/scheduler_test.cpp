@@ -190,7 +190,7 @@ TEST(Scheduler, SlicePolicyLockstepFixedRealtimeByRemainingTime) {
 TEST(Scheduler, RealtimeDpFillsThePeriodIdleTime) {
   // 100 µs slices from the release at 0 until one no longer fits: slices start at
   // 0, 0.1, ..., k·0.1 ms while k·0.1 + 1.6 ≤ 10 → k ≤ 84 → 85 slices, 8.5 ms of DP per
-  // period (the old policy: 5 slices, 0.5 ms).
+  // period (lockstep runs 5 slices, 0.5 ms).
   FakeClock clk;
   Scheduler s;
   s.init(clk);
