@@ -9,6 +9,7 @@
 #include "firmware/model/energy_model.hpp"
 #include "firmware/model/signal_timing.hpp"
 #include "firmware/model/vehicle_params.hpp"
+#include "sim_host/scenario/secoc_keys.hpp"
 
 namespace gw::sim {
 
@@ -81,6 +82,10 @@ struct Scenario {
   std::vector<VehicleClassConfig> classes;
   std::vector<int> platoon;        // class index per vehicle, front to back
   double initial_spacing_extra_m = 0.0;  // queue spacing beyond r + L (SPEC default 0)
+  // [secoc] key_file (relative to the scenario file): SPaT and V2V beacons authenticated
+  // (docs/secoc.md); no [secoc] section: unauthenticated.
+  bool secoc = false;
+  SecOcKeys secoc_keys;
 
   const gw::model::VehicleParams& vehicle(int index0) const {
     return classes[static_cast<std::size_t>(platoon[static_cast<std::size_t>(index0)])].params;

@@ -247,6 +247,24 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& source_
     r.reject_unknown_keys();
   }
   read_classes_and_platoon(root, s);
+  if (root.has("secoc")) {
+    const auto r = root.sub("secoc");
+    std::filesystem::path file = r.string("key_file");
+    if (file.is_relative()) file = std::filesystem::path(source_name).parent_path() / file;
+    try {
+      s.secoc_keys = load_secoc_keys(file.string());
+    } catch (const ScenarioError& e) {
+      r.fail("key_file", e.what());
+    }
+    if (!s.secoc_keys.keys.count("spat")) r.fail("key_file", fmt::format("{} has no key 'spat' (the traffic lights)", file.string()));
+    for (std::size_t i = 0; i < s.platoon.size(); ++i) {
+      const std::string name = secoc_ecu_key_name(static_cast<int>(i));
+      if (!s.secoc_keys.keys.count(name))
+        r.fail("key_file", fmt::format("{} has no key '{}' for vehicle {}", file.string(), name, i + 1));
+    }
+    s.secoc = true;
+    r.reject_unknown_keys();
+  }
   root.reject_unknown_keys();
   check_trip_time(s, root.sub("route"));
   return s;

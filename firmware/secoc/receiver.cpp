@@ -1,0 +1,116 @@
+#include "firmware/secoc/receiver.hpp"
+
+#include "firmware/e2e/e2e_profile.hpp"
+
+namespace gw::fw::secoc {
+
+namespace {
+
+std::uint16_t data_id_of(std::uint32_t id) {
+  const int i = dbc::find_message_index(id);
+  return i < 0 ? std::uint16_t{0} : dbc::kMessages[static_cast<std::size_t>(i)].e2e_data_id;
+}
+
+}  // namespace
+
+void Receiver::init(const Provision& prov) {
+  enabled_ = prov.enabled;
+  has_beacon_key_ = false;
+  for (Slot& s : spat_) s = Slot{};
+  beacon_ = Slot{};
+  spat_debounce_ = beacon_debounce_ = 0;
+  spat_alarm_latched_ = beacon_alarm_latched_ = false;
+  c_ = RxCounters{};
+  if (!enabled_) return;
+  (void)spat_cmac_.set_key(prov.spat);
+  if (prov.has_predecessor) has_beacon_key_ = beacon_cmac_.set_key(prov.predecessor);
+}
+
+void Receiver::fail(bool spat) {
+  std::uint8_t& d = spat ? spat_debounce_ : beacon_debounce_;
+  bool& latched = spat ? spat_alarm_latched_ : beacon_alarm_latched_;
+  d = static_cast<std::uint8_t>(d + kDebounceFailStep > kDebounceMax ? kDebounceMax : d + kDebounceFailStep);
+  if (d >= kDebounceAlarmLevel && !latched) {
+    latched = true;
+    inc(spat ? c_.spat_alarms : c_.beacon_alarms);
+  }
+}
+
+void Receiver::pass(bool spat) {
+  std::uint8_t& d = spat ? spat_debounce_ : beacon_debounce_;
+  if (d > 0) --d;
+  if (d == 0) (spat ? spat_alarm_latched_ : beacon_alarm_latched_) = false;
+}
+
+RxVerdict Receiver::on_frame(const hal::CanFrame& f, bool anchor_valid, std::uint32_t anchor,
+                             hal::CanFrame& verified) {
+  if (!enabled_ || f.extended || f.rtr) return RxVerdict::kPass;
+  const int light = dbc::spat_light_number(f.id);
+  const int light_auth = dbc::spat_auth_number(f.id);
+  const bool beacon = f.id == dbc::V2vBeaconRx::kId;
+  const bool beacon_auth = f.id == dbc::V2vAuthRx::kId;
+  if (light < 0 && light_auth < 0 && !beacon && !beacon_auth) return RxVerdict::kPass;
+  if (light >= 0 || beacon) {
+    // The authentic PDU: held as it came (its length is judged by the decoder once verified).
+    Slot& s = beacon ? beacon_ : spat_[static_cast<std::size_t>(light)];
+    if (s.held) inc(c_.unpaired);  // the previous one never got its MAC
+    s.held = true;
+    s.pdu = f;
+    return RxVerdict::kHeld;
+  }
+  if (f.len != dbc::V2vAuthRx::kDlc || f.fd) {
+    inc(c_.malformed);
+    fail(!beacon_auth);
+    return RxVerdict::kRejected;
+  }
+  Slot& s = beacon_auth ? beacon_ : spat_[static_cast<std::size_t>(light_auth)];
+  return on_auth(s, !beacon_auth, f, anchor_valid, anchor, verified);
+}
+
+RxVerdict Receiver::on_auth(Slot& s, bool spat, const hal::CanFrame& f, bool anchor_valid, std::uint32_t anchor,
+                            hal::CanFrame& verified) {
+  dbc::V2vAuthRx m;  // every cryptographic PDU has this layout (DBC)
+  if (dbc::unpack(f.data, f.len, m) != dbc::Status::kOk) {
+    inc(c_.malformed);
+    fail(spat);
+    return RxVerdict::kRejected;
+  }
+  const std::uint8_t link = s.held && s.pdu.len > kE2eCounterByte ? s.pdu.data[kE2eCounterByte] & 0x0FU : 0xFFU;
+  if (!s.held || link != m.link) {
+    // No PDU to verify, or not the one this MAC belongs to: the held one stays for its own.
+    inc(c_.unpaired);
+    return RxVerdict::kRejected;
+  }
+  s.held = false;
+  if (!anchor_valid) {
+    inc(c_.no_reference);
+    return RxVerdict::kRejected;
+  }
+  Cmac& cmac = spat ? spat_cmac_ : beacon_cmac_;
+  const std::uint32_t fv = reconstruct_freshness(m.freshness, anchor);
+  bool ok = false;
+  const std::uint32_t mac = (spat || has_beacon_key_)
+                                ? truncated_mac(cmac, data_id_of(s.pdu.id), s.pdu.data, s.pdu.len, fv, ok)
+                                : 0U;
+  if (!ok || mac != m.mac) {
+    inc(spat ? c_.mac_fail_spat : c_.mac_fail_beacon);
+    fail(spat);
+    return RxVerdict::kRejected;
+  }
+  // Authentic; now fresh? Strictly newer than the last accepted (replay of an accepted PDU)
+  // and not older than the window (replay after the receiver lost its state, e.g. a restart).
+  const bool stale = anchor > fv && anchor - fv > kFreshnessWindowTicks;
+  if ((s.have_fv && fv <= s.last_fv) || stale) {
+    inc(spat ? c_.replay_spat : c_.replay_beacon);
+    fail(spat);
+    return RxVerdict::kRejected;
+  }
+  s.have_fv = true;
+  s.last_fv = fv;
+  inc(spat ? c_.verified_spat : c_.verified_beacon);
+  pass(spat);
+  verified = s.pdu;
+  return RxVerdict::kVerified;
+}
+
+}  // namespace gw::fw::secoc

@@ -1,0 +1,84 @@
+// Receive side of SecOC, in front of the frame decoder (AUTOSAR order: SecOC verifies the PDU
+// before COM and E2E see it). A secured authentic PDU (SpatLightK, V2vBeaconRx) is held until
+// its cryptographic PDU (SpatAuthK, V2vAuthRx) comes; only a PDU whose MAC verifies under the
+// sender's key with a fresh freshness value is released to the decoder. Every failure is
+// dropped and counted by what it is; a debounced alarm per input names a sustained attack.
+// Firmware rules: fixed arrays, no heap after init, no exceptions.
+#pragma once
+
+#include <cstdint>
+
+#include "can_dbc/greenwave_dbc.hpp"
+#include "firmware/secoc/authenticator.hpp"
+#include "firmware/secoc/secoc_config.hpp"
+#include "hal/can_frame.hpp"
+
+namespace gw::fw::secoc {
+
+enum class RxVerdict : std::uint8_t {
+  kPass,      // not a secured PDU: decode it as usual
+  kHeld,      // secured authentic PDU, waiting for its cryptographic PDU
+  kVerified,  // a cryptographic PDU verified the held PDU: decode `verified`
+  kRejected,  // dropped and counted (RxCounters)
+};
+
+// Saturating counters; "spat" = the traffic lights' PDUs, "beacon" = the predecessor's.
+struct RxCounters {
+  std::uint32_t verified_spat = 0;
+  std::uint32_t verified_beacon = 0;
+  std::uint32_t mac_fail_spat = 0;     // MAC wrong: forged (no or another key) or corrupted
+  std::uint32_t mac_fail_beacon = 0;   // includes a beacon signed by another vehicle (forged sender)
+  std::uint32_t replay_spat = 0;       // MAC right, freshness not newer than the last accepted or stale
+  std::uint32_t replay_beacon = 0;
+  std::uint32_t unpaired = 0;          // authentic PDU replaced before its MAC came / MAC without its PDU or link
+  std::uint32_t no_reference = 0;      // before the first SimSync: no anchor to judge freshness by
+  std::uint32_t malformed = 0;         // wrong length / format of a secured or cryptographic PDU
+  std::uint32_t spat_alarms = 0;       // rising edges of the SPaT alarm
+  std::uint32_t beacon_alarms = 0;
+};
+
+class Receiver {
+ public:
+  // Init only. With prov.enabled false every frame passes (kPass).
+  void init(const Provision& prov);
+  bool enabled() const { return enabled_; }
+
+  // One received frame. anchor_valid = the node has seen a SimSync (anchor = its bus time).
+  RxVerdict on_frame(const hal::CanFrame& f, bool anchor_valid, std::uint32_t anchor, hal::CanFrame& verified);
+
+  // Raised at kDebounceAlarmLevel, held until the debounce counter is back at 0 (hysteresis).
+  bool spat_alarm() const { return spat_alarm_latched_; }
+  bool beacon_alarm() const { return beacon_alarm_latched_; }
+  const RxCounters& counters() const { return c_; }
+
+ private:
+  struct Slot {
+    bool held = false;
+    hal::CanFrame pdu{};
+    bool have_fv = false;
+    std::uint32_t last_fv = 0;
+  };
+  RxVerdict on_auth(Slot& slot, bool spat, const hal::CanFrame& f, bool anchor_valid, std::uint32_t anchor,
+                    hal::CanFrame& verified);
+  void fail(bool spat);
+  void pass(bool spat);
+  static void inc(std::uint32_t& c) {
+    if (c < UINT32_MAX) ++c;
+  }
+
+  bool enabled_ = false;
+  Cmac spat_cmac_;
+  Cmac beacon_cmac_;
+  bool has_beacon_key_ = false;
+  Slot spat_[dbc::kSpatLightCount] = {};
+  Slot beacon_{};
+  std::uint8_t spat_debounce_ = 0;
+  std::uint8_t beacon_debounce_ = 0;
+  bool spat_alarm_latched_ = false;
+  bool beacon_alarm_latched_ = false;
+  RxCounters c_{};
+};
+
+static_assert(dbc::kSpatLightCount == dbc::kSpatAuthCount, "one SpatAuthK per SpatLightK");
+
+}  // namespace gw::fw::secoc
