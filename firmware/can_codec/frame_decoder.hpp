@@ -102,7 +102,7 @@ DecodeResult FrameDecoder::decode(const hal::CanFrame& frame, std::uint32_t now_
   return r;
 }
 
-inline constexpr std::size_t kFrameDecoderBudgetBytes = 1024;
+inline constexpr std::size_t kFrameDecoderBudgetBytes = 1536;  // one E2E receiver per DBC message (32)
 static_assert(sizeof(FrameDecoder) <= kFrameDecoderBudgetBytes, "FrameDecoder exceeds its RAM budget");
 
 // The generated E2E layout must be the one gw_e2e implements (profile 1 byte positions).

@@ -56,6 +56,10 @@ void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, const hal::Clo
   plan_tx_.~Channel();
   new (&plan_tx_) isotp::Channel(plan_tx_config(), port_, plan_tx_fc_buf_, sizeof(plan_tx_fc_buf_));  // init-only placement, no heap
   app_.init(cal);
+  secoc_rx_.init(opt_.secoc);
+  if (opt_.secoc.enabled) (void)beacon_signer_.init(opt_.secoc.own);
+  beacon_fv_ = secoc::FreshnessCounter{};
+  secoc_alarms_reported_ = 0;
   decoder_ = FrameDecoder(dbc::Node::kEcu);
   encoder_ = FrameEncoder();
   sched_.init(clock, opt_.mode);
@@ -186,7 +190,8 @@ std::uint64_t EcuNode::control_task(double now_s, std::uint64_t release_index) {
   ci.radar_valid = in_.radar.valid == dbc::RadarValid::kValid;
   ci.gap_m = in_.radar.gap;
   ci.gap_rate_mps = in_.radar.rel_speed;
-  ci.beacon_received = in_.beacon_valid;
+  // A beacon alarm (sustained SecOC failures) degrades to radar-only ACC (docs/secoc.md).
+  ci.beacon_received = in_.beacon_valid && !secoc_rx_.beacon_alarm();
   if (in_.beacon_valid) {
     // docs/bus_protocol.md "V2V beacon age": sampled one period before its arrival tick.
     ci.beacon_age_s = now_s - in_.beacon_rx_s + period_ms_ / 1000.0 + opt_.beacon_nominal_latency_s;
@@ -211,13 +216,15 @@ void EcuNode::planning_task(bool run, double now_s) {
     diag_countdown_ = 0;
     send_diag();
   }
+  send_secoc_diag(run && diag_countdown_ == 0);
 }
 
 // SPaT of the calibrated lights → EcuApp::update_spat when one differs beyond the frame's
 // resolution (spat_input.hpp) in kSpatConfirmSamples samples in a row; EcuApp then
 // invalidates its cache and a leader re-plans.
 void EcuNode::apply_spat(double now_s) {
-  if (!in_.spat_fresh) return;
+  // A SPaT alarm keeps the last valid plan: no SPaT update while it lasts (docs/secoc.md).
+  if (!in_.spat_fresh || secoc_rx_.spat_alarm()) return;
   in_.spat_fresh = false;
   const EcuCalibration& cal = app_.calibration();
   gw::model::SignalTiming lights[kMaxLights] = {};

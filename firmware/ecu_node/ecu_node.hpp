@@ -30,6 +30,8 @@
 #include "firmware/ecu_node/spat_input.hpp"
 #include "firmware/isotp/isotp_channel.hpp"
 #include "firmware/scheduler/scheduler.hpp"
+#include "firmware/secoc/receiver.hpp"
+#include "firmware/secoc/signer.hpp"
 #include "firmware/strategy/motion_profile.hpp"
 #include "firmware/traj_cache/trajectory_table.hpp"
 #include "hal/can_port.hpp"
@@ -54,6 +56,8 @@ struct EcuNodeOptions {
   // Where the task bodies run: each on its own stack (the platform measures its depth), or,
   // when null, on the caller's. Must outlive the node.
   hal::TaskStacks* stacks = nullptr;
+  // SecOC keys of this ECU image (docs/secoc.md); disabled: SPaT and beacons unauthenticated.
+  secoc::Provision secoc{};
 };
 
 // Saturating diagnostic counters of the node (the E2E / decoder drops are in decoder()).
@@ -143,6 +147,7 @@ class EcuNode {
   const ControlOutputs& last_outputs() const { return last_out_; }
   const MotionProfile& predecessor_profile() const { return pred_profile_; }
   bool has_predecessor_profile() const { return have_pred_; }
+  const secoc::Receiver& secoc() const { return secoc_rx_; }
 
  private:
   struct Latched {
@@ -161,7 +166,12 @@ class EcuNode {
   };
 
   // Returns true when the frame was an accepted SimSync (the caller then runs the tick).
+  // SecOC gate first (ecu_node_secoc.cpp), then decode_frame.
   bool handle_frame(const hal::CanFrame& f);
+  bool decode_frame(const hal::CanFrame& f);
+  std::uint32_t secoc_anchor() const;
+  void send_secured_beacon(const dbc::V2vBeaconTx& m);
+  void send_secoc_diag(bool periodic_due);
   void run_tick(bool run, std::uint32_t tick, std::uint64_t release_ns);
   // Runs f() as task `id`: on its own stack when opt_.stacks is set.
   template <class F>
@@ -231,7 +241,11 @@ class EcuNode {
   std::size_t isotp_queued_ = 0;
   std::uint8_t plan_rx_buf_[kMaxSerializedTableBytes] = {};
   std::uint8_t plan_tx_buf_[kMaxSerializedTableBytes] = {};
-  std::uint8_t plan_tx_fc_buf_[8] = {};  // the TX channel's receiver never gets data (FC only)
+  std::uint8_t plan_tx_fc_buf_[8] = {};
+  secoc::Receiver secoc_rx_;
+  secoc::Signer beacon_signer_;
+  secoc::FreshnessCounter beacon_fv_{};
+  std::uint32_t secoc_alarms_reported_ = 0;  // alarm rising edges already sent in SecOcDiag  // the TX channel's receiver never gets data (FC only)
 };
 
 // EcuApp (≈ 4.4 MB, DP workspace) + 2 × 16 kB plan buffers + tables and profiles.

@@ -18,8 +18,7 @@ T sat_cast(std::uint64_t v, std::uint64_t max) {
 
 }  // namespace
 
-bool EcuNode::handle_frame(const hal::CanFrame& f) {
-  sat_inc(frames_received_);
+bool EcuNode::decode_frame(const hal::CanFrame& f) {
   bool is_sync = false;
   const DecodeResult r = decoder_.decode(f, local_time_ms(), [&](const auto& m) {
     using M = std::decay_t<decltype(m)>;
@@ -112,7 +111,7 @@ void EcuNode::send_beacon() {
   m.accel = clampd(in_.vehicle.accel, -5.0, 5.0);
   m.speed = clampd(in_.vehicle.speed, 0.0, 40.94);
   m.position = clampd(in_.vehicle.position, -200.0, 6353.5);
-  send(m);
+  send_secured_beacon(m);
 }
 
 void EcuNode::send_status() {

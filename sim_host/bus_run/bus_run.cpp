@@ -242,7 +242,9 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
     const auto opt = node_options(s, cfg.clock, o.deterministic);
     for (int i = 0; i < n; ++i) {
       nodes.push_back(std::make_unique<gw::fw::EcuNode>());
-      nodes.back()->init(make_ecu_calibration(s, i), *ecu_ports[static_cast<std::size_t>(i)], node_clock, opt);
+      auto o_i = opt;
+      o_i.secoc = secoc_provision(s.secoc_keys, s.secoc, i);
+      nodes.back()->init(make_ecu_calibration(s, i), *ecu_ports[static_cast<std::size_t>(i)], node_clock, o_i);
     }
     // A power cycle: the node's RAM is lost (trajectory cache included) and a fresh image
     // starts from init() on its channel.
@@ -251,7 +253,9 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
       r.ecu_e2e_bad_crc += slot->decoder().drops(gw::fw::DropReason::kBadCrc);
       r.ecu_e2e_bad_sequence += slot->decoder().drops(gw::fw::DropReason::kBadSequence);
       slot = std::make_unique<gw::fw::EcuNode>();
-      slot->init(make_ecu_calibration(s, node - 1), *ecu_ports[static_cast<std::size_t>(node - 1)], node_clock, opt);
+      auto o_i = opt;
+      o_i.secoc = secoc_provision(s.secoc_keys, s.secoc, node - 1);
+      slot->init(make_ecu_calibration(s, node - 1), *ecu_ports[static_cast<std::size_t>(node - 1)], node_clock, o_i);
     };
     if (cfg.clock == ClockMode::lockstep) {
       hooks.after_send = [&nodes] {
@@ -366,6 +370,9 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
     const auto& d = t["counters"]["rx_drops_by_reason"];
     r.ecu_e2e_bad_crc += d.value("bad_crc", std::uint64_t{0});
     r.ecu_e2e_bad_sequence += d.value("bad_sequence", std::uint64_t{0});
+    if (t.contains("secoc"))
+      for (const char* k : {"mac_fail_spat", "mac_fail_beacon", "replay_spat", "replay_beacon", "unpaired", "malformed"})
+        r.ecu_secoc_rejected += t["secoc"].value(k, std::uint64_t{0});
   }
   if (!r.host.ok) {
     r.exit_code = 1;
@@ -396,7 +403,8 @@ void write_bus_report(const BusRunOutcome& r, const BusRunOptions& o, const std:
   j["host_rx_drops"] = h.host_rx_drops;
   j["e2e_rejected"] = {{"by_host", {{"bad_crc", h.host_e2e_bad_crc}, {"bad_sequence", h.host_e2e_bad_sequence}}},
                        {"by_ecus", r.ecu_e2e_known ? nlohmann::json{{"bad_crc", r.ecu_e2e_bad_crc},
-                                                                    {"bad_sequence", r.ecu_e2e_bad_sequence}}
+                                                                    {"bad_sequence", r.ecu_e2e_bad_sequence},
+                                                                    {"secoc", r.ecu_secoc_rejected}}
                                                    : nlohmann::json()}};
   if (!r.faults.is_null()) j["faults"] = r.faults;
   auto& rs = j["restarts"] = nlohmann::json::array();

@@ -45,6 +45,9 @@ struct BusRunOutcome {
   // power cycle: WRONGCRC, and REPEATED / WRONGSEQUENCE (from ecu_timing's rx_drops_by_reason,
   // plus what in-process nodes counted before a restart).
   std::uint64_t ecu_e2e_bad_crc = 0, ecu_e2e_bad_sequence = 0;
+  // Frames the ECUs' SecOC gate dropped before E2E saw them (MAC, freshness, link, length):
+  // with SecOC a corrupted SPaT or beacon is rejected there (docs/secoc.md).
+  std::uint64_t ecu_secoc_rejected = 0;
   bool ecu_e2e_known = false;  // false: an ECU's statistics are missing (attached, killed)
   nlohmann::json faults;       // the caller's fault report (spec, seed, injected), null = none
 };

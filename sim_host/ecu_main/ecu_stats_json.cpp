@@ -67,7 +67,7 @@ nlohmann::json ecu_stats_json(const gw::fw::EcuNode& node, std::uint64_t skipped
     const auto reason = static_cast<gw::fw::DropReason>(i);
     by_reason[gw::fw::to_string(reason)] = node.decoder().drops(reason);
   }
-  return {
+  nlohmann::json j = {
       {"tasks", tasks},
       {"skipped_releases", skipped_releases},
       // Static RAM of the image's parts (sizeof, bytes) against the compile-time budgets.
@@ -101,6 +101,25 @@ nlohmann::json ecu_stats_json(const gw::fw::EcuNode& node, std::uint64_t skipped
         {"rx_drops_by_reason", by_reason},
         {"restarts_without_plan", k.restarts_without_plan}}},
   };
+  // SecOC verdicts (docs/secoc.md); spat_changes / beacons_received: what the node acted on.
+  const auto& s = node.secoc().counters();
+  j["secoc"] = {{"enabled", node.secoc().enabled()},
+                {"verified_spat", s.verified_spat},
+                {"verified_beacon", s.verified_beacon},
+                {"mac_fail_spat", s.mac_fail_spat},
+                {"mac_fail_beacon", s.mac_fail_beacon},
+                {"replay_spat", s.replay_spat},
+                {"replay_beacon", s.replay_beacon},
+                {"unpaired", s.unpaired},
+                {"no_reference", s.no_reference},
+                {"malformed", s.malformed},
+                {"spat_alarms", s.spat_alarms},
+                {"beacon_alarms", s.beacon_alarms},
+                {"spat_alarm_now", node.secoc().spat_alarm()},
+                {"beacon_alarm_now", node.secoc().beacon_alarm()},
+                {"spat_changes", k.spat_changes},
+                {"beacons_received", k.beacons_received}};
+  return j;
 }
 
 }  // namespace gw::sim

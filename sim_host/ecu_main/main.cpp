@@ -102,6 +102,7 @@ int main(int argc, char** argv) {
   opt.measured_fields_on_bus = !a.deterministic;
   gw::sim::UcontextTaskStacks stacks(g_task_stacks);
   opt.stacks = &stacks;
+  opt.secoc = gw::sim::secoc_provision(scen.secoc_keys, scen.secoc, a.node - 1);  // this image's keys only
   gw::hal::PosixClock clock;
   g_node.init(gw::sim::make_ecu_calibration(scen, a.node - 1), port, clock, opt);
 

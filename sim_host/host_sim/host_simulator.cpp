@@ -16,6 +16,7 @@
 #include "sim_host/host_sim/host_channel.hpp"
 #include "sim_host/host_sim/host_frames.hpp"
 #include "sim_host/host_sim/host_result.hpp"
+#include "sim_host/host_sim/host_secoc.hpp"
 #include "sim_host/host_sim/rt_priority.hpp"
 #include "sim_host/host_sim/v2v_relay.hpp"
 #include "sim_host/runner/platoon_layout.hpp"
@@ -39,6 +40,12 @@ void sleep_until_mono_ns(std::uint64_t t) {
   ts.tv_nsec = static_cast<long>(t % 1'000'000'000ULL);
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
   }
+}
+
+// A frame the DBC has the ECU send: what EcuTickDone.FramesSent counts.
+bool sent_by_ecu(const hal::CanFrame& f) {
+  const int i = dbc::find_message_index(f.id);
+  return !f.extended && i >= 0 && dbc::kMessages[static_cast<std::size_t>(i)].sender == dbc::Node::kEcu;
 }
 
 // Wait slices: the host re-checks the stop flag and the ECU processes this often.
@@ -76,6 +83,7 @@ struct HostSimulator::Impl {
   double late_sum_us = 0.0;
   FrameFaults* faults = nullptr;     // cfg.faults, or null
   std::vector<hal::CanFrame> wire;   // scratch: what the fault seam lets through for one frame
+  std::unique_ptr<HostSecOc> secoc;  // SPaT signing and beacon MAC relay (scenario [secoc])
 
   Impl(const Scenario& sc, HostConfig c, std::vector<std::unique_ptr<hal::CanPort>> ports, HostHooks h)
       : s(sc),
@@ -104,6 +112,7 @@ struct HostSimulator::Impl {
       rec.emplace_back(s.lights, s.route.length_m, tick_s);
     }
     out.result.series.resize(n);
+    if (s.secoc) secoc = std::make_unique<HostSecOc>(s.secoc_keys.keys.at("spat"), n);
   }
 
   double sim_now(long tick) const { return released ? static_cast<double>(tick) * tick_s : 0.0; }
@@ -117,6 +126,7 @@ struct HostSimulator::Impl {
       // The radio carries the bytes as sent; the successor's E2E check judges them.
       relay.on_transmit(static_cast<int>(k), f, seq, sim_now(tick));
     }
+    if (secoc && f.id == dbc::V2vAuthTx::kId) secoc->on_beacon_auth(k, f);
     std::optional<std::uint32_t> done;
     const auto r = ch[k]->decoder().decode(f, now_ms(tick), [&](const auto& m) {
       using M = std::decay_t<decltype(m)>;
@@ -238,9 +248,18 @@ struct HostSimulator::Impl {
       double gap = k > 0 ? bumper_gap(plants[k - 1], plants[k]) : 0.0;
       if (faults) faults->radar(k, t, radar_valid, gap);
       put(k, radar_frame(c.encoder(), radar_valid, gap, radar_valid ? plants[k - 1].state().v_mps - x.v_mps : 0.0), tick);
+      const std::uint32_t anchor = gw::fw::secoc::anchor(cmd == SyncCommand::run, static_cast<std::uint32_t>(tick));
+      hal::CanFrame auth;
       if (tick % spat_every == 0)
-        for (std::size_t j = 0; j < s.lights.size(); ++j) put(k, spat_frame(c.encoder(), j, s.lights[j], t), tick);
-      for (const auto& b : relay.due(static_cast<int>(k), seq)) put(k, b, tick);
+        for (std::size_t j = 0; j < s.lights.size(); ++j) {
+          const hal::CanFrame spat = spat_frame(c.encoder(), j, s.lights[j], t);
+          put(k, spat, tick);
+          if (secoc && secoc->spat_auth(k, j, spat, anchor, auth)) put(k, auth, tick);
+        }
+      for (const auto& b : relay.due(static_cast<int>(k), seq)) {
+        put(k, b, tick);
+        if (secoc && k > 0 && secoc->beacon_auth(k - 1, b, auth)) put(k, auth, tick);
+      }
       for (const auto& f : isotp_out[k]) put(k, f, tick);
       isotp_out[k].clear();
       c.send(sim_sync_frame(static_cast<std::uint32_t>(tick), tick_s, cmd));
@@ -267,7 +286,7 @@ struct HostSimulator::Impl {
     auto take = [&](std::size_t k, const hal::CanFrame& f) {
       if (const auto counted = take_frame(k, f, tick)) {
         barrier[k].on_tick_done(*counted);
-      } else {
+      } else if (sent_by_ecu(f)) {  // another node on the channel (an attacker) is not the ECU
         barrier[k].on_frame();
       }
     };

@@ -15,6 +15,14 @@ constexpr std::uint32_t kDbcControlCycleMs = dbc::VehicleState::kCycleTimeMs;
 
 double rate_hz(const dbc::MessageInfo& m, const ChannelConfig& c) {
   const std::string_view name = m.name;
+  const bool secoc_pdu = name.starts_with("SpatAuth") || name.starts_with("V2vAuth") || name == "SecOcDiag";
+  if (secoc_pdu && !c.secoc) return 0.0;
+  if (const int k = dbc::spat_auth_number(m.id); k >= 0) {
+    return static_cast<unsigned>(k) < c.spat_lights ? c.spat_rate_hz : 0.0;
+  }
+  if (name.starts_with("V2vAuth")) {
+    return c.v2v_rate_hz;
+  }
   if (name.starts_with("SpatLight")) {
     const auto index = static_cast<unsigned>(m.id - dbc::SpatLight0::kId);
     return index < c.spat_lights ? c.spat_rate_hz : 0.0;

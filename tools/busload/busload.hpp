@@ -29,6 +29,9 @@ struct ChannelConfig {
   double iso_tp_stmin_ms = 5.0;
   unsigned iso_tp_block_size = 8;
   std::uint32_t bitrate = 500000;
+  // SecOC cryptographic PDUs (docs/secoc.md): one SpatAuthK per SpatLightK, one V2vAuthTx/Rx
+  // per beacon, SecOcDiag. Off: the unauthenticated channel.
+  bool secoc = true;
 };
 
 struct MessageLoad {

@@ -116,7 +116,9 @@ def _run_one(task):
         row["frames_corrupted"] = corrupted
         row["frames_corrupted_to_ecus"] = (inj.get("host_to_ecu") or {}).get("corrupted", 0)
         row["frames_corrupted_to_host"] = (inj.get("ecu_to_host") or {}).get("corrupted", 0)
-        row["e2e_rejected_by_ecus"] = by_ecus.get("bad_crc", 0) + by_ecus.get("bad_sequence", 0) if by_ecus else ""
+        # With SecOC a corrupted SPaT / beacon is dropped by the SecOC gate, before E2E.
+        row["e2e_rejected_by_ecus"] = (by_ecus.get("bad_crc", 0) + by_ecus.get("bad_sequence", 0) +
+                                       by_ecus.get("secoc", 0)) if by_ecus else ""
         row["e2e_rejected_by_host"] = by_host.get("bad_crc", 0) + by_host.get("bad_sequence", 0)
         row["frames_dropped"] = sum((inj.get(d) or {}).get("dropped", 0) for d in ("host_to_ecu", "ecu_to_host"))
         row["v2v_lost"] = rep.get("v2v", {}).get("lost", 0) + inj.get("v2v_burst_lost", 0)

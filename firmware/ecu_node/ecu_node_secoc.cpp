@@ -1,0 +1,66 @@
+// EcuNode and SecOC (docs/secoc.md): every received frame passes the SecOC gate before the
+// decoder; the own beacon is followed by its cryptographic PDU; SecOcDiag reports the counters.
+#include "firmware/ecu_node/ecu_node.hpp"
+
+namespace gw::fw {
+
+namespace {
+template <class T>
+T sat(std::uint32_t v, std::uint32_t max) {
+  return static_cast<T>(v > max ? max : v);
+}
+}  // namespace
+
+// The node's bus time for freshness: the latest SimSync's phase and tick.
+std::uint32_t EcuNode::secoc_anchor() const {
+  return secoc::anchor(in_.sync_seen && in_.sync.command == dbc::SimSyncCommand::kRun, in_.sync.tick);
+}
+
+bool EcuNode::handle_frame(const hal::CanFrame& f) {
+  sat_inc(frames_received_);
+  hal::CanFrame verified;
+  switch (secoc_rx_.on_frame(f, in_.sync_seen, secoc_anchor(), verified)) {
+    case secoc::RxVerdict::kPass: return decode_frame(f);
+    case secoc::RxVerdict::kVerified: return decode_frame(verified);
+    case secoc::RxVerdict::kHeld:
+    case secoc::RxVerdict::kRejected: break;
+  }
+  return false;
+}
+
+void EcuNode::send_secured_beacon(const dbc::V2vBeaconTx& m) {
+  hal::CanFrame f;
+  if (encoder_.encode(m, f) != dbc::Status::kOk || port_.send(f) != hal::Status::kOk) {
+    sat_inc(counters_.tx_failures);
+    return;
+  }
+  if (!opt_.secoc.enabled) return;
+  hal::CanFrame a;
+  if (!beacon_signer_.sign<dbc::V2vAuthTx>(f, dbc::V2vBeaconTx::kE2eDataId, beacon_fv_, secoc_anchor(),
+                                           dbc::V2vAuthTx::kId, a) ||
+      port_.send(a) != hal::Status::kOk) {
+    sat_inc(counters_.tx_failures);
+  }
+}
+
+// Once a second after release (with EcuDiag), and at once when an alarm rises.
+void EcuNode::send_secoc_diag(bool periodic_due) {
+  if (!opt_.secoc.enabled) return;
+  const secoc::RxCounters& c = secoc_rx_.counters();
+  const std::uint32_t alarms = c.spat_alarms + c.beacon_alarms;
+  if (!periodic_due && alarms == secoc_alarms_reported_) return;
+  secoc_alarms_reported_ = alarms;
+  dbc::SecOcDiag m;
+  const int node = app_.calibration().node_index;
+  m.node_id = static_cast<std::uint8_t>(node < 0 ? 0 : (node > 254 ? 254 : node));
+  m.spat_mac_fail = sat<std::uint16_t>(c.mac_fail_spat, 65535U);
+  m.beacon_mac_fail = sat<std::uint16_t>(c.mac_fail_beacon, 65535U);
+  m.replays = sat<std::uint8_t>(c.replay_spat + c.replay_beacon, 255U);
+  m.unpaired = sat<std::uint8_t>(c.unpaired, 255U);
+  m.spat_alarm = secoc_rx_.spat_alarm() ? dbc::SecOcDiagSpatAlarm::kAlarm : dbc::SecOcDiagSpatAlarm::kOk;
+  m.beacon_alarm = secoc_rx_.beacon_alarm() ? dbc::SecOcDiagBeaconAlarm::kAlarm : dbc::SecOcDiagBeaconAlarm::kOk;
+  hal::CanFrame f;
+  if (encoder_.encode(m, f) != dbc::Status::kOk || port_.send(f) != hal::Status::kOk) sat_inc(counters_.tx_failures);
+}
+
+}  // namespace gw::fw
