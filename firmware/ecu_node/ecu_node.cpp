@@ -190,8 +190,7 @@ std::uint64_t EcuNode::control_task(double now_s, std::uint64_t release_index) {
   ci.radar_valid = in_.radar.valid == dbc::RadarValid::kValid;
   ci.gap_m = in_.radar.gap;
   ci.gap_rate_mps = in_.radar.rel_speed;
-  // A beacon alarm (sustained SecOC failures) degrades to radar-only ACC (docs/secoc.md).
-  ci.beacon_received = in_.beacon_valid && !secoc_rx_.beacon_alarm();
+  ci.beacon_received = in_.beacon_valid;
   if (in_.beacon_valid) {
     // docs/bus_protocol.md "V2V beacon age": sampled one period before its arrival tick.
     ci.beacon_age_s = now_s - in_.beacon_rx_s + period_ms_ / 1000.0 + opt_.beacon_nominal_latency_s;
@@ -223,8 +222,7 @@ void EcuNode::planning_task(bool run, double now_s) {
 // resolution (spat_input.hpp) in kSpatConfirmSamples samples in a row; EcuApp then
 // invalidates its cache and a leader re-plans.
 void EcuNode::apply_spat(double now_s) {
-  // A SPaT alarm keeps the last valid plan: no SPaT update while it lasts (docs/secoc.md).
-  if (!in_.spat_fresh || secoc_rx_.spat_alarm()) return;
+  if (!in_.spat_fresh) return;
   in_.spat_fresh = false;
   const EcuCalibration& cal = app_.calibration();
   gw::model::SignalTiming lights[kMaxLights] = {};

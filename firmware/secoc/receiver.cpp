@@ -51,11 +51,11 @@ RxVerdict Receiver::on_frame(const hal::CanFrame& f, bool anchor_valid, std::uin
   const bool beacon_auth = f.id == dbc::V2vAuthRx::kId;
   if (light < 0 && light_auth < 0 && !beacon && !beacon_auth) return RxVerdict::kPass;
   if (light >= 0 || beacon) {
-    // The authentic PDU: held as it came (its length is judged by the decoder once verified).
+    // Not the DBC's classic 8 bytes: the decoder drops it and says why (wrong DLC / format).
+    if (f.fd || f.len != kHeldBytes) return RxVerdict::kPass;
     Slot& s = beacon ? beacon_ : spat_[static_cast<std::size_t>(light)];
-    if (s.held) inc(c_.unpaired);  // the previous one never got its MAC
-    s.held = true;
-    s.pdu = f;
+    s.id = f.id;
+    hold(s, f);
     return RxVerdict::kHeld;
   }
   if (f.len != dbc::V2vAuthRx::kDlc || f.fd) {
@@ -67,6 +67,25 @@ RxVerdict Receiver::on_frame(const hal::CanFrame& f, bool anchor_valid, std::uin
   return on_auth(s, !beacon_auth, f, anchor_valid, anchor, verified);
 }
 
+void Receiver::hold(Slot& s, const hal::CanFrame& f) {
+  const std::uint8_t link = f.data[kE2eCounterByte] & 0x0FU;
+  std::size_t at = kHeldPerPdu;
+  for (std::size_t i = 0; i < kHeldPerPdu; ++i) {
+    if (s.held[i].valid && (s.held[i].data[kE2eCounterByte] & 0x0FU) == link) at = i;  // same link: newest wins
+  }
+  for (std::size_t i = 0; at == kHeldPerPdu && i < kHeldPerPdu; ++i) {
+    if (!s.held[i].valid) at = i;
+  }
+  if (at == kHeldPerPdu) {
+    at = s.next;
+    s.next = static_cast<std::uint8_t>((s.next + 1U) % kHeldPerPdu);
+  }
+  if (s.held[at].valid) inc(c_.unpaired);  // it never got its MAC
+  s.held[at].valid = true;
+  s.held[at].len = f.len;
+  for (std::size_t b = 0; b < kHeldBytes; ++b) s.held[at].data[b] = f.data[b];
+}
+
 RxVerdict Receiver::on_auth(Slot& s, bool spat, const hal::CanFrame& f, bool anchor_valid, std::uint32_t anchor,
                             hal::CanFrame& verified) {
   dbc::V2vAuthRx m;  // every cryptographic PDU has this layout (DBC)
@@ -75,13 +94,16 @@ RxVerdict Receiver::on_auth(Slot& s, bool spat, const hal::CanFrame& f, bool anc
     fail(spat);
     return RxVerdict::kRejected;
   }
-  const std::uint8_t link = s.held && s.pdu.len > kE2eCounterByte ? s.pdu.data[kE2eCounterByte] & 0x0FU : 0xFFU;
-  if (!s.held || link != m.link) {
-    // No PDU to verify, or not the one this MAC belongs to: the held one stays for its own.
+  Held* h = nullptr;
+  for (Held& e : s.held) {
+    if (e.valid && (e.data[kE2eCounterByte] & 0x0FU) == m.link) h = &e;
+  }
+  if (h == nullptr) {
+    // No PDU this MAC links to: the held ones stay for their own.
     inc(c_.unpaired);
     return RxVerdict::kRejected;
   }
-  s.held = false;
+  h->valid = false;
   if (!anchor_valid) {
     inc(c_.no_reference);
     return RxVerdict::kRejected;
@@ -90,7 +112,7 @@ RxVerdict Receiver::on_auth(Slot& s, bool spat, const hal::CanFrame& f, bool anc
   const std::uint32_t fv = reconstruct_freshness(m.freshness, anchor);
   bool ok = false;
   const std::uint32_t mac = (spat || has_beacon_key_)
-                                ? truncated_mac(cmac, data_id_of(s.pdu.id), s.pdu.data, s.pdu.len, fv, ok)
+                                ? truncated_mac(cmac, data_id_of(s.id), h->data, h->len, fv, ok)
                                 : 0U;
   if (!ok || mac != m.mac) {
     inc(spat ? c_.mac_fail_spat : c_.mac_fail_beacon);
@@ -109,7 +131,11 @@ RxVerdict Receiver::on_auth(Slot& s, bool spat, const hal::CanFrame& f, bool anc
   s.last_fv = fv;
   inc(spat ? c_.verified_spat : c_.verified_beacon);
   pass(spat);
-  verified = s.pdu;
+  hal::CanFrame v;
+  v.id = s.id;
+  v.len = h->len;
+  for (std::size_t b = 0; b < kHeldBytes; ++b) v.data[b] = h->data[b];
+  verified = v;
   return RxVerdict::kVerified;
 }
 

@@ -6,6 +6,7 @@
 // Firmware rules: fixed arrays, no heap after init, no exceptions.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "can_dbc/greenwave_dbc.hpp"
@@ -33,9 +34,15 @@ struct RxCounters {
   std::uint32_t unpaired = 0;          // authentic PDU replaced before its MAC came / MAC without its PDU or link
   std::uint32_t no_reference = 0;      // before the first SimSync: no anchor to judge freshness by
   std::uint32_t malformed = 0;         // wrong length / format of a secured or cryptographic PDU
-  std::uint32_t spat_alarms = 0;       // rising edges of the SPaT alarm
+  std::uint32_t spat_alarms = 0;       // rising edges of the SPaT alarm (a diagnostic, docs/secoc.md)
   std::uint32_t beacon_alarms = 0;
 };
+
+// Bytes of a secured authentic PDU (every one is a classic 8-byte frame in the DBC).
+inline constexpr std::uint8_t kHeldBytes = 8;
+inline constexpr std::size_t kHeldPerPdu = 4;
+static_assert(dbc::SpatLight0::kDlc == kHeldBytes && dbc::V2vBeaconRx::kDlc == kHeldBytes,
+              "secured PDUs are held in 8 bytes");
 
 class Receiver {
  public:
@@ -52,14 +59,25 @@ class Receiver {
   const RxCounters& counters() const { return c_; }
 
  private:
+  // A held authentic PDU: its identifier is the slot's; the bytes are the DBC's 8.
+  struct Held {
+    bool valid = false;
+    std::uint8_t len = 0;
+    std::uint8_t data[kHeldBytes] = {};
+  };
+  // Up to kHeldPerPdu authentic PDUs wait per secured message, told apart by their link (E2E
+  // counter), the oldest replaced first: a forged PDU squeezed in between a genuine PDU and its
+  // MAC does not push the genuine one out (it would need kHeldPerPdu of them in that gap).
   struct Slot {
-    bool held = false;
-    hal::CanFrame pdu{};
+    std::uint32_t id = 0;
+    Held held[kHeldPerPdu] = {};
+    std::uint8_t next = 0;  // the entry replaced next when none is free
     bool have_fv = false;
     std::uint32_t last_fv = 0;
   };
   RxVerdict on_auth(Slot& slot, bool spat, const hal::CanFrame& f, bool anchor_valid, std::uint32_t anchor,
                     hal::CanFrame& verified);
+  void hold(Slot& s, const hal::CanFrame& f);
   void fail(bool spat);
   void pass(bool spat);
   static void inc(std::uint32_t& c) {

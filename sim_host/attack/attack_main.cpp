@@ -2,8 +2,8 @@
 // tests (docs/secoc.md "Attack tests"). It knows everything public — the DBC, the E2E CRC and
 // counter, the frames it overhears — and, with --key-file/--sign-as, one vehicle's own key (an
 // insider). Attacks:
-//   forge-spat    SpatLightK saying "green" (time to change = its green duration) while the
-//                 light is red, E2E-valid with the next counter, with a SpatAuthK whose MAC it
+//   forge-spat    SpatLightK with the phase inverted (green while the light is red, the time
+//                 to change kept), E2E-valid with the next counter, with a SpatAuthK whose MAC it
 //                 cannot compute (random) and a plausible freshness (the last overheard + 1).
 //   replay-spat   records genuine SpatLightK + SpatAuthK pairs for --record-s, then replays them
 //                 oldest first, one pair per period: valid MACs from an earlier cycle.
@@ -11,7 +11,9 @@
 //                 signed with the key of --sign-as (another vehicle's key: a forged sender).
 //   flood         SpatAuthK and V2vAuthRx with random MACs (and their PDUs), as fast as
 //                 --period-ms allows.
-// It waits for the channels to exist (--wait-s), attacks for --duration-s or until SIGTERM,
+// It waits for the channels to exist (--wait-s) and attacks from the first Run SimSync it
+// overhears (the platoon is moving; recording for replay starts at once), for --duration-s or
+// until SIGTERM,
 // and prints what it sent as one line: `attack <name>: sent N forged frames on C channel(s)`.
 // Exit 0; 2 on bad arguments or a bus that cannot be opened.
 #include <signal.h>
@@ -182,11 +184,19 @@ int main(int argc, char** argv) {
     return gw::dbc::unpack(auth.data, auth.len, m) == gw::dbc::Status::kOk ? m.freshness : 0U;
   };
 
+  bool running = false;
+  double run_start = 0.0;
   while (!g_stop.load() && mono_s() - start < a.duration_s) {
     // Overhear.
     for (auto& c : ch) {
       gw::hal::CanFrame f;
       while (c.port->receive(f, 0) == gw::hal::Status::kOk) {
+        gw::dbc::SimSync sync;
+        if (!running && f.id == gw::dbc::SimSync::kId && gw::dbc::unpack(f.data, f.len, sync) == gw::dbc::Status::kOk &&
+            sync.command == gw::dbc::SimSyncCommand::kRun) {
+          running = true;
+          run_start = mono_s();
+        }
         if (f.id == spat_id) {
           c.last_spat = f, c.have_spat = true;
           c.pending_spat = f, c.pending = true;
@@ -202,7 +212,8 @@ int main(int argc, char** argv) {
       }
     }
     const double now = mono_s();
-    if (now < next_send) {
+    if (!running) next_send = now;
+    if (!running || now < next_send) {
       usleep(200);
       continue;
     }
@@ -212,14 +223,18 @@ int main(int argc, char** argv) {
         gw::dbc::SpatLight0 m;
         gw::hal::CanFrame f = c.last_spat;
         if (gw::dbc::unpack(f.data, f.len, m) != gw::dbc::Status::kOk) continue;
-        m.phase = gw::dbc::SpatLight0Phase::kGreen;  // "it is green now, for the whole green"
-        m.time_to_change = m.green_duration;
+        // The phase inverted, the time to change kept: red reads as green, and the forged
+        // frames describe one consistent signal plan (shifted by the green duration), which a
+        // receiver would confirm sample after sample.
+        m.phase = m.phase == gw::dbc::SpatLight0Phase::kRed ? gw::dbc::SpatLight0Phase::kGreen
+                                                            : gw::dbc::SpatLight0Phase::kRed;
         f.id = spat_id;
         if (gw::dbc::pack(m, f.data) != gw::dbc::Status::kOk) continue;
         (void)gw::fw::e2e_protect(spat_data_id, next_counter(c.last_spat), f.data, f.len);
         send(c, f);
         send(c, auth_frame(spat_auth_id, f, freshness_of(c.last_spat_auth) + 1U));
-      } else if (a.attack == "replay-spat" && now - start >= a.record_s && !c.recorded.empty()) {
+      } else if (a.attack == "replay-spat" && now - start >= a.record_s && now - run_start >= 0.0 &&
+                 !c.recorded.empty()) {
         const auto pair = c.recorded.front();
         c.recorded.pop_front();
         c.recorded.push_back(pair);  // round and round: every recorded pair again and again

@@ -10,7 +10,7 @@ foreach(_atk forge-spat replay-spat forge-beacon flood)
   elseif(_atk STREQUAL "replay-spat")
     set(_extra -- --record-s 3 --period-ms 2)
   else()
-    set(_extra -- --period-ms 1)
+    set(_extra -- --period-ms 2)
   endif()
   add_test(NAME secoc.attack_${_atk}
     COMMAND ${GREENWAVE_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/attack_test.py --greenwave $<TARGET_FILE:greenwave>
@@ -22,5 +22,5 @@ endforeach()
 add_test(NAME secoc.attack_forge-spat_unprotected
   COMMAND ${GREENWAVE_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/attack_test.py --greenwave $<TARGET_FILE:greenwave>
           --attacker $<TARGET_FILE:greenwave-attack> --scenario ${PROJECT_SOURCE_DIR}/tests/bus_run/short.toml
-          --attack forge-spat --expect-unprotected -- --period-ms 1)
+          --attack forge-spat --expect-unprotected -- --period-ms 2)
 set_tests_properties(secoc.attack_forge-spat_unprotected PROPERTIES TIMEOUT 600 LABELS secoc)

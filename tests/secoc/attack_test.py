@@ -29,6 +29,7 @@ def main():
     ap.add_argument("--vehicles", type=int, default=5)
     ap.add_argument("--channels", default="", help="1-based channels to attack, comma separated (default all)")
     ap.add_argument("--expect-unprotected", action="store_true")
+    ap.add_argument("--join-after-s", type=float, default=0.5, help="attacker joins this long after every ECU joined")
     ap.add_argument("rest", nargs="*")
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="gw-secoc-")
@@ -40,6 +41,19 @@ def main():
                             "--no-plots", "--progress", "0"], env=env, stdout=subprocess.PIPE,
                            stderr=subprocess.STDOUT, text=True)
     chans = [int(c) for c in a.channels.split(",")] if a.channels else range(1, a.vehicles + 1)
+    # The attacker joins the running bus: one that joined before the ECUs would be counted as a
+    # node by the host's wait for its ECUs (ubus counts a channel's nodes), and the ECU joining
+    # after it would miss the first SimSync. So: channels there, ECUs joined, then the attacker.
+    # An ECU prints its first line after it opened its port (ecu/gwNN.out).
+    def joined(k):
+        try:
+            return "greenwave-ecu node" in open(os.path.join(out, "ecu", f"gw{k:02}.out")).read()
+        except OSError:
+            return False
+    deadline = time.time() + 120
+    while time.time() < deadline and not all(joined(k) for k in range(1, a.vehicles + 1)):
+        time.sleep(0.05)
+    time.sleep(a.join_after_s)
     cmd = [a.attacker, "--attack", a.attack, "--wait-s", "60"]
     for k in chans:
         cmd += ["--bus", f"ubus:{ns}{k:02}"]

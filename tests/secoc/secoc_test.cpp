@@ -145,6 +145,16 @@ TEST_F(SecOcRx, ForgedGreenIsRejectedAsMacFailure) {
   EXPECT_EQ(rx.counters().verified_spat, 0U);
 }
 
+TEST_F(SecOcRx, AForgedPduSqueezedBeforeTheGenuineMacDoesNotPushTheGenuineOneOut) {
+  const std::uint32_t t = anchor(true, 100);
+  const auto genuine = spat_pdu(3, false);
+  const auto auth = sign_spat(genuine, t);
+  EXPECT_EQ(feed(genuine, t), RxVerdict::kHeld);
+  EXPECT_EQ(feed(spat_pdu(4, true), t), RxVerdict::kHeld);  // forged green, next counter
+  EXPECT_EQ(feed(auth, t), RxVerdict::kVerified);
+  EXPECT_EQ(0, std::memcmp(out.data, genuine.data, 8));
+}
+
 TEST_F(SecOcRx, ReplayOfAnAcceptedSpatAndOfAnOldOneAfterRestartIsCountedAsReplay) {
   const auto p1 = spat_pdu(1, false);
   const auto a1 = sign_spat(p1, anchor(true, 100));
@@ -220,10 +230,13 @@ TEST_F(SecOcRx, UnpairedNoReferenceAndMalformedAreCountedNotUsed) {
   EXPECT_EQ(feed(a, t), RxVerdict::kRejected);  // MAC without its PDU
   EXPECT_EQ(rx.counters().unpaired, 1U);
   EXPECT_EQ(feed(p, t), RxVerdict::kHeld);
-  EXPECT_EQ(feed(spat_pdu(6, false), t), RxVerdict::kHeld);  // replaces the held one
+  EXPECT_EQ(feed(spat_pdu(6, true), t), RxVerdict::kHeld);  // another link: held beside it
+  EXPECT_EQ(rx.counters().unpaired, 1U);
+  EXPECT_EQ(feed(a, t), RxVerdict::kVerified);  // link 5 finds its own PDU
+  EXPECT_EQ(out.data[1] & 0x0F, 5);
+  // kHeldPerPdu PDUs of other links push the oldest waiting one (link 6) out: counted.
+  for (std::uint8_t c = 7; c < 7 + kHeldPerPdu; ++c) EXPECT_EQ(feed(spat_pdu(c, false), t), RxVerdict::kHeld);
   EXPECT_EQ(rx.counters().unpaired, 2U);
-  EXPECT_EQ(feed(a, t), RxVerdict::kRejected);  // link 5 does not match the held PDU's 6
-  EXPECT_EQ(rx.counters().unpaired, 3U);
   Receiver boot;
   boot.init(prov);
   EXPECT_EQ(boot.on_frame(p, false, 0, out), RxVerdict::kHeld);

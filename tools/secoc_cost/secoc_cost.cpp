@@ -2,7 +2,7 @@
 // and verifying it (Receiver::on_frame for the held PDU and its SpatAuth: one CMAC) — on this
 // machine's host clock (CLOCK_MONOTONIC_RAW, median and p99 over batches), and, for the
 // machine-independent figure, instructions under callgrind:
-//   valgrind --tool=callgrind --collect-atstart=no \
+//   valgrind --tool=callgrind --collect-atstart=no
 //     --toggle-collect='gw::fw::secoc::Receiver::on_frame*' secoc_cost N   → Ir / (2 N) per frame
 // (tools/secoc_cost/secoc_instructions.sh runs both and prints the figures).
 // Usage: secoc_cost [N]   (N frames, default 20000). Prints one line per figure.
