@@ -47,7 +47,7 @@ TEST(DbcRoundTrip, EveryMessageRandomValuesInRange) {
 }
 
 TEST(DbcRoundTrip, TableMatchesTheDbc) {
-  EXPECT_EQ(kMessageCount, 21U);
+  EXPECT_EQ(kMessageCount, 32U);  // 21 + SecOC: V2vAuthTx/Rx, SpatAuth0..7, SecOcDiag
   EXPECT_EQ(kBitrate, 500000U);
   EXPECT_EQ(SimSync::kId, 0x010U);
   EXPECT_EQ(VehicleState::kId, 0x100U);
@@ -59,6 +59,10 @@ TEST(DbcRoundTrip, TableMatchesTheDbc) {
   EXPECT_EQ(SpeedCommand::kE2eTimeoutMs, 50U);  // 5 cycles x 10 ms
   EXPECT_FALSE(EcuStatus::kHasE2e);
   EXPECT_TRUE(IsoTpPlanRx::kIsIsoTp);
+  EXPECT_EQ(SpatAuth7::kId, 0x417U);  // SecOC cryptographic PDUs carry no E2E (the MAC covers them)
+  EXPECT_FALSE(SpatAuth7::kHasE2e);
+  EXPECT_EQ(kMessages[V2vAuthTx::kIndex].sender, Node::kEcu);
+  EXPECT_EQ(kMessages[SecOcDiag::kIndex].sender, Node::kEcu);
   EXPECT_EQ(find_message_index(0x123), -1);
   EXPECT_EQ(find_message_index(0x200), static_cast<int>(SpeedCommand::kIndex));
   EXPECT_EQ(kMessages[SpeedCommand::kIndex].sender, Node::kEcu);
