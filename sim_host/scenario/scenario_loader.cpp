@@ -247,6 +247,8 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& source_
     r.reject_unknown_keys();
   }
   read_classes_and_platoon(root, s);
+  check_trip_time(s, root.sub("route"));
+  // The key file after the scenario's own values: their errors are reported first.
   if (root.has("secoc")) {
     const auto r = root.sub("secoc");
     std::filesystem::path file = r.string("key_file");
@@ -266,7 +268,7 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& source_
     r.reject_unknown_keys();
   }
   root.reject_unknown_keys();
-  check_trip_time(s, root.sub("route"));
+
   return s;
 }
 
