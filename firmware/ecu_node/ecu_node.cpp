@@ -19,6 +19,9 @@ void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, hal::Clock& cl
   if (opt_.beacon_every_ticks < 1) opt_.beacon_every_ticks = 1;
   plan_.init(clock.free_running());
   app_.init(cal);
+  secoc_rx_.init(opt_.secoc);
+  if (opt_.secoc.enabled) (void)beacon_signer_.init(opt_.secoc.own);
+  beacon_fv_ = secoc::FreshnessCounter{};
   decoder_ = FrameDecoder(dbc::Node::kEcu);
   encoder_ = FrameEncoder();
   sched_.init(clock);
@@ -142,6 +145,7 @@ void EcuNode::planning_task(const TaskRelease& r) {
     state_.diag_countdown = 0;
     send_diag();
   }
+  send_secoc_diag(run && state_.diag_countdown == 0);
 }
 
 // SPaT of the calibrated lights → EcuApp::update_spat when one differs beyond the frame's

@@ -33,6 +33,8 @@
 #include "firmware/ecu_node/port_ref.hpp"
 #include "firmware/ecu_node/spat_input.hpp"
 #include "firmware/scheduler/scheduler.hpp"
+#include "firmware/secoc/receiver.hpp"
+#include "firmware/secoc/signer.hpp"
 #include "firmware/strategy/motion_profile.hpp"
 #include "firmware/traj_cache/trajectory_table.hpp"
 #include "hal/can_port.hpp"
@@ -56,6 +58,8 @@ struct EcuNodeOptions {
   // Where the task bodies run: each on its own stack (the platform measures its depth), or,
   // when null, on the caller's. Must outlive the node.
   hal::TaskStacks* stacks = nullptr;
+  // SecOC keys of this ECU image (docs/secoc.md); disabled: SPaT and beacons unauthenticated.
+  secoc::Provision secoc{};
 };
 
 // Saturating diagnostic counters of the node (the E2E / decoder drops are in decoder(); the
@@ -134,6 +138,7 @@ class EcuNode {
     return plan_.predecessor() != nullptr ? *plan_.predecessor() : no_profile_;
   }
   bool has_predecessor_profile() const { return plan_.predecessor() != nullptr; }
+  const secoc::Receiver& secoc() const { return secoc_rx_; }
 
  private:
   struct Latched {
@@ -152,9 +157,14 @@ class EcuNode {
   };
 
   // Returns true when the frame was an accepted SimSync (the caller then runs the tick).
+  // SecOC gate first (ecu_node_secoc.cpp), then decode_frame.
   bool handle_frame(const hal::CanFrame& f);
   void drain();
   void run_tick(bool run, std::uint32_t tick, const hal::Release& release);
+  bool decode_frame(const hal::CanFrame& f);
+  std::uint32_t secoc_anchor() const;
+  void send_secured_beacon(const dbc::V2vBeaconTx& m);
+  void send_secoc_diag(bool periodic_due);
   void note_run_sync(std::uint32_t tick);
   // The task entry points (the rows of kTaskTable name them; Scheduler::run_release calls
   // them) are never inlined: each is one symbol, where an instruction counter
@@ -218,8 +228,12 @@ class EcuNode {
     std::uint64_t last_control_exec_ns = 0;
     std::uint64_t release_start_us = 0;  // local time at the start of the current release
     std::uint32_t diag_countdown = 0;    // Run planning releases since the last EcuDiag
+    std::uint32_t secoc_alarms_reported = 0;  // alarm rising edges already sent in SecOcDiag
   };
   State state_{};
+  secoc::Receiver secoc_rx_;
+  secoc::Signer beacon_signer_;
+  secoc::FreshnessCounter beacon_fv_{};
 };
 
 // EcuApp (≈ 4.4 MB, DP workspace) + 2 × 16 kB plan buffers + tables and profiles.

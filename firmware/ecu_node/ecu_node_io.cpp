@@ -23,8 +23,7 @@ std::uint8_t node_id(int node) {
 
 }  // namespace
 
-bool EcuNode::handle_frame(const hal::CanFrame& f) {
-  sat_inc(state_.frames_received);
+bool EcuNode::decode_frame(const hal::CanFrame& f) {
   bool is_sync = false;
   const DecodeResult r = decoder_.decode(f, local_time_ms(), [&](const auto& m) {
     using M = std::decay_t<decltype(m)>;
@@ -114,7 +113,7 @@ void EcuNode::send_beacon() {
   m.accel = state_.in.vehicle.accel;
   m.speed = state_.in.vehicle.speed;
   m.position = state_.in.vehicle.position;
-  send(dbc::saturated(m));
+  send_secured_beacon(dbc::saturated(m));
 }
 
 void EcuNode::send_status() {
