@@ -23,6 +23,9 @@ void EcuApp::init(const EcuCalibration& cal) {
   radar_was_lost_ = false;
   radar_lost_since_plan_ = false;
   t_min_count_ = 0;
+  platoon_ = PlatoonState{};
+  table_seq_ = 0;
+  window_lag_ = {};
   if (cal.node_index == 1) {
     decision_.leader = true;
     decision_.reason = RoleReason::initial;
@@ -38,10 +41,11 @@ void EcuApp::start_dp(double s0_m, double v0_mps, double t0_s) {
   p.speed_limit_mps = cal_.speed_limit_mps;
   p.grade_rad = cal_.grade_rad;
   p.t_max_s = cal_.t_max_s;
-  // The planner sees each green window shrunk by the margin at both ends.
+  // The planner sees each green window shrunk by the margin at both ends, and in platoon
+  // rounds also by its tail's lag at the end (platoon_window.hpp; 0 in the paper's plan).
   for (int i = 0; i < cal_.light_count; ++i) {
     const auto u = static_cast<unsigned>(i);
-    p.lights[u] = shrink_green(cal_.lights[u], cal_.green_margin_s);
+    p.lights[u] = tighten_green(shrink_green(cal_.lights[u], cal_.green_margin_s), window_lag_[u]);
   }
   p.light_count = cal_.light_count;
   p.weights = cal_.weights;
@@ -64,7 +68,10 @@ void EcuApp::start_dp(double s0_m, double v0_mps, double t0_s) {
     }
   }
   key_ = make_plan_key(p, cal_.departure_bucket_s);
-  if (const TrajectoryTable* hit = cache_.find(key_)) {
+  // Platoon rounds re-plan for new windows and need the solve itself (arrivals, cost).
+  const TrajectoryTable* hit = bypass_cache_ ? nullptr : cache_.find(key_);
+  bypass_cache_ = false;
+  if (hit != nullptr) {
     // Same vehicle, route, SPaT, weights and departure bucket: the stored solution is the answer.
     active_ = hit;
     ++plan_id_;
@@ -77,6 +84,7 @@ void EcuApp::start_dp(double s0_m, double v0_mps, double t0_s) {
 
 void EcuApp::publish_profile() {
   ++plan_id_;
+  ++table_seq_;
   if (decision_.leader) {
     TrajectoryTable* slot = cache_.insert(key_);
     slot->assign(own_.s0_m, own_.ds_m, own_.point_count, own_.v_mps.data(), own_.t_s.data(), own_.a_mps2.data(),
@@ -102,7 +110,10 @@ bool EcuApp::update_spat(const gw::model::SignalTiming* lights, int count, doubl
   cal_.light_count = count;
   for (int i = 0; i < count; ++i) cal_.lights[static_cast<unsigned>(i)] = lights[i];
   PlanningProblem probe = problem_;
-  for (int i = 0; i < count; ++i) probe.lights[static_cast<unsigned>(i)] = shrink_green(lights[i], cal_.green_margin_s);
+  for (int i = 0; i < count; ++i) {
+    const auto u = static_cast<unsigned>(i);
+    probe.lights[u] = tighten_green(shrink_green(lights[i], cal_.green_margin_s), window_lag_[u]);
+  }
   probe.light_count = count;
   cache_.invalidate_spat(spat_hash(probe));
   if (decision_.leader && phase_ == PlanPhase::ready) {
@@ -131,56 +142,75 @@ void EcuApp::resume_in_run(double now_s, double position_m, double speed_mps, do
   publish_profile();
 }
 
+void EcuApp::predict_and_decide(const MotionProfile& predecessor) {
+  PredictionSetup s;
+  s.vehicle = &cal_.vehicle;
+  s.motor_map = &map_;
+  s.recuperation = cal_.recuperation;
+  s.grade_rad = cal_.grade_rad;
+  s.cacc = cal_.cacc;
+  s.predecessor_length_m = cal_.predecessor_length_m;
+  s.s0_m = cal_.s0_m;
+  s.route_end_m = cal_.route_length_m;
+  s.t_max_s = cal_.t_max_s;
+  s.ds_m = cal_.ds_m;
+  s.lights = cal_.lights.data();
+  s.light_count = cal_.light_count;
+  prediction_ = predict_following(s, predecessor, own_);
+  std::array<gw::model::SignalTiming, kMaxLights> judged{};
+  for (int i = 0; i < cal_.light_count; ++i) {
+    const auto u = static_cast<unsigned>(i);
+    judged[u] = shrink_green(cal_.lights[u], cal_.green_margin_s);
+  }
+  decision_ = decide_role(prediction_, judged.data(), cal_.light_count, cal_.condition2_min_avg_motor_eff);
+}
+
+void EcuApp::begin_new_leader(const MotionProfile& predecessor) {
+  // The new leader's plan must keep it behind the vehicle ahead (paper eq. 6, t ≥ t_min,k).
+  // The bound is placed at the stop lines, where it decides which green the plan can reach;
+  // between them the control task's spacing limit keeps the gap. The planner prices a
+  // bound at a light's point as part of that light's arrival constraint; a bound at every
+  // metre would only be checked on the DP's labels (price_search.hpp).
+  fill_min_arrival_times(predecessor, cal_.predecessor_length_m, cal_.cacc.standstill_m, cal_.cacc.headway_s,
+                         cal_.s0_m, cal_.ds_m, kMaxSteps + 1, t_min_.data());
+  t_min_count_ = 0;
+  std::array<bool, kMaxSteps + 1> at_light{};
+  for (int i = 0; i < cal_.light_count; ++i) {
+    const int k = light_point_index(cal_.lights[static_cast<unsigned>(i)].position_m, cal_.s0_m, cal_.ds_m);
+    if (k >= 1 && k <= kMaxSteps) at_light[static_cast<unsigned>(k)] = true;
+  }
+  for (int k = 0; k <= kMaxSteps; ++k) {
+    if (at_light[static_cast<unsigned>(k)]) t_min_count_ = k + 1;
+    else t_min_[static_cast<unsigned>(k)] = -1e300;
+  }
+  window_lag_ = {};
+  start_dp(cal_.s0_m, 0.0, 0.0);
+}
+
 PlanPhase EcuApp::plan_step(const MotionProfile* predecessor, int work_units) {
   if (phase_ == PlanPhase::waiting_for_predecessor) {
     if (predecessor == nullptr) return phase_;
-    PredictionSetup s;
-    s.vehicle = &cal_.vehicle;
-    s.motor_map = &map_;
-    s.recuperation = cal_.recuperation;
-    s.grade_rad = cal_.grade_rad;
-    s.cacc = cal_.cacc;
-    s.predecessor_length_m = cal_.predecessor_length_m;
-    s.s0_m = cal_.s0_m;
-    s.route_end_m = cal_.route_length_m;
-    s.t_max_s = cal_.t_max_s;
-    s.ds_m = cal_.ds_m;
-    s.lights = cal_.lights.data();
-    s.light_count = cal_.light_count;
-    prediction_ = predict_following(s, *predecessor, own_);
-    std::array<gw::model::SignalTiming, kMaxLights> judged{};
-    for (int i = 0; i < cal_.light_count; ++i) {
-      const auto u = static_cast<unsigned>(i);
-      judged[u] = shrink_green(cal_.lights[u], cal_.green_margin_s);
+    predict_and_decide(*predecessor);
+    if (cal_.leader_plan == LeaderPlan::platoon && platoon_.have_pending) {
+      // A platoon round: report, pass on, and let the round's leader decide the role.
+      member_after_prediction();
+      return phase_;
     }
-    decision_ = decide_role(prediction_, judged.data(), cal_.light_count, cal_.condition2_min_avg_motor_eff);
     if (!decision_.leader) {
       publish_profile();
       return phase_;
     }
-    // The new leader's plan must keep it behind the vehicle ahead (paper eq. 6, t ≥ t_min,k).
-    // The bound is placed at the stop lines, where it decides which green the plan can reach;
-    // between them the control task's spacing limit keeps the gap. The planner prices a
-    // bound at a light's point as part of that light's arrival constraint; a bound at every
-    // metre would only be checked on the DP's labels (price_search.hpp).
-    fill_min_arrival_times(*predecessor, cal_.predecessor_length_m, cal_.cacc.standstill_m, cal_.cacc.headway_s,
-                           cal_.s0_m, cal_.ds_m, kMaxSteps + 1, t_min_.data());
-    t_min_count_ = 0;
-    std::array<bool, kMaxSteps + 1> at_light{};
-    for (int i = 0; i < cal_.light_count; ++i) {
-      const int k = light_point_index(cal_.lights[static_cast<unsigned>(i)].position_m, cal_.s0_m, cal_.ds_m);
-      if (k >= 1 && k <= kMaxSteps) at_light[static_cast<unsigned>(k)] = true;
-    }
-    for (int k = 0; k <= kMaxSteps; ++k) {
-      if (at_light[static_cast<unsigned>(k)]) t_min_count_ = k + 1;
-      else t_min_[static_cast<unsigned>(k)] = -1e300;
-    }
-    start_dp(cal_.s0_m, 0.0, 0.0);
+    begin_new_leader(*predecessor);
     return phase_;
   }
   if (phase_ == PlanPhase::planning) {
     if (planner_.advance(work_units) == SolveState::kDone) {
       const PlanResult& r = planner_.result();
+      if (platoon_.leading && !platoon_.committed && platoon_.round.round > 0 && r.status != PlanStatus::kOptimal) {
+        // No all-green plan for the tightened windows: the rule goes back to the paper plan.
+        finish_round(false);
+        return phase_;
+      }
       if (cal_.node_index > 1 && r.status != PlanStatus::kOptimal && !midrun_plan_) {
         // A would-be new leader whose own DP reaches no feasible all-green plan behind its
         // predecessor cannot do better than following: it stays a follower, on the profile it
@@ -188,11 +218,19 @@ PlanPhase EcuApp::plan_step(const MotionProfile* predecessor, int work_units) {
         leader_plan_rejected_ = r.status;
         decision_.leader = false;
         publish_profile();
+        if (cal_.leader_plan == LeaderPlan::platoon && platoon_.split_by_leader > 0 &&
+            cal_.node_index < cal_.platoon_size) {
+          // It stays in the platoon ahead: its successor's prediction of the committed round
+          // already follows it, so the commit goes on with it as the tail.
+          platoon_.commit = RoundHeader{platoon_.current.leader_node, platoon_.current.round, cal_.node_index, true};
+          platoon_.commit_to_forward = true;
+        }
       } else if (r.status == PlanStatus::kInvalidProblem || r.point_count < 2) {
         phase_ = PlanPhase::failed;
       } else {
         profile_from_plan(r, own_);
         publish_profile();
+        if (leads_rounds() && !midrun_plan_ && !platoon_.committed) leader_after_plan();
       }
     }
   }

@@ -13,6 +13,7 @@
 #include <cstdint>
 
 #include "firmware/app/ecu_calibration.hpp"
+#include "firmware/app/platoon_state.hpp"
 #include "firmware/control/cacc_controller.hpp"
 #include "firmware/control/trajectory_tracker.hpp"
 #include "firmware/model/motor_map.hpp"
@@ -47,7 +48,9 @@ inline constexpr double kRadarLostDecelMps2 = -1.0;
 // radar loss a new leader held back by its spacing limit keeps its plan, as in the paper.)
 inline constexpr double kReplanLagS = 5.0;
 
-enum class PlanPhase : std::uint8_t { waiting_for_predecessor, planning, ready, failed };
+// round: the `platoon` leader plan's candidate profile (docs/platoon_leader.md) — published
+// and sent on, but the role is not final until the round's leader commits.
+enum class PlanPhase : std::uint8_t { waiting_for_predecessor, planning, ready, failed, round };
 enum class DriveMode : std::uint8_t { follower = 0, leader = 1 };
 
 struct ControlInputs {
@@ -115,7 +118,33 @@ class EcuApp {
   const TrajectoryTable* active_table() const { return active_; }
   const gw::model::MotorMap& motor_map() const { return map_; }
 
+  // ---- platoon-aware leader plan (ecu_app_platoon.cpp, docs/platoon_leader.md) ----------
+  // Every published table (own plan or prediction) gets a new number; the node sends each once.
+  std::uint32_t table_seq() const { return table_seq_; }
+  // The PlatoonRound header that must precede the published table (false: none, paper mode).
+  bool round_header(RoundHeader& out) const;
+  // A PlatoonRound frame from the predecessor: a candidate announces the next table's round; a
+  // commit ends the round (pred: the predecessor's last profile, for a new leader's t_min).
+  void on_round_header(const RoundHeader& h, const MotionProfile* pred);
+  // The predecessor's table of a later round arrived (the first one goes through plan_step).
+  void on_round_table();
+  // A follower's report for one light (PlatoonReport frame). Returns false if this ECU does
+  // not lead rounds: the node passes the report on to its predecessor.
+  bool on_member_report(const MemberReport& part, int light);
+  // Own report to send (then cleared by take_report), and a commit to pass on.
+  bool take_report(MemberReport& out);
+  bool take_commit(RoundHeader& out);
+  const PlatoonState& platoon() const { return platoon_; }
+
  private:
+  void predict_and_decide(const MotionProfile& predecessor);
+  void begin_new_leader(const MotionProfile& predecessor);
+  void member_after_prediction();
+  void leader_after_plan();
+  void finish_round(bool plan_ok);
+  bool leads_rounds() const {
+    return cal_.leader_plan == LeaderPlan::platoon && cal_.node_index < cal_.platoon_size;
+  }
   void start_dp(double s0_m, double v0_mps, double t0_s);
   void publish_profile();
   TrackerReference reference_at(double position_m) const;
@@ -137,6 +166,11 @@ class EcuApp {
   Prediction prediction_{};
   RoleDecision decision_{};
   PlanPhase phase_ = PlanPhase::waiting_for_predecessor;
+  PlatoonState platoon_{};
+  std::uint32_t table_seq_ = 0;
+  // The leader's green windows lose these lags at their end (platoon rounds; 0 = the paper's).
+  std::array<double, kMaxLights> window_lag_{};
+  bool bypass_cache_ = false;  // the next start_dp solves even if the cache holds the key
   PlanStatus leader_plan_rejected_ = PlanStatus::kNone;
   std::uint32_t plan_id_ = 0;
   bool recovering_ = false;  // resume_in_run: no plan from the planning phase

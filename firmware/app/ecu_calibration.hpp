@@ -10,6 +10,7 @@
 #include "firmware/model/energy_model.hpp"
 #include "firmware/model/signal_timing.hpp"
 #include "firmware/planner/planning_problem.hpp"
+#include "firmware/strategy/platoon_window.hpp"
 
 namespace gw::fw {
 
@@ -37,6 +38,9 @@ struct EcuCalibration {
   CaccParams cacc{};
   TrackerParams tracker{};
   double condition2_min_avg_motor_eff = 0.0;
+  // How a leader plans (docs/platoon_leader.md): for itself (the paper) or for its platoon.
+  LeaderPlan leader_plan = LeaderPlan::paper;
+  int platoon_size = 1;  // vehicles in the platoon: the last one has no successor to plan for
 };
 
 }  // namespace gw::fw

@@ -102,7 +102,8 @@ DecodeResult FrameDecoder::decode(const hal::CanFrame& frame, std::uint32_t now_
   return r;
 }
 
-inline constexpr std::size_t kFrameDecoderBudgetBytes = 1024;
+// One E2eReceiver per DBC message (dbc::kMessageCount = 26) plus the drop counters.
+inline constexpr std::size_t kFrameDecoderBudgetBytes = 1536;
 static_assert(sizeof(FrameDecoder) <= kFrameDecoderBudgetBytes, "FrameDecoder exceeds its RAM budget");
 
 // The generated E2E layout must be the one gw_e2e implements (profile 1 byte positions).

@@ -80,6 +80,8 @@ void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, const hal::Clo
     spat_agree_[i] = 0;
   }
   isotp_queued_ = 0;
+  platoon_fwd_count_ = 0;
+  sent_table_seq_ = 0;
   rx_abort_total_ = 0;
   diag_countdown_ = 0;
 }
@@ -254,7 +256,7 @@ void EcuNode::dp_slices() {
   int n = 0;
   for (; sched_.may_run_slice(n); ++n) {
     const PlanPhase phase = app_.plan_phase();
-    if (phase == PlanPhase::ready || phase == PlanPhase::failed) break;
+    if (phase == PlanPhase::ready || phase == PlanPhase::failed || phase == PlanPhase::round) break;
     if (phase == PlanPhase::waiting_for_predecessor && !have_pred_) break;
     const Scheduler::Span span = sched_.begin(TaskId::dp_slice);
     (void)app_.plan_step(have_pred_ ? &pred_profile_ : nullptr, units);

@@ -80,6 +80,7 @@ struct EcuNodeCounters {
   // A Run tick came before any Hold tick: the node started (was restarted) mid-run without
   // its planning phase (EcuApp::resume_in_run).
   std::uint32_t restarts_without_plan = 0;
+  std::uint32_t platoon_fwd_overflows = 0;  // PlatoonReport frames to pass on beyond the queue
   TableError last_table_error = TableError::kOk;
   isotp::Result last_plan_tx_result = isotp::Result::kOk;
 };
@@ -94,6 +95,9 @@ inline constexpr std::uint32_t kLateSyncReleases = 2;
 // Real time: STmin announced by our receiver (can_dbc/README.md: STmin ≥ 2 ms).
 inline constexpr std::uint8_t kRealtimeStMinRaw = 2;  // ISO 15765-2 §9.6.5.4: 0x02 = 2 ms
 inline constexpr std::size_t kIsoTpQueueCapacity = 32;
+// PlatoonReport frames received in one tick and passed on in the next (one per light per
+// follower behind: 32 followers × 8 lights would need more; a tick carries far fewer).
+inline constexpr std::size_t kPlatoonFwdCapacity = 64;
 // A light counts as changed (EcuApp::update_spat, a leader re-plans) only when this many
 // SPaT samples in a row agree on the same new timing: one late or stale frame (a bus delay
 // shifts its time-to-change) must not make every leader re-plan. Named default: 3 samples,
@@ -182,6 +186,12 @@ class EcuNode {
   [[gnu::noinline]] void dp_slices();
   void isotp_step();
   void on_plan_received();
+  // Platoon-aware leader plan (ecu_node_platoon.cpp).
+  void platoon_round_rx(const dbc::PlatoonRoundRx& m);
+  void platoon_report_rx(const dbc::PlatoonReportRx& m);
+  void platoon_tx();
+  void send_platoon_report(const dbc::PlatoonReportRx& m);
+  void send_platoon_round(const RoundHeader& h);
   void start_plan_tx();
   void send_speed_command();
   void send_beacon();
@@ -229,6 +239,9 @@ class EcuNode {
   std::uint32_t diag_countdown_ = 0;  // Run planning releases since the last EcuDiag
   hal::CanFrame isotp_queue_[kIsoTpQueueCapacity] = {};
   std::size_t isotp_queued_ = 0;
+  dbc::PlatoonReportRx platoon_fwd_[kPlatoonFwdCapacity] = {};
+  std::size_t platoon_fwd_count_ = 0;
+  std::uint32_t sent_table_seq_ = 0;
   std::uint8_t plan_rx_buf_[kMaxSerializedTableBytes] = {};
   std::uint8_t plan_tx_buf_[kMaxSerializedTableBytes] = {};
   std::uint8_t plan_tx_fc_buf_[8] = {};  // the TX channel's receiver never gets data (FC only)

@@ -37,6 +37,10 @@ bool EcuNode::handle_frame(const hal::CanFrame& f) {
       in_.beacon_valid = true;
       in_.beacon_fresh = true;
       sat_inc(counters_.beacons_received);
+    } else if constexpr (std::is_same_v<M, dbc::PlatoonRoundRx>) {
+      platoon_round_rx(m);
+    } else if constexpr (std::is_same_v<M, dbc::PlatoonReportRx>) {
+      platoon_report_rx(m);
     }
     if constexpr (requires { m.time_to_change; m.stop_line_position; }) {  // SpatLight0..7
       const std::uint32_t k = M::kId - dbc::SpatLight0::kId;
@@ -71,6 +75,9 @@ void EcuNode::send(const Msg& m) {
     sat_inc(counters_.tx_failures);
   }
 }
+// The platoon frames are sent from ecu_node_platoon.cpp.
+template void EcuNode::send<dbc::PlatoonRoundTx>(const dbc::PlatoonRoundTx&);
+template void EcuNode::send<dbc::PlatoonReportTx>(const dbc::PlatoonReportTx&);
 
 void EcuNode::send_speed_command() {
   dbc::SpeedCommand m;
@@ -200,7 +207,11 @@ void EcuNode::isotp_step() {
     rx_abort_total_ = aborts;
   }
   if (plan_rx_.receiver().has_message()) on_plan_received();
-  if (!plan_tx_started_ && app_.plan_phase() == PlanPhase::ready) start_plan_tx();
+  if (app_.calibration().leader_plan == LeaderPlan::platoon) {
+    platoon_tx();
+  } else if (!plan_tx_started_ && app_.plan_phase() == PlanPhase::ready) {
+    start_plan_tx();
+  }
   if (!fc_polled) plan_tx_.sender().poll(now);
   if (plan_tx_busy_ && !plan_tx_.sender().busy()) {
     plan_tx_busy_ = false;
@@ -221,7 +232,9 @@ void EcuNode::on_plan_received() {
     sat_inc(counters_.plan_rx_bad);
     return;
   }
-  if (have_pred_) return;
+  // Only the first good table is used, except in the platoon leader plan's rounds.
+  if (have_pred_ && !app_.platoon().in_round) return;
+  const bool later_round = have_pred_;
   if (table_.count() < 2) {  // nothing a follower could predict on
     counters_.last_table_error = TableError::kEmpty;
     sat_inc(counters_.plan_rx_bad);
@@ -232,6 +245,7 @@ void EcuNode::on_plan_received() {
   profile_from_table(table_, pred_profile_);
   have_pred_ = true;
   sat_inc(counters_.plan_rx_ok);
+  if (later_round) app_.on_round_table();
 }
 
 // The table EcuApp publishes for its successor (a leader's DP plan from the trajectory cache,

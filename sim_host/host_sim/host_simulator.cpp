@@ -132,6 +132,7 @@ struct HostSimulator::Impl {
       }
     });
     if (!r.accepted) ++out.host_rx_drops;
+    if (r.accepted) relay_platoon_frame(k, f);
     if (r.accepted && r.iso_tp) {
       // Plans travel predecessor -> successor: this ECU's 0x602 is the successor's 0x600, and
       // the successor's flow control 0x601 goes back as the predecessor's 0x603.
@@ -157,6 +158,19 @@ struct HostSimulator::Impl {
     }
     if (done) last_seen_ns[k] = mono_ns();
     return done;
+  }
+
+  // Platoon-aware leader plan (docs/platoon_leader.md): PlatoonRound goes on to the successor,
+  // PlatoonReport back to the predecessor, bytes unchanged, in order with the plan's ISO-TP.
+  void relay_platoon_frame(std::size_t k, const hal::CanFrame& f) {
+    hal::CanFrame g = f;
+    if (f.id == dbc::PlatoonRoundTx::kId && k + 1 < n) {
+      g.id = dbc::PlatoonRoundRx::kId;
+      isotp_out[k + 1].push_back(g);
+    } else if (f.id == dbc::PlatoonReportTx::kId && k > 0) {
+      g.id = dbc::PlatoonReportRx::kId;
+      isotp_out[k - 1].push_back(g);
+    }
   }
 
   // One frame as it came off channel k: the lockstep barrier counts it as sent; the fault

@@ -1,2 +1,2 @@
-gw_host_library(gw_runner SOURCES baseline_run.cpp platoon_layout.cpp ecu_config.cpp platoon_run.cpp
+gw_host_library(gw_runner SOURCES baseline_run.cpp platoon_layout.cpp ecu_config.cpp platoon_run.cpp platoon_rounds.cpp
   DEPS gw_plant gw_results gw_scenario gw_ecu_app fmt::fmt)

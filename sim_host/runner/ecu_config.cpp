@@ -32,6 +32,8 @@ gw::fw::EcuCalibration make_ecu_calibration(const Scenario& s, int index0) {
   c.tracker.accel_min_mps2 = c.vehicle.accel_min_mps2;
   c.tracker.accel_max_mps2 = c.vehicle.accel_max_mps2;
   c.condition2_min_avg_motor_eff = s.strategy.condition2_min_avg_motor_eff;
+  c.leader_plan = s.strategy.platoon_leader ? gw::fw::LeaderPlan::platoon : gw::fw::LeaderPlan::paper;
+  c.platoon_size = static_cast<int>(s.platoon.size());
   return c;
 }
 

@@ -10,6 +10,7 @@
 #include "firmware/app/profile_table.hpp"
 #include "sim_host/runner/ecu_config.hpp"
 #include "sim_host/runner/platoon_layout.hpp"
+#include "sim_host/runner/platoon_rounds.hpp"
 
 namespace gw::sim {
 
@@ -45,9 +46,40 @@ std::string plan_summary(const gw::fw::EcuApp& ecu) {
 }
 }  // namespace
 
+namespace {
+// "; platoon plan: 3 rounds, keeps vehicles 1–20 (lags at the lights 23.4 s, 0.0 s; J …)"
+std::string platoon_summary(const Scenario& s, const gw::fw::EcuApp& ecu) {
+  const auto& ps = ecu.platoon();
+  std::string out;
+  if (ps.split_off)
+    out += fmt::format("; platoon split: vehicle {}'s platoon ends at vehicle {}", ps.split_by_leader,
+                       ecu.calibration().node_index - 1);
+  if (!ps.leading) return out;
+  const auto& d = ps.last;
+  std::string lags;
+  for (std::size_t i = 0; i < s.lights.size() && i < gw::fw::kMaxLights; ++i)
+    lags += fmt::format("{}{:.1f} s", lags.empty() ? "" : ", ", ps.round.lag_s[i]);
+  out += fmt::format("; platoon plan: {} round{}, keeps vehicles {}-{} together (windows shortened by the tail lag: {}); "
+                     "J = {:.2f} kept vs {:.2f} paper plan (eq. 6, +P_red per red)",
+                     ps.rounds_run, ps.rounds_run == 1 ? "" : "s", ecu.calibration().node_index, ps.committed_tail,
+                     lags.empty() ? "no lights" : lags, d.cost_keep, d.cost_paper);
+  if (ps.split_seen) {
+    const auto& f = ps.first_split;
+    out += fmt::format("; SPLIT: {}", gw::fw::to_string(f.why));
+    if (f.limiting_light >= 0)
+      out += fmt::format(" at light {} ({:.0f} s green less the margins cannot pass the whole platoon)",
+                         f.limiting_light + 1, s.lights[static_cast<std::size_t>(f.limiting_light)].green_s);
+    out += fmt::format(", vehicle {} leads the rest", ps.committed_tail + 1);
+  } else if (ps.committed_tail < ecu.calibration().platoon_size) {
+    out += fmt::format("; vehicle {} leads the rest", ps.committed_tail + 1);
+  }
+  return out;
+}
+}  // namespace
+
 std::string describe_decision(const Scenario& s, int index0, const gw::fw::EcuApp& ecu) {
   const auto& d = ecu.decision();
-  if (index0 == 0) return "vehicle 1: leader (initial)" + plan_summary(ecu);
+  if (index0 == 0) return "vehicle 1: leader (initial)" + plan_summary(ecu) + platoon_summary(s, ecu);
   std::string lights;
   for (int i = 0; i < d.light_count; ++i) {
     const auto& l = s.lights[static_cast<std::size_t>(i)];
@@ -69,8 +101,9 @@ std::string describe_decision(const Scenario& s, int index0, const gw::fw::EcuAp
     lights += fmt::format("{}light {} @{:.0f} m: arrival {:.2f} s {} ", lights.empty() ? "" : "; ", i + 1,
                           l.position_m, t, verdict_at_light);
   }
-  const char* verdict = !d.leader && d.reason == gw::fw::RoleReason::none ? "follower" : (d.reason == gw::fw::RoleReason::condition1 ? "NEW LEADER (condition 1)"
+  const char* verdict = !d.leader ? "follower" : (d.reason == gw::fw::RoleReason::condition1 ? "NEW LEADER (condition 1)"
                                                                                               : "NEW LEADER (condition 2)");
+  if (d.leader && ecu.platoon().split_off) verdict = "NEW LEADER (condition 1, platoon split)";
   const bool kept_following = ecu.rejected_leader_plan() != gw::fw::PlanStatus::kNone;
   if (kept_following) verdict = "follower";
   return fmt::format("vehicle {}: {} — predicted following: {}; Avg(eta_tr) {:.4f} {} threshold {:.4f}{}{}", index0 + 1,
@@ -81,12 +114,24 @@ std::string describe_decision(const Scenario& s, int index0, const gw::fw::EcuAp
                                                   d.reason == gw::fw::RoleReason::condition1 ? 1 : 2,
                                                   gw::fw::to_string(ecu.rejected_leader_plan()))
                                     : std::string()) +
-         (d.leader ? plan_summary(ecu) : std::string());
+         (d.leader ? plan_summary(ecu) : std::string()) + platoon_summary(s, ecu);
 }
 
 PlatoonPlan plan_platoon(const Scenario& s) {
   PlatoonPlan plan;
   const int n = static_cast<int>(s.platoon.size());
+  if (s.strategy.platoon_leader) {
+    // The platoon-aware leader plan iterates over the whole chain (platoon_rounds.hpp).
+    for (int i = 0; i < n; ++i) {
+      plan.ecus.push_back(std::make_unique<gw::fw::EcuApp>());
+      plan.ecus.back()->init(make_ecu_calibration(s, i));
+    }
+    if (const std::string err = run_platoon_rounds(plan.ecus, kPlanWorkUnitsPerCall); !err.empty())
+      throw std::runtime_error(err);
+    for (int i = 0; i < n; ++i)
+      plan.decisions.push_back(describe_decision(s, i, *plan.ecus[static_cast<std::size_t>(i)]));
+    return plan;
+  }
   auto received = std::make_unique<gw::fw::MotionProfile>();  // the predecessor's table, as sent
   for (int i = 0; i < n; ++i) {
     plan.ecus.push_back(std::make_unique<gw::fw::EcuApp>());

@@ -59,6 +59,7 @@ struct RatesConfig {
 
 struct StrategyConfig {
   double condition2_min_avg_motor_eff = 0.0;  // [strategy] Condition 2 threshold
+  bool platoon_leader = false;  // [strategy] leader_plan = "platoon" (default "paper"), docs/platoon_leader.md
 };
 
 struct VehicleClassConfig {

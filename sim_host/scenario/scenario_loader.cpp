@@ -236,6 +236,9 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& source_
     s.strategy.condition2_min_avg_motor_eff = r.number("condition2_min_avg_motor_eff");
     r.require(s.strategy.condition2_min_avg_motor_eff >= 0.0 && s.strategy.condition2_min_avg_motor_eff < 1.0,
               "condition2_min_avg_motor_eff", "must be in [0, 1)");
+    const std::string plan = r.string_or("leader_plan", "paper");
+    if (plan == "platoon") s.strategy.platoon_leader = true;
+    else if (plan != "paper") r.fail("leader_plan", fmt::format("unknown leader plan '{}' (expected \"paper\" or \"platoon\")", plan));
     r.reject_unknown_keys();
   }
   {
