@@ -70,6 +70,9 @@ int compare_command(const std::string& reference, const std::string& other, std:
              p1.max_speed, p2.max_speed);
   fmt::print(out, "leaders {}: {}\nleaders {}: {}\n", a.scenario, a.leaders, b.scenario, b.leaders);
   fmt::print(out, "paper leaders I: {}\npaper leaders II: {}\n", p1.leaders, p2.leaders);
+  if (b.scenario == a.scenario + "-platoon")
+    fmt::print(out, "(leader plan paper -> platoon, docs/platoon_leader.md: the change column is the platoon-aware "
+                    "leader's; the paper columns are its Scenario I -> II)\n");
   fmt::print(out, "(absolute Wh are not comparable: the paper's are ~10x its own model's; compare the changes)\n");
   return 0;
 }
