@@ -107,7 +107,16 @@ RoundDecision decide_platoon_round(const RoundInputs& in) {
     // The paper plan: the followers up to the first Condition 1 follow, it leads (paper §3.3).
     d.action = RoundAction::commit;
     d.why = RoundWhy::final_round;
-    if (first_c1 >= 0) d.tail_node = first_c1 > 0 ? in.members[first_c1 - 1].node : in.round.leader_node;
+    if (first_c1 >= 0) {
+      d.tail_node = first_c1 > 0 ? in.members[first_c1 - 1].node : in.round.leader_node;
+      // J of the vehicles the paper plan keeps (both sides: this round is the paper plan).
+      d.cost_keep = in.leader_cost;
+      d.cost_paper = in.paper_leader_cost;
+      for (int j = 0; j < first_c1; ++j) {
+        d.cost_keep += member_cost_with_red(in.members[j], in.judged, in.light_count, in.red_penalty);
+        if (j < in.paper_member_count) d.cost_paper += in.paper_member_cost[j];
+      }
+    }
     return d;
   }
   if (!in.plan_ok) return back_to_paper(d, in, RoundWhy::dp_infeasible);
