@@ -71,6 +71,14 @@ int run_plan_command(const Scenario& scenario, int vehicle_index1, const std::st
     out << fmt::format("error: vehicle {} is not in the platoon (1..{})\n", vehicle_index1, scenario.platoon.size());
     return 2;
   }
+  if (scenario.strategy.platoon_leader) {
+    // The platoon leader's windows come out of its platoon's planning rounds, which this
+    // command (one vehicle alone) does not run: refused rather than printing the paper plan.
+    out << "error: [strategy] leader_plan = \"platoon\": a leader's windows depend on its followers' reports; "
+           "greenwave plan plans one vehicle alone (the paper plan). Use greenwave run (its decision lines show "
+           "each leader's plan) or a scenario with leader_plan = \"paper\" (docs/platoon_leader.md)\n";
+    return 2;
+  }
   const double s0 = initial_positions(scenario)[static_cast<std::size_t>(index0)];
   const gw::model::MotorMap map(scenario.vehicle(index0).motor);
   gw::fw::PlanningProblem problem;
