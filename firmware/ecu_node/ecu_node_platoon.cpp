@@ -87,9 +87,10 @@ void EcuNode::platoon_tx() {
   platoon_fwd_count_ = 0;
   RoundHeader c;
   if (app_.take_commit(c)) send_platoon_round(c);
-  // Each newly published table once, after its round's header; not mid-run after a restart.
+  // Each newly published table once, after its round's header, before release only (a
+  // leader's re-plan after release is its own, as in the paper's plan; nobody waits for it).
   const PlanPhase phase = app_.plan_phase();
-  if (counters_.restarts_without_plan == 0 && !plan_tx_busy_ &&
+  if (!run_seen_ && counters_.restarts_without_plan == 0 && !plan_tx_busy_ &&
       (phase == PlanPhase::ready || phase == PlanPhase::round) && app_.table_seq() != sent_table_seq_) {
     sent_table_seq_ = app_.table_seq();
     RoundHeader h;
