@@ -47,7 +47,10 @@ TEST(DbcRoundTrip, EveryMessageRandomValuesInRange) {
 }
 
 TEST(DbcRoundTrip, TableMatchesTheDbc) {
-  EXPECT_EQ(kMessageCount, 21U);
+  EXPECT_EQ(kMessageCount, 25U);
+  EXPECT_EQ(PlatoonRoundTx::kId, 0x620U);  // docs/platoon_leader.md: event frames, no E2E
+  EXPECT_EQ(PlatoonReportRx::kId, 0x623U);
+  EXPECT_EQ(PlatoonReportRx::kCycleTimeMs, 0U);
   EXPECT_EQ(kBitrate, 500000U);
   EXPECT_EQ(SimSync::kId, 0x010U);
   EXPECT_EQ(VehicleState::kId, 0x100U);
