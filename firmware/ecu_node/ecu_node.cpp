@@ -189,7 +189,7 @@ void EcuNode::dp_slices(const TaskRelease&) {
   int n = 0;
   for (; sched_.may_run_slice(n); ++n) {
     const PlanPhase phase = app_.plan_phase();
-    if (phase == PlanPhase::ready || phase == PlanPhase::failed) break;
+    if (phase == PlanPhase::ready || phase == PlanPhase::failed || phase == PlanPhase::round) break;
     if (phase == PlanPhase::waiting_for_predecessor && plan_.predecessor() == nullptr) break;
     const Scheduler::Span span = sched_.begin(TaskId::dp_slice);
     (void)app_.plan_step(plan_.predecessor(), units);

@@ -80,11 +80,15 @@ struct EcuNodeCounters : PlanTransferCounters {
   // A Run tick came before any Hold tick: the node started (was restarted) mid-run without
   // its planning phase (EcuApp::resume_in_run).
   std::uint32_t restarts_without_plan = 0;
+  std::uint32_t platoon_fwd_overflows = 0;  // PlatoonReport frames to pass on beyond the queue
 };
 
 // Real time: this many Run releases in a row without a new SimSync tick = the host's tick is
 // overdue by more than one period (one stale release is ordinary host/ECU phase jitter).
 inline constexpr std::uint32_t kLateSyncReleases = 2;
+// PlatoonReport frames received in one tick and passed on in the next (one per light per
+// follower behind: 32 followers × 8 lights would need more; a tick carries far fewer).
+inline constexpr std::size_t kPlatoonFwdCapacity = 64;
 // A light counts as changed (EcuApp::update_spat, a leader re-plans) only when this many
 // SPaT samples in a row agree on the same new timing: one late or stale frame (a bus delay
 // shifts its time-to-change) must not make every leader re-plan. Named default: 3 samples,
@@ -188,6 +192,12 @@ class EcuNode {
   void apply_spat(double now_s);
   void isotp_step();
   void poll_plan_tx();
+  // Platoon-aware leader plan (ecu_node_platoon.cpp).
+  void platoon_round_rx(const dbc::PlatoonRoundRx& m);
+  void platoon_report_rx(const dbc::PlatoonReportRx& m);
+  void platoon_tx();
+  void send_platoon_report(const dbc::PlatoonReportRx& m);
+  void send_platoon_round(const RoundHeader& h);
   void send_speed_command();
   void send_beacon();
   void send_status();
@@ -229,6 +239,9 @@ class EcuNode {
     std::uint64_t release_start_us = 0;  // local time at the start of the current release
     std::uint32_t diag_countdown = 0;    // Run planning releases since the last EcuDiag
     std::uint32_t secoc_alarms_reported = 0;  // alarm rising edges already sent in SecOcDiag
+    dbc::PlatoonReportRx platoon_fwd[kPlatoonFwdCapacity] = {};  // reports to pass on next release
+    std::size_t platoon_fwd_count = 0;
+    std::uint32_t sent_table_seq = 0;  // the last EcuApp table sequence sent (platoon rounds)
   };
   State state_{};
   secoc::Receiver secoc_rx_;

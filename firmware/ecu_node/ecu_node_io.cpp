@@ -41,6 +41,10 @@ bool EcuNode::decode_frame(const hal::CanFrame& f) {
       state_.in.beacon_valid = true;
       state_.in.beacon_fresh = true;
       sat_inc(state_.counters.beacons_received);
+    } else if constexpr (std::is_same_v<M, dbc::PlatoonRoundRx>) {
+      platoon_round_rx(m);
+    } else if constexpr (std::is_same_v<M, dbc::PlatoonReportRx>) {
+      platoon_report_rx(m);
     }
     if constexpr (dbc::SpatLightFamily<M>::kMember) {  // SpatLight0..7: light = member number
       const std::size_t k = dbc::SpatLightFamily<M>::kNumber;
@@ -72,6 +76,9 @@ void EcuNode::send(const Msg& m) {
     sat_inc(state_.counters.tx_failures);
   }
 }
+// The platoon frames are sent from ecu_node_platoon.cpp.
+template void EcuNode::send<dbc::PlatoonRoundTx>(const dbc::PlatoonRoundTx&);
+template void EcuNode::send<dbc::PlatoonReportTx>(const dbc::PlatoonReportTx&);
 
 void EcuNode::send_speed_command() {
   dbc::SpeedCommand m;
@@ -178,7 +185,11 @@ void EcuNode::send_tick_done(std::uint32_t tick, std::uint64_t control_exec_ns) 
 
 // The plan transfer's step, and its counters carried on in the node's.
 void EcuNode::isotp_step() {
-  plan_.step(local_time_us(), app_);
+  // In the platoon leader plan's rounds EcuNode sends each round's table (platoon_tx), and
+  // a later round's table from the predecessor goes to EcuApp.
+  const bool platoon = app_.calibration().leader_plan == LeaderPlan::platoon;
+  if (plan_.step(local_time_us(), app_, !platoon)) app_.on_round_table();
+  if (platoon) platoon_tx();
   static_cast<PlanTransferCounters&>(state_.counters) = plan_.counters();
 }
 

@@ -61,7 +61,7 @@ void PlanTransfer::queue(const hal::CanFrame& f) {
   }
 }
 
-void PlanTransfer::step(std::uint64_t now, const EcuApp& app) {
+bool PlanTransfer::step(std::uint64_t now, const EcuApp& app, bool auto_send) {
   bool fc_polled = false;
   for (std::size_t i = 0; i < s_.queued; ++i) {
     const hal::CanFrame& f = s_.queue[i];
@@ -80,39 +80,43 @@ void PlanTransfer::step(std::uint64_t now, const EcuApp& app) {
     s_.counters.plan_rx_isotp_errors += aborts - s_.rx_abort_total;
     s_.rx_abort_total = aborts;
   }
-  if (rx_.receiver().has_message()) on_received(now);
-  if (!s_.tx_started && app.plan_phase() == PlanPhase::ready) start_tx(now, app);
+  const bool replaced = rx_.receiver().has_message() && on_received(now, app);
+  if (auto_send && !s_.tx_started && app.plan_phase() == PlanPhase::ready) start_tx(now, app);
   if (!fc_polled) tx_.sender().poll(now);
   if (s_.tx_busy && !tx_.sender().busy()) {
     s_.tx_busy = false;
     s_.counters.last_plan_tx_result = tx_.sender().result();
     sat_inc(s_.counters.last_plan_tx_result == isotp::Result::kOk ? s_.counters.plan_tx_ok : s_.counters.plan_tx_failed);
   }
+  return replaced;
 }
 
 // The predecessor's table: CRC-checked by deserialize. A bad one is counted and dropped; the
 // node keeps waiting (EcuStatus stays Standby) and the host's planning-phase timeout names it
-// (docs/bus_protocol.md "Plan transfer"). Only the first good table is used: EcuApp decides
-// its role once.
-void PlanTransfer::on_received(std::uint64_t now) {
+// (docs/bus_protocol.md "Plan transfer"). Only the first good table is used (EcuApp decides
+// its role once), except in the platoon leader plan's rounds, where each round's table
+// replaces the last.
+bool PlanTransfer::on_received(std::uint64_t now, const EcuApp& app) {
   const TableError e = s_.table.deserialize(rx_.receiver().data(), rx_.receiver().size());
   rx_.receiver().release(now);
   if (e != TableError::kOk) {
     s_.counters.last_table_error = e;
     sat_inc(s_.counters.plan_rx_bad);
-    return;
+    return false;
   }
-  if (s_.have_pred) return;
+  if (s_.have_pred && !app.platoon().in_round) return false;
+  const bool later_round = s_.have_pred;
   if (s_.table.count() < 2) {  // nothing a follower could predict on
     s_.counters.last_table_error = TableError::kEmpty;
     sat_inc(s_.counters.plan_rx_bad);
-    return;
+    return false;
   }
   // The same conversion the in-process run uses (firmware/app/profile_table.hpp): both see
   // exactly the numbers of the predecessor's fixed-point table.
   profile_from_table(s_.table, s_.pred_profile);
   s_.have_pred = true;
   sat_inc(s_.counters.plan_rx_ok);
+  return later_round;
 }
 
 // The table EcuApp publishes for its successor (a leader's DP plan from the trajectory cache,

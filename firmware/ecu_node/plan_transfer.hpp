@@ -53,9 +53,13 @@ class PlanTransfer {
   // An accepted ISO-TP frame of the release (FrameDecoder said iso_tp), for step().
   void queue(const hal::CanFrame& f);
   // The release's ISO-TP step: queued frames to the channels, a received table checked and
-  // handed over, the own table (app.active_table) started once the app is ready, the sender
-  // polled (≤ kPlanCfPerTick consecutive frames).
-  void step(std::uint64_t now_us, const EcuApp& app);
+  // handed over, the own table (app.active_table) started once the app is ready (if
+  // auto_send; else the caller sends with send_table), the sender polled (≤ kPlanCfPerTick
+  // consecutive frames). Returns true when a later table replaced the predecessor's profile
+  // (the platoon leader plan's rounds: EcuApp::on_round_table).
+  bool step(std::uint64_t now_us, const EcuApp& app, bool auto_send = true);
+  // Starts sending app.active_table() now.
+  void send_table(std::uint64_t now_us, const EcuApp& app) { start_tx(now_us, app); }
   // Between releases / between DP slices: consecutive frames as STmin allows.
   void poll(std::uint64_t now_us) { tx_.sender().poll(now_us); }
   // A node restarted mid-run: its successor planned long ago, no table to send.
@@ -67,7 +71,8 @@ class PlanTransfer {
   const PlanTransferCounters& counters() const { return s_.counters; }
 
  private:
-  void on_received(std::uint64_t now_us);
+  // Returns true when the table replaced an earlier predecessor profile.
+  bool on_received(std::uint64_t now_us, const EcuApp& app);
   void start_tx(std::uint64_t now_us, const EcuApp& app);
 
   hal::CanPort* port_;

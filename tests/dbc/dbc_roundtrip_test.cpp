@@ -47,7 +47,10 @@ TEST(DbcRoundTrip, EveryMessageRandomValuesInRange) {
 }
 
 TEST(DbcRoundTrip, TableMatchesTheDbc) {
-  EXPECT_EQ(kMessageCount, 32U);  // 21 + SecOC: V2vAuthTx/Rx, SpatAuth0..7, SecOcDiag
+  EXPECT_EQ(kMessageCount, 36U);  // 21 + SecOC (V2vAuthTx/Rx, SpatAuth0..7, SecOcDiag) + platoon (PlatoonRoundTx/Rx, PlatoonReportTx/Rx)
+  EXPECT_EQ(PlatoonRoundTx::kId, 0x620U);  // docs/platoon_leader.md: event frames, no E2E
+  EXPECT_EQ(PlatoonReportRx::kId, 0x623U);
+  EXPECT_EQ(PlatoonReportRx::kCycleTimeMs, 0U);
   EXPECT_EQ(kBitrate, 500000U);
   EXPECT_EQ(SimSync::kId, 0x010U);
   EXPECT_EQ(VehicleState::kId, 0x100U);

@@ -1,0 +1,104 @@
+// EcuNode: the platoon-aware leader plan's frames (docs/platoon_leader.md). PlatoonRound goes
+// forward with the plan tables (candidate header before each round's table, the leader's
+// commit after the last); PlatoonReport goes back, one frame per light, each follower passing
+// the reports from behind it on to its leader. EcuApp holds the rounds' state.
+#include "firmware/ecu_node/ecu_node.hpp"
+
+namespace gw::fw {
+
+namespace {
+
+// A node number into a node signal: [lo, hi], the signal's DBC limits.
+template <class T>
+std::uint8_t node_u8(int n, T lo, T hi) {
+  return static_cast<std::uint8_t>(n < static_cast<int>(lo) ? lo : (n > static_cast<int>(hi) ? hi : n));
+}
+
+}  // namespace
+
+void EcuNode::platoon_round_rx(const dbc::PlatoonRoundRx& m) {
+  RoundHeader h;
+  h.leader_node = m.leader_node;
+  h.round = m.round;
+  h.tail_node = m.tail_node;
+  h.commit = m.command == dbc::PlatoonRoundRxCommand::kCommit;
+  app_.on_round_header(h, plan_.predecessor());
+}
+
+void EcuNode::platoon_report_rx(const dbc::PlatoonReportRx& m) {
+  MemberReport part;
+  part.node = m.node_id;
+  part.round = m.round;
+  part.light_count = m.light_count;
+  part.condition1 = m.condition1 != 0;
+  part.condition2 = m.condition2 != 0;
+  part.end = m.chain_end != 0;
+  part.cost = m.cost;
+  if (m.light < kMaxLights) part.arrival_s[m.light] = m.arrival;
+  if (app_.on_member_report(part, m.light)) return;
+  // Not for us: on to the predecessor, in the order received.
+  if (state_.platoon_fwd_count < kPlatoonFwdCapacity) {
+    state_.platoon_fwd[state_.platoon_fwd_count++] = m;
+  } else {
+    sat_inc(state_.counters.platoon_fwd_overflows);
+  }
+}
+
+void EcuNode::send_platoon_report(const dbc::PlatoonReportRx& m) {
+  dbc::PlatoonReportTx t;
+  t.node_id = m.node_id;
+  t.round = m.round;
+  t.light = m.light;
+  t.light_count = m.light_count;
+  t.condition1 = m.condition1;
+  t.condition2 = m.condition2;
+  t.chain_end = m.chain_end;
+  t.arrival = m.arrival;
+  t.cost = m.cost;
+  send(dbc::saturated(t));
+}
+
+void EcuNode::send_platoon_round(const RoundHeader& h) {
+  dbc::PlatoonRoundTx t;
+  t.leader_node = node_u8(h.leader_node, dbc::PlatoonRoundTx::kLeaderNodeMin, dbc::PlatoonRoundTx::kLeaderNodeMax);
+  t.round = static_cast<std::uint8_t>(h.round & 0xFF);
+  t.tail_node = node_u8(h.tail_node, dbc::PlatoonRoundTx::kTailNodeMin, dbc::PlatoonRoundTx::kTailNodeMax);
+  t.command = h.commit ? dbc::PlatoonRoundTxCommand::kCommit : dbc::PlatoonRoundTxCommand::kCandidate;
+  send(t);
+}
+
+void EcuNode::platoon_tx() {
+  MemberReport r;
+  if (app_.take_report(r)) {
+    const int lights = r.light_count > 0 ? r.light_count : 1;
+    for (int i = 0; i < lights; ++i) {
+      dbc::PlatoonReportRx f;
+      f.node_id = node_u8(r.node, dbc::PlatoonReportRx::kNodeIdMin, dbc::PlatoonReportRx::kNodeIdMax);
+      f.round = static_cast<std::uint8_t>(r.round & 0xFF);
+      f.light = static_cast<std::uint8_t>(i);
+      f.light_count = static_cast<std::uint8_t>(r.light_count);
+      f.condition1 = r.condition1 ? 1 : 0;
+      f.condition2 = r.condition2 ? 1 : 0;
+      f.chain_end = r.end && i == lights - 1 ? 1 : 0;
+      f.arrival = r.arrival_s[static_cast<unsigned>(i)];  // saturated into the DBC's range when sent
+      f.cost = r.cost;
+      send_platoon_report(f);
+    }
+  }
+  for (std::size_t i = 0; i < state_.platoon_fwd_count; ++i) send_platoon_report(state_.platoon_fwd[i]);
+  state_.platoon_fwd_count = 0;
+  RoundHeader c;
+  if (app_.take_commit(c)) send_platoon_round(c);
+  // Each newly published table once, after its round's header, before release only (a
+  // leader's re-plan after release is its own, as in the paper's plan; nobody waits for it).
+  const PlanPhase phase = app_.plan_phase();
+  if (!state_.run_seen && state_.counters.restarts_without_plan == 0 && !plan_.busy() &&
+      (phase == PlanPhase::ready || phase == PlanPhase::round) && app_.table_seq() != state_.sent_table_seq) {
+    state_.sent_table_seq = app_.table_seq();
+    RoundHeader h;
+    if (app_.round_header(h)) send_platoon_round(h);
+    plan_.send_table(local_time_us(), app_);
+  }
+}
+
+}  // namespace gw::fw
