@@ -203,8 +203,8 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
                                     ecu_binary.empty() ? "" : " ", ecu_binary));
 
   HostConfig cfg = o.host;
-  cfg.trace_dir = o.out_dir + "/can";
-  std::filesystem::create_directories(cfg.trace_dir);
+  cfg.trace_dir = o.traces ? o.out_dir + "/can" : std::string();
+  if (o.traces) std::filesystem::create_directories(cfg.trace_dir);
   if (spawn) std::filesystem::create_directories(o.out_dir + "/ecu");
 
   // Host ports (and, for ubus spawned runs, fresh channels: an old ring of a previous run would
@@ -325,6 +325,10 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
   }());
   if (o.progress) hooks.progress = [&line](const Progress& p) { line.update(p); };
 
+  std::vector<pid_t> ecu_pids;
+  for (const auto& p : procs.processes()) ecu_pids.push_back(p.pid);
+  RunPhaseMeter meter(o.heap_probe, std::move(ecu_pids));
+  hooks.run_phase = [&meter](bool running) { running ? meter.begin() : meter.end(); };
   std::unique_ptr<HostSimulator> host;
   try {
     host = std::make_unique<HostSimulator>(s, cfg, std::move(host_ports), hooks);
@@ -332,6 +336,7 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
     return failed(r, 1, e.what());
   }
   r.host = host->run();
+  r.run_phase = meter.report(r.host.run_ticks);
   line.finish();
   r.host.result.transport = scheme == "socketcan" ? o.bus : scheme;
   if (spawn) procs.reap_all(5.0);
@@ -399,6 +404,8 @@ void write_bus_report(const BusRunOutcome& r, const BusRunOptions& o, const std:
                                                                     {"bad_sequence", r.ecu_e2e_bad_sequence}}
                                                    : nlohmann::json()}};
   if (!r.faults.is_null()) j["faults"] = r.faults;
+  j["traces"] = o.traces;
+  j["run_phase"] = r.run_phase;
   auto& rs = j["restarts"] = nlohmann::json::array();
   for (const auto& x : h.restarts)
     rs.push_back({{"node", x.node}, {"t_s", x.t_s},

@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sim_host/bus_run/run_phase_meter.hpp"
 #include "sim_host/host_sim/host_config.hpp"
 #include "sim_host/scenario/scenario.hpp"
 
@@ -31,6 +32,8 @@ struct BusRunOptions {
   bool progress = false;      // live progress line on stderr (the caller checks isatty)
   bool ecu_traces = false;    // also let every ECU write its own candump log (--trace)
   bool deterministic = false; // ECUs send 0 for host-clock measurements (greenwave-ecu --deterministic)
+  bool traces = true;         // the host's candump log per channel (<out>/can/gwNN.log)
+  HeapProbe* heap_probe = nullptr;  // counts the host's run-phase allocations (null = not counted)
 };
 
 struct BusRunOutcome {
@@ -47,6 +50,7 @@ struct BusRunOutcome {
   std::uint64_t ecu_e2e_bad_crc = 0, ecu_e2e_bad_sequence = 0;
   bool ecu_e2e_known = false;  // false: an ECU's statistics are missing (attached, killed)
   nlohmann::json faults;       // the caller's fault report (spec, seed, injected), null = none
+  nlohmann::json run_phase;    // RunPhaseMeter::report: CPU, context switches, allocations
 };
 
 BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o);

@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 
 #include "sim_host/analysis/stability_report.hpp"
+#include "sim_host/bus_run/run_phase_meter.hpp"
+#include "sim_host/heap_guard/heap_guard.hpp"
 #include "sim_host/cli/cli_checks.hpp"
 #include "sim_host/cli/compare_command.hpp"
 #include "sim_host/cli/run_command.hpp"
@@ -14,6 +16,17 @@
 #include "sim_host/scenario/scenario_loader.hpp"
 
 namespace {
+
+// The host's run-phase allocations in bus_report.json come from the heap guard linked here
+// (the same counter as the ECU image's).
+class HeapGuardProbe final : public gw::sim::HeapProbe {
+ public:
+  void arm() override { gw::sim::heap_guard::arm(); }
+  void disarm() override { gw::sim::heap_guard::disarm(); }
+  std::uint64_t allocations() const override { return gw::sim::heap_guard::allocations(); }
+  std::uint64_t bytes() const override { return gw::sim::heap_guard::bytes(); }
+  std::string first_allocation() const override { return gw::sim::heap_guard::first_allocation(); }
+};
 
 int plan_main(const std::string& scenario, int vehicle, const std::string& out_csv) {
   gw::sim::Scenario s;
@@ -95,6 +108,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--tick-timeout-s", run.tick_timeout_s, "lockstep: wait this long for every EcuTickDone")
       ->check(finite_number(Bound::positive));
   run_cmd->add_flag("--ecu-traces", run.ecu_traces, "every ECU process also writes its own candump log");
+  run_cmd->add_flag("!--no-traces", run.traces, "do not write the host's candump log per channel (<out>/can/)");
   run_cmd->add_flag("--allow-unstable", run.allow_unstable,
                     "run even when the scenario's CACC gains are not internally stable (greenwave stability)");
   run_cmd->add_flag("--deterministic", run.deterministic,
@@ -147,6 +161,8 @@ int main(int argc, char** argv) {
   // chosen mode is refused (run_command), not ignored.
   for (const auto* o : run_cmd->get_options())
     if (o->count() > 0 && !o->get_lnames().empty()) run.given.insert("--" + o->get_lnames().front());
+  HeapGuardProbe heap_probe;
+  run.heap_probe = &heap_probe;
   if (*run_cmd) return gw::sim::run_command(run, std::cout, std::cerr);
   if (*cmp_cmd) return gw::sim::compare_command(cmp_ref, cmp_other, std::cout, std::cerr);
   if (*prof_cmd) return gw::sim::profile_command(prof_dir, std::cout, std::cerr);

@@ -78,7 +78,7 @@ const char* first_given(const RunOptions& o, std::initializer_list<const char*> 
 constexpr std::initializer_list<const char*> kBusOptions = {
     "--clock",    "--attach",     "--attach-timeout-s", "--ecu-binary",     "--v2v-latency-ms",
     "--v2v-jitter-ms", "--v2v-loss", "--seed",          "--v2v-outage",     "--delay-sync",
-    "--tick-timeout-s", "--ecu-traces", "--deterministic", "--progress"};
+    "--tick-timeout-s", "--ecu-traces", "--deterministic", "--progress", "--no-traces"};
 
 // The output folder: created if needed, must be a writable directory, and not the source
 // tree (or a folder of it) — results are written over whatever is there.
@@ -187,6 +187,8 @@ int run_on_bus(const RunOptions& opt, const Scenario& s, std::ostream& out, std:
   b.scenario_arg = opt.scenario;
   b.out_dir = opt.out_dir;
   b.ecu_traces = opt.ecu_traces;
+  b.traces = opt.traces;
+  b.heap_probe = opt.heap_probe;
   b.deterministic = opt.deterministic;
   b.progress = opt.progress < 0 ? ::isatty(STDERR_FILENO) != 0 : opt.progress > 0;
   b.host.clock = opt.clock == "realtime" ? ClockMode::realtime : ClockMode::lockstep;

@@ -8,6 +8,8 @@
 
 namespace gw::sim {
 
+class HeapProbe;
+
 struct RunOptions {
   std::string scenario;
   std::string out_dir;
@@ -30,6 +32,8 @@ struct RunOptions {
   std::string faults;              // fault spec "key=value,…" (sim_host/faults/fault_spec.hpp), seeded by seed
   double tick_timeout_s = 10.0;    // lockstep wait for EcuTickDone before naming late ECUs
   bool ecu_traces = false;         // every ECU process also writes its own candump log
+  bool traces = true;              // the host's candump log per channel (--no-traces: none)
+  HeapProbe* heap_probe = nullptr; // the program's allocation counter (bus_report.json run_phase)
   bool deterministic = false;      // ECUs send 0 for host-clock measurements (byte-identical traces)
   bool allow_unstable = false;     // run even if the scenario's CACC gains are not internally stable
   int progress = -1;               // live progress line on stderr: -1 auto (isatty), 0 off, 1 on

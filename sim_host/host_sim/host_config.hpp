@@ -88,6 +88,9 @@ struct HostHooks {
   // Power-cycles ECU `node` (1-based) now, between two ticks (FrameFaults::restart_due);
   // unset = the transport cannot.
   std::function<void(int node)> restart_node;
+  // Called with true at the release (before the first run tick) and with false after the
+  // last one, before the Stop SimSync: the run phase, which the caller may measure.
+  std::function<void(bool running)> run_phase;
 };
 
 // One ECU power cycle during the run and what the host saw of it afterwards (EcuStatus).

@@ -44,6 +44,14 @@ void sleep_until_mono_ns(std::uint64_t t) {
 // Wait slices: the host re-checks the stop flag and the ECU processes this often.
 constexpr std::uint64_t kWaitSliceUs = 20'000;
 
+// Capacities reserved before the run (a vector grows past them only in an unusual run, and
+// then allocates): ISO-TP frames relayed onto one channel in one tick (an ECU sends at most a
+// block of consecutive frames per tick), mode changes per ECU, frames the fault seam returns
+// for one frame (dropped, passed, duplicated, plus the held ones due now).
+constexpr std::size_t kIsoTpRelayReserve = 64;
+constexpr std::size_t kModeChangesReserve = 64;
+constexpr std::size_t kFaultScratchReserve = 256;
+
 struct Failure {
   std::string error;
   std::vector<NodeFailure> nodes;
@@ -75,7 +83,10 @@ struct HostSimulator::Impl {
   std::vector<TickBarrier> barrier;  // lockstep: this tick's barrier per channel (reset each tick)
   double late_sum_us = 0.0;
   FrameFaults* faults = nullptr;     // cfg.faults, or null
-  std::vector<hal::CanFrame> wire;   // scratch: what the fault seam lets through for one frame
+  // Scratch, reserved once: what the fault seam lets through for one frame, host → ECU
+  // (down) and ECU → host (up).
+  std::vector<hal::CanFrame> wire, wire_up;
+  Progress progress;                 // report_progress's, reused
 
   Impl(const Scenario& sc, HostConfig c, std::vector<std::unique_ptr<hal::CanPort>> ports, HostHooks h)
       : s(sc),
@@ -95,6 +106,7 @@ struct HostSimulator::Impl {
         barrier(sc.platoon.size()),
         faults(cfg.faults.get()) {
     if (ports.size() != n) throw std::invalid_argument("HostSimulator: one port per vehicle is required");
+    rec.reserve(n);
     for (std::size_t k = 0; k < n; ++k) {
       const std::string iface = fmt::format("{}{:02}", cfg.channel_prefix, k + 1);
       const std::string path = cfg.trace_dir.empty() ? std::string() : fmt::format("{}/{}.log", cfg.trace_dir, iface);
@@ -104,6 +116,15 @@ struct HostSimulator::Impl {
       rec.emplace_back(s.lights, s.route.length_m, tick_s);
     }
     out.result.series.resize(n);
+    // Everything the run phase appends to is sized here: the tick loop does not allocate
+    // (tests/host_sim/host_heap_test.py).
+    const auto max_ticks = static_cast<std::size_t>(std::ceil(s.route.t_max_s / tick_s));
+    for (auto& v : out.result.series) v.reserve(max_ticks / static_cast<std::size_t>(record_every) + 2);
+    for (auto& q : isotp_out) q.reserve(kIsoTpRelayReserve);
+    for (auto& r : reports) r.modes.reserve(kModeChangesReserve);
+    wire.reserve(kFaultScratchReserve);
+    wire_up.reserve(kFaultScratchReserve);
+    progress.past_light.reserve(s.lights.size());
   }
 
   double sim_now(long tick) const { return released ? static_cast<double>(tick) * tick_s : 0.0; }
@@ -163,9 +184,9 @@ struct HostSimulator::Impl {
   // seam decides what of it the host receives. Returns what handle() returns for it.
   std::optional<std::uint32_t> take_frame(std::size_t k, const hal::CanFrame& f, long tick) {
     if (!faults || f.id == dbc::EcuTickDone::kId) return handle(k, f, tick);
-    wire.clear();
-    faults->up(k, f, tick, sim_now(tick), wire);
-    for (const auto& g : std::vector<hal::CanFrame>(wire)) (void)handle(k, g, tick);
+    wire_up.clear();
+    faults->up(k, f, tick, sim_now(tick), wire_up);
+    for (const auto& g : wire_up) (void)handle(k, g, tick);
     return std::nullopt;
   }
 
@@ -173,9 +194,9 @@ struct HostSimulator::Impl {
   void take_held(long tick) {
     if (!faults) return;
     for (std::size_t k = 0; k < n; ++k) {
-      wire.clear();
-      faults->up_due(k, tick, wire);
-      for (const auto& g : std::vector<hal::CanFrame>(wire)) (void)handle(k, g, tick);
+      wire_up.clear();
+      faults->up_due(k, tick, wire_up);
+      for (const auto& g : wire_up) (void)handle(k, g, tick);
     }
   }
 
@@ -381,7 +402,8 @@ struct HostSimulator::Impl {
 
   void report_progress(long hold, double sim_s) {
     if (!hooks.progress) return;
-    Progress p;
+    Progress& p = progress;
+    p.past_light.clear();
     p.planning = !released;
     p.hold_ticks = hold;
     p.sim_s = sim_s;
@@ -441,6 +463,7 @@ struct HostSimulator::Impl {
       released = true;
       if (faults) faults->on_release();
       for (auto& r : reports) r.modes.push_back({0.0, r.mode});
+      if (hooks.run_phase) hooks.run_phase(true);
       const auto ticks = static_cast<long>(std::ceil(s.route.t_max_s / tick_s));
       for (long k = 0; k < ticks; ++k) {
         if (stop_requested()) {
@@ -461,6 +484,7 @@ struct HostSimulator::Impl {
         report_progress(hold, out.result.simulated_s);
         if (std::all_of(rec.begin(), rec.end(), [](const auto& r) { return r.finished(); })) break;
       }
+      if (hooks.run_phase) hooks.run_phase(false);
     }
     // Stop every ECU (a dead one simply does not read it) and keep everything recorded.
     begin_trace_tick();

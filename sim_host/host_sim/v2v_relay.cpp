@@ -18,7 +18,15 @@ std::uint64_t SplitMix64::next() {
 double SplitMix64::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
 
 V2vRelay::V2vRelay(int vehicles, const V2vLinkConfig& cfg, double tick_s)
-    : cfg_(cfg), tick_s_(tick_s), rng_(cfg.seed), to_(static_cast<std::size_t>(std::max(vehicles, 0))) {}
+    : cfg_(cfg), tick_s_(tick_s), rng_(cfg.seed), to_(static_cast<std::size_t>(std::max(vehicles, 0))) {
+  // Beacons in flight to one vehicle: those sent within the longest delay (latency + jitter,
+  // in ticks, plus the one-tick minimum), with room for a node sending several per tick.
+  const double max_delay = std::isfinite(cfg.latency_s + cfg.jitter_s) ? cfg.latency_s + cfg.jitter_s : 0.0;
+  const auto window = static_cast<std::size_t>(std::min(1e5, std::ceil(max_delay / tick_s) + 2.0));
+  const std::size_t capacity = 4 * window + 16;
+  for (auto& t : to_) t.q.reserve(capacity);
+  out_.reserve(capacity);
+}
 
 void V2vRelay::on_transmit(int from0, const hal::CanFrame& beacon, long seq, double t_s) {
   const int to0 = from0 + 1;
@@ -37,25 +45,34 @@ void V2vRelay::on_transmit(int from0, const hal::CanFrame& beacon, long seq, dou
   // delivery is before tick n+1's sync; latency and jitter add whole ticks (rounded).
   const double delay_s = cfg_.latency_s + cfg_.jitter_s * u_jitter;
   const long due_tick = seq + 1 + std::lround(delay_s / tick_s_);
-  auto& q = to_[static_cast<std::size_t>(to0)];
+  auto& t = to_[static_cast<std::size_t>(to0)];
+  if (t.head > 0 && t.q.size() == t.q.capacity()) {  // reuse the delivered front before growing
+    t.q.erase(t.q.begin(), t.q.begin() + static_cast<std::ptrdiff_t>(t.head));
+    t.head = 0;
+  }
   Pending p{due_tick, order_++, gw::fw::relay_v2v_beacon(beacon)};
   // Keep the queue ordered by due tick; jitter may reorder beacons, as a radio can.
-  auto it = std::upper_bound(q.begin(), q.end(), p, [](const Pending& a, const Pending& b) {
-    return a.due_tick != b.due_tick ? a.due_tick < b.due_tick : a.order < b.order;
-  });
-  q.insert(it, p);
+  auto it = std::upper_bound(t.q.begin() + static_cast<std::ptrdiff_t>(t.head), t.q.end(), p,
+                             [](const Pending& a, const Pending& b) {
+                               return a.due_tick != b.due_tick ? a.due_tick < b.due_tick : a.order < b.order;
+                             });
+  t.q.insert(it, p);
 }
 
-std::vector<hal::CanFrame> V2vRelay::due(int to0, long seq) {
-  std::vector<hal::CanFrame> out;
-  if (to0 < 0 || to0 >= static_cast<int>(to_.size())) return out;
-  auto& q = to_[static_cast<std::size_t>(to0)];
-  while (!q.empty() && q.front().due_tick <= seq) {
-    out.push_back(q.front().frame);
-    q.pop_front();
+std::span<const hal::CanFrame> V2vRelay::due(int to0, long seq) {
+  out_.clear();
+  if (to0 < 0 || to0 >= static_cast<int>(to_.size())) return {};
+  auto& t = to_[static_cast<std::size_t>(to0)];
+  while (t.head < t.q.size() && t.q[t.head].due_tick <= seq) {
+    out_.push_back(t.q[t.head].frame);
+    ++t.head;
     ++delivered_;
   }
-  return out;
+  if (t.head == t.q.size()) {
+    t.q.clear();
+    t.head = 0;
+  }
+  return out_;
 }
 
 }  // namespace gw::sim

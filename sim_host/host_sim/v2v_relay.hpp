@@ -7,7 +7,7 @@
 #pragma once
 
 #include <cstdint>
-#include <deque>
+#include <span>
 #include <vector>
 
 #include "hal/can_frame.hpp"
@@ -44,8 +44,10 @@ class V2vRelay {
   // `seq` (counting every SimSync, hold ticks included), at simulated time t_s.
   void on_transmit(int from0, const hal::CanFrame& beacon, long seq, double t_s);
   // Beacons due for delivery to vehicle `to0` before tick `seq`'s SimSync, in due order,
-  // already re-identified as V2vBeaconRx (bytes unchanged, relay_v2v_beacon).
-  std::vector<hal::CanFrame> due(int to0, long seq);
+  // already re-identified as V2vBeaconRx (bytes unchanged, relay_v2v_beacon). The view is
+  // valid until the next call; nothing is allocated while the beacons in flight stay within
+  // the capacity reserved for the configured latency and jitter.
+  std::span<const hal::CanFrame> due(int to0, long seq);
 
   std::uint64_t sent() const { return sent_; }
   std::uint64_t lost() const { return lost_; }
@@ -60,7 +62,13 @@ class V2vRelay {
   V2vLinkConfig cfg_;
   double tick_s_;
   SplitMix64 rng_;
-  std::vector<std::deque<Pending>> to_;  // per receiving vehicle, sorted by (due_tick, order)
+  // Per receiving vehicle: the beacons in flight, [head, end) sorted by (due_tick, order).
+  struct Queue {
+    std::vector<Pending> q;
+    std::size_t head = 0;
+  };
+  std::vector<Queue> to_;
+  std::vector<hal::CanFrame> out_;  // due()'s result
   std::uint64_t order_ = 0;
   std::uint64_t sent_ = 0, lost_ = 0, delivered_ = 0;
 };

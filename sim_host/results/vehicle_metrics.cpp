@@ -19,7 +19,9 @@ const char* to_string(LeaderReason r) {
 
 MetricsRecorder::MetricsRecorder(const std::vector<gw::model::SignalTiming>& lights, double route_length_m,
                                  double tick_s)
-    : lights_(lights), route_length_m_(route_length_m), tick_s_(tick_s) {}
+    : lights_(lights), route_length_m_(route_length_m), tick_s_(tick_s) {
+  r_.light_arrival_s.reserve(lights_.size());  // observe() appends one per light, allocating nothing
+}
 
 void MetricsRecorder::observe(double t_s, double prev_s_m, const PlantState& x, double gap_m,
                               const gw::model::EnergyAccount& energy) {
