@@ -1,5 +1,5 @@
 # The host side of a bus run: plants, SPaT, V2V radio, lockstep master (docs/bus_protocol.md).
 gw_host_library(gw_host_sim
-  SOURCES v2v_relay.cpp host_frames.cpp host_channel.cpp host_result.cpp host_simulator.cpp progress_line.cpp ecu_processes.cpp
-  DEPS gw_runner gw_results gw_scenario gw_can_codec gw_trace gw_hal fmt::fmt)
+  SOURCES v2v_relay.cpp host_frames.cpp host_channel.cpp host_trace.cpp host_result.cpp host_simulator.cpp progress_line.cpp ecu_processes.cpp
+  DEPS gw_runner gw_results gw_scenario gw_can_codec gw_trace gw_hal fmt::fmt Threads::Threads)
 

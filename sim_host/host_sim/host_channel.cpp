@@ -12,10 +12,8 @@ std::uint64_t wall_clock_us() {
   return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000ULL + static_cast<std::uint64_t>(ts.tv_nsec) / 1000ULL;
 }
 
-HostChannel::HostChannel(int node, std::unique_ptr<hal::CanPort> port, const std::string& trace_path,
-                         const std::string& iface)
-    : node_(node), port_(std::move(port)) {
-  if (!trace_path.empty()) trace_ = std::make_unique<trace::CandumpWriter>(trace_path, iface);
+HostChannel::HostChannel(int node, std::unique_ptr<hal::CanPort> port, HostTrace* trace, std::size_t trace_index)
+    : node_(node), port_(std::move(port)), trace_(trace), trace_index_(trace_index) {
   // The host blocks on a channel only for the ECU's EcuTickDone (lockstep gather): the ECU's
   // earlier frames of the tick stay queued instead of waking the host once each.
   port_->set_wakeup_filter(hal::CanFilter{dbc::EcuTickDone::kId, hal::kCanSffMask | hal::kCanEffFlag | hal::kCanRtrFlag});
@@ -26,20 +24,15 @@ bool HostChannel::send(const hal::CanFrame& f) {
     ++send_failures_;
     return false;
   }
-  if (trace_ && trace_->ok()) trace_->record(trace_time_us(), f);
+  if (trace_) trace_->record(trace_index_, trace_time_us(), f);
   return true;
 }
 
 hal::Status HostChannel::receive(hal::CanFrame& f, std::uint64_t timeout_us) {
   const hal::Status st = port_->receive(f, timeout_us);
-  if (st == hal::Status::kOk && trace_ && trace_->ok()) trace_->record(trace_time_us(), f);
+  if (st == hal::Status::kOk && trace_) trace_->record(trace_index_, trace_time_us(), f);
   return st;
 }
 
-void HostChannel::flush_trace() {
-  if (trace_ && trace_->ok()) trace_->flush();
-}
-
-std::string HostChannel::trace_error() const { return trace_ && !trace_->ok() ? trace_->error() : std::string(); }
 
 }  // namespace gw::sim

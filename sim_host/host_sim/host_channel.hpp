@@ -1,5 +1,6 @@
 // One vehicle channel as the host sees it: the CAN port, the E2E sender/receiver state of
-// the host on that channel, and the channel's candump log (every frame sent or received).
+// the host on that channel, and the channel's candump log (every frame sent or received,
+// handed to the HostTrace writer thread).
 #pragma once
 
 #include <cstdint>
@@ -9,7 +10,7 @@
 #include "firmware/can_codec/frame_decoder.hpp"
 #include "firmware/can_codec/frame_encoder.hpp"
 #include "hal/can_port.hpp"
-#include "sim_host/trace/candump_writer.hpp"
+#include "sim_host/host_sim/host_trace.hpp"
 
 namespace gw::sim {
 
@@ -18,15 +19,14 @@ std::uint64_t wall_clock_us();
 
 class HostChannel {
  public:
-  // trace_path "" = no log. iface: the name in the log lines (gw01 …).
-  HostChannel(int node, std::unique_ptr<hal::CanPort> port, const std::string& trace_path, const std::string& iface);
+  // trace null = no log; else this channel's frames go to trace's log number trace_index.
+  HostChannel(int node, std::unique_ptr<hal::CanPort> port, HostTrace* trace, std::size_t trace_index);
 
   int node() const { return node_; }
   // Sends and logs one frame; false if the port refused it (counted).
   bool send(const hal::CanFrame& f);
   // Receives one frame (timeout 0 = poll) and logs it.
   hal::Status receive(hal::CanFrame& f, std::uint64_t timeout_us);
-  void flush_trace();
   // Lockstep: the log's timestamps become bus time, `tick_start_us` for the tick's first
   // frame on this channel and one µs more for each next one (docs/trace_inspection.md).
   // Without a call the log carries wall-clock time (real-time runs).
@@ -39,12 +39,12 @@ class HostChannel {
   gw::fw::FrameEncoder& encoder() { return encoder_; }
   gw::fw::FrameDecoder& decoder() { return decoder_; }
   std::uint64_t send_failures() const { return send_failures_; }
-  std::string trace_error() const;
 
  private:
   int node_;
   std::unique_ptr<hal::CanPort> port_;
-  std::unique_ptr<trace::CandumpWriter> trace_;
+  HostTrace* trace_;
+  std::size_t trace_index_;
   gw::fw::FrameEncoder encoder_;
   gw::fw::FrameDecoder decoder_{dbc::Node::kHost};
   std::uint64_t send_failures_ = 0;

@@ -63,6 +63,7 @@ struct HostSimulator::Impl {
   const Scenario& s;
   HostConfig cfg;
   HostHooks hooks;
+  std::unique_ptr<HostTrace> trace;  // the candump logs, null without cfg.trace_dir
   std::vector<std::unique_ptr<HostChannel>> ch;
   std::size_t n = 0;
   double tick_s = 0.01;
@@ -107,11 +108,17 @@ struct HostSimulator::Impl {
         faults(cfg.faults.get()) {
     if (ports.size() != n) throw std::invalid_argument("HostSimulator: one port per vehicle is required");
     rec.reserve(n);
+    if (!cfg.trace_dir.empty()) {
+      std::vector<std::string> paths, ifaces;
+      for (std::size_t k = 0; k < n; ++k) {
+        ifaces.push_back(fmt::format("{}{:02}", cfg.channel_prefix, k + 1));
+        paths.push_back(fmt::format("{}/{}.log", cfg.trace_dir, ifaces.back()));
+      }
+      trace = std::make_unique<HostTrace>(paths, ifaces);
+      if (trace->failed()) throw std::runtime_error(trace->error());
+    }
     for (std::size_t k = 0; k < n; ++k) {
-      const std::string iface = fmt::format("{}{:02}", cfg.channel_prefix, k + 1);
-      const std::string path = cfg.trace_dir.empty() ? std::string() : fmt::format("{}/{}.log", cfg.trace_dir, iface);
-      ch.push_back(std::make_unique<HostChannel>(static_cast<int>(k) + 1, std::move(ports[k]), path, iface));
-      if (!ch.back()->trace_error().empty()) throw std::runtime_error(ch.back()->trace_error());
+      ch.push_back(std::make_unique<HostChannel>(static_cast<int>(k) + 1, std::move(ports[k]), trace.get(), k));
       reports[k].node = static_cast<int>(k) + 1;
       rec.emplace_back(s.lights, s.route.length_m, tick_s);
     }
@@ -275,8 +282,7 @@ struct HostSimulator::Impl {
   // A candump log that can no longer be written (full disk): the run stops, since a run
   // whose trace silently ends is not a run one can inspect.
   std::optional<Failure> trace_failure() const {
-    for (const auto& c : ch)
-      if (auto e = c->trace_error(); !e.empty()) return Failure{e, {}};
+    if (trace && trace->failed()) return Failure{trace->error(), {}};
     return std::nullopt;
   }
 
@@ -490,7 +496,11 @@ struct HostSimulator::Impl {
     begin_trace_tick();
     for (auto& c : ch) c->send(sim_sync_frame(static_cast<std::uint32_t>(out.run_ticks), tick_s, SyncCommand::stop));
     if (hooks.after_send) hooks.after_send();
-    for (auto& c : ch) c->flush_trace();
+    if (trace) {
+      trace->finish();
+      if (out.ok)
+        if (auto t = trace_failure()) fail(std::move(*t));
+    }
     if (!cfg.trace_dir.empty())
       trace::write_trace_clock(cfg.trace_dir, {cfg.clock == ClockMode::lockstep, tick_s, out.hold_ticks, wall_start_us,
                                                wall_clock_us()});

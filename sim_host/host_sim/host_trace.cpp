@@ -1,0 +1,104 @@
+#include "sim_host/host_sim/host_trace.hpp"
+
+#include <linux/futex.h>
+#include <sys/syscall.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <climits>
+
+namespace gw::sim {
+
+namespace {
+
+// The writer also wakes by itself this often, so that a real-time run's logs never lag far.
+constexpr long kWriterPollNs = 100'000'000;
+// The host waits this long between looks at a full ring.
+constexpr long kFullRingWaitNs = 50'000;
+
+long futex(std::atomic<std::uint32_t>* word, int op, std::uint32_t value, const timespec* timeout) {
+  return syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(word), op, value, timeout, nullptr, 0);
+}
+
+}  // namespace
+
+HostTrace::HostTrace(const std::vector<std::string>& paths, const std::vector<std::string>& ifaces)
+    : ring_(std::make_unique<Record[]>(kRingRecords)) {
+  for (std::size_t k = 0; k < paths.size(); ++k) {
+    writers_.push_back(std::make_unique<trace::CandumpWriter>(paths[k], k < ifaces.size() ? ifaces[k] : std::string()));
+    if (!writers_.back()->ok() && !failed()) fail(writers_.back()->error());
+  }
+  writer_ = std::thread([this] { writer_loop(); });
+}
+
+HostTrace::~HostTrace() { finish(); }
+
+void HostTrace::fail(std::string e) {
+  if (failed_.load(std::memory_order_relaxed)) return;
+  error_ = std::move(e);
+  failed_.store(true, std::memory_order_release);
+}
+
+void HostTrace::wake_writer() {
+  wake_word_.fetch_add(1, std::memory_order_seq_cst);
+  futex(&wake_word_, FUTEX_WAKE_PRIVATE, 1, nullptr);
+}
+
+void HostTrace::record(std::size_t k, std::uint64_t ts_us, const hal::CanFrame& f) {
+  const std::uint64_t h = head_.load(std::memory_order_relaxed);
+  while (h - tail_.load(std::memory_order_acquire) >= kRingRecords) {  // the writer is a ring behind
+    wake_writer();
+    const timespec ts{0, kFullRingWaitNs};
+    nanosleep(&ts, nullptr);
+  }
+  Record& r = ring_[h % kRingRecords];
+  r.ts_us = ts_us;
+  r.channel = static_cast<std::uint32_t>(k);
+  r.frame = f;
+  head_.store(h + 1, std::memory_order_seq_cst);
+  // Dekker pairing with writer_loop: head_ is stored before writer_asleep_ is read, and the
+  // writer stores writer_asleep_ before it reads head_ (both seq_cst): a writer going to
+  // sleep either sees this record or is seen asleep here.
+  if (writer_asleep_.load(std::memory_order_seq_cst) &&
+      h + 1 - tail_.load(std::memory_order_relaxed) >= kRingRecords / 4)
+    wake_writer();
+}
+
+void HostTrace::writer_loop() {
+  for (;;) {
+    std::uint64_t t = tail_.load(std::memory_order_relaxed);
+    const std::uint64_t h = head_.load(std::memory_order_acquire);
+    for (; t != h; ++t) {
+      const Record& r = ring_[t % kRingRecords];
+      auto& w = *writers_[r.channel];
+      if (w.ok()) {
+        w.record(r.ts_us, r.frame);
+        if (!w.ok()) fail(w.error());
+      }
+      if ((t & 255U) == 255U) tail_.store(t + 1, std::memory_order_release);  // room for the host early
+    }
+    tail_.store(t, std::memory_order_release);
+    if (stop_.load(std::memory_order_acquire) && head_.load(std::memory_order_acquire) == t) break;
+    const std::uint32_t seen = wake_word_.load(std::memory_order_seq_cst);
+    writer_asleep_.store(true, std::memory_order_seq_cst);
+    if (head_.load(std::memory_order_seq_cst) == t && !stop_.load(std::memory_order_seq_cst)) {
+      const timespec ts{0, kWriterPollNs};
+      futex(&wake_word_, FUTEX_WAIT_PRIVATE, seen, &ts);
+      wakeups_.fetch_add(1, std::memory_order_relaxed);
+    }
+    writer_asleep_.store(false, std::memory_order_seq_cst);
+  }
+  for (auto& w : writers_) {
+    if (w->ok() && !w->close()) fail(w->error());
+  }
+}
+
+void HostTrace::finish() {
+  if (finished_) return;
+  finished_ = true;
+  stop_.store(true, std::memory_order_seq_cst);
+  wake_writer();
+  if (writer_.joinable()) writer_.join();
+}
+
+}  // namespace gw::sim

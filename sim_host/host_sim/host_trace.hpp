@@ -1,0 +1,73 @@
+// The host's candump logs, one per channel, written off the lockstep's critical path: the host
+// thread appends each frame it sends or receives as a fixed-size binary record to a
+// single-producer / single-consumer ring, and a writer thread drains the ring into the
+// channels' CandumpWriters (text formatted in place, written in 64 KiB chunks). The host
+// thread neither formats nor calls write(2), and allocates nothing per frame; it wakes the
+// writer only when the ring is a quarter full (not once per frame or tick), and waits only if
+// the writer has fallen a whole ring behind. Lines stay in each channel's order, since one
+// thread produces them all. A write that fails (a full disk) is reported by failed()/error()
+// at the host's next check, with the log cut back to whole lines (CandumpWriter).
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hal/can_frame.hpp"
+#include "sim_host/trace/candump_writer.hpp"
+
+namespace gw::sim {
+
+class HostTrace {
+ public:
+  // Records in the ring: at 20 channels and ~16 frames per channel and tick, a quarter of it
+  // is ~25 ticks of frames.
+  static constexpr std::size_t kRingRecords = std::size_t{1} << 15;
+
+  // Opens (truncates) paths[k] for channel k, with ifaces[k] in its lines. On a file that
+  // cannot be opened, failed() is true and error() names it.
+  HostTrace(const std::vector<std::string>& paths, const std::vector<std::string>& ifaces);
+  ~HostTrace();  // finish()
+  HostTrace(const HostTrace&) = delete;
+  HostTrace& operator=(const HostTrace&) = delete;
+
+  // Host thread only: one frame on channel k at log time ts_us.
+  void record(std::size_t k, std::uint64_t ts_us, const hal::CanFrame& f);
+  // Everything recorded is written and the files are closed; the writer thread is joined.
+  // Idempotent. failed()/error() are final after it.
+  void finish();
+  bool failed() const { return failed_.load(std::memory_order_acquire); }
+  // "" while !failed().
+  std::string error() const { return failed() ? error_ : std::string(); }
+  // Writer wake-ups so far (for the benchmark's account of wake-ups per tick).
+  std::uint64_t writer_wakeups() const { return wakeups_.load(std::memory_order_relaxed); }
+
+ private:
+  struct Record {
+    std::uint64_t ts_us;
+    std::uint32_t channel;
+    hal::CanFrame frame;
+  };
+  void writer_loop();
+  void wake_writer();
+  void fail(std::string e);
+
+  std::vector<std::unique_ptr<trace::CandumpWriter>> writers_;
+  std::unique_ptr<Record[]> ring_;
+  alignas(64) std::atomic<std::uint64_t> head_{0};  // next record the host writes
+  alignas(64) std::atomic<std::uint64_t> tail_{0};  // next record the writer reads
+  alignas(64) std::atomic<std::uint32_t> wake_word_{0};  // futex the writer sleeps on
+  std::atomic<bool> writer_asleep_{false};
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> failed_{false};
+  std::atomic<std::uint64_t> wakeups_{0};
+  std::string error_;  // set once, before failed_
+  std::thread writer_;
+  bool finished_ = false;
+};
+
+}  // namespace gw::sim
