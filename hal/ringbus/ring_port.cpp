@@ -164,6 +164,16 @@ bool RingPort::next_published(CanFrame& frame, std::uint32_t& sender) {
     const std::uint64_t s1 = slot.seq.load(std::memory_order_acquire);
     const std::uint64_t hdr = slot.header.load(std::memory_order_relaxed);
     sender = slot.sender.load(std::memory_order_relaxed);
+    if (sender == uid_ && !receive_own() && s1 == cursor_ + 1) {
+      // This port's own frame, which receive() would skip: step over it without reading the
+      // payload (if the slot was overwritten meanwhile, the sender read may be torn: then the
+      // seqlock check below takes the general path).
+      std::atomic_thread_fence(std::memory_order_acquire);
+      if (slot.seq.load(std::memory_order_relaxed) == s1) {
+        ++cursor_;
+        continue;
+      }
+    }
     const auto len = static_cast<std::uint8_t>(hdr >> 32);
     std::uint64_t words[8] = {};
     const std::size_t n = len <= 64 ? (len + 7U) / 8U : 0;

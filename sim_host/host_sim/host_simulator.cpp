@@ -135,7 +135,18 @@ struct HostSimulator::Impl {
   }
 
   double sim_now(long tick) const { return released ? static_cast<double>(tick) * tick_s : 0.0; }
-  std::uint32_t now_ms(long tick) const { return static_cast<std::uint32_t>(std::lround(sim_now(tick) * 1000.0)); }
+  // The decoders' time of every frame of one tick: computed once per tick.
+  std::uint32_t now_ms(long tick) {
+    if (tick != ms_tick || released != ms_released) {
+      ms_tick = tick;
+      ms_released = released;
+      ms = static_cast<std::uint32_t>(std::lround(sim_now(tick) * 1000.0));
+    }
+    return ms;
+  }
+  long ms_tick = -1;
+  bool ms_released = false;
+  std::uint32_t ms = 0;
 
   // One ECU frame received on channel k during `tick`. For EcuTickDone(tick) returns the
   // number of frames it counts (FramesSent), else nothing.
@@ -252,6 +263,7 @@ struct HostSimulator::Impl {
 
   void send_tick(long tick, SyncCommand cmd) {
     const double t = sim_now(tick);
+    const hal::CanFrame sync = sim_sync_frame(static_cast<std::uint32_t>(tick), tick_s, cmd);  // the same on every channel
     begin_trace_tick();
     for (std::size_t k = 0; k < n; ++k) {
       auto& c = *ch[k];
@@ -271,7 +283,7 @@ struct HostSimulator::Impl {
       for (const auto& b : relay.due(static_cast<int>(k), seq)) put(k, b, tick);
       for (const auto& f : isotp_out[k]) put(k, f, tick);
       isotp_out[k].clear();
-      c.send(sim_sync_frame(static_cast<std::uint32_t>(tick), tick_s, cmd));
+      c.send(sync);
     }
     ++seq;
     if (hooks.after_send) hooks.after_send();

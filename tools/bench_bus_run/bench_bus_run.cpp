@@ -13,7 +13,8 @@
 // time (from wait4's rusage: the greenwave process and every ECU process it reaped,
 // planning included) is the steadier measure.
 //   bench_bus_run [--scenario paper-II] [--old-dir DIR] [--greenwave path] [--ecu-binary path]
-//                 [--scale 5,10,20,40,80 | --scale none] [--scale-scenario path] [--no-identity]
+//                 [--scale 5,10,20,40,80 | --scale none] [--scale-scenario path]
+//                 [--no-identity | --identity-buses inproc,ubus]
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -195,6 +196,7 @@ int main(int argc, char** argv) {
             (self.parent_path().parent_path() / "sim_host/ecu_main/greenwave-ecu").string(), true};
   std::string old_dir, scale = "5,10,20,40,80", scale_scenario = std::string(GREENWAVE_SOURCE_DIR) + "/tests/bus_run/short.toml";
   bool identity = true;
+  std::string identity_buses = "inproc,ubus";
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     if (k == "--no-identity") {
@@ -212,6 +214,7 @@ int main(int argc, char** argv) {
     else if (k == "--old-dir") old_dir = v;
     else if (k == "--scale") scale = v;
     else if (k == "--scale-scenario") scale_scenario = v;
+    else if (k == "--identity-buses") identity_buses = v;
     else {
       std::fprintf(stderr, "bench_bus_run: unknown option %s\n", k.c_str());
       return 2;
@@ -271,6 +274,7 @@ int main(int argc, char** argv) {
   if (identity && builds.size() == 2) {
     fmt::print("\n2. old vs new, --deterministic, traces on: summary.json and candump logs apart from timestamps\n");
     for (const char* bus : {"inproc", "ubus"}) {
+      if (identity_buses.find(bus) == std::string::npos) continue;
       std::vector<fs::path> dirs;
       for (const auto& b : builds) {
         dirs.push_back(base / fmt::format("{}-{}-det", b.name, bus));
