@@ -14,7 +14,7 @@
 // planning included) is the steadier measure.
 //   bench_bus_run [--scenario paper-II] [--old-dir DIR] [--greenwave path] [--ecu-binary path]
 //                 [--scale 5,10,20,40,80 | --scale none] [--scale-scenario path]
-//                 [--no-identity | --identity-buses inproc,ubus]
+//                 [--no-identity | --identity-buses inproc,ubus] [--parts 1,2,3]
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -197,6 +197,7 @@ int main(int argc, char** argv) {
   std::string old_dir, scale = "5,10,20,40,80", scale_scenario = std::string(GREENWAVE_SOURCE_DIR) + "/tests/bus_run/short.toml";
   bool identity = true;
   std::string identity_buses = "inproc,ubus";
+  std::string parts = "1,2,3";
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     if (k == "--no-identity") {
@@ -215,6 +216,7 @@ int main(int argc, char** argv) {
     else if (k == "--scale") scale = v;
     else if (k == "--scale-scenario") scale_scenario = v;
     else if (k == "--identity-buses") identity_buses = v;
+    else if (k == "--parts") parts = v;
     else {
       std::fprintf(stderr, "bench_bus_run: unknown option %s\n", k.c_str());
       return 2;
@@ -243,9 +245,10 @@ int main(int argc, char** argv) {
              "   host/ecus us/t = CPU per tick in the run phase (ecus: all ECU processes together);\n"
              "   vcs = voluntary context switches per tick (ecu: per ECU process); allocs = host run-phase allocations\n",
              scenario);
-  print_header();
   std::vector<std::pair<std::string, Figures>> rows;
+  if (parts.find('1') != std::string::npos) print_header();
   for (const char* bus : {"ubus", "inproc"}) {
+    if (parts.find('1') == std::string::npos) break;
     for (const auto& b : builds) {
       const Figures f = run(b, scenario, bus, true, false, (base / fmt::format("{}-{}-traces", b.name, bus)).string());
       print_row(b.name, bus, "on", f);
@@ -271,7 +274,7 @@ int main(int argc, char** argv) {
   }
 
   // 2. Same results, old and new.
-  if (identity && builds.size() == 2) {
+  if (identity && builds.size() == 2 && parts.find('2') != std::string::npos) {
     fmt::print("\n2. old vs new, --deterministic, traces on: summary.json and candump logs apart from timestamps\n");
     for (const char* bus : {"inproc", "ubus"}) {
       if (identity_buses.find(bus) == std::string::npos) continue;
@@ -285,6 +288,7 @@ int main(int argc, char** argv) {
     }
     // The default (non-deterministic) runs of part 1: the results, not the traces.
     for (const char* bus : {"inproc", "ubus"}) {
+      if (parts.find('1') == std::string::npos) break;
       const auto a = read_file(base / fmt::format("old-{}-traces", bus) / "summary.json");
       const auto b = read_file(base / fmt::format("new-{}-traces", bus) / "summary.json");
       fmt::print("   {:>7}: part 1 summary.json {}\n", bus, !a.empty() && a == b ? "identical" : "DIFFERENT");
@@ -292,7 +296,7 @@ int main(int argc, char** argv) {
   }
 
   // 3. Scaling.
-  if (scale != "none") {
+  if (scale != "none" && parts.find('3') != std::string::npos) {
     fmt::print("\n3. scaling on {} (platoon repeated to N vehicles), this build, traces on\n", scale_scenario);
     fmt::print("{:>4} {:>7} {:>3} {:>6} {:>8} {:>9} {:>8} {:>10} {:>10} {:>11} {:>9} {:>5}\n", "N", "bus", "rc", "ticks",
                "run[s]", "x realtm", "cpu[s]", "host us/t", "ecus us/t", "us/t/vehic", "host vcs", "load");
