@@ -202,8 +202,8 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
                                     ecu_binary.empty() ? "" : " ", ecu_binary));
 
   HostConfig cfg = o.host;
-  cfg.trace_dir = o.out_dir + "/can";
-  std::filesystem::create_directories(cfg.trace_dir);
+  cfg.trace_dir = o.traces ? o.out_dir + "/can" : std::string();
+  if (o.traces) std::filesystem::create_directories(cfg.trace_dir);
   if (spawn) std::filesystem::create_directories(o.out_dir + "/ecu");
 
   // Host ports (and, for ubus spawned runs, fresh channels: an old ring of a previous run would
@@ -329,6 +329,10 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
   }());
   if (o.progress) hooks.progress = [&line](const Progress& p) { line.update(p); };
 
+  std::vector<pid_t> ecu_pids;
+  for (const auto& p : procs.processes()) ecu_pids.push_back(p.pid);
+  RunPhaseMeter meter(o.heap_probe, std::move(ecu_pids));
+  hooks.run_phase = [&meter](bool running) { running ? meter.begin() : meter.end(); };
   std::unique_ptr<HostSimulator> host;
   try {
     host = std::make_unique<HostSimulator>(s, cfg, std::move(host_ports), hooks);
@@ -340,6 +344,7 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
   } catch (const std::exception& e) {  // the plant failed mid-run (a SUMO server gone)
     return failed(r, 1, e.what());
   }
+  r.run_phase = meter.report(r.host.run_ticks);
   line.finish();
   r.host.result.transport = scheme == "socketcan" ? o.bus : scheme;
   if (spawn) procs.reap_all(5.0);
@@ -411,6 +416,8 @@ void write_bus_report(const BusRunOutcome& r, const BusRunOptions& o, const std:
                                                                     {"secoc", r.ecu_secoc_rejected}}
                                                    : nlohmann::json()}};
   if (!r.faults.is_null()) j["faults"] = r.faults;
+  j["traces"] = o.traces;
+  j["run_phase"] = r.run_phase;
   auto& rs = j["restarts"] = nlohmann::json::array();
   for (const auto& x : h.restarts)
     rs.push_back({{"node", x.node}, {"t_s", x.t_s},

@@ -49,6 +49,14 @@ bool sent_by_ecu(const hal::CanFrame& f) {
 // Wait slices: the host re-checks the stop flag and the ECU processes this often.
 constexpr std::uint64_t kWaitSliceUs = 20'000;
 
+// Capacities reserved before the run (a vector grows past them only in an unusual run, and
+// then allocates): ISO-TP frames relayed onto one channel in one tick (an ECU sends at most a
+// block of consecutive frames per tick), mode changes per ECU, frames the fault seam returns
+// for one frame (dropped, passed, duplicated, plus the held ones due now).
+constexpr std::size_t kIsoTpRelayReserve = 64;
+constexpr std::size_t kModeChangesReserve = 64;
+constexpr std::size_t kFaultScratchReserve = 256;
+
 struct Failure {
   std::string error;
   std::vector<NodeFailure> nodes;
@@ -60,6 +68,7 @@ struct HostSimulator::Impl {
   const Scenario& s;
   HostConfig cfg;
   HostHooks hooks;
+  std::unique_ptr<HostTrace> trace;  // the candump logs, null without cfg.trace_dir
   std::vector<std::unique_ptr<HostChannel>> ch;
   std::size_t n = 0;
   double tick_s = 0.01;
@@ -77,7 +86,10 @@ struct HostSimulator::Impl {
   std::vector<TickBarrier> barrier;  // lockstep: this tick's barrier per channel (reset each tick)
   double late_sum_us = 0.0;
   FrameFaults* faults = nullptr;     // cfg.faults, or null
-  std::vector<hal::CanFrame> wire;   // scratch: what the fault seam lets through for one frame
+  // Scratch, reserved once: what the fault seam lets through for one frame, host → ECU
+  // (down) and ECU → host (up).
+  std::vector<hal::CanFrame> wire, wire_up;
+  Progress progress;                 // report_progress's, reused
   std::unique_ptr<HostSecOc> secoc;  // SPaT signing and beacon MAC relay (scenario [secoc])
 
   Impl(const Scenario& sc, HostConfig c, std::vector<std::unique_ptr<hal::CanPort>> ports, HostHooks h)
@@ -96,18 +108,43 @@ struct HostSimulator::Impl {
         barrier(sc.platoon.size()),
         faults(cfg.faults.get()) {
     if (ports.size() != n) throw std::invalid_argument("HostSimulator: one port per vehicle is required");
+    rec.reserve(n);
+    if (!cfg.trace_dir.empty()) {
+      std::vector<std::string> paths, ifaces;
+      for (std::size_t k = 0; k < n; ++k) {
+        ifaces.push_back(fmt::format("{}{:02}", cfg.channel_prefix, k + 1));
+        paths.push_back(fmt::format("{}/{}.log", cfg.trace_dir, ifaces.back()));
+      }
+      trace = std::make_unique<HostTrace>(paths, ifaces);
+      if (trace->failed()) throw std::runtime_error(trace->error());
+    }
     for (std::size_t k = 0; k < n; ++k) {
-      const std::string iface = fmt::format("{}{:02}", cfg.channel_prefix, k + 1);
-      const std::string path = cfg.trace_dir.empty() ? std::string() : fmt::format("{}/{}.log", cfg.trace_dir, iface);
-      ch.push_back(std::make_unique<HostChannel>(static_cast<int>(k) + 1, std::move(ports[k]), path, iface));
-      if (!ch.back()->trace_error().empty()) throw std::runtime_error(ch.back()->trace_error());
+      ch.push_back(std::make_unique<HostChannel>(static_cast<int>(k) + 1, std::move(ports[k]), trace.get(), k));
       reports[k].node = static_cast<int>(k) + 1;
     }
     if (s.secoc) secoc = std::make_unique<HostSecOc>(s.secoc_keys.keys.at("spat"), n);
+    // Everything the run phase appends to is sized here: the tick loop does not allocate
+    // (tests/host_sim/host_heap_test.py).
+    for (auto& q : isotp_out) q.reserve(kIsoTpRelayReserve);
+    for (auto& r : reports) r.modes.reserve(kModeChangesReserve);
+    wire.reserve(kFaultScratchReserve);
+    wire_up.reserve(kFaultScratchReserve);
+    progress.past_light.reserve(s.lights.size());
   }
 
   double sim_now(long tick) const { return released ? static_cast<double>(tick) * tick_s : 0.0; }
-  std::uint32_t now_ms(long tick) const { return static_cast<std::uint32_t>(std::lround(sim_now(tick) * 1000.0)); }
+  // The decoders' time of every frame of one tick: computed once per tick.
+  std::uint32_t now_ms(long tick) {
+    if (tick != ms_tick || released != ms_released) {
+      ms_tick = tick;
+      ms_released = released;
+      ms = static_cast<std::uint32_t>(std::lround(sim_now(tick) * 1000.0));
+    }
+    return ms;
+  }
+  long ms_tick = -1;
+  bool ms_released = false;
+  std::uint32_t ms = 0;
 
   // One ECU frame received on channel k during `tick`. For EcuTickDone(tick) returns the
   // number of frames it counts (FramesSent), else nothing.
@@ -178,9 +215,9 @@ struct HostSimulator::Impl {
   // seam decides what of it the host receives. Returns what handle() returns for it.
   std::optional<std::uint32_t> take_frame(std::size_t k, const hal::CanFrame& f, long tick) {
     if (!faults || f.id == dbc::EcuTickDone::kId) return handle(k, f, tick);
-    wire.clear();
-    faults->up(k, f, tick, sim_now(tick), wire);
-    for (const auto& g : std::vector<hal::CanFrame>(wire)) (void)handle(k, g, tick);
+    wire_up.clear();
+    faults->up(k, f, tick, sim_now(tick), wire_up);
+    for (const auto& g : wire_up) (void)handle(k, g, tick);
     return std::nullopt;
   }
 
@@ -188,9 +225,9 @@ struct HostSimulator::Impl {
   void take_held(long tick) {
     if (!faults) return;
     for (std::size_t k = 0; k < n; ++k) {
-      wire.clear();
-      faults->up_due(k, tick, wire);
-      for (const auto& g : std::vector<hal::CanFrame>(wire)) (void)handle(k, g, tick);
+      wire_up.clear();
+      faults->up_due(k, tick, wire_up);
+      for (const auto& g : wire_up) (void)handle(k, g, tick);
     }
   }
 
@@ -239,6 +276,7 @@ struct HostSimulator::Impl {
 
   void send_tick(long tick, SyncCommand cmd) {
     const double t = sim_now(tick);
+    const hal::CanFrame sync = sim_sync_frame(static_cast<std::uint32_t>(tick), tick_s, cmd);  // the same on every channel
     begin_trace_tick();
     for (std::size_t k = 0; k < n; ++k) {
       auto& c = *ch[k];
@@ -267,7 +305,7 @@ struct HostSimulator::Impl {
       }
       for (const auto& f : isotp_out[k]) put(k, f, tick);
       isotp_out[k].clear();
-      c.send(sim_sync_frame(static_cast<std::uint32_t>(tick), tick_s, cmd));
+      c.send(sync);
     }
     ++seq;
     if (hooks.after_send) hooks.after_send();
@@ -278,8 +316,7 @@ struct HostSimulator::Impl {
   // A candump log that can no longer be written (full disk): the run stops, since a run
   // whose trace silently ends is not a run one can inspect.
   std::optional<Failure> trace_failure() const {
-    for (const auto& c : ch)
-      if (auto e = c->trace_error(); !e.empty()) return Failure{e, {}};
+    if (trace && trace->failed()) return Failure{trace->error(), {}};
     return std::nullopt;
   }
 
@@ -387,7 +424,8 @@ struct HostSimulator::Impl {
 
   void report_progress(long hold, double sim_s) {
     if (!hooks.progress) return;
-    Progress p;
+    Progress& p = progress;
+    p.past_light.clear();
     p.planning = !released;
     p.hold_ticks = hold;
     p.sim_s = sim_s;
@@ -447,6 +485,7 @@ struct HostSimulator::Impl {
       released = true;
       if (faults) faults->on_release();
       for (auto& r : reports) r.modes.push_back({0.0, r.mode});
+      if (hooks.run_phase) hooks.run_phase(true);
       const auto ticks = static_cast<long>(std::ceil(s.route.t_max_s / tick_s));
       for (long k = 0; k < ticks; ++k) {
         if (stop_requested()) {
@@ -467,12 +506,17 @@ struct HostSimulator::Impl {
         report_progress(hold, world.result().simulated_s);
         if (world.all_finished()) break;
       }
+      if (hooks.run_phase) hooks.run_phase(false);
     }
     // Stop every ECU (a dead one simply does not read it) and keep everything recorded.
     begin_trace_tick();
     for (auto& c : ch) c->send(sim_sync_frame(static_cast<std::uint32_t>(out.run_ticks), tick_s, SyncCommand::stop));
     if (hooks.after_send) hooks.after_send();
-    for (auto& c : ch) c->flush_trace();
+    if (trace) {
+      trace->finish();
+      if (out.ok)
+        if (auto t = trace_failure()) fail(std::move(*t));
+    }
     if (!cfg.trace_dir.empty())
       trace::write_trace_clock(cfg.trace_dir, {cfg.clock == ClockMode::lockstep, tick_s, out.hold_ticks, wall_start_us,
                                                wall_clock_us()});

@@ -20,6 +20,9 @@ World::World(const Scenario& s, std::unique_ptr<Plant> plant, std::string contro
   out_.lights = s.lights;
   out_.controller = std::move(controller);
   out_.series.resize(plant_->size());
+  // Sized for the whole run: a step does not allocate (tests/host_sim/host_heap_test.py).
+  const auto max_ticks = static_cast<std::size_t>(std::ceil(s.route.t_max_s / tick_s_));
+  for (auto& v : out_.series) v.reserve(max_ticks / static_cast<std::size_t>(record_every_) + 2);
   for (std::size_t i = 0; i < plant_->size(); ++i) rec_.emplace_back(s.lights, s.route.length_m, tick_s_);
 }
 
