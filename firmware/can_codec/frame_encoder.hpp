@@ -63,7 +63,8 @@ dbc::Status FrameEncoder::encode(const Msg& m, hal::CanFrame& out) {
 static_assert(dbc::V2vBeaconTx::kE2eDataId == dbc::V2vBeaconRx::kE2eDataId,
               "V2V relay relies on one data ID for tx and rx");
 
-inline constexpr std::size_t kFrameEncoderBudgetBytes = 128;
+// One E2eSender (4 B) per DBC message (dbc::kMessageCount = 36) and room for a few more.
+inline constexpr std::size_t kFrameEncoderBudgetBytes = 192;
 static_assert(sizeof(FrameEncoder) <= kFrameEncoderBudgetBytes, "FrameEncoder exceeds its RAM budget");
 
 }  // namespace gw::fw

@@ -108,7 +108,6 @@ struct HostSimulator::Impl {
         barrier(sc.platoon.size()),
         faults(cfg.faults.get()) {
     if (ports.size() != n) throw std::invalid_argument("HostSimulator: one port per vehicle is required");
-    rec.reserve(n);
     if (!cfg.trace_dir.empty()) {
       std::vector<std::string> paths, ifaces;
       for (std::size_t k = 0; k < n; ++k) {

@@ -8,7 +8,7 @@ add_test(NAME ecu_node.greenwave_ecu_args
           $<TARGET_FILE:greenwave-ecu> ${CMAKE_CURRENT_SOURCE_DIR}/short_route.toml)
 
 # greenwave-ecu as a process on the user-space bus, the test as its host.
-gw_test(gw_ecu_process_test SOURCES ecu_process_test.cpp DEPS gw_can_codec gw_hal_ubus gw_hal_inproc)
+gw_test(gw_ecu_process_test SOURCES ecu_process_test.cpp DEPS gw_can_codec gw_hal_ubus gw_hal_inproc gw_hal_lockstep)
 target_compile_definitions(gw_ecu_process_test PRIVATE GREENWAVE_ECU_EXE="$<TARGET_FILE:greenwave-ecu>")
 add_dependencies(gw_ecu_process_test greenwave-ecu)
 
