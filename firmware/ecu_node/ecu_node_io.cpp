@@ -3,6 +3,7 @@
 #include <type_traits>
 
 #include "firmware/ecu_node/ecu_node.hpp"
+#include "firmware/ecu_node/node_signal.hpp"
 
 namespace gw::fw {
 
@@ -12,13 +13,6 @@ namespace {
 template <class T>
 T sat_cast(std::uint64_t v, T max) {
   return static_cast<T>(v > max ? max : v);
-}
-
-// The node id as the DBC's NodeId signals carry it: [kNodeIdMin, kNodeIdMax] of `Msg`.
-template <class Msg>
-std::uint8_t node_id(int node) {
-  if (node < static_cast<int>(Msg::kNodeIdMin)) return Msg::kNodeIdMin;
-  return node > static_cast<int>(Msg::kNodeIdMax) ? Msg::kNodeIdMax : static_cast<std::uint8_t>(node);
 }
 
 }  // namespace

@@ -3,18 +3,9 @@
 // commit after the last); PlatoonReport goes back, one frame per light, each follower passing
 // the reports from behind it on to its leader. EcuApp holds the rounds' state.
 #include "firmware/ecu_node/ecu_node.hpp"
+#include "firmware/ecu_node/node_signal.hpp"
 
 namespace gw::fw {
-
-namespace {
-
-// A node number into a node signal: [lo, hi], the signal's DBC limits.
-template <class T>
-std::uint8_t node_u8(int n, T lo, T hi) {
-  return static_cast<std::uint8_t>(n < static_cast<int>(lo) ? lo : (n > static_cast<int>(hi) ? hi : n));
-}
-
-}  // namespace
 
 void EcuNode::platoon_round_rx(const dbc::PlatoonRoundRx& m) {
   RoundHeader h;
@@ -60,9 +51,9 @@ void EcuNode::send_platoon_report(const dbc::PlatoonReportRx& m) {
 
 void EcuNode::send_platoon_round(const RoundHeader& h) {
   dbc::PlatoonRoundTx t;
-  t.leader_node = node_u8(h.leader_node, dbc::PlatoonRoundTx::kLeaderNodeMin, dbc::PlatoonRoundTx::kLeaderNodeMax);
+  t.leader_node = clamp_node(h.leader_node, dbc::PlatoonRoundTx::kLeaderNodeMin, dbc::PlatoonRoundTx::kLeaderNodeMax);
   t.round = static_cast<std::uint8_t>(h.round & 0xFF);
-  t.tail_node = node_u8(h.tail_node, dbc::PlatoonRoundTx::kTailNodeMin, dbc::PlatoonRoundTx::kTailNodeMax);
+  t.tail_node = clamp_node(h.tail_node, dbc::PlatoonRoundTx::kTailNodeMin, dbc::PlatoonRoundTx::kTailNodeMax);
   t.command = h.commit ? dbc::PlatoonRoundTxCommand::kCommit : dbc::PlatoonRoundTxCommand::kCandidate;
   send(t);
 }
@@ -73,7 +64,7 @@ void EcuNode::platoon_tx() {
     const int lights = r.light_count > 0 ? r.light_count : 1;
     for (int i = 0; i < lights; ++i) {
       dbc::PlatoonReportRx f;
-      f.node_id = node_u8(r.node, dbc::PlatoonReportRx::kNodeIdMin, dbc::PlatoonReportRx::kNodeIdMax);
+      f.node_id = node_id<dbc::PlatoonReportRx>(r.node);
       f.round = static_cast<std::uint8_t>(r.round & 0xFF);
       f.light = static_cast<std::uint8_t>(i);
       f.light_count = static_cast<std::uint8_t>(r.light_count);

@@ -1,6 +1,7 @@
 // EcuNode and SecOC (docs/secoc.md): every received frame passes the SecOC gate before the
 // decoder; the own beacon is followed by its cryptographic PDU; SecOcDiag reports the counters.
 #include "firmware/ecu_node/ecu_node.hpp"
+#include "firmware/ecu_node/node_signal.hpp"
 
 namespace gw::fw {
 
@@ -51,9 +52,7 @@ void EcuNode::send_secoc_diag(bool periodic_due) {
   if (!periodic_due && alarms == state_.secoc_alarms_reported) return;
   state_.secoc_alarms_reported = alarms;
   dbc::SecOcDiag m;
-  const int node = app_.calibration().node_index;
-  m.node_id = static_cast<std::uint8_t>(node < static_cast<int>(dbc::SecOcDiag::kNodeIdMin) ? dbc::SecOcDiag::kNodeIdMin
-                                       : (node > static_cast<int>(dbc::SecOcDiag::kNodeIdMax) ? dbc::SecOcDiag::kNodeIdMax : node));
+  m.node_id = node_id<dbc::SecOcDiag>(app_.calibration().node_index);
   m.spat_mac_fail = sat<std::uint16_t>(c.mac_fail_spat, 65535U);
   m.beacon_mac_fail = sat<std::uint16_t>(c.mac_fail_beacon, 65535U);
   m.replays = sat<std::uint8_t>(c.replay_spat + c.replay_beacon, 255U);
