@@ -19,9 +19,10 @@
 // minimum over the leaves and the pruned nodes. The per-point t_min between lights is dropped
 // (a relaxation: the bound stays valid, only weaker where it binds).
 //
-// Multipliers per node: coordinate ascent, each coordinate by 1-D maximisation of the concave
-// piecewise-linear L (tangent intersections of the bracket ends, else bisection). Any ν gives
-// a valid bound; a loose maximisation only makes it weaker.
+// Multipliers per node: ascent along a set of directions (each ν_ℓ, each segment price, the
+// subgradient), each by 1-D maximisation of the concave piecewise-linear L (tangent
+// intersections of the bracket ends, else bisection). Any ν gives a valid bound; a loose
+// maximisation only makes it weaker.
 //
 // Fixed memory, no heap; not part of the ECU image (greenwave plan, planner_bench, tests).
 #pragma once
@@ -66,9 +67,11 @@ class DualBound {
     double a = 0.0;  // arrival in [a, b)
     double b = 0.0;
   };
-  double evaluate(const std::array<double, kMaxLights + 1>& nu, int fixed, PassOutcome& o);
-  double maximise(std::array<double, kMaxLights + 1>& nu, int fixed, double stop_at);
-  double subgradient(int c, double nu, const PassOutcome& o) const;
+  using Multipliers = std::array<double, kMaxLights + 1>;  // ν per light, ν_end last
+  double evaluate(const Multipliers& nu, int fixed, PassOutcome& o);
+  double maximise(Multipliers& nu, int fixed, double stop_at);
+  double slope(const Multipliers& nu, const Multipliers& d, int fixed, const PassOutcome& o) const;
+  bool line_search(Multipliers& nu, const Multipliers& d, int fixed, double stop_at, double& best, PassOutcome& best_o);
   bool window(int light, int index, Window& w) const;
 
   PlanningProblem problem_{};

@@ -7,12 +7,14 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "firmware/planner/dp_planner.hpp"
 #include "firmware/planner/dual_bound.hpp"
 #include "firmware/planner/step_cost.hpp"
 #include "sim_host/planning/planning_problem_builder.hpp"
+#include "sim_host/runner/platoon_run.hpp"
 #include "sim_host/scenario/scenario_loader.hpp"
 #include "tests/planner/generated_instances.hpp"
 #include "tests/planner/planner_fixtures.hpp"
@@ -161,22 +163,31 @@ TEST(DpCertificate, BoundIsMonotoneInTheBranchAndBound) {
   }
 }
 
-// Vehicle 1 of both paper scenarios: gap ≤ 2 % of the route-dependent cost.
+// Every leader of both paper runs (vehicle 1 and each new leader the strategy produces, with
+// its t_min from the predecessor): gap ≤ 2 % of the route-dependent cost.
 TEST(DpCertificate, PaperLeadersMeetTheGapTarget) {
+  int leaders = 0;
   for (const char* name : {"paper-I", "paper-II"}) {
     const gw::sim::Scenario s = gw::sim::load_scenario(name);
-    const gw::model::MotorMap map(s.vehicle(0).motor);
-    const PlanningProblem p = gw::sim::make_planning_problem(s, 0, 0.0, 0.0, 0.0, map);
-    auto planner = std::make_unique<DpPlanner>();
-    const PlanResult& r = planner->solve(p);
-    ASSERT_EQ(r.status, PlanStatus::kOptimal) << name;
-    auto bound = std::make_unique<DualBound>();
-    const std::array<double, kMaxLights> a = planner->light_arrivals();
-    const BoundResult& b = bound->compute(p, r.cost.total, planner->multipliers().data(), a.data());
-    EXPECT_LE(b.bound, r.cost.total + tol(r.cost.total)) << name;
-    EXPECT_LE(route_dependent_gap(r.cost.total, b.bound, b.fixed_cost), 0.02) << name;
-    EXPECT_GT(b.bound - b.fixed_cost, 1.0) << name;  // the route-dependent part is what is compared
+    gw::sim::PlatoonPlan plan = gw::sim::plan_platoon(s);
+    for (std::size_t i = 0; i < plan.ecus.size(); ++i) {
+      const EcuApp& e = *plan.ecus[i];
+      if (!e.decision().leader) continue;
+      const PlanningProblem& p = e.planning_problem();
+      const std::string who = std::string(name) + " vehicle " + std::to_string(i + 1);
+      auto planner = std::make_unique<DpPlanner>();
+      const PlanResult& r = planner->solve(p);
+      ASSERT_EQ(r.status, PlanStatus::kOptimal) << who;
+      auto bound = std::make_unique<DualBound>();
+      const std::array<double, kMaxLights> a = planner->light_arrivals();
+      const BoundResult& b = bound->compute(p, r.cost.total, planner->multipliers().data(), a.data());
+      EXPECT_LE(b.bound, r.cost.total + tol(r.cost.total)) << who;
+      EXPECT_LE(route_dependent_gap(r.cost.total, b.bound, b.fixed_cost), 0.02) << who;
+      EXPECT_GT(b.bound - b.fixed_cost, 1.0) << who;  // the route-dependent part is what is compared
+      ++leaders;
+    }
   }
+  EXPECT_GE(leaders, 5);  // vehicle 1 of each run and the new leaders (paper-I 17, paper-II 13 and 16)
 }
 
 }  // namespace

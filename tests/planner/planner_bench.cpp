@@ -116,6 +116,11 @@ struct Stats {
   int infeasible = 0;
 };
 
+// --exact: also solve each selected row with the pruned exact (v, t) reference.
+bool g_exact = false;
+// --detail: print each selected row's start, lights and the plan's arrivals.
+bool g_detail = false;
+
 void print_row(const Row& row, int reps, Stats& st) {
   static auto* legacy = new gw::fw::legacy::TimeClassDpPlanner();
   static auto* bound = new gw::fw::DualBound();
@@ -138,6 +143,23 @@ void print_row(const Row& row, int reps, Stats& st) {
   std::printf("%-28s route-dep. %10.4f | old %12.4f gap %8.3f %% %6.1f ms | new %12.4f gap %7.3f %% %6.1f ms %2d passes%s | bound %12.4f (%d nodes)\n",
               row.name.c_str(), b.bound - b.fixed_cost, old_cost, 100.0 * old_gap, old_ms, r.cost.total, 100.0 * gap, new_ms,
               planner().passes(), planner().spliced() ? " spliced" : "        ", b.bound, b.nodes);
+  if (g_detail) {
+    std::printf("%-28s s0 %.1f m, v0 %.2f m/s, t0 %.2f s, t_max %.1f s\n", "", p.s0_m, p.v0_mps, p.t0_s, p.t_max_s);
+    for (int l = 0; l < p.light_count; ++l) {
+      const gw::model::SignalTiming& L = p.lights[static_cast<unsigned>(l)];
+      const int k = gw::fw::light_point_index(L.position_m, p.s0_m, p.ds_m);
+      const double t_min = k >= 1 && k < p.t_min_count ? p.t_min_s[k] : -1e300;
+      std::printf("%-28s light at %.0f m: green %.1f s, red %.1f s, offset %.1f s, t_min %.2f s; plan arrives %.2f s at %.2f m/s\n", "",
+                  L.position_m, L.green_s, L.red_s, L.offset_s, t_min, r.t_s[static_cast<unsigned>(k)], r.v_mps[static_cast<unsigned>(k)]);
+    }
+  }
+  if (g_exact) {
+    const std::clock_t c0 = std::clock();
+    const gw::fw::reference::GreenVtResult x = gw::fw::reference::green_vt_dp(p, 0.01, r.cost.total);
+    std::printf("%-28s exact (v,t) DP, bin 0.01 s: cost %12.4f  plan above it %7.3f %%, bound below it %7.3f %%  %.1e labels (peak %.1e) %.0f ms\n",
+                "", x.cost, 100.0 * (r.cost.total - x.cost) / (x.cost - b.fixed_cost), 100.0 * (x.cost - b.bound) / (x.cost - b.fixed_cost),
+                static_cast<double>(x.labels), static_cast<double>(x.peak_labels), cpu_ms(c0, std::clock()));
+  }
   st.worst_gap = std::max(st.worst_gap, gap);
   st.worst_cpu = std::max(st.worst_cpu, new_ms);
   ++st.count;
@@ -203,6 +225,10 @@ int main(int argc, char** argv) {
   for (int a = 1; a < argc; ++a) {
     if (std::strcmp(argv[a], "--quick") == 0) {
       quick = true;
+    } else if (std::strcmp(argv[a], "--detail") == 0) {
+      g_detail = true;
+    } else if (std::strcmp(argv[a], "--exact") == 0) {
+      g_exact = true;
     } else if (std::strcmp(argv[a], "--only") == 0 && a + 1 < argc) {
       g_only = argv[++a];
     } else {

@@ -1,5 +1,6 @@
 #include "tests/planner/reference_dp.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -197,6 +198,88 @@ ReferenceResult exact_vt_dp(const PlanningProblem& p, double time_bin_s) {
     cost.swap(next_cost);
     time.swap(next_time);
     active.swap(next_active);
+  }
+  r.cost = kInf;
+  for (const std::size_t idx : active) {
+    if (cost[idx] < r.cost) {
+      r.cost = cost[idx];
+      r.end_time_s = time[idx];
+    }
+  }
+  r.feasible = r.cost < kInf;
+  return r;
+}
+
+GreenVtResult green_vt_dp(const PlanningProblem& p, double time_bin_s, double upper_bound) {
+  const Grid g = make_grid(p);
+  GreenVtResult r;
+  std::vector<StepTerms> table(static_cast<std::size_t>(g.nv * g.nv));
+  for (int i = 0; i < g.nv; ++i)
+    for (int j = 0; j < g.nv; ++j) table[static_cast<std::size_t>(i * g.nv + j)] = step_terms(p, i * g.dv, j * g.dv);
+  // Cost-to-go without time constraints: h[k][j] ≤ the cost of every completion from (k, j).
+  std::vector<std::vector<double>> h(static_cast<std::size_t>(g.steps + 1), std::vector<double>(static_cast<std::size_t>(g.nv), kInf));
+  for (int j = 0; j <= g.j_max[static_cast<std::size_t>(g.steps)]; ++j) h[static_cast<std::size_t>(g.steps)][static_cast<std::size_t>(j)] = 0.0;
+  for (int k = g.steps - 1; k >= 1; --k) {
+    for (int i = 0; i <= g.j_max[static_cast<std::size_t>(k)]; ++i) {
+      double best = kInf;
+      for (int j = std::max(0, i - kMaxSpeedOffset); j <= std::min(g.j_max[static_cast<std::size_t>(k + 1)], i + kMaxSpeedOffset); ++j) {
+        const StepTerms& s = table[static_cast<std::size_t>(i * g.nv + j)];
+        if (s.valid) best = std::fmin(best, weighted_cost(p.weights, s) + h[static_cast<std::size_t>(k + 1)][static_cast<std::size_t>(j)]);
+      }
+      h[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)] = best;
+    }
+  }
+  const double cut = upper_bound + 1e-9 * (1.0 + std::fabs(upper_bound));
+  auto window_ok = [&](int point, double t) {
+    const int l = g.light_of_point[static_cast<std::size_t>(point)];
+    return t <= t_limit(p, g, point) && t >= t_min_at(p, point) && (l < 0 || p.lights[static_cast<unsigned>(l)].is_green(t));
+  };
+  const int bins = static_cast<int>(std::ceil((p.t_max_s - p.t0_s) / time_bin_s)) + 1;
+  const auto states = static_cast<std::size_t>(g.nv) * static_cast<std::size_t>(bins);
+  std::vector<double> cost(states, kInf), time(states, 0.0), next_cost(states, kInf), next_time(states, 0.0);
+  std::vector<std::size_t> active, next_active;
+  auto relax = [&](std::vector<double>& c_row, std::vector<double>& t_row, std::vector<std::size_t>& list, int j, double t, double c) {
+    const std::size_t idx = static_cast<std::size_t>(j) * static_cast<std::size_t>(bins) + static_cast<std::size_t>((t - p.t0_s) / time_bin_s);
+    if (c_row[idx] == kInf) list.push_back(idx);
+    if (c < c_row[idx]) {
+      c_row[idx] = c;
+      t_row[idx] = t;
+    }
+  };
+  for (int j = 0; j <= g.j_max[1]; ++j) {
+    const StepTerms s = step_terms(p, p.v0_mps, j * g.dv);
+    ++r.transitions;
+    if (!s.valid) continue;
+    const double t = p.t0_s + s.dt_s;
+    const double c = weighted_cost(p.weights, s);
+    if (!window_ok(1, t) || c + h[1][static_cast<std::size_t>(j)] > cut) continue;
+    relax(cost, time, active, j, t, c);
+  }
+  r.labels = active.size();
+  r.peak_labels = active.size();
+  for (int k = 1; k < g.steps; ++k) {
+    next_active.clear();
+    const int jm = g.j_max[static_cast<std::size_t>(k + 1)];
+    const std::vector<double>& h_next = h[static_cast<std::size_t>(k + 1)];
+    for (const std::size_t from : active) {
+      const int i = static_cast<int>(from / static_cast<std::size_t>(bins));
+      for (int j = std::max(0, i - kMaxSpeedOffset); j <= std::min(jm, i + kMaxSpeedOffset); ++j) {
+        const StepTerms& s = table[static_cast<std::size_t>(i * g.nv + j)];
+        if (!s.valid) continue;
+        ++r.transitions;
+        const double c = cost[from] + weighted_cost(p.weights, s);
+        if (c + h_next[static_cast<std::size_t>(j)] > cut) continue;
+        const double t = time[from] + s.dt_s;
+        if (!window_ok(k + 1, t)) continue;
+        relax(next_cost, next_time, next_active, j, t, c);
+      }
+    }
+    for (const std::size_t idx : active) cost[idx] = kInf;
+    cost.swap(next_cost);
+    time.swap(next_time);
+    active.swap(next_active);
+    r.labels += active.size();
+    r.peak_labels = std::max<unsigned long long>(r.peak_labels, active.size());
   }
   r.cost = kInf;
   for (const std::size_t idx : active) {
