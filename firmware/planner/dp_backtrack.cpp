@@ -58,9 +58,7 @@ void DpPlanner::after_backtrack() {
     phase_ = Phase::kSplice;
     return;
   }
-  replay_path();
-  cursor_ = 0;
-  phase_ = Phase::kEvaluate;
+  end_round(PlanStatus::kRedUnavoidable);
 }
 
 double DpPlanner::path_step_cost(const std::uint8_t* path, int k, double& dt) const {
@@ -165,9 +163,7 @@ void DpPlanner::splice() {
     }
     plan_cost_ = best;
   }
-  replay_path();
-  cursor_ = 0;
-  phase_ = Phase::kEvaluate;
+  end_round(PlanStatus::kRedUnavoidable);
 }
 
 // Re-play the path with the same table entries, so the times equal the pass's labels.

@@ -10,6 +10,8 @@ namespace gw::fw {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kBigSteps = 1 << 30;
+// A round's plan this much (relative) below the kept one moves the neighbourhood to it.
+constexpr double kRoundImprovement = 1e-9;
 
 unsigned u(int i) { return static_cast<unsigned>(i); }
 }  // namespace
@@ -40,6 +42,13 @@ void DpPlanner::start(const PlanningProblem& problem) {
   plan_cost_ = kInf;
   splice_used_ = false;
   polish_ = 0;
+  kept_cost_ = kInf;
+  kept_spliced_ = false;
+  kept_multipliers_.fill(0.0);
+  round_ = 0;
+  next_round_ = 0;
+  rounds_wanted_ = false;
+  last_search_ = PassOutcome{};
   best_outcome_ = PassOutcome{};
   any_path_ = false;
   cursor_ = 0;
@@ -124,6 +133,7 @@ void DpPlanner::end_pass() {
   }
   switch (kind_) {
     case PassKind::kSearch: {
+      last_search_ = o;
       const bool more = search_.update(o);
       if (search_.restarted()) near_bank_ = far_bank_ = -1;
       if (search_.took_infeasible_end() && run_bank_ != best_bank_) near_bank_ = run_bank_;
@@ -143,7 +153,8 @@ void DpPlanner::end_pass() {
         near_bank_ = far_bank_ = -1;
         begin_backtrack(best_bank_, path_.data());
       } else {
-        fail(any_path_ ? PlanStatus::kRedUnavoidable : PlanStatus::kInfeasible);
+        plan_cost_ = kInf;
+        end_round(any_path_ ? PlanStatus::kRedUnavoidable : PlanStatus::kInfeasible);
       }
       return;
   }
@@ -153,7 +164,7 @@ void DpPlanner::end_pass() {
 // without any feasible pass, ask for one with hard windows.
 void DpPlanner::after_search() {
   if (best_bank_ >= 0) {
-    if (passes_ <= kPolishAfterPasses || !polish_pass()) recover_best();
+    if (search_.passes() <= kPolishAfterPasses || !polish_pass()) recover_best();
   } else if (near_bank_ >= 0 && far_bank_ >= 0) {
     // No feasible pass, but a bracket around the edge: a splice of its ends may be feasible.
     begin_backtrack(far_bank_, path_.data());
@@ -187,6 +198,96 @@ void DpPlanner::hard_window_pass() {
   PassPrices hard = search_.prices();
   hard.check_windows = true;
   begin_pass(hard, PassKind::kHardWindows);
+}
+
+int DpPlanner::window_index(int l, double t) const {
+  const gw::model::SignalTiming& s = grid_.light(l);
+  const double n = std::floor((t - s.offset_s) / s.cycle_s());
+  // In red: the window that follows.
+  return static_cast<int>(n) + (s.is_green(t) ? 0 : 1);
+}
+
+bool DpPlanner::window_of(int l, int n, double& lo, double& hi) const {
+  const gw::model::SignalTiming& s = grid_.light(l);
+  const int point = grid_.light_point[u(l)];
+  const double g0 = s.offset_s + n * s.cycle_s();
+  const double t_min = grid_.t_min_at(point);
+  lo = g0 > t_min ? g0 : t_min;
+  hi = g0 + s.green_s;
+  // Out of reach: it ends before the route's start plus the stretch at top speed, or starts
+  // after the latest arrival that still makes t_max.
+  const double earliest = problem_.t0_s + point * problem_.ds_m / grid_.v_top;
+  return lo < hi && hi > earliest && lo <= grid_.t_limit_at(point);
+}
+
+bool DpPlanner::next_round() {
+  if (!rounds_wanted_ || passes_ + kRoundPasses > kMaxSolvePasses) return false;
+  while (next_round_ < 2 * grid_.light_count) {
+    const int c = next_round_++;
+    const int light = c / 2;
+    assign_ = WindowAssignment{};
+    bool ok = true;
+    for (int l = 0; l <= light && ok; ++l) {
+      const int n = first_window_[u(l)] + (l == light ? (c % 2 == 0 ? 1 : -1) : 0);
+      ok = window_of(l, n, assign_.lo[u(l)], assign_.hi[u(l)]);
+      assign_.set[u(l)] = true;
+      if (ok && l > 0) ok = assign_.hi[u(l)] > assign_.lo[u(l - 1)];
+    }
+    if (!ok) continue;
+    ++round_;
+    search_.begin(grid_, table_, &assign_, kRoundPasses);
+    best_bank_ = near_bank_ = far_bank_ = -1;
+    best_cost_ = kInf;
+    plan_cost_ = kInf;
+    splice_used_ = false;
+    polish_ = 0;
+    best_outcome_ = PassOutcome{};
+    begin_pass(search_.prices(), PassKind::kSearch);
+    return true;
+  }
+  return false;
+}
+
+void DpPlanner::end_round(PlanStatus failure) {
+  const bool improved = plan_cost_ < kept_cost_ - kRoundImprovement * (1.0 + std::fabs(kept_cost_));
+  if (plan_cost_ < kept_cost_) {
+    for (int k = 0; k <= grid_.steps; ++k) kept_path_[u(k)] = path_[u(k)];
+    kept_cost_ = plan_cost_;
+    kept_spliced_ = splice_used_;
+    kept_multipliers_ = search_.multipliers();
+  }
+  if (round_ > 0 && improved) {
+    // A round found a cheaper plan: its windows are the new centre of the neighbourhood.
+    replay_path();
+    for (int l = 0; l < grid_.light_count; ++l) first_window_[u(l)] = window_index(l, result_.t_s[u(grid_.light_point[u(l)])]);
+    next_round_ = 0;
+  }
+  if (round_ == 0 && next_round_ == 0) {
+    // After the free search: rounds if it was long or found nothing, around the windows its
+    // plan (or, without one, its last pass) used.
+    rounds_wanted_ = grid_.light_count > 0 && (search_.passes() > kPolishAfterPasses || !(kept_cost_ < kInf));
+    if (rounds_wanted_) {
+      if (kept_cost_ < kInf) {
+        replay_path();
+        for (int l = 0; l < grid_.light_count; ++l) {
+          first_window_[u(l)] = window_index(l, result_.t_s[u(grid_.light_point[u(l)])]);
+        }
+      } else {
+        for (int l = 0; l < grid_.light_count; ++l) first_window_[u(l)] = window_index(l, last_search_.light_time[u(l)]);
+      }
+    }
+  }
+  if (next_round()) return;
+  if (!(kept_cost_ < kInf)) {
+    fail(failure);
+    return;
+  }
+  for (int k = 0; k <= grid_.steps; ++k) path_[u(k)] = kept_path_[u(k)];
+  plan_cost_ = kept_cost_;
+  splice_used_ = kept_spliced_;
+  replay_path();
+  cursor_ = 0;
+  phase_ = Phase::kEvaluate;
 }
 
 void DpPlanner::fail(PlanStatus status) {

@@ -15,6 +15,13 @@
 // that meets every constraint replaces Q if it is cheaper (a local repair at the binding light).
 // Without any feasible pass, one pass with the green windows as hard label checks is tried; after
 // a long search (coupled lights), the same polish passes are tried beside its best path.
+// Window rounds: the free search picks each light's window in route order (the nearer edge of
+// the red it meets), and a later light can then force a long wait that an earlier light's next
+// window would have spread over the route. After a free search that needed more than
+// kPolishAfterPasses passes or found no feasible plan, the planner runs one more search
+// (a round: search, polish, splice) per light and direction, with that light's window moved
+// one cycle later or earlier and the lights before it held in the windows the first plan used
+// (WindowAssignment); the cheapest plan of all rounds is kept.
 // dual_bound.hpp computes, from the same passes without checks, a proven lower bound over every
 // feasible grid plan, so each plan's optimality gap is known.
 //
@@ -63,7 +70,9 @@ class DpPlanner {
   // Whether the last solve spliced its plan from the two bracket ends.
   bool spliced() const { return splice_used_; }
   // The multipliers of the plan's pass (per light, position order), for the bound's warm start.
-  const std::array<double, kMaxLights>& multipliers() const { return search_.multipliers(); }
+  const std::array<double, kMaxLights>& multipliers() const { return kept_multipliers_; }
+  // Window rounds run after the free search (0 if it was not needed).
+  int rounds() const { return round_; }
   const RouteGrid& grid() const { return grid_; }
   // The plan's arrival time at each light on the route (position order), the bound's warm start.
   std::array<double, kMaxLights> light_arrivals() const {
@@ -96,6 +105,14 @@ class DpPlanner {
   // Cost of the step k of a path (point k → k+1) and its duration.
   double path_step_cost(const std::uint8_t* path, int k, double& dt) const;
   void replay_path();
+  // A round's path is in path_ (cost plan_cost_, +inf for none): keep it if it is the cheapest
+  // so far, start the next window round, or finish with the kept path.
+  void end_round(PlanStatus failure);
+  bool next_round();
+  // Window n of light l (position order): [offset + n·cycle, + green), cut at t_min; false if
+  // empty or out of reach.
+  bool window_of(int l, int n, double& lo, double& hi) const;
+  int window_index(int l, double t) const;
   void evaluate_chunk();
   void finish();
   void fail(PlanStatus status);
@@ -136,6 +153,17 @@ class DpPlanner {
   std::array<double, kMaxSteps + 1> t_min_{};
   std::array<std::uint8_t, kMaxSteps + 1> path_{};       // the plan's speed indices per point
   std::array<std::uint8_t, kMaxSteps + 1> near_path_{};  // the near-miss path (splice)
+  // The cheapest plan over the window rounds.
+  std::array<std::uint8_t, kMaxSteps + 1> kept_path_{};
+  double kept_cost_ = 0.0;
+  bool kept_spliced_ = false;
+  std::array<double, kMaxLights> kept_multipliers_{};
+  int round_ = 0;       // window rounds started after the free search
+  int next_round_ = 0;  // next candidate: light c / 2, one cycle later (c even) or earlier
+  bool rounds_wanted_ = false;
+  std::array<int, kMaxLights> first_window_{};  // the free search's window per light
+  PassOutcome last_search_{};                    // the last search pass's outcome
+  WindowAssignment assign_{};
   PlanResult result_{};
 };
 

@@ -33,6 +33,14 @@ inline constexpr int kMaxPlannerPasses = 24;
 // bench's instances they lower two gaps from 133 % and 21 % to 20 % and 3 %, and cost one pass
 // plus one per tuned light; a search that ends sooner has met its edges and is not polished.
 inline constexpr int kPolishAfterPasses = 12;
+// Window rounds (dp_planner.hpp): after a free search that needed more than
+// kPolishAfterPasses passes or found no feasible plan, one more search per light and
+// direction with that light's green window moved one cycle later or earlier (the lights
+// before it held in the windows the first plan used), each of at most kRoundPasses passes.
+// A round whose plan is cheaper than all before becomes the centre of the next rounds (a
+// descent over the window combinations), until kMaxSolvePasses passes of the whole solve.
+inline constexpr int kRoundPasses = 16;
+inline constexpr int kMaxSolvePasses = 160;
 // Work unit of advance(): one stage of one forward pass (≤ kMaxTransitions transitions), one
 // transition-table row, a price update, one block of the back-track, or 256 points of the cost
 // evaluation. The number the ECU passes per 10 ms period is kPlannerUnitsPerSlice (measured in

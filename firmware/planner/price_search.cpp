@@ -25,9 +25,12 @@ bool arrivals_feasible(const RouteGrid& g, const PassOutcome& o) {
   return true;
 }
 
-void PriceSearch::begin(const RouteGrid& grid, const TransitionTable& table) {
+void PriceSearch::begin(const RouteGrid& grid, const TransitionTable& table, const WindowAssignment* assign,
+                        int pass_limit) {
   grid_ = &grid;
   table_ = &table;
+  assign_ = assign != nullptr ? *assign : WindowAssignment{};
+  pass_limit_ = pass_limit < kMaxPlannerPasses ? pass_limit : kMaxPlannerPasses;
   nu_.fill(0.0);
   tied_.fill(true);
   multipliers_.fill(0.0);
@@ -102,6 +105,17 @@ double PriceSearch::clamp_sign(double lambda) const {
 }
 
 EdgeSide PriceSearch::violation(int l, double t, double& target) const {
+  if (assign_.set[u(l)]) {
+    if (t < assign_.lo[u(l)]) {
+      target = assign_.lo[u(l)];
+      return EdgeSide::lower;
+    }
+    if (t >= assign_.hi[u(l)]) {
+      target = assign_.hi[u(l)] - kEdgeInside;
+      return EdgeSide::upper;
+    }
+    return EdgeSide::none;
+  }
   const gw::model::SignalTiming& s = grid_->light(l);
   const double t_min = grid_->t_min_at(grid_->light_point[u(l)]);
   if (t < t_min) {
@@ -127,7 +141,7 @@ bool PriceSearch::update(const PassOutcome& o) {
   last_feasible_end_ = false;
   restarted_ = false;
   // One pass stays in reserve for the planner's polish with hard windows.
-  if (passes_ >= kMaxPlannerPasses - 1) {
+  if (passes_ >= pass_limit_ - 1) {
     if (tune_.light >= 0 && tune_.have_feasible) nu_[u(tune_.light)] = tune_.nu_feasible;
     tune_.light = -1;
     set_prices();
@@ -287,7 +301,7 @@ bool PriceSearch::step_tuning(const PassOutcome& o) {
   if (lost) {
     // The edge cannot be reached (e.g. the end of a green the vehicle cannot make): aim at the
     // next green instead, from the multipliers before this tuning.
-    if (tn.side == EdgeSide::upper && !tn.tried_other_side) {
+    if (tn.side == EdgeSide::upper && !tn.tried_other_side && !assign_.set[u(l)]) {
       const gw::model::SignalTiming& s = grid_->light(l);
       const double target = s.next_green_start(tn.target + 2.0 * kEdgeInside);
       nu_[u(l)] = tn.nu_start;

@@ -46,13 +46,25 @@ inline constexpr int kMaxRetunes = 3;
 
 enum class EdgeSide : std::uint8_t { none = 0, lower = 1, upper = 2 };
 
+// Green windows imposed on some lights (position order): a light with `set` must be reached in
+// [lo, hi), and its tuning aims at that window's edges instead of the nearer edge of the red
+// the arrival falls in. The planner's window rounds (dp_planner.hpp) use it to try the
+// combinations the free search does not reach.
+struct WindowAssignment {
+  std::array<bool, kMaxLights> set{};
+  std::array<double, kMaxLights> lo{};
+  std::array<double, kMaxLights> hi{};
+};
+
 // Whether an outcome's path meets every arrival constraint: each light in green, at or after
 // its point's t_min (t_max and the per-point t_min are checked in the pass itself).
 bool arrivals_feasible(const RouteGrid& g, const PassOutcome& o);
 
 class PriceSearch {
  public:
-  void begin(const RouteGrid& grid, const TransitionTable& table);
+  // assign (may be null): windows imposed on some lights. pass_limit: passes of this search.
+  void begin(const RouteGrid& grid, const TransitionTable& table, const WindowAssignment* assign = nullptr,
+             int pass_limit = kMaxPlannerPasses);
   // Prices for the next pass.
   const PassPrices& prices() const { return prices_; }
   // Takes the outcome of the pass run with prices(). Returns false when no further pass is
@@ -109,6 +121,8 @@ class PriceSearch {
   const RouteGrid* grid_ = nullptr;
   const TransitionTable* table_ = nullptr;
   PassPrices prices_{};
+  WindowAssignment assign_{};
+  int pass_limit_ = kMaxPlannerPasses;
   // The tuned price of segment ℓ (the steps before light ℓ, after light ℓ − 1), unless tied:
   // then its price is the next segment's and light ℓ's multiplier is 0.
   std::array<double, kMaxLights> nu_{};

@@ -149,8 +149,10 @@ void print_row(const Row& row, int reps, Stats& st) {
       const gw::model::SignalTiming& L = p.lights[static_cast<unsigned>(l)];
       const int k = gw::fw::light_point_index(L.position_m, p.s0_m, p.ds_m);
       const double t_min = k >= 1 && k < p.t_min_count ? p.t_min_s[k] : -1e300;
-      std::printf("%-28s light at %.0f m: green %.1f s, red %.1f s, offset %.1f s, t_min %.2f s; plan arrives %.2f s at %.2f m/s\n", "",
-                  L.position_m, L.green_s, L.red_s, L.offset_s, t_min, r.t_s[static_cast<unsigned>(k)], r.v_mps[static_cast<unsigned>(k)]);
+      const std::string t_min_text = t_min > -1e299 ? fmt::format("{:.2f} s", t_min) : std::string("none");
+      std::printf("%-28s light at %.0f m: green %.1f s, red %.1f s, offset %.1f s, t_min %s; plan arrives %.2f s at %.2f m/s\n", "",
+                  L.position_m, L.green_s, L.red_s, L.offset_s, t_min_text.c_str(), r.t_s[static_cast<unsigned>(k)],
+                  r.v_mps[static_cast<unsigned>(k)]);
     }
   }
   if (g_exact) {
@@ -200,9 +202,12 @@ void summary(bool quick) {
   }
   std::printf("generated: %d plans (+%d without a feasible plan found), worst gap %.3f %%, worst CPU %.1f ms\n", gen.count,
               gen.infeasible, 100.0 * gen.worst_gap, gen.worst_cpu);
-  // Slice cost on paper-II: CPU time of advance(kSliceUnits), and the slice count per solve.
-  for (const char* name : {"paper-I", "paper-II"}) {
-    const gw::fw::PlanningProblem& p = paper(name).problem;
+  // Slice cost on every paper leader: CPU time of advance(kSliceUnits), and the slice count per
+  // solve (one slice per 10 ms period: the real-time planning time), old and new planner.
+  static auto* legacy = new gw::fw::legacy::TimeClassDpPlanner();
+  for (const Row& row : paper_rows) {
+    if (!wanted(row)) continue;
+    const gw::fw::PlanningProblem& p = row.problem;
     std::vector<double> cpu;
     planner().start(p);
     for (;;) {
@@ -211,9 +216,13 @@ void summary(bool quick) {
       cpu.push_back(cpu_ms(c0, std::clock()));
       if (st == gw::fw::SolveState::kDone) break;
     }
+    int old_slices = 1;
+    legacy->start(p);
+    while (legacy->advance(kSliceUnits) != gw::fw::legacy::LegacySolveState::kDone) ++old_slices;
     std::sort(cpu.begin(), cpu.end());
-    std::printf("%s vehicle 1 sliced: %zu slices of %d units; slice CPU median %.3f ms, max %.3f ms\n", name, cpu.size(),
-                kSliceUnits, cpu[cpu.size() / 2], cpu.back());
+    std::printf("%-28s sliced: %zu slices of %d units (%.2f s at one per 10 ms; old planner %d, %.2f s); slice CPU median %.3f ms, max %.3f ms; %d window rounds\n",
+                row.name.c_str(), cpu.size(), kSliceUnits, 0.01 * static_cast<double>(cpu.size()), old_slices, 0.01 * old_slices,
+                cpu[cpu.size() / 2], cpu.back(), planner().rounds());
   }
 }
 
