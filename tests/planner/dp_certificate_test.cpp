@@ -163,6 +163,29 @@ TEST(DpCertificate, BoundIsMonotoneInTheBranchAndBound) {
   }
 }
 
+// Generated instances 5 and 13 of the bench: the free search meets each light in route order at
+// the nearer edge of its red, and a later light then forces a long wait (instance 13: the
+// second light 76 m behind the first, its next green 78 s later). The window rounds move the
+// earlier light's window one cycle on, and the plan comes within the target of the bound
+// (without them: 51 % and 86 %).
+TEST(DpCertificate, WindowRoundsFindTheWindowsTheFreeSearchMisses) {
+  const std::vector<testing::GeneratedInstance> all =
+      testing::generated_instances(gw::sim::load_scenario("paper-I"), gw::sim::load_scenario("paper-II"));
+  auto planner = std::make_unique<DpPlanner>();
+  auto bound = std::make_unique<DualBound>();
+  for (const std::size_t i : {std::size_t{5}, std::size_t{13}}) {
+    const PlanningProblem& p = all[i].problem;
+    const PlanResult& r = planner->solve(p);
+    ASSERT_EQ(r.status, PlanStatus::kOptimal) << all[i].name;
+    EXPECT_GT(planner->rounds(), 0) << all[i].name;
+    for (int l = 0; l < r.light_count; ++l) EXPECT_TRUE(r.lights[static_cast<unsigned>(l)].green) << all[i].name;
+    const std::array<double, kMaxLights> a = planner->light_arrivals();
+    const BoundResult& b = bound->compute(p, r.cost.total, planner->multipliers().data(), a.data());
+    EXPECT_LE(b.bound, r.cost.total + tol(r.cost.total)) << all[i].name;
+    EXPECT_LE(route_dependent_gap(r.cost.total, b.bound, b.fixed_cost), 0.07) << all[i].name;
+  }
+}
+
 // Every leader of both paper runs (vehicle 1 and each new leader the strategy produces, with
 // its t_min from the predecessor): gap ≤ 2 % of the route-dependent cost.
 TEST(DpCertificate, PaperLeadersMeetTheGapTarget) {
