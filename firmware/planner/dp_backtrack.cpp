@@ -105,25 +105,36 @@ void DpPlanner::splice() {
   for (int first = 0; first < 2; ++first) {
     const std::uint8_t* xp = paths[u(first)];
     const std::uint8_t* yp = paths[u(1 - first)];
-    double cx = 0.0;  // X's cost and time up to point m
-    double tx = problem_.t0_s;
-    double cy = 0.0;  // Y's up to point m + 1
-    double ty = problem_.t0_s;
+    // m from the route end down, so every check is O(1): X's cost and time up to point m and
+    // Y's up to point m + 1 are the totals less the suffixes, and t_min behind the join holds
+    // on Y's shifted times iff the shift is at least need = max over points p ≥ m + 1 of
+    // t_min(p) − t_Y(p).
+    double sx_cost = 0.0;  // X's steps m … n − 1
+    double sx_time = 0.0;
+    double sy_cost = 0.0;  // Y's steps m + 1 … n − 1
+    double sy_time = 0.0;
+    double need = -kInfCost;
     double dt = 0.0;
-    cy += path_step_cost(yp, 0, dt);
-    ty += dt;
-    for (int m = 1; m < n; ++m) {
-      cx += path_step_cost(xp, m - 1, dt);
-      tx += dt;
-      cy += path_step_cost(yp, m, dt);
-      ty += dt;
+    for (int m = n - 1; m >= 1; --m) {
+      sx_cost += path_step_cost(xp, m, dt);
+      sx_time += dt;
+      if (m + 1 < n) {
+        sy_cost += path_step_cost(yp, m + 1, dt);
+        sy_time += dt;
+      }
+      const double ty = end_time[u(1 - first)] - sy_time;  // Y at point m + 1
+      if (m + 1 < grid_.t_min_count) {
+        const double gap = grid_.t_min_at(m + 1) - ty;
+        if (gap > need) need = gap;
+      }
       if (!table_.valid(xp[u(m)], yp[u(m + 1)])) continue;
-      const double join_cost = table_.cost_of(xp[u(m)], yp[u(m + 1)]);
-      const double cost = cx + join_cost + (total[u(1 - first)] - cy);
+      const double cx = total[u(first)] - sx_cost;
+      const double tx = end_time[u(first)] - sx_time;
+      const double cost = cx + table_.cost_of(xp[u(m)], yp[u(m + 1)]) + sy_cost;
       if (!(cost < best)) continue;
       const double t_join = tx + table_.dt_of(xp[u(m)], yp[u(m + 1)]);  // at point m + 1
       const double shift = t_join - ty;
-      if (end_time[u(1 - first)] + shift > problem_.t_max_s) continue;
+      if (end_time[u(1 - first)] + shift > problem_.t_max_s || shift < need) continue;
       bool ok = true;
       for (int l = 0; l < lights && ok; ++l) {
         const int p = grid_.light_point[u(l)];
@@ -131,18 +142,6 @@ void DpPlanner::splice() {
         ok = grid_.light(l).is_green(t) && t >= grid_.t_min_at(p);
       }
       if (!ok) continue;
-      // t_min behind m on Y's shifted times (X met it up to m in its own pass).
-      if (grid_.t_min_count > m + 1) {
-        double t = t_join;
-        ok = t >= grid_.t_min_at(m + 1);
-        for (int k = m + 1; k < n && k + 1 < grid_.t_min_count && ok; ++k) {
-          double d = 0.0;
-          path_step_cost(yp, k, d);
-          t += d;
-          ok = t >= grid_.t_min_at(k + 1);
-        }
-        if (!ok) continue;
-      }
       best = cost;
       best_m = m;
       best_first = first;

@@ -216,6 +216,23 @@ void summary(bool quick) {
       cpu.push_back(cpu_ms(c0, std::clock()));
       if (st == gw::fw::SolveState::kDone) break;
     }
+    // The longest single work unit (what bounds a slice's overrun).
+    double unit_max = 0.0;
+    int unit_at = 0;
+    int units = 0;
+    planner().start(p);
+    for (;;) {
+      const auto c0 = Clock::now();
+      const gw::fw::SolveState st = planner().advance(1);
+      const double us = std::chrono::duration<double, std::micro>(Clock::now() - c0).count();
+      if (us > unit_max) {
+        unit_max = us;
+        unit_at = units;
+      }
+      ++units;
+      if (st == gw::fw::SolveState::kDone) break;
+    }
+    std::printf("%-28s longest work unit %.0f us (unit %d of %d, wall clock)\n", row.name.c_str(), unit_max, unit_at, units);
     int old_slices = 1;
     legacy->start(p);
     while (legacy->advance(kSliceUnits) != gw::fw::legacy::LegacySolveState::kDone) ++old_slices;
