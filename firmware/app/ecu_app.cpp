@@ -15,6 +15,7 @@ void EcuApp::init(const EcuCalibration& cal) {
   tracker_ = TrajectoryTracker(cal.tracker);
   decision_ = RoleDecision{};
   phase_ = PlanPhase::waiting_for_predecessor;
+  predicting_ = false;
   active_ = nullptr;
   recovering_ = false;
   lag_replans_ = 0;
@@ -142,27 +143,34 @@ void EcuApp::resume_in_run(double now_s, double position_m, double speed_mps, do
   publish_profile();
 }
 
-void EcuApp::predict_and_decide(const MotionProfile& predecessor) {
-  PredictionSetup s;
-  s.vehicle = &cal_.vehicle;
-  s.motor_map = &map_;
-  s.recuperation = cal_.recuperation;
-  s.grade_rad = cal_.grade_rad;
-  s.cacc = cal_.cacc;
-  s.predecessor_length_m = cal_.predecessor_length_m;
-  s.s0_m = cal_.s0_m;
-  s.route_end_m = cal_.route_length_m;
-  s.t_max_s = cal_.t_max_s;
-  s.ds_m = cal_.ds_m;
-  s.lights = cal_.lights.data();
-  s.light_count = cal_.light_count;
-  prediction_ = predict_following(s, predecessor, own_);
+bool EcuApp::predict_and_decide(const MotionProfile& predecessor, int work_units) {
+  if (!predicting_) {
+    PredictionSetup s;
+    s.vehicle = &cal_.vehicle;
+    s.motor_map = &map_;
+    s.recuperation = cal_.recuperation;
+    s.grade_rad = cal_.grade_rad;
+    s.cacc = cal_.cacc;
+    s.predecessor_length_m = cal_.predecessor_length_m;
+    s.s0_m = cal_.s0_m;
+    s.route_end_m = cal_.route_length_m;
+    s.t_max_s = cal_.t_max_s;
+    s.ds_m = cal_.ds_m;
+    s.lights = cal_.lights.data();
+    s.light_count = cal_.light_count;
+    predictor_.begin(s, predecessor, own_);
+    predicting_ = true;
+  }
+  if (!predictor_.advance(work_units * kPredictionPeriodsPerUnit)) return false;
+  predicting_ = false;
+  prediction_ = predictor_.result();
   std::array<gw::model::SignalTiming, kMaxLights> judged{};
   for (int i = 0; i < cal_.light_count; ++i) {
     const auto u = static_cast<unsigned>(i);
     judged[u] = shrink_green(cal_.lights[u], cal_.green_margin_s);
   }
   decision_ = decide_role(prediction_, judged.data(), cal_.light_count, cal_.condition2_min_avg_motor_eff);
+  return true;
 }
 
 void EcuApp::begin_new_leader(const MotionProfile& predecessor) {
@@ -190,7 +198,7 @@ void EcuApp::begin_new_leader(const MotionProfile& predecessor) {
 PlanPhase EcuApp::plan_step(const MotionProfile* predecessor, int work_units) {
   if (phase_ == PlanPhase::waiting_for_predecessor) {
     if (predecessor == nullptr) return phase_;
-    predict_and_decide(*predecessor);
+    if (!predict_and_decide(*predecessor, work_units)) return phase_;
     if (cal_.leader_plan == LeaderPlan::platoon && platoon_.have_pending) {
       // A platoon round: report, pass on, and let the round's leader decide the role.
       member_after_prediction();

@@ -137,7 +137,9 @@ class EcuApp {
   const PlatoonState& platoon() const { return platoon_; }
 
  private:
-  void predict_and_decide(const MotionProfile& predecessor);
+  // The follower prediction runs in DP slices: begun on the first slice with a predecessor,
+  // advanced by work_units · kPredictionPeriodsPerUnit periods per slice; then the role.
+  bool predict_and_decide(const MotionProfile& predecessor, int work_units);
   void begin_new_leader(const MotionProfile& predecessor);
   void member_after_prediction();
   void leader_after_plan();
@@ -164,6 +166,8 @@ class EcuApp {
   int t_min_count_ = 0;
   MotionProfile own_{};
   Prediction prediction_{};
+  FollowerPredictor predictor_{};
+  bool predicting_ = false;  // predictor_ holds a prediction in progress
   RoleDecision decision_{};
   PlanPhase phase_ = PlanPhase::waiting_for_predecessor;
   PlatoonState platoon_{};

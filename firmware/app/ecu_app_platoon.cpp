@@ -69,6 +69,7 @@ void EcuApp::on_round_table() {
   platoon_.in_round = false;
   platoon_.chain_end = false;
   phase_ = PlanPhase::waiting_for_predecessor;
+  predicting_ = false;  // a new predecessor table: the prediction starts over
 }
 
 void EcuApp::on_round_header(const RoundHeader& h, const MotionProfile* pred) {

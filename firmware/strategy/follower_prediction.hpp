@@ -9,13 +9,19 @@
 
 #include <array>
 
+#include "firmware/control/cacc_controller.hpp"
 #include "firmware/control/cacc_params.hpp"
 #include "firmware/model/energy_model.hpp"
 #include "firmware/model/signal_timing.hpp"
 #include "firmware/planner/planner_config.hpp"
+#include "firmware/strategy/lag_model.hpp"
 #include "firmware/strategy/motion_profile.hpp"
 
 namespace gw::fw {
+
+// One work unit of the prediction in a DP slice: this many control periods (≈ 75 ns each on
+// the bench machine, so a unit costs about what one DP pass stage does, ≈ 2 µs).
+inline constexpr int kPredictionPeriodsPerUnit = 32;
 
 struct PredictionSetup {
   const gw::model::VehicleParams* vehicle = nullptr;
@@ -42,7 +48,38 @@ struct Prediction {
   double max_speed_mps = 0.0;
 };
 
-// Fills `out` (origin = predicted) and returns the prediction's figures.
+// The prediction as resumable work, so the ECU runs it in DP slices: begin, then advance by
+// at most a given number of control periods until done. Any split gives the same arithmetic
+// in the same order, so the result equals a one-shot run bit for bit.
+class FollowerPredictor {
+ public:
+  // `predecessor` and `out` must outlive the prediction; `out` is filled (origin = predicted).
+  void begin(const PredictionSetup& setup, const MotionProfile& predecessor, MotionProfile& out);
+  // Steps at most `periods` control periods; true once the prediction is complete.
+  bool advance(int periods);
+  bool done() const { return done_; }
+  const Prediction& result() const { return p_; }
+
+ private:
+  void record(double t0, const LagState& x0, double t1, const LagState& x1);
+  void finish();
+
+  PredictionSetup in_{};
+  const MotionProfile* predecessor_ = nullptr;
+  MotionProfile* out_ = nullptr;
+  CaccController cacc_{CaccParams{}};
+  LagModel model_{1.0, 0.01};
+  ProfileTimeCursor cursor_{empty_};
+  LagState x_{};
+  double t_ = 0.0;
+  int next_light_ = 0;
+  int last_point_ = 0;
+  bool done_ = true;
+  Prediction p_{};
+  static const MotionProfile empty_;
+};
+
+// Fills `out` (origin = predicted) and returns the prediction's figures (one-shot).
 Prediction predict_following(const PredictionSetup& setup, const MotionProfile& predecessor, MotionProfile& out);
 
 }  // namespace gw::fw

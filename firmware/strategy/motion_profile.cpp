@@ -32,21 +32,21 @@ void hold_terminal_speed(MotionProfile& p) {
 }
 
 MotionSample ProfileTimeCursor::at(double t_s) {
-  const int n = p_.point_count;
+  const int n = p_->point_count;
   if (n <= 0) return {};
-  if (t_s <= p_.t_s[0]) return {p_.s0_m, p_.v_mps[0], 0.0};
-  while (k_ + 1 < n && p_.t_s[static_cast<unsigned>(k_ + 1)] <= t_s) ++k_;
+  if (t_s <= p_->t_s[0]) return {p_->s0_m, p_->v_mps[0], 0.0};
+  while (k_ + 1 < n && p_->t_s[static_cast<unsigned>(k_ + 1)] <= t_s) ++k_;
   const auto k = static_cast<unsigned>(k_);
   if (k_ + 1 >= n) {
-    const double tau = t_s - p_.t_s[k];
-    return {p_.position(k_) + p_.v_mps[k] * tau, p_.v_mps[k], 0.0};
+    const double tau = t_s - p_->t_s[k];
+    return {p_->position(k_) + p_->v_mps[k] * tau, p_->v_mps[k], 0.0};
   }
-  const double tau = t_s - p_.t_s[k];
-  const double a = p_.a_mps2[k];
-  double v = p_.v_mps[k] + a * tau;
+  const double tau = t_s - p_->t_s[k];
+  const double a = p_->a_mps2[k];
+  double v = p_->v_mps[k] + a * tau;
   if (v < 0.0) v = 0.0;
-  double s = p_.position(k_) + p_.v_mps[k] * tau + 0.5 * a * tau * tau;
-  const double s_next = p_.position(k_ + 1);
+  double s = p_->position(k_) + p_->v_mps[k] * tau + 0.5 * a * tau * tau;
+  const double s_next = p_->position(k_ + 1);
   if (s > s_next) s = s_next;
   return {s, v, a};
 }

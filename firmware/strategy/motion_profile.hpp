@@ -51,11 +51,11 @@ struct MotionSample {
 // which makes a whole prediction O(steps + ticks).
 class ProfileTimeCursor {
  public:
-  explicit ProfileTimeCursor(const MotionProfile& p) : p_(p) {}
+  explicit ProfileTimeCursor(const MotionProfile& p) : p_(&p) {}
   MotionSample at(double t_s);
 
  private:
-  const MotionProfile& p_;
+  const MotionProfile* p_;
   int k_ = 0;
 };
 

@@ -141,7 +141,10 @@ PlatoonPlan plan_platoon(const Scenario& s) {
       pred = received.get();
     }
     auto& ecu = *plan.ecus.back();
-    while (ecu.plan_step(pred, kPlanWorkUnitsPerCall) == gw::fw::PlanPhase::planning) {
+    // Planning, or predicting behind the predecessor (both run in slices).
+    for (;;) {
+      const gw::fw::PlanPhase phase = ecu.plan_step(pred, kPlanWorkUnitsPerCall);
+      if (phase != gw::fw::PlanPhase::planning && !(phase == gw::fw::PlanPhase::waiting_for_predecessor && pred)) break;
     }
     if (ecu.plan_phase() != gw::fw::PlanPhase::ready)
       throw std::runtime_error(fmt::format("vehicle {}: the ECU could not produce a profile (DP status {}); {}", i + 1,

@@ -124,7 +124,9 @@ TEST(EcuNodePlan, TwoNodesTransferThePlanAndTheFollowerDecides) {
   EXPECT_EQ(got.v_mps[123], quantised->v_mps[123]);
   auto ref = std::make_unique<EcuApp>();
   ref->init(t.cal2);
-  while (ref->plan_step(quantised.get(), 1000) == PlanPhase::planning) {
+  for (;;) {
+    const PlanPhase phase = ref->plan_step(quantised.get(), 1000);
+    if (phase != PlanPhase::planning && phase != PlanPhase::waiting_for_predecessor) break;
   }
   std::printf("node 2: leader %d reason %d cond1 ok %d cond2 ok %d avg eff %.4f\n", t.n2->app().decision().leader,
               static_cast<int>(t.n2->app().decision().reason), t.n2->app().decision().condition1_ok,

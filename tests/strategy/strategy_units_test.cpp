@@ -1,10 +1,13 @@
 // Strategy building blocks: the profile time cursor, the ECU's lag model, the minimum-arrival
-// bound for new leaders, and the Condition 1 / 2 decision.
+// bound for new leaders, the Condition 1 / 2 decision, and the follower prediction in slices.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
+#include "firmware/model/motor_map.hpp"
 #include "firmware/model/signal_timing.hpp"
+#include "firmware/strategy/follower_prediction.hpp"
 #include "firmware/strategy/lag_model.hpp"
 #include "firmware/strategy/min_arrival.hpp"
 #include "firmware/strategy/motion_profile.hpp"
@@ -138,4 +141,57 @@ TEST(SignalTiming, ShrinkGreenKeepsCycle) {
   EXPECT_TRUE(s.is_green(70.99));
   EXPECT_FALSE(s.is_green(71.0));  // last second before red is excluded
   EXPECT_TRUE(s.is_green(161.0));
+}
+
+// The follower prediction split into slices of a few control periods gives the one-shot
+// result bit for bit (same arithmetic, same order), so the ECU can run it in DP slices.
+TEST(FollowerPredictor, SlicedEqualsOneShot) {
+  gw::model::VehicleParams v;
+  v.mass_kg = 1400.0;
+  v.drag_coefficient = 0.36;
+  v.frontal_area_m2 = 4.5;
+  v.rolling_coeff = 0.008;
+  v.air_density = 1.2;
+  v.gear_ratio = 3.92;
+  v.wheel_radius_m = 0.282;
+  v.driveline_eff = 0.95;
+  v.driveline_lag_s = 0.1;
+  v.motor = gw::model::MotorLossModel{0.05, 2.0, 2.0e-6, 150.0, 500.0, 400.0};
+  const gw::model::MotorMap map(v.motor);
+  MotionProfile lead;
+  accelerating_profile(lead, 1.0, 400);  // 0 → 28 m/s over 400 m, then held
+  const gw::model::SignalTiming light{250.0, 20.0, 20.0, 0.0};
+  PredictionSetup setup;
+  setup.vehicle = &v;
+  setup.motor_map = &map;
+  setup.predecessor_length_m = 4.5;
+  setup.s0_m = -8.0;
+  setup.route_end_m = 500.0;
+  setup.t_max_s = 200.0;
+  setup.lights = &light;
+  setup.light_count = 1;
+  auto one = std::make_unique<MotionProfile>();
+  const Prediction a = predict_following(setup, lead, *one);
+  auto sliced = std::make_unique<MotionProfile>();
+  auto predictor = std::make_unique<FollowerPredictor>();
+  predictor->begin(setup, lead, *sliced);
+  int slices = 1;
+  while (!predictor->advance(7)) ++slices;
+  const Prediction& b = predictor->result();
+  EXPECT_GT(slices, 100);
+  ASSERT_TRUE(a.finished);
+  EXPECT_EQ(a.finished, b.finished);
+  EXPECT_EQ(a.travel_time_s, b.travel_time_s);
+  EXPECT_EQ(a.energy.total_wh, b.energy.total_wh);
+  EXPECT_EQ(a.energy.avg_motor_eff(), b.energy.avg_motor_eff());
+  EXPECT_EQ(a.arrivals, b.arrivals);
+  EXPECT_EQ(a.arrival_s[0], b.arrival_s[0]);
+  EXPECT_EQ(a.min_gap_m, b.min_gap_m);
+  ASSERT_EQ(one->point_count, sliced->point_count);
+  for (int k = 0; k < one->point_count; ++k) {
+    const auto u = static_cast<unsigned>(k);
+    ASSERT_EQ(one->t_s[u], sliced->t_s[u]) << k;
+    ASSERT_EQ(one->v_mps[u], sliced->v_mps[u]) << k;
+    ASSERT_EQ(one->a_mps2[u], sliced->a_mps2[u]) << k;
+  }
 }
