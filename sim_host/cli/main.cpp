@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "sim_host/analysis/stability_report.hpp"
+#include "sim_host/baseline/baseline_command.hpp"
 #include "sim_host/bus_run/run_phase_meter.hpp"
 #include "sim_host/heap_guard/heap_guard.hpp"
 #include "sim_host/cli/cli_checks.hpp"
@@ -148,6 +149,15 @@ int main(int argc, char** argv) {
   cmp_cmd->add_option("reference", cmp_ref, "results folder of the reference run (paper-I)")->required();
   cmp_cmd->add_option("other", cmp_other, "results folder of the other run (paper-II)")->required();
 
+  gw::sim::BaselineOptions base;
+  auto* base_cmd = app.add_subcommand("baseline", "the same platoon driven by SUMO's Krauss and CACC models (no eco-driving), "
+                                                  "energy from greenwave's model; a results folder like a run's (docs/sumo.md)");
+  base_cmd->add_option("--scenario", base.scenario, "bundled scenario name (paper-I, paper-II) or a .toml path")->required();
+  base_cmd->add_option("--out", base.out_dir, "results folder")->required();
+  base_cmd->add_option("--against", base.against, "results folder of a greenwave run of the scenario: print both side by side");
+  base_cmd->add_flag("!--no-plots", base.plots, "skip the figures");
+  base_cmd->allow_extras();  // run's options are refused by name (baseline_command)
+
   std::string prof_dir;
   auto* prof_cmd = app.add_subcommand("profile", "timing and memory profile of a bus run's ECUs, PASS/FAIL against the task table");
   prof_cmd->add_option("run_dir", prof_dir, "results folder of a bus run (its ecu/*.json)")->required();
@@ -169,6 +179,12 @@ int main(int argc, char** argv) {
   HeapGuardProbe heap_probe;
   run.heap_probe = &heap_probe;
   if (*run_cmd) return gw::sim::run_command(run, std::cout, std::cerr);
+  if (*base_cmd) {
+    base.extras = base_cmd->remaining();
+    for (const auto* o : run_cmd->get_options())
+      if (!o->get_lnames().empty()) base.run_options.insert("--" + o->get_lnames().front());
+    return gw::sim::baseline_command(base, std::cout, std::cerr);
+  }
   if (*cmp_cmd) return gw::sim::compare_command(cmp_ref, cmp_other, std::cout, std::cerr);
   if (*prof_cmd) return gw::sim::profile_command(prof_dir, std::cout, std::cerr);
   if (*plan_cmd) return plan_main(plan_scenario, plan_vehicle, plan_csv);

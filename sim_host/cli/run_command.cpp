@@ -82,8 +82,8 @@ constexpr std::initializer_list<const char*> kBusOptions = {
     "--v2v-jitter-ms", "--v2v-loss", "--seed",          "--v2v-outage",     "--delay-sync",
     "--tick-timeout-s", "--ecu-traces", "--deterministic", "--progress", "--no-traces"};
 
-// The output folder: created if needed, must be a writable directory, and not the source
-// tree (or a folder of it) — results are written over whatever is there.
+}  // namespace
+
 std::string prepare_out_dir(const std::string& dir) {
   namespace fs = std::filesystem;
   if (dir.empty()) return "--out: empty path";
@@ -116,6 +116,8 @@ std::string prepare_out_dir(const std::string& dir) {
   fs::remove(probe, ec);
   return {};
 }
+
+namespace {
 
 bool parse_unsigned(const std::string& text, long& out) {
   if (text.empty() || text.size() > 12) return false;

@@ -58,6 +58,10 @@ std::string validate_run_options(const RunOptions& opt);
 struct Scenario;
 std::string unstable_gains(const Scenario& s);
 
+// The output folder: created if needed, must be a writable directory, and not the source
+// tree (or a folder of it) — results are written over whatever is there. "" or the message.
+std::string prepare_out_dir(const std::string& dir);
+
 // Returns the process exit code (0 ok, 1 run failed, 2 bad input).
 int run_command(const RunOptions& opt, std::ostream& out, std::ostream& err);
 

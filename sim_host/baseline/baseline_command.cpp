@@ -1,0 +1,105 @@
+#include "sim_host/baseline/baseline_command.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include "sim_host/baseline/baseline_compare.hpp"
+#include "sim_host/baseline/sumo_baseline.hpp"
+#include "sim_host/cli/run_command.hpp"
+#include "sim_host/results/summary_writer.hpp"
+#include "sim_host/scenario/scenario_loader.hpp"
+#include "sim_host/world/sumo_plant.hpp"
+
+namespace gw::sim {
+
+namespace {
+
+// The refusal for an argument the baseline does not take; "" when there is none.
+std::string refused(const BaselineOptions& o) {
+  for (const auto& a : o.extras) {
+    const std::string name = a.substr(0, a.find('='));
+    if (o.run_options.count(name) > 0)
+      return fmt::format("{} applies to greenwave run, not to greenwave baseline: the baseline has no ECUs, bus, plant "
+                         "choice or faults (SUMO's own drivers drive every vehicle on the scenario's SUMO corridor)",
+                         name);
+    return fmt::format("greenwave baseline takes --scenario, --out, --against and --no-plots, not '{}'", a);
+  }
+  return {};
+}
+
+int run_script(const std::string& cmd, std::ostream& err) {
+  std::cout.flush();  // the script writes to the same stdout: keep the order
+  if (std::system(cmd.c_str()) != 0) {
+    fmt::print(err, "greenwave: plotting failed (results are written; run the command by hand: {})\n", cmd);
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int baseline_command(const BaselineOptions& o, std::ostream& out, std::ostream& err) {
+  if (const std::string e = refused(o); !e.empty()) {
+    fmt::print(err, "greenwave: {}\n", e);
+    return 2;
+  }
+  Scenario s;
+  try {
+    s = load_scenario(o.scenario);
+  } catch (const ScenarioError& e) {
+    fmt::print(err, "greenwave: scenario error: {}\n", e.what());
+    return 2;
+  }
+  if (!o.against.empty() && !std::filesystem::is_regular_file(std::filesystem::path(o.against) / "summary.json")) {
+    fmt::print(err, "greenwave: --against {}: no summary.json there (give the results folder of a greenwave run "
+                    "of {})\n", o.against, s.name);
+    return 2;
+  }
+  if (const std::string e = prepare_out_dir(o.out_dir); !e.empty()) {
+    fmt::print(err, "greenwave: {}\n", e);
+    return 2;
+  }
+  RunResult r;
+  try {
+    r = run_sumo_baseline(s, {o.out_dir + "/sumo"});
+  } catch (const SumoError& e) {
+    fmt::print(err, "greenwave: baseline failed: {}\n", e.what());
+    return 1;
+  }
+  try {
+    write_summary_json(r, o.out_dir + "/summary.json");
+    write_timeseries_csv(r, o.out_dir + "/timeseries");
+    write_summary_txt(r, o.out_dir + "/summary.txt");
+  } catch (const std::exception& e) {
+    fmt::print(err, "greenwave: the baseline completed but its results could not be written: {}\n", e.what());
+    return 1;
+  }
+  for (const auto& v : r.vehicles) fmt::print(out, "{}\n", v.decision);
+  print_summary(r, out);
+  fmt::print(out, "SUMO collision reports (vehicles colliding, summed over steps): {}\n", r.plant_collisions);
+  fmt::print(out, "results: {}/summary.json, summary.txt, timeseries/, sumo/\n", o.out_dir);
+  if (!r.complete) {
+    fmt::print(err, "greenwave: baseline incomplete: {}\n", r.incomplete_reason);
+    return 1;
+  }
+  int rc = 0;
+  if (!o.against.empty()) {
+    fmt::print(out, "\n");
+    rc = print_baseline_comparison(o.against, o.out_dir, out, err);
+    if (rc != 0) return rc;
+  }
+  if (o.plots) {
+    rc = run_script(fmt::format("/usr/bin/python3 {}/tools/plot_results.py '{}'", GREENWAVE_SOURCE_DIR, o.out_dir), err);
+    if (rc == 0 && !o.against.empty())
+      rc = run_script(fmt::format("/usr/bin/python3 {}/tools/plot_baseline.py '{}' '{}' '{}/fig_baseline_position_time.png'",
+                                  GREENWAVE_SOURCE_DIR, o.against, o.out_dir, o.out_dir),
+                      err);
+  }
+  return rc;
+}
+
+}  // namespace gw::sim
