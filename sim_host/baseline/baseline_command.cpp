@@ -1,7 +1,6 @@
 #include "sim_host/baseline/baseline_command.hpp"
 
 #include <cstdlib>
-#include <filesystem>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -54,11 +53,12 @@ int baseline_command(const BaselineOptions& o, std::ostream& out, std::ostream& 
     fmt::print(err, "greenwave: scenario error: {}\n", e.what());
     return 2;
   }
-  if (!o.against.empty() && !std::filesystem::is_regular_file(std::filesystem::path(o.against) / "summary.json")) {
-    fmt::print(err, "greenwave: --against {}: no summary.json there (give the results folder of a greenwave run "
-                    "of {})\n", o.against, s.name);
-    return 2;
-  }
+  if (!o.against.empty())
+    if (const std::string e = check_comparable(o.against, s.name); !e.empty()) {
+      fmt::print(err, "greenwave: --against {}: {} (give the results folder of a complete greenwave run of {})\n",
+                 o.against, e, s.name);
+      return 2;
+    }
   if (const std::string e = prepare_out_dir(o.out_dir); !e.empty()) {
     fmt::print(err, "greenwave: {}\n", e);
     return 2;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <vector>
 
 #include <fmt/format.h>
@@ -28,7 +29,7 @@ struct Run {
 
 bool load(const std::string& dir, Run& r, std::ostream& err) {
   std::filesystem::path p(dir);
-  if (std::filesystem::is_directory(p)) p /= "summary.json";
+  if (std::filesystem::is_directory(p) || p.extension() != ".json") p /= "summary.json";
   std::ifstream in(p);
   if (!in) {
     fmt::print(err, "greenwave: {}: cannot open\n", p.string());
@@ -95,6 +96,19 @@ std::string pct(double from, double to) {
 }
 
 }  // namespace
+
+std::string check_comparable(const std::string& dir, const std::string& name) {
+  Run r;
+  std::ostringstream why;
+  if (!load(dir, r, why)) {
+    std::string m = why.str();
+    if (m.rfind("greenwave: ", 0) == 0) m = m.substr(11);
+    while (!m.empty() && m.back() == '\n') m.pop_back();
+    return m;
+  }
+  if (r.scenario != name) return fmt::format("{} is a run of {}, not of {}", dir, r.scenario, name);
+  return {};
+}
 
 int print_baseline_comparison(const std::string& greenwave_dir, const std::string& baseline_dir, std::ostream& out,
                               std::ostream& err) {
