@@ -2,7 +2,8 @@
 # The main job: the paper's platoon study end to end. Installs dependencies, builds the
 # `release` preset, runs paper-I and paper-II — each with 20 greenwave-ecu processes and the
 # host on the embedded default transport (ubus), in lockstep — and compares them with the
-# paper. Results land in results/paper-I/ and results/paper-II/.
+# paper, then with the SUMO baseline (greenwave baseline). Results land in results/paper-I/ and
+# results/paper-II/, the baselines in results/paper-I-baseline/ and results/paper-II-baseline/.
 # A scenario name or .toml path as argument runs just that scenario.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,6 +20,11 @@ fi
 echo
 echo "== Scenario I -> II, ours beside the paper's =="
 "$gw" compare results/paper-I results/paper-II
+echo
+echo "== greenwave against the SUMO baseline: Krauss leader at the limit, CACC followers (docs/sumo.md) =="
+for sc in paper-I paper-II; do
+  "$gw" baseline --scenario "$sc" --out "results/$sc-baseline" --against "results/$sc" || echo "baseline $sc: FAIL (see the lines above)"
+done
 echo
 echo "== Profile of the paper-II ECUs (docs/profiling.md) =="
 tools/callgrind_tasks.py --workload ./build/release/tests/profiling/gw_instr_workload \

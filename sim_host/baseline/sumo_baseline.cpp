@@ -87,6 +87,13 @@ class SumoDriverPlant final : public Plant {
   std::size_t light_count() const override { return s_.lights.size(); }
   int plant_collisions() const override { return collisions_; }
   std::string name() const override { return "sumo-baseline"; }
+  // SUMO's emergency stops of platoon vehicles (a stop SUMO enforces, for a red or a vehicle
+  // ahead, at more than the type's emergency deceleration): vehicle index and time.
+  struct EmergencyStop {
+    std::size_t vehicle;
+    double t_s;
+  };
+  const std::vector<EmergencyStop>& emergency_stops() const { return emergency_stops_; }
 
   RadarReading radar(std::size_t i) const override {
     if (!present_[i]) return {};
@@ -100,6 +107,10 @@ class SumoDriverPlant final : public Plant {
     try {
       Simulation::step();
       collisions_ += static_cast<int>(Simulation::getCollidingVehiclesNumber());
+      for (const auto& id : Simulation::getEmergencyStoppingVehiclesIDList()) {
+        const auto it = std::find(ids_.begin(), ids_.end(), id);
+        if (it != ids_.end()) emergency_stops_.push_back({static_cast<std::size_t>(it - ids_.begin()), Simulation::getTime() - t0_});
+      }
       read_state();
     } catch (const std::exception& e) {
       throw SumoError(fmt::format("SUMO (baseline) at t = {:.2f} s: {}", Simulation::getTime() - t0_, e.what()));
@@ -136,7 +147,7 @@ class SumoDriverPlant final : public Plant {
     std::vector<std::string> args = {"sumo", "-c", cfg, "--additional-files", types, "--step-length",
                                      fmt::format("{}", dt_), "--step-method.ballistic", "true", "--time-to-teleport",
                                      "-1", "--collision.action", "warn", "--collision.check-junctions", "true",
-                                     "--xml-validation", "never", "--no-step-log", "true", "--no-warnings", "true",
+                                     "--xml-validation", "never", "--no-step-log", "true",
                                      "--begin", "0", "--log", o.work_dir + "/sumo.log"};
     Simulation::start(args);
     open_ = true;
@@ -168,6 +179,7 @@ class SumoDriverPlant final : public Plant {
     s0_.resize(n);
     for (std::size_t i = 0; i < n; ++i) s0_[i] = pos[i] - Vehicle::getDistance(ids_[i]);
     read_state();
+    inserted_ = true;
   }
 
   // The metrics judge red crossings by the scenario's lights: the corridor's signals ahead of
@@ -206,13 +218,17 @@ class SumoDriverPlant final : public Plant {
         x_[i].a_mps2 = 0.0;
         continue;
       }
-      x_[i] = {s0_[i] + Vehicle::getDistance(ids_[i]), Vehicle::getSpeed(ids_[i]), Vehicle::getAcceleration(ids_[i])};
+      // The step's acceleration is its speed change over the step (SUMO's getAcceleration is the
+      // driver's chosen value, which an emergency stop SUMO enforces afterwards does not show).
+      const double v = Vehicle::getSpeed(ids_[i]);
+      x_[i] = {s0_[i] + Vehicle::getDistance(ids_[i]), v, inserted_ ? (v - x_[i].v_mps) / dt_ : 0.0};
     }
   }
 
   const Scenario& s_;
   double dt_;
   bool open_ = false;
+  bool inserted_ = false;
   double t0_ = 0.0;  // SUMO time at greenwave's t = 0
   std::vector<std::string> ids_;
   std::vector<double> s0_;
@@ -221,12 +237,15 @@ class SumoDriverPlant final : public Plant {
   std::vector<gw::model::EnergyAccount> energy_;
   std::vector<bool> present_;
   int collisions_ = 0;
+  std::vector<EmergencyStop> emergency_stops_;
 };
 
 }  // namespace
 
 RunResult run_sumo_baseline(const Scenario& s, const SumoBaselineOptions& o) {
-  World world(s, std::make_unique<SumoDriverPlant>(s, o),
+  auto owned = std::make_unique<SumoDriverPlant>(s, o);
+  const SumoDriverPlant& plant = *owned;
+  World world(s, std::move(owned),
               "BASELINE SUMO drivers (Krauss leader at the speed limit, SUMO CACC followers; no eco-driving)");
   const double tick = s.rates.control_period_s;
   const auto ticks = static_cast<long>(std::ceil(s.route.t_max_s / tick));
@@ -249,6 +268,8 @@ RunResult run_sumo_baseline(const Scenario& s, const SumoBaselineOptions& o) {
                                       s.route.speed_limit_mps * 3.6)
                         : fmt::format("vehicle {}: SUMO CACC behind vehicle {} (h = {} s, r = {} m)", i + 1, i,
                                       s.cacc.headway_s, s.cacc.standstill_m);
+    for (const auto& e : plant.emergency_stops())
+      if (e.vehicle == i) v.decision += fmt::format("; SUMO emergency stop at t = {:.2f} s", e.t_s);
     world.finish(i, v);
     out.vehicles.push_back(v);
   }

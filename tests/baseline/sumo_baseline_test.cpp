@@ -76,7 +76,10 @@ void check_baseline(const Scenario& s, const RunResult& r) {
     }
   }
   // The leader (Krauss at the limit) over its whole series, and the followers' gaps sample by sample.
-  for (const auto& x : r.series[0]) EXPECT_LE(x.v_mps, s.route.speed_limit_mps + kLimitRoundingMps) << "t = " << x.t_s;
+  const TimeSeriesSample* fastest = &r.series[0].front();
+  for (const auto& x : r.series[0])
+    if (x.v_mps > fastest->v_mps) fastest = &x;
+  EXPECT_LE(fastest->v_mps, s.route.speed_limit_mps + kLimitRoundingMps) << "leader at t = " << fastest->t_s;
   for (std::size_t i = 1; i < r.series.size(); ++i)
     for (const auto& x : r.series[i]) ASSERT_GT(x.gap_m, 0.0) << "vehicle " << i + 1 << " t = " << x.t_s;
   // The leader drives at the limit unless a light holds it: it reaches it.
