@@ -61,8 +61,8 @@ void write_file(const std::string& path, const std::string& text) {
 
 // The platoon inside embedded SUMO (libsumo), driven by SUMO's own car-following models: the
 // World's commands are not applied. After each SUMO step the plant asks command(i) of every
-// vehicle only so that the run records it (the baseline's runner answers with the
-// acceleration SUMO's driver chose in that step; SUMO's drivers have no driveline lag).
+// vehicle only so that the run records it (the baseline's runner answers with the vehicle's
+// acceleration over that step: SUMO's drivers have no driveline lag).
 class SumoDriverPlant final : public Plant {
  public:
   SumoDriverPlant(const Scenario& s, const SumoBaselineOptions& o) : s_(s), dt_(s.rates.control_period_s) {
@@ -117,7 +117,7 @@ class SumoDriverPlant final : public Plant {
     }
     for (std::size_t i = 0; i < ids_.size(); ++i) {
       (void)command(i);
-      // greenwave's energy model on SUMO's step (paper eq. 1–4): midpoint speed, SUMO's mean
+      // greenwave's energy model on SUMO's step (paper eq. 1–4): midpoint speed and the mean
       // acceleration over the step, as the SUMO plant computes it.
       const double v_mid = 0.5 * (before_[i].v_mps + x_[i].v_mps);
       if (v_mid > 0.0)
@@ -249,7 +249,7 @@ RunResult run_sumo_baseline(const Scenario& s, const SumoBaselineOptions& o) {
               "BASELINE SUMO drivers (Krauss leader at the speed limit, SUMO CACC followers; no eco-driving)");
   const double tick = s.rates.control_period_s;
   const auto ticks = static_cast<long>(std::ceil(s.route.t_max_s / tick));
-  // What the run records as vehicle i's command: the acceleration SUMO's driver chose.
+  // What the run records as vehicle i's command: its acceleration over the step just taken.
   auto chosen = [&](std::size_t i) { return world.state(i).a_mps2; };
   for (long k = 0; k < ticks; ++k) {
     world.step(k, CommandFn(chosen));
