@@ -132,7 +132,9 @@ int print_baseline_comparison(const std::string& greenwave_dir, const std::strin
              "max|a| m/s2");
   for (const auto& c : classes) {
     const Row x = row(g, c), y = row(b, c);
-    fmt::print(out, "{:<9} {:>3} | {:>10.2f} {:>10.2f} {:>7} | {:>8.2f} {:>8.2f} {:>7} | {:>4} {:>4} | {:>4} {:>4} | {:>4} {:>4} | {:>5.2f} {:>5.2f}\n",
+    fmt::print(out,
+               "{:<9} {:>3} | {:>10.2f} {:>10.2f} {:>7} | {:>8.2f} {:>8.2f} {:>7} | {:>4} {:>4} | {:>4} {:>4} | "
+               "{:>4} {:>4} | {:>5.2f} {:>5.2f}\n",
                c.empty() ? "all" : c, x.n, x.energy, y.energy, pct(x.energy, y.energy), x.time, y.time,
                pct(x.time, y.time), x.stops, y.stops, x.red, y.red, x.collisions, y.collisions, x.max_a, y.max_a);
     if (x.unfinished + y.unfinished > 0)

@@ -109,7 +109,8 @@ class SumoDriverPlant final : public Plant {
       collisions_ += static_cast<int>(Simulation::getCollidingVehiclesNumber());
       for (const auto& id : Simulation::getEmergencyStoppingVehiclesIDList()) {
         const auto it = std::find(ids_.begin(), ids_.end(), id);
-        if (it != ids_.end()) emergency_stops_.push_back({static_cast<std::size_t>(it - ids_.begin()), Simulation::getTime() - t0_});
+        if (it != ids_.end())
+          emergency_stops_.push_back({static_cast<std::size_t>(it - ids_.begin()), Simulation::getTime() - t0_});
       }
       read_state();
     } catch (const std::exception& e) {

@@ -45,4 +45,10 @@ for v in j["vehicles"]:
 for f in ["summary.txt", "sumo/corridor.net.xml", "sumo/baseline.types.xml"]:
     open(f"{d}/{f}").close()
 PY
+# Both position-time diagrams with the red phases, and the figure script's own refusals.
+/usr/bin/python3 "$GREENWAVE_SOURCE_DIR/tools/plot_baseline.py" "$T/gw" "$T/base" "$T/fig.png" > /dev/null ||
+  fail "plot_baseline.py"
+[[ -s "$T/fig.png" ]] || fail "no figure written"
+set +e; out=$(/usr/bin/python3 "$GREENWAVE_SOURCE_DIR/tools/plot_baseline.py" "$T/gw" "$T/none" "$T/x.png" 2>&1); rc=$?; set -e
+[[ $rc -eq 2 && "$out" == *"$T/none/summary.json"* ]] || fail "plot_baseline.py on a missing folder: exit $rc, '$out'"
 echo "sumo_baseline_cli_test: OK"
