@@ -2,8 +2,6 @@
 
 namespace gw::fw {
 
-const MotionProfile FollowerPredictor::empty_{};
-
 // Records passages of the distance grid s0 + k·ds between two ticks (linear in time inside a
 // tick, which the 10 ms period makes sub-millimetre accurate).
 void FollowerPredictor::record(double t0, const LagState& x0, double t1, const LagState& x1) {

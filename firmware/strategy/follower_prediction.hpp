@@ -69,14 +69,13 @@ class FollowerPredictor {
   MotionProfile* out_ = nullptr;
   CaccController cacc_{CaccParams{}};
   LagModel model_{1.0, 0.01};
-  ProfileTimeCursor cursor_{empty_};
+  ProfileTimeCursor cursor_{};
   LagState x_{};
   double t_ = 0.0;
   int next_light_ = 0;
   int last_point_ = 0;
   bool done_ = true;
   Prediction p_{};
-  static const MotionProfile empty_;
 };
 
 // Fills `out` (origin = predicted) and returns the prediction's figures (one-shot).

@@ -32,6 +32,7 @@ void hold_terminal_speed(MotionProfile& p) {
 }
 
 MotionSample ProfileTimeCursor::at(double t_s) {
+  if (p_ == nullptr) return {};
   const int n = p_->point_count;
   if (n <= 0) return {};
   if (t_s <= p_->t_s[0]) return {p_->s0_m, p_->v_mps[0], 0.0};

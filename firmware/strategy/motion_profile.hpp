@@ -51,11 +51,12 @@ struct MotionSample {
 // which makes a whole prediction O(steps + ticks).
 class ProfileTimeCursor {
  public:
+  ProfileTimeCursor() = default;  // on no profile: at() gives a sample at rest at 0
   explicit ProfileTimeCursor(const MotionProfile& p) : p_(&p) {}
   MotionSample at(double t_s);
 
  private:
-  const MotionProfile* p_;
+  const MotionProfile* p_ = nullptr;
   int k_ = 0;
 };
 
