@@ -167,7 +167,7 @@ TEST(DpCertificate, BoundIsMonotoneInTheBranchAndBound) {
 // the nearer edge of its red, and a later light then forces a long wait (instance 13: the
 // second light 76 m behind the first, its next green 78 s later). The window rounds move the
 // earlier light's window one cycle on, and the plan comes within the target of the bound
-// (without them: 51 % and 86 %).
+// (the free search alone ends 51 % and 86 % above it).
 TEST(DpCertificate, WindowRoundsFindTheWindowsTheFreeSearchMisses) {
   const std::vector<testing::GeneratedInstance> all =
       testing::generated_instances(gw::sim::load_scenario("paper-I"), gw::sim::load_scenario("paper-II"));
