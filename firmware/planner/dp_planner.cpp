@@ -248,6 +248,11 @@ bool DpPlanner::next_round() {
   return false;
 }
 
+void DpPlanner::centre_on_path() {
+  replay_path();
+  for (int l = 0; l < grid_.light_count; ++l) first_window_[u(l)] = window_index(l, result_.t_s[u(grid_.light_point[u(l)])]);
+}
+
 void DpPlanner::end_round(PlanStatus failure) {
   const bool improved = plan_cost_ < kept_cost_ - kRoundImprovement * (1.0 + std::fabs(kept_cost_));
   if (plan_cost_ < kept_cost_) {
@@ -258,8 +263,7 @@ void DpPlanner::end_round(PlanStatus failure) {
   }
   if (round_ > 0 && improved) {
     // A round found a cheaper plan: its windows are the new centre of the neighbourhood.
-    replay_path();
-    for (int l = 0; l < grid_.light_count; ++l) first_window_[u(l)] = window_index(l, result_.t_s[u(grid_.light_point[u(l)])]);
+    centre_on_path();
     next_round_ = 0;
   }
   if (round_ == 0 && next_round_ == 0) {
@@ -268,10 +272,7 @@ void DpPlanner::end_round(PlanStatus failure) {
     rounds_wanted_ = grid_.light_count > 0 && (search_.passes() > kPolishAfterPasses || !(kept_cost_ < kInf));
     if (rounds_wanted_) {
       if (kept_cost_ < kInf) {
-        replay_path();
-        for (int l = 0; l < grid_.light_count; ++l) {
-          first_window_[u(l)] = window_index(l, result_.t_s[u(grid_.light_point[u(l)])]);
-        }
+        centre_on_path();
       } else {
         for (int l = 0; l < grid_.light_count; ++l) first_window_[u(l)] = window_index(l, last_search_.light_time[u(l)]);
       }

@@ -113,6 +113,8 @@ class DpPlanner {
   // empty or out of reach.
   bool window_of(int l, int n, double& lo, double& hi) const;
   int window_index(int l, double t) const;
+  // The rounds' centre: the windows path_ (the plan just kept) reaches each light in.
+  void centre_on_path();
   void evaluate_chunk();
   void finish();
   void fail(PlanStatus status);

@@ -12,6 +12,7 @@
 #include "firmware/strategy/min_arrival.hpp"
 #include "firmware/strategy/motion_profile.hpp"
 #include "firmware/strategy/role_decision.hpp"
+#include "tests/planner/planner_fixtures.hpp"
 
 using namespace gw::fw;
 
@@ -146,18 +147,9 @@ TEST(SignalTiming, ShrinkGreenKeepsCycle) {
 // The follower prediction split into slices of a few control periods gives the one-shot
 // result bit for bit (same arithmetic, same order), so the ECU can run it in DP slices.
 TEST(FollowerPredictor, SlicedEqualsOneShot) {
-  gw::model::VehicleParams v;
-  v.mass_kg = 1400.0;
-  v.drag_coefficient = 0.36;
-  v.frontal_area_m2 = 4.5;
-  v.rolling_coeff = 0.008;
-  v.air_density = 1.2;
-  v.gear_ratio = 3.92;
-  v.wheel_radius_m = 0.282;
-  v.driveline_eff = 0.95;
+  gw::model::VehicleParams v = gw::fw::testing::light_vehicle();
   v.driveline_lag_s = 0.1;
-  v.motor = gw::model::MotorLossModel{0.05, 2.0, 2.0e-6, 150.0, 500.0, 400.0};
-  const gw::model::MotorMap map(v.motor);
+  const gw::model::MotorMap& map = gw::fw::testing::light_map();
   MotionProfile lead;
   accelerating_profile(lead, 1.0, 400);  // 0 → 28 m/s over 400 m, then held
   const gw::model::SignalTiming light{250.0, 20.0, 20.0, 0.0};
