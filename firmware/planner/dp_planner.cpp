@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "firmware/planner/dual_bound.hpp"
+
 namespace gw::fw {
 
 namespace {
@@ -48,6 +50,7 @@ void DpPlanner::start(const PlanningProblem& problem) {
   round_ = 0;
   next_round_ = 0;
   rounds_wanted_ = false;
+  dual_done_ = false;
   last_search_ = PassOutcome{};
   best_outcome_ = PassOutcome{};
   any_path_ = false;
@@ -126,7 +129,8 @@ void DpPlanner::end_pass() {
   const PassOutcome o = pass_.finish();
   banks_[u(run_bank_)].final_j = o.final_j;
   if (o.found) any_path_ = true;
-  if (arrivals_feasible(grid_, o) && o.cost < best_cost_) {
+  // The ascent's passes are pure (no t_max or t_min checks): their paths are not plans.
+  if (kind_ != PassKind::kAscent && arrivals_feasible(grid_, o) && o.cost < best_cost_) {
     best_bank_ = run_bank_;
     best_cost_ = o.cost;
     best_outcome_ = o;
@@ -147,6 +151,27 @@ void DpPlanner::end_pass() {
     }
     case PassKind::kPolish:
       if (!polish_pass()) recover_best();
+      return;
+    case PassKind::kAscent:
+      if (ascent_.update(o)) {
+        begin_pass(ascent_.prices(), PassKind::kAscent);
+      } else if (ascent_.reached_stop()) {
+        plan_cost_ = kInf;  // the kept plan is within the tolerance of the dual value
+        end_round(PlanStatus::kRedUnavoidable);
+      } else {
+        PassPrices hard = ascent_.prices_of(ascent_.best_nu());
+        hard.check_time = true;
+        hard.check_windows = true;
+        begin_pass(hard, PassKind::kDualPrimal);
+      }
+      return;
+    case PassKind::kDualPrimal:
+      if (best_bank_ >= 0) {
+        begin_backtrack(best_bank_, path_.data());
+      } else {
+        plan_cost_ = kInf;
+        end_round(PlanStatus::kRedUnavoidable);
+      }
       return;
     case PassKind::kHardWindows:
       if (best_bank_ >= 0) {
@@ -248,6 +273,36 @@ bool DpPlanner::next_round() {
   return false;
 }
 
+bool DpPlanner::dual_round() {
+  if (dual_done_ || !(kept_cost_ < kInf) || grid_.light_count == 0) return false;
+  dual_done_ = true;
+  for (int k = 0; k <= grid_.steps; ++k) path_[u(k)] = kept_path_[u(k)];
+  replay_path();
+  DualMultipliers start{};
+  start.fill(0.0);
+  for (int l = 0; l < grid_.light_count; ++l) {
+    const gw::model::SignalTiming& s = grid_.light(l);
+    const int point = grid_.light_point[u(l)];
+    const double t = result_.t_s[u(point)];
+    const double g0 = t - s.cycle_time(t);
+    const double t_min = grid_.t_min_at(point);
+    dual_windows_[u(l)] = ArrivalWindow{g0 > t_min ? g0 : t_min, g0 + s.green_s};
+    start[u(l)] = kept_multipliers_[u(l)];
+  }
+  // A dual value this close to the kept plan's cost proves it near-optimal for its windows.
+  const double route_cost = kept_cost_ - fixed_plan_cost(problem_);
+  ascent_.begin(grid_, dual_windows_.data(), grid_.light_count, start, kept_cost_ - kDualRoundTolerance * route_cost,
+                kDualRoundPasses);
+  ++round_;
+  best_bank_ = near_bank_ = far_bank_ = -1;
+  best_cost_ = kInf;
+  plan_cost_ = kInf;
+  splice_used_ = false;
+  best_outcome_ = PassOutcome{};
+  begin_pass(ascent_.prices(), PassKind::kAscent);
+  return true;
+}
+
 void DpPlanner::centre_on_path() {
   replay_path();
   for (int l = 0; l < grid_.light_count; ++l) first_window_[u(l)] = window_index(l, result_.t_s[u(grid_.light_point[u(l)])]);
@@ -259,7 +314,11 @@ void DpPlanner::end_round(PlanStatus failure) {
     for (int k = 0; k <= grid_.steps; ++k) kept_path_[u(k)] = path_[u(k)];
     kept_cost_ = plan_cost_;
     kept_spliced_ = splice_used_;
-    kept_multipliers_ = search_.multipliers();
+    if (kind_ == PassKind::kDualPrimal) {
+      for (int l = 0; l < kMaxLights; ++l) kept_multipliers_[u(l)] = ascent_.best_nu()[u(l)];
+    } else {
+      kept_multipliers_ = search_.multipliers();
+    }
   }
   if (round_ > 0 && improved) {
     // A round found a cheaper plan: its windows are the new centre of the neighbourhood.
@@ -278,7 +337,7 @@ void DpPlanner::end_round(PlanStatus failure) {
       }
     }
   }
-  if (next_round()) return;
+  if (next_round() || dual_round()) return;
   if (!(kept_cost_ < kInf)) {
     fail(failure);
     return;

@@ -22,6 +22,12 @@
 // (a round: search, polish, splice) per light and direction, with that light's window moved
 // one cycle later or earlier and the lights before it held in the windows the first plan used
 // (WindowAssignment); the cheapest plan of all rounds is kept.
+// Dual round, last: the Lagrangian dual over the kept plan's windows is maximised from its
+// multipliers (DualAscent, pure passes). A dual value within kDualRoundTolerance of the plan's
+// route-dependent cost proves the plan near-optimal for its windows and ends the round; else
+// one pass with the windows as hard label checks at the best multipliers is a candidate plan
+// (the route-order search's multipliers can end far from the dual optimum where several
+// lights bind at once).
 // dual_bound.hpp computes, from the same passes without checks, a proven lower bound over every
 // feasible grid plan, so each plan's optimality gap is known.
 //
@@ -41,6 +47,7 @@
 #include <array>
 #include <cstdint>
 
+#include "firmware/planner/dual_ascent.hpp"
 #include "firmware/planner/plan_result.hpp"
 #include "firmware/planner/planning_problem.hpp"
 #include "firmware/planner/price_search.hpp"
@@ -86,7 +93,7 @@ class DpPlanner {
  private:
   enum class Phase : std::uint8_t { kTable, kPass, kUpdate, kBacktrack, kSplice, kEvaluate, kDone };
   // Why the current pass runs.
-  enum class PassKind : std::uint8_t { kSearch, kHardWindows, kPolish };
+  enum class PassKind : std::uint8_t { kSearch, kHardWindows, kPolish, kAscent, kDualPrimal };
 
   bool latch_t_min(const PlanningProblem& problem);
   void begin_pass(const PassPrices& prices, PassKind kind);
@@ -109,6 +116,10 @@ class DpPlanner {
   // so far, start the next window round, or finish with the kept path.
   void end_round(PlanStatus failure);
   bool next_round();
+  // The dual round: after the window rounds, the Lagrangian dual of the kept plan's windows is
+  // maximised (DualAscent, pure passes), and one pass with the windows as hard label checks at
+  // the best multipliers gives a plan; it is kept if it is cheaper.
+  bool dual_round();
   // Window n of light l (position order): [offset + n·cycle, + green), cut at t_min; false if
   // empty or out of reach.
   bool window_of(int l, int n, double& lo, double& hi) const;
@@ -166,6 +177,9 @@ class DpPlanner {
   std::array<int, kMaxLights> first_window_{};  // the free search's window per light
   PassOutcome last_search_{};                    // the last search pass's outcome
   WindowAssignment assign_{};
+  DualAscent ascent_{};
+  std::array<ArrivalWindow, kMaxLights> dual_windows_{};
+  bool dual_done_ = false;
   PlanResult result_{};
 };
 

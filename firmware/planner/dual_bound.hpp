@@ -30,6 +30,7 @@
 #include <array>
 #include <cstdint>
 
+#include "firmware/planner/dual_ascent.hpp"
 #include "firmware/planner/planner_config.hpp"
 #include "firmware/planner/planning_problem.hpp"
 #include "firmware/planner/priced_pass.hpp"
@@ -63,23 +64,17 @@ class DualBound {
   const BoundResult& result() const { return result_; }
 
  private:
-  struct Window {
-    double a = 0.0;  // arrival in [a, b)
-    double b = 0.0;
-  };
-  using Multipliers = std::array<double, kMaxLights + 1>;  // ν per light, ν_end last
-  double evaluate(const Multipliers& nu, int fixed, PassOutcome& o);
+  using Multipliers = DualMultipliers;
   double maximise(Multipliers& nu, int fixed, double stop_at);
-  double slope(const Multipliers& nu, const Multipliers& d, int fixed, const PassOutcome& o) const;
-  bool line_search(Multipliers& nu, const Multipliers& d, int fixed, double stop_at, double& best, PassOutcome& best_o);
-  bool window(int light, int index, Window& w) const;
+  bool window(int light, int index, ArrivalWindow& w) const;
 
   PlanningProblem problem_{};
   RouteGrid grid_{};
   TransitionTable table_{};
   PricedPass pass_{};
   std::array<double, kMaxSteps + 1> t_min_{};
-  std::array<Window, kMaxLights> fixed_{};
+  DualAscent ascent_{};
+  std::array<ArrivalWindow, kMaxLights> fixed_{};
   std::array<double, kMaxLights> earliest_{};
   std::array<double, kMaxLights> latest_{};
   std::array<double, kMaxLights> hint_{};

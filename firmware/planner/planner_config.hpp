@@ -41,6 +41,12 @@ inline constexpr int kPolishAfterPasses = 12;
 // descent over the window combinations), until kMaxSolvePasses passes of the whole solve.
 inline constexpr int kRoundPasses = 16;
 inline constexpr int kMaxSolvePasses = 160;
+// The dual round (dp_planner.hpp), after the window rounds of a long search: at most this many
+// pure passes of the dual ascent over the kept plan's windows, then one pass with hard windows.
+inline constexpr int kDualRoundPasses = 128;
+// The dual round stops once the dual value is within this fraction of the kept plan's
+// route-dependent cost (the plan is then proven that close to optimal for its windows).
+inline constexpr double kDualRoundTolerance = 0.01;
 // Work unit of advance(): one stage of one forward pass (≤ kMaxTransitions transitions), one
 // transition-table row, a price update, one block of the back-track, or 256 points of the cost
 // evaluation. The number the ECU passes per 10 ms period is kPlannerUnitsPerSlice (measured in

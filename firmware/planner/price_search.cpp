@@ -38,6 +38,7 @@ void PriceSearch::begin(const RouteGrid& grid, const TransitionTable& table, con
   side_.fill(EdgeSide::none);
   target_.fill(0.0);
   tune_ = Tuning{};
+  released_light_ = -1;
   passes_ = 0;
   set_prices();
 }
@@ -135,6 +136,28 @@ EdgeSide PriceSearch::violation(int l, double t, double& target) const {
   return EdgeSide::lower;
 }
 
+// A light just released for a wrong-signed multiplier that now misses its green: its target
+// is the edge of the window it was reached in before the release, on the side it crossed (the
+// nearer edge of the red it now falls in may be cycles away).
+EdgeSide PriceSearch::released_violation(int l, double t, EdgeSide side, double& target) const {
+  if (assign_.set[u(l)]) return side;
+  const gw::model::SignalTiming& s = grid_->light(l);
+  const double before = released_outcome_.light_time[u(l)];
+  const double t_min = grid_->t_min_at(grid_->light_point[u(l)]);
+  if (!s.is_green(before) || before < t_min) return side;
+  const double lo = before - s.cycle_time(before);
+  const double hi = lo + s.green_s;
+  if (t >= hi) {
+    target = hi - kEdgeInside;
+    return EdgeSide::upper;
+  }
+  if (t < lo || t < t_min) {
+    target = lo > t_min ? lo : t_min;
+    return EdgeSide::lower;
+  }
+  return side;
+}
+
 bool PriceSearch::update(const PassOutcome& o) {
   ++passes_;
   last_infeasible_end_ = false;
@@ -154,14 +177,6 @@ bool PriceSearch::update(const PassOutcome& o) {
 
 bool PriceSearch::choose_next(const PassOutcome& o) {
   if (!o.found) return false;
-  for (int l = 0; l < grid_->light_count; ++l) {
-    double target = 0.0;
-    const EdgeSide side = violation(l, o.light_time[u(l)], target);
-    if (side == EdgeSide::none) continue;
-    if (tunings_[u(l)] >= kMaxRetunes) return false;
-    start_tuning(l, side, target, o);
-    return true;
-  }
   // A multiplier of the wrong sign (a later segment's price passed this one's) means the
   // constraint is not active: release it (tie its segment) and look again.
   for (int l = 0; l < grid_->light_count; ++l) {
@@ -170,10 +185,25 @@ bool PriceSearch::choose_next(const PassOutcome& o) {
     if ((side_[u(l)] == EdgeSide::lower && m > 0.0) || (side_[u(l)] == EdgeSide::upper && m < 0.0)) {
       if (tunings_[u(l)] >= kMaxRetunes) return false;
       ++tunings_[u(l)];
+      // The pass just run is one end of the bracket if the released light next breaks its
+      // other edge: every other price stays as it is until then.
+      released_light_ = l;
+      released_pass_ = passes_;
+      released_nu_ = nu_[u(l)];
+      released_outcome_ = o;
       tied_[u(l)] = true;
       set_prices();
       return true;
     }
+  }
+  for (int l = 0; l < grid_->light_count; ++l) {
+    double target = 0.0;
+    EdgeSide side = violation(l, o.light_time[u(l)], target);
+    if (side == EdgeSide::none) continue;
+    if (l == released_light_ && passes_ == released_pass_ + 1) side = released_violation(l, o.light_time[u(l)], side, target);
+    if (tunings_[u(l)] >= kMaxRetunes) return false;
+    start_tuning(l, side, target, o);
+    return true;
   }
   // Complementary slackness: a light whose constraint went slack (later tunings moved its
   // arrival away from the edge) while its multiplier is not 0 is tuned back towards its edge
@@ -202,6 +232,8 @@ void PriceSearch::start_tuning(int l, EdgeSide side, double target, const PassOu
     tied_[u(l)] = false;
   }
   const double nu = nu_[u(l)];
+  const bool seeded = released_light_ == l && passes_ == released_pass_ + 1;
+  released_light_ = -1;
   if (is_feasible_side(f)) {
     tune_.have_feasible = true;
     tune_.nu_feasible = nu;
@@ -218,6 +250,23 @@ void PriceSearch::start_tuning(int l, EdgeSide side, double target, const PassOu
   tune_.prev_f = f;
   tune_.nu_start = nu;
   tune_.t_start = t;
+  const double f_released = released_outcome_.light_time[u(l)] - target;
+  if (seeded && !tune_.have_feasible && is_feasible_side(f_released)) {
+    // Released by a wrong-signed multiplier, and now past its other edge: the price it had
+    // before the release is the feasible end, so the bracket is complete from the start.
+    tune_.have_feasible = true;
+    tune_.nu_feasible = released_nu_;
+    tune_.f_feasible = f_released;
+    at_feasible_ = released_outcome_;
+    tune_.nu_start = released_nu_;
+    tune_.t_start = released_outcome_.light_time[u(l)];
+    const double next = nu - f * (released_nu_ - nu) / (f_released - f);
+    nu_[u(l)] = clamp_sign(next);
+    tune_.step = nu_[u(l)] - nu;
+    tune_.iterations = 0;
+    set_prices();
+    return;
+  }
   // First step from the cruise-price relation: the average speed to the light moves from its
   // present value to the one that arrives on target.
   // The stretch whose speed the price moves: back to the last light with its own price.

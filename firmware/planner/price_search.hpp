@@ -22,8 +22,11 @@
 //     whose ends arrive within kSpliceSpan of each other ends the tuning: the planner splices
 //     the two ends (dp_planner.hpp).
 //  3. Repeat with the passes' new arrivals (Gauss–Seidel over the lights), until every light
-//     is satisfied or kMaxPlannerPasses passes were run. A light whose constraint went slack
-//     with ν ≠ 0 is re-tuned towards its edge (at most kMaxRetunes times).
+//     is satisfied or kMaxPlannerPasses passes were run. A light whose multiplier took the
+//     wrong sign (a later light's tuning passed its price) is released first; if it then
+//     misses its green, it is tuned to the edge of the window it was in before, with its old
+//     price as the bracket's feasible end. A light whose constraint went slack with ν ≠ 0 is
+//     re-tuned towards its edge (at most kMaxRetunes times).
 // The planner keeps the cheapest pass whose path satisfies every constraint, and the last
 // infeasible end of the final bracket (the near-miss), which it splices with the feasible end
 // where T(ν) jumps over the edge (dp_planner.hpp).
@@ -110,6 +113,7 @@ class PriceSearch {
   void set_prices();
   // The constraint of light l broken by arrival t: its target edge and side (none if met).
   EdgeSide violation(int l, double t, double& target) const;
+  EdgeSide released_violation(int l, double t, EdgeSide side, double& target) const;
   bool choose_next(const PassOutcome& o);
   void start_tuning(int l, EdgeSide side, double target, const PassOutcome& o);
   bool step_tuning(const PassOutcome& o);
@@ -133,6 +137,11 @@ class PriceSearch {
   std::array<double, kMaxLights> target_{};
   Tuning tune_{};
   PassOutcome at_feasible_{};  // outcome of the pass at tune_.nu_feasible
+  // The light last released for a wrong-signed multiplier, its price and the pass before.
+  int released_light_ = -1;
+  int released_pass_ = 0;
+  double released_nu_ = 0.0;
+  PassOutcome released_outcome_{};
   int passes_ = 0;
   bool last_infeasible_end_ = false;
   bool last_feasible_end_ = false;

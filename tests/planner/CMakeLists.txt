@@ -8,4 +8,5 @@ gw_test(planner_optimality_test SOURCES dp_optimality_test.cpp DEPS gw_planner_r
 gw_test(planner_paper_route_test SOURCES dp_paper_route_test.cpp DEPS gw_planning gw_scenario)
 gw_benchmark(planner_bench SOURCES planner_bench.cpp DEPS gw_planner_reference gw_planning gw_scenario gw_runner fmt::fmt)
 gw_test(planner_time_limits_test SOURCES dp_time_limits_test.cpp DEPS gw_planner_reference gw_planning gw_scenario)
+gw_test(planner_dual_ascent_test SOURCES dual_ascent_test.cpp DEPS gw_planner gw_planning gw_scenario)
 gw_test(planner_certificate_test SOURCES dp_certificate_test.cpp DEPS gw_planner_reference gw_planning gw_scenario gw_runner fmt::fmt)

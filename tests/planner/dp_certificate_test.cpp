@@ -186,6 +186,27 @@ TEST(DpCertificate, WindowRoundsFindTheWindowsTheFreeSearchMisses) {
   }
 }
 
+// Generated instances 22, 35 and 49 of the bench: several lights bind at once, and the free
+// search and the window rounds end off the edges (2.8 %, 24 % and 11 % above the bound). The
+// dual round maximises the Lagrangian dual over the kept plan's windows and takes the pass
+// with hard windows at its multipliers: within the 2 % target.
+TEST(DpCertificate, DualRoundClosesCoupledLights) {
+  const std::vector<testing::GeneratedInstance> all =
+      testing::generated_instances(gw::sim::load_scenario("paper-I"), gw::sim::load_scenario("paper-II"));
+  auto planner = std::make_unique<DpPlanner>();
+  auto bound = std::make_unique<DualBound>();
+  for (const std::size_t i : {std::size_t{22}, std::size_t{35}, std::size_t{49}}) {
+    const PlanningProblem& p = all[i].problem;
+    const PlanResult& r = planner->solve(p);
+    ASSERT_EQ(r.status, PlanStatus::kOptimal) << all[i].name;
+    for (int l = 0; l < r.light_count; ++l) EXPECT_TRUE(r.lights[static_cast<unsigned>(l)].green) << all[i].name;
+    const std::array<double, kMaxLights> a = planner->light_arrivals();
+    const BoundResult& b = bound->compute(p, r.cost.total, planner->multipliers().data(), a.data());
+    EXPECT_LE(b.bound, r.cost.total + tol(r.cost.total)) << all[i].name;
+    EXPECT_LE(route_dependent_gap(r.cost.total, b.bound, b.fixed_cost), 0.02) << all[i].name;
+  }
+}
+
 // Every leader of both paper runs (vehicle 1 and each new leader the strategy produces, with
 // its t_min from the predecessor): gap ≤ 2 % of the route-dependent cost.
 TEST(DpCertificate, PaperLeadersMeetTheGapTarget) {
