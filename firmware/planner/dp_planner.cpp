@@ -159,14 +159,14 @@ void DpPlanner::end_pass() {
         plan_cost_ = kInf;  // the kept plan is within the tolerance of the dual value
         end_round(PlanStatus::kRedUnavoidable);
       } else {
-        PassPrices hard = ascent_.prices_of(ascent_.best_nu());
-        hard.check_time = true;
-        hard.check_windows = true;
-        begin_pass(hard, PassKind::kDualPrimal);
+        dual_candidate_ = 0;
+        dual_candidate_pass();
       }
       return;
     case PassKind::kDualPrimal:
-      if (best_bank_ >= 0) {
+      if (dual_candidate_ < kDualCandidates) {
+        dual_candidate_pass();
+      } else if (best_bank_ >= 0) {
         begin_backtrack(best_bank_, path_.data());
       } else {
         plan_cost_ = kInf;
@@ -271,6 +271,20 @@ bool DpPlanner::next_round() {
     return true;
   }
   return false;
+}
+
+// Candidate c of the dual round: the pass with hard windows at the best multipliers scaled by
+// kScale[c]. At the dual optimum several paths tie (L is not smooth there), and the label
+// checks keep one per state; slightly lower or higher prices pick different ties.
+void DpPlanner::dual_candidate_pass() {
+  constexpr std::array<double, kDualCandidates> kScale = {1.0, 0.97, 1.03, 0.9, 1.1};
+  DualMultipliers x = ascent_.best_nu();
+  for (double& v : x) v *= kScale[u(dual_candidate_)];
+  ++dual_candidate_;
+  PassPrices hard = ascent_.prices_of(x);
+  hard.check_time = true;
+  hard.check_windows = true;
+  begin_pass(hard, PassKind::kDualPrimal);
 }
 
 bool DpPlanner::dual_round() {

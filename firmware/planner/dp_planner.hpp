@@ -120,6 +120,9 @@ class DpPlanner {
   // maximised (DualAscent, pure passes), and one pass with the windows as hard label checks at
   // the best multipliers gives a plan; it is kept if it is cheaper.
   bool dual_round();
+  // The dual round's candidate plans: passes with hard windows at scaled best multipliers.
+  static constexpr int kDualCandidates = 5;
+  void dual_candidate_pass();
   // Window n of light l (position order): [offset + n·cycle, + green), cut at t_min; false if
   // empty or out of reach.
   bool window_of(int l, int n, double& lo, double& hi) const;
@@ -180,6 +183,7 @@ class DpPlanner {
   DualAscent ascent_{};
   std::array<ArrivalWindow, kMaxLights> dual_windows_{};
   bool dual_done_ = false;
+  int dual_candidate_ = 0;
   PlanResult result_{};
 };
 

@@ -41,9 +41,11 @@ inline constexpr int kPolishAfterPasses = 12;
 // descent over the window combinations), until kMaxSolvePasses passes of the whole solve.
 inline constexpr int kRoundPasses = 16;
 inline constexpr int kMaxSolvePasses = 160;
-// The dual round (dp_planner.hpp), after the window rounds of a long search: at most this many
-// pure passes of the dual ascent over the kept plan's windows, then one pass with hard windows.
-inline constexpr int kDualRoundPasses = 128;
+// The dual round (dp_planner.hpp), last in every solve with lights: at most this many pure
+// passes of the dual ascent over the kept plan's windows, then kDualCandidates passes with
+// hard windows. 128 leaves generated instances 24 and 43 short of the dual optimum (12.9 %,
+// 6.4 %); 256 reaches it (8.7 %, 3.4 %).
+inline constexpr int kDualRoundPasses = 256;
 // The dual round stops once the dual value is within this fraction of the kept plan's
 // route-dependent cost (the plan is then proven that close to optimal for its windows).
 inline constexpr double kDualRoundTolerance = 0.01;
