@@ -203,7 +203,9 @@ TEST(DpCertificate, DualRoundClosesCoupledLights) {
     const std::array<double, kMaxLights> a = planner->light_arrivals();
     const BoundResult& b = bound->compute(p, r.cost.total, planner->multipliers().data(), a.data());
     EXPECT_LE(b.bound, r.cost.total + tol(r.cost.total)) << all[i].name;
-    EXPECT_LE(route_dependent_gap(r.cost.total, b.bound, b.fixed_cost), 0.02) << all[i].name;
+    EXPECT_LE(route_dependent_gap(r.cost.total, b.bound, b.fixed_cost), 0.02)
+        << all[i].name << ": cost " << r.cost.total << ", bound " << b.bound << ", " << planner->passes() << " passes, "
+        << planner->rounds() << " rounds";
   }
 }
 
