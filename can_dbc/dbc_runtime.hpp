@@ -32,7 +32,9 @@ constexpr const char* to_string(Status s) {
 
 namespace detail {
 
-// Bit b of the payload is bit (b % 8) of byte (b / 8): the DBC numbering of both byte orders.
+// The DBC's definition, bit by bit (tests/dbc/dbc_bit_runs_test.cpp checks the accessors
+// below against it). Bit b of the payload is bit (b % 8) of byte (b / 8): the DBC numbering
+// of both byte orders.
 constexpr unsigned bit_at(const std::uint8_t* data, unsigned bit) {
   return (static_cast<unsigned>(data[bit / 8U]) >> (bit % 8U)) & 1U;
 }
@@ -47,37 +49,62 @@ constexpr void set_bit(std::uint8_t* data, unsigned bit, unsigned value) {
 // byte, then on to bit 7 of the next byte (Vector DBC file format, signal byte order 0).
 constexpr unsigned next_motorola_bit(unsigned bit) { return bit % 8U == 0U ? bit + 15U : bit - 1U; }
 
-// Intel: start is the LSB, bits ascend.
+// The accessors below move a signal a byte-aligned run of bits at a time (at most 8 per
+// step): the same bits as the DBC's bit-by-bit definition, in fewer steps.
+// Mask of the low n bits (n = 0..8).
+constexpr unsigned low_bits(unsigned n) { return (1U << n) - 1U; }
+
+// Intel: start is the LSB, bits ascend (through bit 7 of a byte to bit 0 of the next).
 constexpr std::uint64_t extract_intel(const std::uint8_t* data, unsigned start, unsigned length) {
   std::uint64_t raw = 0;
-  for (unsigned k = 0; k < length; ++k) {
-    raw |= static_cast<std::uint64_t>(bit_at(data, start + k)) << k;
+  for (unsigned k = 0; k < length;) {
+    const unsigned bit = start + k;
+    const unsigned off = bit % 8U;
+    const unsigned take = 8U - off < length - k ? 8U - off : length - k;
+    raw |= static_cast<std::uint64_t>((static_cast<unsigned>(data[bit / 8U]) >> off) & low_bits(take)) << k;
+    k += take;
   }
   return raw;
 }
 
-// Motorola: start is the MSB.
+// Motorola: start is the MSB; from it down to bit 0 of its byte, then from bit 7 of the next.
 constexpr std::uint64_t extract_motorola(const std::uint8_t* data, unsigned start, unsigned length) {
   std::uint64_t raw = 0;
   unsigned bit = start;
-  for (unsigned k = 0; k < length; ++k) {
-    raw = (raw << 1U) | bit_at(data, bit);
-    bit = next_motorola_bit(bit);
+  for (unsigned k = 0; k < length;) {
+    const unsigned off = bit % 8U;
+    const unsigned take = off + 1U < length - k ? off + 1U : length - k;
+    const unsigned chunk = (static_cast<unsigned>(data[bit / 8U]) >> (off + 1U - take)) & low_bits(take);
+    raw = (raw << take) | chunk;
+    k += take;
+    bit = (bit / 8U + 1U) * 8U + 7U;
   }
   return raw;
 }
 
 constexpr void insert_intel(std::uint8_t* data, unsigned start, unsigned length, std::uint64_t raw) {
-  for (unsigned k = 0; k < length; ++k) {
-    set_bit(data, start + k, static_cast<unsigned>((raw >> k) & 1U));
+  for (unsigned k = 0; k < length;) {
+    const unsigned bit = start + k;
+    const unsigned off = bit % 8U;
+    const unsigned take = 8U - off < length - k ? 8U - off : length - k;
+    const unsigned mask = low_bits(take) << off;
+    const auto value = static_cast<unsigned>((raw >> k) & low_bits(take)) << off;
+    data[bit / 8U] = static_cast<std::uint8_t>((static_cast<unsigned>(data[bit / 8U]) & ~mask) | value);
+    k += take;
   }
 }
 
 constexpr void insert_motorola(std::uint8_t* data, unsigned start, unsigned length, std::uint64_t raw) {
   unsigned bit = start;
-  for (unsigned k = 0; k < length; ++k) {
-    set_bit(data, bit, static_cast<unsigned>((raw >> (length - 1U - k)) & 1U));
-    bit = next_motorola_bit(bit);
+  for (unsigned k = 0; k < length;) {
+    const unsigned off = bit % 8U;
+    const unsigned take = off + 1U < length - k ? off + 1U : length - k;
+    const unsigned shift = off + 1U - take;
+    const unsigned mask = low_bits(take) << shift;
+    const auto value = static_cast<unsigned>((raw >> (length - k - take)) & low_bits(take)) << shift;
+    data[bit / 8U] = static_cast<std::uint8_t>((static_cast<unsigned>(data[bit / 8U]) & ~mask) | value);
+    k += take;
+    bit = (bit / 8U + 1U) * 8U + 7U;
   }
 }
 
@@ -92,6 +119,16 @@ constexpr std::uint64_t to_field(std::int64_t raw, unsigned length) {
   return static_cast<std::uint64_t>(raw) & ((std::uint64_t{1} << length) - 1U);
 }
 
+// std::llround (nearest, halves away from zero) without the library call where the fraction
+// can exist: the truncation and r minus it are exact in binary64 for |r| < 2^52, and from
+// 2^52 on every double is an integer, which llround returns as it is.
+inline std::int64_t round_half_away(double r) {
+  if (!(std::fabs(r) < 4503599627370496.0)) return std::llround(r);  // 2^52 (or NaN)
+  const auto t = static_cast<std::int64_t>(r);
+  const double frac = r - static_cast<double>(t);
+  return t + (frac >= 0.5 ? 1 : (frac <= -0.5 ? -1 : 0));
+}
+
 // Physical -> raw by rounding to the nearest step (raw = round((phys - offset) / factor),
 // Vector DBC scaling). NaN and values whose nearest raw lies outside [raw_min, raw_max] fail.
 inline bool physical_to_raw(double phys, double factor, double offset, std::int64_t raw_min,
@@ -100,7 +137,7 @@ inline bool physical_to_raw(double phys, double factor, double offset, std::int6
   if (!(r >= static_cast<double>(raw_min) - 0.5 && r <= static_cast<double>(raw_max) + 0.5)) {
     return false;
   }
-  const std::int64_t rounded = std::llround(r);
+  const std::int64_t rounded = round_half_away(r);
   if (rounded < raw_min || rounded > raw_max) {
     return false;
   }

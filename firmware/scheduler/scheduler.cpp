@@ -74,11 +74,19 @@ Scheduler::Span Scheduler::begin(TaskId id) const {
 std::uint64_t Scheduler::end(const Span& sp) {
   if (clock_ == nullptr) return 0;
   const std::uint64_t now_raw = clock_->monotonic_raw_ns();
-  const std::uint64_t cpu_end = clock_->thread_cpu_time_ns();
-  const bool switched = clock_->involuntary_switches() != sp.start_switches;
   const std::uint64_t exec = now_raw > sp.start_raw_ns ? now_raw - sp.start_raw_ns : 0;
-  const std::uint64_t cpu = cpu_end > sp.start_cpu_ns ? cpu_end - sp.start_cpu_ns : 0;
-  const bool preempted = switched || exec > cpu + kStolenTimeThresholdNs;
+  // Stolen time needs the CPU time only when the span is longer than the threshold: a span
+  // within it cannot exceed its CPU time (>= 0) by more. The read is a system call on a
+  // POSIX host (CLOCK_THREAD_CPUTIME_ID has no vDSO path), so it is left out when it cannot
+  // change the label.
+  bool stolen = false;
+  if (exec > kStolenTimeThresholdNs) {
+    const std::uint64_t cpu_end = clock_->thread_cpu_time_ns();
+    const std::uint64_t cpu = cpu_end > sp.start_cpu_ns ? cpu_end - sp.start_cpu_ns : 0;
+    stolen = exec > cpu + kStolenTimeThresholdNs;
+  }
+  const bool switched = clock_->involuntary_switches() != sp.start_switches;
+  const bool preempted = switched || stolen;
   last_end_raw_ns_ = now_raw;
   const auto i = static_cast<std::size_t>(sp.id);
   TaskStats& s = stats_[i];

@@ -5,8 +5,10 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <bit>
 #include <cerrno>
 #include <climits>
+#include <cstring>
 
 namespace gw::hal::ring {
 namespace {
@@ -43,6 +45,27 @@ class MutexGuard {
 std::uint64_t pack_header(const CanFrame& f) {
   const std::uint64_t flags = (f.extended ? kFlagExtended : 0) | (f.rtr ? kFlagRtr : 0) | (f.fd ? kFlagFd : 0);
   return std::uint64_t{f.id} | (std::uint64_t{f.len} << 32) | (flags << 40) | (std::uint64_t{f.fd_flags} << 48);
+}
+
+// Payload byte b is bits 8·(b % 8).. of word b / 8 (bytes past len are 0): on a
+// little-endian host that is the bytes' own order, so the words are copied whole.
+std::uint64_t pack_word(const CanFrame& f, std::size_t w) {
+  const std::size_t n = f.len - w * 8 < 8 ? f.len - w * 8 : 8;
+  std::uint64_t v = 0;
+  if constexpr (std::endian::native == std::endian::little) {
+    std::memcpy(&v, f.data + w * 8, n);
+  } else {
+    for (std::size_t b = 0; b < n; ++b) v |= std::uint64_t{f.data[w * 8 + b]} << (8 * b);
+  }
+  return v;
+}
+
+void unpack_words(const std::uint64_t* words, std::size_t len, std::uint8_t* data) {
+  if constexpr (std::endian::native == std::endian::little) {
+    std::memcpy(data, words, len);
+  } else {
+    for (std::size_t i = 0; i < len; ++i) data[i] = static_cast<std::uint8_t>(words[i / 8] >> (8 * (i % 8)));
+  }
 }
 
 }  // namespace
@@ -97,11 +120,7 @@ Status RingPort::send(const CanFrame& frame) {
     std::atomic_thread_fence(std::memory_order_release);
     slot.header.store(pack_header(frame), std::memory_order_relaxed);
     slot.sender.store(uid_, std::memory_order_relaxed);
-    for (std::size_t w = 0; w < words; ++w) {
-      std::uint64_t v = 0;
-      for (std::size_t b = 0; b < 8 && w * 8 + b < frame.len; ++b) v |= std::uint64_t{frame.data[w * 8 + b]} << (8 * b);
-      slot.data[w].store(v, std::memory_order_relaxed);
-    }
+    for (std::size_t w = 0; w < words; ++w) slot.data[w].store(pack_word(frame, w), std::memory_order_relaxed);
     slot.seq.store(seq + 1, std::memory_order_release);
     header_->write_seq.store(seq + 1, std::memory_order_seq_cst);
     header_->futex_seq.store(static_cast<std::uint32_t>(seq + 1), std::memory_order_seq_cst);
@@ -194,7 +213,7 @@ bool RingPort::next_published(CanFrame& frame, std::uint32_t& sender) {
     frame.rtr = (flags & kFlagRtr) != 0;
     frame.fd = (flags & kFlagFd) != 0;
     frame.fd_flags = static_cast<std::uint8_t>(hdr >> 48);
-    for (std::size_t i = 0; i < len && i < 64; ++i) frame.data[i] = static_cast<std::uint8_t>(words[i / 8] >> (8 * (i % 8)));
+    unpack_words(words, len < 64 ? len : 64, frame.data);
     return true;
   }
 }

@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
   const double beacon_period = 1.0 / (scen.rates.v2v_hz * scen.rates.control_period_s);
   opt.beacon_every_ticks = beacon_period < 1.0 ? 1 : static_cast<int>(beacon_period + 0.5);
   opt.measured_fields_on_bus = !a.deterministic;
-  gw::sim::UcontextTaskStacks stacks(g_task_stacks);
+  gw::sim::FcontextTaskStacks stacks(g_task_stacks);
   opt.stacks = &stacks;
   opt.secoc = gw::sim::secoc_provision(scen.secoc_keys, scen.secoc, a.node - 1);  // this image's keys only
   gw::sim::EcuClock clock(a.clock, port);

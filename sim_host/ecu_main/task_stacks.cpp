@@ -12,18 +12,15 @@ extern "C" void __sanitizer_finish_switch_fiber(void* fake_stack_save, const voi
 
 namespace gw::sim {
 
-namespace {
-// makecontext passes only ints to the entry: the one running instance is kept here (one ECU
-// per process, one thread runs its tasks).
-UcontextTaskStacks* g_running = nullptr;
-}  // namespace
+namespace ctx = boost::context::detail;
 
-UcontextTaskStacks::UcontextTaskStacks(std::uint8_t (*stacks)[kPhysicalStackBytes]) : stacks_(stacks) {
+FcontextTaskStacks::FcontextTaskStacks(std::uint8_t (*stacks)[kPhysicalStackBytes]) : stacks_(stacks) {
   for (std::size_t k = 0; k < gw::fw::kTaskCount; ++k) std::memset(stacks_[k], kPaint, kPhysicalStackBytes);
 }
 
-void UcontextTaskStacks::entry() {
-  UcontextTaskStacks* self = g_running;
+// Runs on the task's stack: `from` is the caller's context, and its data the instance.
+void FcontextTaskStacks::entry(ctx::transfer_t from) {
+  auto* self = static_cast<FcontextTaskStacks*>(from.data);
 #if defined(GW_TASK_STACKS_SANITIZED)
   __sanitizer_finish_switch_fiber(nullptr, &self->caller_stack_bottom_, &self->caller_stack_size_);
 #endif
@@ -32,31 +29,29 @@ void UcontextTaskStacks::entry() {
   // This fiber ends here: no fake stack to keep.
   __sanitizer_start_switch_fiber(nullptr, self->caller_stack_bottom_, self->caller_stack_size_);
 #endif
-  // Returning resumes uc_link (the caller).
+  // Back to the caller for good: this context is never resumed (run() makes a fresh one).
+  ctx::jump_fcontext(from.fctx, nullptr);
 }
 
-void UcontextTaskStacks::run(std::size_t task, Body body, void* arg) {
+void FcontextTaskStacks::run(std::size_t task, Body body, void* arg) {
   if (task >= gw::fw::kTaskCount) std::abort();
   ++runs_[task];
   body_ = body;
   arg_ = arg;
-  g_running = this;
-  if (getcontext(&task_ctx_) != 0) std::abort();
-  task_ctx_.uc_stack.ss_sp = stacks_[task];
-  task_ctx_.uc_stack.ss_size = kPhysicalStackBytes;
-  task_ctx_.uc_link = &caller_;
-  makecontext(&task_ctx_, &UcontextTaskStacks::entry, 0);
+  // make_fcontext takes the top of the stack (it grows down on x86-64 and AArch64).
+  const ctx::fcontext_t task_ctx = ctx::make_fcontext(stacks_[task] + kPhysicalStackBytes, kPhysicalStackBytes,
+                                                      &FcontextTaskStacks::entry);
 #if defined(GW_TASK_STACKS_SANITIZED)
   void* fake = nullptr;
   __sanitizer_start_switch_fiber(&fake, stacks_[task], kPhysicalStackBytes);
 #endif
-  if (swapcontext(&caller_, &task_ctx_) != 0) std::abort();
+  (void)ctx::jump_fcontext(task_ctx, this);
 #if defined(GW_TASK_STACKS_SANITIZED)
   __sanitizer_finish_switch_fiber(fake, nullptr, nullptr);
 #endif
 }
 
-std::size_t UcontextTaskStacks::high_water(std::size_t task) const {
+std::size_t FcontextTaskStacks::high_water(std::size_t task) const {
   if (task >= gw::fw::kTaskCount) return 0;
   // The stack grows down (x86-64, AArch64): the untouched paint is at the low addresses.
   // Word by word while the whole word is paint, then the bytes of the first touched word.

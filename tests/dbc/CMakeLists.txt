@@ -1,4 +1,4 @@
-gw_test(gw_dbc_test SOURCES dbc_bits_test.cpp dbc_roundtrip_test.cpp dbc_range_test.cpp DEPS gw_dbc)
+gw_test(gw_dbc_test SOURCES dbc_bits_test.cpp dbc_bit_runs_test.cpp dbc_roundtrip_test.cpp dbc_range_test.cpp DEPS gw_dbc)
 target_compile_definitions(gw_dbc_test PRIVATE
   GW_GENERATED_DBC_HEADER="${PROJECT_BINARY_DIR}/generated/can_dbc/greenwave_dbc.hpp")
 gw_test(gw_frame_decoder_test SOURCES frame_decoder_test.cpp frame_decoder_fuzz_test.cpp frame_encoder_test.cpp DEPS gw_can_codec)

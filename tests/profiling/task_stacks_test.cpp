@@ -41,7 +41,7 @@ __attribute__((noinline)) void deep_chain<0>(std::uint8_t seed) {
 constexpr int kDepth = 40;
 
 TEST(TaskStacks, DeepCallChainRaisesTheHighWaterMark) {
-  UcontextTaskStacks st(g_stacks);
+  FcontextTaskStacks st(g_stacks);
   for (std::size_t k = 0; k < gw::fw::kTaskCount; ++k) EXPECT_EQ(st.high_water(k), 0U);
   int shallow_ran = 0;
   st.run(0, [](void* p) { ++*static_cast<int*>(p); }, &shallow_ran);
@@ -66,7 +66,7 @@ TEST(TaskStacks, EveryEcuTaskRunsOnItsOwnStack) {
   const auto cal = make_ecu_calibration(scen, 0);
   hal::PosixClock clock;
   gw::fw::test::TestChannel ch("task_stacks_test");
-  UcontextTaskStacks st(g_stacks2);
+  FcontextTaskStacks st(g_stacks2);
   gw::fw::EcuNodeOptions opt;
   opt.stacks = &st;
   auto node = std::make_unique<gw::fw::EcuNode>();
