@@ -13,9 +13,13 @@ bool ring_init(void* memory, std::uint32_t capacity, bool process_shared) {
   h->slot_size = sizeof(RingSlot);
   pthread_mutexattr_t attr;
   pthread_mutexattr_init(&attr);
-  if (process_shared) pthread_mutexattr_setpshared(&attr, PTHREAD_PROCESS_SHARED);
-  // Robust: a node killed while publishing must not wedge the channel for everyone else.
-  pthread_mutexattr_setrobust(&attr, PTHREAD_MUTEX_ROBUST);
+  if (process_shared) {
+    pthread_mutexattr_setpshared(&attr, PTHREAD_PROCESS_SHARED);
+    // Robust: a node killed while publishing must not wedge the channel for everyone else.
+    // (In one process no writer can die alone, so the in-process ring keeps the plain,
+    // cheaper mutex.)
+    pthread_mutexattr_setrobust(&attr, PTHREAD_MUTEX_ROBUST);
+  }
   const int rc = pthread_mutex_init(&h->write_mutex, &attr);
   pthread_mutexattr_destroy(&attr);
   if (rc != 0) return false;

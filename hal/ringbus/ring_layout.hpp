@@ -47,7 +47,7 @@ struct alignas(64) RingHeader {
   std::uint32_t version;
   std::uint32_t capacity;
   std::uint32_t slot_size;
-  pthread_mutex_t write_mutex;  // PTHREAD_PROCESS_SHARED + PTHREAD_MUTEX_ROBUST
+  pthread_mutex_t write_mutex;  // ubus: PTHREAD_PROCESS_SHARED + PTHREAD_MUTEX_ROBUST; inproc: plain
   std::atomic<std::uint64_t> write_seq;  // number of frames ever published
   std::atomic<std::uint32_t> next_node_uid;
   alignas(64) std::atomic<std::uint32_t> futex_seq;  // low 32 bits of write_seq; readers sleep on it

@@ -1,5 +1,6 @@
 #include "sim_host/trace/trace_line.hpp"
 
+#include <array>
 #include <cstring>
 
 #include "hal/can_status.hpp"
@@ -9,6 +10,24 @@ namespace {
 
 constexpr char kHex[] = "0123456789ABCDEF";
 constexpr std::uint8_t kCanFdFdf = 0x04;  // linux/can.h CANFD_FDF
+
+// "00".."99", and each byte's two hex digits: the formatter's look-up tables.
+constexpr std::array<char, 200> kDigitPairs = [] {
+  std::array<char, 200> t{};
+  for (int i = 0; i < 100; ++i) {
+    t[static_cast<std::size_t>(2 * i)] = static_cast<char>('0' + i / 10);
+    t[static_cast<std::size_t>(2 * i + 1)] = static_cast<char>('0' + i % 10);
+  }
+  return t;
+}();
+constexpr std::array<char, 512> kHexPairs = [] {
+  std::array<char, 512> t{};
+  for (int i = 0; i < 256; ++i) {
+    t[static_cast<std::size_t>(2 * i)] = kHex[i >> 4];
+    t[static_cast<std::size_t>(2 * i + 1)] = kHex[i & 0xF];
+  }
+  return t;
+}();
 
 inline int hex_value(char c) {
   if (c >= '0' && c <= '9') return c - '0';
@@ -195,20 +214,29 @@ std::size_t format_candump_line_to(char* buf, std::uint64_t timestamp_us, std::s
                                    const hal::CanFrame& f) {
   char* p = buf;
   *p++ = '(';
-  // Seconds, then 6 microsecond digits: plain digit loops, no printf.
+  // Seconds, then 6 microsecond digits: two digits per table look-up, no printf.
   std::uint64_t sec = timestamp_us / 1'000'000ULL;
-  std::uint32_t usec = static_cast<std::uint32_t>(timestamp_us % 1'000'000ULL);
+  auto usec = static_cast<std::uint32_t>(timestamp_us % 1'000'000ULL);
   char tmp[24];
-  int n = 0;
-  do {
-    tmp[n++] = static_cast<char>('0' + sec % 10);
-    sec /= 10;
-  } while (sec != 0);
-  while (n > 0) *p++ = tmp[--n];
+  char* const end = tmp + sizeof(tmp);
+  char* q = end;
+  while (sec >= 100) {
+    q -= 2;
+    std::memcpy(q, &kDigitPairs[2 * (sec % 100)], 2);
+    sec /= 100;
+  }
+  if (sec >= 10) {
+    q -= 2;
+    std::memcpy(q, &kDigitPairs[2 * sec], 2);
+  } else {
+    *--q = static_cast<char>('0' + sec);
+  }
+  std::memcpy(p, q, static_cast<std::size_t>(end - q));
+  p += end - q;
   *p++ = '.';
-  for (int i = 5; i >= 0; --i) {
-    p[i] = static_cast<char>('0' + usec % 10);
-    usec /= 10;
+  for (int i = 4; i >= 0; i -= 2) {
+    std::memcpy(p + i, &kDigitPairs[2 * (usec % 100)], 2);
+    usec /= 100;
   }
   p += 6;
   *p++ = ')';
@@ -230,8 +258,8 @@ std::size_t format_candump_line_to(char* buf, std::uint64_t timestamp_us, std::s
     }
     const std::uint8_t len = f.len <= hal::CanFrame::kMaxFdLen ? f.len : hal::CanFrame::kMaxFdLen;
     for (std::uint8_t i = 0; i < len; ++i) {
-      *p++ = kHex[f.data[i] >> 4];
-      *p++ = kHex[f.data[i] & 0x0F];
+      std::memcpy(p, &kHexPairs[2 * f.data[i]], 2);
+      p += 2;
     }
   }
   *p++ = '\n';

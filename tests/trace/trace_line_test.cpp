@@ -105,6 +105,15 @@ TEST(TraceLine, InPlaceFormatEqualsTheReference) {
     EXPECT_EQ(t.frame.id, f.id);
     EXPECT_EQ(t.frame.len, f.len);
   }
+  // Second counts at the digit-pair boundaries of the timestamp formatter.
+  hal::CanFrame f;
+  f.id = 0x123;
+  f.len = 2;
+  for (const std::uint64_t ts : {0ULL, 999'999ULL, 1'000'000ULL, 9'999'999ULL, 10'000'000ULL, 99'999'999ULL,
+                                 100'000'000ULL, 999'999'999ULL, 1'000'000'000ULL, 18446744073709551615ULL}) {
+    const std::size_t n = format_candump_line_to(buf, ts, "gw17", f);
+    EXPECT_EQ(std::string(buf, n), format_candump_line(ts, "gw17", f) + "\n") << ts;
+  }
 }
 
 TEST(TraceBusLoad, ExactBitsLieBetweenUnstuffedAndWorstCase) {
