@@ -151,7 +151,8 @@ void EcuNode::send_diag() {
   std::size_t hwm = 0;
   std::uint64_t own_overruns = 0;
   for (std::size_t i = 0; i < kTaskCount; ++i) {
-    if (opt_.stacks != nullptr && opt_.stacks->high_water(i) > hwm) hwm = opt_.stacks->high_water(i);
+    const std::size_t mark = opt_.stacks != nullptr ? opt_.stacks->high_water(i) : 0;  // one scan per task
+    if (mark > hwm) hwm = mark;
     own_overruns += sched_.stats(kTaskTable[i].id).overruns_clean();
   }
   const bool measured = opt_.measured_fields_on_bus;

@@ -1,5 +1,6 @@
 #include "sim_host/ecu_main/task_stacks.hpp"
 
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -13,6 +14,16 @@ extern "C" void __sanitizer_finish_switch_fiber(void* fake_stack_save, const voi
 namespace gw::sim {
 
 namespace ctx = boost::context::detail;
+
+namespace {
+// What high_water() compares the unused part of a stack with, a block at a time.
+constexpr std::array<std::uint8_t, 4096> kPaintBlock = [] {
+  std::array<std::uint8_t, 4096> b{};
+  b.fill(kPaint);
+  return b;
+}();
+static_assert(kPhysicalStackBytes % kPaintBlock.size() == 0);
+}  // namespace
 
 FcontextTaskStacks::FcontextTaskStacks(std::uint8_t (*stacks)[kPhysicalStackBytes]) : stacks_(stacks) {
   for (std::size_t k = 0; k < gw::fw::kTaskCount; ++k) std::memset(stacks_[k], kPaint, kPhysicalStackBytes);
@@ -54,11 +65,15 @@ void FcontextTaskStacks::run(std::size_t task, Body body, void* arg) {
 std::size_t FcontextTaskStacks::high_water(std::size_t task) const {
   if (task >= gw::fw::kTaskCount) return 0;
   // The stack grows down (x86-64, AArch64): the untouched paint is at the low addresses.
-  // Word by word while the whole word is paint, then the bytes of the first touched word.
+  // Block by block (memcmp against a painted block: most of a stack is paint, and this runs
+  // once a second per task) while the whole block is paint, then word by word, then the
+  // bytes of the first touched word.
   const std::uint8_t* s = stacks_[task];
+  std::size_t k = 0;
+  while (k + kPaintBlock.size() <= kPhysicalStackBytes && std::memcmp(s + k, kPaintBlock.data(), kPaintBlock.size()) == 0)
+    k += kPaintBlock.size();
   std::uint64_t paint_word = 0;
   std::memset(&paint_word, kPaint, sizeof(paint_word));
-  std::size_t k = 0;
   for (std::uint64_t w = 0; k + sizeof(w) <= kPhysicalStackBytes; k += sizeof(w)) {
     std::memcpy(&w, s + k, sizeof(w));
     if (w != paint_word) break;
