@@ -70,8 +70,12 @@ std::size_t FcontextTaskStacks::high_water(std::size_t task) const {
   // bytes of the first touched word.
   const std::uint8_t* s = stacks_[task];
   std::size_t k = 0;
+#if !defined(GW_TASK_STACKS_SANITIZED)
+  // (Not under ASan: its memcmp checks the whole block, which may reach past the paint into
+  // a frame's redzone; the word loop below stops at the first touched word.)
   while (k + kPaintBlock.size() <= kPhysicalStackBytes && std::memcmp(s + k, kPaintBlock.data(), kPaintBlock.size()) == 0)
     k += kPaintBlock.size();
+#endif
   std::uint64_t paint_word = 0;
   std::memset(&paint_word, kPaint, sizeof(paint_word));
   for (std::uint64_t w = 0; k + sizeof(w) <= kPhysicalStackBytes; k += sizeof(w)) {
