@@ -56,9 +56,10 @@ class Endpoint {
 };
 
 // Budget: a 2500-step paper-route trajectory table is ~20–25 kB, so plan transfers use a
-// 32 KiB receive buffer; the protocol state itself must stay small.
+// 32 KiB receive buffer; the protocol state itself must stay small (it includes one held-off
+// FF of up to 64 bytes, a CAN FD frame).
 inline constexpr std::uint32_t kPlanRxCapacity = 32768;
-inline constexpr std::size_t kChannelStateBudget = 256;
+inline constexpr std::size_t kChannelStateBudget = 320;
 static_assert(sizeof(Channel) <= kChannelStateBudget, "ISO-TP channel state over budget");
 static_assert(sizeof(Endpoint<kPlanRxCapacity>) <= kPlanRxCapacity + kChannelStateBudget,
               "ISO-TP plan endpoint over budget");

@@ -3,14 +3,25 @@
 
 #include <cstdint>
 
+#include "firmware/isotp/isotp_pci.hpp"
+
 namespace gw::fw::isotp {
 
 struct Config {
   std::uint32_t tx_id = 0;  // frames we send (SF/FF/CF, and our FC)
   std::uint32_t rx_id = 0;  // frames we accept
   bool extended_ids = false;
+  // Link layer: classic CAN (fd false, TX_DL 8) or CAN FD frames (fd true) with TX_DL one of
+  // 8, 12, 16, 20, 24, 32, 48, 64 (ISO 15765-2:2016 §9.6, the FF and every CF but the last
+  // fill TX_DL); brs: CAN FD frames are sent with the bit-rate switch. The receiver takes
+  // classic and CAN FD frames alike and uses the RX_DL the FF brings (read_ff_pci).
+  bool fd = false;
+  std::uint8_t tx_dl = 8;
+  bool brs = true;
   // Padding to CAN_DL 8 (ISO 15765-2 §10.4.2.1). Off matches can-isotp/isotpsend defaults
-  // (minimal CAN_DL); 0xCC is the customary pad byte (0xAA also common).
+  // (minimal CAN_DL); 0xCC is the customary pad byte (0xAA also common). A CAN FD frame with
+  // more than 8 PDU bytes is always padded with pad_byte up to the next CAN FD data length
+  // (§10.4.2.2), as the frame format has no other lengths.
   bool padding = false;
   std::uint8_t pad_byte = 0xCC;
   // What our receiver announces in its FC: BS (0 = no further FC) and STmin (encoded).
@@ -27,6 +38,13 @@ struct Config {
   // Bounded work: at most this many CAN frames per poll() call.
   std::uint16_t max_frames_per_poll = 16;
 };
+
+// Why a configuration cannot be used, or nullptr when it can.
+constexpr const char* config_error(const Config& c) {
+  if (!valid_tx_dl(c.tx_dl)) return "TX_DL must be 8, 12, 16, 20, 24, 32, 48 or 64";
+  if (c.tx_dl > kCanDl && !c.fd) return "TX_DL above 8 needs CAN FD frames";
+  return nullptr;
+}
 
 // N_Result of ISO 15765-2 §8.3.7.
 enum class Result : std::uint8_t {

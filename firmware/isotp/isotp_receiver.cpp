@@ -21,7 +21,7 @@ void Receiver::send_fc(FlowStatus fs, std::uint64_t now_us) {
 }
 
 void Receiver::on_frame(const hal::CanFrame& f, std::uint64_t now_us) {
-  if (f.len == 0 || f.fd || f.rtr) {
+  if (f.len == 0 || f.rtr) {
     ++stats_.malformed;
     return;
   }
@@ -36,9 +36,10 @@ void Receiver::on_frame(const hal::CanFrame& f, std::uint64_t now_us) {
 }
 
 void Receiver::on_single(const hal::CanFrame& f) {
-  const auto sf_dl = static_cast<std::uint8_t>(f.data[0] & 0x0F);
-  // SF_DL 1..7 and carried by the frame (§9.6.2.2); 0 is the CAN FD escape, not classic.
-  if (sf_dl == 0 || sf_dl > kSfMaxData || sf_dl + 1U > f.len) {
+  // SF_DL 1..7 in the nibble (CAN_DL ≤ 8) or the escape (CAN_DL > 8), carried by the frame
+  // (§9.6.2.2); anything else is ignored.
+  const SingleFrameInfo sf = read_sf_pci(f.data, f.len);
+  if (!sf.valid) {
     ++stats_.malformed;
     return;
   }
@@ -47,14 +48,14 @@ void Receiver::on_single(const hal::CanFrame& f) {
     return;
   }
   if (state_ == State::kReceiving) ++stats_.unexpected_pdu;  // §9.8.3: a new SF ends the old one
-  if (sf_dl > capacity_) {
+  if (sf.sf_dl > capacity_) {
     ++stats_.overflows;
     fail(Result::kBufferOverflow);
     return;
   }
-  std::memcpy(buffer_, f.data + 1, sf_dl);
-  size_ = sf_dl;
-  received_ = sf_dl;
+  std::memcpy(buffer_, f.data + sf.data_offset, sf.sf_dl);
+  size_ = sf.sf_dl;
+  received_ = sf.sf_dl;
   state_ = State::kComplete;
   last_result_ = Result::kOk;
   ++stats_.completed;
@@ -67,7 +68,9 @@ void Receiver::on_first(const hal::CanFrame& f, std::uint64_t now_us) {
     return;
   }
   if (has_message()) {  // buffer occupied: hold the sender off with FC.WAIT
-    std::memcpy(held_ff_, f.data, kCanDl);
+    std::memcpy(held_ff_, f.data, f.len);
+    held_ff_len_ = f.len;
+    held_ff_fd_ = f.fd;
     waits_sent_ = 1;
     next_wait_us_ = now_us + cfg_.wait_interval_us;
     state_ = State::kCompleteHoldingOff;
@@ -75,20 +78,23 @@ void Receiver::on_first(const hal::CanFrame& f, std::uint64_t now_us) {
     return;
   }
   if (state_ == State::kReceiving) ++stats_.unexpected_pdu;  // §9.8.3: a new FF restarts
-  begin(f.data, ff, now_us);
+  begin(f.data, ff, f.fd, now_us);
 }
 
-void Receiver::begin(const std::uint8_t* ff_bytes, const FirstFrameInfo& ff, std::uint64_t now_us) {
+void Receiver::begin(const std::uint8_t* ff_bytes, const FirstFrameInfo& ff, bool fd, std::uint64_t now_us) {
   if (ff.ff_dl > capacity_) {  // §9.6.5.2: FC.OVFLW when FF_DL exceeds the buffer
     ++stats_.overflows;
     send_fc(FlowStatus::kOverflow, now_us);
     fail(Result::kBufferOverflow);
     return;
   }
-  const auto n = static_cast<std::uint8_t>(kCanDl - ff.data_offset);
+  // The FF fills RX_DL; FF_DL ≥ FF_DLmin(RX_DL) > RX_DL − 2, so its data never exceeds FF_DL.
+  const auto n = static_cast<std::uint8_t>(ff.rx_dl - ff.data_offset);
   std::memcpy(buffer_, ff_bytes + ff.data_offset, n);
   size_ = ff.ff_dl;
   received_ = n;
+  rx_dl_ = ff.rx_dl;
+  rx_fd_ = fd;
   next_sn_ = 1;
   block_count_ = 0;
   state_ = State::kReceiving;
@@ -100,8 +106,13 @@ void Receiver::begin(const std::uint8_t* ff_bytes, const FirstFrameInfo& ff, std
 void Receiver::on_consecutive(const hal::CanFrame& f, std::uint64_t now_us) {
   if (state_ != State::kReceiving) return;  // a CF nobody expects is ignored (§9.8.3)
   const std::uint32_t left = size_ - received_;
-  const std::uint32_t n = left < kCfData ? left : kCfData;
-  if (f.len < n + 1U) {  // shorter than the data still owed: ignore (§9.6.4.4)
+  const std::uint8_t full = cf_data(rx_dl_);
+  const std::uint32_t n = left < full ? left : full;
+  // §9.6.4.4 with the RX_DL of the FF: a CF is never longer than RX_DL, only the last one may
+  // be shorter, and it must carry the data still owed; it comes in the FF's frame format.
+  // Anything else is ignored.
+  const bool last = left <= full;
+  if (f.fd != rx_fd_ || f.len > rx_dl_ || (!last && f.len != rx_dl_) || f.len < n + 1U) {
     ++stats_.malformed;
     return;
   }
@@ -131,7 +142,7 @@ void Receiver::release(std::uint64_t now_us) {
     state_ = State::kIdle;
   } else if (state_ == State::kCompleteHoldingOff) {
     state_ = State::kIdle;  // the held-off FF can now be taken: answer it with CTS
-    begin(held_ff_, read_ff_pci(held_ff_, kCanDl), now_us);
+    begin(held_ff_, read_ff_pci(held_ff_, held_ff_len_), held_ff_fd_, now_us);
   }
 }
 

@@ -8,7 +8,7 @@
 namespace gw::fw::isotp {
 
 bool Sender::start(const std::uint8_t* data, std::uint32_t size, std::uint64_t now_us) {
-  if (busy() || size == 0 || data == nullptr) return false;
+  if (busy() || size == 0 || data == nullptr || config_error(cfg_) != nullptr) return false;
   data_ = data;
   size_ = size;
   offset_ = 0;
@@ -17,7 +17,7 @@ bool Sender::start(const std::uint8_t* data, std::uint32_t size, std::uint64_t n
   wait_count_ = 0;
   as_armed_ = false;
   result_ = Result::kInProgress;
-  state_ = size <= kSfMaxData ? State::kSendSingle : State::kSendFirst;
+  state_ = size <= sf_max_data(cfg_.tx_dl) ? State::kSendSingle : State::kSendFirst;
   poll(now_us);
   return true;
 }
@@ -44,14 +44,15 @@ bool Sender::send_pdu(const std::uint8_t* pdu, std::uint8_t n, std::uint64_t now
 }
 
 void Sender::poll(std::uint64_t now_us) {
-  std::uint8_t pdu[kCanDl] = {};
+  std::uint8_t pdu[kMaxTxDl] = {};
   switch (state_) {
     case State::kIdle:
       return;
     case State::kSendSingle: {
-      pdu[0] = static_cast<std::uint8_t>(size_);  // SF_DL in the low nibble, §9.6.2.1
-      std::memcpy(pdu + 1, data_, size_);
-      if (send_pdu(pdu, static_cast<std::uint8_t>(size_ + 1U), now_us)) {
+      // SF_DL in the low nibble, or the escape when it needs a CAN_DL > 8 (§9.6.2.1).
+      const std::uint8_t pci = write_sf_pci(static_cast<std::uint8_t>(size_), pdu);
+      std::memcpy(pdu + pci, data_, size_);
+      if (send_pdu(pdu, static_cast<std::uint8_t>(size_ + pci), now_us)) {
         offset_ = size_;
         finish(Result::kOk);
       }
@@ -59,9 +60,9 @@ void Sender::poll(std::uint64_t now_us) {
     }
     case State::kSendFirst: {
       const std::uint8_t pci = write_ff_pci(size_, pdu);
-      const auto n = static_cast<std::uint8_t>(kCanDl - pci);
+      const auto n = static_cast<std::uint8_t>(cfg_.tx_dl - pci);  // the FF fills TX_DL
       std::memcpy(pdu + pci, data_, n);
-      if (send_pdu(pdu, kCanDl, now_us)) {
+      if (send_pdu(pdu, cfg_.tx_dl, now_us)) {
         offset_ = n;
         sn_ = 1;
         state_ = State::kWaitFc;
@@ -78,7 +79,8 @@ void Sender::poll(std::uint64_t now_us) {
   for (std::uint16_t budget = cfg_.max_frames_per_poll; budget > 0; --budget) {
     if (now_us < next_cf_us_) return;
     const std::uint32_t left = size_ - offset_;
-    const auto n = static_cast<std::uint8_t>(left < kCfData ? left : kCfData);
+    const std::uint8_t full = cf_data(cfg_.tx_dl);
+    const auto n = static_cast<std::uint8_t>(left < full ? left : full);
     pdu[0] = static_cast<std::uint8_t>(0x20U | sn_);
     std::memcpy(pdu + 1, data_ + offset_, n);
     if (!send_pdu(pdu, static_cast<std::uint8_t>(n + 1U), now_us)) return;

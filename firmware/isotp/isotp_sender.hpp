@@ -1,4 +1,6 @@
-// ISO 15765-2 sender (§9.6, §9.8): SF, or FF + CFs paced by the receiver's flow control.
+// ISO 15765-2:2016 sender (§9.6, §9.8): SF, or FF + CFs paced by the receiver's flow control,
+// in frames of the configured TX_DL (classic CAN or CAN FD). start() refuses a configuration
+// that config_error() rejects.
 // Zero-copy: the message bytes stay the caller's and must stay valid until done() (a
 // trajectory cache slot is). Driven by poll(now_us) from a periodic task; frames go out
 // through the CanPort; FC frames come in through on_flow_control().

@@ -137,14 +137,14 @@ int trace_isotp(const std::vector<std::string>& paths) {
     }
     if (type == tp::PciType::kSingle) {
       if (t.active) finish(name, k, t, "ABORTED by a single frame", false);
-      const std::uint8_t n = f.data[0] & 0x0F;
+      const tp::SingleFrameInfo sf = tp::read_sf_pci(f.data, f.len);  // 4-bit SF_DL or the CAN FD escape
       t.start_us = t.last_us = rec.timestamp_us;
-      t.size = n;
-      if (n == 0 || n > tp::kSfMaxData || n + 1U > f.len) {
+      t.size = sf.sf_dl;
+      if (!sf.valid) {
         finish(name, k, t, "BAD single frame length", false);
         continue;
       }
-      t.data.assign(f.data + 1, f.data + 1 + n);
+      t.data.assign(f.data + sf.data_offset, f.data + sf.data_offset + sf.sf_dl);
       finish(name, k, t, "complete (single frame)", true);
     } else if (type == tp::PciType::kFirst) {
       if (t.active) finish(name, k, t, "ABORTED by a new first frame", false);
