@@ -26,7 +26,7 @@ DecodeResult FrameDecoder::drop(DecodeResult r, DropReason reason) {
 
 DecodeResult FrameDecoder::precheck(const hal::CanFrame& frame, std::uint32_t now_ms) {
   DecodeResult r;
-  if (frame.extended || frame.rtr || frame.fd) {
+  if (frame.extended || frame.rtr) {
     return drop(r, DropReason::kBadFormat);
   }
   r.message_index = dbc::find_message_index(frame.id);
@@ -35,15 +35,24 @@ DecodeResult FrameDecoder::precheck(const hal::CanFrame& frame, std::uint32_t no
   }
   const auto index = static_cast<std::size_t>(r.message_index);
   const dbc::MessageInfo& info = dbc::kMessages[index];
+  // A CAN FD frame only where the DBC declares the message CAN FD (VFrameFormat).
+  if (frame.fd && !info.is_fd) {
+    return drop(r, DropReason::kBadFormat);
+  }
   if ((info.receivers & node_bit(self_)) == 0U) {
     return drop(r, DropReason::kNotReceiver);
   }
   if (info.is_iso_tp) {
-    // ISO 15765-2 frames may be unpadded: any classic length 1..8 is structurally valid.
-    if (frame.len == 0U || frame.len > info.dlc) {
+    // ISO 15765-2 frames may be unpadded: any length 1..8 is structurally valid; a CAN FD
+    // message also takes CAN FD frames up to its DLC (TX_DL up to 64, ISO 15765-2:2016) and
+    // classic frames of a classic-CAN plan transfer.
+    const std::uint8_t max_len = frame.fd ? info.dlc : (info.dlc < 8U ? info.dlc : std::uint8_t{8});
+    if (frame.len == 0U || frame.len > max_len) {
       return drop(r, DropReason::kWrongDlc);
     }
     r.iso_tp = true;
+  } else if (frame.fd != info.is_fd) {
+    return drop(r, DropReason::kBadFormat);
   } else if (frame.len != info.dlc) {
     return drop(r, DropReason::kWrongDlc);
   }

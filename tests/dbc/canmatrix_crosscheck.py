@@ -2,7 +2,8 @@
 """Cross-check of greenwave's generated codecs against python3-canmatrix (SPEC section 4:
 the DBC's decoding of any frame by other tools must equal the project's own).
 
-1. The DBC loads in canmatrix with no warning or error log records.
+1. The DBC loads in canmatrix with no warning or error log records, and canmatrix reads the
+   same frame format (VFrameFormat: classic or CAN FD) and size as the generator.
 2. C++ packs random in-range values (fixed seed) -> canmatrix decodes them to the same
    physical values (within half a step) and canmatrix's own encoding gives the same bytes.
 3. canmatrix encodes random in-range values -> C++ unpacks them to the same values.
@@ -44,6 +45,18 @@ def main():
     if len(db.frames) == 0:
         print("canmatrix found no frames")
         return 1
+    import os
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(args.dbc)), "..", "tools", "dbc_codegen"))
+    from dbc_validate import load as gw_load
+    ours = {m.frame_id: m for m in gw_load(args.dbc).messages}
+    for frame in db.frames:
+        m = ours[frame.arbitration_id.id]
+        if bool(frame.is_fd) != m.is_fd or frame.size != m.dlc:
+            print(f"{frame.name}: canmatrix reads fd={frame.is_fd} size={frame.size}, the generator fd={m.is_fd} "
+                  f"size={m.dlc}")
+            return 1
+    fd_frames = sorted(f.name for f in db.frames if f.is_fd)
+    print(f"CAN FD frames (canmatrix): {', '.join(fd_frames)}")
 
     rng = random.Random(args.seed)
     cases = []  # (frame, [raw values])

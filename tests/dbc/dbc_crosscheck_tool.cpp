@@ -23,7 +23,7 @@ int run_pack() {
     while (in >> v) {
       values.push_back(v);
     }
-    std::uint8_t data[8] = {};
+    std::uint8_t data[64] = {};
     const gw::dbc::Status s = gw::dbc::pack_physical(id, values.data(), values.size(), data);
     const int index = gw::dbc::find_message_index(id);
     std::printf("%03X", id);
@@ -49,9 +49,9 @@ int run_unpack() {
     }
     const auto id = static_cast<std::uint32_t>(std::stoul(line.substr(0, hash), nullptr, 16));
     const std::string hex = line.substr(hash + 1);
-    std::uint8_t data[8] = {};
+    std::uint8_t data[64] = {};
     const auto len = static_cast<std::uint8_t>(hex.size() / 2);
-    for (std::size_t i = 0; i < len && i < 8; ++i) {
+    for (std::size_t i = 0; i < len && i < 64; ++i) {
       data[i] = static_cast<std::uint8_t>(std::stoul(hex.substr(2 * i, 2), nullptr, 16));
     }
     double values[64] = {};

@@ -30,16 +30,16 @@ TEST(DbcRoundTrip, EveryMessageRandomValuesInRange) {
         const std::int64_t r = iter == 0 ? sig.raw_min : iter == 1 ? sig.raw_max : raw(rng);
         in[s] = static_cast<double>(r) * sig.factor + sig.offset;
       }
-      std::uint8_t bytes[8] = {};
+      std::uint8_t bytes[64] = {};
       ASSERT_EQ(pack_physical(msg.id, in.data(), msg.signal_count, bytes), Status::kOk) << msg.name;
       std::array<double, kMaxSignals> out{};
       ASSERT_EQ(unpack_physical(msg.id, bytes, msg.dlc, out.data(), out.size()), Status::kOk) << msg.name;
       for (std::size_t s = 0; s < msg.signal_count; ++s) {
         EXPECT_LE(std::fabs(out[s] - in[s]), msg.signals[s].factor / 2) << msg.name << "." << msg.signals[s].name;
       }
-      std::uint8_t again[8] = {};
+      std::uint8_t again[64] = {};
       ASSERT_EQ(pack_physical(msg.id, out.data(), msg.signal_count, again), Status::kOk);
-      for (int b = 0; b < 8; ++b) {
+      for (int b = 0; b < msg.dlc; ++b) {
         ASSERT_EQ(again[b], bytes[b]) << msg.name << " byte " << b;
       }
     }

@@ -56,7 +56,7 @@ void fuzz(dbc::Node node, unsigned seed) {
     }
     // Oracle for the stateless checks, in the decoder's order.
     const int index = dbc::find_message_index(f.id);
-    if (f.extended || f.rtr || f.fd) {
+    if (f.extended || f.rtr) {
       ASSERT_EQ(r.reason, DropReason::kBadFormat);
       continue;
     }
@@ -65,11 +65,20 @@ void fuzz(dbc::Node node, unsigned seed) {
       continue;
     }
     const dbc::MessageInfo& info = dbc::kMessages[index];
+    if (f.fd && !info.is_fd) {  // CAN FD only where the DBC's VFrameFormat says so
+      ASSERT_EQ(r.reason, DropReason::kBadFormat);
+      continue;
+    }
     if ((info.receivers & (1U << static_cast<unsigned>(node))) == 0U) {
       ASSERT_EQ(r.reason, DropReason::kNotReceiver);
       continue;
     }
-    const bool dlc_ok = info.is_iso_tp ? (f.len >= 1 && f.len <= 8) : f.len == info.dlc;
+    if (!info.is_iso_tp && f.fd != info.is_fd) {
+      ASSERT_EQ(r.reason, DropReason::kBadFormat);
+      continue;
+    }
+    // ISO-TP: 1..8 bytes classic, 1..DLC as CAN FD frames on a CAN FD message.
+    const bool dlc_ok = info.is_iso_tp ? (f.len >= 1 && f.len <= (f.fd ? info.dlc : 8)) : f.len == info.dlc;
     if (!dlc_ok) {
       ASSERT_EQ(r.reason, DropReason::kWrongDlc);
       continue;

@@ -7,6 +7,7 @@
 #include "can_dbc/greenwave_dbc.hpp"
 #include "firmware/can_codec/frame_decoder.hpp"
 #include "firmware/e2e/e2e_profile.hpp"
+#include "hal/can_status.hpp"
 
 namespace gw::fw {
 namespace {
@@ -116,6 +117,43 @@ TEST(FrameDecoder, IsoTpFramesPassRawWithAnyClassicLength) {
   sf.id = dbc::IsoTpPlanTx::kId;  // the ECU's own transmit ID
   sf.len = 8;
   EXPECT_EQ(dec.decode(sf, 0, cap).reason, DropReason::kNotReceiver);
+}
+
+// The plan-transfer messages are CAN FD in the DBC (VFrameFormat StandardCAN_FD, DLC 64): CAN
+// FD frames up to 64 bytes and classic ones (a classic-CAN scenario) pass; elsewhere a CAN FD
+// frame is a format error.
+TEST(FrameDecoder, CanFdFramesOnlyWhereTheDbcDeclaresThem) {
+  static_assert(dbc::IsoTpPlanRx::kIsFd && dbc::IsoTpPlanRx::kDlc == 64);
+  static_assert(dbc::IsoTpPlanRxFc::kIsFd && dbc::IsoTpPlanRxFc::kDlc == 8);
+  static_assert(!dbc::VehicleState::kIsFd);
+  FrameDecoder dec(dbc::Node::kEcu);
+  Capture cap;
+  hal::CanFrame cf;
+  cf.id = dbc::IsoTpPlanRx::kId;
+  cf.fd = true;
+  cf.fd_flags = hal::kCanFdBrs;
+  cf.len = 64;
+  cf.data[0] = 0x21;
+  EXPECT_TRUE(dec.decode(cf, 0, cap).accepted);
+  cf.len = 12;  // an escape SF or a last CF
+  EXPECT_TRUE(dec.decode(cf, 0, cap).accepted);
+  cf.fd = false;
+  cf.fd_flags = 0;
+  cf.len = 8;
+  EXPECT_TRUE(dec.decode(cf, 0, cap).accepted);
+  hal::CanFrame fc;  // our own FC ID is ECU-sent: not received; the host's FC for 0x602 is
+  fc.id = dbc::IsoTpPlanTxFc::kId;
+  fc.fd = true;
+  fc.len = 8;
+  fc.data[0] = 0x30;
+  EXPECT_TRUE(dec.decode(fc, 0, cap).accepted);
+  fc.len = 12;  // beyond the FC message's DLC 8
+  EXPECT_EQ(dec.decode(fc, 0, cap).reason, DropReason::kWrongDlc);
+  dbc::VehicleState vs;
+  hal::CanFrame fd_state = protected_frame(vs, 0);
+  fd_state.fd = true;
+  EXPECT_EQ(dec.decode(fd_state, 0, cap).reason, DropReason::kBadFormat);
+  EXPECT_EQ(cap.vehicle_state, 0);
 }
 
 TEST(FrameDecoder, TimeoutsFollowEachMessageCycle) {

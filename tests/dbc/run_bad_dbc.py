@@ -18,6 +18,10 @@ EXPECT = {  # fixture: (line, text that must appear in the message)
     "val_unknown_signal.dbc": (23, "has no signal Z"),
     "e2e_wrong_layout.dbc": (12, "A.E2E_CRC must be 0|8@1+"),
     "attr_out_of_range.dbc": (23, "GwE2eMaxDeltaCounter: value 20 outside its definition [1, 14]"),
+    "fd_without_frame_format.dbc": (10, "DLC 64 needs VFrameFormat StandardCAN_FD"),
+    "fd_not_a_dlc_length.dbc": (10, "DLC 40 is not a CAN FD data length"),
+    "fd_bad_enum_index.dbc": (25, "VFrameFormat: enum index 16 outside 0..15"),
+    "fd_extended_format.dbc": (10, "VFrameFormat ExtendedCAN_FD is not supported"),
 }
 
 

@@ -52,13 +52,22 @@ double rate_hz(const dbc::MessageInfo& m, const ChannelConfig& c) {
 ChannelLoad channel_load(const ChannelConfig& config) {
   ChannelLoad load;
   load.bitrate = config.bitrate;
+  load.data_bitrate = config.data_bitrate;
+  load.brs = config.brs;
   for (const dbc::MessageInfo& m : dbc::kMessages) {
     MessageLoad ml;
     ml.id = m.id;
     ml.name = m.name;
     ml.dlc = m.dlc;
     ml.rate_hz = rate_hz(m, config);
-    ml.frame_bits = worst_case_frame_bits(m.dlc, m.id > 0x7FFU);
+    // A CAN FD ISO-TP message carries the plan in CAN FD frames of its DLC only when the
+    // transfer runs over CAN FD; a classic-CAN transfer uses 8-byte classic frames on it.
+    ml.fd = m.is_fd && (!m.is_iso_tp || config.iso_tp_fd);
+    ml.frame_len = ml.fd || m.dlc < 8U ? m.dlc : 8U;
+    const bool extended = m.id > 0x7FFU;
+    ml.frame_bits = ml.fd ? fd_frame_nominal_equivalent(worst_case_fd_frame_bits(ml.frame_len, extended, config.brs),
+                                                        config.bitrate, config.data_bitrate)
+                          : worst_case_frame_bits(ml.frame_len, extended);
     ml.bits_per_s = ml.rate_hz * ml.frame_bits;
     load.bits_per_s += ml.bits_per_s;
     load.messages.push_back(ml);
@@ -68,17 +77,18 @@ ChannelLoad channel_load(const ChannelConfig& config) {
 }
 
 std::string format_channel_load(const ChannelLoad& load) {
-  std::string out = fmt::format("{:<6} {:<16} {:>3} {:>8} {:>5} {:>10} {:>7}\n", "id", "message", "dlc", "rate_Hz",
-                                "bits", "bit/s", "load_%");
+  std::string out = fmt::format("{:<6} {:<16} {:>3} {:<5} {:>8} {:>7} {:>10} {:>7}\n", "id", "message", "len", "frame",
+                                "rate_Hz", "bits", "bit/s", "load_%");
   for (const MessageLoad& m : load.messages) {
     if (m.rate_hz <= 0.0) {
       continue;
     }
-    out += fmt::format("0x{:03X}  {:<16} {:>3} {:>8.1f} {:>5} {:>10.0f} {:>7.3f}\n", m.id, m.name, m.dlc, m.rate_hz,
-                       m.frame_bits, m.bits_per_s, 100.0 * m.bits_per_s / load.bitrate);
+    out += fmt::format("0x{:03X}  {:<16} {:>3} {:<5} {:>8.1f} {:>7.1f} {:>10.0f} {:>7.3f}\n", m.id, m.name, m.frame_len,
+                       m.fd ? "FD" : "CAN", m.rate_hz, m.frame_bits, m.bits_per_s, 100.0 * m.bits_per_s / load.bitrate);
   }
-  out += fmt::format("total: {:.0f} bit/s of {} bit/s = {:.3f} % (worst case, canbusload 55 + 10*n bits/frame)\n",
-                     load.bits_per_s, load.bitrate, load.load_percent);
+  out += fmt::format("total: {:.0f} bit/s of {} bit/s = {:.3f} % (worst case: classic 55 + 10*n bits/frame as canbusload; "
+                     "CAN FD per include/linux/can/length.h, data phase at {} bit/s{})\n",
+                     load.bits_per_s, load.bitrate, load.load_percent, load.data_bitrate, load.brs ? "" : " off (no BRS)");
   return out;
 }
 

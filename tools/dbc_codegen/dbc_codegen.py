@@ -66,6 +66,8 @@ def emit_struct(out: list[str], db: Database, msg: Message, index: int) -> None:
     out.append(f"struct {msg.name} {{")
     out.append(f"  static constexpr std::uint32_t kId = {msg.frame_id:#05x}U;")
     out.append(f"  static constexpr std::uint8_t kDlc = {msg.dlc};")
+    out.append(f"  static constexpr bool kIsFd = {'true' if msg.is_fd else 'false'};  // VFrameFormat "
+               f"{'StandardCAN_FD' if msg.is_fd else 'StandardCAN'}")
     out.append(f"  static constexpr std::uint32_t kCycleTimeMs = {cycle}U;  // GenMsgCycleTime, 0 = event")
     out.append(f"  static constexpr const char* kName = \"{msg.name}\";")
     out.append(f"  static constexpr Node kSender = Node::{const_name(msg.sender.lower().capitalize())};")
@@ -229,7 +231,8 @@ HEADER_TOP = """\
 
 namespace gw::dbc {{
 
-inline constexpr std::uint32_t kBitrate = {bitrate}U;  // BA_ "Baudrate"
+inline constexpr std::uint32_t kBitrate = {bitrate}U;  // BA_ "Baudrate" (CAN FD: the arbitration rate)
+inline constexpr std::uint32_t kDataBitrate = {data_bitrate}U;  // BA_ "GwDataBitrate": CAN FD data phase (BRS)
 
 enum class Node : std::uint8_t {{
 {nodes}
@@ -261,7 +264,8 @@ struct SignalInfo {{
 struct MessageInfo {{
   std::uint32_t id;
   const char* name;
-  std::uint8_t dlc;
+  std::uint8_t dlc;             // payload bytes (0..8 classic, up to 64 CAN FD)
+  bool is_fd;                   // VFrameFormat StandardCAN_FD
   std::uint32_t cycle_time_ms;  // 0 = event driven
   Node sender;
   std::uint8_t receivers;  // bit i set = Node with value i receives it
@@ -281,7 +285,8 @@ def generate(db: Database, dbc_display: str) -> str:
     out: list[str] = []
     nodes = "\n".join(f"  {const_name(n.lower().capitalize())} = {i}," for i, n in enumerate(db.nodes))
     bitrate = db.network_attributes.get("Baudrate", db.attr_defs.get("Baudrate", ("", "", 500000))[2])
-    out.append(HEADER_TOP.format(dbc=dbc_display, bitrate=bitrate, nodes=nodes))
+    data_bitrate = db.network_attributes.get("GwDataBitrate", db.attr_defs.get("GwDataBitrate", ("", "", 0))[2]) or 0
+    out.append(HEADER_TOP.format(dbc=dbc_display, bitrate=bitrate, data_bitrate=data_bitrate, nodes=nodes))
     for msg in db.messages:
         for sig in msg.signals:
             if sig.values:
@@ -300,7 +305,8 @@ def generate(db: Database, dbc_display: str) -> str:
         mask = sum(1 << r for r in receivers)
         timeout = db.attr(msg, "GenMsgCycleTime") * db.attr(msg, "GwE2eTimeoutCycles") if data_id else 0
         ns = snake(msg.name)
-        out.append(f"    {{{msg.frame_id:#05x}U, \"{msg.name}\", {msg.dlc}, {db.attr(msg, 'GenMsgCycleTime')}U, "
+        out.append(f"    {{{msg.frame_id:#05x}U, \"{msg.name}\", {msg.dlc}, {'true' if msg.is_fd else 'false'}, "
+                   f"{db.attr(msg, 'GenMsgCycleTime')}U, "
                    f"Node::{const_name(msg.sender.lower().capitalize())}, {mask:#04x}U, "
                    f"{'true' if db.attr(msg, 'GwIsoTp') else 'false'}, {'true' if data_id else 'false'}, "
                    f"{data_id:#06x}U, {db.attr(msg, 'GwE2eMaxDeltaCounter') if data_id else 0}, {timeout}U, "

@@ -63,6 +63,7 @@ class Message:
     signals: list[Signal] = field(default_factory=list)
     comment: str = ""
     attributes: dict[str, object] = field(default_factory=dict)
+    is_fd: bool = False  # VFrameFormat StandardCAN_FD (set by dbc_validate.load)
 
 
 @dataclass
@@ -75,6 +76,7 @@ class Database:
     attr_defs: dict[str, tuple[str, str, object]] = field(default_factory=dict)  # name -> (scope, type, default)
     network_attributes: dict[str, object] = field(default_factory=dict)
     attr_ranges: dict[str, tuple[Fraction, Fraction]] = field(default_factory=dict)  # INT/HEX/FLOAT limits
+    attr_enums: dict[str, list[str]] = field(default_factory=dict)  # ENUM attribute -> its values
 
     def message_by_id(self, frame_id: int) -> Message | None:
         return next((m for m in self.messages if m.frame_id == frame_id), None)
@@ -196,8 +198,10 @@ class _Parser:
         sender = self.take("id", what="sender node")
         if frame_id & 0x80000000 or frame_id > 0x7FF:
             self.fail(f"message {name}: id {frame_id:#x} is not an 11-bit identifier", line)
-        if not 0 <= dlc <= 8:
-            self.fail(f"message {name}: DLC {dlc} is not 0..8 (classic CAN)", line)
+        # The BO_ size is the payload in bytes (Vector writes 64 for a 64-byte CAN FD frame);
+        # above 8 it must be a CAN FD length and the message VFrameFormat CAN FD (dbc_validate).
+        if not 0 <= dlc <= 64:
+            self.fail(f"message {name}: DLC {dlc} is not 0..64", line)
         if self.db.message_by_id(frame_id):
             self.fail(f"message {name}: id {frame_id:#x} already used by {self.db.message_by_id(frame_id).name}", line)
         if any(m.name == name for m in self.db.messages):
@@ -283,8 +287,21 @@ class _Parser:
         self.take("punct", ";")
 
     def _attr_value(self, name: str, type_name: str, line: int) -> object:
-        if type_name in ("STRING", "ENUM"):
+        if type_name == "STRING":
             return self.string("attribute value")
+        if type_name == "ENUM":
+            # BA_ gives the value's index (as Vector writes it), BA_DEF_DEF_ its name; both are
+            # kept as the name.
+            values = self.db.attr_enums[name]
+            if self.peek() and self.peek()[0] == "num":
+                index = self.integer("enum index")
+                if not 0 <= index < len(values):
+                    self.fail(f"attribute {name}: enum index {index} outside 0..{len(values) - 1}", line)
+                return values[index]
+            text = self.string("attribute value")
+            if text not in values:
+                self.fail(f"attribute {name}: {text!r} is not one of its enum values", line)
+            return text
         value = self.number("attribute value")
         lo, hi = self.db.attr_ranges[name]
         if not lo <= value <= hi and not (lo == hi == 0):  # [0, 0] means unlimited in DBC
@@ -308,10 +325,11 @@ class _Parser:
                 self.fail(f"attribute {name}: minimum {lo} above maximum {hi}", line)
             self.db.attr_ranges[name] = (lo, hi)
         elif type_name == "ENUM":
-            self.string("enum value")
+            values = [self.string("enum value")]
             while self.peek() and self.peek()[1] == ",":
                 self.i += 1
-                self.string("enum value")
+                values.append(self.string("enum value"))
+            self.db.attr_enums[name] = values
         elif type_name != "STRING":
             self.fail(f"unknown attribute type {type_name}", line)
         self.db.attr_defs[name] = (scope, type_name, None)

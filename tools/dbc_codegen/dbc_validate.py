@@ -26,8 +26,8 @@ def _check_signal(db: Database, msg: Message, sig: Signal, owner: dict[int, str]
     if not 1 <= sig.length <= 32:
         # The generated code keeps raw values in int64_t; 32 bits covers every greenwave signal.
         fail(f"length {sig.length} is not 1..32 (the greenwave codec supports up to 32-bit signals)")
-    if sig.start_bit < 0 or sig.start_bit >= 64:
-        fail(f"start bit {sig.start_bit} is not 0..63")
+    if sig.start_bit < 0 or sig.start_bit >= max(msg.dlc, 8) * 8:
+        fail(f"start bit {sig.start_bit} is not 0..{max(msg.dlc, 8) * 8 - 1}")
     for bit in sorted(sig.bits()):
         if bit < 0 or bit >= msg.dlc * 8:
             fail(f"bit {bit} lies outside the {msg.dlc}-byte payload")
@@ -83,6 +83,27 @@ def _check_e2e(db: Database, msg: Message) -> None:
         raise DbcError(db.path, msg.line, f"E2E message {msg.name} needs a GenMsgCycleTime for its timeout")
 
 
+# CAN FD data lengths (ISO 11898-1:2015, DLC 9..15 → 12..64 bytes).
+FD_LENGTHS = (0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 20, 24, 32, 48, 64)
+CLASSIC_FORMAT = "StandardCAN"
+FD_FORMAT = "StandardCAN_FD"
+
+
+def _check_frame_format(db: Database, msg: Message) -> None:
+    """VFrameFormat (Vector): StandardCAN, or StandardCAN_FD for a CAN FD frame (11-bit IDs only)."""
+    fmt = db.attr(msg, "VFrameFormat") if "VFrameFormat" in db.attr_defs else CLASSIC_FORMAT
+    if fmt not in (CLASSIC_FORMAT, FD_FORMAT):
+        raise DbcError(db.path, msg.line, f"message {msg.name}: VFrameFormat {fmt} is not supported "
+                                          f"({CLASSIC_FORMAT} or {FD_FORMAT}, 11-bit identifiers)")
+    msg.is_fd = fmt == FD_FORMAT
+    if not msg.is_fd and msg.dlc > 8:
+        raise DbcError(db.path, msg.line, f"message {msg.name}: DLC {msg.dlc} needs VFrameFormat {FD_FORMAT} "
+                                          f"(classic CAN carries 0..8 bytes)")
+    if msg.dlc not in FD_LENGTHS:
+        raise DbcError(db.path, msg.line, f"message {msg.name}: DLC {msg.dlc} is not a CAN FD data length "
+                                          f"({', '.join(map(str, FD_LENGTHS[8:]))})")
+
+
 def load(path: str) -> Database:
     with open(path, encoding="utf-8") as f:
         text = f.read()
@@ -99,6 +120,7 @@ def load(path: str) -> Database:
         owner: dict[int, str] = {}
         if not msg.signals:
             raise DbcError(path, msg.line, f"message {msg.name} has no signals")
+        _check_frame_format(db, msg)
         for sig in msg.signals:
             _check_signal(db, msg, sig, owner)
         cycle = db.attr(msg, "GenMsgCycleTime")

@@ -78,8 +78,13 @@ def generate(db, display: str) -> str:
         out.append("  local bytes = {}")
         out.append("  for i = 0, n - 1 do bytes[i + 1] = tvb(i, 1):uint() end")
         out.append(f"  local sub = tree:add({p}, tvb())")
-        out.append(f"  if n ~= {msg.dlc} then")
-        out.append(f"    sub:add_expert_info(PI_MALFORMED, PI_ERROR, \"length \" .. n .. \", the DBC says {msg.dlc}\")")
+        if db.attr(msg, "GwIsoTp") and msg.dlc > 8:
+            # ISO-TP over CAN FD: padded frames of 8 up to TX_DL bytes; the signals cover the first 8.
+            out.append(f"  if n < 8 or n > {msg.dlc} then")
+            out.append(f"    sub:add_expert_info(PI_MALFORMED, PI_ERROR, \"length \" .. n .. \", the DBC says 8..{msg.dlc}\")")
+        else:
+            out.append(f"  if n ~= {msg.dlc} then")
+            out.append(f"    sub:add_expert_info(PI_MALFORMED, PI_ERROR, \"length \" .. n .. \", the DBC says {msg.dlc}\")")
         out.append("    return n")
         out.append("  end")
         out.append(f"  pinfo.cols.protocol = {lua_str(msg.name)}")

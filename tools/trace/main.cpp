@@ -18,6 +18,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "can_dbc/greenwave_dbc.hpp"
 #include "sim_host/trace/pcap_writer.hpp"
 #include "tools/trace/asc_commands.hpp"
 #include "tools/trace/bus_commands.hpp"
@@ -137,6 +138,10 @@ int main(int argc, char** argv) {
   gw::tools::StatsOptions so;
   auto* st = app.add_subcommand("stats", "per channel and message: periods vs GenMsgCycleTime, jitter, missing/late, bus load");
   st->add_option("--bitrate", so.bitrate, "nominal bit rate in bit/s")->capture_default_str()->check(CLI::PositiveNumber);
+  so.data_bitrate = gw::dbc::kDataBitrate;  // the DBC's GwDataBitrate
+  st->add_option("--data-bitrate", so.data_bitrate, "CAN FD data-phase bit rate (frames with BRS) in bit/s")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   st->add_option("--late-tolerance", so.late_tolerance, "a period above (1 + this) x cycle is late")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.5));

@@ -8,7 +8,9 @@
 #include <string>
 
 #include "can_dbc/greenwave_dbc.hpp"
+#include "hal/can_status.hpp"
 #include "sim_host/trace/bus_load.hpp"
+#include "tools/busload/frame_bits.hpp"
 #include "tools/trace/trace_input.hpp"
 
 namespace gw::tools {
@@ -60,6 +62,7 @@ struct Channel {
   std::map<std::pair<bool, std::uint32_t>, Series> unknown;
   std::uint64_t frames = 0, error_frames = 0, fd_frames = 0;
   std::uint64_t worst_bits = 0, exact_bits = 0;
+  std::uint64_t fd_data_bits = 0;  // CAN FD data-phase bits (BRS), at the data bit rate
   std::uint64_t first_us = 0, last_us = 0;
 };
 
@@ -103,9 +106,16 @@ int trace_stats(const std::vector<std::string>& paths, const StatsOptions& opt) 
       continue;
     }
     const auto& f = rec.frame;
-    c.worst_bits += sim::trace::worst_case_bits(f);
-    c.exact_bits += f.fd ? sim::trace::worst_case_bits(f) : sim::trace::exact_bits(f);
-    if (f.fd) ++c.fd_frames;
+    if (f.fd) {
+      const FdFrameBits b = worst_case_fd_frame_bits(f.len, f.extended, (f.fd_flags & hal::kCanFdBrs) != 0);
+      c.worst_bits += b.nominal;
+      c.exact_bits += b.nominal;
+      c.fd_data_bits += b.data;
+      ++c.fd_frames;
+    } else {
+      c.worst_bits += sim::trace::worst_case_bits(f);
+      c.exact_bits += sim::trace::exact_bits(f);
+    }
     const int index = f.extended ? -1 : gw::dbc::find_message_index(f.id);
     if (index < 0) {
       c.unknown[{f.extended, f.id}].add(rec.timestamp_us, 0, 0);
@@ -125,14 +135,15 @@ int trace_stats(const std::vector<std::string>& paths, const StatsOptions& opt) 
                 dur, ts(c.first_us).c_str(), ts(c.last_us).c_str());
     if (dur > 0)
       std::printf(", bus load %.3f %% worst case, %.3f %% exact at %.0f bit/s\n",
-                  100.0 * static_cast<double>(c.worst_bits) / (dur * opt.bitrate),
-                  100.0 * static_cast<double>(c.exact_bits) / (dur * opt.bitrate), opt.bitrate);
+                  100.0 * (static_cast<double>(c.worst_bits) / opt.bitrate + static_cast<double>(c.fd_data_bits) / opt.data_bitrate) / dur,
+                  100.0 * (static_cast<double>(c.exact_bits) / opt.bitrate + static_cast<double>(c.fd_data_bits) / opt.data_bitrate) / dur,
+                  opt.bitrate);
     else
       std::printf(", bus load n/a (needs two timestamps)\n");
     if (c.error_frames) std::printf("  %llu error frame(s)\n", static_cast<unsigned long long>(c.error_frames));
     if (c.fd_frames)
-      std::printf("  %llu CAN FD frame(s): counted with the classic worst case in both loads\n",
-                  static_cast<unsigned long long>(c.fd_frames));
+      std::printf("  %llu CAN FD frame(s): counted with the CAN FD worst case in both loads, data phase at %.0f bit/s with BRS\n",
+                  static_cast<unsigned long long>(c.fd_frames), opt.data_bitrate);
     std::printf("  %-5s %-16s %9s %10s %9s %10s %10s %8s %6s %-18s %-18s\n", "id", "message", "frames", "period_ms",
                 "cycle_ms", "jitter_ms", "maxdev_ms", "missing", "late", "first_missing", "first_late");
     for (std::size_t k = 0; k < kMessageCount; ++k) {

@@ -1,7 +1,8 @@
 // greenwave-trace stats: per channel and message, the frames, mean period and jitter
 // against the DBC's GenMsgCycleTime, missing and late frames (with the first timestamps),
 // unknown IDs, and the bus load of each channel, worst case (canbusload's 55 + 10·n) and
-// exact (bit stuffing of every frame counted). The trace's timestamps are read as they are:
+// exact (bit stuffing of every frame counted); CAN FD frames in both with the worst case of
+// tools/busload/frame_bits.hpp, their data phase at the data bit rate when BRS is set. The trace's timestamps are read as they are:
 // simulated time for the host's lockstep logs, capture time for anyone else's.
 #pragma once
 
@@ -13,6 +14,8 @@ namespace gw::tools {
 
 struct StatsOptions {
   double bitrate = 500000;
+  // CAN FD data phase (frames with BRS); the DBC's GwDataBitrate unless given.
+  double data_bitrate = 2000000;
   // A period longer than (1 + late_tolerance) × cycle makes the frame late; one of
   // (k + 0.5) × cycle or more counts k missing frames before it.
   double late_tolerance = 0.10;
