@@ -17,7 +17,7 @@ void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, hal::Clock& cl
   clock_ = &clock;
   opt_ = opt;
   if (opt_.beacon_every_ticks < 1) opt_.beacon_every_ticks = 1;
-  plan_.init(clock.free_running());
+  plan_.init(clock.free_running(), opt_.plan_fd);
   app_.init(cal);
   secoc_rx_.init(opt_.secoc);
   if (opt_.secoc.enabled) (void)beacon_signer_.init(opt_.secoc.own);

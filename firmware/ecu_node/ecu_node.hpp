@@ -60,6 +60,8 @@ struct EcuNodeOptions {
   hal::TaskStacks* stacks = nullptr;
   // SecOC keys of this ECU image (docs/secoc.md); disabled: SPaT and beacons unauthenticated.
   secoc::Provision secoc{};
+  // The plan transfer over CAN FD (TX_DL 64, BRS; docs/canfd.md) instead of classic CAN.
+  bool plan_fd = false;
 };
 
 // Saturating diagnostic counters of the node (the E2E / decoder drops are in decoder(); the

@@ -15,22 +15,31 @@ void sat_inc(std::uint32_t& c) {
 
 // The plan channels of docs/bus_protocol.md: we receive the predecessor's plan on 0x600 and
 // flow-control it on 0x601; we send ours on 0x602 and get its flow control on 0x603.
-isotp::Config rx_config(bool free_running_clock) {
+// fd: CAN FD frames of TX_DL kPlanTxDlFd with BRS (our FC goes out as a CAN FD frame too);
+// else classic 8-byte frames. Both padded (0xCC): the DBC's plan messages have fixed lengths.
+void set_link(isotp::Config& c, bool fd) {
+  c.padding = true;
+  c.fd = fd;
+  c.tx_dl = fd ? kPlanTxDlFd : isotp::kCanDl;
+  c.brs = true;
+}
+
+isotp::Config rx_config(bool free_running_clock, bool fd) {
   isotp::Config c;
   c.rx_id = dbc::IsoTpPlanRx::kId;
   c.tx_id = dbc::IsoTpPlanRxFc::kId;
-  c.padding = true;  // the DBC declares 8-byte ISO-TP frames
+  set_link(c, fd);
   c.block_size = 0;  // one FC per transfer; pacing is by STmin / frames per release
-  c.st_min_raw = free_running_clock ? kRealtimeStMinRaw : 0;
+  c.st_min_raw = free_running_clock ? (fd ? kRealtimeStMinRawFd : kRealtimeStMinRaw) : 0;
   c.max_frames_per_poll = kPlanCfPerTick;
   return c;
 }
 
-isotp::Config tx_config() {
+isotp::Config tx_config(bool fd) {
   isotp::Config c;
   c.tx_id = dbc::IsoTpPlanTx::kId;
   c.rx_id = dbc::IsoTpPlanTxFc::kId;
-  c.padding = true;
+  set_link(c, fd);
   c.max_frames_per_poll = kPlanCfPerTick;
   return c;
 }
@@ -39,17 +48,18 @@ isotp::Config tx_config() {
 
 PlanTransfer::PlanTransfer(hal::CanPort& port)
     : port_(&port),
-      rx_(rx_config(false), port, rx_buf_, sizeof(rx_buf_)),
-      tx_(tx_config(), port, tx_fc_buf_, sizeof(tx_fc_buf_)) {}
+      rx_(rx_config(false, false), port, rx_buf_, sizeof(rx_buf_)),
+      tx_(tx_config(false), port, tx_fc_buf_, sizeof(tx_fc_buf_)) {}
 
-void PlanTransfer::init(bool free_running_clock) {
+void PlanTransfer::init(bool free_running_clock, bool fd) {
   // The channels fix their configuration at construction (isotp::Channel is not assignable);
-  // the STmin our receiver announces depends on the clock, so they are rebuilt in place.
+  // the STmin our receiver announces depends on the clock and the link layer (classic / CAN
+  // FD) on the scenario, so they are rebuilt in place.
   // Placement new: no heap, the storage is the member itself; the destructor is trivial.
   rx_.~Channel();
-  new (&rx_) isotp::Channel(rx_config(free_running_clock), *port_, rx_buf_, sizeof(rx_buf_));  // init-only placement, no heap
+  new (&rx_) isotp::Channel(rx_config(free_running_clock, fd), *port_, rx_buf_, sizeof(rx_buf_));  // init-only placement, no heap
   tx_.~Channel();
-  new (&tx_) isotp::Channel(tx_config(), *port_, tx_fc_buf_, sizeof(tx_fc_buf_));  // init-only placement, no heap
+  new (&tx_) isotp::Channel(tx_config(fd), *port_, tx_fc_buf_, sizeof(tx_fc_buf_));  // init-only placement, no heap
   s_ = {};
 }
 

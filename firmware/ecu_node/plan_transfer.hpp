@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "can_dbc/greenwave_dbc.hpp"
 #include "firmware/app/ecu_app.hpp"
 #include "firmware/isotp/isotp_channel.hpp"
 #include "firmware/strategy/motion_profile.hpp"
@@ -21,8 +22,16 @@ namespace gw::fw {
 // so a channel carries ≤ kPlanCfPerTick · 135 bit per 10 ms of ISO-TP (21.6 % of 500 kbit/s
 // at 8).
 inline constexpr std::uint16_t kPlanCfPerTick = 8;
-// Free-running clock: STmin announced by our receiver (can_dbc/README.md: STmin ≥ 2 ms).
-inline constexpr std::uint8_t kRealtimeStMinRaw = 2;  // ISO 15765-2 §9.6.5.4: 0x02 = 2 ms
+// Free-running clock: STmin announced by our receiver, the smallest that keeps a channel under
+// its 50 % worst-case load budget with a plan transfer in both directions (can_dbc/README.md,
+// tools/busload): classic CAN 2 ms (8-byte frames, 135 bit times), CAN FD 3 ms (64-byte
+// frames with BRS at the DBC's GwDataBitrate, 202.75 bit times; 2 ms would load it 56.5 %).
+inline constexpr std::uint8_t kRealtimeStMinRaw = 2;    // ISO 15765-2 §9.6.5.4: 0x02 = 2 ms
+inline constexpr std::uint8_t kRealtimeStMinRawFd = 3;  // 0x03 = 3 ms
+// CAN FD plan transfer: the largest TX_DL, the DBC's CAN FD plan message length.
+inline constexpr std::uint8_t kPlanTxDlFd = dbc::IsoTpPlanTx::kDlc;
+static_assert(dbc::IsoTpPlanTx::kIsFd && dbc::IsoTpPlanRx::kIsFd && dbc::IsoTpPlanRx::kDlc == kPlanTxDlFd,
+              "the DBC's plan-transfer messages are CAN FD, both of the same length");
 inline constexpr std::size_t kIsoTpQueueCapacity = 32;
 
 // Saturating counters of the transfer (EcuNodeCounters carries them on).
@@ -48,7 +57,8 @@ class PlanTransfer {
   // Back to power-on state. STmin needs time that passes between frames: on a stepped clock
   // (lockstep) the channel is paced by frames per release instead, and our receiver asks for
   // none.
-  void init(bool free_running_clock);
+  // fd: the transfer in CAN FD frames (TX_DL kPlanTxDlFd, BRS), else classic 8-byte frames.
+  void init(bool free_running_clock, bool fd = false);
 
   // An accepted ISO-TP frame of the release (FrameDecoder said iso_tp), for step().
   void queue(const hal::CanFrame& f);

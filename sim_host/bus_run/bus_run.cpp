@@ -141,6 +141,19 @@ long socketcan_receivers(const std::string& ifname) {
   return any ? count : -1;
 }
 
+// [bus] plan_transfer = "fd" on SocketCAN: every interface must carry CAN FD frames (MTU 72,
+// CANFD_MTU: `ip link set vcanN mtu 72`); empty string when it does.
+std::string socketcan_fd_missing(const std::string& ifname) {
+  std::ifstream in(fmt::format("/sys/class/net/{}/mtu", ifname));
+  long mtu = 0;
+  if (!(in >> mtu)) return fmt::format("{}: no such network interface (cannot read its MTU)", ifname);
+  if (mtu != 72)
+    return fmt::format("the scenario's [bus] plan_transfer = \"fd\" needs CAN FD interfaces, but {} has MTU {} "
+                       "(classic CAN); make it FD-capable with `ip link set {} mtu 72`, or use plan_transfer = \"classic\"",
+                       ifname, mtu, ifname);
+  return {};
+}
+
 std::string probe_socketcan() {
   const int fd = ::socket(AF_CAN, SOCK_RAW, 1 /* CAN_RAW */);
   if (fd >= 0) {
@@ -156,6 +169,7 @@ std::string probe_socketcan() {
 gw::fw::EcuNodeOptions node_options(const Scenario& s, bool deterministic) {
   gw::fw::EcuNodeOptions o;
   o.measured_fields_on_bus = !deterministic;
+  o.plan_fd = s.plan_fd;  // [bus] plan_transfer
   o.beacon_every_ticks = static_cast<int>(std::max(1L, std::lround(1.0 / (s.rates.v2v_hz * s.rates.control_period_s))));
   return o;
 }
@@ -182,6 +196,9 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
   if (scheme == "socketcan") {
     if (prefix.empty()) return failed(r, 2, "--bus socketcan:<prefix> needs an interface prefix (e.g. socketcan:vcan)");
     if (auto e = probe_socketcan(); !e.empty()) return failed(r, 1, e);
+    if (s.plan_fd)
+      for (int k = 1; k <= n; ++k)
+        if (auto e = socketcan_fd_missing(fmt::format("{}{}", prefix, k)); !e.empty()) return failed(r, 2, e);
   }
   if (scheme == "inproc" && o.attach) return failed(r, 2, "--attach needs a shared bus (ubus or socketcan)");
   if (scheme == "inproc" && !prefix.empty()) return failed(r, 2, fmt::format("--bus {}: inproc takes no name", o.bus));

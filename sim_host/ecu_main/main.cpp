@@ -101,6 +101,7 @@ int main(int argc, char** argv) {
   gw::sim::UcontextTaskStacks stacks(g_task_stacks);
   opt.stacks = &stacks;
   opt.secoc = gw::sim::secoc_provision(scen.secoc_keys, scen.secoc, a.node - 1);  // this image's keys only
+  opt.plan_fd = scen.plan_fd;  // [bus] plan_transfer
   gw::sim::EcuClock clock(a.clock, port);
   g_node.init(gw::sim::make_ecu_calibration(scen, a.node - 1), clock.port(), clock.clock(), opt);
 

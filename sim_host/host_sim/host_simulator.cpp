@@ -180,9 +180,12 @@ struct HostSimulator::Impl {
         ++out.isotp_relayed;
       } else if (f.id == dbc::IsoTpPlanTx::kId && f.len > 0 && (f.data[0] & 0xF0U) == 0x10U) {
         // The last vehicle has no successor: the host answers its First Frame itself with
-        // FC CTS, BS 0, STmin 0 (ISO 15765-2 §9.6.5), padded 0xCC, so its transfer completes.
+        // FC CTS, BS 0, STmin 0 (ISO 15765-2 §9.6.5), padded 0xCC, so its transfer completes;
+        // in the FF's frame format (classic or CAN FD).
         hal::CanFrame fc;
         fc.id = dbc::IsoTpPlanTxFc::kId;
+        fc.fd = f.fd;
+        fc.fd_flags = f.fd_flags;
         fc.len = 8;
         const std::uint8_t bytes[8] = {0x30, 0x00, 0x00, 0xCC, 0xCC, 0xCC, 0xCC, 0xCC};
         for (int b = 0; b < 8; ++b) fc.data[b] = bytes[b];

@@ -87,6 +87,11 @@ struct Scenario {
   // (docs/secoc.md); no [secoc] section: unauthenticated.
   bool secoc = false;
   SecOcKeys secoc_keys;
+  // [bus] plan_transfer: the ISO-TP plan hops as classic CAN frames (TX_DL 8, the default) or
+  // CAN FD frames (TX_DL 64 with BRS, docs/canfd.md). bus_section: the scenario has a [bus]
+  // section, which applies only to runs on a bus (refused by `greenwave run --bus direct`).
+  bool plan_fd = false;
+  bool bus_section = false;
 
   const gw::model::VehicleParams& vehicle(int index0) const {
     return classes[static_cast<std::size_t>(platoon[static_cast<std::size_t>(index0)])].params;

@@ -251,6 +251,15 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& source_
   }
   read_classes_and_platoon(root, s);
   check_trip_time(s, root.sub("route"));
+  if (root.has("bus")) {
+    const auto r = root.sub("bus");
+    const std::string t = r.string_or("plan_transfer", "classic");
+    if (t == "fd") s.plan_fd = true;
+    else if (t != "classic")
+      r.fail("plan_transfer", fmt::format("unknown plan transfer '{}' (expected \"classic\" or \"fd\")", t));
+    s.bus_section = true;
+    r.reject_unknown_keys();
+  }
   // The key file after the scenario's own values: their errors are reported first.
   if (root.has("secoc")) {
     const auto r = root.sub("secoc");

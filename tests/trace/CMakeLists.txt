@@ -12,3 +12,9 @@ add_test(NAME trace_tools_test
           $<TARGET_FILE:greenwave-trace> ${GW_WIRESHARK_LUA} ${GW_DBC_FILE}
           ${PROJECT_SOURCE_DIR}/tests/bus_run/short.toml ${CMAKE_CURRENT_BINARY_DIR}/trace_tools_work)
 set_tests_properties(trace_tools_test PROPERTIES TIMEOUT 300)
+
+# CAN FD frames through replay, record and the pcap export (ubus, tshark).
+add_test(NAME trace.fd_record_replay
+  COMMAND ${GREENWAVE_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fd_record_replay_test.py $<TARGET_FILE:greenwave-trace>
+          ${CMAKE_CURRENT_BINARY_DIR}/fd_record_replay_work)
+set_tests_properties(trace.fd_record_replay PROPERTIES TIMEOUT 120)
