@@ -411,3 +411,36 @@ TEST(IsoTpFdTransfer, FullPlanTableRoundTripsAtEveryTxDl) {
 
 }  // namespace
 }  // namespace gw::fw::isotp
+
+namespace gw::fw::isotp {
+namespace {
+
+// The real-time pacing of the ECU: polled every 1 ms, STmin 2 ms (classic) / 3 ms (CAN FD)
+// announced by the receiver's FC 30 ms after the FF; a full plan table goes out completely.
+TEST(IsoTpFdTransfer, StMinPacedFullTableAsTheRealTimeEcuPollsIt) {
+  static std::uint8_t table[15030];
+  for (std::uint32_t i = 0; i < sizeof table; ++i) table[i] = static_cast<std::uint8_t>(i);
+  for (bool fd : {false, true}) {
+    Config cfg;
+    cfg.tx_id = 0x602;
+    cfg.rx_id = 0x603;
+    cfg.fd = fd;
+    cfg.tx_dl = fd ? 64 : 8;
+    cfg.padding = true;
+    cfg.max_frames_per_poll = 8;
+    test::RecordingPort port;
+    Sender s(cfg, port);
+    std::uint64_t now = 5'000'000;
+    ASSERT_TRUE(s.start(table, sizeof table, now));
+    for (int i = 0; i < 30; ++i) s.poll(now += 1000);
+    hal::CanFrame fc = frame(0x603, {0x30, 0x00, static_cast<std::uint8_t>(fd ? 3 : 2), 0xCC, 0xCC, 0xCC, 0xCC, 0xCC});
+    fc.fd = fd;
+    s.on_flow_control(fc, now);
+    for (int i = 0; i < 20000 && s.busy(); ++i) s.poll(now += 1000);
+    EXPECT_EQ(s.result(), Result::kOk) << to_string(s.result());
+    EXPECT_EQ(port.sent.size(), fd ? 239U : 2148U);
+  }
+}
+
+}  // namespace
+}  // namespace gw::fw::isotp
