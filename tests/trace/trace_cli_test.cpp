@@ -60,6 +60,28 @@ TEST_F(TraceCli, StatsAgainstTheDbcCycleTimes) {
   EXPECT_NE(out.find(":114: standard id > 0x7FF"), std::string::npos) << out;
 }
 
+// CAN FD frames in the load: an 8-byte classic frame (135 bits) and a 64-byte CAN FD frame
+// with BRS (33 bits at 500 kbit/s + 679 at the data rate, tools/busload/frame_bits.hpp) 1 s
+// apart: (135 + 33) / 500 000 + 679 / 2 000 000 = 0.0006755 s of bus time per second.
+TEST(TraceCliFd, StatsCountsCanFdFramesWithTheBitRateSwitch) {
+  const std::string log = ::testing::TempDir() + "gw_cli_fd_" + std::to_string(getpid()) + ".log";
+  {
+    std::ofstream out(log);
+    out << "(1700000000.000000) gw01 100#0102030405060708\n";
+    out << "(1700000001.000000) gw01 602##1" << std::string(128, 'A') << "\n";
+  }
+  int status = 0;
+  const std::string out = run(std::string(GW_TRACE_CLI) + " stats " + log + " 2>&1", status);
+  EXPECT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("bus load 0.068 % worst case"), std::string::npos) << out;
+  EXPECT_NE(out.find("1 CAN FD frame(s): counted with the CAN FD worst case in both loads, data phase at 2000000 bit/s"),
+            std::string::npos)
+      << out;
+  // At a 4 Mbit/s data phase: 168 / 500 000 + 679 / 4 000 000 = 0.00050575 s -> 0.051 %.
+  const std::string slow = run(std::string(GW_TRACE_CLI) + " stats --data-bitrate 4000000 " + log + " 2>&1", status);
+  EXPECT_NE(slow.find("bus load 0.051 % worst case"), std::string::npos) << slow;
+}
+
 TEST_F(TraceCli, FilterTakesIdsAsStatsPrintsThem) {
   int status = 0;
   const std::string a = run(std::string(GW_TRACE_CLI) + " filter --id 500 " + log_ + " 2>/dev/null", status);

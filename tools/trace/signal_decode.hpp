@@ -53,7 +53,10 @@ inline const char* value_name(const gw::dbc::SignalInfo& s, std::int64_t raw) {
 // The generated codecs' verdict on a frame of message `m`: kOk, kWrongDlc or kOutOfRange
 // (a raw value outside [raw_min, raw_max] or not in its value table).
 inline gw::dbc::Status check_frame(const gw::dbc::MessageInfo& m, const hal::CanFrame& f, std::int64_t* raws) {
-  if (f.len != m.dlc) return gw::dbc::Status::kWrongDlc;
+  // ISO-TP on a CAN FD message: padded frames of 8 up to its DLC (classic or CAN FD plan
+  // transfer); the signals lie in the first 8 bytes. Every other message: exactly its DLC.
+  const bool len_ok = m.is_iso_tp && m.is_fd ? f.len >= 8 && f.len <= m.dlc : f.len == m.dlc;
+  if (!len_ok) return gw::dbc::Status::kWrongDlc;
   const std::uint64_t le = load_le64(f);
   gw::dbc::Status st = gw::dbc::Status::kOk;
   for (std::size_t i = 0; i < m.signal_count; ++i) {
