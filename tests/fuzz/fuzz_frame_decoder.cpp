@@ -56,7 +56,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (index < 0 || r.message_index != index) fuzz::fail("accepted a frame that is not a DBC message");
       if (f.len != dbc::kMessages[index].dlc && !dbc::kMessages[index].is_iso_tp)
         fuzz::fail("accepted a frame whose length differs from the DBC");
-      if (f.extended || f.rtr || f.fd) fuzz::fail("accepted an extended, RTR or FD frame on a classic channel");
+      if (f.extended || f.rtr) fuzz::fail("accepted an extended or RTR frame");
+      if (f.fd && !dbc::kMessages[index].is_fd) fuzz::fail("accepted a CAN FD frame of a classic DBC message");
+      if (dbc::kMessages[index].is_iso_tp && f.len > (f.fd ? dbc::kMessages[index].dlc : 8U))
+        fuzz::fail("accepted an ISO-TP frame longer than its format allows");
       if (((dbc::kMessages[index].receivers >> static_cast<unsigned>(node)) & 1U) == 0)
         fuzz::fail("accepted a message this node does not receive");
       if (!r.iso_tp && calls != 1) fuzz::fail("accepted frame not handed over exactly once");
