@@ -141,7 +141,10 @@ TEST(TraceSignalDecode, EqualsTheGeneratedCodecsOnRandomPayloads) {
       std::int64_t raws[64];
       double values[64];
       const auto mine = gw::tools::check_frame(m, f, raws);
-      const auto ref = gw::dbc::unpack_physical(m.id, f.data, f.len, values, 64);
+      // A CAN FD ISO-TP message takes padded frames of 8 up to its DLC (classic or CAN FD plan
+      // transfer); the generated codec wants the DLC, so the reference reads them zero-padded.
+      const bool fd_iso_tp = m.is_iso_tp && m.is_fd && f.len >= 8 && f.len <= m.dlc;
+      const auto ref = gw::dbc::unpack_physical(m.id, f.data, fd_iso_tp ? m.dlc : f.len, values, 64);
       ASSERT_EQ(mine, ref) << m.name << " frame " << i;
       if (ref != gw::dbc::Status::kOk) continue;
       ++ok;

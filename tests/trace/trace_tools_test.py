@@ -96,6 +96,8 @@ class BusLogTest(unittest.TestCase):
             ref = db.frame_by_id(canmatrix.ArbitrationId(fid))
             self.assertIsNotNone(ref, hex(fid))
             self.assertEqual(j["message"], ref.name)
+            if ref.is_fd and len(data) < ref.size:  # a classic plan transfer on a CAN FD ISO-TP message
+                data = bytes(data) + bytes(ref.size - len(data))
             dec = ref.decode(data)
             self.assertEqual(list(j["signals"]), list(dec), ref.name)
             for name, d in dec.items():
