@@ -188,6 +188,20 @@ bool DualAscent::update(const PassOutcome& o) {
   return advance();
 }
 
+// The trial point origin + s·d (ν_end kept ≥ 0) as the next pass, unless the pass limit is
+// reached (then the ascent ends).
+bool DualAscent::propose(double s) {
+  trial_s_ = s;
+  for (int c = 0; c <= kDualEnd; ++c) trial_[u(c)] = origin_[u(c)] + s * d_[u(c)];
+  if (trial_[u(kDualEnd)] < 0.0) trial_[u(kDualEnd)] = 0.0;
+  if (passes_ >= max_passes_) {
+    phase_ = Phase::kDone;
+    return false;
+  }
+  prices_ = prices_of(trial_);
+  return true;
+}
+
 bool DualAscent::advance() {
   for (;;) {
     switch (phase_) {
@@ -203,15 +217,7 @@ bool DualAscent::advance() {
         double s = lo_s_ + step_;
         clipped_ = s >= s_max_;
         if (clipped_) s = s_max_;
-        trial_s_ = s;
-        for (int c = 0; c <= kDualEnd; ++c) trial_[u(c)] = origin_[u(c)] + s * d_[u(c)];
-        if (trial_[u(kDualEnd)] < 0.0) trial_[u(kDualEnd)] = 0.0;
-        if (passes_ >= max_passes_) {
-          phase_ = Phase::kDone;
-          return false;
-        }
-        prices_ = prices_of(trial_);
-        return true;
+        return propose(s);
       }
       case Phase::kTangent: {
         if (iterations_ >= kLineIterations || best_ >= stop_at_) {
@@ -229,15 +235,7 @@ bool DualAscent::advance() {
           }
           if (cross > lo_s_ && cross < hi_s_) s = cross;
         }
-        trial_s_ = s;
-        for (int c = 0; c <= kDualEnd; ++c) trial_[u(c)] = origin_[u(c)] + s * d_[u(c)];
-        if (trial_[u(kDualEnd)] < 0.0) trial_[u(kDualEnd)] = 0.0;
-        if (passes_ >= max_passes_) {
-          phase_ = Phase::kDone;
-          return false;
-        }
-        prices_ = prices_of(trial_);
-        return true;
+        return propose(s);
       }
       case Phase::kLineDone: {
         if (!line_moved_ && !negated_ && retried(dir_)) {

@@ -66,6 +66,7 @@ class DualAscent {
   void begin_line(const DualMultipliers& d);
   // Runs the control flow up to the next pass (true, prices() set) or the end (false).
   bool advance();
+  bool propose(double s);
   void take(double val, const PassOutcome& o);
 
   const RouteGrid* grid_ = nullptr;
