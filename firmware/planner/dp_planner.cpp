@@ -51,6 +51,7 @@ void DpPlanner::start(const PlanningProblem& problem) {
   next_round_ = 0;
   rounds_wanted_ = false;
   dual_done_ = false;
+  dual_search_wanted_ = false;
   last_search_ = PassOutcome{};
   best_outcome_ = PassOutcome{};
   any_path_ = false;
@@ -159,6 +160,7 @@ void DpPlanner::end_pass() {
         plan_cost_ = kInf;  // the kept plan is within the tolerance of the dual value
         end_round(PlanStatus::kRedUnavoidable);
       } else {
+        dual_search_wanted_ = true;
         dual_candidate_ = 0;
         dual_candidate_pass();
       }
@@ -317,6 +319,28 @@ bool DpPlanner::dual_round() {
   return true;
 }
 
+bool DpPlanner::dual_search_round() {
+  if (!dual_search_wanted_) return false;
+  dual_search_wanted_ = false;
+  assign_ = WindowAssignment{};
+  for (int l = 0; l < grid_.light_count; ++l) {
+    assign_.set[u(l)] = true;
+    assign_.lo[u(l)] = dual_windows_[u(l)].a;
+    assign_.hi[u(l)] = dual_windows_[u(l)].b;
+  }
+  const PassPrices start = ascent_.prices_of(ascent_.best_nu());
+  ++round_;
+  search_.begin(grid_, table_, &assign_, kRoundPasses, &start);
+  best_bank_ = near_bank_ = far_bank_ = -1;
+  best_cost_ = kInf;
+  plan_cost_ = kInf;
+  splice_used_ = false;
+  polish_ = 0;
+  best_outcome_ = PassOutcome{};
+  begin_pass(search_.prices(), PassKind::kSearch);
+  return true;
+}
+
 void DpPlanner::centre_on_path() {
   replay_path();
   for (int l = 0; l < grid_.light_count; ++l) first_window_[u(l)] = window_index(l, result_.t_s[u(grid_.light_point[u(l)])]);
@@ -351,7 +375,7 @@ void DpPlanner::end_round(PlanStatus failure) {
       }
     }
   }
-  if (next_round() || dual_round()) return;
+  if (next_round() || dual_round() || dual_search_round()) return;
   if (!(kept_cost_ < kInf)) {
     fail(failure);
     return;

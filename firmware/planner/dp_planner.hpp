@@ -120,6 +120,12 @@ class DpPlanner {
   // maximised (DualAscent, pure passes), and one pass with the windows as hard label checks at
   // the best multipliers gives a plan; it is kept if it is cheaper.
   bool dual_round();
+  // After a dual round that did not prove the plan: one more search (a round: search, polish,
+  // splice) in the kept plan's windows, its prices starting at the dual optimum. The
+  // route-order search from zero can end far from it where several lights bind; from it, the
+  // search brackets the binding edges where the dual says they are, and the splice lands
+  // between the tied paths.
+  bool dual_search_round();
   // The dual round's candidate plans: passes with hard windows at scaled best multipliers.
   static constexpr int kDualCandidates = 5;
   void dual_candidate_pass();
@@ -183,6 +189,7 @@ class DpPlanner {
   DualAscent ascent_{};
   std::array<ArrivalWindow, kMaxLights> dual_windows_{};
   bool dual_done_ = false;
+  bool dual_search_wanted_ = false;
   int dual_candidate_ = 0;
   PlanResult result_{};
 };

@@ -24,25 +24,36 @@ double route_dependent_gap(double cost, double bound, double fixed_cost) {
   return (cost - bound) / base;
 }
 
-bool DualBound::window(int light, int index, ArrivalWindow& w) const {
+bool DualBound::window(int light, int index, double lo, double hi, ArrivalWindow& w) const {
   const gw::model::SignalTiming& s = grid_.light(light);
-  const double t_min = grid_.t_min_at(grid_.light_point[u(light)]);
-  const double lo = earliest_[u(light)] > t_min ? earliest_[u(light)] : t_min;
   const double cycle = s.cycle_s();
   // First window that ends after lo, then the index-th after it.
   const double n0 = std::floor((lo - s.offset_s) / cycle);
   const double g0 = s.offset_s + (n0 + index) * cycle;
   const double g1 = g0 + s.green_s;
-  if (g0 > latest_[u(light)]) return false;
-  w.a = g0 > lo ? g0 : lo;  // every path arrives at or after `lo`
+  if (g0 > hi) return false;
+  w.a = g0 > lo ? g0 : lo;  // every path arrives in [lo, hi]
   w.b = g1;
+  return true;
+}
+
+bool DualBound::narrow(int depth) {
+  std::array<ArrivalWindow, kMaxLights>& w = fixed_[u(depth)];
+  const ReachResult& r = reach_.run(grid_, table_, w.data(), depth);
+  range_[u(depth)] = r;
+  if (!r.feasible) return false;
+  for (int l = 0; l < depth; ++l) {
+    if (r.earliest[u(l)] > w[u(l)].a) w[u(l)].a = r.earliest[u(l)];
+    // Arrivals are < b and ≤ latest; the dual needs only T ≤ b, so b = latest is valid.
+    if (r.latest[u(l)] < w[u(l)].b) w[u(l)].b = r.latest[u(l)];
+  }
   return true;
 }
 
 // Maximises L over ν for the windows of the first `fixed` lights, from nu (updated to the
 // best point found): the ascent's passes run here at once.
 double DualBound::maximise(Multipliers& nu, int fixed, double stop_at) {
-  ascent_.begin(grid_, fixed_.data(), fixed, nu, stop_at, kUnlimitedPasses);
+  ascent_.begin(grid_, fixed_[u(fixed)].data(), fixed, nu, stop_at, kUnlimitedPasses);
   do {
     pass_.begin(grid_, table_, ascent_.prices(), nullptr);
     for (int k = 0; k < grid_.steps; ++k) pass_.stage(k);
@@ -71,23 +82,11 @@ const BoundResult& DualBound::compute(const PlanningProblem& p, double incumbent
     hint_arrival_[u(l)] = have_hint_ ? hint_arrival[l] : 0.0;
   }
 
-  // Exact earliest arrival at every light over all grid paths: a minimum-time pass.
-  {
-    PassPrices time_only;
-    time_only.cost_weight = 0.0;
-    time_only.segment.fill(1.0);
-    pass_.begin(grid_, table_, time_only, nullptr);
-    for (int k = 0; k < grid_.steps; ++k) pass_.stage(k);
-    const PassOutcome o = pass_.finish();
-    ++result_.passes;
-    if (!o.found || o.score + problem_.t0_s > problem_.t_max_s) {
-      result_.bound = kInf;  // the route end cannot be reached by t_max at all
-      return result_;
-    }
-    for (int l = 0; l < grid_.light_count; ++l) {
-      earliest_[u(l)] = o.light_row_min[u(l)];
-      latest_[u(l)] = grid_.t_limit_at(grid_.light_point[u(l)]);
-    }
+  // The root's reachable range: the exact earliest arrival at every light over all grid paths
+  // (only minima are taken, so E is exact), a superset of the latest; none: t_max cannot be met.
+  if (!narrow(0)) {
+    result_.bound = kInf;
+    return result_;
   }
   const double stop_at = incumbent * (1.0 + 1e-12) + 1e-12;
   const int lights = grid_.light_count;
@@ -108,29 +107,34 @@ const BoundResult& DualBound::compute(const PlanningProblem& p, double incumbent
   index[0] = 0;
   while (depth >= 0) {
     ArrivalWindow w;
-    if (!window(depth, index[u(depth)], w)) {
+    const ReachResult& range = range_[u(depth)];
+    if (!window(depth, index[u(depth)], range.earliest[u(depth)], range.latest[u(depth)], w)) {
       // No further window of this light: back to the parent's next window.
       --depth;
-      if (depth >= 0) ++index[u(depth)];
       continue;
     }
-    fixed_[u(depth)] = w;
+    ++index[u(depth)];
+    fixed_[u(depth + 1)] = fixed_[u(depth)];
+    fixed_[u(depth + 1)][u(depth)] = w;
+    if (!(w.a < w.b) || !narrow(depth + 1)) {
+      ++result_.empty;
+      continue;
+    }
     nu[u(depth + 1)] = nu[u(depth)];
     Multipliers& x = nu[u(depth + 1)];
     // Warm start: the planner's multiplier if its arrival window is this one, else 0.
     x[u(depth)] = 0.0;
     const double t_hint = hint_arrival_[u(depth)];
     if (have_hint_ && t_hint >= w.a && t_hint < w.b) x[u(depth)] = hint_[u(depth)];
-    if (!(w.a < w.b)) {
-      ++index[u(depth)];
-      continue;
-    }
     const double ascent = maximise(x, depth + 1, stop_at);
     const double value = ascent > parent[u(depth)] ? ascent : parent[u(depth)];
     ++result_.nodes;
     if (value >= stop_at || depth + 1 == lights) {
-      if (value < frontier) frontier = value;
-      ++index[u(depth)];
+      if (value < frontier) {
+        frontier = value;
+        result_.weakest_depth = depth + 1;
+        for (int l = 0; l <= depth; ++l) result_.weakest[u(l)] = fixed_[u(depth + 1)][u(l)];
+      }
       continue;
     }
     ++depth;

@@ -13,9 +13,11 @@
 // label checks, so nothing is approximated). A branch and bound over the lights' windows, in
 // route order, covers every combination: a node fixes the windows of the first d lights and
 // drops the constraints of the others (a relaxation, so its L bounds all its completions);
-// windows that end before the exact earliest arrival at the light (a minimum-time pass) or
-// start after the latest one (t_max less the rest of the route at top speed) hold no plan.
-// A node whose bound reaches the incumbent (the planner's cost) is pruned. The result is the
+// each node's windows are checked and narrowed by interval reachability
+// (window_reachability.hpp): a combination no grid path can meet holds no plan and is
+// dropped, and the windows of the lights fixed so far shrink to the arrival range the paths in
+// them can have (a stronger dual, still valid); the next light's windows are enumerated within
+// its reachable range. A node whose bound reaches the incumbent (the planner's cost) is pruned. The result is the
 // minimum over the leaves and the pruned nodes. The per-point t_min between lights is dropped
 // (a relaxation: the bound stays valid, only weaker where it binds).
 //
@@ -36,6 +38,7 @@
 #include "firmware/planner/priced_pass.hpp"
 #include "firmware/planner/route_grid.hpp"
 #include "firmware/planner/transition_table.hpp"
+#include "firmware/planner/window_reachability.hpp"
 
 namespace gw::fw {
 
@@ -45,6 +48,11 @@ struct BoundResult {
   double fixed_cost = 0.0;  // the part every plan pays: β·M(v0) of the first step (eq. 6)
   int nodes = 0;            // branch-and-bound nodes evaluated
   int passes = 0;           // priced 2-D DP passes run
+  int empty = 0;            // window combinations dropped because no grid path meets them
+  // The node the bound comes from (the weakest window combination): its depth (lights with a
+  // window fixed, in position order) and those windows. depth 0: the root.
+  int weakest_depth = 0;
+  std::array<ArrivalWindow, kMaxLights> weakest{};
 };
 
 // The part of eq. (6) that no plan can change: the first step's mobility term β·M(v0)
@@ -66,7 +74,10 @@ class DualBound {
  private:
   using Multipliers = DualMultipliers;
   double maximise(Multipliers& nu, int fixed, double stop_at);
-  bool window(int light, int index, ArrivalWindow& w) const;
+  // Reachability of depth d's windows; narrows them. False: no grid path meets them.
+  bool narrow(int depth);
+  // The index-th window of `light` that the reachable range [lo, hi] at its point meets.
+  bool window(int light, int index, double lo, double hi, ArrivalWindow& w) const;
 
   PlanningProblem problem_{};
   RouteGrid grid_{};
@@ -74,9 +85,11 @@ class DualBound {
   PricedPass pass_{};
   std::array<double, kMaxSteps + 1> t_min_{};
   DualAscent ascent_{};
-  std::array<ArrivalWindow, kMaxLights> fixed_{};
-  std::array<double, kMaxLights> earliest_{};
-  std::array<double, kMaxLights> latest_{};
+  WindowReachability reach_{};
+  // Per depth d (the first d lights' windows fixed): those windows, narrowed, and the
+  // reachable arrival range at every light.
+  std::array<std::array<ArrivalWindow, kMaxLights>, kMaxLights + 1> fixed_{};
+  std::array<ReachResult, kMaxLights + 1> range_{};
   std::array<double, kMaxLights> hint_{};
   std::array<double, kMaxLights> hint_arrival_{};
   bool have_hint_ = false;

@@ -26,13 +26,20 @@ bool arrivals_feasible(const RouteGrid& g, const PassOutcome& o) {
 }
 
 void PriceSearch::begin(const RouteGrid& grid, const TransitionTable& table, const WindowAssignment* assign,
-                        int pass_limit) {
+                        int pass_limit, const PassPrices* start) {
   grid_ = &grid;
   table_ = &table;
   assign_ = assign != nullptr ? *assign : WindowAssignment{};
   pass_limit_ = pass_limit < kMaxPlannerPasses ? pass_limit : kMaxPlannerPasses;
   nu_.fill(0.0);
   tied_.fill(true);
+  if (start != nullptr) {
+    const int n = grid.light_count;
+    for (int s = 0; s < n; ++s) {
+      nu_[u(s)] = start->segment[u(s)];
+      tied_[u(s)] = start->segment[u(s)] == (s + 1 < n ? start->segment[u(s + 1)] : 0.0);
+    }
+  }
   multipliers_.fill(0.0);
   tunings_.fill(0);
   side_.fill(EdgeSide::none);

@@ -66,8 +66,10 @@ bool arrivals_feasible(const RouteGrid& g, const PassOutcome& o);
 class PriceSearch {
  public:
   // assign (may be null): windows imposed on some lights. pass_limit: passes of this search.
+  // start (may be null): segment prices to begin from (e.g. a dual optimum) instead of 0; a
+  // light whose segment price equals the next one's starts tied (multiplier 0).
   void begin(const RouteGrid& grid, const TransitionTable& table, const WindowAssignment* assign = nullptr,
-             int pass_limit = kMaxPlannerPasses);
+             int pass_limit = kMaxPlannerPasses, const PassPrices* start = nullptr);
   // Prices for the next pass.
   const PassPrices& prices() const { return prices_; }
   // Takes the outcome of the pass run with prices(). Returns false when no further pass is

@@ -154,6 +154,10 @@ void print_row(const Row& row, int reps, Stats& st) {
                   L.position_m, L.green_s, L.red_s, L.offset_s, t_min_text.c_str(), r.t_s[static_cast<unsigned>(k)],
                   r.v_mps[static_cast<unsigned>(k)]);
     }
+    std::string weakest;
+    for (int l = 0; l < b.weakest_depth; ++l)
+      weakest += fmt::format(" [{:.1f}, {:.1f})", b.weakest[static_cast<unsigned>(l)].a, b.weakest[static_cast<unsigned>(l)].b);
+    std::printf("%-28s bound's weakest windows:%s\n", "", b.weakest_depth > 0 ? weakest.c_str() : " none (the root)");
   }
   if (g_exact) {
     const std::clock_t c0 = std::clock();
