@@ -16,6 +16,8 @@ struct SignalTiming {
   double cycle_s() const { return green_s + red_s; }
   // Seconds into the current cycle, in [0, cycle).
   double cycle_time(double t_s) const;
+  // Start of the cycle t lies in: its green starts there and ends green_s later.
+  double cycle_start(double t_s) const { return t_s - cycle_time(t_s); }
   SignalPhase phase_at(double t_s) const;
   bool is_green(double t_s) const { return phase_at(t_s) == SignalPhase::green; }
   // Time until the phase at t changes (> 0).

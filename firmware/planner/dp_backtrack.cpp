@@ -211,7 +211,7 @@ void DpPlanner::evaluate_chunk() {
     pass.arrival_s = result_.t_s[u(pass.step)];
     pass.green = light.is_green(pass.arrival_s);
     pass.green_start_s = light.next_green_start(pass.arrival_s);
-    if (pass.green) pass.green_start_s = pass.arrival_s - light.cycle_time(pass.arrival_s);
+    if (pass.green) pass.green_start_s = light.cycle_start(pass.arrival_s);
     pass.green_end_s = pass.green_start_s + light.green_s;
     if (!pass.green) ++result_.cost.red_arrivals;
   }

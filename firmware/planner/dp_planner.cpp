@@ -52,6 +52,7 @@ void DpPlanner::start(const PlanningProblem& problem) {
   rounds_wanted_ = false;
   dual_done_ = false;
   dual_search_wanted_ = false;
+  exhaustive_ = false;
   last_search_ = PassOutcome{};
   best_outcome_ = PassOutcome{};
   any_path_ = false;
@@ -104,6 +105,9 @@ SolveState DpPlanner::advance(int max_work_units) {
         break;
       case Phase::kSplice:
         splice();
+        break;
+      case Phase::kShortRoute:
+        if (!short_route_.advance()) after_short_route();
         break;
       case Phase::kEvaluate:
         evaluate_chunk();
@@ -300,7 +304,7 @@ bool DpPlanner::dual_round() {
     const gw::model::SignalTiming& s = grid_.light(l);
     const int point = grid_.light_point[u(l)];
     const double t = result_.t_s[u(point)];
-    const double g0 = t - s.cycle_time(t);
+    const double g0 = s.cycle_start(t);
     const double t_min = grid_.t_min_at(point);
     dual_windows_[u(l)] = ArrivalWindow{g0 > t_min ? g0 : t_min, g0 + s.green_s};
     start[u(l)] = kept_multipliers_[u(l)];
@@ -376,6 +380,31 @@ void DpPlanner::end_round(PlanStatus failure) {
     }
   }
   if (next_round() || dual_round() || dual_search_round()) return;
+  after_rounds(failure);
+}
+
+void DpPlanner::after_rounds(PlanStatus failure) {
+  pending_failure_ = failure;
+  if (!ShortRouteSearch::applies(grid_)) {
+    conclude(failure);
+    return;
+  }
+  // The passes are over: a checkpoint bank's table holds the search's cost to go.
+  short_route_.begin(grid_, table_, banks_[0].score, kept_cost_);
+  phase_ = Phase::kShortRoute;
+}
+
+void DpPlanner::after_short_route() {
+  exhaustive_ = short_route_.exhaustive();
+  if (short_route_.found() && short_route_.best_cost() < kept_cost_) {
+    for (int k = 1; k <= grid_.steps; ++k) kept_path_[u(k)] = short_route_.best_path()[u(k)];
+    kept_cost_ = short_route_.best_cost();
+    kept_spliced_ = false;
+  }
+  conclude(pending_failure_);
+}
+
+void DpPlanner::conclude(PlanStatus failure) {
   if (!(kept_cost_ < kInf)) {
     fail(failure);
     return;

@@ -28,6 +28,9 @@
 // one pass with the windows as hard label checks at the best multipliers is a candidate plan
 // (the route-order search's multipliers can end far from the dual optimum where several
 // lights bind at once).
+// Short routes, last: on a route of at most kShortRouteMaxSteps steps an exhaustive branch
+// and bound over the speed sequences (ShortRouteSearch) starts from the kept plan's cost and
+// replaces it by the grid optimum (or finds a plan where the passes found none).
 // dual_bound.hpp computes, from the same passes without checks, a proven lower bound over every
 // feasible grid plan, so each plan's optimality gap is known.
 //
@@ -53,6 +56,7 @@
 #include "firmware/planner/price_search.hpp"
 #include "firmware/planner/priced_pass.hpp"
 #include "firmware/planner/route_grid.hpp"
+#include "firmware/planner/short_route_search.hpp"
 #include "firmware/planner/transition_table.hpp"
 
 namespace gw::fw {
@@ -80,6 +84,9 @@ class DpPlanner {
   const std::array<double, kMaxLights>& multipliers() const { return kept_multipliers_; }
   // Window rounds run after the free search (0 if it was not needed).
   int rounds() const { return round_; }
+  // Whether the exhaustive short-route search ran to the end: the plan (or the absence of
+  // one) is then the exact optimum over every feasible grid plan.
+  bool exhaustive() const { return exhaustive_; }
   const RouteGrid& grid() const { return grid_; }
   // The plan's arrival time at each light on the route (position order), the bound's warm start.
   std::array<double, kMaxLights> light_arrivals() const {
@@ -91,7 +98,7 @@ class DpPlanner {
   }
 
  private:
-  enum class Phase : std::uint8_t { kTable, kPass, kUpdate, kBacktrack, kSplice, kEvaluate, kDone };
+  enum class Phase : std::uint8_t { kTable, kPass, kUpdate, kBacktrack, kSplice, kShortRoute, kEvaluate, kDone };
   // Why the current pass runs.
   enum class PassKind : std::uint8_t { kSearch, kHardWindows, kPolish, kAscent, kDualPrimal };
 
@@ -115,6 +122,11 @@ class DpPlanner {
   // A round's path is in path_ (cost plan_cost_, +inf for none): keep it if it is the cheapest
   // so far, start the next window round, or finish with the kept path.
   void end_round(PlanStatus failure);
+  // After the rounds: the short-route search if it applies, then conclude().
+  void after_rounds(PlanStatus failure);
+  void after_short_route();
+  // The kept path becomes the plan (or, without one, the stop-safe fallback).
+  void conclude(PlanStatus failure);
   bool next_round();
   // The dual round: after the window rounds, the Lagrangian dual of the kept plan's windows is
   // maximised (DualAscent, pure passes), and one pass with the windows as hard label checks at
@@ -190,6 +202,9 @@ class DpPlanner {
   std::array<ArrivalWindow, kMaxLights> dual_windows_{};
   bool dual_done_ = false;
   bool dual_search_wanted_ = false;
+  ShortRouteSearch short_route_{};
+  bool exhaustive_ = false;
+  PlanStatus pending_failure_ = PlanStatus::kNone;
   int dual_candidate_ = 0;
   PlanResult result_{};
 };

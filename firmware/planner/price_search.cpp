@@ -152,7 +152,7 @@ EdgeSide PriceSearch::released_violation(int l, double t, EdgeSide side, double&
   const double before = released_outcome_.light_time[u(l)];
   const double t_min = grid_->t_min_at(grid_->light_point[u(l)]);
   if (!s.is_green(before) || before < t_min) return side;
-  const double lo = before - s.cycle_time(before);
+  const double lo = s.cycle_start(before);
   const double hi = lo + s.green_s;
   if (t >= hi) {
     target = hi - kEdgeInside;

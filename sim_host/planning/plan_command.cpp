@@ -39,7 +39,7 @@ void print_plan_summary(const gw::fw::PlanResult& plan, const Scenario& scenario
     }
     // The light's own green window around the arrival: the one it falls in, or the next one.
     const auto& light = scenario.lights[static_cast<std::size_t>(l)];
-    const double green_start = light.is_green(p.arrival_s) ? p.arrival_s - light.cycle_time(p.arrival_s)
+    const double green_start = light.is_green(p.arrival_s) ? light.cycle_start(p.arrival_s)
                                                             : light.next_green_start(p.arrival_s);
     const double green_end = green_start + light.green_s;
     const double m = scenario.planner.green_margin_s;
@@ -57,8 +57,9 @@ void print_certificate(const gw::fw::PlanningProblem& problem, const gw::fw::DpP
   const gw::fw::BoundResult& b = bound->compute(problem, plan.cost.total, planner.multipliers().data(), arrivals.data());
   const double fixed = b.fixed_cost;
   out << fmt::format("plan cost: {:.6f} ({} DP passes)\n", plan.cost.total, planner.passes());
-  out << fmt::format("lower bound: {:.6f} (Lagrangian dual over every green-window combination: {} nodes, {} passes)\n",
-                     b.bound, b.nodes, b.passes);
+  out << fmt::format("lower bound: {:.6f} (Lagrangian dual over every green-window combination: {} nodes, {} passes, {} combinations unreachable)\n",
+                     b.bound, b.nodes, b.passes, b.empty);
+  if (planner.exhaustive()) out << "exhaustive search: the plan is the optimum over every feasible grid plan (short route)\n";
   out << fmt::format("route-dependent cost: {:.6f} = cost - fixed part {:.6f} (beta*M(v0) of the first step, paid by every plan)\n",
                      plan.cost.total - fixed, fixed);
   out << fmt::format("gap: {:.3f} % of the route-dependent cost ((cost - bound) / (bound - fixed part))\n",

@@ -28,7 +28,7 @@ using testing::tiny_problem;
 double tol(double x) { return 1e-9 * (1.0 + std::abs(x)); }
 
 // Tiny instances (7^6 speed sequences) with and without a light and a binding t_min at the
-// light: bound ≤ brute-force optimum over the feasible plans ≤ planner cost.
+// light: bound ≤ brute-force optimum over the feasible plans = planner cost.
 TEST(DpCertificate, BoundBelowBruteForceBelowPlanOnTinyInstances) {
   std::mt19937 rng(2024);
   auto planner = std::make_unique<DpPlanner>();
@@ -48,6 +48,7 @@ TEST(DpCertificate, BoundBelowBruteForceBelowPlanOnTinyInstances) {
     }
     const reference::ReferenceResult brute = reference::brute_force_green(p);
     const PlanResult& r = planner->solve(p);
+    EXPECT_TRUE(planner->exhaustive()) << "trial " << trial;  // a 6-step route: searched exhaustively
     const BoundResult& b = bound->compute(p, brute.feasible ? brute.cost : 1e300, nullptr, nullptr);
     ASSERT_TRUE(b.valid);
     if (!brute.feasible) {
@@ -66,9 +67,9 @@ TEST(DpCertificate, BoundBelowBruteForceBelowPlanOnTinyInstances) {
   }
   EXPECT_GE(feasible, 16);
   EXPECT_GE(binding, 4);  // the light must bind in some instances, or nothing about time is tested
-  // Measured: the planner is exact on 19 of the 22 feasible instances (a Lagrangian method
-  // misses plans off the lower convex hull of cost against arrival time on such coarse grids).
-  EXPECT_GE(exact, 16);
+  // The Lagrangian passes alone miss plans off the lower convex hull of cost against arrival
+  // time on such coarse grids (3 of these 22); the short-route search closes every one.
+  EXPECT_EQ(exact, feasible);
 }
 
 // Without lights or binding time limits the relaxation is the problem itself: bound = plan.

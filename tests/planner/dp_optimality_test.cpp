@@ -33,9 +33,9 @@ TEST(DpOptimality, EqualsBruteForceWithoutLights) {
 }
 
 // With a red light the exact (v, t) reference DP must equal the brute-force minimum, and the
-// firmware DP can never beat it (it is a restriction of the same problem). The time-price
-// classes find the optimum in 11 of these 12 instances (measured) and stay within 10 % of (1 + |optimum|) in all;
-// the paper-route gap is measured by planner_bench.
+// firmware DP can never beat it (it is a restriction of the same problem). On these 6-step
+// routes the planner's exhaustive short-route search finds the optimum in all 12 (the passes
+// alone miss one); the paper-route gap is measured by planner_bench.
 TEST(DpOptimality, RedLightInstancesMatchBruteForce) {
   std::mt19937 rng(2024);
   auto planner = std::make_unique<DpPlanner>();
@@ -57,7 +57,7 @@ TEST(DpOptimality, RedLightInstancesMatchBruteForce) {
   }
   // The light must actually bind in some instances, or this test proves nothing about time.
   EXPECT_GE(red_relevant, 3);
-  EXPECT_GE(firmware_exact, 11);
+  EXPECT_EQ(firmware_exact, 12);
 }
 
 // The time-price-class planner the firmware used before (kept host-side for planner_bench)

@@ -103,12 +103,13 @@ TEST(DpTimeLimits, MinimumTimeBeyondTmaxIsInfeasible) {
 
 // Tiny instances (7^6 sequences) with t_min,k = (k − 1)·ds/(1.2 m/s) from point 2 on: after the
 // first step the average speed must stay ≤ 1.2 m/s (the grid allows 3 m/s). Brute force
-// enumerates every sequence.
+// enumerates every sequence (every light in green, as the planner's plans).
 TEST(DpTimeLimits, MinimumTimeMatchesBruteForceOnTinyInstances) {
   std::mt19937 rng(77);
   auto planner = std::make_unique<DpPlanner>();
   int binding = 0;
   int exact = 0;
+  int feasible = 0;
   for (int trial = 0; trial < 8; ++trial) {
     PlanningProblem p = tiny_problem(rng, 6, trial % 2 == 1);
     const reference::ReferenceResult free_brute = reference::brute_force(p);
@@ -116,22 +117,25 @@ TEST(DpTimeLimits, MinimumTimeMatchesBruteForceOnTinyInstances) {
     for (int k = 0; k < 7; ++k) t_min[static_cast<std::size_t>(k)] = k < 2 ? 0.0 : (k - 1) * p.ds_m / 1.2;
     p.t_min_s = t_min.data();
     p.t_min_count = 7;
-    const reference::ReferenceResult brute = reference::brute_force(p);
-    ASSERT_TRUE(brute.feasible);
+    const reference::ReferenceResult brute = reference::brute_force_green(p);
+    if (!brute.feasible) continue;
+    ++feasible;
     if (brute.cost > free_brute.cost + 1e-9) ++binding;
     const PlanResult& r = planner->solve(p);
     // A t_min at every point (not only at the lights, where the price search handles it) is
-    // checked on the DP's time labels only, an approximation: never below the true optimum
-    // (that would mean a violated t_min), measured ≤ 40 % of (1 + |optimum|) above (README, "Limits").
-    EXPECT_GE(r.optimal_cost.total, brute.cost - 1e-9 * (1.0 + std::abs(brute.cost))) << "trial " << trial;
-    EXPECT_LE(r.optimal_cost.total, brute.cost + 0.45 * (1.0 + std::abs(brute.cost))) << "trial " << trial;
-    if (std::abs(r.optimal_cost.total - brute.cost) <= 1e-9 * (1.0 + std::abs(brute.cost))) ++exact;
+    // checked on the passes' time labels only, an approximation; on a short route the
+    // exhaustive search then finds the optimum.
+    ASSERT_EQ(r.status, PlanStatus::kOptimal) << "trial " << trial;
+    EXPECT_TRUE(planner->exhaustive()) << "trial " << trial;
+    EXPECT_NEAR(r.cost.total, brute.cost, 1e-9 * (1.0 + std::abs(brute.cost))) << "trial " << trial;
+    if (std::abs(r.cost.total - brute.cost) <= 1e-9 * (1.0 + std::abs(brute.cost))) ++exact;
     for (int k = 1; k < r.point_count && r.status == PlanStatus::kOptimal; ++k) {
       EXPECT_GE(r.t_s[static_cast<std::size_t>(k)], t_min[static_cast<std::size_t>(k)]);
     }
   }
-  EXPECT_GE(binding, 6);
-  EXPECT_GE(exact, 2);  // measured: 2 of 8 exact, worst +40 % of (1 + |optimum|)
+  EXPECT_GE(feasible, 6);
+  EXPECT_GE(binding, 5);
+  EXPECT_EQ(exact, feasible);
 }
 
 // A reduced instance where the light binds: 400 m at ds = 1 m from 8 m/s, speeds 0..12 m/s at

@@ -29,7 +29,7 @@ Driven drive(const DpPlanner& planner, const PlanResult& plan, double stop_at, i
   for (int l = 0; l < g.light_count; ++l) {
     const gw::model::SignalTiming& s = g.light(l);
     const double t = plan.t_s[static_cast<unsigned>(g.light_point[static_cast<unsigned>(l)])];
-    const double g0 = t - s.cycle_time(t);
+    const double g0 = s.cycle_start(t);
     w[static_cast<unsigned>(l)] = ArrivalWindow{g0, g0 + s.green_s};
   }
   // The planner's own table and grid are private: a second planner object rebuilds them.
