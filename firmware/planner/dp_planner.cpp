@@ -52,6 +52,9 @@ void DpPlanner::start(const PlanningProblem& problem) {
   rounds_wanted_ = false;
   dual_done_ = false;
   dual_search_wanted_ = false;
+  dual_search_done_ = false;
+  screen_wanted_ = false;
+  screen_next_ = 0;
   exhaustive_ = false;
   last_search_ = PassOutcome{};
   best_outcome_ = PassOutcome{};
@@ -106,6 +109,10 @@ SolveState DpPlanner::advance(int max_work_units) {
       case Phase::kSplice:
         splice();
         break;
+      case Phase::kReach:
+        reach_.stage(cursor_);
+        if (++cursor_ == grid_.steps) after_reach();
+        break;
       case Phase::kShortRoute:
         if (!short_route_.advance()) after_short_route();
         break;
@@ -135,7 +142,7 @@ void DpPlanner::end_pass() {
   banks_[u(run_bank_)].final_j = o.final_j;
   if (o.found) any_path_ = true;
   // The ascent's passes are pure (no t_max or t_min checks): their paths are not plans.
-  if (kind_ != PassKind::kAscent && arrivals_feasible(grid_, o) && o.cost < best_cost_) {
+  if (kind_ != PassKind::kAscent && kind_ != PassKind::kScreen && arrivals_feasible(grid_, o) && o.cost < best_cost_) {
     best_bank_ = run_bank_;
     best_cost_ = o.cost;
     best_outcome_ = o;
@@ -168,6 +175,18 @@ void DpPlanner::end_pass() {
         dual_candidate_ = 0;
         dual_candidate_pass();
       }
+      return;
+    case PassKind::kScreen:
+      if (ascent_.update(o)) {
+        begin_pass(ascent_.prices(), PassKind::kScreen);
+        return;
+      }
+      if (!ascent_.reached_stop() && ascent_.best_value() < screen_best_) {
+        screen_best_ = ascent_.best_value();
+        screen_best_windows_ = screen_windows_;
+        screen_best_nu_ = ascent_.best_nu();
+      }
+      begin_screen_candidate();
       return;
     case PassKind::kDualPrimal:
       if (dual_candidate_ < kDualCandidates) {
@@ -300,15 +319,22 @@ bool DpPlanner::dual_round() {
   replay_path();
   DualMultipliers start{};
   start.fill(0.0);
+  std::array<ArrivalWindow, kMaxLights> w{};
   for (int l = 0; l < grid_.light_count; ++l) {
     const gw::model::SignalTiming& s = grid_.light(l);
     const int point = grid_.light_point[u(l)];
-    const double t = result_.t_s[u(point)];
-    const double g0 = s.cycle_start(t);
+    const double g0 = s.cycle_start(result_.t_s[u(point)]);
     const double t_min = grid_.t_min_at(point);
-    dual_windows_[u(l)] = ArrivalWindow{g0 > t_min ? g0 : t_min, g0 + s.green_s};
+    w[u(l)] = ArrivalWindow{g0 > t_min ? g0 : t_min, g0 + s.green_s};
     start[u(l)] = kept_multipliers_[u(l)];
   }
+  screen_wanted_ = true;
+  begin_dual(w.data(), start);
+  return true;
+}
+
+void DpPlanner::begin_dual(const ArrivalWindow* w, const DualMultipliers& start) {
+  for (int l = 0; l < grid_.light_count; ++l) dual_windows_[u(l)] = w[l];
   // A dual value this close to the kept plan's cost proves it near-optimal for its windows.
   const double route_cost = kept_cost_ - fixed_plan_cost(problem_);
   ascent_.begin(grid_, dual_windows_.data(), grid_.light_count, start, kept_cost_ - kDualRoundTolerance * route_cost,
@@ -320,12 +346,73 @@ bool DpPlanner::dual_round() {
   splice_used_ = false;
   best_outcome_ = PassOutcome{};
   begin_pass(ascent_.prices(), PassKind::kAscent);
+}
+
+bool DpPlanner::screen_round() {
+  // Only after a dual round over the kept windows that did not prove the plan.
+  if (!screen_wanted_ || !dual_search_done_ || !(kept_cost_ < kInf)) return false;
+  screen_wanted_ = false;
+  screen_next_ = 0;
+  screen_best_ = kInf;
+  for (int k = 0; k <= grid_.steps; ++k) path_[u(k)] = kept_path_[u(k)];
+  replay_path();
+  begin_screen_candidate();
   return true;
+}
+
+void DpPlanner::begin_screen_candidate() {
+  const int lights = grid_.light_count;
+  while (screen_next_ < 2 * lights) {
+    const int c = screen_next_++;
+    const int moved = c / 2;
+    const double shift = c % 2 == 0 ? 1.0 : -1.0;
+    for (int l = 0; l < lights; ++l) {
+      const gw::model::SignalTiming& s = grid_.light(l);
+      const int point = grid_.light_point[u(l)];
+      const double g0 = s.cycle_start(result_.t_s[u(point)]) + (l == moved ? shift * s.cycle_s() : 0.0);
+      const double t_min = grid_.t_min_at(point);
+      screen_windows_[u(l)] = ArrivalWindow{g0 > t_min ? g0 : t_min, g0 + s.green_s};
+    }
+    if (!(screen_windows_[u(moved)].a < screen_windows_[u(moved)].b)) continue;
+    reach_.begin(grid_, table_, screen_windows_.data(), lights);
+    cursor_ = 0;
+    phase_ = Phase::kReach;
+    return;
+  }
+  // Every neighbour screened: a full dual round on the most promising one.
+  if (screen_best_ < kInf) {
+    begin_dual(screen_best_windows_.data(), screen_best_nu_);
+    dual_search_wanted_ = false;
+    dual_search_done_ = false;
+    return;
+  }
+  after_rounds(pending_failure_);
+}
+
+void DpPlanner::after_reach() {
+  const ReachResult& r = reach_.finish();
+  if (!r.feasible) {
+    begin_screen_candidate();
+    return;
+  }
+  for (int l = 0; l < grid_.light_count; ++l) {
+    ArrivalWindow& w = screen_windows_[u(l)];
+    if (r.earliest[u(l)] > w.a) w.a = r.earliest[u(l)];
+    if (r.latest[u(l)] < w.b) w.b = r.latest[u(l)];
+  }
+  DualMultipliers start{};
+  start.fill(0.0);
+  for (int l = 0; l < grid_.light_count; ++l) start[u(l)] = kept_multipliers_[u(l)];
+  const double route_cost = kept_cost_ - fixed_plan_cost(problem_);
+  ascent_.begin(grid_, screen_windows_.data(), grid_.light_count, start, kept_cost_ - kDualRoundTolerance * route_cost,
+                kScreenPasses);
+  begin_pass(ascent_.prices(), PassKind::kScreen);
 }
 
 bool DpPlanner::dual_search_round() {
   if (!dual_search_wanted_) return false;
   dual_search_wanted_ = false;
+  dual_search_done_ = true;
   assign_ = WindowAssignment{};
   for (int l = 0; l < grid_.light_count; ++l) {
     assign_.set[u(l)] = true;
@@ -379,7 +466,8 @@ void DpPlanner::end_round(PlanStatus failure) {
       }
     }
   }
-  if (next_round() || dual_round() || dual_search_round()) return;
+  pending_failure_ = failure;
+  if (next_round() || dual_round() || dual_search_round() || screen_round()) return;
   after_rounds(failure);
 }
 

@@ -58,6 +58,7 @@
 #include "firmware/planner/route_grid.hpp"
 #include "firmware/planner/short_route_search.hpp"
 #include "firmware/planner/transition_table.hpp"
+#include "firmware/planner/window_reachability.hpp"
 
 namespace gw::fw {
 
@@ -98,9 +99,9 @@ class DpPlanner {
   }
 
  private:
-  enum class Phase : std::uint8_t { kTable, kPass, kUpdate, kBacktrack, kSplice, kShortRoute, kEvaluate, kDone };
+  enum class Phase : std::uint8_t { kTable, kPass, kUpdate, kBacktrack, kSplice, kReach, kShortRoute, kEvaluate, kDone };
   // Why the current pass runs.
-  enum class PassKind : std::uint8_t { kSearch, kHardWindows, kPolish, kAscent, kDualPrimal };
+  enum class PassKind : std::uint8_t { kSearch, kHardWindows, kPolish, kAscent, kDualPrimal, kScreen };
 
   bool latch_t_min(const PlanningProblem& problem);
   void begin_pass(const PassPrices& prices, PassKind kind);
@@ -132,6 +133,17 @@ class DpPlanner {
   // maximised (DualAscent, pure passes), and one pass with the windows as hard label checks at
   // the best multipliers gives a plan; it is kept if it is cheaper.
   bool dual_round();
+  // The ascent of a dual round over windows w from multipliers start.
+  void begin_dual(const ArrivalWindow* w, const DualMultipliers& start);
+  // Dual screening of the window neighbours, after a dual round that did not prove the plan:
+  // for each light and direction, the kept plan's windows with that light's moved one cycle.
+  // A neighbour no grid path can meet (WindowReachability, sliced) is skipped; the others are
+  // narrowed to their reachable range and get a short dual ascent (kScreenPasses). The
+  // neighbour with the lowest dual value, if below the kept plan's cost by more than the
+  // tolerance, gets a full dual round (ascent, candidates, warm-started search).
+  bool screen_round();
+  void begin_screen_candidate();
+  void after_reach();
   // After a dual round that did not prove the plan: one more search (a round: search, polish,
   // splice) in the kept plan's windows, its prices starting at the dual optimum. The
   // route-order search from zero can end far from it where several lights bind; from it, the
@@ -202,6 +214,14 @@ class DpPlanner {
   std::array<ArrivalWindow, kMaxLights> dual_windows_{};
   bool dual_done_ = false;
   bool dual_search_wanted_ = false;
+  bool dual_search_done_ = false;  // the warm-started search after the last dual round ran
+  WindowReachability reach_{};
+  bool screen_wanted_ = false;
+  int screen_next_ = 0;  // next neighbour: light c / 2, one cycle later (c even) or earlier
+  std::array<ArrivalWindow, kMaxLights> screen_windows_{};  // the neighbour being screened
+  std::array<ArrivalWindow, kMaxLights> screen_best_windows_{};
+  DualMultipliers screen_best_nu_{};
+  double screen_best_ = 0.0;
   ShortRouteSearch short_route_{};
   bool exhaustive_ = false;
   PlanStatus pending_failure_ = PlanStatus::kNone;

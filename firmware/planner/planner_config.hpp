@@ -46,6 +46,9 @@ inline constexpr int kMaxSolvePasses = 160;
 // hard windows. 128 leaves generated instances 24 and 43 short of the dual optimum (12.9 %,
 // 6.4 %); 256 reaches it (8.7 %, 3.4 %).
 inline constexpr int kDualRoundPasses = 256;
+// Dual ascent passes per window neighbour screened after an unproven dual round
+// (dp_planner.hpp): enough to see whether a neighbour's dual falls clearly below the plan.
+inline constexpr int kScreenPasses = 32;
 // The dual round stops once the dual value is within this fraction of the kept plan's
 // route-dependent cost (the plan is then proven that close to optimal for its windows).
 inline constexpr double kDualRoundTolerance = 0.01;
