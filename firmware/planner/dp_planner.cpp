@@ -284,15 +284,7 @@ bool DpPlanner::next_round() {
       if (ok && l > 0) ok = assign_.hi[u(l)] > assign_.lo[u(l - 1)];
     }
     if (!ok) continue;
-    ++round_;
-    search_.begin(grid_, table_, &assign_, kRoundPasses);
-    best_bank_ = near_bank_ = far_bank_ = -1;
-    best_cost_ = kInf;
-    plan_cost_ = kInf;
-    splice_used_ = false;
-    polish_ = 0;
-    best_outcome_ = PassOutcome{};
-    begin_pass(search_.prices(), PassKind::kSearch);
+    begin_round_search(nullptr);
     return true;
   }
   return false;
@@ -339,12 +331,7 @@ void DpPlanner::begin_dual(const ArrivalWindow* w, const DualMultipliers& start)
   const double route_cost = kept_cost_ - fixed_plan_cost(problem_);
   ascent_.begin(grid_, dual_windows_.data(), grid_.light_count, start, kept_cost_ - kDualRoundTolerance * route_cost,
                 kDualRoundPasses);
-  ++round_;
-  best_bank_ = near_bank_ = far_bank_ = -1;
-  best_cost_ = kInf;
-  plan_cost_ = kInf;
-  splice_used_ = false;
-  best_outcome_ = PassOutcome{};
+  begin_round();
   begin_pass(ascent_.prices(), PassKind::kAscent);
 }
 
@@ -420,16 +407,24 @@ bool DpPlanner::dual_search_round() {
     assign_.hi[u(l)] = dual_windows_[u(l)].b;
   }
   const PassPrices start = ascent_.prices_of(ascent_.best_nu());
+  begin_round_search(&start);
+  return true;
+}
+
+void DpPlanner::begin_round() {
   ++round_;
-  search_.begin(grid_, table_, &assign_, kRoundPasses, &start);
   best_bank_ = near_bank_ = far_bank_ = -1;
   best_cost_ = kInf;
   plan_cost_ = kInf;
   splice_used_ = false;
   polish_ = 0;
   best_outcome_ = PassOutcome{};
+}
+
+void DpPlanner::begin_round_search(const PassPrices* start) {
+  begin_round();
+  search_.begin(grid_, table_, &assign_, kRoundPasses, start);
   begin_pass(search_.prices(), PassKind::kSearch);
-  return true;
 }
 
 void DpPlanner::centre_on_path() {

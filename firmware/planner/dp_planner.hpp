@@ -27,7 +27,9 @@
 // route-dependent cost proves the plan near-optimal for its windows and ends the round; else
 // one pass with the windows as hard label checks at the best multipliers is a candidate plan
 // (the route-order search's multipliers can end far from the dual optimum where several
-// lights bind at once).
+// lights bind at once), and so is a search in those windows from the dual optimum's prices.
+// Then the window neighbours (one light one cycle later or earlier) are screened by interval
+// reachability and a short dual ascent; the most promising gets a dual round of its own.
 // Short routes, last: on a route of at most kShortRouteMaxSteps steps an exhaustive branch
 // and bound over the speed sequences (ShortRouteSearch) starts from the kept plan's cost and
 // replaces it by the grid optimum (or finds a plan where the passes found none).
@@ -129,6 +131,10 @@ class DpPlanner {
   // The kept path becomes the plan (or, without one, the stop-safe fallback).
   void conclude(PlanStatus failure);
   bool next_round();
+  // A new round: its passes' bookkeeping reset (the kept plan stays).
+  void begin_round();
+  // A round's search in the windows assign_, from start prices (null: from zero).
+  void begin_round_search(const PassPrices* start);
   // The dual round: after the window rounds, the Lagrangian dual of the kept plan's windows is
   // maximised (DualAscent, pure passes), and one pass with the windows as hard label checks at
   // the best multipliers gives a plan; it is kept if it is cheaper.
