@@ -1,6 +1,9 @@
 // SocketCAN backend: the pure frame conversions always; the socket only where AF_CAN exists.
 #include <gtest/gtest.h>
 #include <linux/can/error.h>
+#include <linux/can/raw.h>
+#include <net/if.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -147,6 +150,109 @@ TEST(HalSocketCan, LiveVcanBroadcastAndReceiveOwn) {
   ASSERT_EQ(b->set_filters(&none_match, 1), Status::kOk);
   ASSERT_EQ(a->send(f), Status::kOk);
   EXPECT_EQ(b->receive(r, 100'000), Status::kTimeout);
+}
+
+// A raw kernel socket on `ifname` with CAN_RAW_FD_FRAMES (independent of the backend), or -1.
+int raw_fd_socket(const char* ifname) {
+  const int s = socket(PF_CAN, SOCK_RAW, CAN_RAW);
+  if (s < 0) return -1;
+  const int on = 1;
+  ifreq ifr{};
+  std::strncpy(ifr.ifr_name, ifname, IFNAMSIZ - 1);
+  sockaddr_can addr{};
+  addr.can_family = AF_CAN;
+  if (setsockopt(s, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on) != 0 || ioctl(s, SIOCGIFINDEX, &ifr) != 0) {
+    close(s);
+    return -1;
+  }
+  addr.can_ifindex = ifr.ifr_ifindex;
+  if (bind(s, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    close(s);
+    return -1;
+  }
+  timeval tv{1, 0};
+  setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  return s;
+}
+
+// vcan1 with MTU 72 (CANFD_MTU), as tests/vm/socketcan_live.sh creates it: the backend sends
+// and receives CAN FD frames as canfd_frame through CAN_RAW_FD_FRAMES, seen the same way by a
+// plain kernel socket, and still classic frames on the same interface.
+TEST(HalSocketCan, LiveFdVcanCarriesCanFdFramesBothWays) {
+  std::string error;
+  auto a = af_can_available() ? open_can_port("socketcan:vcan1", error) : nullptr;
+  if (!a) GTEST_SKIP() << "no vcan1 here (" << (af_can_available() ? error : "AF_CAN unsupported") << ")";
+  auto b = open_can_port("socketcan:vcan1", error);
+  ASSERT_NE(b, nullptr) << error;
+  const int raw = raw_fd_socket("vcan1");
+  ASSERT_GE(raw, 0) << std::strerror(errno);
+  CanFrame f;
+  f.id = 0x602;
+  f.fd = true;
+  f.fd_flags = kCanFdBrs;
+  f.len = 64;
+  for (std::uint8_t i = 0; i < 64; ++i) f.data[i] = static_cast<std::uint8_t>(7 * i + 3);
+  ASSERT_EQ(a->send(f), Status::kOk) << "is vcan1 at MTU 72 (ip link set vcan1 mtu 72)?";
+  CanFrame r;
+  ASSERT_EQ(b->receive(r, 1'000'000), Status::kOk);
+  EXPECT_TRUE(r.fd);
+  EXPECT_EQ(r.id, 0x602U);
+  EXPECT_EQ(r.len, 64);
+  EXPECT_EQ(r.fd_flags, kCanFdBrs);
+  EXPECT_EQ(std::memcmp(r.data, f.data, 64), 0);
+  canfd_frame k{};
+  ASSERT_EQ(read(raw, &k, sizeof k), static_cast<ssize_t>(CANFD_MTU));  // a canfd_frame on the wire
+  EXPECT_EQ(k.can_id, 0x602U);
+  EXPECT_EQ(k.len, 64);
+  EXPECT_TRUE(k.flags & CANFD_BRS);
+  EXPECT_FALSE(k.flags & CANFD_ESI);
+  EXPECT_EQ(std::memcmp(k.data, f.data, 64), 0);
+
+  // The kernel socket sends a 12-byte CAN FD frame with ESI on an extended ID; the backend gets it.
+  canfd_frame kt{};
+  kt.can_id = 0x1ABCDEF1U | CAN_EFF_FLAG;
+  kt.len = 12;
+  kt.flags = CANFD_ESI;
+  for (std::uint8_t i = 0; i < 12; ++i) kt.data[i] = static_cast<std::uint8_t>(0xA0 + i);
+  ASSERT_EQ(write(raw, &kt, sizeof kt), static_cast<ssize_t>(CANFD_MTU)) << std::strerror(errno);
+  ASSERT_EQ(b->receive(r, 1'000'000), Status::kOk);
+  EXPECT_TRUE(r.fd);
+  EXPECT_TRUE(r.extended);
+  EXPECT_EQ(r.id, 0x1ABCDEF1U);
+  EXPECT_EQ(r.len, 12);
+  EXPECT_EQ(r.fd_flags, kCanFdEsi);
+  EXPECT_EQ(std::memcmp(r.data, kt.data, 12), 0);
+  ASSERT_EQ(a->receive(r, 1'000'000), Status::kOk);
+  EXPECT_EQ(r.len, 12);
+
+  // A classic frame on the same CAN FD interface stays classic (a can_frame, CAN_MTU).
+  CanFrame c;
+  c.id = 0x100;
+  c.len = 8;
+  c.data[7] = 0x77;
+  ASSERT_EQ(a->send(c), Status::kOk);
+  ASSERT_EQ(b->receive(r, 1'000'000), Status::kOk);
+  EXPECT_FALSE(r.fd);
+  EXPECT_EQ(r.len, 8);
+  EXPECT_EQ(r.data[7], 0x77);
+  ASSERT_EQ(read(raw, &k, sizeof k), static_cast<ssize_t>(CAN_MTU));
+  close(raw);
+}
+
+// On a classic interface (vcan0, MTU 16) a CAN FD frame is refused and counted, not truncated.
+TEST(HalSocketCan, LiveClassicVcanRefusesCanFdFrames) {
+  std::string error;
+  auto a = af_can_available() ? open_can_port("socketcan:vcan0", error) : nullptr;
+  if (!a) GTEST_SKIP() << "no vcan0 here (" << (af_can_available() ? error : "AF_CAN unsupported") << ")";
+  CanFrame f;
+  f.id = 0x602;
+  f.fd = true;
+  f.len = 12;
+  EXPECT_EQ(a->send(f), Status::kInvalidFrame);
+  EXPECT_EQ(a->error_state().dropped, 1U);
+  f.fd = false;
+  f.len = 8;
+  EXPECT_EQ(a->send(f), Status::kOk);
 }
 
 }  // namespace

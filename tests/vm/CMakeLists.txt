@@ -18,3 +18,14 @@ add_test(NAME vm.bus_run_vcan
           ${CMAKE_CURRENT_SOURCE_DIR}/vcan_short.toml ${CMAKE_CURRENT_BINARY_DIR}/bus_run_vcan)
 set_tests_properties(vm.socketcan_backend_live vm.candump_interop vm.isotp_kernel_interop vm.bus_run_vcan PROPERTIES
   LABELS vm SKIP_RETURN_CODE 3 TIMEOUT 900 RESOURCE_LOCK vm)
+# CAN FD on an FD-capable vcan (MTU 72): the backend against candump / canplayer, and ISO-TP
+# over CAN FD against the kernel's can-isotp in CAN FD mode.
+add_test(NAME vm.canfd_candump_interop
+  COMMAND ${GW_VM} --timeout 600 --out ${CMAKE_CURRENT_BINARY_DIR}/canfd_candump_interop -- /bin/sh
+          ${CMAKE_CURRENT_SOURCE_DIR}/canfd_candump_interop.sh $<TARGET_FILE:greenwave-trace>
+          ${CMAKE_CURRENT_SOURCE_DIR}/reference_fd.log ${CMAKE_CURRENT_BINARY_DIR}/canfd_candump_interop)
+add_test(NAME vm.isotp_fd_kernel_interop
+  COMMAND ${GW_VM} --timeout 600 --out ${CMAKE_CURRENT_BINARY_DIR}/isotp_fd_interop -- /bin/sh
+          ${CMAKE_CURRENT_SOURCE_DIR}/isotp_fd_interop.sh $<TARGET_FILE:greenwave-isotp> ${CMAKE_CURRENT_BINARY_DIR}/isotp_fd_interop)
+set_tests_properties(vm.canfd_candump_interop vm.isotp_fd_kernel_interop PROPERTIES
+  LABELS vm SKIP_RETURN_CODE 3 TIMEOUT 900 RESOURCE_LOCK vm)

@@ -3,6 +3,10 @@
 // stdout), so the two interoperate on a real vcan with the kernel's can-isotp.
 //   greenwave-isotp send --bus socketcan:vcan0 --tx 0x602 --rx 0x603 [--pad] < payload.hex
 //   greenwave-isotp recv --bus socketcan:vcan0 --tx 0x603 --rx 0x602 [--block-size N] [--stmin RAW] > payload.hex
+// --fd selects ISO 15765-2:2016 over CAN FD (the counterpart of can-utils' -L 72:<tx_dl>:<flags>):
+// send uses TX_DL --tx-dl (default 64) with the bit-rate switch unless --no-brs; recv takes
+// classic and CAN FD frames alike and sends its flow control as a CAN FD frame, which a
+// can-isotp socket in CAN FD mode requires (it only takes frames of its configured MTU).
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -62,6 +66,9 @@ int main(int argc, char** argv) {
   bool pad = false;
   int block_size = 0, stmin = 0;
   double timeout_s = 10.0;
+  bool fd = false, no_brs = false;
+  int tx_dl = 0;
+  CLI::Option* tx_dl_opt = nullptr;
   for (auto* sub : {app.add_subcommand("send", "send stdin (hex bytes) as one PDU"),
                     app.add_subcommand("recv", "receive one PDU, print it as hex bytes")}) {
     sub->add_option("--bus", uri, "bus URI")->required();
@@ -71,13 +78,14 @@ int main(int argc, char** argv) {
     sub->add_option("--block-size", block_size, "BS announced in our flow control (recv)");
     sub->add_option("--stmin", stmin, "STmin (raw encoding) announced in our flow control (recv)");
     sub->add_option("--timeout", timeout_s, "seconds");
+    sub->add_flag("--fd", fd, "CAN FD frames (ISO 15765-2:2016)");
+    sub->add_flag("--no-brs", no_brs, "CAN FD frames without the bit-rate switch (needs --fd)");
   }
+  tx_dl_opt = app.get_subcommand("send")->add_option("--tx-dl", tx_dl, "TX_DL: 8, 12, 16, 20, 24, 32, 48, 64 (needs --fd; default 64)");
   CLI11_PARSE(app, argc, argv);
-  std::string error;
-  auto port = gw::hal::open_can_port(uri, error);
-  if (!port) {
-    std::cerr << "greenwave-isotp: " << error << '\n';
-    return 1;
+  if (!fd && (no_brs || tx_dl_opt->count() > 0)) {
+    std::cerr << "greenwave-isotp: " << (no_brs ? "--no-brs" : "--tx-dl") << " needs --fd\n";
+    return 2;
   }
   gw::fw::isotp::Config cfg;
   cfg.tx_id = tx;
@@ -85,6 +93,20 @@ int main(int argc, char** argv) {
   cfg.padding = pad;
   cfg.block_size = static_cast<std::uint8_t>(block_size);
   cfg.st_min_raw = static_cast<std::uint8_t>(stmin);
+  cfg.fd = fd;
+  cfg.brs = !no_brs;
+  cfg.tx_dl = static_cast<std::uint8_t>(fd ? (tx_dl_opt->count() > 0 ? tx_dl : 64) : 8);
+  const char* bad = tx_dl < 0 || tx_dl > 64 ? "out of range" : gw::fw::isotp::config_error(cfg);
+  if (bad != nullptr) {
+    std::cerr << "greenwave-isotp: --tx-dl " << tx_dl << ": " << bad << '\n';
+    return 2;
+  }
+  std::string error;
+  auto port = gw::hal::open_can_port(uri, error);
+  if (!port) {
+    std::cerr << "greenwave-isotp: " << error << '\n';
+    return 1;
+  }
   auto ep = std::make_unique<gw::fw::isotp::Endpoint<gw::fw::isotp::kPlanRxCapacity>>(cfg, *port);
   auto& ch = ep->channel();
   if (app.got_subcommand("send")) {
