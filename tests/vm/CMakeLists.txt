@@ -29,3 +29,16 @@ add_test(NAME vm.isotp_fd_kernel_interop
           ${CMAKE_CURRENT_SOURCE_DIR}/isotp_fd_interop.sh $<TARGET_FILE:greenwave-isotp> ${CMAKE_CURRENT_BINARY_DIR}/isotp_fd_interop)
 set_tests_properties(vm.canfd_candump_interop vm.isotp_fd_kernel_interop PROPERTIES
   LABELS vm SKIP_RETURN_CODE 3 TIMEOUT 900 RESOURCE_LOCK vm)
+# SecOC attack tests on real SocketCAN: the platoon run and the attacker on vcan1..vcan5.
+foreach(_atk forge-spat replay-spat)
+  if(_atk STREQUAL "replay-spat")
+    set(_extra --record-s 3 --period-ms 2)
+  else()
+    set(_extra --period-ms 2)
+  endif()
+  add_test(NAME vm.secoc_attack_${_atk}_vcan
+    COMMAND ${GW_VM} --timeout 800 --out ${CMAKE_CURRENT_BINARY_DIR}/secoc_attack_${_atk} -- /bin/sh
+            ${CMAKE_CURRENT_SOURCE_DIR}/secoc_attack_vcan.sh $<TARGET_FILE:greenwave> $<TARGET_FILE:greenwave-attack>
+            ${CMAKE_CURRENT_SOURCE_DIR}/vcan_secoc.toml ${_atk} ${CMAKE_CURRENT_BINARY_DIR}/secoc_attack_${_atk} -- ${_extra})
+  set_tests_properties(vm.secoc_attack_${_atk}_vcan PROPERTIES LABELS "vm;secoc" SKIP_RETURN_CODE 3 TIMEOUT 900 RESOURCE_LOCK vm)
+endforeach()

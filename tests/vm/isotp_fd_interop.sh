@@ -1,14 +1,16 @@
 #!/bin/sh
 # Runs inside the VM: ISO 15765-2:2016 over CAN FD between greenwave's firmware ISO-TP
 # (greenwave-isotp --fd) and the Linux kernel's can-isotp in CAN FD mode, on a real vcan with
-# MTU 72, both directions. can-utils isotpsend / isotprecv with their link-layer option
-# (-L 72:<tx_dl>:<flags>) carry up to 5 000 bytes; above that the kernel's socket is driven
-# directly (isotp_kernel_socket.py), up to the 8 200 bytes this kernel's can-isotp buffers
-# (Linux 6.1, MAX_MSG_LENGTH). A full plan table (15 030 bytes, 2 501 points) is beyond that:
-# the kernel must refuse it both ways (EMSGSIZE on send, FC overflow on receive), and it goes
-# greenwave to greenwave over the same vcan instead. candump records every frame; the checker
-# compares each transfer's frames with the ISO 15765-2:2016 layout (SF / SF escape / FF with the
-# 12- or 32-bit FF_DL, CF count, CAN_DL, BRS) and the receiver's flow control.
+# MTU 72, both directions: SF, SF with the escape (SF_DL > 7 in a 64-byte frame), FF with the
+# 12-bit and the 32-bit FF_DL, TX_DL 64 and 16, with and without BRS, and a full plan table
+# (15 030 bytes, 2 501 points). can-utils 2020.11 isotpsend / isotprecv (link-layer option
+# -L 72:<tx_dl>:<flags>) carry at most 5 000 bytes (isotpsend silently sends the first 5 000
+# of a longer input; isotprecv prints nothing for a PDU of 5 000 or more), so beyond that the kernel's socket is driven directly
+# (isotp_kernel_socket.py). Overflow both ways: a PDU beyond greenwave's 32 768-byte receive
+# buffer, and one beyond this kernel's can-isotp buffer (Linux 6.1: 66 000 bytes).
+# candump records every frame; the checker compares each transfer's frames with the
+# ISO 15765-2:2016 layout (SF / SF escape / FF with its FF_DL, CF count and SN, CAN_DL, BRS)
+# and the receiver's flow control, and prints the table of transfers.
 #   isotp_fd_interop.sh GREENWAVE_ISOTP OUT_DIR
 set -eu
 here=$(dirname "$0")
@@ -20,7 +22,6 @@ ip link set vcan0 mtu 72
 ip link set vcan0 up
 [ "$(cat /sys/class/net/vcan0/mtu)" = 72 ] || { echo "isotp fd interop: vcan0 has no CAN FD MTU" >&2; exit 1; }
 rm -f "$out"/*.hex "$out/plan.txt" "$out/candump.log"
-payload() { i=0; while [ $i -lt "$1" ]; do printf '%02X ' $(( (i * 7 + 3) % 256 )); i=$((i + 1)); done; echo; }
 same() { [ "$(tr -s ' \n' ' ' < "$1" | sed 's/ $//')" = "$(tr -s ' \n' ' ' < "$2" | sed 's/ $//')" ]; }
 
 before=$(can_receivers vcan0)
@@ -28,17 +29,27 @@ candump -L vcan0 > "$out/candump.log" &
 cd_pid=$!
 wait_for_receiver vcan0 "$before"
 
-# One transfer per line: sender receiver bytes TX_DL BRS. Each uses its own ID pair (data on
-# 0x700 + 2k, FC on 0x701 + 2k) so the checker can tell the transfers apart in one candump.
+# greenwave's receiver announces BS 0 to the kernel: with BS > 0 Linux 6.1's can-isotp loses a
+# race on vcan, where frames take no time on the wire. It moves to "wait for FC" only when the
+# echo of the block's last CF reaches its own socket, and ignores an FC that comes before; a
+# receiver that answers within microseconds (on another CPU) sometimes does, and the kernel's
+# sender then stalls for N_Bs (seen once in 76 FCs). The kernel's receivers announce BS 8, so
+# greenwave's sender still waits for FCs within a transfer.
+# One transfer per line: sender receiver bytes TX_DL BRS expectation. Each uses its own ID pair
+# (data on 0x700 + 2k, FC on 0x701 + 2k) so the checker can tell the transfers apart in one
+# candump. Expectation: ok (the receiver prints the payload), ovfl-greenwave (beyond our
+# receiver's 32 768-byte buffer: greenwave answers FC overflow, the kernel's send fails with
+# EMSGSIZE), ovfl-kernel (beyond this kernel's can-isotp buffer: it answers FC overflow and
+# greenwave-isotp fails with N_BUFFER_OVFLW).
 k=0
-while read -r from to n txdl brs; do
+while read -r from to n txdl brs expect; do
   case "$from" in ''|\#*) continue ;; esac
   d=$(printf '%X' $((0x700 + 2 * k))); f=$(printf '%X' $((0x701 + 2 * k)))
   name="t$k-$from-$to-$n"
-  [ -f "$out/p$n.hex" ] || payload "$n" > "$out/p$n.hex"
+  [ -f "$out/p$n.hex" ] || /usr/bin/python3 -c "import sys; n = int(sys.argv[1]); print(' '.join(f'{(i * 7 + 3) % 256:02X}' for i in range(n)))" "$n" > "$out/p$n.hex"
   before=$(can_receivers vcan0)
   case "$to" in
-    greenwave) "$tool" recv --fd --bus socketcan:vcan0 --tx 0x$f --rx 0x$d --block-size 8 --stmin 3 \
+    greenwave) "$tool" recv --fd --bus socketcan:vcan0 --tx 0x$f --rx 0x$d --block-size 0 --stmin 3 --timeout 120 \
                  > "$out/$name.hex" 2> "$out/$name.err" & ;;
     isotprecv) isotprecv -L 72:64:0 -s $f -d $d -b 8 -m 3 vcan0 > "$out/$name.hex" 2> "$out/$name.err" & ;;
     kernel)    $ksock recv vcan0 $f $d 72:64:0 8 3 > "$out/$name.hex" 2> "$out/$name.err" & ;;
@@ -54,46 +65,44 @@ while read -r from to n txdl brs; do
     isotpsend) isotpsend -L 72:$txdl:$flags -s $d -d $f vcan0 < "$out/p$n.hex" 2> "$out/$name.send.err" || rc=$? ;;
     kernel)    $ksock send vcan0 $d $f 72:$txdl:$flags < "$out/p$n.hex" 2> "$out/$name.send.err" || rc=$? ;;
   esac
-  kernel_side=yes; [ "$from" = greenwave ] && [ "$to" = greenwave ] && kernel_side=no
-  if [ "$n" -gt 8200 ] && [ "$kernel_side" = yes ]; then
-    # Beyond this kernel's can-isotp buffer: the refusal must be the documented one.
-    [ "$rc" -ne 0 ] || { echo "isotp fd interop: $name: $n bytes were not refused" >&2; exit 1; }
-    if [ "$from" = kernel ]; then
-      grep -q EMSGSIZE "$out/$name.send.err" || { cat "$out/$name.send.err" >&2; echo "isotp fd interop: $name: no EMSGSIZE" >&2; exit 1; }
+  fail() { cat "$out/$name.send.err" "$out/$name.err" >&2; echo "isotp fd interop: $name: $*" >&2; exit 1; }
+  case "$expect" in
+    ok)
+      [ "$rc" -eq 0 ] || fail "sender exited $rc"
+      wait "$pid" || fail "receiver failed"
+      same "$out/$name.hex" "$out/p$n.hex" || fail "$n bytes differ" ;;
+    ovfl-greenwave)
+      [ "$rc" -ne 0 ] && grep -q EMSGSIZE "$out/$name.send.err" || fail "the kernel's send did not fail with EMSGSIZE"
+      wait "$pid" 2>/dev/null && fail "greenwave-isotp recv reported a PDU"
+      grep -q "reception failed: N_BUFFER_OVFLW" "$out/$name.err" || fail "greenwave-isotp recv did not report N_BUFFER_OVFLW"
+      echo "isotp fd interop: $from -> $to, $n bytes: refused ($(cat "$out/$name.send.err"))" ;;
+    ovfl-kernel)
+      [ "$rc" -ne 0 ] && grep -q N_BUFFER_OVFLW "$out/$name.send.err" || fail "greenwave-isotp send did not end with N_BUFFER_OVFLW"
       kill "$pid" 2>/dev/null || true; wait "$pid" 2>/dev/null || true
-    else
-      grep -q N_BUFFER_OVFLW "$out/$name.send.err" || { cat "$out/$name.send.err" >&2; echo "isotp fd interop: $name: no FC overflow" >&2; exit 1; }
-      kill "$pid" 2>/dev/null || true; wait "$pid" 2>/dev/null || true
-    fi
-    echo "isotp fd interop: $from -> $to, $n bytes: refused ($(tr '\n' ' ' < "$out/$name.send.err"))"
-  else
-    [ "$rc" -eq 0 ] || { cat "$out/$name.send.err" >&2; echo "isotp fd interop: $name: sender exited $rc" >&2; exit 1; }
-    wait "$pid" || { cat "$out/$name.err" >&2; echo "isotp fd interop: $name: receiver failed" >&2; exit 1; }
-    same "$out/$name.hex" "$out/p$n.hex" || { echo "isotp fd interop: $name: $from -> $to, $n bytes differ" >&2; exit 1; }
-  fi
-  echo "$k $from $to $n $txdl $brs $rc" >> "$out/plan.txt"
+      echo "isotp fd interop: $from -> $to, $n bytes: refused ($(cat "$out/$name.send.err"))" ;;
+  esac
+  echo "$k $from $to $n $txdl $brs $expect" >> "$out/plan.txt"
   k=$((k + 1))
 done <<'PLAN'
-# sender   receiver   bytes  TX_DL  BRS
-isotpsend  greenwave  7      64     brs
-isotpsend  greenwave  62     64     brs
-isotpsend  greenwave  63     64     nobrs
-isotpsend  greenwave  4000   64     brs
-isotpsend  greenwave  4000   16     nobrs
-isotpsend  greenwave  4096   64     brs
-isotpsend  greenwave  5000   64     brs
-kernel     greenwave  8200   64     brs
-kernel     greenwave  15030  64     brs
-greenwave  isotprecv  7      64     brs
-greenwave  isotprecv  62     64     brs
-greenwave  isotprecv  63     64     nobrs
-greenwave  isotprecv  4000   64     brs
-greenwave  isotprecv  4000   16     nobrs
-greenwave  isotprecv  4096   64     brs
-greenwave  isotprecv  5000   64     brs
-greenwave  kernel     8200   64     brs
-greenwave  kernel     15030  64     brs
-greenwave  greenwave  15030  64     brs
+# sender   receiver   bytes  TX_DL  BRS    expectation
+isotpsend  greenwave  7      64     brs    ok
+isotpsend  greenwave  62     64     brs    ok
+isotpsend  greenwave  63     64     nobrs  ok
+isotpsend  greenwave  4000   64     brs    ok
+isotpsend  greenwave  4000   16     nobrs  ok
+isotpsend  greenwave  4096   64     brs    ok
+isotpsend  greenwave  5000   64     brs    ok
+kernel     greenwave  15030  64     brs    ok
+kernel     greenwave  40000  64     brs    ovfl-greenwave
+greenwave  isotprecv  7      64     brs    ok
+greenwave  isotprecv  62     64     brs    ok
+greenwave  isotprecv  63     64     nobrs  ok
+greenwave  isotprecv  4000   64     brs    ok
+greenwave  isotprecv  4000   16     nobrs  ok
+greenwave  isotprecv  4096   64     brs    ok
+greenwave  isotprecv  4999   64     brs    ok
+greenwave  kernel     15030  64     brs    ok
+greenwave  kernel     66001  64     brs    ovfl-kernel
 PLAN
 sleep 1  # candump writes its last lines
 kill "$cd_pid"; wait "$cd_pid" 2>/dev/null || true
@@ -119,8 +128,8 @@ def fd_len(n):  # the CAN FD data length a PDU of n bytes is padded to (ISO 1576
 fails = []
 rows = []
 for line in open(f"{out}/plan.txt"):
-    k, snd, rcv, n, txdl, brs, rc = line.split()
-    k, n, txdl, rc = int(k), int(n), int(txdl), int(rc)
+    k, snd, rcv, n, txdl, brs, expect = line.split()
+    k, n, txdl = int(k), int(n), int(txdl)
     data, fc = frames.get(0x700 + 2 * k, []), frames.get(0x701 + 2 * k, [])
     where = f"transfer {k} ({snd} -> {rcv}, {n} bytes, TX_DL {txdl})"
     if any(fl is None for fl, _ in data + fc):
@@ -128,12 +137,6 @@ for line in open(f"{out}/plan.txt"):
         continue
     if any(bool(fl & 1) != (brs == "brs") for fl, _ in data):
         fails.append(f"{where}: BRS flag not as configured on every data frame")
-    refused = rc != 0
-    if refused and snd == "kernel":
-        if data:
-            fails.append(f"{where}: the kernel refused the PDU but sent {len(data)} frame(s)")
-        rows.append((k, snd, rcv, n, txdl, brs, "refused by the kernel (EMSGSIZE), no frame", "-"))
-        continue
     if n <= 7:
         want = 1
         ok = len(data) == 1 and data[0][1][0] == n and len(data[0][1]) <= 8
@@ -147,7 +150,7 @@ for line in open(f"{out}/plan.txt"):
         ff_data = txdl - 6 if esc else txdl - 2
         cf_data = txdl - 1
         want = 1 + (n - ff_data + cf_data - 1) // cf_data
-        ff = data[0][1] if data else b""
+        ff = data[0][1] if data else b"\0\0"
         if esc:
             ok = ff[:2] == b"\x10\x00" and int.from_bytes(ff[2:6], "big") == n
         else:
@@ -156,20 +159,20 @@ for line in open(f"{out}/plan.txt"):
         ok = ok and all(len(d) == txdl for _, d in data[1:-1])
         ok = ok and all(d[0] == 0x20 | (i % 16) for i, (_, d) in enumerate(data[1:], start=1))
         layout = f"FF ({'32' if esc else '12'}-bit FF_DL) + {len(data) - 1} CF, CAN_DL {txdl}"
-        if refused:  # greenwave -> kernel beyond its buffer: FF, then the kernel's FC overflow
+        if expect != "ok":  # the receiver's buffer is too small: FF, then its FC overflow (FS 2)
             want = 1
             ok = ok and len(fc) == 1 and fc[0][1][0] == 0x32
-            layout = "FF (32-bit FF_DL), kernel answers FC overflow (32)"
-    if not refused:
+            layout = f"FF (32-bit FF_DL), {'greenwave' if expect == 'ovfl-greenwave' else 'the kernel'} answers FC overflow (32)"
+    if expect == "ok":
         if not fc and n > txdl - 2:
             fails.append(f"{where}: no flow control")
         if any(d[0] >> 4 != 3 for _, d in fc):
             fails.append(f"{where}: a non-FC frame on the FC ID")
     if len(data) != want or not ok:
         fails.append(f"{where}: {len(data)} frames (expected {want}), layout check {'ok' if ok else 'FAILED'}: {layout}")
-    rows.append((k, snd, rcv, n, txdl, brs, layout, f"{len(data)} + {len(fc)} FC"))
-print("| # | sender | receiver | bytes | TX_DL | BRS | frames on vcan0 (candump) | data + FC frames |")
-print("|---|---|---|---|---|---|---|---|")
+    rows.append((k, snd, rcv, n, txdl, brs, expect, layout, f"{len(data)} + {len(fc)} FC"))
+print("| # | sender | receiver | bytes | TX_DL | BRS | result | frames on vcan0 (candump) | data + FC frames |")
+print("|---|---|---|---|---|---|---|---|---|")
 for r in rows:
     print("| " + " | ".join(str(x) for x in r) + " |")
 for f in fails:

@@ -127,8 +127,17 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
-  if (!run(*port, ch, [&] { return ch.receiver().has_message(); }, timeout_s)) {
-    std::cerr << "greenwave-isotp: nothing received (" << gw::fw::isotp::to_string(ch.receiver().last_result()) << ")\n";
+  // One PDU: done when it is complete or its reception failed (overflow, wrong SN, N_Cr, ...).
+  const auto failed = [&] {
+    const auto r = ch.receiver().last_result();
+    return r != gw::fw::isotp::Result::kOk && r != gw::fw::isotp::Result::kInProgress;
+  };
+  if (!run(*port, ch, [&] { return ch.receiver().has_message() || failed(); }, timeout_s)) {
+    std::cerr << "greenwave-isotp: nothing received within " << timeout_s << " s\n";
+    return 1;
+  }
+  if (!ch.receiver().has_message()) {
+    std::cerr << "greenwave-isotp: reception failed: " << gw::fw::isotp::to_string(ch.receiver().last_result()) << '\n';
     return 1;
   }
   const auto* d = ch.receiver().data();
