@@ -29,12 +29,15 @@ add_test(NAME vm.isotp_fd_kernel_interop
           ${CMAKE_CURRENT_SOURCE_DIR}/isotp_fd_interop.sh $<TARGET_FILE:greenwave-isotp> ${CMAKE_CURRENT_BINARY_DIR}/isotp_fd_interop)
 set_tests_properties(vm.canfd_candump_interop vm.isotp_fd_kernel_interop PROPERTIES
   LABELS vm SKIP_RETURN_CODE 3 TIMEOUT 900 RESOURCE_LOCK vm)
-# SecOC attack tests on real SocketCAN: the platoon run and the attacker on vcan1..vcan5.
+# SecOC attack tests on real SocketCAN: the platoon run and the attacker on vcan1..vcan5. The
+# attacker sends every 20 ms (5 forged SPaT per genuine one at 10 Hz), not every 2 ms as on
+# ubus: under TCG emulation with ASan, 1 000 frames/s per channel starve the 5 ECU processes
+# past the lockstep's 10 s tick deadline (the run then stops, "ECU node(s) late").
 foreach(_atk forge-spat replay-spat)
   if(_atk STREQUAL "replay-spat")
-    set(_extra --record-s 3 --period-ms 2)
+    set(_extra --record-s 3 --period-ms 20)
   else()
-    set(_extra --period-ms 2)
+    set(_extra --period-ms 20)
   endif()
   add_test(NAME vm.secoc_attack_${_atk}_vcan
     COMMAND ${GW_VM} --timeout 800 --out ${CMAKE_CURRENT_BINARY_DIR}/secoc_attack_${_atk} -- /bin/sh
