@@ -81,7 +81,8 @@ int main(int argc, char** argv) {
     sub->add_flag("--fd", fd, "CAN FD frames (ISO 15765-2:2016)");
     sub->add_flag("--no-brs", no_brs, "CAN FD frames without the bit-rate switch (needs --fd)");
   }
-  tx_dl_opt = app.get_subcommand("send")->add_option("--tx-dl", tx_dl, "TX_DL: 8, 12, 16, 20, 24, 32, 48, 64 (needs --fd; default 64)");
+  tx_dl_opt = app.get_subcommand("send")->add_option("--tx-dl", tx_dl,
+                                                     "TX_DL: 8, 12, 16, 20, 24, 32, 48, 64 (needs --fd; default 64)");
   CLI11_PARSE(app, argc, argv);
   if (!fd && (no_brs || tx_dl_opt->count() > 0)) {
     std::cerr << "greenwave-isotp: " << (no_brs ? "--no-brs" : "--tx-dl") << " needs --fd\n";
