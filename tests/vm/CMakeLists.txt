@@ -18,3 +18,30 @@ add_test(NAME vm.bus_run_vcan
           ${CMAKE_CURRENT_SOURCE_DIR}/vcan_short.toml ${CMAKE_CURRENT_BINARY_DIR}/bus_run_vcan)
 set_tests_properties(vm.socketcan_backend_live vm.candump_interop vm.isotp_kernel_interop vm.bus_run_vcan PROPERTIES
   LABELS vm SKIP_RETURN_CODE 3 TIMEOUT 900 RESOURCE_LOCK vm)
+# CAN FD on an FD-capable vcan (MTU 72): the backend against candump / canplayer, and ISO-TP
+# over CAN FD against the kernel's can-isotp in CAN FD mode.
+add_test(NAME vm.canfd_candump_interop
+  COMMAND ${GW_VM} --timeout 600 --out ${CMAKE_CURRENT_BINARY_DIR}/canfd_candump_interop -- /bin/sh
+          ${CMAKE_CURRENT_SOURCE_DIR}/canfd_candump_interop.sh $<TARGET_FILE:greenwave-trace>
+          ${CMAKE_CURRENT_SOURCE_DIR}/reference_fd.log ${CMAKE_CURRENT_BINARY_DIR}/canfd_candump_interop)
+add_test(NAME vm.isotp_fd_kernel_interop
+  COMMAND ${GW_VM} --timeout 600 --out ${CMAKE_CURRENT_BINARY_DIR}/isotp_fd_interop -- /bin/sh
+          ${CMAKE_CURRENT_SOURCE_DIR}/isotp_fd_interop.sh $<TARGET_FILE:greenwave-isotp> ${CMAKE_CURRENT_BINARY_DIR}/isotp_fd_interop)
+set_tests_properties(vm.canfd_candump_interop vm.isotp_fd_kernel_interop PROPERTIES
+  LABELS vm SKIP_RETURN_CODE 3 TIMEOUT 900 RESOURCE_LOCK vm)
+# SecOC attack tests on real SocketCAN: the platoon run and the attacker on vcan1..vcan5. The
+# attacker sends every 20 ms (5 forged SPaT per genuine one at 10 Hz), not every 2 ms as on
+# ubus: under TCG emulation with ASan, 1 000 frames/s per channel starve the 5 ECU processes
+# past the lockstep's 10 s tick deadline (the run then stops, "ECU node(s) late").
+foreach(_atk forge-spat replay-spat)
+  if(_atk STREQUAL "replay-spat")
+    set(_extra --record-s 3 --period-ms 20)
+  else()
+    set(_extra --period-ms 20)
+  endif()
+  add_test(NAME vm.secoc_attack_${_atk}_vcan
+    COMMAND ${GW_VM} --timeout 800 --out ${CMAKE_CURRENT_BINARY_DIR}/secoc_attack_${_atk} -- /bin/sh
+            ${CMAKE_CURRENT_SOURCE_DIR}/secoc_attack_vcan.sh $<TARGET_FILE:greenwave> $<TARGET_FILE:greenwave-attack>
+            ${CMAKE_CURRENT_SOURCE_DIR}/vcan_secoc.toml ${_atk} ${CMAKE_CURRENT_BINARY_DIR}/secoc_attack_${_atk} -- ${_extra})
+  set_tests_properties(vm.secoc_attack_${_atk}_vcan PROPERTIES LABELS "vm;secoc" SKIP_RETURN_CODE 3 TIMEOUT 900 RESOURCE_LOCK vm)
+endforeach()
