@@ -1,6 +1,7 @@
 #include "firmware/app/ecu_app.hpp"
 
 #include <array>
+#include <cmath>
 
 #include "firmware/planner/route_grid.hpp"
 #include "firmware/strategy/min_arrival.hpp"
@@ -19,6 +20,10 @@ void EcuApp::init(const EcuCalibration& cal) {
   active_ = nullptr;
   recovering_ = false;
   lag_replans_ = 0;
+  spat_replans_ = 0;
+  spat_guard_ticks_ = 0;
+  spat_guarded_ = {};
+  spat_guard_until_plan_ = false;
   midrun_plan_ = false;
   radar_seen_ = false;
   radar_was_lost_ = false;
@@ -108,6 +113,14 @@ bool EcuApp::update_spat(const gw::model::SignalTiming* lights, int count, doubl
     changed = a.position_m != b.position_m || a.green_s != b.green_s || a.red_s != b.red_s || a.offset_s != b.offset_s;
   }
   if (!changed || count > kMaxLights) return false;
+  for (int i = 0; i < count; ++i) {
+    const auto u = static_cast<unsigned>(i);
+    const auto& a = lights[i];
+    const auto& b = cal_.lights[u];
+    const bool differs = i >= cal_.light_count || a.position_m != b.position_m || a.green_s != b.green_s ||
+                         a.red_s != b.red_s || a.offset_s != b.offset_s;
+    if (differs && position_m < a.position_m) spat_guarded_[u] = true;
+  }
   cal_.light_count = count;
   for (int i = 0; i < count; ++i) cal_.lights[static_cast<unsigned>(i)] = lights[i];
   PlanningProblem probe = problem_;
@@ -117,7 +130,14 @@ bool EcuApp::update_spat(const gw::model::SignalTiming* lights, int count, doubl
   }
   probe.light_count = count;
   cache_.invalidate_spat(spat_hash(probe));
-  if (decision_.leader && phase_ == PlanPhase::ready) {
+  // A leader driving on a plan, or re-planning mid-run for the old lights (lag, restart),
+  // plans again from here for the new ones.
+  if (decision_.leader && (phase_ == PlanPhase::ready || (phase_ == PlanPhase::planning && midrun_plan_))) {
+    if (spat_replans_ < UINT32_MAX) ++spat_replans_;
+    // The initial leader's new plan is made for the new timing: once it is ready, the
+    // changed lights need no guard (a leader with a predecessor keeps it: its spacing limit
+    // may still hold it back past its green).
+    spat_guard_until_plan_ = cal_.node_index == 1;
     midrun_plan_ = true;
     start_dp(position_m, speed_mps, now_s);
   }
@@ -262,7 +282,59 @@ TrackerReference EcuApp::reference_at(double position_m) const {
   return ref;
 }
 
-ControlOutputs EcuApp::control_step(const ControlInputs& in_raw) {
+ControlOutputs EcuApp::control_step(const ControlInputs& in) {
+  ControlOutputs out = control_core(in);
+  if (active_ != nullptr || recovering_) spat_guard(in, out);
+  return out;
+}
+
+// Time from standstill-or-v to cover d at constant acceleration a > 0 (d = v·t + a·t²/2).
+static double time_to_cover(double d, double v, double a) { return (-v + std::sqrt(v * v + 2.0 * a * d)) / a; }
+
+void EcuApp::spat_guard(const ControlInputs& in, ControlOutputs& out) {
+  if (spat_guard_until_plan_ && phase_ == PlanPhase::ready && drive_mode() == DriveMode::leader) {
+    spat_guard_until_plan_ = false;
+    spat_guarded_ = {};
+    return;
+  }
+  for (int i = 0; i < cal_.light_count; ++i) {
+    const auto u = static_cast<unsigned>(i);
+    if (!spat_guarded_[u]) continue;
+    const auto& light = cal_.lights[u];
+    const double d = light.position_m - in.position_m;  // front bumper to the stop line
+    if (d <= 0.0) {
+      spat_guarded_[u] = false;  // passed
+      continue;
+    }
+    // The arrival lies between the earliest (full acceleration) and, near the line, a slow
+    // start at kSpatGuardEngageMps2, elsewhere the current speed held; it must be green over
+    // all of it, with the green margin left at the end.
+    const double v = in.speed_mps;
+    const bool near = d <= kSpatGuardHoldM && v <= kSpatGuardHoldSpeedMps;
+    const double a_max = cal_.vehicle.accel_max_mps2 > 0.0 ? cal_.vehicle.accel_max_mps2 : 1.0;
+    const double t_early = in.now_s + time_to_cover(d, v, a_max);
+    const double t_late =
+        in.now_s + (near ? time_to_cover(d, v, kSpatGuardEngageMps2) : d / (v > 0.5 ? v : 0.5));
+    const bool green_arrival =
+        light.is_green(t_early) && light.time_to_change(t_early) >= (t_late - t_early) + cal_.green_margin_s;
+    if (green_arrival) continue;
+    double u_stop = 0.0;
+    if (near) {
+      u_stop = v > 0.0 ? -(v * v) / (2.0 * (d > 0.1 ? d : 0.1)) - kSpatGuardEngageMps2 : -kSpatGuardEngageMps2;
+    } else {
+      const double a_req = v * v / (2.0 * d);
+      if (a_req < kSpatGuardEngageMps2 || a_req > kSpatGuardMaxMps2) continue;
+      u_stop = -a_req;
+    }
+    if (u_stop < out.command_mps2) {
+      out.command_mps2 = u_stop;
+      out.safety_override = true;
+      if (spat_guard_ticks_ < UINT32_MAX) ++spat_guard_ticks_;
+    }
+  }
+}
+
+ControlOutputs EcuApp::control_core(const ControlInputs& in_raw) {
   ControlOutputs out;
   ControlInputs in = in_raw;
   // Radar hold (kRadarHoldS): a vehicle with a predecessor always has a target, so a missing

@@ -48,6 +48,23 @@ inline constexpr double kRadarLostDecelMps2 = -1.0;
 // radar loss a new leader held back by its spacing limit keeps its plan, as in the paper.)
 inline constexpr double kReplanLagS = 5.0;
 
+// A light whose timing changed at run time (a confirmed SPaT change, update_spat) is guarded
+// by every vehicle that has not passed it: a follower's place behind its leader, and a
+// leader's plan, were decided for the old timing (the initial leader drops the guard once its
+// re-plan for the new timing is ready). At the guarded light the vehicle estimates its
+// arrival window (earliest: full acceleration; latest: its current speed held, or near the
+// line a slow start); if that window is not all green with the calibration's green margin
+// left, and stopping at the stop line needs at least
+// kSpatGuardEngageMps2, it brakes at the rate that stops it there (its command is only ever
+// lowered). Stopping harder than kSpatGuardMaxMps2 is the dilemma zone: it goes on. Within
+// kSpatGuardHoldM of the line, slow, it holds there until the arrival is green. Named
+// defaults: 3.0 m/s² is the deceleration of the ITE yellow-interval formula (10 ft/s²,
+// Gazis, Herman & Maradudin 1960); 1 m/s² and 2 m/s are ours.
+inline constexpr double kSpatGuardEngageMps2 = 1.0;
+inline constexpr double kSpatGuardMaxMps2 = 3.0;
+inline constexpr double kSpatGuardHoldM = 2.0;
+inline constexpr double kSpatGuardHoldSpeedMps = 2.0;
+
 // round: the `platoon` leader plan's candidate profile (docs/platoon_leader.md) — published
 // and sent on, but the role is not final until the round's leader commits.
 enum class PlanPhase : std::uint8_t { waiting_for_predecessor, planning, ready, failed, round };
@@ -94,6 +111,10 @@ class EcuApp {
   bool recovering() const { return recovering_; }
   // Re-plans started because the leader fell kReplanLagS behind its schedule.
   std::uint32_t lag_replans() const { return lag_replans_; }
+  // Re-plans started because a confirmed SPaT change altered the lights the plan was made for.
+  std::uint32_t spat_replans() const { return spat_replans_; }
+  // Control periods in which the changed-light guard lowered the command (kSpatGuard*).
+  std::uint32_t spat_guard_ticks() const { return spat_guard_ticks_; }
 
   // SPaT received at run time. If it differs from the plan's signal timing, the cache slots
   // planned for the old timing are invalidated and a leader re-plans from its current state
@@ -150,6 +171,8 @@ class EcuApp {
   void start_dp(double s0_m, double v0_mps, double t0_s);
   void publish_profile();
   TrackerReference reference_at(double position_m) const;
+  ControlOutputs control_core(const ControlInputs& in);
+  void spat_guard(const ControlInputs& in, ControlOutputs& out);
 
   EcuCalibration cal_{};
   gw::model::MotorMap map_{};
@@ -179,6 +202,10 @@ class EcuApp {
   std::uint32_t plan_id_ = 0;
   bool recovering_ = false;  // resume_in_run: no plan from the planning phase
   std::uint32_t lag_replans_ = 0;
+  std::uint32_t spat_replans_ = 0;
+  std::uint32_t spat_guard_ticks_ = 0;
+  std::array<bool, kMaxLights> spat_guarded_{};  // lights whose timing changed, ahead of the vehicle
+  bool spat_guard_until_plan_ = false;            // initial leader re-planning for a SPaT change
   // The DP running is a re-plan of a driving leader (SPaT change, lag, restart): a plan that
   // is not optimal is then the planner's stop-safe fallback and is tracked, not refused.
   bool midrun_plan_ = false;

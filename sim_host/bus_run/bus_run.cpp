@@ -252,6 +252,8 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
   std::vector<std::unique_ptr<gw::fw::EcuNode>> nodes;
   HostHooks hooks;
   std::vector<long> rx_before;  // socketcan, spawned: receivers per interface before the ECUs started
+  std::vector<std::vector<std::string>> node_args;  // spawned: each node's command line, for a restart
+  std::vector<int> restarts_of(static_cast<std::size_t>(n), 0);
   if (scheme == "inproc") {
     const auto opt = node_options(s, o.deterministic);
     for (int i = 0; i < n; ++i) {
@@ -287,6 +289,7 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
   } else if (spawn) {
     if (scheme == "socketcan")
       for (int k = 1; k <= n; ++k) rx_before.push_back(socketcan_receivers(fmt::format("{}{}", prefix, k)));
+    node_args.resize(static_cast<std::size_t>(n));
     for (int k = 1; k <= n; ++k) {
       std::vector<std::string> args{"--scenario", o.scenario_arg, "--node", std::to_string(k), "--bus",
                                     uris[static_cast<std::size_t>(k - 1)], "--clock", to_string(cfg.clock)};
@@ -300,8 +303,32 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
       std::string err;
       if (!procs.spawn(k, ecu_binary, args, fmt::format("{}/ecu/{}.out", o.out_dir, channel_name(k)), err))
         return failed(r, 1, err);
+      node_args[static_cast<std::size_t>(k - 1)] = std::move(args);
     }
     hooks.check_nodes = [&procs] { return procs.poll_exited(); };
+    hooks.pause_node = [&procs](int node, bool stop) { (void)procs.pause(node, stop); };
+    // A power cycle of an ECU process: SIGKILL, and the same node started again (its output
+    // goes to ecu/gwNN.restartK.out). In lockstep the host waits until the new process has
+    // joined its channel, so it sees the next SimSync; in real time the platoon drives on and
+    // the node is back when it is (HostSimulator gives it kRestartGraceS).
+    hooks.restart_node = [&, ecu_binary](int node) {
+      const auto i = static_cast<std::size_t>(node - 1);
+      ++restarts_of[i];
+      const long joined_before = scheme == "ubus" ? ubus_nodes_joined(bus_channel(node)) : -1;
+      std::string err;
+      if (!procs.respawn(node, ecu_binary, node_args[i],
+                         fmt::format("{}/ecu/{}.restart{}.out", o.out_dir, channel_name(node), restarts_of[i]), err)) {
+        fmt::print(stderr, "greenwave: {}\n", err);  // the host then reports the node dead
+        return;
+      }
+      if (cfg.clock != ClockMode::lockstep || joined_before < 0) return;
+      const auto t0 = std::chrono::steady_clock::now();
+      while (ubus_nodes_joined(bus_channel(node)) <= joined_before &&
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < o.attach_timeout_s) {
+        const timespec step{0, 1'000'000};
+        nanosleep(&step, nullptr);
+      }
+    };
   }
   // Wait for every ECU to join its channel before the first frame is sent (a node that joins
   // later would never see the first SimSync), up to attach_timeout_s. ubus: the ring counts
@@ -441,6 +468,10 @@ void write_bus_report(const BusRunOutcome& r, const BusRunOptions& o, const std:
                   {"mode_before", dbc::to_string(static_cast<dbc::EcuStatusMode>(x.mode_before))},
                   {"first_status_t_s", x.first_status_t_s}, {"controlled_t_s", x.controlled_t_s},
                   {"plan_t_s", x.plan_t_s}});
+  auto& ss = j["stalls"] = nlohmann::json::array();
+  for (const auto& x : h.stalls)
+    ss.push_back({{"node", x.node}, {"t_s", x.t_s}, {"ms", x.ms}, {"stopped_ms", x.stopped_ms},
+                  {"resumed_t_s", x.resumed_t_s}, {"back_t_s", x.back_t_s}, {"missed_ticks", x.missed_ticks}});
   if (o.host.clock == ClockMode::realtime)
     j["release"] = {{"ticks", h.release.ticks},         {"max_late_us", h.release.max_late_us},
                     {"mean_late_us", h.release.mean_late_us}, {"late_over_1ms", h.release.late_over_1ms},
@@ -453,6 +484,7 @@ void write_bus_report(const BusRunOutcome& r, const BusRunOptions& o, const std:
     es.push_back({{"node", e.node}, {"ready", e.ready}, {"leader", e.leader}, {"deadline_misses", e.deadline_misses},
                   {"overruns", e.overruns}, {"max_exec_us", e.max_exec_us}, {"e2e_errors", e.e2e_errors},
                   {"rx_drops", e.rx_drops}, {"task_load_pct", e.task_load_pct}, {"modes", modes},
+                  {"command_lost_ticks", e.command_lost_ticks},
                   {"timing", idx < r.ecu_timing.size() ? r.ecu_timing[idx] : nlohmann::json()}});
   }
   std::ofstream f(path);

@@ -148,14 +148,43 @@ bool prepare_faults(const RunOptions& opt, const Scenario& s, BusRunOptions& b, 
   const int n = static_cast<int>(s.platoon.size());
   for (const auto& [key, ch] : {std::pair{"can.channel", spec->can_channel}, std::pair{"can.babble_channel", spec->babble_channel},
                                 std::pair{"can.silence_channel", spec->silence_channel},
-                                std::pair{"radar.channel", spec->radar_channel}, std::pair{"ecu.restart", spec->restart_node}})
+                                std::pair{"radar.channel", spec->radar_channel}, std::pair{"ecu.restart", spec->restart_node},
+                                std::pair{"ecu.stall", spec->stall_node}})
     if (ch > n) {
       error = fmt::format("--faults {}: node {} is outside the platoon (1..{})", key, ch, n);
       return false;
     }
-  if (spec->restart_node > 0 && b.bus != "inproc") {
-    error = fmt::format("--faults ecu.restart needs --bus inproc (the in-process ECUs are power-cycled between ticks), "
-                        "not --bus {}", b.bus);
+  if (spec->spat_change.active()) {
+    const int lights = static_cast<int>(s.lights.size());
+    if (spec->spat_change.light > lights) {
+      error = fmt::format("--faults spat.change_light: light {} is not on the route (1..{}; 0 = every light)",
+                          spec->spat_change.light, lights);
+      return false;
+    }
+    if (opt.plant != "builtin") {
+      error = fmt::format("--faults spat.change_*: changes greenwave's own lights; with --plant {} the lights are "
+                          "SUMO's programs", opt.plant);
+      return false;
+    }
+    if (!changes_anything(s.lights, spec->spat_change)) {
+      error = "--faults spat.change_*: the new program is the old one (shift a multiple of the cycle, same durations)";
+      return false;
+    }
+    b.host.light_change = spec->spat_change;
+  }
+  const bool inproc = b.bus == "inproc";
+  const bool ubus = b.bus == "ubus" || b.bus.rfind("ubus:", 0) == 0;
+  if (spec->restart_node > 0 && !(inproc || (ubus && !b.attach))) {
+    error = fmt::format("--faults ecu.restart needs --bus inproc (the in-process ECUs are power-cycled between ticks) or "
+                        "ubus with ECU processes it starts (killed and started again), not --bus {}{}",
+                        b.bus, b.attach ? " --attach" : "");
+    return false;
+  }
+  if (spec->stall_node > 0 && (inproc || b.attach || b.host.clock != ClockMode::realtime)) {
+    error = fmt::format("--faults ecu.stall needs ECU processes this run starts (--bus ubus or socketcan, no --attach) "
+                        "and --clock realtime (in lockstep the host just waits for the stalled ECU), not --bus {} "
+                        "--clock {}{}",
+                        b.bus, opt.clock, b.attach ? " --attach" : "");
     return false;
   }
   auto both = [&](const char* key, bool spec_has, bool flag_has) {
@@ -242,14 +271,26 @@ int run_on_bus(const RunOptions& opt, const Scenario& s, std::ostream& out, std:
   if (injector) {
     o.faults = {{"spec", to_text(injector->spec())}, {"seed", opt.seed}, {"replay", replay_command(opt, injector->spec())},
                 {"injected", to_json(injector->counts())}};
+    if (const auto& c = injector->spec().spat_change; c.active()) {
+      auto lights = nlohmann::json::array();
+      for (std::size_t j = 0; j < s.lights.size(); ++j) {
+        if (!c.applies_to(j)) continue;
+        const auto a = changed_timing(s.lights[j], c, j);
+        auto t = [](const gw::model::SignalTiming& x) {
+          return nlohmann::json{{"green_s", x.green_s}, {"red_s", x.red_s}, {"offset_s", x.offset_s}};
+        };
+        lights.push_back({{"light", j + 1}, {"position_m", a.position_m}, {"before", t(s.lights[j])}, {"after", t(a)}});
+      }
+      o.faults["spat_change"] = {{"t_s", c.t_s}, {"lights", lights}};
+    }
     const auto& c = injector->counts();
     fmt::print(out,
                "faults injected: host->ECU {} corrupted, {} dropped, {} duplicated, {} delayed; ECU->host {} corrupted, "
                "{} dropped, {} duplicated, {} delayed; {} silenced, {} babble, V2V {} burst-lost {} reordered {} stale, "
-               "SPaT {} lost, radar {} dropouts, {} restarts\n",
+               "SPaT {} lost, radar {} dropouts, {} restarts, {} stalls\n",
                c.corrupted(0), c.dropped[0], c.duplicated[0], c.delayed[0], c.corrupted(1), c.dropped[1], c.duplicated[1],
                c.delayed[1], c.silenced, c.babble_frames, c.v2v_burst_lost, c.v2v_reordered, c.v2v_stale, c.spat_lost,
-               c.radar_dropouts, c.restarts);
+               c.radar_dropouts, c.restarts, c.stalls);
     fmt::print(out, "E2E rejected: by the ECUs {} (must: >= {}), by the host {} (must: >= {})\n",
                o.ecu_e2e_known ? std::to_string(o.ecu_e2e_bad_crc + o.ecu_e2e_bad_sequence) : std::string("unknown"),
                c.e2e_must_reject(0), o.host.host_e2e_bad_crc + o.host.host_e2e_bad_sequence, c.e2e_must_reject(1));

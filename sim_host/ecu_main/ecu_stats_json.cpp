@@ -101,7 +101,11 @@ nlohmann::json ecu_stats_json(const gw::fw::EcuNode& node, std::uint64_t skipped
         {"tx_failures", k.tx_failures},
         {"rx_drops", node.decoder().total_drops()},
         {"rx_drops_by_reason", by_reason},
-        {"restarts_without_plan", k.restarts_without_plan}}},
+        {"restarts_without_plan", k.restarts_without_plan},
+        {"spat_changes", k.spat_changes},
+        {"spat_replans", node.app().spat_replans()},
+        {"spat_guard_ticks", node.app().spat_guard_ticks()},
+        {"lag_replans", node.app().lag_replans()}}},
   };
   // SecOC verdicts (docs/secoc.md); spat_changes / beacons_received: what the node acted on.
   const auto& s = node.secoc().counters();

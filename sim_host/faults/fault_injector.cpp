@@ -46,7 +46,8 @@ nlohmann::json to_json(const FaultCounts& c) {
           {"spat_lost", c.spat_lost},
           {"radar_dropouts", c.radar_dropouts},
           {"radar_noisy", c.radar_noisy},
-          {"restarts", c.restarts}};
+          {"restarts", c.restarts},
+          {"stalls", c.stalls}};
 }
 
 FaultInjector::FaultInjector(const FaultSpec& spec, int vehicles, std::uint64_t seed, int beacon_every_ticks)
@@ -224,6 +225,13 @@ void FaultInjector::radar(std::size_t k, double t_s, bool& valid, double& gap_m)
     gap_m = std::max(0.0, gap_m + spec_.radar_noise_m * z);
     ++counts_.radar_noisy;
   }
+}
+
+int FaultInjector::stall_due(double t_s) {
+  if (!released_ || stall_done_ || spec_.stall_node <= 0 || t_s < spec_.stall_t_s) return 0;
+  stall_done_ = true;
+  ++counts_.stalls;
+  return spec_.stall_node;
 }
 
 int FaultInjector::restart_due(double t_s) {

@@ -27,6 +27,7 @@ struct FaultCounts {
   std::uint64_t spat_lost = 0;
   std::uint64_t radar_dropouts = 0, radar_noisy = 0;
   std::uint64_t restarts = 0;
+  std::uint64_t stalls = 0;
   std::uint64_t corrupted(int dir) const { return bit_flips[dir] + bad_crc[dir] + bad_counter[dir]; }
   // Frames a receiver's E2E check must reject: every corrupted one and every duplicate
   // (REPEATED), reordered and stale beacon (out of sequence).
@@ -49,6 +50,8 @@ class FaultInjector final : public FrameFaults {
   bool v2v_lost(std::size_t k, double t_s) override;
   void radar(std::size_t k, double t_s, bool& valid, double& gap_m) override;
   int restart_due(double t_s) override;
+  int stall_due(double t_s) override;
+  double stall_ms() const override { return spec_.stall_ms; }
 
   const FaultCounts& counts() const { return counts_; }
   const FaultSpec& spec() const { return spec_; }
@@ -76,6 +79,7 @@ class FaultInjector final : public FrameFaults {
   FaultCounts counts_{};
   bool released_ = false;
   bool restart_done_ = false;
+  bool stall_done_ = false;
 };
 
 }  // namespace gw::sim

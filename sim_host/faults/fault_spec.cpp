@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "can_dbc/greenwave_dbc.hpp"
+
 namespace gw::sim {
 
 namespace {
@@ -82,6 +84,32 @@ Setter integer(std::function<int&(FaultSpec&)> field, long lo, long hi) {
     long i = 0;
     if (!parse_int(v, i) || i < lo || i > hi) return fmt::format("expects an integer in [{}, {}]", lo, hi);
     field(s) = static_cast<int>(i);
+    return {};
+  };
+}
+
+// A signal phase duration the SPaT frame can carry: (0, DBC max].
+Setter duration(std::function<double&(FaultSpec&)> field) {
+  return [field](FaultSpec& s, const std::string& v) -> std::string {
+    double d = 0.0;
+    if (!parse_double(v, d) || d <= 0.0 || d > dbc::SpatLight0::kGreenDurationMax)
+      return fmt::format("expects a duration in (0, {}] s (the SPaT frame's range)", dbc::SpatLight0::kGreenDurationMax);
+    field(s) = d;
+    return {};
+  };
+}
+
+// "<node>@<t_s>": a 1-based node and a simulated time.
+Setter node_at(std::function<int&(FaultSpec&)> node_field, std::function<double&(FaultSpec&)> t_field) {
+  return [node_field, t_field](FaultSpec& s, const std::string& v) -> std::string {
+    const auto at = v.find('@');
+    long node = 0;
+    double t = 0.0;
+    if (at == std::string::npos || !parse_int(v.substr(0, at), node) || node < 1 || node > 255 ||
+        !parse_double(v.substr(at + 1), t) || t < 0.0)
+      return "expects <node>@<t_s> (node >= 1, t >= 0)";
+    node_field(s) = static_cast<int>(node);
+    t_field(s) = t;
     return {};
   };
 }
@@ -166,20 +194,30 @@ const std::vector<Key>& keys() {
       {"v2v.stale_age", integer([](FaultSpec& s) -> int& { return s.v2v_stale_age; }, 1, 14)},
       {"spat.loss", prob([](FaultSpec& s) -> double& { return s.spat_loss; })},
       {"spat.outage", window([](FaultSpec& s) -> FaultWindow& { return s.spat_outage; })},
+      {"spat.change_t", nonneg([](FaultSpec& s) -> double& { return s.spat_change.t_s; })},
+      {"spat.change_light", integer([](FaultSpec& s) -> int& { return s.spat_change.light; }, 0, 255)},
+      {"spat.change_shift_s",
+       [](FaultSpec& s, const std::string& v) -> std::string {
+         double d = 0.0;
+         if (!parse_double(v, d)) return "expects a number of seconds";
+         s.spat_change.shift_s = d;
+         return {};
+       }},
+      {"spat.change_green_s", duration([](FaultSpec& s) -> double& { return s.spat_change.green_s; })},
+      {"spat.change_red_s", duration([](FaultSpec& s) -> double& { return s.spat_change.red_s; })},
       {"radar.dropout", prob([](FaultSpec& s) -> double& { return s.radar_dropout; })},
       {"radar.outage", window([](FaultSpec& s) -> FaultWindow& { return s.radar_outage; })},
       {"radar.noise_m", nonneg([](FaultSpec& s) -> double& { return s.radar_noise_m; })},
       {"radar.channel", integer([](FaultSpec& s) -> int& { return s.radar_channel; }, 0, 255)},
-      {"ecu.restart",
+      {"ecu.restart", node_at([](FaultSpec& s) -> int& { return s.restart_node; },
+                              [](FaultSpec& s) -> double& { return s.restart_t_s; })},
+      {"ecu.stall", node_at([](FaultSpec& s) -> int& { return s.stall_node; },
+                            [](FaultSpec& s) -> double& { return s.stall_t_s; })},
+      {"ecu.stall_ms",
        [](FaultSpec& s, const std::string& v) -> std::string {
-         const auto at = v.find('@');
-         long node = 0;
-         double t = 0.0;
-         if (at == std::string::npos || !parse_int(v.substr(0, at), node) || node < 1 || node > 255 ||
-             !parse_double(v.substr(at + 1), t) || t < 0.0)
-           return "expects <node>@<t_s> (node >= 1, t >= 0)";
-         s.restart_node = static_cast<int>(node);
-         s.restart_t_s = t;
+         double d = 0.0;
+         if (!parse_double(v, d) || d <= 0.0 || d > 60000.0) return "expects a stall in (0, 60000] ms";
+         s.stall_ms = d;
          return {};
        }},
   };
@@ -220,6 +258,21 @@ std::optional<FaultSpec> parse_fault_spec(const std::string& text, std::string& 
       error = fmt::format("--faults {}='{}': {}", key, value, e);
       return std::nullopt;
     }
+  }
+  const LightChange& c = s.spat_change;
+  const LightChange none;
+  if (!c.active() && (c.light != none.light || c.shift_s != none.shift_s || c.green_s != none.green_s ||
+                      c.red_s != none.red_s)) {
+    error = "--faults spat.change_light / _shift_s / _green_s / _red_s need spat.change_t (when the program changes)";
+    return std::nullopt;
+  }
+  if (s.stall_node == 0 && s.stall_ms != FaultSpec{}.stall_ms) {
+    error = "--faults ecu.stall_ms needs ecu.stall=<node>@<t_s>";
+    return std::nullopt;
+  }
+  if (c.active() && c.shift_s == 0.0 && c.green_s == 0.0 && c.red_s == 0.0) {
+    error = "--faults spat.change_t: give what changes (spat.change_shift_s, spat.change_green_s or spat.change_red_s)";
+    return std::nullopt;
   }
   return s;
 }
@@ -263,11 +316,22 @@ std::string to_text(const FaultSpec& s) {
   inum("v2v.stale_age", s.v2v_stale_age, d.v2v_stale_age);
   num("spat.loss", s.spat_loss, 0.0);
   win("spat.outage", s.spat_outage);
+  if (s.spat_change.active()) {
+    items.push_back(fmt::format("spat.change_t={}", s.spat_change.t_s));
+    inum("spat.change_light", s.spat_change.light, 0);
+    num("spat.change_shift_s", s.spat_change.shift_s, 0.0);
+    num("spat.change_green_s", s.spat_change.green_s, 0.0);
+    num("spat.change_red_s", s.spat_change.red_s, 0.0);
+  }
   num("radar.dropout", s.radar_dropout, 0.0);
   win("radar.outage", s.radar_outage);
   num("radar.noise_m", s.radar_noise_m, 0.0);
   inum("radar.channel", s.radar_channel, 0);
   if (s.restart_node > 0) items.push_back(fmt::format("ecu.restart={}@{}", s.restart_node, s.restart_t_s));
+  if (s.stall_node > 0) {
+    items.push_back(fmt::format("ecu.stall={}@{}", s.stall_node, s.stall_t_s));
+    num("ecu.stall_ms", s.stall_ms, d.stall_ms);
+  }
   std::string r;
   for (const auto& i : items) r += fmt::format("{}{}", r.empty() ? "" : ",", i);
   return r;

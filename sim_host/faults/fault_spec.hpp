@@ -8,6 +8,8 @@
 #include <optional>
 #include <string>
 
+#include "sim_host/world/light_change.hpp"
+
 namespace gw::sim {
 
 // A time window [start_s, end_s) of simulated time after release; empty when end <= start.
@@ -60,16 +62,26 @@ struct FaultSpec {
   // SPaT: per-frame loss and an outage window (every SpatLightN frame of every channel).
   double spat_loss = 0.0;
   FaultWindow spat_outage{};
+  // SPaT phase change: the light's program changes at spat_change.t_s (the World's lights
+  // and the SPaT frames both; sim_host/world/light_change.hpp).
+  LightChange spat_change{};
   // Radar of every follower (or radar_channel only): per-frame dropout (NoTarget), an outage
   // window, and Gaussian noise of standard deviation radar_noise_m on the gap.
   double radar_dropout = 0.0;
   FaultWindow radar_outage{};
   double radar_noise_m = 0.0;
   int radar_channel = 0;
-  // ECU: power-cycle of node restart_node (1-based) at simulated time restart_t_s
-  // (in-process ECUs: the node's RAM is re-initialised; 0 = none).
+  // ECU: power-cycle of node restart_node (1-based) at simulated time restart_t_s (0 = none):
+  // in-process ECUs get a fresh image (RAM re-initialised); ECU processes are killed
+  // (SIGKILL) and the same node is started again.
   int restart_node = 0;
   double restart_t_s = 0.0;
+  // ECU stall: process of node stall_node (1-based) stopped (SIGSTOP) at simulated time
+  // stall_t_s and continued (SIGCONT) stall_ms of real time later (0 = none; ECU processes
+  // in real time only).
+  int stall_node = 0;
+  double stall_t_s = 0.0;
+  double stall_ms = 500.0;
 
   bool any_can() const { return down.any() || up.any() || babble.active() || silence.active(); }
 };

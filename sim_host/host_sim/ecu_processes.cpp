@@ -7,6 +7,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 
@@ -90,6 +91,26 @@ void EcuProcesses::reap_all(double grace_s) {
       if (!p.exited) ::kill(p.pid, sig);
     wait_for(sig == SIGTERM ? 1.0 : 5.0);
   }
+}
+
+bool EcuProcesses::respawn(int node, const std::string& binary, const std::vector<std::string>& args,
+                           const std::string& log_path, std::string& error) {
+  for (auto it = procs_.begin(); it != procs_.end(); ++it) {
+    if (it->node != node || it->exited) continue;
+    ::kill(it->pid, SIGKILL);
+    int st = 0;
+    while (::waitpid(it->pid, &st, 0) < 0 && errno == EINTR) {
+    }
+    procs_.erase(it);
+    break;
+  }
+  return spawn(node, binary, args, log_path, error);
+}
+
+bool EcuProcesses::pause(int node, bool stop) {
+  for (const auto& p : procs_)
+    if (p.node == node && !p.exited) return ::kill(p.pid, stop ? SIGSTOP : SIGCONT) == 0;
+  return false;
 }
 
 pid_t EcuProcesses::pid_of(int node) const {

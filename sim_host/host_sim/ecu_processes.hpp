@@ -30,6 +30,13 @@ class EcuProcesses {
   // Returns false with `error` set when posix_spawn fails.
   bool spawn(int node, const std::string& binary, const std::vector<std::string>& args, const std::string& log_path,
              std::string& error);
+  // SIGKILL of node's process, reaped here (poll_exited does not report it), then the same
+  // command started again for the node. Returns false with `error` set if the new one
+  // cannot be started.
+  bool respawn(int node, const std::string& binary, const std::vector<std::string>& args, const std::string& log_path,
+               std::string& error);
+  // SIGSTOP (stop) or SIGCONT of node's process; false if it has none or it has exited.
+  bool pause(int node, bool stop);
   // Nodes whose process has exited since the last call, with how it ended.
   std::vector<NodeFailure> poll_exited();
   // Waits up to grace_s for every process to exit by itself, then SIGTERM, then SIGKILL.

@@ -32,6 +32,9 @@ class FrameFaults {
   virtual void radar(std::size_t k, double t_s, bool& valid, double& gap_m) = 0;
   // 1-based node to power-cycle now (once), or 0.
   virtual int restart_due(double t_s) = 0;
+  // 1-based node whose ECU process to stall now (once), or 0; how long [ms of real time].
+  virtual int stall_due(double t_s) = 0;
+  virtual double stall_ms() const = 0;
 };
 
 }  // namespace gw::sim

@@ -10,6 +10,7 @@
 
 #include "sim_host/clock_mode/clock_mode.hpp"
 #include "sim_host/host_sim/frame_faults.hpp"
+#include "sim_host/world/light_change.hpp"
 #include "sim_host/host_sim/v2v_relay.hpp"
 #include "sim_host/results/run_result.hpp"
 #include "sim_host/world/plant.hpp"
@@ -34,6 +35,9 @@ struct HostConfig {
   // Every other fault (frames, radio, radar, SPaT, ECU restarts) enters through this seam;
   // null = none (sim_host/faults builds one from --faults).
   std::shared_ptr<FrameFaults> faults;
+  // A change of the lights' programs mid-run (--faults spat.change_*): the World's lights and
+  // so the SPaT frames change at light_change.t_s; inactive = none.
+  LightChange light_change{};
   // Real time: SCHED_FIFO priority of the host during the run, best effort (rt_priority.hpp;
   // 0 = stay SCHED_OTHER). Above the ECUs' (kEcuRtPriority).
   int rt_priority = 20;
@@ -68,6 +72,9 @@ struct EcuReport {
   std::uint32_t overruns = 0;        // EcuTickDone with Overrun set
   std::uint32_t max_exec_us = 0;     // max EcuTickDone.ControlExecTime
   std::vector<ModeChange> modes;     // every change of EcuStatus.Mode after release
+  // Driveline command supervision (command_watchdog.hpp): run ticks this vehicle spent on the
+  // fallback deceleration because no SpeedCommand had arrived for kCommandTimeoutS.
+  long command_lost_ticks = 0;
 };
 
 struct Progress {
@@ -89,6 +96,9 @@ struct HostHooks {
   // Power-cycles ECU `node` (1-based) now, between two ticks (FrameFaults::restart_due);
   // unset = the transport cannot.
   std::function<void(int node)> restart_node;
+  // Stops (true: SIGSTOP) or continues (false: SIGCONT) the process of ECU `node`
+  // (FrameFaults::stall_due); unset = the transport has no ECU processes.
+  std::function<void(int node, bool stop)> pause_node;
   // Called with true at the release (before the first run tick) and with false after the
   // last one, before the Stop SimSync: the run phase, which the caller may measure.
   std::function<void(bool running)> run_phase;
@@ -102,6 +112,17 @@ struct RestartRecord {
   double first_status_t_s = -1.0;  // first EcuStatus after it (-1: none)
   double controlled_t_s = -1.0;    // first Mode Acc, Cacc or DpTracking after it (-1: never)
   double plan_t_s = -1.0;          // first Mode DpTracking after it: a plan again (-1: never)
+};
+
+// One ECU stall (SIGSTOP ... SIGCONT) during a real-time run and what the host saw of it.
+struct StallRecord {
+  int node = 0;
+  double t_s = 0.0;           // simulated time of the SIGSTOP
+  double ms = 0.0;            // requested stall [ms of real time]
+  double stopped_ms = -1.0;   // measured SIGSTOP → SIGCONT [ms] (-1: never continued)
+  double resumed_t_s = -1.0;  // simulated time of the SIGCONT
+  double back_t_s = -1.0;     // first EcuTickDone after it (-1: none)
+  long missed_ticks = 0;      // ticks without the node's EcuTickDone from the SIGSTOP to back_t_s
 };
 
 struct ReleaseStats {
@@ -130,6 +151,7 @@ struct HostOutcome {
   // Of those, the E2E rejections: WRONGCRC, and REPEATED / WRONGSEQUENCE.
   std::uint64_t host_e2e_bad_crc = 0, host_e2e_bad_sequence = 0;
   std::vector<RestartRecord> restarts;
+  std::vector<StallRecord> stalls;
 };
 
 }  // namespace gw::sim

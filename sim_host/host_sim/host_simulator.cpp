@@ -12,6 +12,7 @@
 
 #include "can_dbc/greenwave_dbc.hpp"
 #include "sim_host/host_sim/tick_barrier.hpp"
+#include "sim_host/host_sim/command_watchdog.hpp"
 #include "sim_host/host_sim/host_channel.hpp"
 #include "sim_host/host_sim/host_frames.hpp"
 #include "sim_host/host_sim/host_result.hpp"
@@ -45,6 +46,10 @@ bool sent_by_ecu(const hal::CanFrame& f) {
   const int i = dbc::find_message_index(f.id);
   return !f.extended && i >= 0 && dbc::kMessages[static_cast<std::size_t>(i)].sender == dbc::Node::kEcu;
 }
+
+// Real time: how long a restarted ECU process may take to start and send its first
+// EcuTickDone before the heartbeat check calls it silent (ASan start-up included).
+constexpr double kRestartGraceS = 5.0;
 
 // Wait slices: the host re-checks the stop flag and the ECU processes this often.
 constexpr std::uint64_t kWaitSliceUs = 20'000;
@@ -91,6 +96,13 @@ struct HostSimulator::Impl {
   std::vector<hal::CanFrame> wire, wire_up;
   Progress progress;                 // report_progress's, reused
   std::unique_ptr<HostSecOc> secoc;  // SPaT signing and beacon MAC relay (scenario [secoc])
+  std::vector<long> last_cmd_tick;   // run tick of each vehicle's last SpeedCommand (watchdog)
+  long cmd_timeout_ticks = 5;
+  // ECU stall in progress (FrameFaults::stall_due): node (0 = none), when SIGCONT is due.
+  int stalled_node = 0;
+  std::uint64_t stall_start_ns = 0, stall_end_ns = 0;
+  // A node restarted in real time is not "silent" until its first EcuTickDone or this time.
+  std::vector<std::uint64_t> exempt_until_ns;
 
   Impl(const Scenario& sc, HostConfig c, std::vector<std::unique_ptr<hal::CanPort>> ports, HostHooks h)
       : s(sc),
@@ -106,7 +118,10 @@ struct HostSimulator::Impl {
         relay(static_cast<int>(sc.platoon.size()), cfg.v2v, sc.rates.control_period_s),
         last_seen_ns(sc.platoon.size(), 0),
         barrier(sc.platoon.size()),
-        faults(cfg.faults.get()) {
+        faults(cfg.faults.get()),
+        last_cmd_tick(sc.platoon.size(), 0),
+        cmd_timeout_ticks(std::max(1L, std::lround(kCommandTimeoutS / sc.rates.control_period_s))),
+        exempt_until_ns(sc.platoon.size(), 0) {
     if (ports.size() != n) throw std::invalid_argument("HostSimulator: one port per vehicle is required");
     if (!cfg.trace_dir.empty()) {
       std::vector<std::string> paths, ifaces;
@@ -122,6 +137,8 @@ struct HostSimulator::Impl {
       reports[k].node = static_cast<int>(k) + 1;
     }
     if (s.secoc) secoc = std::make_unique<HostSecOc>(s.secoc_keys.keys.at("spat"), n);
+    if (cfg.light_change.active() && !world.set_light_change(cfg.light_change))
+      throw std::invalid_argument("HostSimulator: a light program change needs the built-in plant");
     // Everything the run phase appends to is sized here: the tick loop does not allocate
     // (tests/host_sim/host_heap_test.py).
     for (auto& q : isotp_out) q.reserve(kIsoTpRelayReserve);
@@ -159,6 +176,7 @@ struct HostSimulator::Impl {
       using M = std::decay_t<decltype(m)>;
       if constexpr (std::is_same_v<M, dbc::SpeedCommand>) {
         commands[k] = m.desired_accel;
+        last_cmd_tick[k] = tick;
       } else if constexpr (std::is_same_v<M, dbc::EcuTickDone>) {
         if (m.tick == static_cast<std::uint32_t>(tick) && m.node_id == k + 1) done = m.frames_sent;
         auto& rep = reports[k];
@@ -196,7 +214,15 @@ struct HostSimulator::Impl {
         ++out.isotp_relayed;
       }
     }
-    if (done) last_seen_ns[k] = mono_ns();
+    if (done) {
+      last_seen_ns[k] = mono_ns();
+      exempt_until_ns[k] = 0;
+      for (auto& st : out.stalls)
+        if (st.node == static_cast<int>(k) + 1 && st.resumed_t_s >= 0.0 && st.back_t_s < 0.0) {
+          st.back_t_s = sim_now(tick);
+          st.missed_ticks = std::lround((st.back_t_s - st.t_s) / tick_s);
+        }
+    }
     return done;
   }
 
@@ -398,7 +424,7 @@ struct HostSimulator::Impl {
     const auto limit = static_cast<std::uint64_t>(cfg.heartbeat_timeout_s * 1e9);
     std::vector<NodeFailure> silent;
     for (std::size_t k = 0; k < n; ++k)
-      if (now - last_seen_ns[k] > limit)
+      if (static_cast<int>(k) + 1 != stalled_node && now >= exempt_until_ns[k] && now - last_seen_ns[k] > limit)
         silent.push_back({static_cast<int>(k) + 1, fmt::format("no EcuTickDone for {:.1f} s", cfg.heartbeat_timeout_s)});
     if (silent.empty()) return std::nullopt;
     return Failure{fmt::format("ECU node(s) {} silent: {}", node_list(silent), silent.front().why), silent};
@@ -447,7 +473,46 @@ struct HostSimulator::Impl {
     const int node = faults->restart_due(sim_now(tick));
     if (node < 1 || node > static_cast<int>(n) || !hooks.restart_node) return;
     hooks.restart_node(node);
+    // Real time: the new image needs its start-up time; it is not "silent" meanwhile.
+    if (cfg.clock == ClockMode::realtime)
+      exempt_until_ns[static_cast<std::size_t>(node - 1)] = mono_ns() + static_cast<std::uint64_t>(kRestartGraceS * 1e9);
     out.restarts.push_back({node, sim_now(tick), reports[static_cast<std::size_t>(node - 1)].mode, -1.0, -1.0, -1.0});
+  }
+
+  // An ECU stall the fault seam asks for (SIGSTOP now), and its end (SIGCONT once its real
+  // time has passed), checked between ticks.
+  void stall_if_due(long tick) {
+    if (stalled_node == 0) {
+      const int node = faults->stall_due(sim_now(tick));
+      if (node < 1 || node > static_cast<int>(n) || !hooks.pause_node) return;
+      hooks.pause_node(node, true);
+      stalled_node = node;
+      stall_start_ns = mono_ns();
+      stall_end_ns = stall_start_ns + static_cast<std::uint64_t>(faults->stall_ms() * 1e6);
+      StallRecord r;
+      r.node = node;
+      r.t_s = sim_now(tick);
+      r.ms = faults->stall_ms();
+      out.stalls.push_back(r);
+      return;
+    }
+    const std::uint64_t now = mono_ns();
+    if (now < stall_end_ns) return;
+    hooks.pause_node(stalled_node, false);
+    auto& r = out.stalls.back();
+    r.stopped_ms = static_cast<double>(now - stall_start_ns) / 1e6;
+    r.resumed_t_s = sim_now(tick);
+    last_seen_ns[static_cast<std::size_t>(stalled_node - 1)] = now;  // a fresh heartbeat window from here
+    stalled_node = 0;
+  }
+
+  // The driveline's command supervision (command_watchdog.hpp), before the plant step.
+  void supervise_commands(long tick) {
+    for (std::size_t k = 0; k < n; ++k)
+      if (tick - last_cmd_tick[k] >= cmd_timeout_ticks) {
+        commands[k] = kCommandLostDecelMps2;
+        ++reports[k].command_lost_ticks;
+      }
   }
 
   void fail(Failure f) {
@@ -485,6 +550,7 @@ struct HostSimulator::Impl {
     out.planning_wall_s = static_cast<double>(mono_ns() - start_ns) / 1e9;
     if (out.ok) {
       released = true;
+      std::fill(last_cmd_tick.begin(), last_cmd_tick.end(), 0L);  // run ticks count from 0
       if (faults) faults->on_release();
       for (auto& r : reports) r.modes.push_back({0.0, r.mode});
       if (hooks.run_phase) hooks.run_phase(true);
@@ -494,7 +560,10 @@ struct HostSimulator::Impl {
           fail({"interrupted (stop requested)", {}});
           break;
         }
-        if (faults) restart_if_due(k);
+        if (faults) {
+          restart_if_due(k);
+          stall_if_due(k);
+        }
         if (auto t = trace_failure()) {
           fail(std::move(*t));
           break;
@@ -503,12 +572,18 @@ struct HostSimulator::Impl {
           fail(std::move(*f));
           break;
         }
+        supervise_commands(k);
         world.step(k, commands);
         out.run_ticks = k + 1;
         report_progress(hold, world.result().simulated_s);
         if (world.all_finished()) break;
       }
       if (hooks.run_phase) hooks.run_phase(false);
+    }
+    if (stalled_node != 0) {  // the run ended during a stall: let the process go on to its Stop
+      hooks.pause_node(stalled_node, false);
+      out.stalls.back().stopped_ms = static_cast<double>(mono_ns() - stall_start_ns) / 1e6;
+      stalled_node = 0;
     }
     // Stop every ECU (a dead one simply does not read it) and keep everything recorded.
     begin_trace_tick();

@@ -48,7 +48,8 @@ void MetricsRecorder::observe(double t_s, double prev_s_m, const PlantState& x, 
     const double ds = x.s_m - prev_s_m;
     const double t_cross = ds > 0.0 ? t_s - tick_s_ * (x.s_m - light.position_m) / ds : t_s;
     r_.light_arrival_s.push_back(t_cross);
-    if (!light.is_green(t_cross)) ++r_.red_crossings;
+    const auto& shown = after_ != nullptr && t_cross >= change_t_s_ ? after_[next_light_] : light;
+    if (!shown.is_green(t_cross)) ++r_.red_crossings;
     ++next_light_;
   }
   if (x.s_m >= route_length_m_) {

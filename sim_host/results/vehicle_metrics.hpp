@@ -59,6 +59,12 @@ class MetricsRecorder {
   // vehicle that never finished, the energy so far is reported.
   void finish(const gw::model::EnergyAccount& energy_now, VehicleResult& out) const;
   bool finished() const { return finished_; }
+  // From t_s on, light k is judged by after[k] (one per light; the signal programs changed
+  // mid-run, sim_host/world/light_change.hpp). `after` must outlive the recorder.
+  void set_light_change(const gw::model::SignalTiming* after, double t_s) {
+    after_ = after;
+    change_t_s_ = t_s;
+  }
 
  private:
   const std::vector<gw::model::SignalTiming>& lights_;
@@ -70,6 +76,8 @@ class MetricsRecorder {
   bool in_collision_ = false;
   bool finished_ = false;
   std::size_t next_light_ = 0;
+  const gw::model::SignalTiming* after_ = nullptr;
+  double change_t_s_ = 0.0;
 };
 
 }  // namespace gw::sim

@@ -1,5 +1,5 @@
 # The World seam: plant interface, greenwave's built-in plant, metrics and series recording.
-gw_host_library(gw_world SOURCES world.cpp builtin_plant.cpp platoon_layout.cpp
+gw_host_library(gw_world SOURCES world.cpp builtin_plant.cpp platoon_layout.cpp light_change.cpp
   DEPS gw_plant gw_results gw_scenario)
 
 # The SUMO plant on Debian's sumo: libsumocpp (embedded) and libtracicpp (TraCI client), one

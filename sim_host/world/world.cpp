@@ -57,6 +57,15 @@ void World::step(long tick, CommandFn command) {
   out_.simulated_s = t;
 }
 
+bool World::set_light_change(const LightChange& c) {
+  if (!c.active() || plant_->name() != "built-in") return false;
+  change_ = c;
+  lights_after_.clear();
+  for (std::size_t j = 0; j < s_.lights.size(); ++j) lights_after_.push_back(changed_timing(s_.lights[j], c, j));
+  for (auto& r : rec_) r.set_light_change(lights_after_.data(), c.t_s);
+  return true;
+}
+
 bool World::all_finished() const {
   return std::all_of(rec_.begin(), rec_.end(), [](const auto& r) { return r.finished(); });
 }

@@ -14,6 +14,7 @@
 #include "sim_host/results/run_result.hpp"
 #include "sim_host/results/vehicle_metrics.hpp"
 #include "sim_host/scenario/scenario.hpp"
+#include "sim_host/world/light_change.hpp"
 #include "sim_host/world/plant.hpp"
 
 namespace gw::sim {
@@ -27,7 +28,16 @@ class World {
   const Plant& plant() const { return *plant_; }
   const PlantState& state(std::size_t i) const { return plant_->state(i); }
   RadarReading radar(std::size_t i) const { return plant_->radar(i); }
-  gw::model::SignalTiming light(std::size_t j, double t_s) const { return plant_->light(j, t_s); }
+  // Light j's program at t_s (the plant's, or the changed one from a LightChange on).
+  gw::model::SignalTiming light(std::size_t j, double t_s) const {
+    return change_.active() && t_s >= change_.t_s ? lights_after_[j] : plant_->light(j, t_s);
+  }
+  // From c.t_s on the lights run their changed programs (light_change.hpp): what light()
+  // returns, so the SPaT the host sends, and what the red-crossing count judges by. Only on
+  // greenwave's built-in plant (a SUMO plant's lights are SUMO's programs): returns false
+  // there and changes nothing.
+  bool set_light_change(const LightChange& c);
+  const LightChange& light_change() const { return change_; }
   std::size_t light_count() const { return plant_->light_count(); }
   // Bumper-to-bumper gap from vehicle i (> 0) to its platoon predecessor i − 1.
   double platoon_gap(std::size_t i) const;
@@ -57,6 +67,8 @@ class World {
   std::vector<double> prev_s_;
   std::vector<double> applied_;  // the command each vehicle got in the last period
   RunResult out_;
+  LightChange change_{};
+  std::vector<gw::model::SignalTiming> lights_after_;
 };
 
 // The World on greenwave's own plant.

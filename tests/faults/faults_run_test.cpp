@@ -1,68 +1,16 @@
 // Faulted bus runs end to end (greenwave run --faults, in-process ECUs, the short scenario):
 // detection of every corrupted frame, replay from the seed, and the platoon staying safe
 // through a radar outage, SPaT and bus faults and ECU restarts.
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
-#include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
+
+#include "tests/faults/faulted_run.hpp"
 
 namespace {
 
-namespace fs = std::filesystem;
-
-struct Faulted {
-  int code = -1;
-  std::string out;
-  fs::path dir;
-  nlohmann::json summary, report;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-std::string quote(const std::string& s) { return "'" + s + "'"; }
-
-Faulted run(const std::string& name, const std::string& faults, std::uint64_t seed = 1, const std::string& bus = "inproc") {
-  Faulted r;
-  r.dir = fs::temp_directory_path() / fmt::format("gw_faults_{}_{}", name, ::getpid());
-  fs::remove_all(r.dir);
-  fs::create_directories(r.dir);
-  const std::string cmd =
-      fmt::format("{} run --scenario {} --out {} --bus {} --no-plots --progress 0 --seed {} --faults {} > {} 2>&1",
-                  GW_GREENWAVE, GW_SHORT_SCENARIO, (r.dir / "out").string(), bus, seed, quote(faults),
-                  (r.dir / "log").string());
-  const int st = std::system(cmd.c_str());
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  r.out = slurp(r.dir / "log");
-  if (fs::exists(r.dir / "out" / "summary.json")) r.summary = nlohmann::json::parse(slurp(r.dir / "out" / "summary.json"));
-  if (fs::exists(r.dir / "out" / "bus_report.json"))
-    r.report = nlohmann::json::parse(slurp(r.dir / "out" / "bus_report.json"));
-  return r;
-}
-
-int total(const nlohmann::json& summary, const char* key) {
-  int n = 0;
-  for (const auto& v : summary["vehicles"]) n += v[key].get<int>();
-  return n;
-}
-
-void cleanup(const Faulted& r) {
-  if (!::testing::Test::HasFailure()) fs::remove_all(r.dir);
-}
+using namespace gw::test;
 
 TEST(FaultsRun, EveryCorruptedFrameIsRejectedInBothDirectionsAndThePlatoonIsSafe) {
   const Faulted r = run("corrupt", "can.flip=0.005,can.crc=0.005,can.counter=0.005", 3);
@@ -149,16 +97,25 @@ TEST(FaultsRun, OptionsThatDoNotApplyAreRefused) {
   const Faulted a = run("bad_key", "can.flop=1");
   EXPECT_EQ(a.code, 2);
   EXPECT_NE(a.out.find("unknown key 'can.flop'"), std::string::npos) << a.out;
-  const Faulted b = run("restart_ubus", "ecu.restart=2@10", 1, "ubus");
+  const Faulted b = run("stall_lockstep", "ecu.stall=2@10", 1, "ubus");
   EXPECT_EQ(b.code, 2);
-  EXPECT_NE(b.out.find("ecu.restart needs --bus inproc"), std::string::npos) << b.out;
+  EXPECT_NE(b.out.find("ecu.stall needs ECU processes this run starts"), std::string::npos) << b.out;
+  const Faulted e = run("restart_socketcan", "ecu.restart=2@10", 1, "socketcan:vcan");
+  EXPECT_EQ(e.code, 2);
+  EXPECT_NE(e.out.find("ecu.restart needs --bus inproc"), std::string::npos) << e.out;
+  const Faulted f = run("change_light", "spat.change_t=5,spat.change_light=2,spat.change_shift_s=10");
+  EXPECT_EQ(f.code, 2);
+  EXPECT_NE(f.out.find("spat.change_light: light 2 is not on the route (1..1"), std::string::npos) << f.out;
+  const Faulted g = run("change_noop", "spat.change_t=5,spat.change_shift_s=70");
+  EXPECT_EQ(g.code, 2);
+  EXPECT_NE(g.out.find("the new program is the old one"), std::string::npos) << g.out;
   const Faulted c = run("direct", "can.drop=0.1", 1, "direct");
   EXPECT_EQ(c.code, 2);
   EXPECT_NE(c.out.find("does not apply to --bus direct"), std::string::npos) << c.out;
   const Faulted d = run("channel", "radar.channel=9");
   EXPECT_EQ(d.code, 2);
   EXPECT_NE(d.out.find("radar.channel: node 9 is outside the platoon (1..5)"), std::string::npos) << d.out;
-  for (const auto* r : {&a, &b, &c, &d}) cleanup(*r);
+  for (const auto* r : {&a, &b, &c, &d, &e, &f, &g}) cleanup(*r);
 }
 
 }  // namespace

@@ -127,6 +127,13 @@ def _run_one(task):
         restarts = rep.get("restarts") or []
         row["ecu_restarts"] = len(restarts)
         row["ecu_restarts_recovered"] = sum(1 for r in restarts if r.get("controlled_t_s", -1) >= 0)
+        # SPaT phase change: ECUs that confirmed it, and the re-plans it caused; the drivelines'
+        # command supervision: periods braked for want of a SpeedCommand.
+        ecus = rep.get("ecus") or []
+        counters = [((e.get("timing") or {}).get("counters") or {}) for e in ecus]
+        row["spat_changes_detected"] = sum(1 for c in counters if c.get("spat_changes", 0) > 0)
+        row["spat_replans"] = sum(int(c.get("spat_replans", 0)) for c in counters)
+        row["command_lost_ticks"] = sum(int(e.get("command_lost_ticks", 0)) for e in ecus)
     except (OSError, ValueError):
         pass
     if not task.get("keep_traces"):
