@@ -1,5 +1,5 @@
 # Fault spec and injector (unit), and faulted bus runs end to end through greenwave.
-gw_test(fault_injector_test SOURCES fault_injector_test.cpp DEPS gw_faults gw_can_codec)
+gw_test(fault_injector_test SOURCES fault_injector_test.cpp DEPS gw_faults gw_world gw_can_codec)
 gw_test(faults_run_test SOURCES faults_run_test.cpp DEPS fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(faults_run_test PRIVATE GW_GREENWAVE="$<TARGET_FILE:greenwave>"
   GW_SHORT_SCENARIO="${PROJECT_SOURCE_DIR}/tests/bus_run/short.toml")

@@ -46,6 +46,52 @@ TEST(FaultSpec, CanonicalTextRoundTrips) {
   EXPECT_EQ(to_text(FaultSpec{}), "");
 }
 
+TEST(FaultSpec, SpatChangeAndStallKeysRoundTrip) {
+  const FaultSpec a = spec_of(
+      "spat.change_t=12.5,spat.change_light=2,spat.change_shift_s=-7.5,spat.change_green_s=30,ecu.stall=4@9,"
+      "ecu.stall_ms=250");
+  EXPECT_DOUBLE_EQ(a.spat_change.t_s, 12.5);
+  EXPECT_EQ(a.spat_change.light, 2);
+  EXPECT_DOUBLE_EQ(a.spat_change.shift_s, -7.5);
+  EXPECT_DOUBLE_EQ(a.spat_change.green_s, 30.0);
+  EXPECT_DOUBLE_EQ(a.spat_change.red_s, 0.0);
+  EXPECT_EQ(a.stall_node, 4);
+  EXPECT_DOUBLE_EQ(a.stall_t_s, 9.0);
+  EXPECT_DOUBLE_EQ(a.stall_ms, 250.0);
+  const std::string canon = to_text(a);
+  EXPECT_EQ(to_text(spec_of(canon)), canon);
+  EXPECT_NE(canon.find("ecu.stall=4@9,ecu.stall_ms=250"), std::string::npos) << canon;
+  EXPECT_NE(error_of("ecu.stall_ms=100").find("needs ecu.stall"), std::string::npos);
+  EXPECT_NE(error_of("ecu.stall=2@1,ecu.stall_ms=0").find("(0, 60000] ms"), std::string::npos);
+  EXPECT_NE(error_of("spat.change_light=1").find("need spat.change_t"), std::string::npos);
+  EXPECT_NE(error_of("spat.change_t=3,spat.change_red_s=-1").find("expects a duration"), std::string::npos);
+}
+
+// The changed program: green start shifted (kept in [0, cycle)), new durations, other lights
+// untouched; a shift of a whole cycle changes nothing.
+TEST(LightChange, ShiftsTheGreenStartAndSetsTheDurations) {
+  const std::vector<gw::model::SignalTiming> lights{{300.0, 40.0, 30.0, 0.0}, {800.0, 20.0, 20.0, 5.0}};
+  gw::sim::LightChange c;
+  c.t_s = 10.0;
+  c.light = 1;
+  c.shift_s = -25.0;
+  const auto a = gw::sim::changed_timing(lights[0], c, 0);
+  EXPECT_DOUBLE_EQ(a.offset_s, 45.0);
+  EXPECT_DOUBLE_EQ(a.green_s, 40.0);
+  EXPECT_FALSE(a.is_green(30.0));  // 30 s is 55 s into the new cycle: red
+  const auto b = gw::sim::changed_timing(lights[1], c, 1);
+  EXPECT_DOUBLE_EQ(b.offset_s, 5.0);
+  EXPECT_TRUE(gw::sim::changes_anything(lights, c));
+  c.shift_s = 70.0;
+  EXPECT_FALSE(gw::sim::changes_anything(lights, c));
+  c.green_s = 35.0;
+  EXPECT_TRUE(gw::sim::changes_anything(lights, c));
+  EXPECT_DOUBLE_EQ(gw::sim::changed_timing(lights[0], c, 0).cycle_s(), 65.0);
+  const auto& before = lights[0];
+  EXPECT_EQ(&gw::sim::timing_at(before, a, c, 9.99), &before);
+  EXPECT_EQ(&gw::sim::timing_at(before, a, c, 10.0), &a);
+}
+
 TEST(FaultSpec, ErrorsNameTheKeyAndWhatIsWrong) {
   EXPECT_NE(error_of("can.flop=0.1").find("unknown key 'can.flop'"), std::string::npos);
   EXPECT_NE(error_of("can.drop=1.5").find("can.drop='1.5': expects a probability"), std::string::npos);

@@ -53,7 +53,7 @@ def load_spec(path):
     if not isinstance(c, dict):
         raise SpecError(f"{path}: missing [campaign] table")
     for key in c:
-        if key not in ("scenario", "runs", "seed", "transport", "timeout_s"):
+        if key not in ("scenario", "runs", "seed", "transport", "clock", "timeout_s"):
             raise SpecError(f"{path}: [campaign] unknown key '{key}'")
     for key in ("scenario", "runs", "seed"):
         if key not in c:
@@ -62,6 +62,9 @@ def load_spec(path):
         raise SpecError(f"{path}: [campaign] runs must be an integer >= 1")
     c.setdefault("transport", "inproc")
     c.setdefault("timeout_s", 900)
+    c.setdefault("clock", "lockstep")
+    if c["clock"] not in ("lockstep", "realtime"):
+        raise SpecError(f"{path}: [campaign] clock must be lockstep or realtime, not '{c['clock']}'")
     if c["transport"] not in ("inproc", "ubus"):
         raise SpecError(f"{path}: [campaign] transport must be inproc or ubus, not '{c['transport']}'")
     scen = c["scenario"]
@@ -254,7 +257,7 @@ def run_campaign(args):
 
     # The fault-free run every row is compared with (energy, time).
     base_dir = os.path.join(out, "baseline")
-    base_task = {"run": -1, "seed": 1, "scenario": c["scenario"], "transport": c["transport"], "faults": "",
+    base_task = {"run": -1, "seed": 1, "scenario": c["scenario"], "transport": c["transport"], "clock": c["clock"], "faults": "",
                  "out": base_dir, "greenwave": greenwave, "timeout_s": max(c["timeout_s"], 600),
                  "ubus_dir": os.path.join(out, "ubus", "baseline") if c["transport"] == "ubus" else ""}
     if not os.path.exists(os.path.join(base_dir, "summary.json")):
@@ -272,7 +275,7 @@ def run_campaign(args):
         drawn_by_run[i] = drawn
         if i in done:
             continue
-        tasks.append({"run": i, "seed": seed, "scenario": c["scenario"], "transport": c["transport"], "faults": spec,
+        tasks.append({"run": i, "seed": seed, "scenario": c["scenario"], "transport": c["transport"], "clock": c["clock"], "faults": spec,
                       "out": os.path.join(out, "runs", f"{i:04d}"), "greenwave": greenwave,
                       "timeout_s": c["timeout_s"],
                       "ubus_dir": os.path.join(out, "ubus", f"{i:04d}") if c["transport"] == "ubus" else ""})

@@ -29,7 +29,8 @@ def replay_command(task):
     return " ".join(
         shlex.quote(a)
         for a in ["greenwave", "run", "--scenario", task["scenario"], "--out", task["out"], "--bus",
-                  task["transport"]] + (["--seed", str(task["seed"]), "--faults", task["faults"]] if task["faults"] else []))
+                  task["transport"]] + (["--clock", task["clock"]] if task.get("clock", "lockstep") != "lockstep" else []) +
+        (["--seed", str(task["seed"]), "--faults", task["faults"]] if task["faults"] else []))
 
 
 def _vehicle_metrics(summary):
@@ -53,7 +54,7 @@ def _vehicle_metrics(summary):
 
 
 def run_one(task):
-    """task: dict(run, seed, scenario, transport, faults, out, greenwave, timeout_s).
+    """task: dict(run, seed, scenario, transport, clock, faults, out, greenwave, timeout_s).
     Returns the row (dict); never raises for a failed, crashed or hung run, nor for a full disk."""
     try:
         return _run_one(task)
@@ -68,6 +69,8 @@ def _run_one(task):
     os.makedirs(task["out"], exist_ok=True)
     cmd = [task["greenwave"], "run", "--scenario", task["scenario"], "--out", task["out"], "--bus", task["transport"],
            "--no-plots", "--progress", "0"]
+    if task.get("clock", "lockstep") != "lockstep":
+        cmd += ["--clock", task["clock"]]
     if task["faults"]:  # the seed draws the faults; a fault-free run takes none (greenwave refuses it)
         cmd += ["--seed", str(task["seed"]), "--faults", task["faults"]]
     env = dict(os.environ)
