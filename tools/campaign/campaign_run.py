@@ -29,7 +29,8 @@ def replay_command(task):
     return " ".join(
         shlex.quote(a)
         for a in ["greenwave", "run", "--scenario", task["scenario"], "--out", task["out"], "--bus",
-                  task["transport"]] + (["--seed", str(task["seed"]), "--faults", task["faults"]] if task["faults"] else []))
+                  task["transport"]] + (["--clock", task["clock"]] if task.get("clock", "lockstep") != "lockstep" else []) +
+        (["--seed", str(task["seed"]), "--faults", task["faults"]] if task["faults"] else []))
 
 
 def _vehicle_metrics(summary):
@@ -53,7 +54,7 @@ def _vehicle_metrics(summary):
 
 
 def run_one(task):
-    """task: dict(run, seed, scenario, transport, faults, out, greenwave, timeout_s).
+    """task: dict(run, seed, scenario, transport, clock, faults, out, greenwave, timeout_s).
     Returns the row (dict); never raises for a failed, crashed or hung run, nor for a full disk."""
     try:
         return _run_one(task)
@@ -68,6 +69,8 @@ def _run_one(task):
     os.makedirs(task["out"], exist_ok=True)
     cmd = [task["greenwave"], "run", "--scenario", task["scenario"], "--out", task["out"], "--bus", task["transport"],
            "--no-plots", "--progress", "0"]
+    if task.get("clock", "lockstep") != "lockstep":
+        cmd += ["--clock", task["clock"]]
     if task["faults"]:  # the seed draws the faults; a fault-free run takes none (greenwave refuses it)
         cmd += ["--seed", str(task["seed"]), "--faults", task["faults"]]
     env = dict(os.environ)
@@ -127,6 +130,13 @@ def _run_one(task):
         restarts = rep.get("restarts") or []
         row["ecu_restarts"] = len(restarts)
         row["ecu_restarts_recovered"] = sum(1 for r in restarts if r.get("controlled_t_s", -1) >= 0)
+        # SPaT phase change: ECUs that confirmed it, and the re-plans it caused; the drivelines'
+        # command supervision: periods braked for want of a SpeedCommand.
+        ecus = rep.get("ecus") or []
+        counters = [((e.get("timing") or {}).get("counters") or {}) for e in ecus]
+        row["spat_changes_detected"] = sum(1 for c in counters if c.get("spat_changes", 0) > 0)
+        row["spat_replans"] = sum(int(c.get("spat_replans", 0)) for c in counters)
+        row["command_lost_ticks"] = sum(int(e.get("command_lost_ticks", 0)) for e in ecus)
     except (OSError, ValueError):
         pass
     if not task.get("keep_traces"):
