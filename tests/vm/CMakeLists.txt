@@ -13,11 +13,13 @@ add_test(NAME vm.isotp_kernel_interop
   COMMAND ${GW_VM} --timeout 600 --out ${CMAKE_CURRENT_BINARY_DIR}/isotp_interop -- /bin/sh
           ${CMAKE_CURRENT_SOURCE_DIR}/isotp_interop.sh $<TARGET_FILE:greenwave-isotp> ${CMAKE_CURRENT_BINARY_DIR}/isotp_interop)
 add_test(NAME vm.bus_run_vcan
-  COMMAND ${GW_VM} --timeout 800 --out ${CMAKE_CURRENT_BINARY_DIR}/bus_run_vcan -- /bin/sh
+  COMMAND ${GW_VM} --timeout 1200 --out ${CMAKE_CURRENT_BINARY_DIR}/bus_run_vcan -- /bin/sh
           ${CMAKE_CURRENT_SOURCE_DIR}/bus_run_vcan.sh $<TARGET_FILE:greenwave> $<TARGET_FILE:greenwave-ecu>
           ${CMAKE_CURRENT_SOURCE_DIR}/vcan_short.toml ${CMAKE_CURRENT_BINARY_DIR}/bus_run_vcan)
 set_tests_properties(vm.socketcan_backend_live vm.candump_interop vm.isotp_kernel_interop vm.bus_run_vcan PROPERTIES
   LABELS vm SKIP_RETURN_CODE 3 TIMEOUT 900 RESOURCE_LOCK vm)
+# The full vcan bus run takes ≈ 700 s under TCG emulation on a loaded 2-core machine.
+set_tests_properties(vm.bus_run_vcan PROPERTIES TIMEOUT 1300)
 # CAN FD on an FD-capable vcan (MTU 72): the backend against candump / canplayer, and ISO-TP
 # over CAN FD against the kernel's can-isotp in CAN FD mode.
 add_test(NAME vm.canfd_candump_interop
