@@ -6,6 +6,7 @@
 #include <cstring>
 #include <memory>
 #include <new>
+#include <random>
 
 #include "firmware/planner/dp_planner.hpp"
 #include "sim_host/planning/planning_problem_builder.hpp"
@@ -116,9 +117,19 @@ TEST(DpPaperRoute, SolveMakesNoHeapAllocation) {
   const long after = g_allocations.load();
   EXPECT_EQ(after - before, 0);
   EXPECT_EQ(planner->result().status, PlanStatus::kOptimal);
+  // A short route with a light: the exhaustive short-route search runs as well.
+  std::mt19937 rng(5);
+  const PlanningProblem tiny = testing::tiny_problem(rng, 6, true);
+  const long before_tiny = g_allocations.load();
+  planner->start(tiny);
+  while (planner->advance(50) != SolveState::kDone) {
+  }
+  EXPECT_EQ(g_allocations.load() - before_tiny, 0);
+  EXPECT_TRUE(planner->exhaustive());
   // The counter works: a std::vector would be seen.
+  const long before_probe = g_allocations.load();
   auto* probe = new int(3);
-  EXPECT_EQ(g_allocations.load() - after, 1);
+  EXPECT_EQ(g_allocations.load() - before_probe, 1);
   delete probe;
 }
 
