@@ -309,28 +309,36 @@ bool DpPlanner::dual_round() {
   dual_done_ = true;
   for (int k = 0; k <= grid_.steps; ++k) path_[u(k)] = kept_path_[u(k)];
   replay_path();
+  std::array<ArrivalWindow, kMaxLights> w{};
+  for (int l = 0; l < grid_.light_count; ++l) w[u(l)] = kept_window(l, 0.0);
+  screen_wanted_ = true;
+  begin_dual(w.data(), kept_start());
+  return true;
+}
+
+ArrivalWindow DpPlanner::kept_window(int l, double cycles) const {
+  const gw::model::SignalTiming& s = grid_.light(l);
+  const int point = grid_.light_point[u(l)];
+  const double g0 = s.cycle_start(result_.t_s[u(point)]) + cycles * s.cycle_s();
+  const double t_min = grid_.t_min_at(point);
+  return ArrivalWindow{g0 > t_min ? g0 : t_min, g0 + s.green_s};
+}
+
+DualMultipliers DpPlanner::kept_start() const {
   DualMultipliers start{};
   start.fill(0.0);
-  std::array<ArrivalWindow, kMaxLights> w{};
-  for (int l = 0; l < grid_.light_count; ++l) {
-    const gw::model::SignalTiming& s = grid_.light(l);
-    const int point = grid_.light_point[u(l)];
-    const double g0 = s.cycle_start(result_.t_s[u(point)]);
-    const double t_min = grid_.t_min_at(point);
-    w[u(l)] = ArrivalWindow{g0 > t_min ? g0 : t_min, g0 + s.green_s};
-    start[u(l)] = kept_multipliers_[u(l)];
-  }
-  screen_wanted_ = true;
-  begin_dual(w.data(), start);
-  return true;
+  for (int l = 0; l < grid_.light_count; ++l) start[u(l)] = kept_multipliers_[u(l)];
+  return start;
+}
+
+double DpPlanner::dual_stop_at() const {
+  // A dual value this close to the kept plan's cost proves it near-optimal for its windows.
+  return kept_cost_ - kDualRoundTolerance * (kept_cost_ - fixed_plan_cost(problem_));
 }
 
 void DpPlanner::begin_dual(const ArrivalWindow* w, const DualMultipliers& start) {
   for (int l = 0; l < grid_.light_count; ++l) dual_windows_[u(l)] = w[l];
-  // A dual value this close to the kept plan's cost proves it near-optimal for its windows.
-  const double route_cost = kept_cost_ - fixed_plan_cost(problem_);
-  ascent_.begin(grid_, dual_windows_.data(), grid_.light_count, start, kept_cost_ - kDualRoundTolerance * route_cost,
-                kDualRoundPasses);
+  ascent_.begin(grid_, dual_windows_.data(), grid_.light_count, start, dual_stop_at(), kDualRoundPasses);
   begin_round();
   begin_pass(ascent_.prices(), PassKind::kAscent);
 }
@@ -353,13 +361,7 @@ void DpPlanner::begin_screen_candidate() {
     const int c = screen_next_++;
     const int moved = c / 2;
     const double shift = c % 2 == 0 ? 1.0 : -1.0;
-    for (int l = 0; l < lights; ++l) {
-      const gw::model::SignalTiming& s = grid_.light(l);
-      const int point = grid_.light_point[u(l)];
-      const double g0 = s.cycle_start(result_.t_s[u(point)]) + (l == moved ? shift * s.cycle_s() : 0.0);
-      const double t_min = grid_.t_min_at(point);
-      screen_windows_[u(l)] = ArrivalWindow{g0 > t_min ? g0 : t_min, g0 + s.green_s};
-    }
+    for (int l = 0; l < lights; ++l) screen_windows_[u(l)] = kept_window(l, l == moved ? shift : 0.0);
     if (!(screen_windows_[u(moved)].a < screen_windows_[u(moved)].b)) continue;
     reach_.begin(grid_, table_, screen_windows_.data(), lights);
     cursor_ = 0;
@@ -382,17 +384,8 @@ void DpPlanner::after_reach() {
     begin_screen_candidate();
     return;
   }
-  for (int l = 0; l < grid_.light_count; ++l) {
-    ArrivalWindow& w = screen_windows_[u(l)];
-    if (r.earliest[u(l)] > w.a) w.a = r.earliest[u(l)];
-    if (r.latest[u(l)] < w.b) w.b = r.latest[u(l)];
-  }
-  DualMultipliers start{};
-  start.fill(0.0);
-  for (int l = 0; l < grid_.light_count; ++l) start[u(l)] = kept_multipliers_[u(l)];
-  const double route_cost = kept_cost_ - fixed_plan_cost(problem_);
-  ascent_.begin(grid_, screen_windows_.data(), grid_.light_count, start, kept_cost_ - kDualRoundTolerance * route_cost,
-                kScreenPasses);
+  narrow_to_reach(r, screen_windows_.data(), grid_.light_count);
+  ascent_.begin(grid_, screen_windows_.data(), grid_.light_count, kept_start(), dual_stop_at(), kScreenPasses);
   begin_pass(ascent_.prices(), PassKind::kScreen);
 }
 

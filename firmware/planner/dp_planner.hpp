@@ -139,6 +139,12 @@ class DpPlanner {
   // maximised (DualAscent, pure passes), and one pass with the windows as hard label checks at
   // the best multipliers gives a plan; it is kept if it is cheaper.
   bool dual_round();
+  // The green window of light l that the kept plan (replayed into result_) reaches it in,
+  // moved by `cycles` cycles and cut at t_min; the kept plan's multipliers as a start; the
+  // dual value that proves the kept plan within kDualRoundTolerance.
+  ArrivalWindow kept_window(int l, double cycles) const;
+  DualMultipliers kept_start() const;
+  double dual_stop_at() const;
   // The ascent of a dual round over windows w from multipliers start.
   void begin_dual(const ArrivalWindow* w, const DualMultipliers& start);
   // Dual screening of the window neighbours, after a dual round that did not prove the plan:

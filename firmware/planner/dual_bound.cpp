@@ -42,11 +42,7 @@ bool DualBound::narrow(int depth) {
   const ReachResult& r = reach_.run(grid_, table_, w.data(), depth);
   range_[u(depth)] = r;
   if (!r.feasible) return false;
-  for (int l = 0; l < depth; ++l) {
-    if (r.earliest[u(l)] > w[u(l)].a) w[u(l)].a = r.earliest[u(l)];
-    // Arrivals are < b and ≤ latest; the dual needs only T ≤ b, so b = latest is valid.
-    if (r.latest[u(l)] < w[u(l)].b) w[u(l)].b = r.latest[u(l)];
-  }
+  narrow_to_reach(r, w.data(), depth);
   return true;
 }
 

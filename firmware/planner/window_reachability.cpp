@@ -12,6 +12,13 @@ constexpr int kV = kMaxVelocityPoints;
 unsigned u(int i) { return static_cast<unsigned>(i); }
 }  // namespace
 
+void narrow_to_reach(const ReachResult& r, ArrivalWindow* w, int n) {
+  for (int l = 0; l < n; ++l) {
+    if (r.earliest[u(l)] > w[l].a) w[l].a = r.earliest[u(l)];
+    if (r.latest[u(l)] < w[l].b) w[l].b = r.latest[u(l)];
+  }
+}
+
 void WindowReachability::begin(const RouteGrid& grid, const TransitionTable& table, const ArrivalWindow* windows,
                                int fixed) {
   grid_ = &grid;

@@ -32,6 +32,11 @@ struct ReachResult {
   std::array<double, kMaxLights> latest{};    // states' intervals at its point
 };
 
+// Narrows windows w[0 … n) to the reachable arrival range of r (feasible). Every plan in the
+// windows arrives in [earliest, latest]; arrivals are < b and ≤ latest, and the dual needs
+// only T ≤ b, so b = latest is valid.
+void narrow_to_reach(const ReachResult& r, ArrivalWindow* w, int n);
+
 class WindowReachability {
  public:
   // windows: the first `fixed` lights' windows; copied.

@@ -73,4 +73,13 @@ inline void cleanup(const Faulted& r) {
   if (!::testing::Test::HasFailure()) fs::remove_all(r.dir);
 }
 
+// A run that greenwave must refuse: exit 2 and `text` in its output; its directory removed.
+inline void expect_refused(const std::string& name, const std::string& faults, const std::string& text,
+                           const std::string& bus = "inproc") {
+  const Faulted r = run(name, faults, 1, bus);
+  EXPECT_EQ(r.code, 2) << name;
+  EXPECT_NE(r.out.find(text), std::string::npos) << name << ": " << r.out;
+  cleanup(r);
+}
+
 }  // namespace gw::test

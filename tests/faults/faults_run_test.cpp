@@ -94,28 +94,14 @@ TEST(FaultsRun, SpatLossAndOutageAndBusFaultsKeepThePlatoonSafe) {
 }
 
 TEST(FaultsRun, OptionsThatDoNotApplyAreRefused) {
-  const Faulted a = run("bad_key", "can.flop=1");
-  EXPECT_EQ(a.code, 2);
-  EXPECT_NE(a.out.find("unknown key 'can.flop'"), std::string::npos) << a.out;
-  const Faulted b = run("stall_lockstep", "ecu.stall=2@10", 1, "ubus");
-  EXPECT_EQ(b.code, 2);
-  EXPECT_NE(b.out.find("ecu.stall needs ECU processes this run starts"), std::string::npos) << b.out;
-  const Faulted e = run("restart_socketcan", "ecu.restart=2@10", 1, "socketcan:vcan");
-  EXPECT_EQ(e.code, 2);
-  EXPECT_NE(e.out.find("ecu.restart needs --bus inproc"), std::string::npos) << e.out;
-  const Faulted f = run("change_light", "spat.change_t=5,spat.change_light=2,spat.change_shift_s=10");
-  EXPECT_EQ(f.code, 2);
-  EXPECT_NE(f.out.find("spat.change_light: light 2 is not on the route (1..1"), std::string::npos) << f.out;
-  const Faulted g = run("change_noop", "spat.change_t=5,spat.change_shift_s=70");
-  EXPECT_EQ(g.code, 2);
-  EXPECT_NE(g.out.find("the new program is the old one"), std::string::npos) << g.out;
-  const Faulted c = run("direct", "can.drop=0.1", 1, "direct");
-  EXPECT_EQ(c.code, 2);
-  EXPECT_NE(c.out.find("does not apply to --bus direct"), std::string::npos) << c.out;
-  const Faulted d = run("channel", "radar.channel=9");
-  EXPECT_EQ(d.code, 2);
-  EXPECT_NE(d.out.find("radar.channel: node 9 is outside the platoon (1..5)"), std::string::npos) << d.out;
-  for (const auto* r : {&a, &b, &c, &d, &e, &f, &g}) cleanup(*r);
+  expect_refused("bad_key", "can.flop=1", "unknown key 'can.flop'");
+  expect_refused("stall_lockstep", "ecu.stall=2@10", "ecu.stall needs ECU processes this run starts", "ubus");
+  expect_refused("restart_socketcan", "ecu.restart=2@10", "ecu.restart needs --bus inproc", "socketcan:vcan");
+  expect_refused("change_light", "spat.change_t=5,spat.change_light=2,spat.change_shift_s=10",
+                 "spat.change_light: light 2 is not on the route (1..1");
+  expect_refused("change_noop", "spat.change_t=5,spat.change_shift_s=70", "the new program is the old one");
+  expect_refused("direct", "can.drop=0.1", "does not apply to --bus direct", "direct");
+  expect_refused("channel", "radar.channel=9", "radar.channel: node 9 is outside the platoon (1..5)");
 }
 
 }  // namespace

@@ -73,16 +73,10 @@ TEST(SpatChange, ThePlanThatWouldRunTheNewRedIsReplannedAndNobodyCrossesInRed) {
 }
 
 TEST(SpatChange, SpecErrorsAreRefused) {
-  const Faulted a = run("change_no_t", "spat.change_shift_s=10");
-  EXPECT_EQ(a.code, 2);
-  EXPECT_NE(a.out.find("need spat.change_t"), std::string::npos) << a.out;
-  const Faulted b = run("change_nothing", "spat.change_t=10");
-  EXPECT_EQ(b.code, 2);
-  EXPECT_NE(b.out.find("give what changes"), std::string::npos) << b.out;
-  const Faulted c = run("change_green", "spat.change_t=10,spat.change_green_s=300");
-  EXPECT_EQ(c.code, 2);
-  EXPECT_NE(c.out.find("spat.change_green_s='300': expects a duration in (0, 204.7] s"), std::string::npos) << c.out;
-  for (const auto* r : {&a, &b, &c}) cleanup(*r);
+  expect_refused("change_no_t", "spat.change_shift_s=10", "need spat.change_t");
+  expect_refused("change_nothing", "spat.change_t=10", "give what changes");
+  expect_refused("change_green", "spat.change_t=10,spat.change_green_s=300",
+                 "spat.change_green_s='300': expects a duration in (0, 204.7] s");
 }
 
 }  // namespace
