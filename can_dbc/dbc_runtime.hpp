@@ -10,22 +10,22 @@
 namespace gw::dbc {
 
 enum class Status : std::uint8_t {
-  kOk = 0,
-  kWrongDlc,     // payload length differs from the DBC's DLC
-  kOutOfRange,   // a value lies outside [minimum, maximum] or is not in its value table
-  kNullData,     // null data pointer
-  kUnknownId,    // no message with this identifier in the DBC
-  kBadCount,     // generic access: wrong number of values
+  ok = 0,
+  wrong_dlc,     // payload length differs from the DBC's DLC
+  out_of_range,   // a value lies outside [minimum, maximum] or is not in its value table
+  null_data,     // null data pointer
+  unknown_id,    // no message with this identifier in the DBC
+  bad_count,     // generic access: wrong number of values
 };
 
 constexpr const char* to_string(Status s) {
   switch (s) {
-    case Status::kOk: return "ok";
-    case Status::kWrongDlc: return "wrong_dlc";
-    case Status::kOutOfRange: return "out_of_range";
-    case Status::kNullData: return "null_data";
-    case Status::kUnknownId: return "unknown_id";
-    case Status::kBadCount: return "bad_count";
+    case Status::ok: return "ok";
+    case Status::wrong_dlc: return "wrong_dlc";
+    case Status::out_of_range: return "out_of_range";
+    case Status::null_data: return "null_data";
+    case Status::unknown_id: return "unknown_id";
+    case Status::bad_count: return "bad_count";
   }
   return "?";
 }

@@ -32,10 +32,10 @@ struct CanFilter {
   constexpr bool matches(const CanFrame& f) const { return (raw_can_id(f) & mask) == (id & mask); }
 };
 
-enum class ErrorLevel : std::uint8_t { kErrorActive, kErrorWarning, kErrorPassive, kBusOff };
+enum class ErrorLevel : std::uint8_t { error_active, error_warning, error_passive, bus_off };
 
 struct CanErrorState {
-  ErrorLevel level = ErrorLevel::kErrorActive;
+  ErrorLevel level = ErrorLevel::error_active;
   std::uint8_t tx_error_counter = 0;  // TEC / REC as the controller reports them (ISO 11898-1 §12)
   std::uint8_t rx_error_counter = 0;
   std::uint32_t tx_errors = 0;        // sends that failed (buffer full, I/O error)
@@ -59,7 +59,7 @@ class CanPort {
   // with CAN_RAW_FILTER, a frame is accepted if ANY filter matches, and an empty set
   // accepts NOTHING. The default is one accept-all filter; clear_filters() restores it.
   Status set_filters(const CanFilter* filters, std::size_t count) {
-    if (count > kMaxFilters) return Status::kInvalidArgument;
+    if (count > kMaxFilters) return Status::invalid_argument;
     for (std::size_t i = 0; i < count; ++i) filters_[i] = filters[i];
     filter_count_ = count;
     return apply_filters();
@@ -106,7 +106,7 @@ class CanPort {
 
  protected:
   // Backends that filter in the kernel (SocketCAN) push the set down here.
-  virtual Status apply_filters() { return Status::kOk; }
+  virtual Status apply_filters() { return Status::ok; }
   virtual void apply_receive_own() {}
   virtual void apply_wakeup_filter() {}
 

@@ -232,14 +232,14 @@ PlanPhase EcuApp::plan_step(const MotionProfile* predecessor, int work_units) {
     return phase_;
   }
   if (phase_ == PlanPhase::planning) {
-    if (planner_.advance(work_units) == SolveState::kDone) {
+    if (planner_.advance(work_units) == SolveState::done) {
       const PlanResult& r = planner_.result();
-      if (platoon_.leading && !platoon_.committed && platoon_.round.round > 0 && r.status != PlanStatus::kOptimal) {
+      if (platoon_.leading && !platoon_.committed && platoon_.round.round > 0 && r.status != PlanStatus::optimal) {
         // No all-green plan for the tightened windows: the rule goes back to the paper plan.
         finish_round(false);
         return phase_;
       }
-      if (cal_.node_index > 1 && r.status != PlanStatus::kOptimal && !midrun_plan_) {
+      if (cal_.node_index > 1 && r.status != PlanStatus::optimal && !midrun_plan_) {
         // A would-be new leader whose own DP reaches no feasible all-green plan behind its
         // predecessor cannot do better than following: it stays a follower, on the profile it
         // predicted (still in own_), and reports why.
@@ -253,7 +253,7 @@ PlanPhase EcuApp::plan_step(const MotionProfile* predecessor, int work_units) {
           platoon_.commit = RoundHeader{platoon_.current.leader_node, platoon_.current.round, cal_.node_index, true};
           platoon_.commit_to_forward = true;
         }
-      } else if (r.status == PlanStatus::kInvalidProblem || r.point_count < 2) {
+      } else if (r.status == PlanStatus::invalid_problem || r.point_count < 2) {
         phase_ = PlanPhase::failed;
       } else {
         profile_from_plan(r, own_);

@@ -68,7 +68,6 @@ inline constexpr double kSpatGuardHoldSpeedMps = 2.0;
 // round: the `platoon` leader plan's candidate profile (docs/platoon_leader.md) — published
 // and sent on, but the role is not final until the round's leader commits.
 enum class PlanPhase : std::uint8_t { waiting_for_predecessor, planning, ready, failed, round };
-enum class DriveMode : std::uint8_t { follower = 0, leader = 1 };
 
 struct ControlInputs {
   double now_s = 0.0;
@@ -198,7 +197,7 @@ class EcuApp {
   // The leader's green windows lose these lags at their end (platoon rounds; 0 = the paper's).
   std::array<double, kMaxLights> window_lag_{};
   bool bypass_cache_ = false;  // the next start_dp solves even if the cache holds the key
-  PlanStatus leader_plan_rejected_ = PlanStatus::kNone;
+  PlanStatus leader_plan_rejected_ = PlanStatus::none;
   std::uint32_t plan_id_ = 0;
   bool recovering_ = false;  // resume_in_run: no plan from the planning phase
   std::uint32_t lag_replans_ = 0;

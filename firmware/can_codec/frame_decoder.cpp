@@ -27,20 +27,20 @@ DecodeResult FrameDecoder::drop(DecodeResult r, DropReason reason) {
 DecodeResult FrameDecoder::precheck(const hal::CanFrame& frame, std::uint32_t now_ms) {
   DecodeResult r;
   if (frame.extended || frame.rtr) {
-    return drop(r, DropReason::kBadFormat);
+    return drop(r, DropReason::bad_format);
   }
   r.message_index = dbc::find_message_index(frame.id);
   if (r.message_index < 0) {
-    return drop(r, DropReason::kUnknownId);
+    return drop(r, DropReason::unknown_id);
   }
   const auto index = static_cast<std::size_t>(r.message_index);
   const dbc::MessageInfo& info = dbc::kMessages[index];
   // A CAN FD frame only where the DBC declares the message CAN FD (VFrameFormat).
   if (frame.fd && !info.is_fd) {
-    return drop(r, DropReason::kBadFormat);
+    return drop(r, DropReason::bad_format);
   }
   if ((info.receivers & node_bit(self_)) == 0U) {
-    return drop(r, DropReason::kNotReceiver);
+    return drop(r, DropReason::not_receiver);
   }
   if (info.is_iso_tp) {
     // ISO 15765-2 frames may be unpadded: any length 1..8 is structurally valid; a CAN FD
@@ -48,21 +48,21 @@ DecodeResult FrameDecoder::precheck(const hal::CanFrame& frame, std::uint32_t no
     // classic frames of a classic-CAN plan transfer.
     const std::uint8_t max_len = frame.fd ? info.dlc : (info.dlc < 8U ? info.dlc : std::uint8_t{8});
     if (frame.len == 0U || frame.len > max_len) {
-      return drop(r, DropReason::kWrongDlc);
+      return drop(r, DropReason::wrong_dlc);
     }
     r.iso_tp = true;
   } else if (frame.fd != info.is_fd) {
-    return drop(r, DropReason::kBadFormat);
+    return drop(r, DropReason::bad_format);
   } else if (frame.len != info.dlc) {
-    return drop(r, DropReason::kWrongDlc);
+    return drop(r, DropReason::wrong_dlc);
   }
   if (info.has_e2e) {
     r.e2e = e2e_[index].check(frame.data, frame.len, now_ms);
-    if (r.e2e == E2eStatus::kWrongCrc) {
-      return drop(r, DropReason::kBadCrc);
+    if (r.e2e == E2eStatus::wrong_crc) {
+      return drop(r, DropReason::bad_crc);
     }
     if (!e2e_usable(r.e2e)) {
-      return drop(r, DropReason::kBadSequence);
+      return drop(r, DropReason::bad_sequence);
     }
   }
   r.accepted = true;
@@ -74,7 +74,7 @@ std::size_t FrameDecoder::poll_timeouts(std::uint32_t now_ms) {
   std::size_t timed_out = 0;
   for (std::size_t i = 0; i < dbc::kMessageCount; ++i) {
     const dbc::MessageInfo& m = dbc::kMessages[i];
-    if (m.has_e2e && (m.receivers & node_bit(self_)) != 0U && e2e_[i].poll(now_ms) == E2eStatus::kNoData) {
+    if (m.has_e2e && (m.receivers & node_bit(self_)) != 0U && e2e_[i].poll(now_ms) == E2eStatus::no_data) {
       ++timed_out;
     }
   }

@@ -15,34 +15,34 @@
 namespace gw::fw {
 
 enum class DropReason : std::uint8_t {
-  kUnknownId = 0,  // no message with this identifier in the DBC
-  kBadFormat,      // extended ID, RTR or CAN FD frame: greenwave's channel is classic 11-bit
-  kNotReceiver,    // the DBC does not list this node as a receiver of the message
-  kWrongDlc,       // length differs from the DBC
-  kBadCrc,         // E2E WRONGCRC
-  kBadSequence,    // E2E REPEATED or WRONGSEQUENCE
-  kOutOfRange,     // a signal outside [min, max] or not in its value table
-  kCount
+  unknown_id = 0,  // no message with this identifier in the DBC
+  bad_format,      // extended ID, RTR or CAN FD frame: greenwave's channel is classic 11-bit
+  not_receiver,    // the DBC does not list this node as a receiver of the message
+  wrong_dlc,       // length differs from the DBC
+  bad_crc,         // E2E WRONGCRC
+  bad_sequence,    // E2E REPEATED or WRONGSEQUENCE
+  out_of_range,     // a signal outside [min, max] or not in its value table
+  count
 };
 
 constexpr const char* to_string(DropReason r) {
   switch (r) {
-    case DropReason::kUnknownId: return "unknown_id";
-    case DropReason::kBadFormat: return "bad_format";
-    case DropReason::kNotReceiver: return "not_receiver";
-    case DropReason::kWrongDlc: return "wrong_dlc";
-    case DropReason::kBadCrc: return "bad_crc";
-    case DropReason::kBadSequence: return "bad_sequence";
-    case DropReason::kOutOfRange: return "out_of_range";
-    case DropReason::kCount: break;
+    case DropReason::unknown_id: return "unknown_id";
+    case DropReason::bad_format: return "bad_format";
+    case DropReason::not_receiver: return "not_receiver";
+    case DropReason::wrong_dlc: return "wrong_dlc";
+    case DropReason::bad_crc: return "bad_crc";
+    case DropReason::bad_sequence: return "bad_sequence";
+    case DropReason::out_of_range: return "out_of_range";
+    case DropReason::count: break;
   }
   return "?";
 }
 
 struct DecodeResult {
   bool accepted = false;
-  DropReason reason = DropReason::kUnknownId;  // meaningful when !accepted
-  E2eStatus e2e = E2eStatus::kOk;              // kOk for messages without E2E
+  DropReason reason = DropReason::unknown_id;  // meaningful when !accepted
+  E2eStatus e2e = E2eStatus::ok;              // kOk for messages without E2E
   int message_index = -1;                      // into dbc::kMessages, -1 if unknown
   bool iso_tp = false;                         // accepted raw ISO-TP frame: pass it to the ISO-TP layer
 };
@@ -69,7 +69,7 @@ class FrameDecoder {
   std::size_t poll_timeouts(std::uint32_t now_ms);
 
   [[nodiscard]] std::uint32_t drops(DropReason r) const {
-    return r < DropReason::kCount ? drops_[static_cast<std::size_t>(r)] : 0U;
+    return r < DropReason::count ? drops_[static_cast<std::size_t>(r)] : 0U;
   }
   [[nodiscard]] std::uint32_t total_drops() const;
   [[nodiscard]] std::uint32_t accepted() const { return accepted_; }
@@ -83,7 +83,7 @@ class FrameDecoder {
 
   dbc::Node self_;
   E2eReceiver e2e_[dbc::kMessageCount];
-  std::uint32_t drops_[static_cast<std::size_t>(DropReason::kCount)] = {};
+  std::uint32_t drops_[static_cast<std::size_t>(DropReason::count)] = {};
   std::uint32_t accepted_ = 0;
 };
 
@@ -94,10 +94,10 @@ DecodeResult FrameDecoder::decode(const hal::CanFrame& frame, std::uint32_t now_
     return r;
   }
   const dbc::Status s = dbc::unpack_visit(frame.id, frame.data, frame.len, handler);
-  if (s != dbc::Status::kOk) {
+  if (s != dbc::Status::ok) {
     // DLC and ID were checked already, so this is a range or value-table violation.
     --accepted_;
-    return drop(r, DropReason::kOutOfRange);
+    return drop(r, DropReason::out_of_range);
   }
   return r;
 }

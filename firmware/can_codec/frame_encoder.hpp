@@ -40,7 +40,7 @@ dbc::Status FrameEncoder::encode(const Msg& m, hal::CanFrame& out) {
   f.id = Msg::kId;
   f.len = Msg::kDlc;
   const dbc::Status s = dbc::pack(m, f.data);
-  if (s != dbc::Status::kOk) {
+  if (s != dbc::Status::ok) {
     return s;
   }
   if constexpr (Msg::kHasE2e) {
@@ -49,7 +49,7 @@ dbc::Status FrameEncoder::encode(const Msg& m, hal::CanFrame& out) {
     (void)senders_[Msg::kIndex].protect(f.data, f.len);
   }
   out = f;
-  return dbc::Status::kOk;
+  return dbc::Status::ok;
 }
 
 // The host relays a V2V beacon from the predecessor's channel to the successor's channel

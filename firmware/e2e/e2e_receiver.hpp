@@ -8,33 +8,33 @@
 namespace gw::fw {
 
 enum class E2eStatus : std::uint8_t {
-  kOk = 0,          // counter advanced by exactly 1
-  kOkSomeLost,      // advanced by 2..max_delta_counter: frames were lost but data is usable
-  kInitial,         // first valid frame (after start, timeout or a wrong sequence): resync
-  kRepeated,        // same counter again: stale data, not used
-  kWrongSequence,   // counter jumped by more than max_delta_counter (or is 15): not used
-  kWrongCrc,        // CRC mismatch or frame too short: not used
-  kNoData,          // no usable frame within timeout_ms (counted once per timeout episode)
-  kCount
+  ok = 0,          // counter advanced by exactly 1
+  ok_some_lost,      // advanced by 2..max_delta_counter: frames were lost but data is usable
+  initial,         // first valid frame (after start, timeout or a wrong sequence): resync
+  repeated,        // same counter again: stale data, not used
+  wrong_sequence,   // counter jumped by more than max_delta_counter (or is 15): not used
+  wrong_crc,        // CRC mismatch or frame too short: not used
+  no_data,          // no usable frame within timeout_ms (counted once per timeout episode)
+  count
 };
 
 constexpr const char* to_string(E2eStatus s) {
   switch (s) {
-    case E2eStatus::kOk: return "OK";
-    case E2eStatus::kOkSomeLost: return "OKSOMELOST";
-    case E2eStatus::kInitial: return "INITIAL";
-    case E2eStatus::kRepeated: return "REPEATED";
-    case E2eStatus::kWrongSequence: return "WRONGSEQUENCE";
-    case E2eStatus::kWrongCrc: return "WRONGCRC";
-    case E2eStatus::kNoData: return "NODATA";
-    case E2eStatus::kCount: break;
+    case E2eStatus::ok: return "OK";
+    case E2eStatus::ok_some_lost: return "OKSOMELOST";
+    case E2eStatus::initial: return "INITIAL";
+    case E2eStatus::repeated: return "REPEATED";
+    case E2eStatus::wrong_sequence: return "WRONGSEQUENCE";
+    case E2eStatus::wrong_crc: return "WRONGCRC";
+    case E2eStatus::no_data: return "NODATA";
+    case E2eStatus::count: break;
   }
   return "?";
 }
 
 // Data may be acted on only for these outcomes.
 constexpr bool e2e_usable(E2eStatus s) {
-  return s == E2eStatus::kOk || s == E2eStatus::kOkSomeLost || s == E2eStatus::kInitial;
+  return s == E2eStatus::ok || s == E2eStatus::ok_some_lost || s == E2eStatus::initial;
 }
 
 struct E2eConfig {
@@ -59,7 +59,7 @@ class E2eReceiver {
   E2eStatus poll(std::uint32_t now_ms);
 
   [[nodiscard]] std::uint32_t count(E2eStatus s) const {
-    return s < E2eStatus::kCount ? counts_[static_cast<std::size_t>(s)] : 0U;
+    return s < E2eStatus::count ? counts_[static_cast<std::size_t>(s)] : 0U;
   }
   // Everything that was not usable, for EcuStatus.E2eErrors.
   [[nodiscard]] std::uint32_t error_count() const;
@@ -71,7 +71,7 @@ class E2eReceiver {
 
   E2eConfig config_{};
   std::uint32_t last_usable_ms_ = 0;
-  std::uint32_t counts_[static_cast<std::size_t>(E2eStatus::kCount)] = {};
+  std::uint32_t counts_[static_cast<std::size_t>(E2eStatus::count)] = {};
   std::uint8_t last_counter_ = 0;
   bool synced_ = false;
   bool timed_out_ = false;

@@ -5,7 +5,7 @@
 
 namespace gw::fw {
 
-EcuNode::EcuNode() : plan_(port_), decoder_(dbc::Node::kEcu) {}
+EcuNode::EcuNode() : plan_(port_), decoder_(dbc::Node::ecu) {}
 
 void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, hal::Clock& clock) {
   init(cal, port, clock, EcuNodeOptions{});
@@ -22,7 +22,7 @@ void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, hal::Clock& cl
   secoc_rx_.init(opt_.secoc);
   if (opt_.secoc.enabled) (void)beacon_signer_.init(opt_.secoc.own);
   beacon_fv_ = secoc::FreshnessCounter{};
-  decoder_ = FrameDecoder(dbc::Node::kEcu);
+  decoder_ = FrameDecoder(dbc::Node::ecu);
   encoder_ = FrameEncoder();
   sched_.init(clock);
   state_ = {};
@@ -45,15 +45,15 @@ int EcuNode::step(std::uint64_t timeout_us) {
 
 void EcuNode::drain() {
   hal::CanFrame f;
-  while (!state_.stop && port_.receive(f, 0) == hal::Status::kOk) {
-    if (handle_frame(f) && state_.in.sync.command == dbc::SimSyncCommand::kStop) state_.stop = true;
+  while (!state_.stop && port_.receive(f, 0) == hal::Status::ok) {
+    if (handle_frame(f) && state_.in.sync.command == dbc::SimSyncCommand::stop) state_.stop = true;
   }
 }
 
 int EcuNode::service_release(const hal::Release& r) {
   drain();
   if (state_.stop) return 0;
-  const bool run = state_.in.sync_seen && state_.in.sync.command == dbc::SimSyncCommand::kRun;
+  const bool run = state_.in.sync_seen && state_.in.sync.command == dbc::SimSyncCommand::run;
   if (run) note_run_sync(state_.in.sync.tick);
   state_.last_tick = state_.in.sync.tick;
   run_tick(run, state_.in.sync.tick, r);
@@ -117,7 +117,7 @@ void EcuNode::control_task(const TaskRelease& r) {
   ci.position_m = state_.in.vehicle.position;
   ci.speed_mps = state_.in.vehicle.speed;
   ci.accel_mps2 = state_.in.vehicle.accel;
-  ci.radar_valid = state_.in.radar.valid == dbc::RadarValid::kValid;
+  ci.radar_valid = state_.in.radar.valid == dbc::Valid::valid;
   ci.gap_m = state_.in.radar.gap;
   ci.gap_rate_mps = state_.in.radar.rel_speed;
   ci.beacon_received = state_.in.beacon_valid;

@@ -46,7 +46,7 @@ bool EcuNode::decode_frame(const hal::CanFrame& f) {
         const dbc::SpatLight0 light = dbc::to_spat_light0(m);
         SpatSample& sp = state_.in.spat[k];
         sp.valid = true;
-        sp.green = light.phase == dbc::SpatLight0Phase::kGreen;
+        sp.green = light.phase == dbc::Phase::green;
         sp.time_to_change_s = light.time_to_change;
         sp.stop_line_m = light.stop_line_position;
         sp.green_s = light.green_duration;
@@ -66,7 +66,7 @@ bool EcuNode::decode_frame(const hal::CanFrame& f) {
 template <class Msg>
 void EcuNode::send(const Msg& m) {
   hal::CanFrame f;
-  if (encoder_.encode(m, f) != dbc::Status::kOk || port_.send(f) != hal::Status::kOk) {
+  if (encoder_.encode(m, f) != dbc::Status::ok || port_.send(f) != hal::Status::ok) {
     sat_inc(state_.counters.tx_failures);
   }
 }
@@ -77,13 +77,13 @@ template void EcuNode::send<dbc::PlatoonReportTx>(const dbc::PlatoonReportTx&);
 void EcuNode::send_speed_command() {
   dbc::SpeedCommand m;
   if (state_.last_out.mode == DriveMode::leader) {
-    m.mode = dbc::SpeedCommandMode::kDpTracking;
+    m.mode = dbc::Mode::dp_tracking;
   } else {
-    m.mode = state_.last_out.cacc_mode == CaccMode::acc ? dbc::SpeedCommandMode::kAcc : dbc::SpeedCommandMode::kCacc;
+    m.mode = state_.last_out.cacc_mode == CaccMode::acc ? dbc::Mode::acc : dbc::Mode::cacc;
   }
   if (app_.plan_phase() != PlanPhase::ready) {
-    m.mode = app_.plan_phase() == PlanPhase::failed ? dbc::SpeedCommandMode::kSafeStop
-                                                    : dbc::SpeedCommandMode::kStandby;
+    m.mode = app_.plan_phase() == PlanPhase::failed ? dbc::Mode::safe_stop
+                                                    : dbc::Mode::standby;
   }
   m.target_speed = state_.last_out.target_speed_mps;
   m.desired_accel = state_.last_out.command_mps2;
@@ -94,7 +94,7 @@ void EcuNode::send_speed_command() {
 // stepping the controller, so its state at release does not depend on how long planning took.
 void EcuNode::hold_command() {
   dbc::SpeedCommand m;
-  m.mode = app_.plan_phase() == PlanPhase::failed ? dbc::SpeedCommandMode::kSafeStop : dbc::SpeedCommandMode::kStandby;
+  m.mode = app_.plan_phase() == PlanPhase::failed ? dbc::Mode::safe_stop : dbc::Mode::standby;
   m.target_speed = 0.0;
   m.desired_accel = app_.calibration().vehicle.accel_min_mps2;
   send(dbc::saturated(m));
@@ -103,11 +103,11 @@ void EcuNode::hold_command() {
 void EcuNode::send_beacon() {
   dbc::V2vBeaconTx m;
   if (app_.plan_phase() != PlanPhase::ready) {
-    m.role = dbc::V2vBeaconTxRole::kStandby;
+    m.role = dbc::Role::standby;
   } else if (app_.drive_mode() == DriveMode::leader) {
-    m.role = dbc::V2vBeaconTxRole::kLeader;
+    m.role = dbc::Role::leader;
   } else {
-    m.role = state_.last_out.cacc_mode == CaccMode::acc ? dbc::V2vBeaconTxRole::kAccFallback : dbc::V2vBeaconTxRole::kFollower;
+    m.role = state_.last_out.cacc_mode == CaccMode::acc ? dbc::Role::acc_fallback : dbc::Role::follower;
   }
   m.plan_id = static_cast<std::uint8_t>(app_.plan_id() & 0x0FU);  // 4-bit plan counter
   m.input = state_.last_out.command_mps2;
@@ -121,20 +121,20 @@ void EcuNode::send_status() {
   dbc::EcuStatus m;
   const PlanPhase phase = app_.plan_phase();
   if (phase == PlanPhase::failed) {
-    m.mode = dbc::EcuStatusMode::kSafeStop;
+    m.mode = dbc::Mode::safe_stop;
   } else if (phase != PlanPhase::ready && app_.recovering()) {
-    m.mode = dbc::EcuStatusMode::kAcc;  // restarted initial leader stopping while it re-plans
+    m.mode = dbc::Mode::acc;  // restarted initial leader stopping while it re-plans
   } else if (phase != PlanPhase::ready) {
-    m.mode = dbc::EcuStatusMode::kStandby;
+    m.mode = dbc::Mode::standby;
   } else if (app_.drive_mode() == DriveMode::leader) {
-    m.mode = dbc::EcuStatusMode::kDpTracking;
+    m.mode = dbc::Mode::dp_tracking;
   } else {
-    m.mode = state_.last_out.cacc_mode == CaccMode::acc ? dbc::EcuStatusMode::kAcc : dbc::EcuStatusMode::kCacc;
+    m.mode = state_.last_out.cacc_mode == CaccMode::acc ? dbc::Mode::acc : dbc::Mode::cacc;
   }
   // Paper §3.3: a condition is "met" when following would violate it (the new-leader triggers).
   const RoleDecision& d = app_.decision();
-  m.condition1 = d.condition1_ok ? dbc::EcuStatusCondition1::kNotMet : dbc::EcuStatusCondition1::kMet;
-  m.condition2 = d.condition2_ok ? dbc::EcuStatusCondition2::kNotMet : dbc::EcuStatusCondition2::kMet;
+  m.condition1 = d.condition1_ok ? dbc::Condition1::not_met : dbc::Condition1::met;
+  m.condition2 = d.condition2_ok ? dbc::Condition2::not_met : dbc::Condition2::met;
   m.node_id = node_id<dbc::EcuStatus>(app_.calibration().node_index);
   m.task_load = opt_.measured_fields_on_bus ? sched_.load_percent() : 0.0;
   std::uint64_t misses = 0;
@@ -171,8 +171,8 @@ void EcuNode::send_tick_done(std::uint32_t tick, std::uint64_t control_exec_ns) 
   m.node_id = node_id<dbc::EcuTickDone>(app_.calibration().node_index);
   m.control_exec_time = sat_cast(control_exec_ns / 1000U, dbc::EcuTickDone::kControlExecTimeMax);
   m.overrun = control_exec_ns > std::uint64_t{task_spec(TaskId::control).budget_us} * 1000U
-                  ? dbc::EcuTickDoneOverrun::kOverrun
-                  : dbc::EcuTickDoneOverrun::kInTime;
+                  ? dbc::Overrun::overrun
+                  : dbc::Overrun::in_time;
   m.frames_sent = sat_cast(std::uint64_t{port_.sent() - state_.sent_at_tick_done}, dbc::EcuTickDone::kFramesSentMax);
   send(m);
   state_.sent_at_tick_done = port_.sent();

@@ -12,7 +12,7 @@ void EcuNode::platoon_round_rx(const dbc::PlatoonRoundRx& m) {
   h.leader_node = m.leader_node;
   h.round = m.round;
   h.tail_node = m.tail_node;
-  h.commit = m.command == dbc::PlatoonRoundRxCommand::kCommit;
+  h.commit = m.command == dbc::PlatoonRoundCommand::commit;
   app_.on_round_header(h, plan_.predecessor());
 }
 
@@ -54,7 +54,7 @@ void EcuNode::send_platoon_round(const RoundHeader& h) {
   t.leader_node = clamp_node(h.leader_node, dbc::PlatoonRoundTx::kLeaderNodeMin, dbc::PlatoonRoundTx::kLeaderNodeMax);
   t.round = static_cast<std::uint8_t>(h.round & 0xFF);
   t.tail_node = clamp_node(h.tail_node, dbc::PlatoonRoundTx::kTailNodeMin, dbc::PlatoonRoundTx::kTailNodeMax);
-  t.command = h.commit ? dbc::PlatoonRoundTxCommand::kCommit : dbc::PlatoonRoundTxCommand::kCandidate;
+  t.command = h.commit ? dbc::PlatoonRoundCommand::commit : dbc::PlatoonRoundCommand::candidate;
   send(t);
 }
 

@@ -14,24 +14,24 @@ T sat(std::uint32_t v, std::uint32_t max) {
 
 // The node's bus time for freshness: the latest SimSync's phase and tick.
 std::uint32_t EcuNode::secoc_anchor() const {
-  return secoc::anchor(state_.in.sync_seen && state_.in.sync.command == dbc::SimSyncCommand::kRun, state_.in.sync.tick);
+  return secoc::anchor(state_.in.sync_seen && state_.in.sync.command == dbc::SimSyncCommand::run, state_.in.sync.tick);
 }
 
 bool EcuNode::handle_frame(const hal::CanFrame& f) {
   sat_inc(state_.frames_received);
   hal::CanFrame verified;
   switch (secoc_rx_.on_frame(f, state_.in.sync_seen, secoc_anchor(), verified)) {
-    case secoc::RxVerdict::kPass: return decode_frame(f);
-    case secoc::RxVerdict::kVerified: return decode_frame(verified);
-    case secoc::RxVerdict::kHeld:
-    case secoc::RxVerdict::kRejected: break;
+    case secoc::RxVerdict::pass: return decode_frame(f);
+    case secoc::RxVerdict::verified: return decode_frame(verified);
+    case secoc::RxVerdict::held:
+    case secoc::RxVerdict::rejected: break;
   }
   return false;
 }
 
 void EcuNode::send_secured_beacon(const dbc::V2vBeaconTx& m) {
   hal::CanFrame f;
-  if (encoder_.encode(m, f) != dbc::Status::kOk || port_.send(f) != hal::Status::kOk) {
+  if (encoder_.encode(m, f) != dbc::Status::ok || port_.send(f) != hal::Status::ok) {
     sat_inc(state_.counters.tx_failures);
     return;
   }
@@ -39,7 +39,7 @@ void EcuNode::send_secured_beacon(const dbc::V2vBeaconTx& m) {
   hal::CanFrame a;
   if (!beacon_signer_.sign<dbc::V2vAuthTx>(f, dbc::V2vBeaconTx::kE2eDataId, beacon_fv_, secoc_anchor(),
                                            dbc::V2vAuthTx::kId, a) ||
-      port_.send(a) != hal::Status::kOk) {
+      port_.send(a) != hal::Status::ok) {
     sat_inc(state_.counters.tx_failures);
   }
 }
@@ -57,10 +57,10 @@ void EcuNode::send_secoc_diag(bool periodic_due) {
   m.beacon_mac_fail = sat<std::uint16_t>(c.mac_fail_beacon, 65535U);
   m.replays = sat<std::uint8_t>(c.replay_spat + c.replay_beacon, 255U);
   m.unpaired = sat<std::uint8_t>(c.unpaired, 255U);
-  m.spat_alarm = secoc_rx_.spat_alarm() ? dbc::SecOcDiagSpatAlarm::kAlarm : dbc::SecOcDiagSpatAlarm::kOk;
-  m.beacon_alarm = secoc_rx_.beacon_alarm() ? dbc::SecOcDiagBeaconAlarm::kAlarm : dbc::SecOcDiagBeaconAlarm::kOk;
+  m.spat_alarm = secoc_rx_.spat_alarm() ? dbc::SpatAlarm::alarm : dbc::SpatAlarm::ok;
+  m.beacon_alarm = secoc_rx_.beacon_alarm() ? dbc::BeaconAlarm::alarm : dbc::BeaconAlarm::ok;
   hal::CanFrame f;
-  if (encoder_.encode(m, f) != dbc::Status::kOk || port_.send(f) != hal::Status::kOk) sat_inc(state_.counters.tx_failures);
+  if (encoder_.encode(m, f) != dbc::Status::ok || port_.send(f) != hal::Status::ok) sat_inc(state_.counters.tx_failures);
 }
 
 }  // namespace gw::fw

@@ -96,7 +96,7 @@ bool PlanTransfer::step(std::uint64_t now, const EcuApp& app, bool auto_send) {
   if (s_.tx_busy && !tx_.sender().busy()) {
     s_.tx_busy = false;
     s_.counters.last_plan_tx_result = tx_.sender().result();
-    sat_inc(s_.counters.last_plan_tx_result == isotp::Result::kOk ? s_.counters.plan_tx_ok : s_.counters.plan_tx_failed);
+    sat_inc(s_.counters.last_plan_tx_result == isotp::Result::ok ? s_.counters.plan_tx_ok : s_.counters.plan_tx_failed);
   }
   return replaced;
 }
@@ -109,7 +109,7 @@ bool PlanTransfer::step(std::uint64_t now, const EcuApp& app, bool auto_send) {
 bool PlanTransfer::on_received(std::uint64_t now, const EcuApp& app) {
   const TableError e = s_.table.deserialize(rx_.receiver().data(), rx_.receiver().size());
   rx_.receiver().release(now);
-  if (e != TableError::kOk) {
+  if (e != TableError::ok) {
     s_.counters.last_table_error = e;
     sat_inc(s_.counters.plan_rx_bad);
     return false;
@@ -117,7 +117,7 @@ bool PlanTransfer::on_received(std::uint64_t now, const EcuApp& app) {
   if (s_.have_pred && !app.platoon().in_round) return false;
   const bool later_round = s_.have_pred;
   if (s_.table.count() < 2) {  // nothing a follower could predict on
-    s_.counters.last_table_error = TableError::kEmpty;
+    s_.counters.last_table_error = TableError::empty;
     sat_inc(s_.counters.plan_rx_bad);
     return false;
   }
@@ -135,8 +135,8 @@ void PlanTransfer::start_tx(std::uint64_t now, const EcuApp& app) {
   s_.tx_started = true;
   std::size_t written = 0;
   const TrajectoryTable* t = app.active_table();
-  const TableError e = t != nullptr ? t->serialize(tx_buf_, sizeof(tx_buf_), &written) : TableError::kEmpty;
-  if (e != TableError::kOk) {
+  const TableError e = t != nullptr ? t->serialize(tx_buf_, sizeof(tx_buf_), &written) : TableError::empty;
+  if (e != TableError::ok) {
     s_.counters.last_table_error = e;
     sat_inc(s_.counters.plan_tx_failed);
     return;

@@ -43,8 +43,8 @@ struct PlanTransferCounters {
   std::uint32_t plan_tx_ok = 0;
   std::uint32_t plan_tx_failed = 0;   // N_Bs timeout (nobody answered), N_As, overflow, ...
   std::uint32_t isotp_queue_overflows = 0;
-  TableError last_table_error = TableError::kOk;
-  isotp::Result last_plan_tx_result = isotp::Result::kOk;
+  TableError last_table_error = TableError::ok;
+  isotp::Result last_plan_tx_result = isotp::Result::ok;
 };
 
 class PlanTransfer {

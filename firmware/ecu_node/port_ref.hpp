@@ -15,14 +15,14 @@ class PortRef final : public hal::CanPort {
   bool bound() const { return target_ != nullptr; }
 
   hal::Status send(const hal::CanFrame& frame) override {
-    const hal::Status s = target_ != nullptr ? target_->send(frame) : hal::Status::kClosed;
-    if (s == hal::Status::kOk) ++sent_;
+    const hal::Status s = target_ != nullptr ? target_->send(frame) : hal::Status::closed;
+    if (s == hal::Status::ok) ++sent_;
     return s;
   }
   // Frames sent successfully through this reference (wraps at 2^32; use differences).
   std::uint32_t sent() const { return sent_; }
   hal::Status receive(hal::CanFrame& frame, std::uint64_t timeout_us) override {
-    return target_ != nullptr ? target_->receive(frame, timeout_us) : hal::Status::kClosed;
+    return target_ != nullptr ? target_->receive(frame, timeout_us) : hal::Status::closed;
   }
   hal::CanErrorState error_state() const override {
     return target_ != nullptr ? target_->error_state() : hal::CanErrorState{};

@@ -21,7 +21,7 @@ class Channel {
   // True if the frame was for this channel (rx_id and ID type match).
   bool on_frame(const hal::CanFrame& f, std::uint64_t now_us) {
     if (f.id != cfg_.rx_id || f.extended != cfg_.extended_ids) return false;
-    if (f.len > 0 && pci_type(f.data[0]) == PciType::kFlowControl) {
+    if (f.len > 0 && pci_type(f.data[0]) == PciType::flow_control) {
       sender_.on_flow_control(f, now_us);
     } else {
       receiver_.on_frame(f, now_us);

@@ -48,32 +48,32 @@ constexpr const char* config_error(const Config& c) {
 
 // N_Result of ISO 15765-2 §8.3.7.
 enum class Result : std::uint8_t {
-  kInProgress,
-  kOk,
-  kTimeoutA,      // N_TIMEOUT_A
-  kTimeoutBs,     // N_TIMEOUT_Bs
-  kTimeoutCr,     // N_TIMEOUT_Cr
-  kWrongSn,       // N_WRONG_SN
-  kInvalidFs,     // N_INVALID_FS
-  kUnexpectedPdu, // N_UNEXP_PDU
-  kWftOverrun,    // N_WFT_OVRN
-  kBufferOverflow,// N_BUFFER_OVFLW
-  kError,         // N_ERROR (e.g. nothing to send)
+  in_progress,
+  ok,
+  timeout_a,      // N_TIMEOUT_A
+  timeout_bs,     // N_TIMEOUT_Bs
+  timeout_cr,     // N_TIMEOUT_Cr
+  wrong_sn,       // N_WRONG_SN
+  invalid_fs,     // N_INVALID_FS
+  unexpected_pdu, // N_UNEXP_PDU
+  wft_overrun,    // N_WFT_OVRN
+  buffer_overflow,// N_BUFFER_OVFLW
+  error,         // N_ERROR (e.g. nothing to send)
 };
 
 constexpr const char* to_string(Result r) {
   switch (r) {
-    case Result::kInProgress: return "in progress";
-    case Result::kOk: return "N_OK";
-    case Result::kTimeoutA: return "N_TIMEOUT_A";
-    case Result::kTimeoutBs: return "N_TIMEOUT_Bs";
-    case Result::kTimeoutCr: return "N_TIMEOUT_Cr";
-    case Result::kWrongSn: return "N_WRONG_SN";
-    case Result::kInvalidFs: return "N_INVALID_FS";
-    case Result::kUnexpectedPdu: return "N_UNEXP_PDU";
-    case Result::kWftOverrun: return "N_WFT_OVRN";
-    case Result::kBufferOverflow: return "N_BUFFER_OVFLW";
-    case Result::kError: return "N_ERROR";
+    case Result::in_progress: return "in progress";
+    case Result::ok: return "N_OK";
+    case Result::timeout_a: return "N_TIMEOUT_A";
+    case Result::timeout_bs: return "N_TIMEOUT_Bs";
+    case Result::timeout_cr: return "N_TIMEOUT_Cr";
+    case Result::wrong_sn: return "N_WRONG_SN";
+    case Result::invalid_fs: return "N_INVALID_FS";
+    case Result::unexpected_pdu: return "N_UNEXP_PDU";
+    case Result::wft_overrun: return "N_WFT_OVRN";
+    case Result::buffer_overflow: return "N_BUFFER_OVFLW";
+    case Result::error: return "N_ERROR";
   }
   return "?";
 }

@@ -23,12 +23,12 @@ inline constexpr std::uint8_t kFfEscapeData = 2;   // TX_DL 8: 8 − 6 PCI bytes
 inline constexpr std::uint8_t kCfData = 7;         // TX_DL 8: 8 − 1 PCI byte
 inline constexpr std::uint32_t kFfDlMax12Bit = 4095;
 
-enum class PciType : std::uint8_t { kSingle = 0, kFirst = 1, kConsecutive = 2, kFlowControl = 3, kInvalid = 0xF };
-enum class FlowStatus : std::uint8_t { kContinueToSend = 0, kWait = 1, kOverflow = 2 };
+enum class PciType : std::uint8_t { single = 0, first = 1, consecutive = 2, flow_control = 3, invalid = 0xF };
+enum class FlowStatus : std::uint8_t { continue_to_send = 0, wait = 1, overflow = 2 };
 
 constexpr PciType pci_type(std::uint8_t byte0) {
   const auto t = static_cast<std::uint8_t>(byte0 >> 4);
-  return t <= 3 ? static_cast<PciType>(t) : PciType::kInvalid;
+  return t <= 3 ? static_cast<PciType>(t) : PciType::invalid;
 }
 
 // TX_DL (the link-layer data length the sender uses): 8 on classic CAN; on CAN FD any CAN FD data
@@ -103,7 +103,7 @@ struct SingleFrameInfo {
 // invalid there); with CAN_DL > 8 the nibble must be 0 and byte1 holds SF_DL (1..CAN_DL−2).
 constexpr SingleFrameInfo read_sf_pci(const std::uint8_t* d, std::uint8_t len) {
   SingleFrameInfo info;
-  if (len == 0 || pci_type(d[0]) != PciType::kSingle) return info;
+  if (len == 0 || pci_type(d[0]) != PciType::single) return info;
   const auto nibble = static_cast<std::uint8_t>(d[0] & 0x0F);
   if (len <= kCanDl) {
     info.valid = nibble != 0 && nibble <= kSfMaxData && nibble + 1U <= len;
@@ -145,7 +145,7 @@ struct FirstFrameInfo {
 // escape form.
 constexpr FirstFrameInfo read_ff_pci(const std::uint8_t* d, std::uint8_t len) {
   FirstFrameInfo info;
-  if (!valid_tx_dl(len) || pci_type(d[0]) != PciType::kFirst) return info;
+  if (!valid_tx_dl(len) || pci_type(d[0]) != PciType::first) return info;
   info.rx_dl = len;
   const std::uint32_t dl12 = (std::uint32_t{static_cast<std::uint8_t>(d[0] & 0x0F)} << 8) | d[1];
   if (dl12 != 0) {

@@ -8,7 +8,7 @@ namespace gw::fw::isotp {
 
 void Receiver::fail(Result r) {
   last_result_ = r;
-  state_ = State::kIdle;
+  state_ = State::idle;
   received_ = 0;
 }
 
@@ -16,7 +16,7 @@ void Receiver::send_fc(FlowStatus fs, std::uint64_t now_us) {
   (void)now_us;
   const std::uint8_t pdu[3] = {static_cast<std::uint8_t>(0x30U | static_cast<std::uint8_t>(fs)), cfg_.block_size,
                                cfg_.st_min_raw};
-  fc_pending_ = port_.send(make_frame(cfg_, pdu, 3)) != hal::Status::kOk;
+  fc_pending_ = port_.send(make_frame(cfg_, pdu, 3)) != hal::Status::ok;
   fc_pending_fs_ = fs;
 }
 
@@ -26,11 +26,11 @@ void Receiver::on_frame(const hal::CanFrame& f, std::uint64_t now_us) {
     return;
   }
   switch (pci_type(f.data[0])) {
-    case PciType::kSingle: on_single(f); return;
-    case PciType::kFirst: on_first(f, now_us); return;
-    case PciType::kConsecutive: on_consecutive(f, now_us); return;
-    case PciType::kFlowControl: return;  // the sender's business
-    case PciType::kInvalid: break;
+    case PciType::single: on_single(f); return;
+    case PciType::first: on_first(f, now_us); return;
+    case PciType::consecutive: on_consecutive(f, now_us); return;
+    case PciType::flow_control: return;  // the sender's business
+    case PciType::invalid: break;
   }
   ++stats_.malformed;
 }
@@ -47,17 +47,17 @@ void Receiver::on_single(const hal::CanFrame& f) {
     ++stats_.dropped_busy;
     return;
   }
-  if (state_ == State::kReceiving) ++stats_.unexpected_pdu;  // §9.8.3: a new SF ends the old one
+  if (state_ == State::receiving) ++stats_.unexpected_pdu;  // §9.8.3: a new SF ends the old one
   if (sf.sf_dl > capacity_) {
     ++stats_.overflows;
-    fail(Result::kBufferOverflow);
+    fail(Result::buffer_overflow);
     return;
   }
   std::memcpy(buffer_, f.data + sf.data_offset, sf.sf_dl);
   size_ = sf.sf_dl;
   received_ = sf.sf_dl;
-  state_ = State::kComplete;
-  last_result_ = Result::kOk;
+  state_ = State::complete;
+  last_result_ = Result::ok;
   ++stats_.completed;
 }
 
@@ -73,19 +73,19 @@ void Receiver::on_first(const hal::CanFrame& f, std::uint64_t now_us) {
     held_ff_fd_ = f.fd;
     waits_sent_ = 1;
     next_wait_us_ = now_us + cfg_.wait_interval_us;
-    state_ = State::kCompleteHoldingOff;
-    send_fc(FlowStatus::kWait, now_us);
+    state_ = State::complete_holding_off;
+    send_fc(FlowStatus::wait, now_us);
     return;
   }
-  if (state_ == State::kReceiving) ++stats_.unexpected_pdu;  // §9.8.3: a new FF restarts
+  if (state_ == State::receiving) ++stats_.unexpected_pdu;  // §9.8.3: a new FF restarts
   begin(f.data, ff, f.fd, now_us);
 }
 
 void Receiver::begin(const std::uint8_t* ff_bytes, const FirstFrameInfo& ff, bool fd, std::uint64_t now_us) {
   if (ff.ff_dl > capacity_) {  // §9.6.5.2: FC.OVFLW when FF_DL exceeds the buffer
     ++stats_.overflows;
-    send_fc(FlowStatus::kOverflow, now_us);
-    fail(Result::kBufferOverflow);
+    send_fc(FlowStatus::overflow, now_us);
+    fail(Result::buffer_overflow);
     return;
   }
   // The FF fills RX_DL; FF_DL ≥ FF_DLmin(RX_DL) > RX_DL − 2, so its data never exceeds FF_DL.
@@ -97,14 +97,14 @@ void Receiver::begin(const std::uint8_t* ff_bytes, const FirstFrameInfo& ff, boo
   rx_fd_ = fd;
   next_sn_ = 1;
   block_count_ = 0;
-  state_ = State::kReceiving;
-  last_result_ = Result::kInProgress;
+  state_ = State::receiving;
+  last_result_ = Result::in_progress;
   cr_deadline_ = now_us + cfg_.n_cr_us;
-  send_fc(FlowStatus::kContinueToSend, now_us);
+  send_fc(FlowStatus::continue_to_send, now_us);
 }
 
 void Receiver::on_consecutive(const hal::CanFrame& f, std::uint64_t now_us) {
-  if (state_ != State::kReceiving) return;  // a CF nobody expects is ignored (§9.8.3)
+  if (state_ != State::receiving) return;  // a CF nobody expects is ignored (§9.8.3)
   const std::uint32_t left = size_ - received_;
   const std::uint8_t full = cf_data(rx_dl_);
   const std::uint32_t n = left < full ? left : full;
@@ -118,7 +118,7 @@ void Receiver::on_consecutive(const hal::CanFrame& f, std::uint64_t now_us) {
   }
   if ((f.data[0] & 0x0F) != next_sn_) {  // §9.6.4.3: wrong SN aborts the reception
     ++stats_.wrong_sn;
-    fail(Result::kWrongSn);
+    fail(Result::wrong_sn);
     return;
   }
   std::memcpy(buffer_ + received_, f.data + 1, n);
@@ -126,41 +126,41 @@ void Receiver::on_consecutive(const hal::CanFrame& f, std::uint64_t now_us) {
   next_sn_ = static_cast<std::uint8_t>((next_sn_ + 1U) & 0x0FU);
   cr_deadline_ = now_us + cfg_.n_cr_us;
   if (received_ == size_) {
-    state_ = State::kComplete;
-    last_result_ = Result::kOk;
+    state_ = State::complete;
+    last_result_ = Result::ok;
     ++stats_.completed;
     return;
   }
   if (cfg_.block_size != 0 && ++block_count_ == cfg_.block_size) {
     block_count_ = 0;
-    send_fc(FlowStatus::kContinueToSend, now_us);
+    send_fc(FlowStatus::continue_to_send, now_us);
   }
 }
 
 void Receiver::release(std::uint64_t now_us) {
-  if (state_ == State::kComplete) {
-    state_ = State::kIdle;
-  } else if (state_ == State::kCompleteHoldingOff) {
-    state_ = State::kIdle;  // the held-off FF can now be taken: answer it with CTS
+  if (state_ == State::complete) {
+    state_ = State::idle;
+  } else if (state_ == State::complete_holding_off) {
+    state_ = State::idle;  // the held-off FF can now be taken: answer it with CTS
     begin(held_ff_, read_ff_pci(held_ff_, held_ff_len_), held_ff_fd_, now_us);
   }
 }
 
 void Receiver::poll(std::uint64_t now_us) {
   if (fc_pending_) send_fc(fc_pending_fs_, now_us);
-  if (state_ == State::kReceiving && now_us >= cr_deadline_) {
+  if (state_ == State::receiving && now_us >= cr_deadline_) {
     ++stats_.timeouts_cr;
-    fail(Result::kTimeoutCr);
-  } else if (state_ == State::kCompleteHoldingOff && now_us >= next_wait_us_) {
+    fail(Result::timeout_cr);
+  } else if (state_ == State::complete_holding_off && now_us >= next_wait_us_) {
     if (waits_sent_ >= cfg_.wft_max) {  // N_WFTmax reached: give the held FF up
       ++stats_.wft_overruns;
-      last_result_ = Result::kWftOverrun;
-      state_ = State::kComplete;
+      last_result_ = Result::wft_overrun;
+      state_ = State::complete;
       return;
     }
     ++waits_sent_;
     next_wait_us_ = now_us + cfg_.wait_interval_us;
-    send_fc(FlowStatus::kWait, now_us);
+    send_fc(FlowStatus::wait, now_us);
   }
 }
 

@@ -32,18 +32,18 @@ class Receiver {
   void on_frame(const hal::CanFrame& f, std::uint64_t now_us);
   void poll(std::uint64_t now_us);
 
-  bool has_message() const { return state_ == State::kComplete || state_ == State::kCompleteHoldingOff; }
+  bool has_message() const { return state_ == State::complete || state_ == State::complete_holding_off; }
   const std::uint8_t* data() const { return buffer_; }
   std::uint32_t size() const { return has_message() ? size_ : 0; }
   void release(std::uint64_t now_us);
 
-  bool receiving() const { return state_ == State::kReceiving; }
+  bool receiving() const { return state_ == State::receiving; }
   std::uint32_t bytes_received() const { return received_; }
   Result last_result() const { return last_result_; }
   const ReceiverStats& stats() const { return stats_; }
 
  private:
-  enum class State : std::uint8_t { kIdle, kReceiving, kComplete, kCompleteHoldingOff };
+  enum class State : std::uint8_t { idle, receiving, complete, complete_holding_off };
 
   void on_single(const hal::CanFrame& f);
   void on_first(const hal::CanFrame& f, std::uint64_t now_us);
@@ -65,15 +65,15 @@ class Receiver {
   std::uint8_t block_count_ = 0;
   // A pending FC that the port refused, retried by poll().
   bool fc_pending_ = false;
-  FlowStatus fc_pending_fs_ = FlowStatus::kContinueToSend;
+  FlowStatus fc_pending_fs_ = FlowStatus::continue_to_send;
   // The FF held off while the buffer is occupied (kCompleteHoldingOff): RX_DL bytes.
   std::uint8_t held_ff_[kMaxTxDl] = {};
   std::uint8_t held_ff_len_ = 0;
   bool held_ff_fd_ = false;
   std::uint64_t next_wait_us_ = 0;
   std::uint8_t waits_sent_ = 0;
-  State state_ = State::kIdle;
-  Result last_result_ = Result::kOk;
+  State state_ = State::idle;
+  Result last_result_ = Result::ok;
   ReceiverStats stats_;
 };
 

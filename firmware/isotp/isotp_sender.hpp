@@ -22,15 +22,15 @@ class Sender {
   bool start(const std::uint8_t* data, std::uint32_t size, std::uint64_t now_us);
   void poll(std::uint64_t now_us);
   void on_flow_control(const hal::CanFrame& fc, std::uint64_t now_us);
-  void abort() { finish(Result::kError); }
+  void abort() { finish(Result::error); }
 
-  bool busy() const { return state_ != State::kIdle; }
+  bool busy() const { return state_ != State::idle; }
   Result result() const { return result_; }
   std::uint32_t bytes_sent() const { return offset_; }
   std::uint32_t frames_sent() const { return frames_sent_; }
 
  private:
-  enum class State : std::uint8_t { kIdle, kSendSingle, kSendFirst, kWaitFc, kSendConsecutive };
+  enum class State : std::uint8_t { idle, send_single, send_first, wait_fc, send_consecutive };
 
   bool send_pdu(const std::uint8_t* pdu, std::uint8_t n, std::uint64_t now_us);
   void finish(Result r);
@@ -50,8 +50,8 @@ class Sender {
   std::uint8_t sn_ = 0;
   std::uint8_t wait_count_ = 0;
   bool as_armed_ = false;
-  State state_ = State::kIdle;
-  Result result_ = Result::kOk;
+  State state_ = State::idle;
+  Result result_ = Result::ok;
 };
 
 }  // namespace gw::fw::isotp

@@ -22,7 +22,7 @@ void DpPlanner::begin_backtrack(int bank, std::uint8_t* path) {
   // Blocks start at points 1, 1 + B, …; the last one ends at the route end.
   cursor_ = grid_.steps >= 2 ? (grid_.steps - 2) / kCheckpointStride : -1;
   bt_stage_ = -1;
-  phase_ = Phase::kBacktrack;
+  phase_ = Phase::backtrack;
   if (cursor_ < 0) after_backtrack();
 }
 
@@ -55,10 +55,10 @@ void DpPlanner::after_backtrack() {
       return;
     }
   } else {
-    phase_ = Phase::kSplice;
+    phase_ = Phase::splice;
     return;
   }
-  end_round(PlanStatus::kRedUnavoidable);
+  end_round(PlanStatus::red_unavoidable);
 }
 
 double DpPlanner::path_step_cost(const std::uint8_t* path, int k, double& dt) const {
@@ -162,7 +162,7 @@ void DpPlanner::splice() {
     }
     plan_cost_ = best;
   }
-  end_round(PlanStatus::kRedUnavoidable);
+  end_round(PlanStatus::red_unavoidable);
 }
 
 // Re-play the path with the same table entries, so the times equal the pass's labels.
@@ -216,7 +216,7 @@ void DpPlanner::evaluate_chunk() {
     if (!pass.green) ++result_.cost.red_arrivals;
   }
   result_.optimal_cost = result_.cost;
-  result_.status = PlanStatus::kOptimal;
+  result_.status = PlanStatus::optimal;
   finish();
 }
 

@@ -20,7 +20,7 @@ unsigned u(int i) { return static_cast<unsigned>(i); }
 
 const PlanResult& DpPlanner::solve(const PlanningProblem& problem) {
   start(problem);
-  while (advance(kBigSteps) != SolveState::kDone) {
+  while (advance(kBigSteps) != SolveState::done) {
   }
   return result_;
 }
@@ -30,7 +30,7 @@ void DpPlanner::start(const PlanningProblem& problem) {
   // t_min is copied now: the caller's array need not outlive start().
   problem_.t_min_s = nullptr;
   problem_.t_min_count = 0;
-  result_.status = PlanStatus::kNone;
+  result_.status = PlanStatus::none;
   result_.point_count = 0;
   result_.cost = PlanCost{};
   result_.optimal_cost = PlanCost{};
@@ -60,16 +60,16 @@ void DpPlanner::start(const PlanningProblem& problem) {
   best_outcome_ = PassOutcome{};
   any_path_ = false;
   cursor_ = 0;
-  state_ = SolveState::kRunning;
+  state_ = SolveState::running;
   if (!grid_.build(problem_, t_min_.data(), 0) || !latch_t_min(problem) ||
       !table_.layout(problem_, grid_.nv, grid_.dv)) {
-    result_.status = PlanStatus::kInvalidProblem;
-    phase_ = Phase::kDone;
-    state_ = SolveState::kDone;
+    result_.status = PlanStatus::invalid_problem;
+    phase_ = Phase::done;
+    state_ = SolveState::done;
     return;
   }
   grid_.t_min_count = problem_.t_min_count;
-  phase_ = Phase::kTable;
+  phase_ = Phase::table;
 }
 
 bool DpPlanner::latch_t_min(const PlanningProblem& problem) {
@@ -86,44 +86,44 @@ bool DpPlanner::latch_t_min(const PlanningProblem& problem) {
 
 SolveState DpPlanner::advance(int max_work_units) {
   int budget = max_work_units;
-  while (budget > 0 && phase_ != Phase::kDone) {
+  while (budget > 0 && phase_ != Phase::done) {
     --budget;
     switch (phase_) {
-      case Phase::kTable:
+      case Phase::table:
         table_.fill_row(problem_, cursor_);
         if (++cursor_ == grid_.nv) {
           search_.begin(grid_, table_);
-          begin_pass(search_.prices(), PassKind::kSearch);
+          begin_pass(search_.prices(), PassKind::search);
         }
         break;
-      case Phase::kPass:
+      case Phase::pass:
         transitions_ += pass_.stage(cursor_);
-        if (++cursor_ == grid_.steps) phase_ = Phase::kUpdate;
+        if (++cursor_ == grid_.steps) phase_ = Phase::update;
         break;
-      case Phase::kUpdate:
+      case Phase::update:
         end_pass();
         break;
-      case Phase::kBacktrack:
+      case Phase::backtrack:
         backtrack_block();
         break;
-      case Phase::kSplice:
+      case Phase::splice:
         splice();
         break;
-      case Phase::kReach:
+      case Phase::reach:
         reach_.stage(cursor_);
         if (++cursor_ == grid_.steps) after_reach();
         break;
-      case Phase::kShortRoute:
+      case Phase::short_route:
         if (!short_route_.advance()) after_short_route();
         break;
-      case Phase::kEvaluate:
+      case Phase::evaluate:
         evaluate_chunk();
         break;
-      case Phase::kDone:
+      case Phase::done:
         break;
     }
   }
-  if (phase_ == Phase::kDone) state_ = SolveState::kDone;
+  if (phase_ == Phase::done) state_ = SolveState::done;
   return state_;
 }
 
@@ -134,7 +134,7 @@ void DpPlanner::begin_pass(const PassPrices& prices, PassKind kind) {
   pass_.begin(grid_, table_, prices, &banks_[u(run_bank_)]);
   ++passes_;
   cursor_ = 0;
-  phase_ = Phase::kPass;
+  phase_ = Phase::pass;
 }
 
 void DpPlanner::end_pass() {
@@ -142,43 +142,43 @@ void DpPlanner::end_pass() {
   banks_[u(run_bank_)].final_j = o.final_j;
   if (o.found) any_path_ = true;
   // The ascent's passes are pure (no t_max or t_min checks): their paths are not plans.
-  if (kind_ != PassKind::kAscent && kind_ != PassKind::kScreen && arrivals_feasible(grid_, o) && o.cost < best_cost_) {
+  if (kind_ != PassKind::ascent && kind_ != PassKind::screen && arrivals_feasible(grid_, o) && o.cost < best_cost_) {
     best_bank_ = run_bank_;
     best_cost_ = o.cost;
     best_outcome_ = o;
   }
   switch (kind_) {
-    case PassKind::kSearch: {
+    case PassKind::search: {
       last_search_ = o;
       const bool more = search_.update(o);
       if (search_.restarted()) near_bank_ = far_bank_ = -1;
       if (search_.took_infeasible_end() && run_bank_ != best_bank_) near_bank_ = run_bank_;
       if (search_.took_feasible_end() && run_bank_ != best_bank_) far_bank_ = run_bank_;
       if (more) {
-        begin_pass(search_.prices(), PassKind::kSearch);
+        begin_pass(search_.prices(), PassKind::search);
       } else {
         after_search();
       }
       return;
     }
-    case PassKind::kPolish:
+    case PassKind::polish:
       if (!polish_pass()) recover_best();
       return;
-    case PassKind::kAscent:
+    case PassKind::ascent:
       if (ascent_.update(o)) {
-        begin_pass(ascent_.prices(), PassKind::kAscent);
+        begin_pass(ascent_.prices(), PassKind::ascent);
       } else if (ascent_.reached_stop()) {
         plan_cost_ = kInf;  // the kept plan is within the tolerance of the dual value
-        end_round(PlanStatus::kRedUnavoidable);
+        end_round(PlanStatus::red_unavoidable);
       } else {
         dual_search_wanted_ = true;
         dual_candidate_ = 0;
         dual_candidate_pass();
       }
       return;
-    case PassKind::kScreen:
+    case PassKind::screen:
       if (ascent_.update(o)) {
-        begin_pass(ascent_.prices(), PassKind::kScreen);
+        begin_pass(ascent_.prices(), PassKind::screen);
         return;
       }
       if (!ascent_.reached_stop() && ascent_.best_value() < screen_best_) {
@@ -188,23 +188,23 @@ void DpPlanner::end_pass() {
       }
       begin_screen_candidate();
       return;
-    case PassKind::kDualPrimal:
+    case PassKind::dual_primal:
       if (dual_candidate_ < kDualCandidates) {
         dual_candidate_pass();
       } else if (best_bank_ >= 0) {
         begin_backtrack(best_bank_, path_.data());
       } else {
         plan_cost_ = kInf;
-        end_round(PlanStatus::kRedUnavoidable);
+        end_round(PlanStatus::red_unavoidable);
       }
       return;
-    case PassKind::kHardWindows:
+    case PassKind::hard_windows:
       if (best_bank_ >= 0) {
         near_bank_ = far_bank_ = -1;
         begin_backtrack(best_bank_, path_.data());
       } else {
         plan_cost_ = kInf;
-        end_round(any_path_ ? PlanStatus::kRedUnavoidable : PlanStatus::kInfeasible);
+        end_round(any_path_ ? PlanStatus::red_unavoidable : PlanStatus::infeasible);
       }
       return;
   }
@@ -235,7 +235,7 @@ bool DpPlanner::polish_pass() {
       p.segment.fill(lambda);
     }
     p.check_windows = true;
-    begin_pass(p, PassKind::kPolish);
+    begin_pass(p, PassKind::polish);
     return true;
   }
   return false;
@@ -247,7 +247,7 @@ void DpPlanner::hard_window_pass() {
   near_bank_ = far_bank_ = -1;
   PassPrices hard = search_.prices();
   hard.check_windows = true;
-  begin_pass(hard, PassKind::kHardWindows);
+  begin_pass(hard, PassKind::hard_windows);
 }
 
 int DpPlanner::window_index(int l, double t) const {
@@ -301,7 +301,7 @@ void DpPlanner::dual_candidate_pass() {
   PassPrices hard = ascent_.prices_of(x);
   hard.check_time = true;
   hard.check_windows = true;
-  begin_pass(hard, PassKind::kDualPrimal);
+  begin_pass(hard, PassKind::dual_primal);
 }
 
 bool DpPlanner::dual_round() {
@@ -340,7 +340,7 @@ void DpPlanner::begin_dual(const ArrivalWindow* w, const DualMultipliers& start)
   for (int l = 0; l < grid_.light_count; ++l) dual_windows_[u(l)] = w[l];
   ascent_.begin(grid_, dual_windows_.data(), grid_.light_count, start, dual_stop_at(), kDualRoundPasses);
   begin_round();
-  begin_pass(ascent_.prices(), PassKind::kAscent);
+  begin_pass(ascent_.prices(), PassKind::ascent);
 }
 
 bool DpPlanner::screen_round() {
@@ -365,7 +365,7 @@ void DpPlanner::begin_screen_candidate() {
     if (!(screen_windows_[u(moved)].a < screen_windows_[u(moved)].b)) continue;
     reach_.begin(grid_, table_, screen_windows_.data(), lights);
     cursor_ = 0;
-    phase_ = Phase::kReach;
+    phase_ = Phase::reach;
     return;
   }
   // Every neighbour screened: a full dual round on the most promising one.
@@ -386,7 +386,7 @@ void DpPlanner::after_reach() {
   }
   narrow_to_reach(r, screen_windows_.data(), grid_.light_count);
   ascent_.begin(grid_, screen_windows_.data(), grid_.light_count, kept_start(), dual_stop_at(), kScreenPasses);
-  begin_pass(ascent_.prices(), PassKind::kScreen);
+  begin_pass(ascent_.prices(), PassKind::screen);
 }
 
 bool DpPlanner::dual_search_round() {
@@ -417,7 +417,7 @@ void DpPlanner::begin_round() {
 void DpPlanner::begin_round_search(const PassPrices* start) {
   begin_round();
   search_.begin(grid_, table_, &assign_, kRoundPasses, start);
-  begin_pass(search_.prices(), PassKind::kSearch);
+  begin_pass(search_.prices(), PassKind::search);
 }
 
 void DpPlanner::centre_on_path() {
@@ -431,7 +431,7 @@ void DpPlanner::end_round(PlanStatus failure) {
     for (int k = 0; k <= grid_.steps; ++k) kept_path_[u(k)] = path_[u(k)];
     kept_cost_ = plan_cost_;
     kept_spliced_ = splice_used_;
-    if (kind_ == PassKind::kDualPrimal) {
+    if (kind_ == PassKind::dual_primal) {
       for (int l = 0; l < kMaxLights; ++l) kept_multipliers_[u(l)] = ascent_.best_nu()[u(l)];
     } else {
       kept_multipliers_ = search_.multipliers();
@@ -467,7 +467,7 @@ void DpPlanner::after_rounds(PlanStatus failure) {
   }
   // The passes are over: a checkpoint bank's table holds the search's cost to go.
   short_route_.begin(grid_, table_, banks_[0].score, kept_cost_);
-  phase_ = Phase::kShortRoute;
+  phase_ = Phase::short_route;
 }
 
 void DpPlanner::after_short_route() {
@@ -490,7 +490,7 @@ void DpPlanner::conclude(PlanStatus failure) {
   splice_used_ = kept_spliced_;
   replay_path();
   cursor_ = 0;
-  phase_ = Phase::kEvaluate;
+  phase_ = Phase::evaluate;
 }
 
 void DpPlanner::fail(PlanStatus status) {
@@ -507,8 +507,8 @@ void DpPlanner::fail(PlanStatus status) {
 }
 
 void DpPlanner::finish() {
-  phase_ = Phase::kDone;
-  state_ = SolveState::kDone;
+  phase_ = Phase::done;
+  state_ = SolveState::done;
 }
 
 }  // namespace gw::fw

@@ -64,7 +64,7 @@
 
 namespace gw::fw {
 
-enum class SolveState : std::uint8_t { kIdle = 0, kRunning = 1, kDone = 2 };
+enum class SolveState : std::uint8_t { idle = 0, running = 1, done = 2 };
 
 class DpPlanner {
  public:
@@ -101,9 +101,9 @@ class DpPlanner {
   }
 
  private:
-  enum class Phase : std::uint8_t { kTable, kPass, kUpdate, kBacktrack, kSplice, kReach, kShortRoute, kEvaluate, kDone };
+  enum class Phase : std::uint8_t { table, pass, update, backtrack, splice, reach, short_route, evaluate, done };
   // Why the current pass runs.
-  enum class PassKind : std::uint8_t { kSearch, kHardWindows, kPolish, kAscent, kDualPrimal, kScreen };
+  enum class PassKind : std::uint8_t { search, hard_windows, polish, ascent, dual_primal, screen };
 
   bool latch_t_min(const PlanningProblem& problem);
   void begin_pass(const PassPrices& prices, PassKind kind);
@@ -196,9 +196,9 @@ class DpPlanner {
   PassOutcome best_outcome_{};
   bool any_path_ = false;  // some pass reached the route end (ignoring the windows)
 
-  SolveState state_ = SolveState::kIdle;
-  Phase phase_ = Phase::kDone;
-  PassKind kind_ = PassKind::kSearch;
+  SolveState state_ = SolveState::idle;
+  Phase phase_ = Phase::done;
+  PassKind kind_ = PassKind::search;
   int cursor_ = 0;  // row / stage / block / point cursor of the current phase
   int passes_ = 0;
   std::uint64_t transitions_ = 0;
@@ -236,7 +236,7 @@ class DpPlanner {
   double screen_best_ = 0.0;
   ShortRouteSearch short_route_{};
   bool exhaustive_ = false;
-  PlanStatus pending_failure_ = PlanStatus::kNone;
+  PlanStatus pending_failure_ = PlanStatus::none;
   int dual_candidate_ = 0;
   PlanResult result_{};
 };

@@ -91,7 +91,7 @@ void DualAscent::begin(const RouteGrid& grid, const ArrivalWindow* windows, int 
   nu_ = start;
   best_ = -kInf;
   best_o_ = PassOutcome{};
-  phase_ = Phase::kStart;
+  phase_ = Phase::start;
   prices_ = prices_of(nu_);
 }
 
@@ -107,7 +107,7 @@ void DualAscent::begin_sweep() {
 void DualAscent::begin_line(const DualMultipliers& d) {
   d_ = d;
   line_moved_ = false;
-  phase_ = Phase::kLineDone;
+  phase_ = Phase::line_done;
   const double g0 = slope(nu_, d_, best_o_);
   if (!(g0 > 0.0)) return;
   s_max_ = kInf;
@@ -126,7 +126,7 @@ void DualAscent::begin_line(const DualMultipliers& d) {
   hi_s_ = hi_val_ = hi_g_ = 0.0;
   step_ = 0.05 * (1.0 + scale) / norm;
   iterations_ = 0;
-  phase_ = Phase::kBracket;
+  phase_ = Phase::bracket;
 }
 
 void DualAscent::take(double val, const PassOutcome& o) {
@@ -140,39 +140,39 @@ void DualAscent::take(double val, const PassOutcome& o) {
 
 bool DualAscent::update(const PassOutcome& o) {
   ++passes_;
-  if (phase_ == Phase::kStart) {
+  if (phase_ == Phase::start) {
     best_ = value_of(nu_, o);
     best_o_ = o;
     sweep_ = 0;
     if (best_ < stop_at_) {
       begin_sweep();
     } else {
-      phase_ = Phase::kDone;
+      phase_ = Phase::done;
     }
     return advance();
   }
   const double val = value_of(trial_, o);
   const double g = slope(trial_, d_, o);
   take(val, o);
-  if (phase_ == Phase::kBracket) {
+  if (phase_ == Phase::bracket) {
     ++iterations_;
     if (!std::isfinite(val)) {
-      phase_ = Phase::kLineDone;
+      phase_ = Phase::line_done;
     } else if (g > 0.0 && !clipped_) {
       lo_s_ = trial_s_;
       lo_val_ = val;
       lo_g_ = g;
       step_ *= 2.0;
     } else if (g > 0.0) {
-      phase_ = Phase::kLineDone;  // the slope is still positive at the ν_end = 0 limit
+      phase_ = Phase::line_done;  // the slope is still positive at the ν_end = 0 limit
     } else {
       hi_s_ = trial_s_;
       hi_val_ = val;
       hi_g_ = g;
       iterations_ = 0;
-      phase_ = Phase::kTangent;
+      phase_ = Phase::tangent;
     }
-  } else if (phase_ == Phase::kTangent) {
+  } else if (phase_ == Phase::tangent) {
     ++iterations_;
     if (g > 0.0) {
       lo_s_ = trial_s_;
@@ -183,7 +183,7 @@ bool DualAscent::update(const PassOutcome& o) {
       hi_val_ = val;
       hi_g_ = g;
     }
-    if (g == 0.0) phase_ = Phase::kLineDone;
+    if (g == 0.0) phase_ = Phase::line_done;
   }
   return advance();
 }
@@ -195,7 +195,7 @@ bool DualAscent::propose(double s) {
   for (int c = 0; c <= kDualEnd; ++c) trial_[u(c)] = origin_[u(c)] + s * d_[u(c)];
   if (trial_[u(kDualEnd)] < 0.0) trial_[u(kDualEnd)] = 0.0;
   if (passes_ >= max_passes_) {
-    phase_ = Phase::kDone;
+    phase_ = Phase::done;
     return false;
   }
   prices_ = prices_of(trial_);
@@ -205,13 +205,13 @@ bool DualAscent::propose(double s) {
 bool DualAscent::advance() {
   for (;;) {
     switch (phase_) {
-      case Phase::kStart:
+      case Phase::start:
         return true;
-      case Phase::kDone:
+      case Phase::done:
         return false;
-      case Phase::kBracket: {
+      case Phase::bracket: {
         if (iterations_ >= kBracketSteps || best_ >= stop_at_) {
-          phase_ = Phase::kLineDone;
+          phase_ = Phase::line_done;
           break;
         }
         double s = lo_s_ + step_;
@@ -219,9 +219,9 @@ bool DualAscent::advance() {
         if (clipped_) s = s_max_;
         return propose(s);
       }
-      case Phase::kTangent: {
+      case Phase::tangent: {
         if (iterations_ >= kLineIterations || best_ >= stop_at_) {
-          phase_ = Phase::kLineDone;
+          phase_ = Phase::line_done;
           break;
         }
         // Tangent lines at the bracket ends meet above the maximum of the concave L.
@@ -230,14 +230,14 @@ bool DualAscent::advance() {
           const double cross = (hi_val_ - lo_val_ + lo_g_ * lo_s_ - hi_g_ * hi_s_) / (lo_g_ - hi_g_);
           const double top = lo_val_ + lo_g_ * (cross - lo_s_);
           if (top - best_ <= 1e-9 * (1.0 + std::fabs(best_))) {
-            phase_ = Phase::kLineDone;
+            phase_ = Phase::line_done;
             break;
           }
           if (cross > lo_s_ && cross < hi_s_) s = cross;
         }
         return propose(s);
       }
-      case Phase::kLineDone: {
+      case Phase::line_done: {
         if (!line_moved_ && !negated_ && retried(dir_)) {
           negated_ = true;
           DualMultipliers d = direction(dir_);
@@ -254,7 +254,7 @@ bool DualAscent::advance() {
         }
         ++sweep_;
         if (!sweep_moved_ || sweep_ >= kSweeps || best_ >= stop_at_) {
-          phase_ = Phase::kDone;
+          phase_ = Phase::done;
           return false;
         }
         begin_sweep();

@@ -54,7 +54,7 @@ class DualAscent {
   PassPrices prices_of(const DualMultipliers& x) const;
 
  private:
-  enum class Phase : unsigned char { kStart, kBracket, kTangent, kLineDone, kDone };
+  enum class Phase : unsigned char { start, bracket, tangent, line_done, done };
 
   double value_of(const DualMultipliers& x, const PassOutcome& o) const;
   double slope(const DualMultipliers& x, const DualMultipliers& d, const PassOutcome& o) const;
@@ -76,7 +76,7 @@ class DualAscent {
   int max_passes_ = 0;
   int passes_ = 0;
   PassPrices prices_{};
-  Phase phase_ = Phase::kDone;
+  Phase phase_ = Phase::done;
 
   DualMultipliers nu_{};
   double best_ = 0.0;

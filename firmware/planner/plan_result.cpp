@@ -4,11 +4,11 @@ namespace gw::fw {
 
 const char* to_string(PlanStatus s) {
   switch (s) {
-    case PlanStatus::kNone: return "none";
-    case PlanStatus::kOptimal: return "optimal";
-    case PlanStatus::kRedUnavoidable: return "red-unavoidable (stop-safe fallback)";
-    case PlanStatus::kInfeasible: return "infeasible (stop-safe fallback)";
-    case PlanStatus::kInvalidProblem: return "invalid-problem";
+    case PlanStatus::none: return "none";
+    case PlanStatus::optimal: return "optimal";
+    case PlanStatus::red_unavoidable: return "red-unavoidable (stop-safe fallback)";
+    case PlanStatus::infeasible: return "infeasible (stop-safe fallback)";
+    case PlanStatus::invalid_problem: return "invalid-problem";
   }
   return "?";
 }

@@ -10,13 +10,13 @@
 namespace gw::fw {
 
 enum class PlanStatus : std::uint8_t {
-  kNone = 0,            // no solve finished yet
-  kOptimal = 1,         // the DP plan; every light on the route is reached in green
-  kRedUnavoidable = 2,  // the cheapest plan still reaches a light in red: the profile is the
+  none = 0,            // no solve finished yet
+  optimal = 1,         // the DP plan; every light on the route is reached in green
+  red_unavoidable = 2,  // the cheapest plan still reaches a light in red: the profile is the
                         // stop-safe fallback that stops before that light
-  kInfeasible = 3,      // no profile reaches the route end within the limits and t_max: the
+  infeasible = 3,      // no profile reaches the route end within the limits and t_max: the
                         // profile is the stop-safe fallback (stop before the next light)
-  kInvalidProblem = 4,  // inputs out of range or beyond the compile-time capacities: empty
+  invalid_problem = 4,  // inputs out of range or beyond the compile-time capacities: empty
 };
 
 const char* to_string(PlanStatus s);
@@ -39,7 +39,7 @@ struct LightPass {
 };
 
 struct PlanResult {
-  PlanStatus status = PlanStatus::kNone;
+  PlanStatus status = PlanStatus::none;
   int point_count = 0;  // states s0, s0+ds, …; steps = point_count − 1
   double s0_m = 0.0;
   double ds_m = 1.0;

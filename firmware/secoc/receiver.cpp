@@ -44,24 +44,24 @@ void Receiver::pass(bool spat) {
 
 RxVerdict Receiver::on_frame(const hal::CanFrame& f, bool anchor_valid, std::uint32_t anchor,
                              hal::CanFrame& verified) {
-  if (!enabled_ || f.extended || f.rtr) return RxVerdict::kPass;
+  if (!enabled_ || f.extended || f.rtr) return RxVerdict::pass;
   const int light = dbc::spat_light_number(f.id);
   const int light_auth = dbc::spat_auth_number(f.id);
   const bool beacon = f.id == dbc::V2vBeaconRx::kId;
   const bool beacon_auth = f.id == dbc::V2vAuthRx::kId;
-  if (light < 0 && light_auth < 0 && !beacon && !beacon_auth) return RxVerdict::kPass;
+  if (light < 0 && light_auth < 0 && !beacon && !beacon_auth) return RxVerdict::pass;
   if (light >= 0 || beacon) {
     // Not the DBC's classic 8 bytes: the decoder drops it and says why (wrong DLC / format).
-    if (f.fd || f.len != kHeldBytes) return RxVerdict::kPass;
+    if (f.fd || f.len != kHeldBytes) return RxVerdict::pass;
     Slot& s = beacon ? beacon_ : spat_[static_cast<std::size_t>(light)];
     s.id = f.id;
     hold(s, f);
-    return RxVerdict::kHeld;
+    return RxVerdict::held;
   }
   if (f.len != dbc::V2vAuthRx::kDlc || f.fd) {
     inc(c_.malformed);
     fail(!beacon_auth);
-    return RxVerdict::kRejected;
+    return RxVerdict::rejected;
   }
   Slot& s = beacon_auth ? beacon_ : spat_[static_cast<std::size_t>(light_auth)];
   return on_auth(s, !beacon_auth, f, anchor_valid, anchor, verified);
@@ -89,10 +89,10 @@ void Receiver::hold(Slot& s, const hal::CanFrame& f) {
 RxVerdict Receiver::on_auth(Slot& s, bool spat, const hal::CanFrame& f, bool anchor_valid, std::uint32_t anchor,
                             hal::CanFrame& verified) {
   dbc::V2vAuthRx m;  // every cryptographic PDU has this layout (DBC)
-  if (dbc::unpack(f.data, f.len, m) != dbc::Status::kOk) {
+  if (dbc::unpack(f.data, f.len, m) != dbc::Status::ok) {
     inc(c_.malformed);
     fail(spat);
-    return RxVerdict::kRejected;
+    return RxVerdict::rejected;
   }
   Held* h = nullptr;
   for (Held& e : s.held) {
@@ -101,12 +101,12 @@ RxVerdict Receiver::on_auth(Slot& s, bool spat, const hal::CanFrame& f, bool anc
   if (h == nullptr) {
     // No PDU this MAC links to: the held ones stay for their own.
     inc(c_.unpaired);
-    return RxVerdict::kRejected;
+    return RxVerdict::rejected;
   }
   h->valid = false;
   if (!anchor_valid) {
     inc(c_.no_reference);
-    return RxVerdict::kRejected;
+    return RxVerdict::rejected;
   }
   Cmac& cmac = spat ? spat_cmac_ : beacon_cmac_;
   const std::uint32_t fv = reconstruct_freshness(m.freshness, anchor);
@@ -117,7 +117,7 @@ RxVerdict Receiver::on_auth(Slot& s, bool spat, const hal::CanFrame& f, bool anc
   if (!ok || mac != m.mac) {
     inc(spat ? c_.mac_fail_spat : c_.mac_fail_beacon);
     fail(spat);
-    return RxVerdict::kRejected;
+    return RxVerdict::rejected;
   }
   // Authentic; now fresh? Strictly newer than the last accepted (replay of an accepted PDU)
   // and not older than the window (replay after the receiver lost its state, e.g. a restart).
@@ -125,7 +125,7 @@ RxVerdict Receiver::on_auth(Slot& s, bool spat, const hal::CanFrame& f, bool anc
   if ((s.have_fv && fv <= s.last_fv) || stale) {
     inc(spat ? c_.replay_spat : c_.replay_beacon);
     fail(spat);
-    return RxVerdict::kRejected;
+    return RxVerdict::rejected;
   }
   s.have_fv = true;
   s.last_fv = fv;
@@ -136,7 +136,7 @@ RxVerdict Receiver::on_auth(Slot& s, bool spat, const hal::CanFrame& f, bool anc
   v.len = h->len;
   for (std::size_t b = 0; b < kHeldBytes; ++b) v.data[b] = h->data[b];
   verified = v;
-  return RxVerdict::kVerified;
+  return RxVerdict::verified;
 }
 
 }  // namespace gw::fw::secoc

@@ -17,10 +17,10 @@
 namespace gw::fw::secoc {
 
 enum class RxVerdict : std::uint8_t {
-  kPass,      // not a secured PDU: decode it as usual
-  kHeld,      // secured authentic PDU, waiting for its cryptographic PDU
-  kVerified,  // a cryptographic PDU verified the held PDU: decode `verified`
-  kRejected,  // dropped and counted (RxCounters)
+  pass,      // not a secured PDU: decode it as usual
+  held,      // secured authentic PDU, waiting for its cryptographic PDU
+  verified,  // a cryptographic PDU verified the held PDU: decode `verified`
+  rejected,  // dropped and counted (RxCounters)
 };
 
 // Saturating counters; "spat" = the traffic lights' PDUs, "beacon" = the predecessor's.

@@ -32,7 +32,7 @@ class Signer {
     hal::CanFrame f;
     f.id = auth_id;
     f.len = AuthMsg::kDlc;
-    if (dbc::pack(m, f.data) != dbc::Status::kOk) return false;
+    if (dbc::pack(m, f.data) != dbc::Status::ok) return false;
     out = f;
     return true;
   }

@@ -13,6 +13,9 @@
 
 namespace gw::fw {
 
+// How the vehicle drives (its own plan, or tracking its predecessor) and why it leads. The host
+// reports both in summary.json, from the same enums.
+enum class DriveMode : std::uint8_t { follower = 0, leader = 1 };
 enum class RoleReason : std::uint8_t { initial = 0, condition1 = 1, condition2 = 2, none = 3 };
 
 struct RoleDecision {

@@ -31,14 +31,14 @@ std::uint32_t get32(const std::uint8_t* p) {
 
 const char* to_string(TableError e) {
   switch (e) {
-    case TableError::kOk: return "ok";
-    case TableError::kBufferTooSmall: return "buffer too small";
-    case TableError::kBadMagic: return "bad magic";
-    case TableError::kVersionMismatch: return "version mismatch";
-    case TableError::kBadLength: return "bad length";
-    case TableError::kCrcMismatch: return "CRC mismatch";
-    case TableError::kValueOutOfRange: return "value out of range";
-    case TableError::kEmpty: return "empty table";
+    case TableError::ok: return "ok";
+    case TableError::buffer_too_small: return "buffer too small";
+    case TableError::bad_magic: return "bad magic";
+    case TableError::version_mismatch: return "version mismatch";
+    case TableError::bad_length: return "bad length";
+    case TableError::crc_mismatch: return "CRC mismatch";
+    case TableError::value_out_of_range: return "value out of range";
+    case TableError::empty: return "empty table";
   }
   return "?";
 }
@@ -46,25 +46,25 @@ const char* to_string(TableError e) {
 TableError TrajectoryTable::assign(double s0_m, double ds_m, int points, const double* v_mps, const double* t_s,
                                    const double* a_mps2, std::uint8_t status) {
   count_ = 0;
-  if (points < 1 || points > kMaxTablePoints) return TableError::kBadLength;
+  if (points < 1 || points > kMaxTablePoints) return TableError::bad_length;
   double q = 0.0;
-  if (!quantise(s0_m, 1e3, -2147483648.0, 2147483647.0, &q)) return TableError::kValueOutOfRange;
+  if (!quantise(s0_m, 1e3, -2147483648.0, 2147483647.0, &q)) return TableError::value_out_of_range;
   s0_mm_ = static_cast<std::int32_t>(q);
-  if (!quantise(ds_m, 1e3, 1.0, 65535.0, &q)) return TableError::kValueOutOfRange;
+  if (!quantise(ds_m, 1e3, 1.0, 65535.0, &q)) return TableError::value_out_of_range;
   ds_mm_ = static_cast<std::uint16_t>(q);
   for (int k = 0; k < points; ++k) {
     const auto i = static_cast<std::size_t>(k);
-    if (!quantise(v_mps[i], 1e3, 0.0, 65535.0, &q)) return TableError::kValueOutOfRange;
+    if (!quantise(v_mps[i], 1e3, 0.0, 65535.0, &q)) return TableError::value_out_of_range;
     v_[i] = static_cast<std::uint16_t>(q);
-    if (!quantise(t_s[i], 1e3, 0.0, 4294967295.0, &q)) return TableError::kValueOutOfRange;
+    if (!quantise(t_s[i], 1e3, 0.0, 4294967295.0, &q)) return TableError::value_out_of_range;
     t_[i] = static_cast<std::uint32_t>(q);
-    if (k > 0 && (t_[i] < t_[i - 1] || t_[i] - t_[i - 1] > 65535U)) return TableError::kValueOutOfRange;
-    if (!quantise(a_mps2[i], 1e3, -32767.0, 32767.0, &q)) return TableError::kValueOutOfRange;
+    if (k > 0 && (t_[i] < t_[i - 1] || t_[i] - t_[i - 1] > 65535U)) return TableError::value_out_of_range;
+    if (!quantise(a_mps2[i], 1e3, -32767.0, 32767.0, &q)) return TableError::value_out_of_range;
     a_[i] = static_cast<std::int16_t>(q);
   }
   status_ = status;
   count_ = points;
-  return TableError::kOk;
+  return TableError::ok;
 }
 
 Reference TrajectoryTable::reference_at(double position_m) const {
@@ -95,9 +95,9 @@ Reference TrajectoryTable::reference_at(double position_m) const {
 
 TableError TrajectoryTable::serialize(std::uint8_t* buf, std::size_t cap, std::size_t* written) const {
   *written = 0;
-  if (count_ == 0) return TableError::kEmpty;
+  if (count_ == 0) return TableError::empty;
   const std::size_t size = serialized_table_size(count_);
-  if (cap < size) return TableError::kBufferTooSmall;
+  if (cap < size) return TableError::buffer_too_small;
   buf[0] = 'G';
   buf[1] = 'W';
   buf[2] = 'T';
@@ -118,26 +118,26 @@ TableError TrajectoryTable::serialize(std::uint8_t* buf, std::size_t cap, std::s
   }
   put32(p, crc32(buf, size - kTableCrcBytes));
   *written = size;
-  return TableError::kOk;
+  return TableError::ok;
 }
 
 TableError TrajectoryTable::deserialize(const std::uint8_t* buf, std::size_t len) {
   count_ = 0;
-  if (len < kTableHeaderBytes + kTableCrcBytes) return TableError::kBufferTooSmall;
-  if (buf[0] != 'G' || buf[1] != 'W' || buf[2] != 'T' || buf[3] != 'T') return TableError::kBadMagic;
-  if (buf[4] != kTableFormatVersion) return TableError::kVersionMismatch;
+  if (len < kTableHeaderBytes + kTableCrcBytes) return TableError::buffer_too_small;
+  if (buf[0] != 'G' || buf[1] != 'W' || buf[2] != 'T' || buf[3] != 'T') return TableError::bad_magic;
+  if (buf[4] != kTableFormatVersion) return TableError::version_mismatch;
   const int points = get16(buf + 6);
-  if (points < 1 || points > kMaxTablePoints) return TableError::kBadLength;
+  if (points < 1 || points > kMaxTablePoints) return TableError::bad_length;
   const std::size_t size = serialized_table_size(points);
-  if (len < size) return TableError::kBufferTooSmall;
-  if (len != size) return TableError::kBadLength;
-  if (get32(buf + size - kTableCrcBytes) != crc32(buf, size - kTableCrcBytes)) return TableError::kCrcMismatch;
+  if (len < size) return TableError::buffer_too_small;
+  if (len != size) return TableError::bad_length;
+  if (get32(buf + size - kTableCrcBytes) != crc32(buf, size - kTableCrcBytes)) return TableError::crc_mismatch;
   const std::uint16_t ds = get16(buf + 12);
-  if (ds == 0) return TableError::kValueOutOfRange;
+  if (ds == 0) return TableError::value_out_of_range;
   // The format's fixed fields: reserved = 0, and the first point carries no time step (its
   // time is t0). Anything else is not a table this format writes, so it is refused rather
   // than read with a meaning the sender did not give it.
-  if (get16(buf + 14) != 0 || get16(buf + kTableHeaderBytes + 4) != 0) return TableError::kValueOutOfRange;
+  if (get16(buf + 14) != 0 || get16(buf + kTableHeaderBytes + 4) != 0) return TableError::value_out_of_range;
   status_ = buf[5];
   s0_mm_ = static_cast<std::int32_t>(get32(buf + 8));
   ds_mm_ = ds;
@@ -148,12 +148,12 @@ TableError TrajectoryTable::deserialize(const std::uint8_t* buf, std::size_t len
     v_[i] = get16(p);
     a_[i] = static_cast<std::int16_t>(get16(p + 2));
     const std::uint32_t dt = get16(p + 4);
-    if (t > UINT32_MAX - dt) return TableError::kValueOutOfRange;  // past the u32 ms range
+    if (t > UINT32_MAX - dt) return TableError::value_out_of_range;  // past the u32 ms range
     t += dt;
     t_[i] = t;
   }
   count_ = points;
-  return TableError::kOk;
+  return TableError::ok;
 }
 
 bool TrajectoryTable::operator==(const TrajectoryTable& o) const {

@@ -42,14 +42,14 @@ inline constexpr std::size_t serialized_table_size(int points) {
 inline constexpr std::size_t kMaxSerializedTableBytes = serialized_table_size(kMaxTablePoints);
 
 enum class TableError : std::uint8_t {
-  kOk = 0,
-  kBufferTooSmall,   // serialize: cap too small; deserialize: shorter than its header says
-  kBadMagic,
-  kVersionMismatch,
-  kBadLength,        // point count 0 / beyond capacity, or length ≠ the count's size
-  kCrcMismatch,
-  kValueOutOfRange,  // a value does not fit its fixed-point field
-  kEmpty,
+  ok = 0,
+  buffer_too_small,   // serialize: cap too small; deserialize: shorter than its header says
+  bad_magic,
+  version_mismatch,
+  bad_length,        // point count 0 / beyond capacity, or length ≠ the count's size
+  crc_mismatch,
+  value_out_of_range,  // a value does not fit its fixed-point field
+  empty,
 };
 
 const char* to_string(TableError e);

@@ -34,9 +34,9 @@ std::string quoted(std::string_view s) {
 
 const char* to_string(BusScheme s) {
   switch (s) {
-    case BusScheme::kSocketCan: return "socketcan";
-    case BusScheme::kUbus: return "ubus";
-    case BusScheme::kInproc: return "inproc";
+    case BusScheme::socket_can: return "socketcan";
+    case BusScheme::ubus: return "ubus";
+    case BusScheme::inproc: return "inproc";
   }
   return "?";
 }
@@ -60,7 +60,7 @@ bool parse_bus_uri(std::string_view uri, BusUri& out, std::string& error) {
   const std::string_view scheme = uri.substr(0, colon), name = uri.substr(colon + 1);
   BusUri u;
   if (scheme == "socketcan") {
-    u.scheme = BusScheme::kSocketCan;
+    u.scheme = BusScheme::socket_can;
     if (!valid_ifname(name)) {
       error = "bus URI " + quoted(uri) + ": " +
               (name.empty() ? std::string("missing interface name (e.g. socketcan:vcan0)")
@@ -68,7 +68,7 @@ bool parse_bus_uri(std::string_view uri, BusUri& out, std::string& error) {
       return false;
     }
   } else if (scheme == "ubus") {
-    u.scheme = BusScheme::kUbus;
+    u.scheme = BusScheme::ubus;
     if (!valid_ubus_channel(name)) {
       error = "bus URI " + quoted(uri) + ": " +
               (name.empty() ? std::string("missing channel name (e.g. ubus:gw01)")
@@ -77,7 +77,7 @@ bool parse_bus_uri(std::string_view uri, BusUri& out, std::string& error) {
       return false;
     }
   } else if (scheme == "inproc") {
-    u.scheme = BusScheme::kInproc;
+    u.scheme = BusScheme::inproc;
     if (name.empty()) {
       error = "bus URI " + quoted(uri) + ": missing channel name (e.g. inproc:gw01)";
       return false;

@@ -11,10 +11,10 @@
 
 namespace gw::hal {
 
-enum class BusScheme { kSocketCan, kUbus, kInproc };
+enum class BusScheme { socket_can, ubus, inproc };
 
 struct BusUri {
-  BusScheme scheme = BusScheme::kUbus;
+  BusScheme scheme = BusScheme::ubus;
   std::string name;  // interface or channel
 };
 

@@ -11,9 +11,9 @@ std::unique_ptr<CanPort> open_can_port(const std::string& uri, std::string& erro
   BusUri u;
   if (!parse_bus_uri(uri, u, error)) return nullptr;
   switch (u.scheme) {
-    case BusScheme::kSocketCan: return open_socketcan_port(u.name, error);
-    case BusScheme::kUbus: return open_ubus_port(u.name, error);
-    case BusScheme::kInproc: return open_inproc_port(u.name, error);
+    case BusScheme::socket_can: return open_socketcan_port(u.name, error);
+    case BusScheme::ubus: return open_ubus_port(u.name, error);
+    case BusScheme::inproc: return open_inproc_port(u.name, error);
   }
   return nullptr;
 }

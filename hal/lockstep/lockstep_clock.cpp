@@ -10,8 +10,8 @@ LockstepClock::LockstepClock(CanPort& bus, const Clock& host, std::uint64_t peri
 bool LockstepClock::is_release_frame(const CanFrame& f, Release& r) {
   if (f.id != dbc::SimSync::kId || f.extended || f.rtr || f.fd) return false;
   dbc::SimSync m;
-  if (dbc::unpack(f.data, f.len, m) != dbc::Status::kOk) return false;
-  r.index = m.command == dbc::SimSyncCommand::kRun ? m.tick : hold_releases_++;
+  if (dbc::unpack(f.data, f.len, m) != dbc::Status::ok) return false;
+  r.index = m.command == dbc::SimSyncCommand::run ? m.tick : hold_releases_++;
   r.time_ns = now_ns_ + period_ns_;
   return true;
 }
@@ -25,7 +25,7 @@ Wake LockstepClock::next_release(Release& r, std::uint64_t timeout_us) {
   for (;;) {
     if (count_ == kQueueCapacity) return Wake::frames;
     CanFrame f;
-    if (bus_->receive(f, timeout_us) != Status::kOk) return count_ > 0 ? Wake::frames : Wake::none;
+    if (bus_->receive(f, timeout_us) != Status::ok) return count_ > 0 ? Wake::frames : Wake::none;
     queue_[(head_ + count_) % kQueueCapacity] = f;
     ++count_;
     if (is_release_frame(f, queued_)) {
@@ -37,7 +37,7 @@ Wake LockstepClock::next_release(Release& r, std::uint64_t timeout_us) {
 }
 
 Status LockstepClock::deliver(CanFrame& frame) {
-  if (tick_over_ || count_ == 0) return Status::kTimeout;
+  if (tick_over_ || count_ == 0) return Status::timeout;
   frame = queue_[head_];
   head_ = (head_ + 1) % kQueueCapacity;
   --count_;
@@ -47,7 +47,7 @@ Status LockstepClock::deliver(CanFrame& frame) {
     now_ns_ += period_ns_;
     ++releases_;
   }
-  return Status::kOk;
+  return Status::ok;
 }
 
 }  // namespace gw::hal

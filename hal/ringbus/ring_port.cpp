@@ -105,9 +105,9 @@ void RingPort::apply_wakeup_filter() {
 }
 
 Status RingPort::send(const CanFrame& frame) {
-  if (validate_frame(frame) != FrameError::kNone) {
+  if (validate_frame(frame) != FrameError::none) {
     ++errors_.dropped;
-    return Status::kInvalidFrame;
+    return Status::invalid_frame;
   }
   const std::size_t words = (frame.len + 7U) / 8U;
   {
@@ -130,7 +130,7 @@ Status RingPort::send(const CanFrame& frame) {
     futex(&header_->futex_seq, op, INT_MAX, nullptr);
   }
   if (header_->filtered_sleepers.load(std::memory_order_seq_cst) != 0) wake_filtered(frame);
-  return Status::kOk;
+  return Status::ok;
 }
 
 void RingPort::wake_filtered(const CanFrame& frame) {
@@ -258,15 +258,15 @@ Status RingPort::receive(CanFrame& frame, std::uint64_t timeout_us) {
     std::uint32_t sender = 0;
     while (next_published(frame, sender)) {
       if (sender == uid_ && !receive_own()) continue;
-      if (validate_frame(frame) != FrameError::kNone) {
+      if (validate_frame(frame) != FrameError::none) {
         ++errors_.dropped;
         continue;
       }
-      if (accepts(frame)) return Status::kOk;
+      if (accepts(frame)) return Status::ok;
     }
-    if (timeout_us == 0) return Status::kTimeout;
+    if (timeout_us == 0) return Status::timeout;
     const std::uint64_t now = monotonic_ns();
-    if (now >= deadline) return Status::kTimeout;
+    if (now >= deadline) return Status::timeout;
     wait_for_publish(deadline - now);
   }
 }

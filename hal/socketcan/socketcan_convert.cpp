@@ -74,18 +74,18 @@ bool from_canfd_frame(const canfd_frame& k, CanFrame& f, const char** reason) {
 
 void apply_error_frame(const can_frame& k, CanErrorState& s) {
   const canid_t cls = k.can_id & CAN_ERR_MASK;
-  if ((cls & CAN_ERR_BUSOFF) != 0) s.level = ErrorLevel::kBusOff;
-  if ((cls & CAN_ERR_RESTARTED) != 0) s.level = ErrorLevel::kErrorActive;
+  if ((cls & CAN_ERR_BUSOFF) != 0) s.level = ErrorLevel::bus_off;
+  if ((cls & CAN_ERR_RESTARTED) != 0) s.level = ErrorLevel::error_active;
   if ((cls & CAN_ERR_TX_TIMEOUT) != 0) ++s.tx_errors;
   if ((cls & CAN_ERR_CRTL) != 0) {
     const __u8 c = k.data[1];
     if ((c & (CAN_ERR_CRTL_RX_OVERFLOW | CAN_ERR_CRTL_TX_OVERFLOW)) != 0) ++s.rx_overruns;
     if ((c & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) != 0) {
-      s.level = ErrorLevel::kErrorPassive;
+      s.level = ErrorLevel::error_passive;
     } else if ((c & (CAN_ERR_CRTL_RX_WARNING | CAN_ERR_CRTL_TX_WARNING)) != 0) {
-      s.level = ErrorLevel::kErrorWarning;
+      s.level = ErrorLevel::error_warning;
     } else if (c == CAN_ERR_CRTL_ACTIVE) {
-      s.level = ErrorLevel::kErrorActive;
+      s.level = ErrorLevel::error_active;
     }
   }
   if ((cls & CAN_ERR_CNT) != 0) {  // counters valid (linux/can/error.h, since 5.19)

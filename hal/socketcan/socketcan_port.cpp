@@ -25,11 +25,11 @@ class SocketCanPort final : public CanPort {
   SocketCanPort& operator=(const SocketCanPort&) = delete;
 
   Status send(const CanFrame& f) override {
-    if (validate_frame(f) != FrameError::kNone || (f.fd && !fd_capable_)) {
+    if (validate_frame(f) != FrameError::none || (f.fd && !fd_capable_)) {
       ++state_.dropped;
-      return Status::kInvalidFrame;
+      return Status::invalid_frame;
     }
-    if (state_.level == ErrorLevel::kBusOff) return Status::kBusOff;
+    if (state_.level == ErrorLevel::bus_off) return Status::bus_off;
     ssize_t n = 0;
     if (f.fd) {
       const canfd_frame k = socketcan::to_canfd_frame(f);
@@ -38,9 +38,9 @@ class SocketCanPort final : public CanPort {
       const can_frame k = socketcan::to_can_frame(f);
       n = write(fd_, &k, sizeof k);
     }
-    if (n >= 0) return Status::kOk;
+    if (n >= 0) return Status::ok;
     ++state_.tx_errors;
-    return errno == ENOBUFS || errno == EAGAIN ? Status::kTxBufferFull : Status::kIoError;
+    return errno == ENOBUFS || errno == EAGAIN ? Status::tx_buffer_full : Status::io_error;
   }
 
   Status receive(CanFrame& f, std::uint64_t timeout_us) override {
@@ -48,8 +48,8 @@ class SocketCanPort final : public CanPort {
       pollfd p{fd_, POLLIN, 0};
       const int wait_ms = timeout_us == 0 ? 0 : static_cast<int>((timeout_us + 999) / 1000);
       const int rc = poll(&p, 1, wait_ms);
-      if (rc == 0) return Status::kTimeout;
-      if (rc < 0) return errno == EINTR ? Status::kTimeout : Status::kIoError;
+      if (rc == 0) return Status::timeout;
+      if (rc < 0) return errno == EINTR ? Status::timeout : Status::io_error;
       canfd_frame k{};
       char control[CMSG_SPACE(sizeof(std::uint32_t))] = {};
       iovec iov{&k, sizeof k};
@@ -59,7 +59,7 @@ class SocketCanPort final : public CanPort {
       msg.msg_control = control;
       msg.msg_controllen = sizeof control;
       const ssize_t n = recvmsg(fd_, &msg, MSG_DONTWAIT);
-      if (n < 0) return errno == EAGAIN ? Status::kTimeout : Status::kIoError;
+      if (n < 0) return errno == EAGAIN ? Status::timeout : Status::io_error;
       read_drop_count(msg);
       const char* reason = "";
       bool ok = false;
@@ -74,9 +74,9 @@ class SocketCanPort final : public CanPort {
       } else if (static_cast<std::size_t>(n) == CANFD_MTU) {
         ok = socketcan::from_canfd_frame(k, f, &reason);
       }
-      if (ok) return Status::kOk;  // the kernel already applied the filters
+      if (ok) return Status::ok;  // the kernel already applied the filters
       ++state_.dropped;
-      if (timeout_us == 0) return Status::kTimeout;
+      if (timeout_us == 0) return Status::timeout;
     }
   }
 
@@ -88,8 +88,8 @@ class SocketCanPort final : public CanPort {
     for (std::size_t i = 0; i < filter_count(); ++i) k[i] = can_filter{filter(i).id, filter(i).mask};
     const auto bytes = static_cast<socklen_t>(sizeof(can_filter) * filter_count());
     return setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, filter_count() == 0 ? nullptr : k, bytes) == 0
-               ? Status::kOk
-               : Status::kIoError;
+               ? Status::ok
+               : Status::io_error;
   }
   void apply_receive_own() override {
     const int on = receive_own() ? 1 : 0;

@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
   const double start = mono_s();
   double next_send = start;
   auto send = [&](Channel& c, const gw::hal::CanFrame& f) {
-    if (c.port->send(f) == gw::hal::Status::kOk) ++sent;
+    if (c.port->send(f) == gw::hal::Status::ok) ++sent;
   };
   auto auth_frame = [&](std::uint32_t id, const gw::hal::CanFrame& pdu, std::uint32_t freshness) {
     gw::dbc::V2vAuthRx m;  // every cryptographic PDU has this layout
@@ -181,7 +181,7 @@ int main(int argc, char** argv) {
   };
   auto freshness_of = [](const gw::hal::CanFrame& auth) {
     gw::dbc::V2vAuthRx m;
-    return gw::dbc::unpack(auth.data, auth.len, m) == gw::dbc::Status::kOk ? m.freshness : 0U;
+    return gw::dbc::unpack(auth.data, auth.len, m) == gw::dbc::Status::ok ? m.freshness : 0U;
   };
 
   bool running = false;
@@ -190,10 +190,10 @@ int main(int argc, char** argv) {
     // Overhear.
     for (auto& c : ch) {
       gw::hal::CanFrame f;
-      while (c.port->receive(f, 0) == gw::hal::Status::kOk) {
+      while (c.port->receive(f, 0) == gw::hal::Status::ok) {
         gw::dbc::SimSync sync;
-        if (!running && f.id == gw::dbc::SimSync::kId && gw::dbc::unpack(f.data, f.len, sync) == gw::dbc::Status::kOk &&
-            sync.command == gw::dbc::SimSyncCommand::kRun) {
+        if (!running && f.id == gw::dbc::SimSync::kId && gw::dbc::unpack(f.data, f.len, sync) == gw::dbc::Status::ok &&
+            sync.command == gw::dbc::SimSyncCommand::run) {
           running = true;
           run_start = mono_s();
         }
@@ -222,14 +222,14 @@ int main(int argc, char** argv) {
       if (a.attack == "forge-spat" && c.have_spat) {
         gw::dbc::SpatLight0 m;
         gw::hal::CanFrame f = c.last_spat;
-        if (gw::dbc::unpack(f.data, f.len, m) != gw::dbc::Status::kOk) continue;
+        if (gw::dbc::unpack(f.data, f.len, m) != gw::dbc::Status::ok) continue;
         // The phase inverted, the time to change kept: red reads as green, and the forged
         // frames describe one consistent signal plan (shifted by the green duration), which a
         // receiver would confirm sample after sample.
-        m.phase = m.phase == gw::dbc::SpatLight0Phase::kRed ? gw::dbc::SpatLight0Phase::kGreen
-                                                            : gw::dbc::SpatLight0Phase::kRed;
+        m.phase = m.phase == gw::dbc::Phase::red ? gw::dbc::Phase::green
+                                                            : gw::dbc::Phase::red;
         f.id = spat_id;
-        if (gw::dbc::pack(m, f.data) != gw::dbc::Status::kOk) continue;
+        if (gw::dbc::pack(m, f.data) != gw::dbc::Status::ok) continue;
         (void)gw::fw::e2e_protect(spat_data_id, next_counter(c.last_spat), f.data, f.len);
         send(c, f);
         send(c, auth_frame(spat_auth_id, f, freshness_of(c.last_spat_auth) + 1U));
@@ -243,10 +243,10 @@ int main(int argc, char** argv) {
       } else if (a.attack == "forge-beacon" && c.have_beacon) {
         gw::dbc::V2vBeaconRx m;
         gw::hal::CanFrame f = c.last_beacon;
-        if (gw::dbc::unpack(f.data, f.len, m) != gw::dbc::Status::kOk) continue;
+        if (gw::dbc::unpack(f.data, f.len, m) != gw::dbc::Status::ok) continue;
         m.input = -5.0;  // "I am braking as hard as I can"
         m.accel = -5.0;
-        if (gw::dbc::pack(m, f.data) != gw::dbc::Status::kOk) continue;
+        if (gw::dbc::pack(m, f.data) != gw::dbc::Status::ok) continue;
         (void)gw::fw::e2e_protect(gw::dbc::V2vBeaconRx::kE2eDataId, next_counter(c.last_beacon), f.data, f.len);
         const std::uint32_t fresh = freshness_of(c.last_beacon_auth) + 1U;
         gw::hal::CanFrame auth = auth_frame(gw::dbc::V2vAuthRx::kId, f, fresh);

@@ -262,8 +262,8 @@ RunResult run_sumo_baseline(const Scenario& s, const SumoBaselineOptions& o) {
     VehicleResult v;
     v.index = static_cast<int>(i) + 1;
     v.vehicle_class = s.classes[static_cast<std::size_t>(s.platoon[i])].name;
-    v.role = i == 0 ? Role::leader : Role::follower;
-    v.reason = i == 0 ? LeaderReason::initial : LeaderReason::none;
+    v.role = i == 0 ? gw::fw::DriveMode::leader : gw::fw::DriveMode::follower;
+    v.reason = i == 0 ? gw::fw::RoleReason::initial : gw::fw::RoleReason::none;
     v.follows = static_cast<int>(i);
     v.decision = i == 0 ? fmt::format("vehicle 1: SUMO Krauss driver at the speed limit ({:.1f} km/h)",
                                       s.route.speed_limit_mps * 3.6)

@@ -267,8 +267,8 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
     // starts from init() on its channel.
     hooks.restart_node = [&, opt](int node) {
       auto& slot = nodes[static_cast<std::size_t>(node - 1)];
-      r.ecu_e2e_bad_crc += slot->decoder().drops(gw::fw::DropReason::kBadCrc);
-      r.ecu_e2e_bad_sequence += slot->decoder().drops(gw::fw::DropReason::kBadSequence);
+      r.ecu_e2e_bad_crc += slot->decoder().drops(gw::fw::DropReason::bad_crc);
+      r.ecu_e2e_bad_sequence += slot->decoder().drops(gw::fw::DropReason::bad_sequence);
       auto& clock = clocks[static_cast<std::size_t>(node - 1)];
       clock = std::make_unique<EcuClock>(cfg.clock, *ecu_ports[static_cast<std::size_t>(node - 1)]);
       slot = std::make_unique<gw::fw::EcuNode>();
@@ -465,7 +465,7 @@ void write_bus_report(const BusRunOutcome& r, const BusRunOptions& o, const std:
   auto& rs = j["restarts"] = nlohmann::json::array();
   for (const auto& x : h.restarts)
     rs.push_back({{"node", x.node}, {"t_s", x.t_s},
-                  {"mode_before", dbc::to_string(static_cast<dbc::EcuStatusMode>(x.mode_before))},
+                  {"mode_before", dbc::to_string(static_cast<dbc::Mode>(x.mode_before))},
                   {"first_status_t_s", x.first_status_t_s}, {"controlled_t_s", x.controlled_t_s},
                   {"plan_t_s", x.plan_t_s}});
   auto& ss = j["stalls"] = nlohmann::json::array();
@@ -480,7 +480,7 @@ void write_bus_report(const BusRunOutcome& r, const BusRunOptions& o, const std:
   for (const auto& e : h.ecus) {
     const auto idx = static_cast<std::size_t>(e.node - 1);
     auto modes = nlohmann::json::array();
-    for (const auto& m : e.modes) modes.push_back({{"t_s", m.t_s}, {"mode", dbc::to_string(static_cast<dbc::EcuStatusMode>(m.mode))}});
+    for (const auto& m : e.modes) modes.push_back({{"t_s", m.t_s}, {"mode", dbc::to_string(static_cast<dbc::Mode>(m.mode))}});
     es.push_back({{"node", e.node}, {"ready", e.ready}, {"leader", e.leader}, {"deadline_misses", e.deadline_misses},
                   {"overruns", e.overruns}, {"max_exec_us", e.max_exec_us}, {"e2e_errors", e.e2e_errors},
                   {"rx_drops", e.rx_drops}, {"task_load_pct", e.task_load_pct}, {"modes", modes},

@@ -62,7 +62,7 @@ std::string stats_summary(const gw::fw::EcuNode& node, const LoopResult& r) {
       c.hist_clean.max() / 1e3, c.preempted, c.overruns + p.overruns + d.overruns,
       c.overruns_preempted + p.overruns_preempted + d.overruns_preempted, misses, late_start, long_exec, k.sync_late,
       r.skipped_releases, c.jitter_mean_ns() / 1e3, c.jitter_max_ns / 1e3, p.max_ns / 1e3, d.count, k.dp_releases, k.dp_slices_max_per_release, d.mean_ns() / 1e3, d.max_ns / 1e3,
-      node.decoder().drops(gw::fw::DropReason::kBadCrc) + node.decoder().drops(gw::fw::DropReason::kBadSequence),
+      node.decoder().drops(gw::fw::DropReason::bad_crc) + node.decoder().drops(gw::fw::DropReason::bad_sequence),
       node.decoder().total_drops(), k.plan_rx_ok, k.plan_rx_bad, k.plan_tx_ok, k.plan_tx_failed,
       k.spat_changes);
 }

@@ -63,7 +63,7 @@ nlohmann::json ecu_stats_json(const gw::fw::EcuNode& node, std::uint64_t skipped
   }
   const auto& k = node.counters();
   nlohmann::json by_reason = nlohmann::json::object();
-  for (std::size_t i = 0; i < static_cast<std::size_t>(gw::fw::DropReason::kCount); ++i) {
+  for (std::size_t i = 0; i < static_cast<std::size_t>(gw::fw::DropReason::count); ++i) {
     const auto reason = static_cast<gw::fw::DropReason>(i);
     by_reason[gw::fw::to_string(reason)] = node.decoder().drops(reason);
   }

@@ -14,7 +14,7 @@ void TracedPort::record(const hal::CanFrame& f) {
 
 hal::Status TracedPort::send(const hal::CanFrame& f) {
   const hal::Status s = inner_->send(f);
-  if (s == hal::Status::kOk) record(f);
+  if (s == hal::Status::ok) record(f);
   return s;
 }
 
@@ -22,16 +22,16 @@ hal::Status TracedPort::receive(hal::CanFrame& f, std::uint64_t timeout_us) {
   if (has_pending_) {
     has_pending_ = false;
     f = pending_;
-    return hal::Status::kOk;
+    return hal::Status::ok;
   }
   const hal::Status s = inner_->receive(f, timeout_us);
-  if (s == hal::Status::kOk) record(f);
+  if (s == hal::Status::ok) record(f);
   return s;
 }
 
 bool TracedPort::wait_for_frame(std::uint64_t timeout_us) {
   if (has_pending_) return true;
-  if (inner_->receive(pending_, timeout_us) != hal::Status::kOk) return false;
+  if (inner_->receive(pending_, timeout_us) != hal::Status::ok) return false;
   record(pending_);
   has_pending_ = true;
   return true;

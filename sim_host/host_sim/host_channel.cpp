@@ -20,7 +20,7 @@ HostChannel::HostChannel(int node, std::unique_ptr<hal::CanPort> port, HostTrace
 }
 
 bool HostChannel::send(const hal::CanFrame& f) {
-  if (port_->send(f) != hal::Status::kOk) {
+  if (port_->send(f) != hal::Status::ok) {
     ++send_failures_;
     return false;
   }
@@ -30,7 +30,7 @@ bool HostChannel::send(const hal::CanFrame& f) {
 
 hal::Status HostChannel::receive(hal::CanFrame& f, std::uint64_t timeout_us) {
   const hal::Status st = port_->receive(f, timeout_us);
-  if (st == hal::Status::kOk && trace_) trace_->record(trace_index_, trace_time_us(), f);
+  if (st == hal::Status::ok && trace_) trace_->record(trace_index_, trace_time_us(), f);
   return st;
 }
 

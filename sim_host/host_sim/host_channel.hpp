@@ -46,7 +46,7 @@ class HostChannel {
   HostTrace* trace_;
   std::size_t trace_index_;
   gw::fw::FrameEncoder encoder_;
-  gw::fw::FrameDecoder decoder_{dbc::Node::kHost};
+  gw::fw::FrameDecoder decoder_{dbc::Node::host};
   std::uint64_t send_failures_ = 0;
   bool simulated_time_ = false;
   std::uint64_t tick_start_us_ = 0;

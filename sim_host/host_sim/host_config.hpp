@@ -55,7 +55,7 @@ struct NodeFailure {
 
 struct ModeChange {
   double t_s = 0.0;
-  int mode = 0;  // EcuStatus.Mode raw value (dbc::EcuStatusMode)
+  int mode = 0;  // EcuStatus.Mode raw value (dbc::Mode)
 };
 
 // What the host learnt about one ECU from its EcuStatus / EcuTickDone frames.

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "can_dbc/greenwave_dbc.hpp"
 #include "firmware/can_codec/frame_encoder.hpp"
 #include "firmware/model/signal_timing.hpp"
 #include "hal/can_frame.hpp"
@@ -13,10 +14,8 @@
 
 namespace gw::sim {
 
-// What a SimSync asks of the ECUs. Hold: the planning phase (time does not advance).
-enum class SyncCommand : std::uint8_t { run, hold, stop };
-
-hal::CanFrame sim_sync_frame(std::uint32_t tick, double period_s, SyncCommand cmd);
+// A SimSync: what it asks of the ECUs (Hold: the planning phase, time does not advance).
+hal::CanFrame sim_sync_frame(std::uint32_t tick, double period_s, dbc::SimSyncCommand cmd);
 hal::CanFrame vehicle_state_frame(gw::fw::FrameEncoder& enc, const PlantState& x);
 // valid = false for the first vehicle (no target ahead).
 hal::CanFrame radar_frame(gw::fw::FrameEncoder& enc, bool valid, double gap_m, double rel_speed_mps);

@@ -8,24 +8,24 @@ namespace gw::sim {
 
 namespace {
 
-const char* mode_name(int mode) { return dbc::to_string(static_cast<dbc::EcuStatusMode>(mode)); }
+const char* mode_name(int mode) { return dbc::to_string(static_cast<dbc::Mode>(mode)); }
 
-LeaderReason reason_of(const EcuReport& e) {
-  if (!e.leader) return LeaderReason::none;
-  if (e.node == 1) return LeaderReason::initial;
-  if (e.condition1) return LeaderReason::condition1;
-  if (e.condition2) return LeaderReason::condition2;
-  return LeaderReason::initial;
+gw::fw::RoleReason reason_of(const EcuReport& e) {
+  if (!e.leader) return gw::fw::RoleReason::none;
+  if (e.node == 1) return gw::fw::RoleReason::initial;
+  if (e.condition1) return gw::fw::RoleReason::condition1;
+  if (e.condition2) return gw::fw::RoleReason::condition2;
+  return gw::fw::RoleReason::initial;
 }
 
 }  // namespace
 
 std::string describe_bus_decision(const EcuReport& e) {
-  const LeaderReason why = reason_of(e);
+  const gw::fw::RoleReason why = reason_of(e);
   const std::string verdict = !e.leader ? "follower"
-                              : why == LeaderReason::initial
+                              : why == gw::fw::RoleReason::initial
                                   ? "leader (initial)"
-                                  : fmt::format("NEW LEADER ({})", why == LeaderReason::condition1 ? "condition 1"
+                                  : fmt::format("NEW LEADER ({})", why == gw::fw::RoleReason::condition1 ? "condition 1"
                                                                                                      : "condition 2");
   return fmt::format("vehicle {}: {} — EcuStatus at release: Mode {}, Condition1 {}, Condition2 {}", e.node, verdict,
                      e.ready ? mode_name(e.modes.empty() ? e.mode : e.modes.front().mode) : "never ready", e.condition1 ? "Met" : "NotMet",
@@ -49,7 +49,7 @@ void build_run_result(const Scenario& s, const World& world, const std::vector<E
     VehicleResult v;
     v.index = static_cast<int>(i) + 1;
     v.vehicle_class = s.classes[static_cast<std::size_t>(s.platoon[i])].name;
-    v.role = e.leader ? Role::leader : Role::follower;
+    v.role = e.leader ? gw::fw::DriveMode::leader : gw::fw::DriveMode::follower;
     v.reason = reason_of(e);
     v.follows = e.leader ? 0 : v.index - 1;
     v.decision = describe_bus_decision(e);

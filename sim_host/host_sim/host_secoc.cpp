@@ -23,7 +23,7 @@ bool HostSecOc::spat_auth(std::size_t k, std::size_t light, const hal::CanFrame&
 
 void HostSecOc::on_beacon_auth(std::size_t k, const hal::CanFrame& auth_tx) {
   dbc::V2vAuthTx m;
-  if (k >= beacon_auth_.size() || dbc::unpack(auth_tx.data, auth_tx.len, m) != dbc::Status::kOk) return;
+  if (k >= beacon_auth_.size() || dbc::unpack(auth_tx.data, auth_tx.len, m) != dbc::Status::ok) return;
   auto& p = beacon_auth_[k][m.link];
   p.valid = true;
   p.frame = auth_tx;

@@ -44,7 +44,7 @@ void sleep_until_mono_ns(std::uint64_t t) {
 // A frame the DBC has the ECU send: what EcuTickDone.FramesSent counts.
 bool sent_by_ecu(const hal::CanFrame& f) {
   const int i = dbc::find_message_index(f.id);
-  return !f.extended && i >= 0 && dbc::kMessages[static_cast<std::size_t>(i)].sender == dbc::Node::kEcu;
+  return !f.extended && i >= 0 && dbc::kMessages[static_cast<std::size_t>(i)].sender == dbc::Node::ecu;
 }
 
 // Real time: how long a restarted ECU process may take to start and send its first
@@ -180,7 +180,7 @@ struct HostSimulator::Impl {
       } else if constexpr (std::is_same_v<M, dbc::EcuTickDone>) {
         if (m.tick == static_cast<std::uint32_t>(tick) && m.node_id == k + 1) done = m.frames_sent;
         auto& rep = reports[k];
-        if (m.overrun == dbc::EcuTickDoneOverrun::kOverrun) ++rep.overruns;
+        if (m.overrun == dbc::Overrun::overrun) ++rep.overruns;
         rep.max_exec_us = std::max<std::uint32_t>(rep.max_exec_us, m.control_exec_time);
       } else if constexpr (std::is_same_v<M, dbc::EcuStatus>) {
         on_status(k, m, tick);
@@ -276,10 +276,10 @@ struct HostSimulator::Impl {
     for (auto& r : out.restarts) {
       if (r.node != static_cast<int>(k) + 1 || !released) continue;
       if (r.first_status_t_s < 0) r.first_status_t_s = sim_now(tick);
-      const bool controlled = m.mode == dbc::EcuStatusMode::kAcc || m.mode == dbc::EcuStatusMode::kCacc ||
-                              m.mode == dbc::EcuStatusMode::kDpTracking;
+      const bool controlled = m.mode == dbc::Mode::acc || m.mode == dbc::Mode::cacc ||
+                              m.mode == dbc::Mode::dp_tracking;
       if (controlled && r.controlled_t_s < 0) r.controlled_t_s = sim_now(tick);
-      if (m.mode == dbc::EcuStatusMode::kDpTracking && r.plan_t_s < 0) r.plan_t_s = sim_now(tick);
+      if (m.mode == dbc::Mode::dp_tracking && r.plan_t_s < 0) r.plan_t_s = sim_now(tick);
     }
     if (released && mode != rep.mode) rep.modes.push_back({sim_now(tick), mode});
     rep.mode = mode;
@@ -287,11 +287,11 @@ struct HostSimulator::Impl {
     rep.e2e_errors = m.e2e_errors;
     rep.rx_drops = m.rx_drops;
     rep.task_load_pct = m.task_load;
-    if (!rep.ready && m.mode != dbc::EcuStatusMode::kStandby) {
+    if (!rep.ready && m.mode != dbc::Mode::standby) {
       rep.ready = true;
-      rep.leader = m.mode == dbc::EcuStatusMode::kDpTracking;
-      rep.condition1 = m.condition1 == dbc::EcuStatusCondition1::kMet;
-      rep.condition2 = m.condition2 == dbc::EcuStatusCondition2::kMet;
+      rep.leader = m.mode == dbc::Mode::dp_tracking;
+      rep.condition1 = m.condition1 == dbc::Condition1::met;
+      rep.condition2 = m.condition2 == dbc::Condition2::met;
     }
   }
 
@@ -302,7 +302,7 @@ struct HostSimulator::Impl {
     for (auto& c : ch) c->begin_trace_tick(us);
   }
 
-  void send_tick(long tick, SyncCommand cmd) {
+  void send_tick(long tick, dbc::SimSyncCommand cmd) {
     const double t = sim_now(tick);
     const hal::CanFrame sync = sim_sync_frame(static_cast<std::uint32_t>(tick), tick_s, cmd);  // the same on every channel
     begin_trace_tick();
@@ -319,7 +319,7 @@ struct HostSimulator::Impl {
       double gap = radar.valid ? radar.gap_m : 0.0;
       if (faults) faults->radar(k, t, radar_valid, gap);
       put(k, radar_frame(c.encoder(), radar_valid, gap, radar_valid ? radar.rel_speed_mps : 0.0), tick);
-      const std::uint32_t anchor = gw::fw::secoc::anchor(cmd == SyncCommand::run, static_cast<std::uint32_t>(tick));
+      const std::uint32_t anchor = gw::fw::secoc::anchor(cmd == dbc::SimSyncCommand::run, static_cast<std::uint32_t>(tick));
       hal::CanFrame auth;
       if (tick % spat_every == 0)
         for (std::size_t j = 0; j < world.light_count(); ++j) {
@@ -367,7 +367,7 @@ struct HostSimulator::Impl {
         if (now >= deadline) break;
         hal::CanFrame f;
         const auto slice = std::min<std::uint64_t>(kWaitSliceUs, (deadline - now) / 1000 + 1);
-        if (ch[k]->receive(f, slice) == hal::Status::kOk) {
+        if (ch[k]->receive(f, slice) == hal::Status::ok) {
           take(k, f);
           continue;
         }
@@ -381,7 +381,7 @@ struct HostSimulator::Impl {
     std::vector<NodeFailure> late;
     for (std::size_t k = 0; k < n; ++k) {
       hal::CanFrame f;
-      while (!barrier[k].complete() && ch[k]->receive(f, 0) == hal::Status::kOk) take(k, f);
+      while (!barrier[k].complete() && ch[k]->receive(f, 0) == hal::Status::ok) take(k, f);
       if (!barrier[k].complete())
         late.push_back({static_cast<int>(k) + 1,
                         barrier[k].tick_done_seen()
@@ -413,7 +413,7 @@ struct HostSimulator::Impl {
     take_held(tick);
     for (std::size_t k = 0; k < n; ++k) {
       hal::CanFrame f;
-      while (ch[k]->receive(f, 0) == hal::Status::kOk) (void)take_frame(k, f, tick);
+      while (ch[k]->receive(f, 0) == hal::Status::ok) (void)take_frame(k, f, tick);
     }
     if (stop_requested()) return Failure{"interrupted (stop requested)", {}};
     if (hooks.check_nodes) {
@@ -441,7 +441,7 @@ struct HostSimulator::Impl {
     return Failure{msg, std::move(dead)};
   }
 
-  std::optional<Failure> exchange(long tick, SyncCommand cmd) {
+  std::optional<Failure> exchange(long tick, dbc::SimSyncCommand cmd) {
     if (released && tick == cfg.delay_sync_tick && cfg.delay_sync_s > 0.0) {
       const std::uint64_t until = mono_ns() + static_cast<std::uint64_t>(cfg.delay_sync_s * 1e9);
       sleep_until_mono_ns(until);
@@ -541,7 +541,7 @@ struct HostSimulator::Impl {
               nr});
         break;
       }
-      if (auto f = exchange(hold, SyncCommand::hold)) fail(std::move(*f));
+      if (auto f = exchange(hold, dbc::SimSyncCommand::hold)) fail(std::move(*f));
       else if (auto t = trace_failure()) fail(std::move(*t));
       ++hold;
       if (hold % 100 == 0) report_progress(hold, 0.0);
@@ -568,7 +568,7 @@ struct HostSimulator::Impl {
           fail(std::move(*t));
           break;
         }
-        if (auto f = exchange(k, SyncCommand::run)) {
+        if (auto f = exchange(k, dbc::SimSyncCommand::run)) {
           fail(std::move(*f));
           break;
         }
@@ -587,7 +587,7 @@ struct HostSimulator::Impl {
     }
     // Stop every ECU (a dead one simply does not read it) and keep everything recorded.
     begin_trace_tick();
-    for (auto& c : ch) c->send(sim_sync_frame(static_cast<std::uint32_t>(out.run_ticks), tick_s, SyncCommand::stop));
+    for (auto& c : ch) c->send(sim_sync_frame(static_cast<std::uint32_t>(out.run_ticks), tick_s, dbc::SimSyncCommand::stop));
     if (hooks.after_send) hooks.after_send();
     if (trace) {
       trace->finish();
@@ -607,8 +607,8 @@ struct HostSimulator::Impl {
     out.v2v_lost = relay.lost();
     out.v2v_delivered = relay.delivered();
     for (const auto& c : ch) {
-      out.host_e2e_bad_crc += c->decoder().drops(gw::fw::DropReason::kBadCrc);
-      out.host_e2e_bad_sequence += c->decoder().drops(gw::fw::DropReason::kBadSequence);
+      out.host_e2e_bad_crc += c->decoder().drops(gw::fw::DropReason::bad_crc);
+      out.host_e2e_bad_sequence += c->decoder().drops(gw::fw::DropReason::bad_sequence);
     }
     out.result = world.take_result();
     build_run_result(s, world, reports, out.result);

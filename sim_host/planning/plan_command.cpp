@@ -95,12 +95,12 @@ int run_plan_command(const Scenario& scenario, int vehicle_index1, const std::st
   out << fmt::format("vehicle {} ({}), start s0 = {:.2f} m, v0 = 0, t0 = 0; scenario {}\n", vehicle_index1,
                      scenario.classes[static_cast<std::size_t>(scenario.platoon[static_cast<std::size_t>(index0)])].name,
                      s0, scenario.name);
-  if (plan.status == gw::fw::PlanStatus::kInvalidProblem) {
+  if (plan.status == gw::fw::PlanStatus::invalid_problem) {
     out << "error: the planning problem is outside the planner's limits (grid, steps, accelerations)\n";
     return 2;
   }
   print_plan_summary(plan, scenario, out);
-  if (plan.status == gw::fw::PlanStatus::kOptimal) print_certificate(problem, *planner, out);
+  if (plan.status == gw::fw::PlanStatus::optimal) print_certificate(problem, *planner, out);
   if (!out_csv.empty()) {
     std::ofstream file(out_csv);
     if (!file) {
@@ -110,7 +110,7 @@ int run_plan_command(const Scenario& scenario, int vehicle_index1, const std::st
     write_plan_csv(plan, file);
     out << "wrote " << out_csv << "\n";
   }
-  return plan.status == gw::fw::PlanStatus::kOptimal ? 0 : 1;
+  return plan.status == gw::fw::PlanStatus::optimal ? 0 : 1;
 }
 
 }  // namespace gw::sim

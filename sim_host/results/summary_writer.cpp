@@ -120,7 +120,7 @@ void print_summary(const RunResult& r, std::ostream& out) {
              "min_gap", "min_tgap", "stops", "red", "coll");
   for (const auto& v : r.vehicles) {
     // The paper's labels: F follower, L leader, HC the heavy vehicle as a new leader.
-    const char* role = v.role == Role::follower ? "F" : (v.vehicle_class == "heavy" ? "HC" : "L");
+    const char* role = v.role == gw::fw::DriveMode::follower ? "F" : (v.vehicle_class == "heavy" ? "HC" : "L");
     fmt::print(out, "{:>3} {:>5} {:>4} {:>10} {:>7} {:>9.2f} {:>9} {:>7.3f} {:>8.2f} {:>7.2f} {:>7} {:>8} {:>5} {:>4} {:>4}\n",
                v.index, v.vehicle_class, role, to_string(v.reason), v.follows, v.energy_wh,
                v.finished ? fmt::format("{:.2f}", v.travel_time_s) : std::string("DNF"), v.avg_motor_eff,

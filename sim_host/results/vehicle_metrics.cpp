@@ -5,14 +5,14 @@
 
 namespace gw::sim {
 
-const char* to_string(Role r) { return r == Role::leader ? "leader" : "follower"; }
+const char* to_string(gw::fw::DriveMode m) { return m == gw::fw::DriveMode::leader ? "leader" : "follower"; }
 
-const char* to_string(LeaderReason r) {
+const char* to_string(gw::fw::RoleReason r) {
   switch (r) {
-    case LeaderReason::initial: return "initial";
-    case LeaderReason::condition1: return "condition1";
-    case LeaderReason::condition2: return "condition2";
-    case LeaderReason::none: break;
+    case gw::fw::RoleReason::initial: return "initial";
+    case gw::fw::RoleReason::condition1: return "condition1";
+    case gw::fw::RoleReason::condition2: return "condition2";
+    case gw::fw::RoleReason::none: break;
   }
   return "none";
 }

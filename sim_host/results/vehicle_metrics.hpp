@@ -7,21 +7,20 @@
 #include <vector>
 
 #include "firmware/model/signal_timing.hpp"
+#include "firmware/strategy/role_decision.hpp"
 #include "sim_host/plant/vehicle_plant.hpp"
 
 namespace gw::sim {
 
-enum class Role { leader, follower };
-enum class LeaderReason { initial, condition1, condition2, none };
-
-const char* to_string(Role r);
-const char* to_string(LeaderReason r);
+// The role and its reason are the firmware's own enums (firmware/strategy/role_decision.hpp).
+const char* to_string(gw::fw::DriveMode m);
+const char* to_string(gw::fw::RoleReason r);
 
 struct VehicleResult {
   int index = 0;                  // 1-based position in the platoon
   std::string vehicle_class;      // "light" / "heavy"
-  Role role = Role::follower;
-  LeaderReason reason = LeaderReason::none;
+  gw::fw::DriveMode role = gw::fw::DriveMode::follower;
+  gw::fw::RoleReason reason = gw::fw::RoleReason::none;
   int follows = 0;                // index of the vehicle tracked, 0 for a leader
   double energy_wh = 0.0;
   double travel_time_s = 0.0;     // from release (t = 0) to crossing the route end

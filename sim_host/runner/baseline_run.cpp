@@ -35,8 +35,8 @@ RunResult run_baseline(const Scenario& s, double horizon_s) {
     VehicleResult v;
     v.index = static_cast<int>(i) + 1;
     v.vehicle_class = s.classes[static_cast<std::size_t>(s.platoon[i])].name;
-    v.role = i == 0 ? Role::leader : Role::follower;
-    v.reason = i == 0 ? LeaderReason::initial : LeaderReason::none;
+    v.role = i == 0 ? gw::fw::DriveMode::leader : gw::fw::DriveMode::follower;
+    v.reason = i == 0 ? gw::fw::RoleReason::initial : gw::fw::RoleReason::none;
     v.follows = static_cast<int>(i);
     v.decision = "baseline: no strategy";
     world.finish(i, v);

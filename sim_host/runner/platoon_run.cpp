@@ -15,16 +15,6 @@ namespace gw::sim {
 
 namespace {
 
-LeaderReason to_reason(gw::fw::RoleReason r) {
-  switch (r) {
-    case gw::fw::RoleReason::initial: return LeaderReason::initial;
-    case gw::fw::RoleReason::condition1: return LeaderReason::condition1;
-    case gw::fw::RoleReason::condition2: return LeaderReason::condition2;
-    case gw::fw::RoleReason::none: break;
-  }
-  return LeaderReason::none;
-}
-
 struct Beacon {
   bool valid = false;
   double sent_s = 0.0;
@@ -32,9 +22,6 @@ struct Beacon {
   double accel = 0.0;
 };
 
-}  // namespace
-
-namespace {
 // "; own DP plan: light 1 at 61.20 s, light 2 at 199.80 s, status optimal"
 std::string plan_summary(const gw::fw::EcuApp& ecu) {
   const auto& p = ecu.plan();
@@ -103,7 +90,7 @@ std::string describe_decision(const Scenario& s, int index0, const gw::fw::EcuAp
   const char* verdict = !d.leader ? "follower" : (d.reason == gw::fw::RoleReason::condition1 ? "NEW LEADER (condition 1)"
                                                                                               : "NEW LEADER (condition 2)");
   if (d.leader && ecu.platoon().split_off) verdict = "NEW LEADER (condition 1, platoon split)";
-  const bool kept_following = ecu.rejected_leader_plan() != gw::fw::PlanStatus::kNone;
+  const bool kept_following = ecu.rejected_leader_plan() != gw::fw::PlanStatus::none;
   if (kept_following) verdict = "follower";
   return fmt::format("vehicle {}: {} — predicted following: {}; Avg(eta_tr) {:.4f} {} threshold {:.4f}{}{}", index0 + 1,
                      verdict, lights, d.avg_motor_eff, d.condition2_ok ? ">=" : "<", d.threshold,
@@ -198,9 +185,9 @@ RunResult run_platoon(const Scenario& s, std::unique_ptr<Plant> plant) {
     VehicleResult v;
     v.index = static_cast<int>(i) + 1;
     v.vehicle_class = s.classes[static_cast<std::size_t>(s.platoon[i])].name;
-    v.role = ecu.drive_mode() == gw::fw::DriveMode::leader ? Role::leader : Role::follower;
-    v.reason = v.role == Role::leader ? to_reason(ecu.decision().reason) : LeaderReason::none;
-    v.follows = v.role == Role::leader ? 0 : v.index - 1;
+    v.role = ecu.drive_mode();
+    v.reason = v.role == gw::fw::DriveMode::leader ? ecu.decision().reason : gw::fw::RoleReason::none;
+    v.follows = v.role == gw::fw::DriveMode::leader ? 0 : v.index - 1;
     v.decision = plan.decisions[i];
     world.finish(i, v);
     out.vehicles.push_back(v);

@@ -108,7 +108,7 @@ bool parse_candump_frame(std::string_view t, hal::CanFrame& f, std::string& erro
     }
   }
   const hal::FrameError fe = hal::validate_frame(f);
-  if (fe != hal::FrameError::kNone) return fail(error, hal::to_string(fe));
+  if (fe != hal::FrameError::none) return fail(error, hal::to_string(fe));
   return true;
 }
 

@@ -69,7 +69,7 @@ CandumpWriter::~CandumpWriter() { close(); }
 
 bool CandumpWriter::record(std::uint64_t timestamp_us, const hal::CanFrame& f) {
   if (fd_ < 0) return false;
-  if (hal::validate_frame(f) != hal::FrameError::kNone) {
+  if (hal::validate_frame(f) != hal::FrameError::none) {
     ++rejected_;
     return false;
   }

@@ -90,36 +90,36 @@ bool parse_id(std::string_view id, hal::CanFrame& f, bool& error_frame, const ch
 
 LineKind finish(hal::CanFrame& f, bool error_frame, const char*& error) {
   if (error_frame) {
-    if (f.rtr || f.fd || f.len > 8) return error = "error frame must be a classic 8-byte frame", LineKind::kBad;
+    if (f.rtr || f.fd || f.len > 8) return error = "error frame must be a classic 8-byte frame", LineKind::bad;
     f.extended = false;
-    return LineKind::kError;
+    return LineKind::error;
   }
   const hal::FrameError fe = hal::validate_frame(f);
-  if (fe != hal::FrameError::kNone) return error = hal::to_string(fe), LineKind::kBad;
-  return LineKind::kFrame;
+  if (fe != hal::FrameError::none) return error = hal::to_string(fe), LineKind::bad;
+  return LineKind::frame;
 }
 
 // "123#DEADBEEF", "123#R3", "123##1DEAD".
 LineKind parse_compact(std::string_view t, hal::CanFrame& f, const char*& error) {
   const std::size_t hash = t.find('#');
-  if (hash == std::string_view::npos) return error = "no '#' between CAN ID and data", LineKind::kBad;
+  if (hash == std::string_view::npos) return error = "no '#' between CAN ID and data", LineKind::bad;
   bool error_frame = false;
-  if (!parse_id(t.substr(0, hash), f, error_frame, error)) return LineKind::kBad;
+  if (!parse_id(t.substr(0, hash), f, error_frame, error)) return LineKind::bad;
   std::string_view rest = t.substr(hash + 1);
   if (!rest.empty() && (rest[0] == 'R' || rest[0] == 'r')) {
     f.rtr = true;
-    if (rest.size() > 2) return error = "remote frame takes at most one DLC digit after 'R'", LineKind::kBad;
+    if (rest.size() > 2) return error = "remote frame takes at most one DLC digit after 'R'", LineKind::bad;
     if (rest.size() == 2) {
       const int dlc = hex_value(rest[1]);
-      if (dlc < 0 || dlc > 8) return error = "remote frame DLC is not 0..8", LineKind::kBad;
+      if (dlc < 0 || dlc > 8) return error = "remote frame DLC is not 0..8", LineKind::bad;
       f.len = static_cast<std::uint8_t>(dlc);
     }
     return finish(f, error_frame, error);
   }
   if (!rest.empty() && rest[0] == '#') {
-    if (rest.size() < 2) return error = "CAN FD frame lacks its flags nibble after '##'", LineKind::kBad;
+    if (rest.size() < 2) return error = "CAN FD frame lacks its flags nibble after '##'", LineKind::bad;
     const int flags = hex_value(rest[1]);
-    if (flags < 0) return error = "CAN FD flags are not hex", LineKind::kBad;
+    if (flags < 0) return error = "CAN FD flags are not hex", LineKind::bad;
     f.fd = true;
     f.fd_flags = static_cast<std::uint8_t>(flags & ~kCanFdFdf);
     rest.remove_prefix(2);
@@ -132,11 +132,11 @@ LineKind parse_compact(std::string_view t, hal::CanFrame& f, const char*& error)
       ++i;
       continue;
     }
-    if (i + 1 >= n) return error = "odd number of hex digits in data", LineKind::kBad;
+    if (i + 1 >= n) return error = "odd number of hex digits in data", LineKind::bad;
     const int hi = hex_value(rest[i]);
     const int lo = hex_value(rest[i + 1]);
-    if (hi < 0 || lo < 0) return error = "data is not hex", LineKind::kBad;
-    if (f.len >= max) return error = f.fd ? "CAN FD data longer than 64 bytes" : "classic CAN data longer than 8 bytes", LineKind::kBad;
+    if (hi < 0 || lo < 0) return error = "data is not hex", LineKind::bad;
+    if (f.len >= max) return error = f.fd ? "CAN FD data longer than 64 bytes" : "classic CAN data longer than 8 bytes", LineKind::bad;
     f.data[f.len++] = static_cast<std::uint8_t>(hi * 16 + lo);
     i += 2;
   }
@@ -146,17 +146,17 @@ LineKind parse_compact(std::string_view t, hal::CanFrame& f, const char*& error)
 // "123   [4]  DE AD BE EF" (after the interface), "[0]  remote request", FD "[12]".
 LineKind parse_spaced(std::string_view id, std::string_view rest, hal::CanFrame& f, const char*& error) {
   bool error_frame = false;
-  if (!parse_id(id, f, error_frame, error)) return LineKind::kBad;
+  if (!parse_id(id, f, error_frame, error)) return LineKind::bad;
   skip_blanks(rest);
   const std::string_view dlc_word = take_word(rest);
   if (dlc_word.size() < 3 || dlc_word.front() != '[' || dlc_word.back() != ']')
-    return error = "expected '[len]' after the CAN ID", LineKind::kBad;
+    return error = "expected '[len]' after the CAN ID", LineKind::bad;
   unsigned len = 0;
   for (char c : dlc_word.substr(1, dlc_word.size() - 2)) {
-    if (c < '0' || c > '9' || len > 64) return error = "'[len]' is not a number", LineKind::kBad;
+    if (c < '0' || c > '9' || len > 64) return error = "'[len]' is not a number", LineKind::bad;
     len = len * 10 + static_cast<unsigned>(c - '0');
   }
-  if (len > 64) return error = "'[len]' is above 64", LineKind::kBad;
+  if (len > 64) return error = "'[len]' is above 64", LineKind::bad;
   skip_blanks(rest);
   if (rest.substr(0, 14) == "remote request") {
     f.rtr = true;
@@ -168,17 +168,17 @@ LineKind parse_spaced(std::string_view id, std::string_view rest, hal::CanFrame&
   while (got < len) {
     skip_blanks(rest);
     const std::string_view b = take_word(rest);
-    if (b.size() != 2) return error = b.empty() ? "fewer data bytes than '[len]'" : "data byte is not two hex digits", LineKind::kBad;
+    if (b.size() != 2) return error = b.empty() ? "fewer data bytes than '[len]'" : "data byte is not two hex digits", LineKind::bad;
     const int hi = hex_value(b[0]);
     const int lo = hex_value(b[1]);
-    if (hi < 0 || lo < 0) return error = "data is not hex", LineKind::kBad;
+    if (hi < 0 || lo < 0) return error = "data is not hex", LineKind::bad;
     f.data[got++] = static_cast<std::uint8_t>(hi * 16 + lo);
   }
   f.len = got;
   skip_blanks(rest);
   // candump -a appends the ASCII view in quotes, -e appends ERRORFRAME and its decoding.
   if (!rest.empty() && rest.front() != '\'' && rest.substr(0, 10) != "ERRORFRAME")
-    return error = "more data bytes than '[len]'", LineKind::kBad;
+    return error = "more data bytes than '[len]'", LineKind::bad;
   return finish(f, error_frame, error);
 }
 
@@ -187,24 +187,24 @@ LineKind parse_spaced(std::string_view id, std::string_view rest, hal::CanFrame&
 LineKind parse_trace_line(std::string_view s, TraceLine& out, const char*& error) {
   while (!s.empty() && (s.back() == '\r' || is_blank(s.back()))) s.remove_suffix(1);
   skip_blanks(s);
-  if (s.empty() || s.front() == '#') return LineKind::kSkip;
+  if (s.empty() || s.front() == '#') return LineKind::skip;
   out.frame = hal::CanFrame{};
   out.has_timestamp = false;
   if (s.front() == '(') {
-    if (!parse_timestamp(s, out.timestamp_us, error)) return LineKind::kBad;
+    if (!parse_timestamp(s, out.timestamp_us, error)) return LineKind::bad;
     out.has_timestamp = true;
-    if (s.empty() || !is_blank(s.front())) return error = "expected ' ' after the timestamp", LineKind::kBad;
+    if (s.empty() || !is_blank(s.front())) return error = "expected ' ' after the timestamp", LineKind::bad;
     skip_blanks(s);
   }
   out.iface = take_word(s);
-  if (out.iface.empty()) return error = "no interface name", LineKind::kBad;
-  if (s.empty()) return error = "no frame after the interface name", LineKind::kBad;
+  if (out.iface.empty()) return error = "no interface name", LineKind::bad;
+  if (s.empty()) return error = "no frame after the interface name", LineKind::bad;
   skip_blanks(s);
   const std::string_view first = take_word(s);
   if (first.find('#') != std::string_view::npos) {
     skip_blanks(s);
     // candump -l may be followed by a direction flag (T/R) in newer can-utils.
-    if (!s.empty() && !(s.size() == 1 && (s[0] == 'T' || s[0] == 'R'))) return error = "unexpected text after the frame", LineKind::kBad;
+    if (!s.empty() && !(s.size() == 1 && (s[0] == 'T' || s[0] == 'R'))) return error = "unexpected text after the frame", LineKind::bad;
     return parse_compact(first, out.frame, error);
   }
   return parse_spaced(first, s, out.frame, error);

@@ -19,10 +19,10 @@
 namespace gw::sim::trace {
 
 enum class LineKind : std::uint8_t {
-  kFrame,    // a data or remote frame in `frame`
-  kError,    // an error frame: frame.id holds the error class bits (without CAN_ERR_FLAG)
-  kSkip,     // blank line or '#' comment
-  kBad,      // malformed: `error` says what
+  frame,    // a data or remote frame in `frame`
+  error,    // an error frame: frame.id holds the error class bits (without CAN_ERR_FLAG)
+  skip,     // blank line or '#' comment
+  bad,      // malformed: `error` says what
 };
 
 struct TraceLine {

@@ -49,7 +49,7 @@ BENCHMARK(BM_Crc8Frame);
 // Full receive path of one control tick's frame: ID lookup, DLC, E2E, unpack, hand-over.
 void BM_DecodeVehicleStateFrame(benchmark::State& state) {
   gw::fw::FrameEncoder enc;
-  gw::fw::FrameDecoder dec(gw::dbc::Node::kEcu);
+  gw::fw::FrameDecoder dec(gw::dbc::Node::ecu);
   gw::dbc::VehicleState m;
   m.speed = 13.37;
   gw::hal::CanFrame frames[15];

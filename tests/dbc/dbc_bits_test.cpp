@@ -15,7 +15,7 @@ using Bytes = std::array<std::uint8_t, 8>;
 template <class Msg>
 Bytes packed(const Msg& m) {
   Bytes b{};
-  EXPECT_EQ(pack(m, b.data()), Status::kOk);
+  EXPECT_EQ(pack(m, b.data()), Status::ok);
   return b;
 }
 
@@ -26,7 +26,7 @@ TEST(DbcBits, VehicleStateIntelSignedAcrossBytes) {
   m.position = -200.0;  // raw -20000 -> 2^24 - 20000 = 0xFFB1E0 at 40..63, little-endian E0 B1 FF
   EXPECT_EQ(packed(m), (Bytes{0x00, 0x00, 0xD2, 0xF4, 0x7F, 0xE0, 0xB1, 0xFF}));
   VehicleState back;
-  ASSERT_EQ(unpack(packed(m).data(), 8, back), Status::kOk);
+  ASSERT_EQ(unpack(packed(m).data(), 8, back), Status::ok);
   EXPECT_NEAR(back.speed, 12.34, 1e-9);
   EXPECT_NEAR(back.accel, -0.01, 1e-9);
   EXPECT_NEAR(back.position, -200.0, 1e-9);
@@ -34,7 +34,7 @@ TEST(DbcBits, VehicleStateIntelSignedAcrossBytes) {
 
 TEST(DbcBits, RadarMotorolaSignedThirteenBits) {
   Radar m;
-  m.valid = RadarValid::kValid;  // bit 12 -> byte1 = 0x10
+  m.valid = Valid::valid;  // bit 12 -> byte1 = 0x10
   m.gap = 250.0;                 // raw 25000 = 0x61A8: byte2 = 0xA8, byte3 = 0x61
   m.rel_speed = -40.0;           // raw -4000 -> 8192 - 4000 = 0x1060; MSB at byte4 bit4:
                                  // byte4 bits 4..0 = 0x1060 >> 8 = 0x10, byte5 = 0x60
@@ -47,14 +47,14 @@ TEST(DbcBits, RadarMotorolaSignedThirteenBits) {
   EXPECT_EQ(packed(m)[5], 0x64);
   Radar back;
   const Bytes wire{0x00, 0x10, 0xA8, 0x61, 0x10, 0x60, 0x00, 0x00};
-  ASSERT_EQ(unpack(wire.data(), 8, back), Status::kOk);
+  ASSERT_EQ(unpack(wire.data(), 8, back), Status::ok);
   EXPECT_NEAR(back.rel_speed, -40.0, 1e-9);
   EXPECT_NEAR(back.gap, 250.0, 1e-9);
 }
 
 TEST(DbcBits, V2vBeaconMotorolaWithOffsetAndIntelAcrossNibbles) {
   V2vBeaconTx m;
-  m.role = V2vBeaconTxRole::kFollower;  // bits 12..13 = 01 -> byte1 |= 0x10
+  m.role = Role::follower;  // bits 12..13 = 01 -> byte1 |= 0x10
   m.plan_id = 11;                       // 0b1011 at 14..17: bits 14,15 = 11 -> byte1 |= 0xC0; bit 17 = 1 -> byte2 = 0x02
   m.input = -5.0;                       // raw -500 -> 1024 - 500 = 524 at 18..27:
                                         // low 6 bits 12 -> byte2 |= 12 << 2 = 0x30; 524 >> 6 = 8 -> byte3 = 0x08
@@ -70,7 +70,7 @@ TEST(DbcBits, V2vBeaconMotorolaWithOffsetAndIntelAcrossNibbles) {
 
 TEST(DbcBits, SpatLightMotorolaDurationsAtOddBitPositions) {
   SpatLight0 m;
-  m.phase = SpatLight0Phase::kGreen;  // bits 12..13 = 01 -> byte1 |= 0x10
+  m.phase = Phase::green;  // bits 12..13 = 01 -> byte1 |= 0x10
   m.time_to_change = 12.3;           // raw 123 at 14..24: bits 14,15 = 0b11 -> byte1 |= 0xC0;
                                      // 123 >> 2 = 30 -> byte2 = 0x1E; bit 24 = 0
   m.stop_line_position = 600;        // at 25..38: 600 & 127 = 88 -> byte3 = 88 << 1 = 0xB0; 600 >> 7 = 4 -> byte4
@@ -80,7 +80,7 @@ TEST(DbcBits, SpatLightMotorolaDurationsAtOddBitPositions) {
   EXPECT_EQ(packed(m), (Bytes{0x00, 0xD0, 0x1E, 0xB0, 0x04, 0x5A, 0x0D, 0xC0}));
   SpatLight0 back;
   const Bytes wire = packed(m);
-  ASSERT_EQ(unpack(wire.data(), 8, back), Status::kOk);
+  ASSERT_EQ(unpack(wire.data(), 8, back), Status::ok);
   EXPECT_NEAR(back.green_duration, 72.0, 1e-9);
   EXPECT_NEAR(back.red_duration, 88.0, 1e-9);
   EXPECT_NEAR(back.time_to_change, 12.3, 1e-9);
@@ -91,7 +91,7 @@ TEST(DbcBits, SimSyncThirtyTwoBitTickLittleEndian) {
   SimSync m;
   m.tick = 0xDEADBEEFU;
   m.period_ms = 10;
-  m.command = SimSyncCommand::kStop;  // bits 40..41 = 01
+  m.command = SimSyncCommand::stop;  // bits 40..41 = 01
   EXPECT_EQ(packed(m), (Bytes{0xEF, 0xBE, 0xAD, 0xDE, 0x0A, 0x01, 0x00, 0x00}));
 }
 
@@ -118,7 +118,7 @@ TEST(DbcBits, PackClearsUnusedBits) {
   Bytes b;
   b.fill(0xFF);
   EcuTickDone m;
-  ASSERT_EQ(pack(m, b.data()), Status::kOk);
+  ASSERT_EQ(pack(m, b.data()), Status::ok);
   EXPECT_EQ(b, (Bytes{}));
 }
 

@@ -27,7 +27,7 @@ int run_pack() {
     const gw::dbc::Status s = gw::dbc::pack_physical(id, values.data(), values.size(), data);
     const int index = gw::dbc::find_message_index(id);
     std::printf("%03X", id);
-    if (s != gw::dbc::Status::kOk || index < 0) {
+    if (s != gw::dbc::Status::ok || index < 0) {
       std::printf(" !%s\n", gw::dbc::to_string(s));
       continue;
     }
@@ -57,7 +57,7 @@ int run_unpack() {
     double values[64] = {};
     const gw::dbc::Status s = gw::dbc::unpack_physical(id, data, len, values, 64);
     std::printf("%03X", id);
-    if (s != gw::dbc::Status::kOk) {
+    if (s != gw::dbc::Status::ok) {
       std::printf(" !%s\n", gw::dbc::to_string(s));
       continue;
     }

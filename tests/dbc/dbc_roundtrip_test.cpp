@@ -31,14 +31,14 @@ TEST(DbcRoundTrip, EveryMessageRandomValuesInRange) {
         in[s] = static_cast<double>(r) * sig.factor + sig.offset;
       }
       std::uint8_t bytes[64] = {};
-      ASSERT_EQ(pack_physical(msg.id, in.data(), msg.signal_count, bytes), Status::kOk) << msg.name;
+      ASSERT_EQ(pack_physical(msg.id, in.data(), msg.signal_count, bytes), Status::ok) << msg.name;
       std::array<double, kMaxSignals> out{};
-      ASSERT_EQ(unpack_physical(msg.id, bytes, msg.dlc, out.data(), out.size()), Status::kOk) << msg.name;
+      ASSERT_EQ(unpack_physical(msg.id, bytes, msg.dlc, out.data(), out.size()), Status::ok) << msg.name;
       for (std::size_t s = 0; s < msg.signal_count; ++s) {
         EXPECT_LE(std::fabs(out[s] - in[s]), msg.signals[s].factor / 2) << msg.name << "." << msg.signals[s].name;
       }
       std::uint8_t again[64] = {};
-      ASSERT_EQ(pack_physical(msg.id, out.data(), msg.signal_count, again), Status::kOk);
+      ASSERT_EQ(pack_physical(msg.id, out.data(), msg.signal_count, again), Status::ok);
       for (int b = 0; b < msg.dlc; ++b) {
         ASSERT_EQ(again[b], bytes[b]) << msg.name << " byte " << b;
       }
@@ -64,12 +64,12 @@ TEST(DbcRoundTrip, TableMatchesTheDbc) {
   EXPECT_TRUE(IsoTpPlanRx::kIsIsoTp);
   EXPECT_EQ(SpatAuth7::kId, 0x417U);  // SecOC cryptographic PDUs carry no E2E (the MAC covers them)
   EXPECT_FALSE(SpatAuth7::kHasE2e);
-  EXPECT_EQ(kMessages[V2vAuthTx::kIndex].sender, Node::kEcu);
-  EXPECT_EQ(kMessages[SecOcDiag::kIndex].sender, Node::kEcu);
+  EXPECT_EQ(kMessages[V2vAuthTx::kIndex].sender, Node::ecu);
+  EXPECT_EQ(kMessages[SecOcDiag::kIndex].sender, Node::ecu);
   EXPECT_EQ(find_message_index(0x123), -1);
   EXPECT_EQ(find_message_index(0x200), static_cast<int>(SpeedCommand::kIndex));
-  EXPECT_EQ(kMessages[SpeedCommand::kIndex].sender, Node::kEcu);
-  EXPECT_EQ(kMessages[SpeedCommand::kIndex].receivers, 1U << static_cast<unsigned>(Node::kHost));
+  EXPECT_EQ(kMessages[SpeedCommand::kIndex].sender, Node::ecu);
+  EXPECT_EQ(kMessages[SpeedCommand::kIndex].receivers, 1U << static_cast<unsigned>(Node::host));
 }
 
 TEST(DbcRoundTrip, GeneratedHeaderCarriesTheBanner) {

@@ -57,67 +57,67 @@ void fuzz(dbc::Node node, unsigned seed) {
     // Oracle for the stateless checks, in the decoder's order.
     const int index = dbc::find_message_index(f.id);
     if (f.extended || f.rtr) {
-      ASSERT_EQ(r.reason, DropReason::kBadFormat);
+      ASSERT_EQ(r.reason, DropReason::bad_format);
       continue;
     }
     if (index < 0) {
-      ASSERT_EQ(r.reason, DropReason::kUnknownId);
+      ASSERT_EQ(r.reason, DropReason::unknown_id);
       continue;
     }
     const dbc::MessageInfo& info = dbc::kMessages[index];
     if (f.fd && !info.is_fd) {  // CAN FD only where the DBC's VFrameFormat says so
-      ASSERT_EQ(r.reason, DropReason::kBadFormat);
+      ASSERT_EQ(r.reason, DropReason::bad_format);
       continue;
     }
     if ((info.receivers & (1U << static_cast<unsigned>(node))) == 0U) {
-      ASSERT_EQ(r.reason, DropReason::kNotReceiver);
+      ASSERT_EQ(r.reason, DropReason::not_receiver);
       continue;
     }
     if (!info.is_iso_tp && f.fd != info.is_fd) {
-      ASSERT_EQ(r.reason, DropReason::kBadFormat);
+      ASSERT_EQ(r.reason, DropReason::bad_format);
       continue;
     }
     // ISO-TP: 1..8 bytes classic, 1..DLC as CAN FD frames on a CAN FD message.
     const bool dlc_ok = info.is_iso_tp ? (f.len >= 1 && f.len <= (f.fd ? info.dlc : 8)) : f.len == info.dlc;
     if (!dlc_ok) {
-      ASSERT_EQ(r.reason, DropReason::kWrongDlc);
+      ASSERT_EQ(r.reason, DropReason::wrong_dlc);
       continue;
     }
     if (info.has_e2e && f.data[0] != e2e_compute_crc(info.e2e_data_id, f.data, f.len)) {
-      ASSERT_EQ(r.reason, DropReason::kBadCrc);
+      ASSERT_EQ(r.reason, DropReason::bad_crc);
       continue;
     }
     if (r.accepted && !info.is_iso_tp) {
       double values[16];
-      ASSERT_EQ(dbc::unpack_physical(f.id, f.data, f.len, values, 16), dbc::Status::kOk);
+      ASSERT_EQ(dbc::unpack_physical(f.id, f.data, f.len, values, 16), dbc::Status::ok);
       ASSERT_EQ(calls, 1);
     } else if (!r.accepted) {
-      ASSERT_TRUE(r.reason == DropReason::kBadSequence || r.reason == DropReason::kOutOfRange)
+      ASSERT_TRUE(r.reason == DropReason::bad_sequence || r.reason == DropReason::out_of_range)
           << to_string(r.reason);
-      if (r.reason == DropReason::kOutOfRange) {
+      if (r.reason == DropReason::out_of_range) {
         double values[16];
-        ASSERT_EQ(dbc::unpack_physical(f.id, f.data, f.len, values, 16), dbc::Status::kOutOfRange);
+        ASSERT_EQ(dbc::unpack_physical(f.id, f.data, f.len, values, 16), dbc::Status::out_of_range);
       }
       ASSERT_EQ(calls, 0);
     }
   }
   EXPECT_EQ(dec.accepted() + dec.total_drops(), static_cast<std::uint32_t>(kIterations));
   EXPECT_EQ(dec.accepted(), static_cast<std::uint32_t>(accepted));
-  for (std::size_t k = 0; k < static_cast<std::size_t>(DropReason::kCount); ++k) {
+  for (std::size_t k = 0; k < static_cast<std::size_t>(DropReason::count); ++k) {
     EXPECT_GT(dec.drops(static_cast<DropReason>(k)), 0U) << to_string(static_cast<DropReason>(k));
   }
   EXPECT_GT(accepted, 1000);
   EXPECT_GT(handled, 100);
   std::printf("node %u: accepted %u, dropped unknown_id %u bad_format %u not_receiver %u wrong_dlc %u bad_crc %u "
               "bad_sequence %u out_of_range %u\n",
-              static_cast<unsigned>(node), dec.accepted(), dec.drops(DropReason::kUnknownId),
-              dec.drops(DropReason::kBadFormat), dec.drops(DropReason::kNotReceiver), dec.drops(DropReason::kWrongDlc),
-              dec.drops(DropReason::kBadCrc), dec.drops(DropReason::kBadSequence), dec.drops(DropReason::kOutOfRange));
+              static_cast<unsigned>(node), dec.accepted(), dec.drops(DropReason::unknown_id),
+              dec.drops(DropReason::bad_format), dec.drops(DropReason::not_receiver), dec.drops(DropReason::wrong_dlc),
+              dec.drops(DropReason::bad_crc), dec.drops(DropReason::bad_sequence), dec.drops(DropReason::out_of_range));
 }
 
-TEST(FrameDecoderFuzz, EcuDecoderSurvivesRandomFrames) { fuzz(dbc::Node::kEcu, 1234U); }
+TEST(FrameDecoderFuzz, EcuDecoderSurvivesRandomFrames) { fuzz(dbc::Node::ecu, 1234U); }
 
-TEST(FrameDecoderFuzz, HostDecoderSurvivesRandomFrames) { fuzz(dbc::Node::kHost, 98765U); }
+TEST(FrameDecoderFuzz, HostDecoderSurvivesRandomFrames) { fuzz(dbc::Node::host, 98765U); }
 
 TEST(FrameDecoderFuzz, EveryTypedDecoderSurvivesRandomPayloads) {
   std::mt19937 rng(4242U);
@@ -133,10 +133,10 @@ TEST(FrameDecoderFuzz, EveryTypedDecoderSurvivesRandomPayloads) {
     const auto len = static_cast<std::uint8_t>(i % 9 == 0 ? i % 8 : 8);
     const dbc::Status s = dbc::unpack_visit(m.id, data, len, [](const auto&) {});
     if (len != m.dlc) {
-      ASSERT_EQ(s, dbc::Status::kWrongDlc);
+      ASSERT_EQ(s, dbc::Status::wrong_dlc);
     } else {
-      ASSERT_TRUE(s == dbc::Status::kOk || s == dbc::Status::kOutOfRange);
-      (s == dbc::Status::kOk ? ok : out_of_range)++;
+      ASSERT_TRUE(s == dbc::Status::ok || s == dbc::Status::out_of_range);
+      (s == dbc::Status::ok ? ok : out_of_range)++;
     }
   }
   EXPECT_GT(ok, 1000);

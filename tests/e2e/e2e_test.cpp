@@ -94,80 +94,80 @@ class E2eReceiverTest : public ::testing::Test {
 };
 
 TEST_F(E2eReceiverTest, EveryOutcomeWithCounters) {
-  EXPECT_EQ(send(0, 0), E2eStatus::kInitial);
-  EXPECT_EQ(send(1, 10), E2eStatus::kOk);
-  EXPECT_EQ(send(1, 20), E2eStatus::kRepeated);       // delta 0
-  EXPECT_EQ(send(3, 30), E2eStatus::kOkSomeLost);     // delta 2 = max_delta_counter
-  EXPECT_EQ(send(6, 40), E2eStatus::kWrongSequence);  // delta 3 > 2
-  EXPECT_EQ(send(7, 50), E2eStatus::kOk);             // resynchronised on 6
+  EXPECT_EQ(send(0, 0), E2eStatus::initial);
+  EXPECT_EQ(send(1, 10), E2eStatus::ok);
+  EXPECT_EQ(send(1, 20), E2eStatus::repeated);       // delta 0
+  EXPECT_EQ(send(3, 30), E2eStatus::ok_some_lost);     // delta 2 = max_delta_counter
+  EXPECT_EQ(send(6, 40), E2eStatus::wrong_sequence);  // delta 3 > 2
+  EXPECT_EQ(send(7, 50), E2eStatus::ok);             // resynchronised on 6
   std::uint8_t f[8] = {0, 0, 9, 9, 9, 9, 9, 9};
   ASSERT_TRUE(e2e_protect(kId, 8, f, 8));
   f[5] ^= 0x04;  // one flipped payload bit
-  EXPECT_EQ(rx_.check(f, 8, 60), E2eStatus::kWrongCrc);
-  EXPECT_EQ(send(8, 70), E2eStatus::kOk);  // the corrupted frame did not move the reference
+  EXPECT_EQ(rx_.check(f, 8, 60), E2eStatus::wrong_crc);
+  EXPECT_EQ(send(8, 70), E2eStatus::ok);  // the corrupted frame did not move the reference
 
-  EXPECT_EQ(rx_.count(E2eStatus::kInitial), 1U);
-  EXPECT_EQ(rx_.count(E2eStatus::kOk), 3U);
-  EXPECT_EQ(rx_.count(E2eStatus::kRepeated), 1U);
-  EXPECT_EQ(rx_.count(E2eStatus::kOkSomeLost), 1U);
-  EXPECT_EQ(rx_.count(E2eStatus::kWrongSequence), 1U);
-  EXPECT_EQ(rx_.count(E2eStatus::kWrongCrc), 1U);
+  EXPECT_EQ(rx_.count(E2eStatus::initial), 1U);
+  EXPECT_EQ(rx_.count(E2eStatus::ok), 3U);
+  EXPECT_EQ(rx_.count(E2eStatus::repeated), 1U);
+  EXPECT_EQ(rx_.count(E2eStatus::ok_some_lost), 1U);
+  EXPECT_EQ(rx_.count(E2eStatus::wrong_sequence), 1U);
+  EXPECT_EQ(rx_.count(E2eStatus::wrong_crc), 1U);
   EXPECT_EQ(rx_.error_count(), 3U);  // repeated + wrong sequence + wrong crc
 }
 
 TEST_F(E2eReceiverTest, CounterWrapsFrom14To0) {
-  EXPECT_EQ(send(13, 0), E2eStatus::kInitial);
-  EXPECT_EQ(send(14, 10), E2eStatus::kOk);
-  EXPECT_EQ(send(0, 20), E2eStatus::kOk);        // (0 + 15 - 14) % 15 = 1
-  EXPECT_EQ(send(2, 30), E2eStatus::kOkSomeLost);  // delta 2
+  EXPECT_EQ(send(13, 0), E2eStatus::initial);
+  EXPECT_EQ(send(14, 10), E2eStatus::ok);
+  EXPECT_EQ(send(0, 20), E2eStatus::ok);        // (0 + 15 - 14) % 15 = 1
+  EXPECT_EQ(send(2, 30), E2eStatus::ok_some_lost);  // delta 2
 }
 
 TEST_F(E2eReceiverTest, WrongDataIdIsWrongCrc) {
   std::uint8_t f[8] = {};
   ASSERT_TRUE(e2e_protect(kId + 1, 0, f, 8));  // a frame of another message with the same bytes
-  EXPECT_EQ(rx_.check(f, 8, 0), E2eStatus::kWrongCrc);
-  EXPECT_EQ(rx_.check(f, 1, 0), E2eStatus::kWrongCrc);  // too short to carry CRC + counter
-  EXPECT_EQ(rx_.check(nullptr, 8, 0), E2eStatus::kWrongCrc);
+  EXPECT_EQ(rx_.check(f, 8, 0), E2eStatus::wrong_crc);
+  EXPECT_EQ(rx_.check(f, 1, 0), E2eStatus::wrong_crc);  // too short to carry CRC + counter
+  EXPECT_EQ(rx_.check(nullptr, 8, 0), E2eStatus::wrong_crc);
 }
 
 TEST_F(E2eReceiverTest, CounterFifteenIsWrongSequence) {
   std::uint8_t f[8] = {0, 0x0F, 1, 2, 3, 4, 5, 6};
   f[0] = e2e_compute_crc(kId, f, 8);  // valid CRC around an invalid counter
-  EXPECT_EQ(rx_.check(f, 8, 0), E2eStatus::kWrongSequence);
+  EXPECT_EQ(rx_.check(f, 8, 0), E2eStatus::wrong_sequence);
 }
 
 TEST_F(E2eReceiverTest, TimeoutIsNoDataOnceThenInitialAgain) {
   rx_.reset(0);
-  EXPECT_EQ(send(4, 5), E2eStatus::kInitial);
-  EXPECT_EQ(rx_.poll(54), E2eStatus::kOk);      // 49 ms since the last usable frame < 50
-  EXPECT_EQ(rx_.poll(55), E2eStatus::kNoData);  // 50 ms: timeout
-  EXPECT_EQ(rx_.poll(90), E2eStatus::kNoData);
+  EXPECT_EQ(send(4, 5), E2eStatus::initial);
+  EXPECT_EQ(rx_.poll(54), E2eStatus::ok);      // 49 ms since the last usable frame < 50
+  EXPECT_EQ(rx_.poll(55), E2eStatus::no_data);  // 50 ms: timeout
+  EXPECT_EQ(rx_.poll(90), E2eStatus::no_data);
   EXPECT_TRUE(rx_.timed_out());
-  EXPECT_EQ(rx_.count(E2eStatus::kNoData), 1U);  // one timeout episode
-  EXPECT_EQ(send(5, 100), E2eStatus::kInitial);  // sequence restarts after a timeout
+  EXPECT_EQ(rx_.count(E2eStatus::no_data), 1U);  // one timeout episode
+  EXPECT_EQ(send(5, 100), E2eStatus::initial);  // sequence restarts after a timeout
   EXPECT_FALSE(rx_.timed_out());
-  EXPECT_EQ(rx_.poll(120), E2eStatus::kOk);
+  EXPECT_EQ(rx_.poll(120), E2eStatus::ok);
 }
 
 TEST_F(E2eReceiverTest, RepeatedFramesDoNotFeedTheTimeout) {
   rx_.reset(0);
-  EXPECT_EQ(send(1, 0), E2eStatus::kInitial);
-  EXPECT_EQ(send(1, 30), E2eStatus::kRepeated);
-  EXPECT_EQ(send(1, 45), E2eStatus::kRepeated);
-  EXPECT_EQ(rx_.poll(50), E2eStatus::kNoData);  // stale data for 50 ms is a timeout
+  EXPECT_EQ(send(1, 0), E2eStatus::initial);
+  EXPECT_EQ(send(1, 30), E2eStatus::repeated);
+  EXPECT_EQ(send(1, 45), E2eStatus::repeated);
+  EXPECT_EQ(rx_.poll(50), E2eStatus::no_data);  // stale data for 50 ms is a timeout
 }
 
 TEST_F(E2eReceiverTest, NoFrameAtAllTimesOutFromReset) {
   rx_.reset(1000);
-  EXPECT_EQ(rx_.poll(1049), E2eStatus::kOk);
-  EXPECT_EQ(rx_.poll(1050), E2eStatus::kNoData);
+  EXPECT_EQ(rx_.poll(1049), E2eStatus::ok);
+  EXPECT_EQ(rx_.poll(1050), E2eStatus::no_data);
 }
 
 TEST_F(E2eReceiverTest, ClockWrapIsHandled) {
   rx_.reset(0xFFFFFFF0U);
-  EXPECT_EQ(send(0, 0xFFFFFFF0U), E2eStatus::kInitial);
-  EXPECT_EQ(rx_.poll(0x00000010U), E2eStatus::kOk);  // 32 ms later across the wrap
-  EXPECT_EQ(rx_.poll(0x00000022U), E2eStatus::kNoData);  // 50 ms later
+  EXPECT_EQ(send(0, 0xFFFFFFF0U), E2eStatus::initial);
+  EXPECT_EQ(rx_.poll(0x00000010U), E2eStatus::ok);  // 32 ms later across the wrap
+  EXPECT_EQ(rx_.poll(0x00000022U), E2eStatus::no_data);  // 50 ms later
 }
 
 }  // namespace

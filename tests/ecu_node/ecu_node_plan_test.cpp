@@ -55,11 +55,11 @@ struct TwoNodes {
     ch1.state(cal1.s0_m, 0, 0);
     ch1.radar(false, 0, 0);
     for (const auto& f : to1) ch1.send(f);
-    ch1.sync(h, dbc::SimSyncCommand::kHold);
+    ch1.sync(h, dbc::SimSyncCommand::hold);
     ch2.state(cal2.s0_m, 0, 0);
     ch2.radar(true, cal1.s0_m - cal2.s0_m - cal2.predecessor_length_m, 0);
     for (const auto& f : to2) ch2.send(f);
-    ch2.sync(h, dbc::SimSyncCommand::kHold);
+    ch2.sync(h, dbc::SimSyncCommand::hold);
     to1.clear();
     to2.clear();
     ASSERT_EQ(n1->service(), 1);
@@ -141,12 +141,12 @@ TEST(EcuNodePlan, TwoNodesTransferThePlanAndTheFollowerDecides) {
   // 1.0 s beacon timeout of the scenario).
   const double gap = t.cal1.s0_m - t.cal2.s0_m - t.cal2.predecessor_length_m;
   CaccMode mode_at_45 = CaccMode::acc;
-  dbc::SpeedCommandMode cmd_mode_last = dbc::SpeedCommandMode::kStandby;
+  dbc::Mode cmd_mode_last = dbc::Mode::standby;
   for (std::uint32_t n = 0; n < 200; ++n) {
     t.ch2.state(t.cal2.s0_m, 0, 0);
     t.ch2.radar(true, gap, 0);
     if (n < 50 && n % 10 == 0) t.ch2.beacon(0.0, 0.0, 0.0, t.cal1.s0_m);
-    t.ch2.sync(n, dbc::SimSyncCommand::kRun);
+    t.ch2.sync(n, dbc::SimSyncCommand::run);
     ASSERT_EQ(t.n2->service(), 1);
     const auto cmd = unpack_all<dbc::SpeedCommand>(t.ch2.drain());
     ASSERT_EQ(cmd.size(), 1U);
@@ -157,7 +157,7 @@ TEST(EcuNodePlan, TwoNodesTransferThePlanAndTheFollowerDecides) {
   EXPECT_EQ(t.n2->counters().beacons_received, 5U);
   EXPECT_EQ(mode_at_45, CaccMode::cacc);  // beacon of tick 40, age 0.06 s ≤ hold 0.3 s
   EXPECT_EQ(t.n2->last_outputs().cacc_mode, CaccMode::acc);  // age at tick 199: 1.6 s > 1.0 s
-  EXPECT_EQ(cmd_mode_last, dbc::SpeedCommandMode::kAcc);
+  EXPECT_EQ(cmd_mode_last, dbc::Mode::acc);
 }
 
 TEST(EcuNodePlan, CorruptTableIsCountedAndTheNodeKeepsWaiting) {
@@ -174,10 +174,10 @@ TEST(EcuNodePlan, CorruptTableIsCountedAndTheNodeKeepsWaiting) {
   p->v_mps[1] = 1.0;
   p->v_mps[2] = 2.0;
   auto tab = std::make_unique<TrajectoryTable>();
-  ASSERT_EQ(tab->assign(p->s0_m, 1.0, 3, p->v_mps.data(), p->t_s.data(), p->a_mps2.data(), 1), TableError::kOk);
+  ASSERT_EQ(tab->assign(p->s0_m, 1.0, 3, p->v_mps.data(), p->t_s.data(), p->a_mps2.data(), 1), TableError::ok);
   std::uint8_t buf[64] = {};
   std::size_t n = 0;
-  ASSERT_EQ(tab->serialize(buf, sizeof(buf), &n), TableError::kOk);
+  ASSERT_EQ(tab->serialize(buf, sizeof(buf), &n), TableError::ok);
   ASSERT_EQ(n, 42U);
   buf[25] ^= 0x01;  // inside point 0/1 data: CRC-32 no longer matches
   isotp::Config hc;
@@ -189,13 +189,13 @@ TEST(EcuNodePlan, CorruptTableIsCountedAndTheNodeKeepsWaiting) {
   ASSERT_TRUE(host_tx.sender().start(buf, static_cast<std::uint32_t>(n), 0));  // FF now
   for (std::uint32_t h = 0; h < 4; ++h) {
     t.ch2.state(t.cal2.s0_m, 0, 0);
-    t.ch2.sync(h, dbc::SimSyncCommand::kHold);
+    t.ch2.sync(h, dbc::SimSyncCommand::hold);
     ASSERT_EQ(t.n2->service(), 1);
     for (const auto& f : t.ch2.drain()) (void)host_tx.on_frame(f, 10'000ULL * h);  // FC → CFs
   }
-  EXPECT_EQ(host_tx.sender().result(), isotp::Result::kOk);
+  EXPECT_EQ(host_tx.sender().result(), isotp::Result::ok);
   EXPECT_EQ(t.n2->counters().plan_rx_bad, 1U);
-  EXPECT_EQ(t.n2->counters().last_table_error, TableError::kCrcMismatch);
+  EXPECT_EQ(t.n2->counters().last_table_error, TableError::crc_mismatch);
   EXPECT_EQ(t.n2->counters().plan_rx_ok, 0U);
   EXPECT_FALSE(t.n2->has_predecessor_profile());
   EXPECT_EQ(t.n2->app().plan_phase(), PlanPhase::waiting_for_predecessor);

@@ -90,11 +90,11 @@ int main(int argc, char** argv) {
   };
   std::uint32_t h = 0;
   auto all_ready = [&] { return std::all_of(veh.begin(), veh.end(), [](const Vehicle& x) { return x.node->ready(); }); };
-  for (; h < 100000 && !all_ready(); ++h) tick(h, dbc::SimSyncCommand::kHold);
+  for (; h < 100000 && !all_ready(); ++h) tick(h, dbc::SimSyncCommand::hold);
   std::printf("%s, vehicles 1..%d: planning phase %u Hold ticks\n", scen.name.c_str(), n, h);
   const double dt = scen.rates.control_period_s;
   for (int t = 0; t < run_ticks; ++t) {
-    tick(static_cast<std::uint32_t>(t), dbc::SimSyncCommand::kRun);
+    tick(static_cast<std::uint32_t>(t), dbc::SimSyncCommand::run);
     for (auto& x : veh) {  // first-order driveline lag τ = 0.1 s, Euler at the control period
       x.a += (x.u - x.a) * dt / 0.1;
       x.v = std::max(0.0, x.v + x.a * dt);

@@ -54,7 +54,7 @@ TEST(EcuNodeRealtime, HostTickOverdueByMoreThanAPeriodIsOneDeadlineMiss) {
   auto run_tick = [&](std::uint32_t tick) {
     ch.state(0.0, 0.0, 0.0);
     ch.radar(false, 0.0, 0.0);
-    ch.sync(tick, dbc::SimSyncCommand::kRun);
+    ch.sync(tick, dbc::SimSyncCommand::run);
     release_once();
   };
   for (std::uint32_t k = 0; k < 3; ++k) run_tick(k);
@@ -76,7 +76,7 @@ TEST(EcuNodeRealtime, HostTickOverdueByMoreThanAPeriodIsOneDeadlineMiss) {
   EXPECT_EQ(node.counters().sync_late, 1U);
   EXPECT_EQ(node.task_stats(TaskId::control).deadline_misses, 1U);
   // In Hold (planning phase) no deadline is armed: stale Hold releases count nothing.
-  ch.sync(11, dbc::SimSyncCommand::kHold);
+  ch.sync(11, dbc::SimSyncCommand::hold);
   for (int i = 0; i < 5; ++i) release_once();
   EXPECT_EQ(node.counters().sync_late, 1U);
 }

@@ -34,9 +34,9 @@ std::string scenario_path() {
 template <class Msg>
 Msg on_the_wire(const Msg& m) {
   std::uint8_t d[8] = {};
-  EXPECT_EQ(dbc::pack(m, d), dbc::Status::kOk);
+  EXPECT_EQ(dbc::pack(m, d), dbc::Status::ok);
   Msg out;
-  EXPECT_EQ(dbc::unpack(d, 8, out), dbc::Status::kOk);
+  EXPECT_EQ(dbc::unpack(d, 8, out), dbc::Status::ok);
   return out;
 }
 
@@ -51,7 +51,7 @@ std::uint32_t hold_until_ready(EcuNode& node, TestChannel& ch, double s0, std::u
   for (; h < max_ticks && !node.ready(); ++h) {
     ch.state(s0, 0.0, 0.0);
     ch.radar(false, 0.0, 0.0);
-    ch.sync(h, dbc::SimSyncCommand::kHold);
+    ch.sync(h, dbc::SimSyncCommand::hold);
     EXPECT_EQ(node.service(), 1);
     const auto f = ch.drain();
     const auto done = unpack_all<dbc::EcuTickDone>(f);
@@ -66,7 +66,7 @@ std::uint32_t hold_until_ready(EcuNode& node, TestChannel& ch, double s0, std::u
     const auto cmd = unpack_all<dbc::SpeedCommand>(f);
     EXPECT_EQ(cmd.size(), 1U);
     if (!node.ready() && !cmd.empty()) {
-      EXPECT_EQ(cmd[0].mode, dbc::SpeedCommandMode::kStandby);
+      EXPECT_EQ(cmd[0].mode, dbc::Mode::standby);
       EXPECT_DOUBLE_EQ(cmd[0].target_speed, 0.0);
       EXPECT_DOUBLE_EQ(cmd[0].desired_accel, -4.0);  // light class a_min
       // Hold, not ready: SpeedCommand, EcuStatus (every Hold tick), EcuTickDone.
@@ -122,7 +122,7 @@ TEST(EcuNode, LeaderHoldThenRunMatchesEcuAppAndCountsBadFrames) {
     }
     ch.send(good);
     ch.radar(false, 0.0, 0.0);
-    ch.sync(n, dbc::SimSyncCommand::kRun);
+    ch.sync(n, dbc::SimSyncCommand::run);
     ASSERT_EQ(node->service(), 1);
     const auto f = ch.drain();
 
@@ -136,7 +136,7 @@ TEST(EcuNode, LeaderHoldThenRunMatchesEcuAppAndCountsBadFrames) {
 
     const auto cmd = unpack_all<dbc::SpeedCommand>(f);
     ASSERT_EQ(cmd.size(), 1U);
-    EXPECT_EQ(cmd[0].mode, dbc::SpeedCommandMode::kDpTracking);
+    EXPECT_EQ(cmd[0].mode, dbc::Mode::dp_tracking);
     EXPECT_NEAR(cmd[0].desired_accel, out.command_mps2, 0.0005 + 1e-12) << "tick " << n;  // 0.001 LSB
     EXPECT_NEAR(cmd[0].target_speed, out.target_speed_mps, 0.005 + 1e-12);                // 0.01 LSB
     const auto done = unpack_all<dbc::EcuTickDone>(f);
@@ -150,7 +150,7 @@ TEST(EcuNode, LeaderHoldThenRunMatchesEcuAppAndCountsBadFrames) {
     const auto beacons = unpack_all<dbc::V2vBeaconTx>(f);
     EXPECT_EQ(beacons.size(), n % 10 == 0 ? 1U : 0U);
     if (!beacons.empty()) {
-      EXPECT_EQ(beacons[0].role, dbc::V2vBeaconTxRole::kLeader);
+      EXPECT_EQ(beacons[0].role, dbc::Role::leader);
       EXPECT_EQ(beacons[0].plan_id, 1U);
       EXPECT_NEAR(beacons[0].input, out.command_mps2, 0.005 + 1e-12);
       EXPECT_EQ(f[1].id, 0x300U);  // beacon right after the speed command, then the status
@@ -162,16 +162,16 @@ TEST(EcuNode, LeaderHoldThenRunMatchesEcuAppAndCountsBadFrames) {
     s += v * 0.01;
   }
   // Tick 5's three bad frames: one per reason, none acted on (commands matched throughout).
-  EXPECT_EQ(node->decoder().drops(DropReason::kBadCrc), 1U);
-  EXPECT_EQ(node->decoder().drops(DropReason::kWrongDlc), 1U);
-  EXPECT_EQ(node->decoder().drops(DropReason::kUnknownId), 1U);
+  EXPECT_EQ(node->decoder().drops(DropReason::bad_crc), 1U);
+  EXPECT_EQ(node->decoder().drops(DropReason::wrong_dlc), 1U);
+  EXPECT_EQ(node->decoder().drops(DropReason::unknown_id), 1U);
   EXPECT_EQ(node->counters().run_ticks, 130U);
   EXPECT_EQ(node->counters().tick_gaps, 0U);
   EXPECT_EQ(node->task_stats(TaskId::control).count, 130U);
   EXPECT_EQ(node->task_stats(TaskId::planning).count, holds + 13U);  // every Hold tick + ticks 0,10,…,120
   // Nobody answered the FF on 0x602: N_Bs (1 s = 100 ticks) ended the last vehicle's transfer.
   EXPECT_EQ(node->counters().plan_tx_failed, 1U);
-  EXPECT_EQ(node->counters().last_plan_tx_result, isotp::Result::kTimeoutBs);
+  EXPECT_EQ(node->counters().last_plan_tx_result, isotp::Result::timeout_bs);
 }
 
 TEST(EcuNode, StopEndsWithoutATick) {
@@ -179,11 +179,11 @@ TEST(EcuNode, StopEndsWithoutATick) {
   auto node = std::make_unique<EcuNode>();
   TestChannel ch("ecu_node_test_stop");
   node->init(gw::sim::make_ecu_calibration(fx.scen, 1), ch.ecu_port(), ch.ecu_clock());
-  ch.sync(0, dbc::SimSyncCommand::kHold);
+  ch.sync(0, dbc::SimSyncCommand::hold);
   EXPECT_EQ(node->service(), 1);
   (void)ch.drain();
-  ch.sync(1, dbc::SimSyncCommand::kStop);
-  ch.sync(2, dbc::SimSyncCommand::kHold);  // after Stop: never read
+  ch.sync(1, dbc::SimSyncCommand::stop);
+  ch.sync(2, dbc::SimSyncCommand::hold);  // after Stop: never read
   EXPECT_EQ(node->service(), 0);
   EXPECT_TRUE(node->stop_requested());
   EXPECT_TRUE(ch.drain().empty());
@@ -218,7 +218,7 @@ TEST(EcuNode, MeasuredExecTimeOnTheBusOrZeroForDeterministicTraces) {
     std::vector<hal::CanFrame> f;
     for (std::uint32_t n = 0; n < 11; ++n) {  // Run ticks 0..10: the window closes at tick 10
       ch.state(-6.5, 0, 0);
-      ch.sync(n, dbc::SimSyncCommand::kRun);
+      ch.sync(n, dbc::SimSyncCommand::run);
       ASSERT_EQ(node->service(), 1);
       f = ch.drain();
     }
@@ -226,7 +226,7 @@ TEST(EcuNode, MeasuredExecTimeOnTheBusOrZeroForDeterministicTraces) {
     ASSERT_EQ(done.size(), 1U);
     // 5 ms control span > 2 ms budget: 5000 µs and Overrun on the bus, or zeros.
     EXPECT_EQ(done[0].control_exec_time, on_bus ? 5000U : 0U);
-    EXPECT_EQ(done[0].overrun, on_bus ? dbc::EcuTickDoneOverrun::kOverrun : dbc::EcuTickDoneOverrun::kInTime);
+    EXPECT_EQ(done[0].overrun, on_bus ? dbc::Overrun::overrun : dbc::Overrun::in_time);
     // Ticks 0..9: 10 control + 1 planning span of 5 ms = 55 ms busy in 100 ms = 55 %.
     const auto status = unpack_all<dbc::EcuStatus>(f);
     ASSERT_EQ(status.size(), 1U);
@@ -267,19 +267,19 @@ TEST(EcuNode, SpatChangeOverCanMakesTheLeaderReplan) {
   auto spat = [&](double t, double red_s) {
     dbc::SpatLight0 m;
     const bool green = std::fmod(t, 40.0 + red_s) < 40.0;
-    m.phase = green ? dbc::SpatLight0Phase::kGreen : dbc::SpatLight0Phase::kRed;
+    m.phase = green ? dbc::Phase::green : dbc::Phase::red;
     m.time_to_change = green ? 40.0 - std::fmod(t, 70.0) : 0.0;
     m.stop_line_position = 200;
     m.green_duration = 40.0;
     m.red_duration = red_s;
     hal::CanFrame f;
-    ASSERT_EQ(ch.enc.encode_spat_light(0, m, f), dbc::Status::kOk);
+    ASSERT_EQ(ch.enc.encode_spat_light(0, m, f), dbc::Status::ok);
     ch.send(f);
   };
   for (std::uint32_t n = 0; n <= 20; ++n) {  // the calibrated timing, at 10 Hz
     ch.state(cal.s0_m, 0, 0);
     if (n % 10 == 0) spat(n * 0.01, 30.0);
-    ch.sync(n, dbc::SimSyncCommand::kRun);
+    ch.sync(n, dbc::SimSyncCommand::run);
     ASSERT_EQ(node->service(), 1);
     (void)ch.drain();
   }
@@ -291,14 +291,14 @@ TEST(EcuNode, SpatChangeOverCanMakesTheLeaderReplan) {
     const std::uint32_t n = 30 + 10 * i;
     for (std::uint32_t k = n - 9; k < n; ++k) {
       ch.state(cal.s0_m, 0, 0);
-      ch.sync(k, dbc::SimSyncCommand::kRun);
+      ch.sync(k, dbc::SimSyncCommand::run);
       ASSERT_EQ(node->service(), 1);
       (void)ch.drain();
     }
     EXPECT_EQ(node->counters().spat_changes, 0U) << i;
     ch.state(cal.s0_m, 0, 0);
     spat(n * 0.01, 35.0);
-    ch.sync(n, dbc::SimSyncCommand::kRun);
+    ch.sync(n, dbc::SimSyncCommand::run);
     ASSERT_EQ(node->service(), 1);
     if (i + 1 < kSpatConfirmSamples) (void)ch.drain();
   }

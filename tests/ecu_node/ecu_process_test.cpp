@@ -40,7 +40,7 @@ bool wait_for(hal::CanPort& port, std::uint32_t id, std::vector<hal::CanFrame>& 
   const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
   hal::CanFrame f;
   while (std::chrono::steady_clock::now() < end) {
-    if (port.receive(f, 10'000) != hal::Status::kOk) continue;
+    if (port.receive(f, 10'000) != hal::Status::ok) continue;
     seen.push_back(f);
     if (f.id == id) return true;
   }
@@ -80,14 +80,14 @@ TEST(EcuProcess, RealtimeReleasesWithoutSyncAndStops) {
   }
   EXPECT_EQ(done, 5);
   for (const auto& st : test::unpack_all<dbc::EcuStatus>(seen)) {
-    EXPECT_EQ(st.mode, dbc::EcuStatusMode::kStandby);  // node 2 waits for its predecessor's plan
+    EXPECT_EQ(st.mode, dbc::Mode::standby);  // node 2 waits for its predecessor's plan
     EXPECT_EQ(st.node_id, 2U);
   }
   // Stop until it has exited (the first Stop may race its joining the bus).
   int status = 0;
   pid_t w = 0;
   for (int i = 0; i < 500 && w == 0; ++i) {
-    ASSERT_EQ(host->send(test::sim_sync_frame(0, dbc::SimSyncCommand::kStop)), hal::Status::kOk);
+    ASSERT_EQ(host->send(test::sim_sync_frame(0, dbc::SimSyncCommand::stop)), hal::Status::ok);
     std::vector<hal::CanFrame> ignore;
     (void)wait_for(*host, 0xFFFF, ignore, 10);
     w = ::waitpid(pid, &status, WNOHANG);
@@ -118,14 +118,14 @@ TEST(EcuProcess, LockstepOverUbusHoldRunStop) {
   ASSERT_GT(pid, 0);
 
   auto sync = [&](std::uint32_t tick, dbc::SimSyncCommand cmd) {
-    ASSERT_EQ(host->send(test::sim_sync_frame(tick, cmd)), hal::Status::kOk);
+    ASSERT_EQ(host->send(test::sim_sync_frame(tick, cmd)), hal::Status::ok);
   };
   auto state = [&](double s) {
     dbc::VehicleState m;
     m.position = s;
     hal::CanFrame f;
-    ASSERT_EQ(enc.encode(m, f), dbc::Status::kOk);
-    ASSERT_EQ(host->send(f), hal::Status::kOk);
+    ASSERT_EQ(enc.encode(m, f), dbc::Status::ok);
+    ASSERT_EQ(host->send(f), hal::Status::ok);
   };
 
   // Until the process has joined the bus, Hold ticks go unanswered: repeat tick 0.
@@ -133,7 +133,7 @@ TEST(EcuProcess, LockstepOverUbusHoldRunStop) {
   bool joined = false;
   for (int attempt = 0; attempt < 200 && !joined; ++attempt) {
     state(0.0);
-    sync(0, dbc::SimSyncCommand::kHold);
+    sync(0, dbc::SimSyncCommand::hold);
     joined = wait_for(*host, dbc::EcuTickDone::kId, seen, 50);
   }
   ASSERT_TRUE(joined) << "greenwave-ecu did not answer";
@@ -141,16 +141,16 @@ TEST(EcuProcess, LockstepOverUbusHoldRunStop) {
   bool ready = false;
   for (; h < 2000 && !ready; ++h) {
     state(0.0);
-    sync(h, dbc::SimSyncCommand::kHold);
+    sync(h, dbc::SimSyncCommand::hold);
     seen.clear();
     ASSERT_TRUE(wait_for(*host, dbc::EcuTickDone::kId, seen, 5000)) << "hold tick " << h;
-    for (const auto& st : test::unpack_all<dbc::EcuStatus>(seen)) ready = st.mode == dbc::EcuStatusMode::kDpTracking;
+    for (const auto& st : test::unpack_all<dbc::EcuStatus>(seen)) ready = st.mode == dbc::Mode::dp_tracking;
     EXPECT_EQ(test::unpack_all<dbc::EcuTickDone>(seen).back().tick, h);
   }
   ASSERT_TRUE(ready);
   for (std::uint32_t n = 0; n < 50; ++n) {
     state(0.0);
-    sync(n, dbc::SimSyncCommand::kRun);
+    sync(n, dbc::SimSyncCommand::run);
     seen.clear();
     ASSERT_TRUE(wait_for(*host, dbc::EcuTickDone::kId, seen, 5000)) << "run tick " << n;
     const auto done = test::unpack_all<dbc::EcuTickDone>(seen);
@@ -158,9 +158,9 @@ TEST(EcuProcess, LockstepOverUbusHoldRunStop) {
     EXPECT_EQ(done.back().node_id, 1U);
     const auto cmd = test::unpack_all<dbc::SpeedCommand>(seen);
     ASSERT_EQ(cmd.size(), 1U);
-    EXPECT_EQ(cmd[0].mode, dbc::SpeedCommandMode::kDpTracking);
+    EXPECT_EQ(cmd[0].mode, dbc::Mode::dp_tracking);
   }
-  sync(50, dbc::SimSyncCommand::kStop);
+  sync(50, dbc::SimSyncCommand::stop);
   int status = 0;
   ASSERT_EQ(::waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status));
@@ -191,7 +191,7 @@ TEST(EcuProcess, SigtermFlushesTraceAndExits143) {
   std::vector<hal::CanFrame> seen;
   int answered = 0;
   for (std::uint32_t h = 0; h < 400 && answered < 3; ++h) {
-    ASSERT_EQ(host->send(test::sim_sync_frame(h, dbc::SimSyncCommand::kHold)), hal::Status::kOk);
+    ASSERT_EQ(host->send(test::sim_sync_frame(h, dbc::SimSyncCommand::hold)), hal::Status::ok);
     if (wait_for(*host, dbc::EcuTickDone::kId, seen, 50)) ++answered;
   }
   ASSERT_EQ(answered, 3);

@@ -54,11 +54,11 @@ struct TestChannel {
   template <class Msg>
   hal::CanFrame frame(const Msg& m) {
     hal::CanFrame f;
-    if (enc.encode(m, f) != dbc::Status::kOk) throw std::runtime_error(std::string("encode ") + Msg::kName);
+    if (enc.encode(m, f) != dbc::Status::ok) throw std::runtime_error(std::string("encode ") + Msg::kName);
     return f;
   }
   void send(const hal::CanFrame& f) {
-    if (host->send(f) != hal::Status::kOk) throw std::runtime_error("host send");
+    if (host->send(f) != hal::Status::ok) throw std::runtime_error("host send");
   }
   void state(double s, double v, double a) {
     dbc::VehicleState m;
@@ -69,14 +69,14 @@ struct TestChannel {
   }
   void radar(bool valid, double gap, double rel) {
     dbc::Radar m;
-    m.valid = valid ? dbc::RadarValid::kValid : dbc::RadarValid::kNoTarget;
+    m.valid = valid ? dbc::Valid::valid : dbc::Valid::no_target;
     m.gap = gap;
     m.rel_speed = rel;
     send(frame(m));
   }
   void beacon(double u, double a, double v, double s) {
     dbc::V2vBeaconRx m;
-    m.role = dbc::V2vBeaconRxRole::kLeader;
+    m.role = dbc::Role::leader;
     m.input = u;
     m.accel = a;
     m.speed = v;
@@ -88,7 +88,7 @@ struct TestChannel {
   std::vector<hal::CanFrame> drain() {
     std::vector<hal::CanFrame> out;
     hal::CanFrame f;
-    while (host->receive(f, 0) == hal::Status::kOk) out.push_back(f);
+    while (host->receive(f, 0) == hal::Status::ok) out.push_back(f);
     return out;
   }
 };
@@ -99,7 +99,7 @@ std::vector<Msg> unpack_all(const std::vector<hal::CanFrame>& frames) {
   for (const auto& f : frames) {
     if (f.id != Msg::kId) continue;
     Msg m;
-    if (dbc::unpack(f.data, f.len, m) != dbc::Status::kOk) throw std::runtime_error("unpack");
+    if (dbc::unpack(f.data, f.len, m) != dbc::Status::ok) throw std::runtime_error("unpack");
     out.push_back(m);
   }
   return out;

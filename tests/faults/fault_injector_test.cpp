@@ -104,12 +104,12 @@ TEST(FaultSpec, ErrorsNameTheKeyAndWhatIsWrong) {
 // A VehicleState frame as the host encodes it (E2E counter advancing), and the ECU's decoder.
 struct Link {
   gw::fw::FrameEncoder enc;
-  gw::fw::FrameDecoder dec{dbc::Node::kEcu};
+  gw::fw::FrameDecoder dec{dbc::Node::ecu};
   hal::CanFrame next() {
     dbc::VehicleState m;
     m.speed = 10.0;
     hal::CanFrame f;
-    EXPECT_EQ(enc.encode(m, f), dbc::Status::kOk);
+    EXPECT_EQ(enc.encode(m, f), dbc::Status::ok);
     return f;
   }
 };
@@ -156,10 +156,10 @@ TEST(FaultInjector, EveryCorruptedProtectedFrameIsRejectedByTheReceiversE2eCheck
   EXPECT_GT(c.bad_crc[0], 300U);
   EXPECT_GT(c.bad_counter[0], 300U);
   EXPECT_EQ(accepted_corrupt, 0U);
-  const auto rejected = l.dec.drops(gw::fw::DropReason::kBadCrc) + l.dec.drops(gw::fw::DropReason::kBadSequence);
+  const auto rejected = l.dec.drops(gw::fw::DropReason::bad_crc) + l.dec.drops(gw::fw::DropReason::bad_sequence);
   EXPECT_GE(rejected, c.corrupted(0));
   // The counter fault keeps a valid CRC: it is the sequence check that rejects it.
-  EXPECT_GE(l.dec.drops(gw::fw::DropReason::kBadSequence), c.bad_counter[0]);
+  EXPECT_GE(l.dec.drops(gw::fw::DropReason::bad_sequence), c.bad_counter[0]);
 }
 
 TEST(FaultInjector, DuplicateDelayAndHeldFramesComeBackInOrder) {
@@ -179,7 +179,7 @@ TEST(FaultInjector, DuplicateDelayAndHeldFramesComeBackInOrder) {
   dup.up(0, l.next(), 1, 0.01, out);
   ASSERT_EQ(out.size(), 2U);
   EXPECT_EQ(std::memcmp(out[0].data, out[1].data, 8), 0);
-  gw::fw::FrameDecoder d(dbc::Node::kEcu);
+  gw::fw::FrameDecoder d(dbc::Node::ecu);
   EXPECT_TRUE(d.decode(out[0], 0).accepted);
   EXPECT_FALSE(d.decode(out[1], 0).accepted);  // REPEATED
 }
@@ -200,7 +200,7 @@ TEST(FaultInjector, SilenceBabbleSpatOutageAndRadarWindows) {
   out.clear();
   gw::fw::FrameEncoder enc;
   hal::CanFrame spat;
-  ASSERT_EQ(enc.encode_spat_light(0, dbc::SpatLight0{}, spat), dbc::Status::kOk);
+  ASSERT_EQ(enc.encode_spat_light(0, dbc::SpatLight0{}, spat), dbc::Status::ok);
   inj.down(0, spat, 550, 5.5, out);
   EXPECT_TRUE(out.empty());
   inj.down(0, l.next(), 550, 5.5, out);

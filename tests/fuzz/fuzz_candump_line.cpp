@@ -20,7 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (error.empty()) fuzz::fail("a refused line without a message");
     return 0;
   }
-  if (hal::validate_frame(rec.frame) != hal::FrameError::kNone) fuzz::fail("parsed an invalid frame");
+  if (hal::validate_frame(rec.frame) != hal::FrameError::none) fuzz::fail("parsed an invalid frame");
   const std::string again = sim::trace::format_candump_line(rec.timestamp_us, rec.iface, rec.frame);
   sim::trace::CandumpRecord rec2;
   if (!sim::trace::parse_candump_line(again, rec2, error)) fuzz::fail("the canonical line does not parse");

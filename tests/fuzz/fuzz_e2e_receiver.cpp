@@ -49,8 +49,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
   std::uint32_t counted = 0;
-  for (int k = 0; k < static_cast<int>(fw::E2eStatus::kCount); ++k)
-    if (static_cast<fw::E2eStatus>(k) != fw::E2eStatus::kNoData) counted += rx.count(static_cast<fw::E2eStatus>(k));
+  for (int k = 0; k < static_cast<int>(fw::E2eStatus::count); ++k)
+    if (static_cast<fw::E2eStatus>(k) != fw::E2eStatus::no_data) counted += rx.count(static_cast<fw::E2eStatus>(k));
   if (counted != checks) fuzz::fail("a check was not counted exactly once");
   return 0;
 }

@@ -20,7 +20,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace gw;
   fuzz::ByteReader in(data, size);
-  const auto node = (in.u8() & 1U) ? dbc::Node::kEcu : dbc::Node::kHost;
+  const auto node = (in.u8() & 1U) ? dbc::Node::ecu : dbc::Node::host;
   fuzz::in_firmware() = true;
   fw::FrameDecoder dec(node, 0);
   fuzz::in_firmware() = false;

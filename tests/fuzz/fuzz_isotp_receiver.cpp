@@ -34,13 +34,13 @@ constexpr std::uint32_t kCapacity = static_cast<std::uint32_t>(gw::fw::kMaxSeria
 class SinkPort final : public gw::hal::CanPort {
  public:
   gw::hal::Status send(const gw::hal::CanFrame& f) override {
-    if (refuse) return gw::hal::Status::kTxBufferFull;
-    if (gw::fw::isotp::pci_type(f.data[0]) != gw::fw::isotp::PciType::kFlowControl || f.len < 3)
+    if (refuse) return gw::hal::Status::tx_buffer_full;
+    if (gw::fw::isotp::pci_type(f.data[0]) != gw::fw::isotp::PciType::flow_control || f.len < 3)
       gw::fuzz::fail("the receiver sent something other than a flow-control frame");
     ++sent;
-    return gw::hal::Status::kOk;
+    return gw::hal::Status::ok;
   }
-  gw::hal::Status receive(gw::hal::CanFrame&, std::uint64_t) override { return gw::hal::Status::kTimeout; }
+  gw::hal::Status receive(gw::hal::CanFrame&, std::uint64_t) override { return gw::hal::Status::timeout; }
   gw::hal::CanErrorState error_state() const override { return {}; }
   bool refuse = false;
   unsigned sent = 0;

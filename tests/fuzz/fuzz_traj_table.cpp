@@ -32,14 +32,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   fw::TableError e;
   std::size_t written = 0;
-  fw::TableError e2 = fw::TableError::kOk;
+  fw::TableError e2 = fw::TableError::ok;
   {
     fuzz::FirmwareNoAlloc guard;
     e = g_table.deserialize(g_in, n);
-    if (e == fw::TableError::kOk) e2 = g_table.serialize(g_out, sizeof g_out, &written);
+    if (e == fw::TableError::ok) e2 = g_table.serialize(g_out, sizeof g_out, &written);
   }
-  if (e != fw::TableError::kOk) return 0;
-  if (e2 != fw::TableError::kOk) fuzz::fail("an accepted table does not serialise again");
+  if (e != fw::TableError::ok) return 0;
+  if (e2 != fw::TableError::ok) fuzz::fail("an accepted table does not serialise again");
   if (written != n || std::memcmp(g_in, g_out, n) != 0) fuzz::fail("an accepted table serialises to other bytes");
   const double s0 = g_table.s0_m(), len = g_table.ds_m() * (g_table.count() - 1);
   for (double x : {s0 - 1.0, s0, s0 + 0.37 * len, s0 + len, s0 + len + 5.0}) {

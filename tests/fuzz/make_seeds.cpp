@@ -126,10 +126,10 @@ int main(int argc, char** argv) {
       tt += 1.0 / v[k];
     }
     gw::fw::TrajectoryTable table;
-    if (table.assign(12.5, 1.0, points, v.data(), t.data(), a.data(), 0) != gw::fw::TableError::kOk) return 1;
+    if (table.assign(12.5, 1.0, points, v.data(), t.data(), a.data(), 0) != gw::fw::TableError::ok) return 1;
     static std::uint8_t buf[gw::fw::kMaxSerializedTableBytes];
     std::size_t n = 0;
-    if (table.serialize(buf, sizeof buf, &n) != gw::fw::TableError::kOk) return 1;
+    if (table.serialize(buf, sizeof buf, &n) != gw::fw::TableError::ok) return 1;
     for (std::uint8_t fix : {0, 1}) {
       Bytes b{fix};
       b.insert(b.end(), buf, buf + n);

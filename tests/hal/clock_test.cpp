@@ -20,7 +20,7 @@ CanFrame sync_frame(std::uint32_t tick, dbc::SimSyncCommand cmd) {
   CanFrame f;
   f.id = dbc::SimSync::kId;
   f.len = dbc::SimSync::kDlc;
-  EXPECT_EQ(dbc::pack(m, f.data), dbc::Status::kOk);
+  EXPECT_EQ(dbc::pack(m, f.data), dbc::Status::ok);
   return f;
 }
 
@@ -49,38 +49,38 @@ TEST(HalLockstepClock, SimSyncIsTheReleaseAndStepsTimeWhenDelivered) {
   Release r;
   EXPECT_EQ(c.wait_release(r, 0), Wake::none);  // nothing on the bus
   // Two frames, the Hold SimSync, then a frame of the next tick.
-  ASSERT_EQ(bus.host->send(data_frame(0x100, 1)), Status::kOk);
-  ASSERT_EQ(bus.host->send(data_frame(0x101, 2)), Status::kOk);
-  ASSERT_EQ(bus.host->send(sync_frame(0, dbc::SimSyncCommand::kHold)), Status::kOk);
-  ASSERT_EQ(bus.host->send(data_frame(0x102, 3)), Status::kOk);
+  ASSERT_EQ(bus.host->send(data_frame(0x100, 1)), Status::ok);
+  ASSERT_EQ(bus.host->send(data_frame(0x101, 2)), Status::ok);
+  ASSERT_EQ(bus.host->send(sync_frame(0, dbc::SimSyncCommand::hold)), Status::ok);
+  ASSERT_EQ(bus.host->send(data_frame(0x102, 3)), Status::ok);
   ASSERT_EQ(c.wait_release(r, 0), Wake::release);
   EXPECT_EQ(r.index, 0U);  // first Hold release
   EXPECT_EQ(r.time_ns, kP);
   CanFrame f;
-  ASSERT_EQ(c.port().receive(f, 0), Status::kOk);
+  ASSERT_EQ(c.port().receive(f, 0), Status::ok);
   EXPECT_EQ(f.id, 0x100U);
   EXPECT_EQ(c.now_ns(), 0U);  // the tick's frames come at the previous tick's time
-  ASSERT_EQ(c.port().receive(f, 0), Status::kOk);
+  ASSERT_EQ(c.port().receive(f, 0), Status::ok);
   EXPECT_EQ(f.id, 0x101U);
-  ASSERT_EQ(c.port().receive(f, 0), Status::kOk);
+  ASSERT_EQ(c.port().receive(f, 0), Status::ok);
   EXPECT_EQ(f.id, dbc::SimSync::kId);
   EXPECT_EQ(c.now_ns(), kP);  // delivering the SimSync steps time
-  EXPECT_EQ(c.port().receive(f, 0), Status::kTimeout);  // the next tick's frame waits
+  EXPECT_EQ(c.port().receive(f, 0), Status::timeout);  // the next tick's frame waits
   // Next release: Run tick 7 numbers the release by the host's tick.
-  ASSERT_EQ(bus.host->send(sync_frame(7, dbc::SimSyncCommand::kRun)), Status::kOk);
+  ASSERT_EQ(bus.host->send(sync_frame(7, dbc::SimSyncCommand::run)), Status::ok);
   ASSERT_EQ(c.wait_release(r, 0), Wake::release);
   EXPECT_EQ(r.index, 7U);
-  ASSERT_EQ(c.port().receive(f, 0), Status::kOk);
+  ASSERT_EQ(c.port().receive(f, 0), Status::ok);
   EXPECT_EQ(f.id, 0x102U);
-  ASSERT_EQ(c.port().receive(f, 0), Status::kOk);
+  ASSERT_EQ(c.port().receive(f, 0), Status::ok);
   EXPECT_EQ(c.now_ns(), 2 * kP);
   EXPECT_EQ(c.releases(), 2U);
   // A second Hold is Hold release 1; sends go straight to the bus.
-  ASSERT_EQ(bus.host->send(sync_frame(0, dbc::SimSyncCommand::kHold)), Status::kOk);
+  ASSERT_EQ(bus.host->send(sync_frame(0, dbc::SimSyncCommand::hold)), Status::ok);
   ASSERT_EQ(c.wait_release(r, 0), Wake::release);
   EXPECT_EQ(r.index, 1U);
-  ASSERT_EQ(c.port().send(data_frame(0x200, 9)), Status::kOk);
-  ASSERT_EQ(bus.host->receive(f, 0), Status::kOk);
+  ASSERT_EQ(c.port().send(data_frame(0x200, 9)), Status::ok);
+  ASSERT_EQ(bus.host->receive(f, 0), Status::ok);
   EXPECT_EQ(f.id, 0x200U);
 }
 
@@ -88,28 +88,28 @@ TEST(HalLockstepClock, FramesWithoutSimSyncAreHandedOverAndAMalformedSyncIsNoRel
   Bus bus("clock_test_frames");
   PosixClock host;
   LockstepClock c(*bus.node, host, kP);
-  CanFrame bad = sync_frame(1, dbc::SimSyncCommand::kRun);
+  CanFrame bad = sync_frame(1, dbc::SimSyncCommand::run);
   bad.len = 3;  // wrong DLC: the decoder drops it, so it releases nothing
-  ASSERT_EQ(bus.host->send(data_frame(0x100, 1)), Status::kOk);
-  ASSERT_EQ(bus.host->send(bad), Status::kOk);
+  ASSERT_EQ(bus.host->send(data_frame(0x100, 1)), Status::ok);
+  ASSERT_EQ(bus.host->send(bad), Status::ok);
   Release r;
   ASSERT_EQ(c.wait_release(r, 0), Wake::frames);
   CanFrame f;
-  ASSERT_EQ(c.port().receive(f, 0), Status::kOk);
-  ASSERT_EQ(c.port().receive(f, 0), Status::kOk);
+  ASSERT_EQ(c.port().receive(f, 0), Status::ok);
+  ASSERT_EQ(c.port().receive(f, 0), Status::ok);
   EXPECT_EQ(f.len, 3U);
-  EXPECT_EQ(c.port().receive(f, 0), Status::kTimeout);
+  EXPECT_EQ(c.port().receive(f, 0), Status::timeout);
   EXPECT_EQ(c.now_ns(), 0U);
   // More frames than the queue holds before the SimSync: handed over in parts, in order.
   for (std::size_t i = 0; i < LockstepClock::kQueueCapacity + 5; ++i)
-    ASSERT_EQ(bus.host->send(data_frame(0x100, static_cast<std::uint8_t>(i))), Status::kOk);
-  ASSERT_EQ(bus.host->send(sync_frame(0, dbc::SimSyncCommand::kRun)), Status::kOk);
+    ASSERT_EQ(bus.host->send(data_frame(0x100, static_cast<std::uint8_t>(i))), Status::ok);
+  ASSERT_EQ(bus.host->send(sync_frame(0, dbc::SimSyncCommand::run)), Status::ok);
   ASSERT_EQ(c.wait_release(r, 0), Wake::frames);
   std::size_t n = 0;
-  while (c.port().receive(f, 0) == Status::kOk) EXPECT_EQ(f.data[0], static_cast<std::uint8_t>(n++));
+  while (c.port().receive(f, 0) == Status::ok) EXPECT_EQ(f.data[0], static_cast<std::uint8_t>(n++));
   EXPECT_EQ(n, LockstepClock::kQueueCapacity);
   ASSERT_EQ(c.wait_release(r, 0), Wake::release);
-  while (c.port().receive(f, 0) == Status::kOk) ++n;
+  while (c.port().receive(f, 0) == Status::ok) ++n;
   EXPECT_EQ(n, LockstepClock::kQueueCapacity + 6);
   EXPECT_EQ(c.now_ns(), kP);
   EXPECT_FALSE(c.idle_until_ns(0, 0));  // no idle time between lockstep releases

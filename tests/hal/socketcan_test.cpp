@@ -93,19 +93,19 @@ TEST(HalSocketCanConvert, ErrorFramesDriveTheErrorState) {
   k.data[6] = 97;   // TEC
   k.data[7] = 12;   // REC
   socketcan::apply_error_frame(k, s);
-  EXPECT_EQ(s.level, ErrorLevel::kErrorWarning);
+  EXPECT_EQ(s.level, ErrorLevel::error_warning);
   EXPECT_EQ(s.tx_error_counter, 97);
   EXPECT_EQ(s.rx_error_counter, 12);
   k.data[1] = CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_RX_OVERFLOW;
   socketcan::apply_error_frame(k, s);
-  EXPECT_EQ(s.level, ErrorLevel::kErrorPassive);
+  EXPECT_EQ(s.level, ErrorLevel::error_passive);
   EXPECT_EQ(s.rx_overruns, 1U);
   k.can_id = CAN_ERR_FLAG | CAN_ERR_BUSOFF;
   socketcan::apply_error_frame(k, s);
-  EXPECT_EQ(s.level, ErrorLevel::kBusOff);
+  EXPECT_EQ(s.level, ErrorLevel::bus_off);
   k.can_id = CAN_ERR_FLAG | CAN_ERR_RESTARTED;
   socketcan::apply_error_frame(k, s);
-  EXPECT_EQ(s.level, ErrorLevel::kErrorActive);
+  EXPECT_EQ(s.level, ErrorLevel::error_active);
 }
 
 bool af_can_available() {
@@ -139,17 +139,17 @@ TEST(HalSocketCan, LiveVcanBroadcastAndReceiveOwn) {
   f.len = 2;
   f.data[0] = 0xCA;
   f.data[1] = 0xFE;
-  ASSERT_EQ(a->send(f), Status::kOk);
+  ASSERT_EQ(a->send(f), Status::ok);
   CanFrame r;
-  ASSERT_EQ(b->receive(r, 1'000'000), Status::kOk);
+  ASSERT_EQ(b->receive(r, 1'000'000), Status::ok);
   EXPECT_EQ(r.id, 0x321U);
   EXPECT_EQ(r.data[1], 0xFE);
-  ASSERT_EQ(a->receive(r, 1'000'000), Status::kOk);  // own frame, CAN_RAW_RECV_OWN_MSGS
+  ASSERT_EQ(a->receive(r, 1'000'000), Status::ok);  // own frame, CAN_RAW_RECV_OWN_MSGS
   EXPECT_EQ(r.id, 0x321U);
   const CanFilter none_match{0x100, 0x7FF};
-  ASSERT_EQ(b->set_filters(&none_match, 1), Status::kOk);
-  ASSERT_EQ(a->send(f), Status::kOk);
-  EXPECT_EQ(b->receive(r, 100'000), Status::kTimeout);
+  ASSERT_EQ(b->set_filters(&none_match, 1), Status::ok);
+  ASSERT_EQ(a->send(f), Status::ok);
+  EXPECT_EQ(b->receive(r, 100'000), Status::timeout);
 }
 
 // A raw kernel socket on `ifname` with CAN_RAW_FD_FRAMES (independent of the backend), or -1.
@@ -192,9 +192,9 @@ TEST(HalSocketCan, LiveFdVcanCarriesCanFdFramesBothWays) {
   f.fd_flags = kCanFdBrs;
   f.len = 64;
   for (std::uint8_t i = 0; i < 64; ++i) f.data[i] = static_cast<std::uint8_t>(7 * i + 3);
-  ASSERT_EQ(a->send(f), Status::kOk) << "is vcan1 at MTU 72 (ip link set vcan1 mtu 72)?";
+  ASSERT_EQ(a->send(f), Status::ok) << "is vcan1 at MTU 72 (ip link set vcan1 mtu 72)?";
   CanFrame r;
-  ASSERT_EQ(b->receive(r, 1'000'000), Status::kOk);
+  ASSERT_EQ(b->receive(r, 1'000'000), Status::ok);
   EXPECT_TRUE(r.fd);
   EXPECT_EQ(r.id, 0x602U);
   EXPECT_EQ(r.len, 64);
@@ -215,14 +215,14 @@ TEST(HalSocketCan, LiveFdVcanCarriesCanFdFramesBothWays) {
   kt.flags = CANFD_ESI;
   for (std::uint8_t i = 0; i < 12; ++i) kt.data[i] = static_cast<std::uint8_t>(0xA0 + i);
   ASSERT_EQ(write(raw, &kt, sizeof kt), static_cast<ssize_t>(CANFD_MTU)) << std::strerror(errno);
-  ASSERT_EQ(b->receive(r, 1'000'000), Status::kOk);
+  ASSERT_EQ(b->receive(r, 1'000'000), Status::ok);
   EXPECT_TRUE(r.fd);
   EXPECT_TRUE(r.extended);
   EXPECT_EQ(r.id, 0x1ABCDEF1U);
   EXPECT_EQ(r.len, 12);
   EXPECT_EQ(r.fd_flags, kCanFdEsi);
   EXPECT_EQ(std::memcmp(r.data, kt.data, 12), 0);
-  ASSERT_EQ(a->receive(r, 1'000'000), Status::kOk);
+  ASSERT_EQ(a->receive(r, 1'000'000), Status::ok);
   EXPECT_EQ(r.len, 12);
 
   // A classic frame on the same CAN FD interface stays classic (a can_frame, CAN_MTU).
@@ -230,8 +230,8 @@ TEST(HalSocketCan, LiveFdVcanCarriesCanFdFramesBothWays) {
   c.id = 0x100;
   c.len = 8;
   c.data[7] = 0x77;
-  ASSERT_EQ(a->send(c), Status::kOk);
-  ASSERT_EQ(b->receive(r, 1'000'000), Status::kOk);
+  ASSERT_EQ(a->send(c), Status::ok);
+  ASSERT_EQ(b->receive(r, 1'000'000), Status::ok);
   EXPECT_FALSE(r.fd);
   EXPECT_EQ(r.len, 8);
   EXPECT_EQ(r.data[7], 0x77);
@@ -248,11 +248,11 @@ TEST(HalSocketCan, LiveClassicVcanRefusesCanFdFrames) {
   f.id = 0x602;
   f.fd = true;
   f.len = 12;
-  EXPECT_EQ(a->send(f), Status::kInvalidFrame);
+  EXPECT_EQ(a->send(f), Status::invalid_frame);
   EXPECT_EQ(a->error_state().dropped, 1U);
   f.fd = false;
   f.len = 8;
-  EXPECT_EQ(a->send(f), Status::kOk);
+  EXPECT_EQ(a->send(f), Status::ok);
 }
 
 }  // namespace

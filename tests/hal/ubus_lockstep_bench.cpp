@@ -36,7 +36,7 @@ CanFrame frame(std::uint32_t id, std::uint32_t value) {
   port->send(frame(0x7F0, 0));  // joined
   CanFrame f;
   for (;;) {
-    if (port->receive(f, 10'000'000) != Status::kOk) _exit(3);
+    if (port->receive(f, 10'000'000) != Status::ok) _exit(3);
     if (f.id != kSync) continue;
     std::uint32_t tick = 0;
     std::memcpy(&tick, f.data, 4);
@@ -67,7 +67,7 @@ void BM_UbusLockstep(benchmark::State& state) {
   }
   CanFrame f;
   for (auto& p : ports) {
-    while (p->receive(f, 10'000'000) == Status::kOk && f.id != 0x7F0) {
+    while (p->receive(f, 10'000'000) == Status::ok && f.id != 0x7F0) {
     }
   }
   std::uint32_t tick = 0;
@@ -80,7 +80,7 @@ void BM_UbusLockstep(benchmark::State& state) {
     }
     for (auto& p : ports) {
       for (int got = 0; got < 3;) {
-        if (p->receive(f, 10'000'000) != Status::kOk) {
+        if (p->receive(f, 10'000'000) != Status::ok) {
           state.SkipWithError("ECU late");
           break;
         }

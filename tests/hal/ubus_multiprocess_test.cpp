@@ -54,13 +54,13 @@ class UbusMultiProcess : public ::testing::Test {
     }
     int joined = 0;
     CanFrame f;
-    while (joined < nodes + flooders && parent.receive(f, 10'000'000) == Status::kOk) {
+    while (joined < nodes + flooders && parent.receive(f, 10'000'000) == Status::ok) {
       if (f.id == 0x7F0) ++joined;
     }
     EXPECT_EQ(joined, nodes + flooders);
     CanFrame go;
     go.id = 0x7FF;
-    EXPECT_EQ(parent.send(go), Status::kOk);
+    EXPECT_EQ(parent.send(go), Status::ok);
     return pids;
   }
   // The parent is a node too: it must see every node's frames in per-sender order, and it
@@ -69,7 +69,7 @@ class UbusMultiProcess : public ::testing::Test {
     std::vector<std::uint32_t> next(static_cast<std::size_t>(nodes), 0);
     int total = 0;
     CanFrame f;
-    while (total < nodes * count && parent.receive(f, 10'000'000) == Status::kOk) {
+    while (total < nodes * count && parent.receive(f, 10'000'000) == Status::ok) {
       if (f.id < 0x100 || f.id >= 0x100U + static_cast<std::uint32_t>(nodes)) continue;
       std::uint32_t seq = 0;
       std::memcpy(&seq, f.data, 4);
@@ -81,7 +81,7 @@ class UbusMultiProcess : public ::testing::Test {
         ack.id = 0x7E0;
         ack.len = 4;
         std::memcpy(ack.data, &total, 4);
-        ASSERT_EQ(parent.send(ack), Status::kOk);
+        ASSERT_EQ(parent.send(ack), Status::ok);
       }
     }
     EXPECT_EQ(total, nodes * count);
@@ -122,9 +122,9 @@ TEST_F(UbusMultiProcess, DeadNodeDoesNotBlockTheOthers) {
   ASSERT_NE(late, nullptr) << error;
   CanFrame ping;
   ping.id = 0x42;
-  ASSERT_EQ(parent->send(ping), Status::kOk);
+  ASSERT_EQ(parent->send(ping), Status::ok);
   CanFrame f;
-  ASSERT_EQ(late->receive(f, 1'000'000), Status::kOk);
+  ASSERT_EQ(late->receive(f, 1'000'000), Status::ok);
   EXPECT_EQ(f.id, 0x42U);
 }
 

@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
   port->send(hello);
   CanFrame f;
   for (;;) {
-    if (port->receive(f, 5'000'000) != Status::kOk) {
+    if (port->receive(f, 5'000'000) != Status::ok) {
       std::fprintf(stderr, "node %d: no go\n", node);
       return 2;
     }
@@ -84,13 +84,13 @@ int main(int argc, char** argv) {
       out.id = 0x100U + static_cast<std::uint32_t>(node);
       out.len = 4;
       std::memcpy(out.data, &sent, 4);
-      if (port->send(out) != Status::kOk) return 2;
+      if (port->send(out) != Status::ok) return 2;
       ++sent;
     }
     // Drain what is there; block (bounded) only once everything is sent.
     for (;;) {
       const Status st = port->receive(f, sending ? 0 : 5'000'000);
-      if (st != Status::kOk) {
+      if (st != Status::ok) {
         if (sending) break;
         std::fprintf(stderr, "node %d: timed out waiting for the other nodes' frames\n", node);
         return 1;

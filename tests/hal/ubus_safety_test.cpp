@@ -62,7 +62,7 @@ TEST_F(UbusSafety, StaleChannelOfADeadRunIsInitialisedAgain) {
     auto a = open_ubus_port(channel_, error);
     auto b = open_ubus_port(channel_, error);
     ASSERT_TRUE(a && b) << error;
-    ASSERT_EQ(a->send(frame(0x100)), Status::kOk);
+    ASSERT_EQ(a->send(frame(0x100)), Status::ok);
   }  // every port gone: what a killed run leaves behind (the file stays)
   {
     std::ifstream in(ubus_path(channel_), std::ios::binary);
@@ -78,7 +78,7 @@ TEST_F(UbusSafety, StaleChannelOfADeadRunIsInitialisedAgain) {
   in.read(reinterpret_cast<char*>(&h), sizeof h);
   EXPECT_EQ(h.next_node_uid.load(), 2U) << "a reinitialised ring counts one node (this one)";
   CanFrame f;
-  EXPECT_EQ(fresh->receive(f, 0), Status::kTimeout) << "an old frame was seen";
+  EXPECT_EQ(fresh->receive(f, 0), Status::timeout) << "an old frame was seen";
 }
 
 TEST_F(UbusSafety, LiveChannelIsJoinedNotReset) {
@@ -87,9 +87,9 @@ TEST_F(UbusSafety, LiveChannelIsJoinedNotReset) {
   ASSERT_TRUE(a) << error;
   auto b = open_ubus_port(channel_, error);
   ASSERT_TRUE(b) << error;
-  ASSERT_EQ(a->send(frame(0x123)), Status::kOk);
+  ASSERT_EQ(a->send(frame(0x123)), Status::ok);
   CanFrame f;
-  ASSERT_EQ(b->receive(f, 100000), Status::kOk);
+  ASSERT_EQ(b->receive(f, 100000), Status::ok);
   EXPECT_EQ(f.id, 0x123U);
 }
 

@@ -39,20 +39,20 @@ TEST_P(WakeupFilter, BlockedReceiveWakesOnlyForTheFilteredFrameAndThenReturnsAll
   std::vector<std::uint32_t> ids;
   std::thread t([&] {
     CanFrame f;
-    ASSERT_EQ(reader->receive(f, 10'000'000), Status::kOk);  // 10 s: only a lost wake-up would reach it
+    ASSERT_EQ(reader->receive(f, 10'000'000), Status::ok);  // 10 s: only a lost wake-up would reach it
     wake_sent_when_returned = wake_sent.load();
     ids.push_back(f.id);
-    while (reader->receive(f, 0) == Status::kOk) ids.push_back(f.id);
+    while (reader->receive(f, 0) == Status::ok) ids.push_back(f.id);
   });
   wait_until_asleep(ring(*reader));
-  ASSERT_EQ(writer->send(frame(0x100, 1)), Status::kOk);
-  ASSERT_EQ(writer->send(frame(0x200, 2)), Status::kOk);
+  ASSERT_EQ(writer->send(frame(0x100, 1)), Status::ok);
+  ASSERT_EQ(writer->send(frame(0x200, 2)), Status::ok);
   // Give a wrongly woken reader time to return before the wake frame goes out; a correct
   // reader is still asleep after it (the check below does not depend on this being long).
   std::this_thread::sleep_for(std::chrono::milliseconds(30));
   EXPECT_TRUE(ring(*reader).asleep_on_wake_filter());
   wake_sent = true;
-  ASSERT_EQ(writer->send(frame(kWakeId, 3)), Status::kOk);
+  ASSERT_EQ(writer->send(frame(kWakeId, 3)), Status::ok);
   t.join();
   EXPECT_TRUE(wake_sent_when_returned) << "woken by a frame that does not pass the wake-up filter";
   EXPECT_EQ(ids, (std::vector<std::uint32_t>{0x100, 0x200, kWakeId}));
@@ -64,9 +64,9 @@ TEST_P(WakeupFilter, QueuedFramesAreReturnedWithoutBlockingEvenIfNoneIsAWakeFram
   auto reader = open();
   auto writer = open();
   reader->set_wakeup_filter(kWakeOnly);
-  ASSERT_EQ(writer->send(frame(0x100, 1)), Status::kOk);
+  ASSERT_EQ(writer->send(frame(0x100, 1)), Status::ok);
   CanFrame f;
-  ASSERT_EQ(reader->receive(f, 10'000'000), Status::kOk);
+  ASSERT_EQ(reader->receive(f, 10'000'000), Status::ok);
   EXPECT_EQ(f.id, 0x100U);
   EXPECT_EQ(ring(*reader).sleeps(), 0U);
   // Nothing queued, no wake frame: the timeout ends the wait, and a frame that arrived
@@ -75,7 +75,7 @@ TEST_P(WakeupFilter, QueuedFramesAreReturnedWithoutBlockingEvenIfNoneIsAWakeFram
     wait_until_asleep(ring(*reader));
     (void)writer->send(frame(0x300, 2));
   });
-  ASSERT_EQ(reader->receive(f, 200'000), Status::kOk);
+  ASSERT_EQ(reader->receive(f, 200'000), Status::ok);
   late.join();
   EXPECT_EQ(f.id, 0x300U);
   EXPECT_EQ(ring(*reader).wait_timeouts(), 1U);
@@ -95,7 +95,7 @@ TEST_P(WakeupFilter, NoWakeupIsLostOverManyTicks) {
     for (int tick = 0; tick < kTicks; ++tick) {
       int got = 0;
       for (;;) {
-        ASSERT_EQ(ecu->receive(f, 10'000'000), Status::kOk);
+        ASSERT_EQ(ecu->receive(f, 10'000'000), Status::ok);
         ++got;
         if (f.id == kWakeId) break;
       }
@@ -108,11 +108,11 @@ TEST_P(WakeupFilter, NoWakeupIsLostOverManyTicks) {
   CanFrame f;
   for (int tick = 0; tick < kTicks; ++tick) {
     const auto b = static_cast<std::uint8_t>(tick);
-    for (std::uint32_t id : {0x200U, 0x201U, 0x202U, 0x203U, 0x204U}) ASSERT_EQ(host->send(frame(id, b)), Status::kOk);
-    ASSERT_EQ(host->send(frame(kWakeId, b)), Status::kOk);
-    ASSERT_EQ(host->receive(f, 10'000'000), Status::kOk);
+    for (std::uint32_t id : {0x200U, 0x201U, 0x202U, 0x203U, 0x204U}) ASSERT_EQ(host->send(frame(id, b)), Status::ok);
+    ASSERT_EQ(host->send(frame(kWakeId, b)), Status::ok);
+    ASSERT_EQ(host->receive(f, 10'000'000), Status::ok);
     EXPECT_EQ(f.id, 0x012U);
-    ASSERT_EQ(host->receive(f, 10'000'000), Status::kOk);
+    ASSERT_EQ(host->receive(f, 10'000'000), Status::ok);
     ASSERT_EQ(f.id, 0x011U);
     ASSERT_EQ(f.data[0], b);
   }
@@ -138,11 +138,11 @@ TEST_P(WakeupFilter, WithoutAFreeSlotAPortWakesOnEveryFrameAndAClosedPortFreesIt
   // The fallback still receives everything (woken by any frame).
   std::thread t([&] {
     CanFrame f;
-    ASSERT_EQ(extra->receive(f, 10'000'000), Status::kOk);
+    ASSERT_EQ(extra->receive(f, 10'000'000), Status::ok);
     EXPECT_EQ(f.id, 0x100U);
   });
   while (ring(*extra).sleeps() == 0) std::this_thread::yield();
-  ASSERT_EQ(writer->send(frame(0x100, 1)), Status::kOk);
+  ASSERT_EQ(writer->send(frame(0x100, 1)), Status::ok);
   t.join();
   EXPECT_EQ(ring(*extra).wait_timeouts(), 0U);
   // Closing a holder frees its slot; clearing the filter frees it too.

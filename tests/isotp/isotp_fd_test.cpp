@@ -145,7 +145,7 @@ TEST(IsoTpFdSender, SingleFramesAtTxDl64) {
   EXPECT_EQ(hex(port.sent[0]), "05 01 02 03 04 05");
   EXPECT_TRUE(port.sent[0].fd);
   EXPECT_EQ(port.sent[0].fd_flags, hal::kCanFdBrs);
-  EXPECT_EQ(hal::validate_frame(port.sent[0]), hal::FrameError::kNone);
+  EXPECT_EQ(hal::validate_frame(port.sent[0]), hal::FrameError::none);
   const auto msg7 = counting(7);
   ASSERT_TRUE(s.start(msg7.data(), 7, 0));
   EXPECT_EQ(hex(port.sent[1]), "07 01 02 03 04 05 06 07");
@@ -161,7 +161,7 @@ TEST(IsoTpFdSender, SingleFramesAtTxDl64) {
   EXPECT_EQ(port.sent[4].data[0], 0x00);
   EXPECT_EQ(port.sent[4].data[1], 62);
   EXPECT_EQ(port.sent[4].data[63], 62);
-  EXPECT_EQ(s.result(), Result::kOk);
+  EXPECT_EQ(s.result(), Result::ok);
   EXPECT_EQ(s.frames_sent(), 1U);
   // With padding, a short SF is padded to 8 (§10.4.2.1), as on classic CAN.
   cfg.padding = true;
@@ -187,7 +187,7 @@ TEST(IsoTpFdSender, FirstAndConsecutiveFramesFillTxDl) {
   for (std::uint8_t b = 63; b <= 100; ++b) want.push_back(b);
   for (int i = 0; i < 9; ++i) want.push_back(0xCC);
   EXPECT_EQ(hex(port.sent[1]), hex_bytes(want));
-  EXPECT_EQ(s.result(), Result::kOk);
+  EXPECT_EQ(s.result(), Result::ok);
 }
 
 TEST(IsoTpFdSender, EscapeFirstFrameAbove4095) {
@@ -212,7 +212,7 @@ TEST(IsoTpFdSender, EscapeFirstFrameAbove4095) {
   EXPECT_EQ(port.sent[1].data[1], 58);
   EXPECT_EQ(port.sent[79].data[28], static_cast<std::uint8_t>(4999));
   EXPECT_EQ(port.sent[79].data[29], 0xCC);
-  EXPECT_EQ(s.result(), Result::kOk);
+  EXPECT_EQ(s.result(), Result::ok);
   // Classic, TX_DL 8, same message: escape FF with 2 data bytes, 4998 / 7 = 714 CFs.
   Config classic;
   classic.tx_id = 0x7E0;
@@ -224,7 +224,7 @@ TEST(IsoTpFdSender, EscapeFirstFrameAbove4095) {
   EXPECT_FALSE(port.sent[0].fd);
   c.on_flow_control(frame(0x7E8, {0x30, 0x00, 0x00}), 0);
   EXPECT_EQ(port.sent.size(), 715U);
-  EXPECT_EQ(c.result(), Result::kOk);
+  EXPECT_EQ(c.result(), Result::ok);
 }
 
 TEST(IsoTpFdSender, RefusesAnUnusableConfiguration) {
@@ -339,7 +339,7 @@ TrajectoryTable full_table() {
     a[k] = -1.0 + 2.0 * (k % 13) / 13.0;
   }
   TrajectoryTable table;
-  EXPECT_EQ(table.assign(0.0, 2.0, kMaxTablePoints, v, t, a, 0), TableError::kOk);
+  EXPECT_EQ(table.assign(0.0, 2.0, kMaxTablePoints, v, t, a, 0), TableError::ok);
   return table;
 }
 
@@ -352,7 +352,7 @@ TEST(IsoTpFdTransfer, FullPlanTableRoundTripsAtEveryTxDl) {
   const TrajectoryTable table = full_table();
   static std::uint8_t wire[kMaxSerializedTableBytes];
   std::size_t size = 0;
-  ASSERT_EQ(table.serialize(wire, sizeof wire, &size), TableError::kOk);
+  ASSERT_EQ(table.serialize(wire, sizeof wire, &size), TableError::ok);
   ASSERT_EQ(size, kMaxSerializedTableBytes);
   for (int dl : {8, 12, 16, 20, 24, 32, 48, 64}) {
     for (bool fd : {false, true}) {
@@ -379,23 +379,23 @@ TEST(IsoTpFdTransfer, FullPlanTableRoundTripsAtEveryTxDl) {
       for (int ticks = 0; !b->channel().receiver().has_message() && ticks < 10000; ++ticks) {
         now += 1000;
         hal::CanFrame f;
-        while (pb->receive(f, 0) == hal::Status::kOk) b->channel().on_frame(f, now);
+        while (pb->receive(f, 0) == hal::Status::ok) b->channel().on_frame(f, now);
         b->channel().poll(now);
-        while (pa->receive(f, 0) == hal::Status::kOk) a->channel().on_frame(f, now);
+        while (pa->receive(f, 0) == hal::Status::ok) a->channel().on_frame(f, now);
         a->channel().poll(now);
       }
       ASSERT_TRUE(b->channel().receiver().has_message());
-      EXPECT_EQ(a->channel().sender().result(), Result::kOk);
+      EXPECT_EQ(a->channel().sender().result(), Result::ok);
       const std::uint32_t frames = expected_frames(static_cast<std::uint32_t>(size), static_cast<std::uint8_t>(dl));
       EXPECT_EQ(a->channel().sender().frames_sent(), frames);
       TrajectoryTable got;
-      ASSERT_EQ(got.deserialize(b->channel().receiver().data(), b->channel().receiver().size()), TableError::kOk);
+      ASSERT_EQ(got.deserialize(b->channel().receiver().data(), b->channel().receiver().size()), TableError::ok);
       EXPECT_TRUE(got == table);
       std::uint32_t data_frames = 0;
       hal::CanFrame f;
-      while (spy->receive(f, 0) == hal::Status::kOk) {
+      while (spy->receive(f, 0) == hal::Status::ok) {
         EXPECT_EQ(f.fd, fd);
-        EXPECT_EQ(hal::validate_frame(f), hal::FrameError::kNone);
+        EXPECT_EQ(hal::validate_frame(f), hal::FrameError::none);
         if (f.id == 0x602) {
           ++data_frames;
           EXPECT_LE(f.len, dl);
@@ -437,7 +437,7 @@ TEST(IsoTpFdTransfer, StMinPacedFullTableAsTheRealTimeEcuPollsIt) {
     fc.fd = fd;
     s.on_flow_control(fc, now);
     for (int i = 0; i < 20000 && s.busy(); ++i) s.poll(now += 1000);
-    EXPECT_EQ(s.result(), Result::kOk) << to_string(s.result());
+    EXPECT_EQ(s.result(), Result::ok) << to_string(s.result());
     EXPECT_EQ(port.sent.size(), fd ? 239U : 2148U);
   }
 }

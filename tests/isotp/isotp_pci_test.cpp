@@ -54,9 +54,9 @@ TEST(IsoTpPci, InvalidFirstFramesAreRecognised) {
   EXPECT_FALSE(read_ff_pci(ok, 7).valid);                             // CAN_DL must be 8
   const std::uint8_t esc_small[8] = {0x10, 0x00, 0x00, 0x00, 0x0F, 0xFF, 0, 0};  // 4095: no escape
   EXPECT_FALSE(read_ff_pci(esc_small, 8).valid);
-  EXPECT_EQ(pci_type(0x21), PciType::kConsecutive);
-  EXPECT_EQ(pci_type(0x30), PciType::kFlowControl);
-  EXPECT_EQ(pci_type(0x40), PciType::kInvalid);
+  EXPECT_EQ(pci_type(0x21), PciType::consecutive);
+  EXPECT_EQ(pci_type(0x30), PciType::flow_control);
+  EXPECT_EQ(pci_type(0x40), PciType::invalid);
 }
 
 }  // namespace

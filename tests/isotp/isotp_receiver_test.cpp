@@ -69,7 +69,7 @@ TEST_F(ReceiverFixture, WrongSequenceNumberAborts) {
   r.on_frame(frame(0x7E0, {0x10, 0x14, 1, 2, 3, 4, 5, 6}), 0);
   r.on_frame(frame(0x7E0, {0x22, 7, 8, 9, 10, 11, 12, 13}), 10);  // expected SN 1
   EXPECT_FALSE(r.receiving());
-  EXPECT_EQ(r.last_result(), Result::kWrongSn);
+  EXPECT_EQ(r.last_result(), Result::wrong_sn);
   EXPECT_EQ(r.stats().wrong_sn, 1U);
   r.on_frame(frame(0x7E0, {0x21, 7, 8, 9, 10, 11, 12, 13}), 20);  // no reception any more
   EXPECT_FALSE(r.has_message());
@@ -82,7 +82,7 @@ TEST_F(ReceiverFixture, ConsecutiveFrameTimeoutNcr) {
   r.poll(1'399'999);  // N_Cr (1000 ms) counts from the last CF
   EXPECT_TRUE(r.receiving());
   r.poll(1'400'000);
-  EXPECT_EQ(r.last_result(), Result::kTimeoutCr);
+  EXPECT_EQ(r.last_result(), Result::timeout_cr);
   EXPECT_EQ(r.stats().timeouts_cr, 1U);
 }
 
@@ -91,7 +91,7 @@ TEST_F(ReceiverFixture, TooLongMessageGetsOverflow) {
   r.on_frame(frame(0x7E0, {0x10, 0x41, 1, 2, 3, 4, 5, 6}), 0);  // FF_DL 65 > 64
   ASSERT_EQ(port.sent.size(), 1U);
   EXPECT_EQ(hex(port.sent[0]), "32 02 F5");  // FS = OVFLW
-  EXPECT_EQ(r.last_result(), Result::kBufferOverflow);
+  EXPECT_EQ(r.last_result(), Result::buffer_overflow);
   EXPECT_FALSE(r.receiving());
 }
 

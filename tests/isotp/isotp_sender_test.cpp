@@ -27,7 +27,7 @@ TEST_F(SenderFixture, SingleFrameUnpaddedAndPadded) {
   ASSERT_EQ(port.sent.size(), 1U);
   EXPECT_EQ(hex(port.sent[0]), "03 01 02 03");  // SF_DL 3, CAN_DL 4 (no padding)
   EXPECT_EQ(port.sent[0].id, 0x7E0U);
-  EXPECT_EQ(s.result(), Result::kOk);
+  EXPECT_EQ(s.result(), Result::ok);
   cfg.padding = true;
   cfg.pad_byte = 0xAA;
   ASSERT_TRUE(s.start(msg + 0x11, 2, 0));
@@ -46,7 +46,7 @@ TEST_F(SenderFixture, FirstFrameThenConsecutiveAfterCts) {
   ASSERT_EQ(port.sent.size(), 3U);
   EXPECT_EQ(hex(port.sent[1]), "21 06 07 08 09 0A 0B 0C");
   EXPECT_EQ(hex(port.sent[2]), "22 0D 0E 0F 10");
-  EXPECT_EQ(s.result(), Result::kOk);
+  EXPECT_EQ(s.result(), Result::ok);
   EXPECT_FALSE(s.busy());
 }
 
@@ -70,7 +70,7 @@ TEST_F(SenderFixture, SequenceNumberWrapsAfter15) {
   EXPECT_EQ(port.sent[1].data[0], 0x21);
   EXPECT_EQ(port.sent[15].data[0], 0x2F);
   EXPECT_EQ(port.sent[16].data[0], 0x20);
-  EXPECT_EQ(s.result(), Result::kOk);
+  EXPECT_EQ(s.result(), Result::ok);
 }
 
 TEST_F(SenderFixture, BlockSizeWaitsForNextFlowControl) {
@@ -85,7 +85,7 @@ TEST_F(SenderFixture, BlockSizeWaitsForNextFlowControl) {
   s.on_flow_control(frame(0x7E8, {0x30, 0x02, 0x00}), 30);
   EXPECT_EQ(port.sent.size(), 6U);
   EXPECT_EQ(hex(port.sent[5]), "25 22 23 24 25 26 27");
-  EXPECT_EQ(s.result(), Result::kOk);
+  EXPECT_EQ(s.result(), Result::ok);
 }
 
 TEST_F(SenderFixture, StMinMillisecondsAndMicroseconds) {
@@ -99,7 +99,7 @@ TEST_F(SenderFixture, StMinMillisecondsAndMicroseconds) {
   EXPECT_EQ(port.sent.size(), 3U);
   s.poll(11000);  // CF3, 5 ms after CF2
   EXPECT_EQ(port.sent.size(), 4U);
-  EXPECT_EQ(s.result(), Result::kOk);
+  EXPECT_EQ(s.result(), Result::ok);
   ASSERT_TRUE(s.start(msg, 27, 20000));
   s.on_flow_control(frame(0x7E8, {0x30, 0x00, 0xF3}), 20000);  // STmin 300 µs
   const auto base = port.sent.size();
@@ -118,29 +118,29 @@ TEST_F(SenderFixture, WaitRestartsNbsAndTooManyWaitsAbort) {
   EXPECT_TRUE(s.busy());
   s.on_flow_control(frame(0x7E8, {0x31, 0, 0}), 1'600'000);
   s.on_flow_control(frame(0x7E8, {0x31, 0, 0}), 1'700'000);  // third WAIT > wft_max 2
-  EXPECT_EQ(s.result(), Result::kWftOverrun);
+  EXPECT_EQ(s.result(), Result::wft_overrun);
 }
 
 TEST_F(SenderFixture, OverflowInvalidFsAndTimeouts) {
   Sender s(cfg, port);
   ASSERT_TRUE(s.start(msg, 20, 0));
   s.on_flow_control(frame(0x7E8, {0x32, 0, 0}), 0);
-  EXPECT_EQ(s.result(), Result::kBufferOverflow);
+  EXPECT_EQ(s.result(), Result::buffer_overflow);
   ASSERT_TRUE(s.start(msg, 20, 0));
   s.on_flow_control(frame(0x7E8, {0x35, 0, 0}), 0);
-  EXPECT_EQ(s.result(), Result::kInvalidFs);
+  EXPECT_EQ(s.result(), Result::invalid_fs);
   ASSERT_TRUE(s.start(msg, 20, 0));
   s.on_flow_control(frame(0x7E8, {0x30, 0}), 0);  // FC shorter than 3 bytes: ignored
   s.poll(999'999);
   EXPECT_TRUE(s.busy());
   s.poll(1'000'000);  // N_Bs = 1000 ms after the FF
-  EXPECT_EQ(s.result(), Result::kTimeoutBs);
+  EXPECT_EQ(s.result(), Result::timeout_bs);
   port.refuse = true;
   ASSERT_TRUE(s.start(msg, 3, 0));
   s.poll(999'999);
   EXPECT_TRUE(s.busy());
   s.poll(1'000'000);  // N_As = 1000 ms
-  EXPECT_EQ(s.result(), Result::kTimeoutA);
+  EXPECT_EQ(s.result(), Result::timeout_a);
   EXPECT_EQ(std::string(to_string(s.result())), "N_TIMEOUT_A");
 }
 

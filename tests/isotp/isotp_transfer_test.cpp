@@ -19,7 +19,7 @@ struct Node {
 
 void pump(Node& n, std::uint64_t now) {
   hal::CanFrame f;
-  while (n.port->receive(f, 0) == hal::Status::kOk) n.ep->channel().on_frame(f, now);
+  while (n.port->receive(f, 0) == hal::Status::ok) n.ep->channel().on_frame(f, now);
   n.ep->channel().poll(now);
 }
 
@@ -54,7 +54,7 @@ TEST(IsoTpTransfer, TwentyFiveKilobytesOverInprocWithBlockSize8) {
   }
   int fcs = 0;
   hal::CanFrame f;
-  while (spy->receive(f, 0) == hal::Status::kOk) {
+  while (spy->receive(f, 0) == hal::Status::ok) {
     if (f.id == 0x708) {
       EXPECT_EQ(f.data[0], 0x30);  // always CTS
       ++fcs;
@@ -64,7 +64,7 @@ TEST(IsoTpTransfer, TwentyFiveKilobytesOverInprocWithBlockSize8) {
   ASSERT_TRUE(r.has_message()) << to_string(a.ep->channel().sender().result());
   ASSERT_EQ(r.size(), 25000U);
   for (std::uint32_t i = 0; i < 25000; ++i) ASSERT_EQ(r.data()[i], table[i]) << i;
-  EXPECT_EQ(a.ep->channel().sender().result(), Result::kOk);
+  EXPECT_EQ(a.ep->channel().sender().result(), Result::ok);
   // Escape FF carries 2 bytes; ceil(24998 / 7) = 3572 CFs; 1 + 3572 = 3573 frames.
   EXPECT_EQ(a.ep->channel().sender().frames_sent(), 3573U);
   // FCs: one after the FF plus one after every 8th CF except the last (3572 % 8 = 4):

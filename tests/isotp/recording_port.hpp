@@ -11,11 +11,11 @@ namespace gw::fw::isotp::test {
 class RecordingPort final : public hal::CanPort {
  public:
   hal::Status send(const hal::CanFrame& f) override {
-    if (refuse) return hal::Status::kTxBufferFull;
+    if (refuse) return hal::Status::tx_buffer_full;
     sent.push_back(f);
-    return hal::Status::kOk;
+    return hal::Status::ok;
   }
-  hal::Status receive(hal::CanFrame&, std::uint64_t) override { return hal::Status::kTimeout; }
+  hal::Status receive(hal::CanFrame&, std::uint64_t) override { return hal::Status::timeout; }
   hal::CanErrorState error_state() const override { return {}; }
 
   bool refuse = false;

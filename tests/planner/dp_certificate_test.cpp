@@ -52,12 +52,12 @@ TEST(DpCertificate, BoundBelowBruteForceBelowPlanOnTinyInstances) {
     const BoundResult& b = bound->compute(p, brute.feasible ? brute.cost : 1e300, nullptr, nullptr);
     ASSERT_TRUE(b.valid);
     if (!brute.feasible) {
-      EXPECT_NE(r.status, PlanStatus::kOptimal) << "trial " << trial;
+      EXPECT_NE(r.status, PlanStatus::optimal) << "trial " << trial;
       continue;
     }
     ++feasible;
     EXPECT_LE(b.bound, brute.cost + tol(brute.cost)) << "trial " << trial;
-    if (r.status == PlanStatus::kOptimal) {
+    if (r.status == PlanStatus::optimal) {
       EXPECT_GE(r.cost.total, brute.cost - tol(brute.cost)) << "trial " << trial;  // never beats the optimum
       if (std::abs(r.cost.total - brute.cost) <= tol(brute.cost)) ++exact;
     }
@@ -80,7 +80,7 @@ TEST(DpCertificate, BoundEqualsPlanWithoutConstraints) {
   for (int trial = 0; trial < 6; ++trial) {
     const PlanningProblem p = tiny_problem(rng, 6, false);
     const PlanResult& r = planner->solve(p);
-    ASSERT_EQ(r.status, PlanStatus::kOptimal);
+    ASSERT_EQ(r.status, PlanStatus::optimal);
     const BoundResult& b = bound->compute(p, r.cost.total, nullptr, nullptr);
     EXPECT_NEAR(b.bound, r.cost.total, tol(r.cost.total)) << "trial " << trial;
     EXPECT_NEAR(b.bound, reference::brute_force_green(p).cost, tol(r.cost.total)) << "trial " << trial;
@@ -122,7 +122,7 @@ TEST(DpCertificate, BoundIsBelowAHandMadeFeasiblePlan) {
   ASSERT_TRUE(p.lights[0].is_green(t_light)) << t_light;
   auto planner = std::make_unique<DpPlanner>();
   const PlanResult& r = planner->solve(p);
-  ASSERT_EQ(r.status, PlanStatus::kOptimal);
+  ASSERT_EQ(r.status, PlanStatus::optimal);
   EXPECT_TRUE(r.lights[0].green);
   EXPECT_LE(r.cost.total, cost);  // the planner beats the hand-made plan
   auto bound = std::make_unique<DualBound>();
@@ -155,7 +155,7 @@ TEST(DpCertificate, BoundIsMonotoneInTheBranchAndBound) {
     free.t_min_count = 0;
     const double root = bound->compute(free, 1e300, nullptr, nullptr).bound;
     const PlanResult& r = planner->solve(p);
-    ASSERT_EQ(r.status, PlanStatus::kOptimal) << all[i].name;
+    ASSERT_EQ(r.status, PlanStatus::optimal) << all[i].name;
     const std::array<double, kMaxLights> a = planner->light_arrivals();
     const BoundResult& b = bound->compute(p, r.cost.total, planner->multipliers().data(), a.data());
     ASSERT_TRUE(b.valid) << all[i].name;
@@ -177,7 +177,7 @@ TEST(DpCertificate, WindowRoundsFindTheWindowsTheFreeSearchMisses) {
   for (const std::size_t i : {std::size_t{5}, std::size_t{13}}) {
     const PlanningProblem& p = all[i].problem;
     const PlanResult& r = planner->solve(p);
-    ASSERT_EQ(r.status, PlanStatus::kOptimal) << all[i].name;
+    ASSERT_EQ(r.status, PlanStatus::optimal) << all[i].name;
     EXPECT_GT(planner->rounds(), 0) << all[i].name;
     for (int l = 0; l < r.light_count; ++l) EXPECT_TRUE(r.lights[static_cast<unsigned>(l)].green) << all[i].name;
     const std::array<double, kMaxLights> a = planner->light_arrivals();
@@ -199,7 +199,7 @@ TEST(DpCertificate, DualRoundClosesCoupledLights) {
   for (const std::size_t i : {std::size_t{22}, std::size_t{35}, std::size_t{49}}) {
     const PlanningProblem& p = all[i].problem;
     const PlanResult& r = planner->solve(p);
-    ASSERT_EQ(r.status, PlanStatus::kOptimal) << all[i].name;
+    ASSERT_EQ(r.status, PlanStatus::optimal) << all[i].name;
     for (int l = 0; l < r.light_count; ++l) EXPECT_TRUE(r.lights[static_cast<unsigned>(l)].green) << all[i].name;
     const std::array<double, kMaxLights> a = planner->light_arrivals();
     const BoundResult& b = bound->compute(p, r.cost.total, planner->multipliers().data(), a.data());
@@ -224,7 +224,7 @@ TEST(DpCertificate, PaperLeadersMeetTheGapTarget) {
       const std::string who = std::string(name) + " vehicle " + std::to_string(i + 1);
       auto planner = std::make_unique<DpPlanner>();
       const PlanResult& r = planner->solve(p);
-      ASSERT_EQ(r.status, PlanStatus::kOptimal) << who;
+      ASSERT_EQ(r.status, PlanStatus::optimal) << who;
       auto bound = std::make_unique<DualBound>();
       const std::array<double, kMaxLights> a = planner->light_arrivals();
       const BoundResult& b = bound->compute(p, r.cost.total, planner->multipliers().data(), a.data());

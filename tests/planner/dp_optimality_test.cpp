@@ -27,7 +27,7 @@ TEST(DpOptimality, EqualsBruteForceWithoutLights) {
     const reference::ReferenceResult brute = reference::brute_force(p);
     const PlanResult& r = planner->solve(p);
     ASSERT_TRUE(brute.feasible);
-    ASSERT_EQ(r.status, PlanStatus::kOptimal) << "trial " << trial;
+    ASSERT_EQ(r.status, PlanStatus::optimal) << "trial " << trial;
     EXPECT_NEAR(r.cost.total, brute.cost, rel_tol(brute.cost)) << "trial " << trial;
   }
 }

@@ -61,7 +61,7 @@ TEST(DpPaperRoute, BothScenariosPassBothLightsOnGreenWithinLimits) {
   for (const char* name : {"paper-I", "paper-II"}) {
     const Plan plan = paper_problem(name);
     const PlanResult& r = planner->solve(plan.problem);
-    ASSERT_EQ(r.status, PlanStatus::kOptimal) << name;
+    ASSERT_EQ(r.status, PlanStatus::optimal) << name;
     EXPECT_EQ(r.point_count, 2501) << name;  // 2500 steps of 1 m
     expect_respects_limits(plan.problem, r);
     EXPECT_LE(r.t_s[2500], plan.problem.t_max_s) << name;
@@ -95,7 +95,7 @@ TEST(DpPaperRoute, SlicedSolveEqualsOneShotBitForBit) {
   for (const int slice : {1, 7, 20}) {
     sliced->start(plan.problem);
     int calls = 0;
-    while (sliced->advance(slice) != SolveState::kDone) ++calls;
+    while (sliced->advance(slice) != SolveState::done) ++calls;
     const PlanResult& b = sliced->result();
     EXPECT_GT(calls, 2500 / slice - 1);
     ASSERT_EQ(b.point_count, a.point_count);
@@ -112,17 +112,17 @@ TEST(DpPaperRoute, SolveMakesNoHeapAllocation) {
   auto planner = std::make_unique<DpPlanner>();
   const long before = g_allocations.load();
   planner->start(plan.problem);
-  while (planner->advance(50) != SolveState::kDone) {
+  while (planner->advance(50) != SolveState::done) {
   }
   const long after = g_allocations.load();
   EXPECT_EQ(after - before, 0);
-  EXPECT_EQ(planner->result().status, PlanStatus::kOptimal);
+  EXPECT_EQ(planner->result().status, PlanStatus::optimal);
   // A short route with a light: the exhaustive short-route search runs as well.
   std::mt19937 rng(5);
   const PlanningProblem tiny = testing::tiny_problem(rng, 6, true);
   const long before_tiny = g_allocations.load();
   planner->start(tiny);
-  while (planner->advance(50) != SolveState::kDone) {
+  while (planner->advance(50) != SolveState::done) {
   }
   EXPECT_EQ(g_allocations.load() - before_tiny, 0);
   EXPECT_TRUE(planner->exhaustive());
@@ -142,7 +142,7 @@ TEST(DpPaperRoute, PlansMidRouteFromAPredictedState) {
   plan.problem.t0_s = 90.0;
   auto planner = std::make_unique<DpPlanner>();
   const PlanResult& r = planner->solve(plan.problem);
-  ASSERT_EQ(r.status, PlanStatus::kOptimal);
+  ASSERT_EQ(r.status, PlanStatus::optimal);
   EXPECT_EQ(r.point_count, 1689);  // ceil(2500 − 812.4) = 1688 steps
   EXPECT_DOUBLE_EQ(r.v_mps[0], 9.73);
   EXPECT_DOUBLE_EQ(r.t_s[0], 90.0);
@@ -159,7 +159,7 @@ TEST(DpPaperRoute, UnreachableEndReturnsStopSafeFallback) {
   plan.problem.s0_m = 500.0;
   plan.problem.v0_mps = 10.0;
   const PlanResult& r = planner->solve(plan.problem);
-  EXPECT_EQ(r.status, PlanStatus::kInfeasible);
+  EXPECT_EQ(r.status, PlanStatus::infeasible);
   // Stops one step before light 1 (600 m): a = −10²/(2·99) = −0.50505 m/s², 99 steps.
   ASSERT_GT(r.point_count, 1);
   EXPECT_NEAR(r.a_mps2[0], -100.0 / 198.0, 1e-12);
@@ -177,7 +177,7 @@ TEST(DpPaperRoute, RedThatCannotBeAvoidedGivesStopFallback) {
   plan.problem.t_max_s = 230.0;
   auto planner = std::make_unique<DpPlanner>();
   const PlanResult& r = planner->solve(plan.problem);
-  EXPECT_EQ(r.status, PlanStatus::kRedUnavoidable);
+  EXPECT_EQ(r.status, PlanStatus::red_unavoidable);
   EXPECT_EQ(r.v_mps[static_cast<std::size_t>(r.point_count - 1)], 0.0);
   EXPECT_LE(r.s0_m + (r.point_count - 1) * r.ds_m, 599.0 + 1e-9);
 }
@@ -187,13 +187,13 @@ TEST(DpPaperRoute, RejectsProblemsBeyondCapacity) {
   auto planner = std::make_unique<DpPlanner>();
   PlanningProblem p = plan.problem;
   p.velocity_step_mps = 0.05;  // 334 speed points > kMaxVelocityPoints
-  EXPECT_EQ(planner->solve(p).status, PlanStatus::kInvalidProblem);
+  EXPECT_EQ(planner->solve(p).status, PlanStatus::invalid_problem);
   p = plan.problem;
   p.route_length_m = 5000.0;  // > kMaxSteps
-  EXPECT_EQ(planner->solve(p).status, PlanStatus::kInvalidProblem);
+  EXPECT_EQ(planner->solve(p).status, PlanStatus::invalid_problem);
   p = plan.problem;
   p.motor_map = nullptr;
-  EXPECT_EQ(planner->solve(p).status, PlanStatus::kInvalidProblem);
+  EXPECT_EQ(planner->solve(p).status, PlanStatus::invalid_problem);
   EXPECT_EQ(planner->result().point_count, 0);
 }
 

@@ -42,7 +42,7 @@ TEST(DpTimeLimits, BindingMinimumTimeChangesThePlanAndHoldsAtEveryPoint) {
   const Paper paper = paper_one();
   auto planner = std::make_unique<DpPlanner>();
   const PlanResult free_plan = planner->solve(paper.problem);
-  ASSERT_EQ(free_plan.status, PlanStatus::kOptimal);
+  ASSERT_EQ(free_plan.status, PlanStatus::optimal);
   std::vector<double> t_min(2501);
   for (int k = 0; k <= 2500; ++k) t_min[static_cast<std::size_t>(k)] = 2.0 + k * 0.1;
   int ahead = 0;
@@ -53,10 +53,10 @@ TEST(DpTimeLimits, BindingMinimumTimeChangesThePlanAndHoldsAtEveryPoint) {
   p.t_min_count = 2501;
   planner->start(p);
   t_min.assign(t_min.size(), 1e9);  // read only inside start(): later changes do not matter
-  while (planner->advance(kPlannerUnitsPerSlice) != SolveState::kDone) {
+  while (planner->advance(kPlannerUnitsPerSlice) != SolveState::done) {
   }
   const PlanResult& r = planner->result();
-  ASSERT_EQ(r.status, PlanStatus::kOptimal);
+  ASSERT_EQ(r.status, PlanStatus::optimal);
   ASSERT_EQ(r.point_count, 2501);
   for (int k = 1; k <= 2500; ++k) {
     ASSERT_GE(r.t_s[static_cast<std::size_t>(k)], 2.0 + k * 0.1) << "point " << k;
@@ -96,9 +96,9 @@ TEST(DpTimeLimits, MinimumTimeBeyondTmaxIsInfeasible) {
   p.t_min_s = t_min.data();
   p.t_min_count = 2501;
   auto planner = std::make_unique<DpPlanner>();
-  EXPECT_EQ(planner->solve(p).status, PlanStatus::kInfeasible);
+  EXPECT_EQ(planner->solve(p).status, PlanStatus::infeasible);
   p.t_min_s = nullptr;  // a count without an array is an invalid problem
-  EXPECT_EQ(planner->solve(p).status, PlanStatus::kInvalidProblem);
+  EXPECT_EQ(planner->solve(p).status, PlanStatus::invalid_problem);
 }
 
 // Tiny instances (7^6 sequences) with t_min,k = (k − 1)·ds/(1.2 m/s) from point 2 on: after the
@@ -125,11 +125,11 @@ TEST(DpTimeLimits, MinimumTimeMatchesBruteForceOnTinyInstances) {
     // A t_min at every point (not only at the lights, where the price search handles it) is
     // checked on the passes' time labels only, an approximation; on a short route the
     // exhaustive search then finds the optimum.
-    ASSERT_EQ(r.status, PlanStatus::kOptimal) << "trial " << trial;
+    ASSERT_EQ(r.status, PlanStatus::optimal) << "trial " << trial;
     EXPECT_TRUE(planner->exhaustive()) << "trial " << trial;
     EXPECT_NEAR(r.cost.total, brute.cost, 1e-9 * (1.0 + std::abs(brute.cost))) << "trial " << trial;
     if (std::abs(r.cost.total - brute.cost) <= 1e-9 * (1.0 + std::abs(brute.cost))) ++exact;
-    for (int k = 1; k < r.point_count && r.status == PlanStatus::kOptimal; ++k) {
+    for (int k = 1; k < r.point_count && r.status == PlanStatus::optimal; ++k) {
       EXPECT_GE(r.t_s[static_cast<std::size_t>(k)], t_min[static_cast<std::size_t>(k)]);
     }
   }
@@ -164,7 +164,7 @@ TEST(DpTimeLimits, GapToTheBoundIsSmallWhenTheLightBinds) {
     const PlanResult free_plan = planner->solve(free);
     ASSERT_FALSE(p.lights[0].is_green(free_plan.t_s[300])) << "the light must bind, alpha " << alpha;
     const PlanResult& r = planner->solve(p);
-    ASSERT_EQ(r.status, PlanStatus::kOptimal) << "alpha " << alpha;
+    ASSERT_EQ(r.status, PlanStatus::optimal) << "alpha " << alpha;
     EXPECT_TRUE(r.lights[0].green);
     const BoundResult& b = bound->compute(p, r.cost.total, nullptr, nullptr);
     EXPECT_LE(b.bound, r.cost.total + 1e-9 * r.cost.total);

@@ -69,7 +69,7 @@ class DualAscentTest : public ::testing::Test {
 TEST_F(DualAscentTest, ClimbsAndStaysBelowThePlanInItsWindows) {
   for (const std::size_t i : {std::size_t{22}, std::size_t{35}}) {
     const PlanResult& r = planner_->solve(all_[i].problem);
-    ASSERT_EQ(r.status, PlanStatus::kOptimal) << all_[i].name;
+    ASSERT_EQ(r.status, PlanStatus::optimal) << all_[i].name;
     const Driven d = drive(*planner_, r, 1e300, 400);
     ASSERT_FALSE(d.values.empty());
     for (std::size_t k = 1; k < d.values.size(); ++k) EXPECT_GE(d.values[k], d.values[k - 1]) << all_[i].name;
@@ -82,7 +82,7 @@ TEST_F(DualAscentTest, ClimbsAndStaysBelowThePlanInItsWindows) {
 
 TEST_F(DualAscentTest, StopsAtItsTargetAndAtItsPassLimit) {
   const PlanResult& r = planner_->solve(all_[35].problem);
-  ASSERT_EQ(r.status, PlanStatus::kOptimal);
+  ASSERT_EQ(r.status, PlanStatus::optimal);
   const Driven limited = drive(*planner_, r, 1e300, 5);
   EXPECT_EQ(limited.passes, 5);
   // A target below the first value: one pass, and reached.

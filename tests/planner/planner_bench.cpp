@@ -75,7 +75,7 @@ void BM_Slice(benchmark::State& state) {
   const gw::fw::PlanningProblem& p = paper("paper-II").problem;
   planner().start(p);
   for (auto _ : state) {
-    if (planner().advance(kSliceUnits) == gw::fw::SolveState::kDone) {
+    if (planner().advance(kSliceUnits) == gw::fw::SolveState::done) {
       state.PauseTiming();
       planner().start(p);
       state.ResumeTiming();
@@ -127,10 +127,10 @@ void print_row(const Row& row, int reps, Stats& st) {
   const gw::fw::PlanningProblem& p = row.problem;
   const double old_ms = cpu_of([&] { legacy->solve(p); }, reps);
   const gw::fw::PlanResult& old_r = legacy->result();
-  const double old_cost = old_r.status == gw::fw::PlanStatus::kOptimal ? old_r.cost.total : NAN;
+  const double old_cost = old_r.status == gw::fw::PlanStatus::optimal ? old_r.cost.total : NAN;
   const double new_ms = cpu_of([&] { planner().solve(p); }, reps);
   const gw::fw::PlanResult& r = planner().result();
-  if (r.status != gw::fw::PlanStatus::kOptimal) {
+  if (r.status != gw::fw::PlanStatus::optimal) {
     std::printf("%-28s %-14s old %12.4f  new: %s (%d passes)\n", row.name.c_str(), "", old_cost, gw::fw::to_string(r.status),
                 planner().passes());
     ++st.infeasible;
@@ -218,7 +218,7 @@ void summary(bool quick) {
       const std::clock_t c0 = std::clock();
       const gw::fw::SolveState st = planner().advance(kSliceUnits);
       cpu.push_back(cpu_ms(c0, std::clock()));
-      if (st == gw::fw::SolveState::kDone) break;
+      if (st == gw::fw::SolveState::done) break;
     }
     // The longest single work unit (what bounds a slice's overrun).
     double unit_max = 0.0;
@@ -234,12 +234,12 @@ void summary(bool quick) {
         unit_at = units;
       }
       ++units;
-      if (st == gw::fw::SolveState::kDone) break;
+      if (st == gw::fw::SolveState::done) break;
     }
     std::printf("%-28s longest work unit %.0f us (unit %d of %d, wall clock)\n", row.name.c_str(), unit_max, unit_at, units);
     int old_slices = 1;
     legacy->start(p);
-    while (legacy->advance(kSliceUnits) != gw::fw::legacy::LegacySolveState::kDone) ++old_slices;
+    while (legacy->advance(kSliceUnits) != gw::fw::legacy::LegacySolveState::done) ++old_slices;
     std::sort(cpu.begin(), cpu.end());
     std::printf("%-28s sliced: %zu slices of %d units (%.2f s at one per 10 ms; old planner %d, %.2f s); slice CPU median %.3f ms, max %.3f ms; %d window rounds\n",
                 row.name.c_str(), cpu.size(), kSliceUnits, 0.01 * static_cast<double>(cpu.size()), old_slices, 0.01 * old_slices,

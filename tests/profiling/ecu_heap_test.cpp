@@ -127,13 +127,13 @@ struct Platoon {
   void spat(TestChannel& ch, double t, double red_s) {
     dbc::SpatLight0 m;
     const bool green = std::fmod(t, 40.0 + red_s) < 40.0;
-    m.phase = green ? dbc::SpatLight0Phase::kGreen : dbc::SpatLight0Phase::kRed;
+    m.phase = green ? dbc::Phase::green : dbc::Phase::red;
     m.time_to_change = green ? 40.0 - std::fmod(t, 40.0 + red_s) : 0.0;
     m.stop_line_position = 200;
     m.green_duration = 40.0;
     m.red_duration = red_s;
     hal::CanFrame f;
-    ASSERT_EQ(ch.enc.encode_spat_light(0, m, f), dbc::Status::kOk);
+    ASSERT_EQ(ch.enc.encode_spat_light(0, m, f), dbc::Status::ok);
     ch.send(f);
   }
 
@@ -143,7 +143,7 @@ struct Platoon {
     ch1.radar(false, 0, 0);
     ch2.state(cal2.s0_m, 0, 0);
     ch2.radar(true, gap, 0);
-    if (cmd == dbc::SimSyncCommand::kRun && n % 10 == 0) {
+    if (cmd == dbc::SimSyncCommand::run && n % 10 == 0) {
       spat(ch1, n * 0.01, red_s);
       spat(ch2, n * 0.01, 30.0);
     }
@@ -174,7 +174,7 @@ TEST(EcuHeap, WholeEcuRunsWithoutAnAllocationAfterInit) {
   sim::heap_guard::reset();
   std::uint32_t h = 0;
   for (; h < 3000 && !(p.n1->ready() && p.n2->ready() && p.n2->counters().plan_tx_ok == 1U); ++h) {
-    p.tick(h, dbc::SimSyncCommand::kHold, false, false, 30.0);
+    p.tick(h, dbc::SimSyncCommand::hold, false, false, 30.0);
     ASSERT_EQ(sim::heap_guard::allocations(), 0U) << "Hold tick " << h << ": " << sim::heap_guard::first_allocation();
   }
   ASSERT_TRUE(p.n1->ready());
@@ -186,14 +186,14 @@ TEST(EcuHeap, WholeEcuRunsWithoutAnAllocationAfterInit) {
     // Beacons for 1 s (CACC), then none (ACC after the 1 s timeout); bad frames at 0.5 s;
     // at 2 s the leader's SPaT says red is 35 s: it re-plans (DP slices while running).
     const bool beacon = n < 100 && n % 10 == 0;
-    p.tick(n, dbc::SimSyncCommand::kRun, beacon, n == 50, n >= 200 ? 35.0 : 30.0);
+    p.tick(n, dbc::SimSyncCommand::run, beacon, n == 50, n >= 200 ? 35.0 : 30.0);
     ASSERT_EQ(sim::heap_guard::allocations(), 0U) << "Run tick " << n << ": " << sim::heap_guard::first_allocation();
     if (n == 60) saw_cacc = p.n2->last_outputs().cacc_mode == CaccMode::cacc;
   }
   // Every path was taken.
   EXPECT_TRUE(saw_cacc);
   EXPECT_EQ(p.n2->last_outputs().cacc_mode, CaccMode::acc);
-  EXPECT_GE(p.n2->decoder().drops(DropReason::kBadCrc), 1U);
+  EXPECT_GE(p.n2->decoder().drops(DropReason::bad_crc), 1U);
   EXPECT_GE(p.n2->decoder().total_drops(), 2U);
   EXPECT_EQ(p.n1->counters().spat_changes, 1U);
   EXPECT_GT(p.n1->task_stats(TaskId::dp_slice).count, p.n1->counters().dp_releases - 1U);

@@ -71,7 +71,7 @@ struct Platoon {
   void prepare(dbc::SimSyncCommand cmd, std::uint32_t n, bool beacon) {
     const double gap = cal1.s0_m - cal2.s0_m - cal2.predecessor_length_m;
     const double t = n * 0.01;
-    const double v = cmd == dbc::SimSyncCommand::kRun ? 5.0 : 0.0;
+    const double v = cmd == dbc::SimSyncCommand::run ? 5.0 : 0.0;
     ch1.state(cal1.s0_m + v * t, v, 0);
     ch1.radar(false, 0, 0);
     ch2.state(cal2.s0_m + v * t, v, 0);
@@ -88,7 +88,7 @@ struct Platoon {
   bool plan() {
     for (std::uint32_t h = 0; h < 5000; ++h) {
       if (n1->ready() && n2->ready() && n2->counters().plan_tx_ok == 1U) return true;
-      prepare(dbc::SimSyncCommand::kHold, h, false);
+      prepare(dbc::SimSyncCommand::hold, h, false);
       (void)n1->service();
       (void)n2->service();
       relay();
@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
     Platoon p(path);
     int measured = 0;
     for (std::uint32_t h = 0; measured < releases && !p.n1->ready(); ++h) {
-      p.prepare(dbc::SimSyncCommand::kHold, h, false);
+      p.prepare(dbc::SimSyncCommand::hold, h, false);
       CALLGRIND_ZERO_STATS;
       (void)p.n1->service();
       CALLGRIND_DUMP_STATS_AT("dp_slice");
@@ -151,7 +151,7 @@ int main(int argc, char** argv) {
   int measured = 0;
   for (std::uint32_t n = 0; measured < releases; ++n) {
     const bool beacon = phase == "acc" ? n == 0 : n % 10 == 0;
-    p.prepare(dbc::SimSyncCommand::kRun, n, beacon);
+    p.prepare(dbc::SimSyncCommand::run, n, beacon);
     fw::EcuNode& other = follower ? *p.n1 : *p.n2;
     (void)other.service();
     const bool measure = n >= warmup && (phase != "planning" || n % 10 == 0);

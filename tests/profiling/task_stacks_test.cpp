@@ -74,14 +74,14 @@ TEST(TaskStacks, EveryEcuTaskRunsOnItsOwnStack) {
   std::uint32_t h = 0;
   for (; h < 2000 && !node->ready(); ++h) {
     ch.state(cal.s0_m, 0, 0);
-    ch.sync(h, dbc::SimSyncCommand::kHold);
+    ch.sync(h, dbc::SimSyncCommand::hold);
     ASSERT_EQ(node->service(), 1);
     (void)ch.drain();
   }
   ASSERT_TRUE(node->ready());
   for (std::uint32_t n = 0; n < 50; ++n) {
     ch.state(cal.s0_m, 0, 0);
-    ch.sync(n, dbc::SimSyncCommand::kRun);
+    ch.sync(n, dbc::SimSyncCommand::run);
     ASSERT_EQ(node->service(), 1);
     (void)ch.drain();
   }

@@ -82,7 +82,7 @@ class SecOcRx : public ::testing::Test {
   }
   gw::hal::CanFrame spat_pdu(std::uint8_t counter, bool green) {
     dbc::SpatLight0 m;
-    m.phase = green ? dbc::SpatLight0Phase::kGreen : dbc::SpatLight0Phase::kRed;
+    m.phase = green ? dbc::Phase::green : dbc::Phase::red;
     m.time_to_change = 12.3;
     m.stop_line_position = 300;
     m.green_duration = 40.0;
@@ -90,7 +90,7 @@ class SecOcRx : public ::testing::Test {
     gw::hal::CanFrame f;
     f.id = dbc::SpatLight1::kId;
     f.len = 8;
-    EXPECT_EQ(dbc::pack(m, f.data), dbc::Status::kOk);
+    EXPECT_EQ(dbc::pack(m, f.data), dbc::Status::ok);
     EXPECT_TRUE(gw::fw::e2e_protect(dbc::SpatLight1::kE2eDataId, counter, f.data, f.len));
     return f;
   }
@@ -106,7 +106,7 @@ class SecOcRx : public ::testing::Test {
     gw::hal::CanFrame f;
     f.id = dbc::V2vBeaconRx::kId;
     f.len = 8;
-    EXPECT_EQ(dbc::pack(m, f.data), dbc::Status::kOk);
+    EXPECT_EQ(dbc::pack(m, f.data), dbc::Status::ok);
     EXPECT_TRUE(gw::fw::e2e_protect(dbc::V2vBeaconRx::kE2eDataId, counter, f.data, f.len));
     return f;
   }
@@ -122,8 +122,8 @@ class SecOcRx : public ::testing::Test {
 TEST_F(SecOcRx, GenuineSpatIsHeldThenReleasedBitForBit) {
   const auto pdu = spat_pdu(3, false);
   const std::uint32_t t = anchor(true, 100);
-  EXPECT_EQ(feed(pdu, t), RxVerdict::kHeld);
-  EXPECT_EQ(feed(sign_spat(pdu, t), t), RxVerdict::kVerified);
+  EXPECT_EQ(feed(pdu, t), RxVerdict::held);
+  EXPECT_EQ(feed(sign_spat(pdu, t), t), RxVerdict::verified);
   EXPECT_EQ(out.id, pdu.id);
   EXPECT_EQ(0, std::memcmp(out.data, pdu.data, 8));
   EXPECT_EQ(rx.counters().verified_spat, 1U);
@@ -131,7 +131,7 @@ TEST_F(SecOcRx, GenuineSpatIsHeldThenReleasedBitForBit) {
   gw::hal::CanFrame sync;
   sync.id = dbc::SimSync::kId;
   sync.len = 8;
-  EXPECT_EQ(feed(sync, t), RxVerdict::kPass);
+  EXPECT_EQ(feed(sync, t), RxVerdict::pass);
 }
 
 TEST_F(SecOcRx, ForgedGreenIsRejectedAsMacFailure) {
@@ -139,8 +139,8 @@ TEST_F(SecOcRx, ForgedGreenIsRejectedAsMacFailure) {
   const auto genuine = spat_pdu(3, false);
   const auto auth = sign_spat(genuine, t);
   const auto forged = spat_pdu(3, true);  // E2E-valid, same counter, says green
-  EXPECT_EQ(feed(forged, t), RxVerdict::kHeld);
-  EXPECT_EQ(feed(auth, t), RxVerdict::kRejected);  // the genuine MAC does not fit the forged bytes
+  EXPECT_EQ(feed(forged, t), RxVerdict::held);
+  EXPECT_EQ(feed(auth, t), RxVerdict::rejected);  // the genuine MAC does not fit the forged bytes
   EXPECT_EQ(rx.counters().mac_fail_spat, 1U);
   EXPECT_EQ(rx.counters().verified_spat, 0U);
 }
@@ -149,9 +149,9 @@ TEST_F(SecOcRx, AForgedPduSqueezedBeforeTheGenuineMacDoesNotPushTheGenuineOneOut
   const std::uint32_t t = anchor(true, 100);
   const auto genuine = spat_pdu(3, false);
   const auto auth = sign_spat(genuine, t);
-  EXPECT_EQ(feed(genuine, t), RxVerdict::kHeld);
-  EXPECT_EQ(feed(spat_pdu(4, true), t), RxVerdict::kHeld);  // forged green, next counter
-  EXPECT_EQ(feed(auth, t), RxVerdict::kVerified);
+  EXPECT_EQ(feed(genuine, t), RxVerdict::held);
+  EXPECT_EQ(feed(spat_pdu(4, true), t), RxVerdict::held);  // forged green, next counter
+  EXPECT_EQ(feed(auth, t), RxVerdict::verified);
   EXPECT_EQ(0, std::memcmp(out.data, genuine.data, 8));
 }
 
@@ -160,25 +160,25 @@ TEST_F(SecOcRx, ReplayOfAnAcceptedSpatAndOfAnOldOneAfterRestartIsCountedAsReplay
   const auto a1 = sign_spat(p1, anchor(true, 100));
   const auto p2 = spat_pdu(2, true);
   const auto a2 = sign_spat(p2, anchor(true, 110));
-  EXPECT_EQ(feed(p1, anchor(true, 100)), RxVerdict::kHeld);
-  EXPECT_EQ(feed(a1, anchor(true, 100)), RxVerdict::kVerified);
-  EXPECT_EQ(feed(p2, anchor(true, 110)), RxVerdict::kHeld);
-  EXPECT_EQ(feed(a2, anchor(true, 110)), RxVerdict::kVerified);
+  EXPECT_EQ(feed(p1, anchor(true, 100)), RxVerdict::held);
+  EXPECT_EQ(feed(a1, anchor(true, 100)), RxVerdict::verified);
+  EXPECT_EQ(feed(p2, anchor(true, 110)), RxVerdict::held);
+  EXPECT_EQ(feed(a2, anchor(true, 110)), RxVerdict::verified);
   // The earlier cycle again, later.
-  EXPECT_EQ(feed(p1, anchor(true, 120)), RxVerdict::kHeld);
-  EXPECT_EQ(feed(a1, anchor(true, 120)), RxVerdict::kRejected);
+  EXPECT_EQ(feed(p1, anchor(true, 120)), RxVerdict::held);
+  EXPECT_EQ(feed(a1, anchor(true, 120)), RxVerdict::rejected);
   EXPECT_EQ(rx.counters().replay_spat, 1U);
   // A receiver that lost its state (restart) still refuses a PDU older than the window.
   Receiver fresh;
   fresh.init(prov);
   const std::uint32_t late = anchor(true, 110 + kFreshnessWindowTicks + 1);
-  EXPECT_EQ(fresh.on_frame(p2, true, late, out), RxVerdict::kHeld);
-  EXPECT_EQ(fresh.on_frame(a2, true, late, out), RxVerdict::kRejected);
+  EXPECT_EQ(fresh.on_frame(p2, true, late, out), RxVerdict::held);
+  EXPECT_EQ(fresh.on_frame(a2, true, late, out), RxVerdict::rejected);
   EXPECT_EQ(fresh.counters().replay_spat, 1U);
   // ... but takes the sender's current PDU at once: no resynchronisation message needed.
   const auto p3 = spat_pdu(3, false);
-  EXPECT_EQ(fresh.on_frame(p3, true, late, out), RxVerdict::kHeld);
-  EXPECT_EQ(fresh.on_frame(sign_spat(p3, late), true, late, out), RxVerdict::kVerified);
+  EXPECT_EQ(fresh.on_frame(p3, true, late, out), RxVerdict::held);
+  EXPECT_EQ(fresh.on_frame(sign_spat(p3, late), true, late, out), RxVerdict::verified);
 }
 
 TEST_F(SecOcRx, BeaconSignedWithAnotherVehiclesKeyIsAForgedSender) {
@@ -187,13 +187,13 @@ TEST_F(SecOcRx, BeaconSignedWithAnotherVehiclesKeyIsAForgedSender) {
   gw::hal::CanFrame a;
   FreshnessCounter fv;
   ASSERT_TRUE(other_vehicle.sign<dbc::V2vAuthRx>(b, dbc::V2vBeaconRx::kE2eDataId, fv, t, dbc::V2vAuthRx::kId, a));
-  EXPECT_EQ(feed(b, t), RxVerdict::kHeld);
-  EXPECT_EQ(feed(a, t), RxVerdict::kRejected);
+  EXPECT_EQ(feed(b, t), RxVerdict::held);
+  EXPECT_EQ(feed(a, t), RxVerdict::rejected);
   EXPECT_EQ(rx.counters().mac_fail_beacon, 1U);
   // The predecessor's own signature verifies.
   ASSERT_TRUE(pred.sign<dbc::V2vAuthRx>(b, dbc::V2vBeaconRx::kE2eDataId, beacon_fv, t, dbc::V2vAuthRx::kId, a));
-  EXPECT_EQ(feed(b, t), RxVerdict::kHeld);
-  EXPECT_EQ(feed(a, t), RxVerdict::kVerified);
+  EXPECT_EQ(feed(b, t), RxVerdict::held);
+  EXPECT_EQ(feed(a, t), RxVerdict::verified);
   EXPECT_EQ(rx.counters().verified_beacon, 1U);
 }
 
@@ -204,8 +204,8 @@ TEST_F(SecOcRx, FloodOfBadMacsRaisesTheAlarmWhichHealsOnVerifiedPdus) {
     gw::hal::CanFrame a;
     FreshnessCounter fv;
     ASSERT_TRUE(other_vehicle.sign<dbc::V2vAuthRx>(b, dbc::V2vBeaconRx::kE2eDataId, fv, t, dbc::V2vAuthRx::kId, a));
-    EXPECT_EQ(feed(b, t), RxVerdict::kHeld);
-    EXPECT_EQ(feed(a, t), RxVerdict::kRejected);
+    EXPECT_EQ(feed(b, t), RxVerdict::held);
+    EXPECT_EQ(feed(a, t), RxVerdict::rejected);
     EXPECT_EQ(rx.beacon_alarm(), i == 2) << i;
   }
   EXPECT_EQ(rx.counters().beacon_alarms, 1U);
@@ -217,7 +217,7 @@ TEST_F(SecOcRx, FloodOfBadMacsRaisesTheAlarmWhichHealsOnVerifiedPdus) {
     t += 10;
     ASSERT_TRUE(pred.sign<dbc::V2vAuthRx>(b, dbc::V2vBeaconRx::kE2eDataId, beacon_fv, t, dbc::V2vAuthRx::kId, a));
     (void)feed(b, t);
-    ASSERT_EQ(feed(a, t), RxVerdict::kVerified);
+    ASSERT_EQ(feed(a, t), RxVerdict::verified);
     ASSERT_LT(++verified, 100);
   }
   EXPECT_EQ(verified, kDebounceAlarmLevel);  // healed once the debounce counter is back at 0
@@ -227,31 +227,31 @@ TEST_F(SecOcRx, UnpairedNoReferenceAndMalformedAreCountedNotUsed) {
   const std::uint32_t t = anchor(true, 400);
   const auto p = spat_pdu(5, false);
   const auto a = sign_spat(p, t);
-  EXPECT_EQ(feed(a, t), RxVerdict::kRejected);  // MAC without its PDU
+  EXPECT_EQ(feed(a, t), RxVerdict::rejected);  // MAC without its PDU
   EXPECT_EQ(rx.counters().unpaired, 1U);
-  EXPECT_EQ(feed(p, t), RxVerdict::kHeld);
-  EXPECT_EQ(feed(spat_pdu(6, true), t), RxVerdict::kHeld);  // another link: held beside it
+  EXPECT_EQ(feed(p, t), RxVerdict::held);
+  EXPECT_EQ(feed(spat_pdu(6, true), t), RxVerdict::held);  // another link: held beside it
   EXPECT_EQ(rx.counters().unpaired, 1U);
-  EXPECT_EQ(feed(a, t), RxVerdict::kVerified);  // link 5 finds its own PDU
+  EXPECT_EQ(feed(a, t), RxVerdict::verified);  // link 5 finds its own PDU
   EXPECT_EQ(out.data[1] & 0x0F, 5);
   // kHeldPerPdu PDUs of other links push the oldest waiting one (link 6) out: counted.
-  for (std::uint8_t c = 7; c < 7 + kHeldPerPdu; ++c) EXPECT_EQ(feed(spat_pdu(c, false), t), RxVerdict::kHeld);
+  for (std::uint8_t c = 7; c < 7 + kHeldPerPdu; ++c) EXPECT_EQ(feed(spat_pdu(c, false), t), RxVerdict::held);
   EXPECT_EQ(rx.counters().unpaired, 2U);
   Receiver boot;
   boot.init(prov);
-  EXPECT_EQ(boot.on_frame(p, false, 0, out), RxVerdict::kHeld);
-  EXPECT_EQ(boot.on_frame(a, false, 0, out), RxVerdict::kRejected);
+  EXPECT_EQ(boot.on_frame(p, false, 0, out), RxVerdict::held);
+  EXPECT_EQ(boot.on_frame(a, false, 0, out), RxVerdict::rejected);
   EXPECT_EQ(boot.counters().no_reference, 1U);
   gw::hal::CanFrame shortauth = a;
   shortauth.len = 7;
-  EXPECT_EQ(feed(shortauth, t), RxVerdict::kRejected);
+  EXPECT_EQ(feed(shortauth, t), RxVerdict::rejected);
   EXPECT_EQ(rx.counters().malformed, 1U);
 }
 
 TEST_F(SecOcRx, DisabledProvisionPassesEverything) {
   Receiver off;
   off.init(Provision{});
-  EXPECT_EQ(off.on_frame(spat_pdu(1, true), true, 0, out), RxVerdict::kPass);
+  EXPECT_EQ(off.on_frame(spat_pdu(1, true), true, 0, out), RxVerdict::pass);
 }
 
 TEST(SecOcKeys, ParsesAndNamesFileAndLineOfEveryError) {

@@ -57,7 +57,7 @@ TEST(PaperScenarios, BothScenariosEndToEnd) {
   for (const char* name : {"paper-I", "paper-II"}) {
     const auto& r = run_of(name);
     int condition1 = 0;
-    for (const auto& v : r.vehicles) condition1 += v.reason == LeaderReason::condition1;
+    for (const auto& v : r.vehicles) condition1 += v.reason == gw::fw::RoleReason::condition1;
     EXPECT_GE(condition1, 1) << name;
     const auto& hc = r.vehicles[15];  // the 16th vehicle is the heavy one
     EXPECT_EQ(hc.vehicle_class, "heavy");
@@ -65,12 +65,12 @@ TEST(PaperScenarios, BothScenariosEndToEnd) {
     // so it leads. Scenario I: it follows vehicle 1's platoon through light 1 at cruise, where
     // its predicted Avg(eta_tr) (0.85) is above the threshold, so it follows.
     if (std::string(name) == "paper-II") {
-      EXPECT_EQ(hc.role, Role::leader) << hc.decision;
-      EXPECT_EQ(hc.reason, LeaderReason::condition2) << hc.decision;
+      EXPECT_EQ(hc.role, gw::fw::DriveMode::leader) << hc.decision;
+      EXPECT_EQ(hc.reason, gw::fw::RoleReason::condition2) << hc.decision;
     }
-    EXPECT_EQ(r.vehicles[0].reason, LeaderReason::initial);
+    EXPECT_EQ(r.vehicles[0].reason, gw::fw::RoleReason::initial);
     // A follower follows its predecessor; a leader follows nobody.
-    for (const auto& v : r.vehicles) EXPECT_EQ(v.follows, v.role == Role::leader ? 0 : v.index - 1);
+    for (const auto& v : r.vehicles) EXPECT_EQ(v.follows, v.role == gw::fw::DriveMode::leader ? 0 : v.index - 1);
   }
 }
 
@@ -87,7 +87,7 @@ TEST(PaperScenarios, DecisionsFollowTheirInputs) {
   const RunResult r = run_platoon(s);
   for (const auto& v : r.vehicles) {
     if (v.index == 1) continue;
-    EXPECT_EQ(v.role, Role::follower) << v.decision;
+    EXPECT_EQ(v.role, gw::fw::DriveMode::follower) << v.decision;
   }
   Scenario strict = load_scenario("paper-II");
   strict.strategy.condition2_min_avg_motor_eff = 0.99;  // no motor is that efficient
@@ -98,7 +98,7 @@ TEST(PaperScenarios, DecisionsFollowTheirInputs) {
     const auto& ecu = *plan.ecus[i];
     EXPECT_FALSE(ecu.decision().condition2_ok) << plan.decisions[i];
     EXPECT_NE(ecu.decision().reason, gw::fw::RoleReason::none) << plan.decisions[i];
-    EXPECT_TRUE(ecu.decision().leader || ecu.rejected_leader_plan() != gw::fw::PlanStatus::kNone) << plan.decisions[i];
+    EXPECT_TRUE(ecu.decision().leader || ecu.rejected_leader_plan() != gw::fw::PlanStatus::none) << plan.decisions[i];
   }
   int leaders = 0;
   for (const auto& e : plan.ecus) leaders += e->decision().leader;

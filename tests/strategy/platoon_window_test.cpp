@@ -221,13 +221,13 @@ TEST(PlatoonLeaderShortRoute, PaperPlanSplitsPlatoonPlanKeepsAllSixInGreen) {
   s.strategy.platoon_leader = false;
   const gw::sim::RunResult paper = gw::sim::run_platoon(s);
   int paper_leaders = 0;
-  for (const auto& v : paper.vehicles) paper_leaders += v.role == gw::sim::Role::leader ? 1 : 0;
+  for (const auto& v : paper.vehicles) paper_leaders += v.role == gw::fw::DriveMode::leader ? 1 : 0;
   EXPECT_GE(paper_leaders, 2);  // the paper plan splits the platoon (Condition 1)
   double t_paper = 0.0, t_platoon = 0.0;
   for (std::size_t i = 0; i < platoon.vehicles.size(); ++i) {
     const auto& v = platoon.vehicles[i];
     SCOPED_TRACE(v.decision);
-    EXPECT_EQ(v.role, i == 0 ? gw::sim::Role::leader : gw::sim::Role::follower);
+    EXPECT_EQ(v.role, i == 0 ? gw::fw::DriveMode::leader : gw::fw::DriveMode::follower);
     EXPECT_TRUE(v.finished);
     EXPECT_EQ(v.red_crossings, 0);
     EXPECT_EQ(v.stops, 0);
@@ -253,7 +253,7 @@ TEST(PlatoonLeaderShortRoute, GreenTooShortForAllSplitsIntoTheLargestSubPlatoons
     EXPECT_EQ(v.red_crossings, 0);
     EXPECT_EQ(v.stops, 0);
     EXPECT_EQ(v.collisions, 0);
-    if (v.index > 1 && v.role == gw::sim::Role::leader && first_split == 0) first_split = v.index;
+    if (v.index > 1 && v.role == gw::fw::DriveMode::leader && first_split == 0) first_split = v.index;
   }
   ASSERT_GT(first_split, 2);
   const auto& lead = r.vehicles[0].decision;
@@ -265,7 +265,7 @@ TEST(PlatoonLeaderShortRoute, GreenTooShortForAllSplitsIntoTheLargestSubPlatoons
   // Everyone ahead of the split follows the initial leader (one sub-platoon, then the next).
   for (const auto& v : r.vehicles) {
     if (v.index < first_split) {
-      EXPECT_EQ(v.role, v.index == 1 ? gw::sim::Role::leader : gw::sim::Role::follower);
+      EXPECT_EQ(v.role, v.index == 1 ? gw::fw::DriveMode::leader : gw::fw::DriveMode::follower);
     }
   }
 }

@@ -21,37 +21,37 @@ LineKind parse(std::string_view s, TraceLine& t) {
 
 TEST(TraceLine, AllCandumpForms) {
   TraceLine t;
-  ASSERT_EQ(parse("(1700000000.123456) gw01 123#DEADBEEF", t), LineKind::kFrame);
+  ASSERT_EQ(parse("(1700000000.123456) gw01 123#DEADBEEF", t), LineKind::frame);
   EXPECT_EQ(t.timestamp_us, 1700000000123456ULL);
   EXPECT_EQ(t.iface, "gw01");
   EXPECT_EQ(t.frame.len, 4);
   // candump stdout with -ta, and without a timestamp.
-  ASSERT_EQ(parse(" (1700000000.123456)  gw01  123   [4]  DE AD BE EF", t), LineKind::kFrame);
+  ASSERT_EQ(parse(" (1700000000.123456)  gw01  123   [4]  DE AD BE EF", t), LineKind::frame);
   EXPECT_TRUE(t.has_timestamp);
   EXPECT_EQ(t.frame.id, 0x123U);
   EXPECT_EQ(t.frame.data[3], 0xEF);
-  ASSERT_EQ(parse("  gw02  1ABCDEF0   [2]  01 02  '..'", t), LineKind::kFrame);
+  ASSERT_EQ(parse("  gw02  1ABCDEF0   [2]  01 02  '..'", t), LineKind::frame);
   EXPECT_FALSE(t.has_timestamp);
   EXPECT_TRUE(t.frame.extended);
   EXPECT_EQ(t.iface, "gw02");
-  ASSERT_EQ(parse("  gw02  321   [3]  remote request", t), LineKind::kFrame);
+  ASSERT_EQ(parse("  gw02  321   [3]  remote request", t), LineKind::frame);
   EXPECT_TRUE(t.frame.rtr);
   EXPECT_EQ(t.frame.len, 3);
-  ASSERT_EQ(parse("(1.000000) gw01 321#R3", t), LineKind::kFrame);
+  ASSERT_EQ(parse("(1.000000) gw01 321#R3", t), LineKind::frame);
   EXPECT_TRUE(t.frame.rtr);
   // CAN FD "##" with flags, and the stdout form with more than 8 bytes.
-  ASSERT_EQ(parse("(1.000000) gw01 7FF##5000102030405060708090A0B", t), LineKind::kFrame);
+  ASSERT_EQ(parse("(1.000000) gw01 7FF##5000102030405060708090A0B", t), LineKind::frame);
   EXPECT_TRUE(t.frame.fd);
   EXPECT_EQ(t.frame.fd_flags, 0x01);
   EXPECT_EQ(t.frame.len, 12);
-  ASSERT_EQ(parse("  gw01  7FF  [12]  00 01 02 03 04 05 06 07 08 09 0A 0B", t), LineKind::kFrame);
+  ASSERT_EQ(parse("  gw01  7FF  [12]  00 01 02 03 04 05 06 07 08 09 0A 0B", t), LineKind::frame);
   EXPECT_TRUE(t.frame.fd);
   EXPECT_EQ(t.frame.len, 12);
   // Error frames: CAN_ERR_FLAG in the 8-digit ID.
-  ASSERT_EQ(parse("(1.000000) gw01 20000080#0000000000000000", t), LineKind::kError);
+  ASSERT_EQ(parse("(1.000000) gw01 20000080#0000000000000000", t), LineKind::error);
   EXPECT_EQ(t.frame.id, 0x80U);
-  EXPECT_EQ(parse("", t), LineKind::kSkip);
-  EXPECT_EQ(parse("# comment", t), LineKind::kSkip);
+  EXPECT_EQ(parse("", t), LineKind::skip);
+  EXPECT_EQ(parse("# comment", t), LineKind::skip);
 }
 
 TEST(TraceLine, MalformedLinesSayWhat) {
@@ -77,7 +77,7 @@ TEST(TraceLine, MalformedLinesSayWhat) {
   for (const auto& c : cases) {
     TraceLine t;
     const char* err = nullptr;
-    EXPECT_EQ(parse_trace_line(c.line, t, err), LineKind::kBad) << c.line;
+    EXPECT_EQ(parse_trace_line(c.line, t, err), LineKind::bad) << c.line;
     EXPECT_STREQ(err, c.why) << c.line;
   }
 }
@@ -100,7 +100,7 @@ TEST(TraceLine, InPlaceFormatEqualsTheReference) {
     const std::size_t n = format_candump_line_to(buf, ts, "gw17", f);
     EXPECT_EQ(std::string(buf, n), format_candump_line(ts, "gw17", f) + "\n");
     TraceLine t;
-    ASSERT_EQ(parse(std::string_view(buf, n - 1), t), LineKind::kFrame) << std::string(buf, n);
+    ASSERT_EQ(parse(std::string_view(buf, n - 1), t), LineKind::frame) << std::string(buf, n);
     EXPECT_EQ(t.timestamp_us, ts);
     EXPECT_EQ(t.frame.id, f.id);
     EXPECT_EQ(t.frame.len, f.len);
@@ -155,7 +155,7 @@ TEST(TraceSignalDecode, EqualsTheGeneratedCodecsOnRandomPayloads) {
       const bool fd_iso_tp = m.is_iso_tp && m.is_fd && f.len >= 8 && f.len <= m.dlc;
       const auto ref = gw::dbc::unpack_physical(m.id, f.data, fd_iso_tp ? m.dlc : f.len, values, 64);
       ASSERT_EQ(mine, ref) << m.name << " frame " << i;
-      if (ref != gw::dbc::Status::kOk) continue;
+      if (ref != gw::dbc::Status::ok) continue;
       ++ok;
       for (std::size_t s = 0; s < m.signal_count; ++s)
         EXPECT_DOUBLE_EQ(gw::tools::physical(m.signals[s], raws[s]), values[s]) << m.name << "." << m.signals[s].name;

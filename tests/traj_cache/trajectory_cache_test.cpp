@@ -28,7 +28,7 @@ void fill(TrajectoryTable* t, double v) {
   const double vs[] = {v, v};
   const double ts[] = {0.0, 1.0 / v};
   const double as[] = {0.0, 0.0};
-  ASSERT_EQ(t->assign(0.0, 1.0, 2, vs, ts, as, 1), TableError::kOk);
+  ASSERT_EQ(t->assign(0.0, 1.0, 2, vs, ts, as, 1), TableError::ok);
 }
 
 TEST(PlanKey, EachInputChangesTheKey) {
@@ -99,14 +99,14 @@ TEST(TrajectoryCache, SpatChangeInvalidatesOtherSpatSlots) {
 
 TEST(TrajectoryCache, TableFromPlan) {
   auto plan = std::make_unique<PlanResult>();
-  plan->status = PlanStatus::kOptimal;
+  plan->status = PlanStatus::optimal;
   plan->point_count = 3;
   plan->s0_m = -6.5;
   plan->v_mps = {0.0, 2.0, 2.0};
   plan->t_s = {0.0, 1.0, 1.5};
   plan->a_mps2 = {2.0, 0.0, 0.0};
   auto table = std::make_unique<TrajectoryTable>();
-  ASSERT_EQ(table_from_plan(*plan, table.get()), TableError::kOk);
+  ASSERT_EQ(table_from_plan(*plan, table.get()), TableError::ok);
   EXPECT_EQ(table->count(), 3);
   EXPECT_EQ(table->status(), 1);
   EXPECT_NEAR(table->reference_at(-6.0).v_mps, 1.0, 1e-12);  // halfway 0 → 2

@@ -21,7 +21,7 @@ sys.dont_write_bytecode = True  # the build must not write __pycache__ into the 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from dbc_model import Database, DbcError, Message, Signal  # noqa: E402
 from dbc_validate import load  # noqa: E402
-from dbc_names import const_name, enum_name, field_type, fnum, int_type, lit, snake  # noqa: E402
+from dbc_names import assign_enum_names, enum_name, value_name, field_type, fnum, int_type, lit, snake  # noqa: E402
 from dbc_families import emit_families  # noqa: E402
 from dbc_limits import emit_saturated, limit_members  # noqa: E402
 
@@ -30,7 +30,7 @@ def default_value(msg: Message, sig: Signal) -> str:
     raw0 = min(max(0, sig.raw_min), sig.raw_max)
     if sig.values:
         first = min(sig.values)
-        return f"{enum_name(msg, sig)}::{const_name(sig.values[first])}"
+        return f"{enum_name(msg, sig)}::{value_name(sig.values[first])}"
     if sig.is_integer:
         return str(raw0)
     return fnum(sig.offset + sig.factor * raw0) if sig.raw_min > 0 or sig.raw_max < 0 else "0.0"
@@ -42,16 +42,16 @@ def extract_expr(sig: Signal) -> str:
     return f"detail::sign_extend({call}, {sig.length}U)" if sig.signed else f"static_cast<std::int64_t>({call})"
 
 
-def emit_enum(out: list[str], msg: Message, sig: Signal) -> None:
-    name = enum_name(msg, sig)
+def emit_enum(out: list[str], name: str, msgs: list[Message], sig: Signal) -> None:
+    out.append(f"// VAL_ of {sig.name} in " + ", ".join(m.name for m in msgs) + ".")
     out.append(f"enum class {name} : {int_type(sig)} {{")
     for value, text in sorted(sig.values.items()):
-        out.append(f"  {const_name(text)} = {value},")
+        out.append(f"  {value_name(text)} = {value},")
     out.append("};")
     out.append(f"constexpr const char* to_string({name} v) {{")
     out.append("  switch (v) {")
     for value, text in sorted(sig.values.items()):
-        out.append(f"    case {name}::{const_name(text)}: return \"{text}\";")
+        out.append(f"    case {name}::{value_name(text)}: return \"{text}\";")
     out.append("  }")
     out.append("  return \"?\";")
     out.append("}")
@@ -70,7 +70,7 @@ def emit_struct(out: list[str], db: Database, msg: Message, index: int) -> None:
                f"{'StandardCAN_FD' if msg.is_fd else 'StandardCAN'}")
     out.append(f"  static constexpr std::uint32_t kCycleTimeMs = {cycle}U;  // GenMsgCycleTime, 0 = event")
     out.append(f"  static constexpr const char* kName = \"{msg.name}\";")
-    out.append(f"  static constexpr Node kSender = Node::{const_name(msg.sender.lower().capitalize())};")
+    out.append(f"  static constexpr Node kSender = Node::{value_name(msg.sender.lower().capitalize())};")
     out.append(f"  static constexpr std::size_t kIndex = {index};")
     out.append(f"  static constexpr bool kIsIsoTp = {'true' if db.attr(msg, 'GwIsoTp') else 'false'};")
     out.append(f"  static constexpr bool kHasE2e = {'true' if data_id else 'false'};")
@@ -141,14 +141,14 @@ def emit_pack_unpack(out: list[str], msg: Message) -> None:
     ns = snake(msg.name)
     out.append(f"[[nodiscard]] inline Status pack(const {msg.name}& m, std::uint8_t* data) {{")
     out.append("  if (data == nullptr) {")
-    out.append("    return Status::kNullData;")
+    out.append("    return Status::null_data;")
     out.append("  }")
     out.append(f"  std::uint8_t out[{max(msg.dlc, 1)}] = {{}};")
     out.append("  std::int64_t raw = 0;")
     for sig in msg.signals:
         fld = f"m.{snake(sig.name)}"
         out.append(f"  if (!{ns}::{snake(sig.name)}_is_in_range({fld})) {{")
-        out.append("    return Status::kOutOfRange;")
+        out.append("    return Status::out_of_range;")
         out.append("  }")
         if sig.values or sig.is_integer:
             out.append(f"  raw = static_cast<std::int64_t>({fld});")
@@ -160,28 +160,28 @@ def emit_pack_unpack(out: list[str], msg: Message) -> None:
     out.append(f"  for (std::size_t i = 0; i < {msg.dlc}U; ++i) {{")
     out.append("    data[i] = out[i];")
     out.append("  }")
-    out.append("  return Status::kOk;")
+    out.append("  return Status::ok;")
     out.append("}")
     out.append("")
     out.append(f"[[nodiscard]] inline Status unpack(const std::uint8_t* data, std::uint8_t len, {msg.name}& m) {{")
     out.append("  if (data == nullptr) {")
-    out.append("    return Status::kNullData;")
+    out.append("    return Status::null_data;")
     out.append("  }")
     out.append(f"  if (len != {msg.name}::kDlc) {{")
-    out.append("    return Status::kWrongDlc;")
+    out.append("    return Status::wrong_dlc;")
     out.append("  }")
     out.append(f"  {msg.name} t{{}};")
     out.append("  std::int64_t raw = 0;")
     for sig in msg.signals:
         out.append(f"  raw = {extract_expr(sig)};")
         out.append(f"  if (raw < {lit(sig.raw_min)} || raw > {lit(sig.raw_max)}) {{")
-        out.append("    return Status::kOutOfRange;")
+        out.append("    return Status::out_of_range;")
         out.append("  }")
         fld = f"t.{snake(sig.name)}"
         t = field_type(msg, sig)
         if sig.values:
             out.append(f"  if (!({range_check(sig, 'raw')})) {{")
-            out.append("    return Status::kOutOfRange;")
+            out.append("    return Status::out_of_range;")
             out.append("  }")
             out.append(f"  {fld} = static_cast<{t}>(raw);")
         elif sig.is_integer:
@@ -189,7 +189,7 @@ def emit_pack_unpack(out: list[str], msg: Message) -> None:
         else:
             out.append(f"  {fld} = detail::raw_to_physical(raw, {fnum(sig.factor)}, {fnum(sig.offset)});")
     out.append("  m = t;")
-    out.append("  return Status::kOk;")
+    out.append("  return Status::ok;")
     out.append("}")
     out.append("")
     # Generic physical access (values in DBC signal order).
@@ -205,13 +205,13 @@ def emit_pack_unpack(out: list[str], msg: Message) -> None:
         if sig.values or sig.is_integer:
             out.append(f"  if (!detail::physical_to_raw(values[{i}], 1.0, 0.0, {lit(sig.raw_min)}, "
                        f"{lit(sig.raw_max)}, raw)) {{")
-            out.append("    return Status::kOutOfRange;")
+            out.append("    return Status::out_of_range;")
             out.append("  }")
             out.append(f"  {fld} = static_cast<{field_type(msg, sig)}>(raw);")
         else:
             out.append(f"  {fld} = values[{i}];")
     out.append("  m = t;")
-    out.append("  return Status::kOk;")
+    out.append("  return Status::ok;")
     out.append("}")
     out.append("")
 
@@ -283,14 +283,12 @@ struct MessageInfo {{
 
 def generate(db: Database, dbc_display: str) -> str:
     out: list[str] = []
-    nodes = "\n".join(f"  {const_name(n.lower().capitalize())} = {i}," for i, n in enumerate(db.nodes))
+    nodes = "\n".join(f"  {value_name(n.lower().capitalize())} = {i}," for i, n in enumerate(db.nodes))
     bitrate = db.network_attributes.get("Baudrate", db.attr_defs.get("Baudrate", ("", "", 500000))[2])
     data_bitrate = db.network_attributes.get("GwDataBitrate", db.attr_defs.get("GwDataBitrate", ("", "", 0))[2]) or 0
     out.append(HEADER_TOP.format(dbc=dbc_display, bitrate=bitrate, data_bitrate=data_bitrate, nodes=nodes))
-    for msg in db.messages:
-        for sig in msg.signals:
-            if sig.values:
-                emit_enum(out, msg, sig)
+    for name, msgs, sig in assign_enum_names(db.messages):
+        emit_enum(out, name, msgs, sig)
     for index, msg in enumerate(db.messages):
         emit_struct(out, db, msg, index)
         emit_signal_helpers(out, msg)
@@ -307,7 +305,7 @@ def generate(db: Database, dbc_display: str) -> str:
         ns = snake(msg.name)
         out.append(f"    {{{msg.frame_id:#05x}U, \"{msg.name}\", {msg.dlc}, {'true' if msg.is_fd else 'false'}, "
                    f"{db.attr(msg, 'GenMsgCycleTime')}U, "
-                   f"Node::{const_name(msg.sender.lower().capitalize())}, {mask:#04x}U, "
+                   f"Node::{value_name(msg.sender.lower().capitalize())}, {mask:#04x}U, "
                    f"{'true' if db.attr(msg, 'GwIsoTp') else 'false'}, {'true' if data_id else 'false'}, "
                    f"{data_id:#06x}U, {db.attr(msg, 'GwE2eMaxDeltaCounter') if data_id else 0}, {timeout}U, "
                    f"{ns}::kSignals, {len(msg.signals)}}},")
@@ -331,12 +329,12 @@ def generate(db: Database, dbc_display: str) -> str:
         out.append(f"    case {msg.name}::kId: {{")
         out.append(f"      {msg.name} m{{}};")
         out.append("      const Status s = unpack(data, len, m);")
-        out.append("      if (s == Status::kOk) {")
+        out.append("      if (s == Status::ok) {")
         out.append("        visitor(static_cast<const " + msg.name + "&>(m));")
         out.append("      }")
         out.append("      return s;")
         out.append("    }")
-    out.append("    default: return Status::kUnknownId;")
+    out.append("    default: return Status::unknown_id;")
     out.append("  }")
     out.append("}")
     out.append("")
@@ -345,10 +343,10 @@ def generate(db: Database, dbc_display: str) -> str:
     out.append("                                            double* values, std::size_t capacity) {")
     out.append("  const int index = find_message_index(id);")
     out.append("  if (index < 0) {")
-    out.append("    return Status::kUnknownId;")
+    out.append("    return Status::unknown_id;")
     out.append("  }")
     out.append("  if (values == nullptr || capacity < kMessages[index].signal_count) {")
-    out.append("    return Status::kBadCount;")
+    out.append("    return Status::bad_count;")
     out.append("  }")
     out.append("  return unpack_visit(id, data, len, [values](const auto& m) { to_physical(m, values); });")
     out.append("}")
@@ -359,13 +357,13 @@ def generate(db: Database, dbc_display: str) -> str:
     for msg in db.messages:
         out.append(f"    case {msg.name}::kId: {{")
         out.append(f"      if (values == nullptr || count != {len(msg.signals)}U) {{")
-        out.append("        return Status::kBadCount;")
+        out.append("        return Status::bad_count;")
         out.append("      }")
         out.append(f"      {msg.name} m{{}};")
         out.append("      const Status s = from_physical(values, m);")
-        out.append("      return s == Status::kOk ? pack(m, data) : s;")
+        out.append("      return s == Status::ok ? pack(m, data) : s;")
         out.append("    }")
-    out.append("    default: return Status::kUnknownId;")
+    out.append("    default: return Status::unknown_id;")
     out.append("  }")
     out.append("}")
     out.append("")
@@ -388,7 +386,11 @@ def main() -> int:
         print(f"{args.dbc}:0: error: {e.strerror}", file=sys.stderr)
         return 1
     if args.output:
-        text = generate(db, args.display_name or args.dbc)
+        try:
+            text = generate(db, args.display_name or args.dbc)
+        except ValueError as e:
+            print(f"{args.dbc}:0: error: {e}", file=sys.stderr)
+            return 1
         os.makedirs(os.path.dirname(os.path.abspath(args.output)), exist_ok=True)
         tmp = args.output + ".tmp"
         with open(tmp, "w", encoding="utf-8") as f:

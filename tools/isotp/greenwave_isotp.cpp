@@ -33,11 +33,11 @@ bool run(gw::hal::CanPort& port, gw::fw::isotp::Channel& ch, Done done, double t
   const std::uint64_t deadline = now_us() + static_cast<std::uint64_t>(timeout_s * 1e6);
   while (!done()) {
     gw::hal::CanFrame f;
-    while (port.receive(f, 0) == gw::hal::Status::kOk) ch.on_frame(f, now_us());
+    while (port.receive(f, 0) == gw::hal::Status::ok) ch.on_frame(f, now_us());
     ch.poll(now_us());
     if (done()) break;
     if (now_us() > deadline) return false;
-    if (port.receive(f, 200) == gw::hal::Status::kOk) ch.on_frame(f, now_us());
+    if (port.receive(f, 200) == gw::hal::Status::ok) ch.on_frame(f, now_us());
   }
   return true;
 }
@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
       return 1;
     }
     const auto r = ch.sender().result();
-    if (r != gw::fw::isotp::Result::kOk) {
+    if (r != gw::fw::isotp::Result::ok) {
       std::cerr << "greenwave-isotp: send failed: " << gw::fw::isotp::to_string(r) << '\n';
       return 1;
     }
@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
   // One PDU: done when it is complete or its reception failed (overflow, wrong SN, N_Cr, ...).
   const auto failed = [&] {
     const auto r = ch.receiver().last_result();
-    return r != gw::fw::isotp::Result::kOk && r != gw::fw::isotp::Result::kInProgress;
+    return r != gw::fw::isotp::Result::ok && r != gw::fw::isotp::Result::in_progress;
   };
   if (!run(*port, ch, [&] { return ch.receiver().has_message() || failed(); }, timeout_s)) {
     std::cerr << "greenwave-isotp: nothing received within " << timeout_s << " s\n";

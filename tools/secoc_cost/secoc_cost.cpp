@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
     for (long i = 0; i < cnt; ++i) {
       const auto at = anchor(true, static_cast<std::uint32_t>(b + i));
       (void)rx.on_frame(pdu[i], true, at, out);
-      verified += rx.on_frame(auth[i], true, at, out) == RxVerdict::kVerified ? 1U : 0U;
+      verified += rx.on_frame(auth[i], true, at, out) == RxVerdict::verified ? 1U : 0U;
     }
     const std::uint64_t t2 = now_ns();
     sign_ns.push_back(static_cast<double>(t1 - t0) / static_cast<double>(cnt));

@@ -72,7 +72,7 @@ int export_asc(const std::vector<std::string>& logs, const std::string& out_path
       const auto& fr = rec.frame;
       char id[12];
       std::snprintf(id, sizeof id, "%X%c", fr.id, fr.extended ? 'x' : ' ');
-      if (kind == sim::trace::LineKind::kError) {
+      if (kind == sim::trace::LineKind::error) {
         n = std::snprintf(line, sizeof line, "%-2d ErrorFrame\n", dev);
         out.put(std::string_view(line, static_cast<std::size_t>(n)));
         continue;

@@ -46,7 +46,7 @@ int record_bus(const std::string& uri, const std::string& log_path, std::uint64_
   while (!g_stop && (max_frames == 0 || n < max_frames)) {
     if (seconds > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= seconds) break;
     gw::hal::CanFrame f;
-    if (port->receive(f, 100000) == gw::hal::Status::kOk) {
+    if (port->receive(f, 100000) == gw::hal::Status::ok) {
       writer.record(wall_us(), f);
       ++n;
     }
@@ -81,7 +81,7 @@ int replay_log(const std::string& log_path, const std::string& uri, bool as_fast
     }
     if (!as_fast_as_possible && rec.timestamp_us > t0)
       std::this_thread::sleep_until(start + std::chrono::microseconds(rec.timestamp_us - t0));
-    if (port->send(rec.frame) == gw::hal::Status::kOk) ++sent;
+    if (port->send(rec.frame) == gw::hal::Status::ok) ++sent;
     else ++failed;
   }
   for (const auto& e : reader.errors()) std::cerr << log_path << ":" << e.line << ": " << e.message << '\n';

@@ -22,8 +22,8 @@ using gw::dbc::kMessages;
 
 const char* node_name(gw::dbc::Node n) {
   switch (n) {
-    case gw::dbc::Node::kHost: return "HOST";
-    case gw::dbc::Node::kEcu: return "ECU";
+    case gw::dbc::Node::host: return "HOST";
+    case gw::dbc::Node::ecu: return "ECU";
   }
   return "?";
 }
@@ -108,7 +108,7 @@ int decode_trace(const std::vector<std::string>& paths, const DecodeOptions& opt
   const std::uint64_t to_us = f.to_s ? static_cast<std::uint64_t>(*f.to_s * 1e6 + 0.5) : UINT64_MAX;
 
   OutBuffer out(out_file);
-  if (opt.format == DecodeFormat::kCsv) {
+  if (opt.format == DecodeFormat::csv) {
     out.put("timestamp,channel,id,message");
     for (std::size_t k = 0; k < kMessageCount; ++k)
       for (std::size_t i = 0; i < kMessages[k].signal_count; ++i)
@@ -141,8 +141,8 @@ int decode_trace(const std::vector<std::string>& paths, const DecodeOptions& opt
     const auto& fr = rec.frame;
     if (any_id_filter && f.ids.count(fr.id) == 0) continue;
     out.reserve();
-    const bool text = opt.format == DecodeFormat::kText;
-    const bool csv = opt.format == DecodeFormat::kCsv;
+    const bool text = opt.format == DecodeFormat::text;
+    const bool csv = opt.format == DecodeFormat::csv;
     auto head = [&](std::string_view message) {
       if (text) {
         out.put('(');
@@ -192,7 +192,7 @@ int decode_trace(const std::vector<std::string>& paths, const DecodeOptions& opt
         out.put("\"}\n");
       }
     };
-    if (kind == sim::trace::LineKind::kError) {
+    if (kind == sim::trace::LineKind::error) {
       if (!f.messages.empty() || !f.nodes.empty() || !f.signals.empty()) continue;
       head("ERRORFRAME");
       tail_raw("error_class");
@@ -215,7 +215,7 @@ int decode_trace(const std::vector<std::string>& paths, const DecodeOptions& opt
       continue;
     }
     const gw::dbc::Status st = check_frame(m, fr, raws);
-    if (st != gw::dbc::Status::kOk) {
+    if (st != gw::dbc::Status::ok) {
       head(m.name);
       tail_raw(gw::dbc::to_string(st));
       ++failures[std::string(m.name) + ": " + gw::dbc::to_string(st)];
@@ -312,7 +312,7 @@ int plot_signals(const std::vector<std::string>& paths, DecodeOptions opt, const
     std::fprintf(stderr, "greenwave-trace plot: cannot create a temporary file\n");
     return 2;
   }
-  opt.format = DecodeFormat::kCsv;
+  opt.format = DecodeFormat::csv;
   opt.show_unknown = false;
   const int rc = decode_trace(paths, opt, f);
   std::fclose(f);

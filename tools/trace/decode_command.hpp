@@ -12,7 +12,7 @@
 
 namespace gw::tools {
 
-enum class DecodeFormat { kText, kCsv, kJsonl };
+enum class DecodeFormat { text, csv, jsonl };
 
 struct FrameFilter {
   std::vector<std::string> channels;  // globs on the interface name; empty = all
@@ -25,7 +25,7 @@ struct FrameFilter {
 
 struct DecodeOptions {
   FrameFilter filter;
-  DecodeFormat format = DecodeFormat::kText;
+  DecodeFormat format = DecodeFormat::text;
   bool show_unknown = true;  // print frames of IDs the DBC lacks (text/JSON), as raw data
 };
 

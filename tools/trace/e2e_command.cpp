@@ -46,7 +46,7 @@ int trace_e2e(const std::vector<std::string>& paths, bool quiet) {
   sim::trace::TraceLine rec;
   sim::trace::LineKind kind;
   while (in.next(rec, kind)) {
-    if (kind != sim::trace::LineKind::kFrame || rec.frame.extended || rec.frame.rtr) continue;
+    if (kind != sim::trace::LineKind::frame || rec.frame.extended || rec.frame.rtr) continue;
     const int index = gw::dbc::find_message_index(rec.frame.id);
     if (index < 0 || !kMessages[index].has_e2e) continue;
     if (cur == nullptr || rec.iface != cur_name) {
@@ -71,7 +71,7 @@ int trace_e2e(const std::vector<std::string>& paths, bool quiet) {
     ts(when, sizeof when, rec.timestamp_us);
     if (!c.seen[index]) rx.reset(now_ms);
     const bool was_timed_out = rx.timed_out();
-    if (c.seen[index] && rx.poll(now_ms) == E2eStatus::kNoData && !was_timed_out) {
+    if (c.seen[index] && rx.poll(now_ms) == E2eStatus::no_data && !was_timed_out) {
       ++totals["NODATA"];
       if (!quiet)
         std::printf("%s %s %-12s NODATA        no usable frame for more than %u ms\n", when, cur_name.c_str(), m.name,
@@ -83,21 +83,21 @@ int trace_e2e(const std::vector<std::string>& paths, bool quiet) {
     const bool first = !c.seen[index];
     c.seen[index] = true;
     const std::uint8_t prev = c.last_counter[index];
-    if (st != E2eStatus::kWrongCrc) c.last_counter[index] = counter;
-    if (st == E2eStatus::kOk || (st == E2eStatus::kInitial && first)) continue;
-    if (st == E2eStatus::kInitial) continue;  // resynchronised after a reported fault
+    if (st != E2eStatus::wrong_crc) c.last_counter[index] = counter;
+    if (st == E2eStatus::ok || (st == E2eStatus::initial && first)) continue;
+    if (st == E2eStatus::initial) continue;  // resynchronised after a reported fault
     ++totals[gw::fw::to_string(st)];
     if (quiet) continue;
     std::printf("%s %s %-12s %-13s", when, cur_name.c_str(), m.name, gw::fw::to_string(st));
     switch (st) {
-      case E2eStatus::kOkSomeLost:
-      case E2eStatus::kWrongSequence: {
+      case E2eStatus::ok_some_lost:
+      case E2eStatus::wrong_sequence: {
         const int delta = (counter + gw::fw::kE2eCounterModulo - prev) % gw::fw::kE2eCounterModulo;
         std::printf(" counter %u after %u: %d frame(s) lost\n", counter, prev, delta - 1);
         break;
       }
-      case E2eStatus::kRepeated: std::printf(" counter %u again\n", counter); break;
-      case E2eStatus::kWrongCrc: {
+      case E2eStatus::repeated: std::printf(" counter %u again\n", counter); break;
+      case E2eStatus::wrong_crc: {
         const std::uint8_t want = rec.frame.len >= 2 ? gw::fw::e2e_compute_crc(m.e2e_data_id, rec.frame.data, rec.frame.len) : 0;
         std::printf(" CRC 0x%02X, expected 0x%02X for data ID 0x%04X\n", rec.frame.data[0], want, m.e2e_data_id);
         break;

@@ -20,7 +20,7 @@ using gw::dbc::kMessageCount;
 using gw::dbc::kMessages;
 namespace tp = gw::fw::isotp;
 
-const char* node_name(gw::dbc::Node n) { return n == gw::dbc::Node::kHost ? "HOST" : "ECU"; }
+const char* node_name(gw::dbc::Node n) { return n == gw::dbc::Node::host ? "HOST" : "ECU"; }
 
 struct Transfer {
   bool active = false;
@@ -112,7 +112,7 @@ int trace_isotp(const std::vector<std::string>& paths) {
   std::string name;
   while (in.next(rec, kind)) {
     const auto& f = rec.frame;
-    if (kind != sim::trace::LineKind::kFrame || f.extended || f.rtr || f.len == 0) continue;
+    if (kind != sim::trace::LineKind::frame || f.extended || f.rtr || f.len == 0) continue;
     const int idx = gw::dbc::find_message_index(f.id);
     if (idx < 0) continue;
     const bool is_data = kMessages[idx].is_iso_tp && fc_of[idx] >= 0;
@@ -123,7 +123,7 @@ int trace_isotp(const std::vector<std::string>& paths) {
     Transfer& t = live[{name, k}];
     const tp::PciType type = tp::pci_type(f.data[0]);
     if (is_fc) {
-      if (type != tp::PciType::kFlowControl || !t.active) continue;
+      if (type != tp::PciType::flow_control || !t.active) continue;
       ++t.fcs;
       t.last_us = rec.timestamp_us;
       const auto fs = static_cast<std::uint8_t>(f.data[0] & 0x0F);
@@ -131,11 +131,11 @@ int trace_isotp(const std::vector<std::string>& paths) {
         t.bs = f.data[1];
         t.stmin_raw = f.data[2];
       }
-      if (fs == static_cast<std::uint8_t>(tp::FlowStatus::kWait)) ++t.waits;
-      if (fs == static_cast<std::uint8_t>(tp::FlowStatus::kOverflow)) finish(name, k, t, "OVERFLOW (receiver refused)", false);
+      if (fs == static_cast<std::uint8_t>(tp::FlowStatus::wait)) ++t.waits;
+      if (fs == static_cast<std::uint8_t>(tp::FlowStatus::overflow)) finish(name, k, t, "OVERFLOW (receiver refused)", false);
       continue;
     }
-    if (type == tp::PciType::kSingle) {
+    if (type == tp::PciType::single) {
       if (t.active) finish(name, k, t, "ABORTED by a single frame", false);
       const tp::SingleFrameInfo sf = tp::read_sf_pci(f.data, f.len);  // 4-bit SF_DL or the CAN FD escape
       t.start_us = t.last_us = rec.timestamp_us;
@@ -146,7 +146,7 @@ int trace_isotp(const std::vector<std::string>& paths) {
       }
       t.data.assign(f.data + sf.data_offset, f.data + sf.data_offset + sf.sf_dl);
       finish(name, k, t, "complete (single frame)", true);
-    } else if (type == tp::PciType::kFirst) {
+    } else if (type == tp::PciType::first) {
       if (t.active) finish(name, k, t, "ABORTED by a new first frame", false);
       const auto ff = tp::read_ff_pci(f.data, f.len);
       t.start_us = t.last_us = rec.timestamp_us;
@@ -159,7 +159,7 @@ int trace_isotp(const std::vector<std::string>& paths) {
       t.data.reserve(ff.ff_dl < (1U << 20) ? ff.ff_dl : (1U << 20));
       t.data.assign(f.data + ff.data_offset, f.data + f.len);
       t.last_cf_us = rec.timestamp_us;
-    } else if (type == tp::PciType::kConsecutive) {
+    } else if (type == tp::PciType::consecutive) {
       if (!t.active) continue;  // a CF outside a transfer (trace started mid-way)
       const std::uint8_t sn = f.data[0] & 0x0F;
       t.last_us = rec.timestamp_us;

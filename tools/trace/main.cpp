@@ -48,7 +48,7 @@ int filter(const std::vector<std::string>& log, const std::set<std::uint32_t>& i
   gw::sim::trace::LineKind kind;
   char line[gw::sim::trace::kMaxCandumpLine];
   while (in.next(rec, kind)) {
-    if (kind != gw::sim::trace::LineKind::kFrame || ids.count(rec.frame.id) == 0) continue;
+    if (kind != gw::sim::trace::LineKind::frame || ids.count(rec.frame.id) == 0) continue;
     out.reserve();
     out.put(std::string_view(line, gw::sim::trace::format_candump_line_to(line, rec.timestamp_us, rec.iface, rec.frame)));
   }
@@ -68,7 +68,7 @@ int export_pcap(const std::vector<std::string>& log, const std::string& path) {
   gw::sim::trace::LineKind kind;
   std::uint64_t errors = 0;
   while (in.next(rec, kind)) {
-    if (kind == gw::sim::trace::LineKind::kError) {
+    if (kind == gw::sim::trace::LineKind::error) {
       ++errors;
       continue;
     }
@@ -97,7 +97,7 @@ int export_csv(const std::vector<std::string>& log, const std::string& path) {
     gw::sim::trace::TraceLine rec;
     gw::sim::trace::LineKind kind;
     while (in.next(rec, kind)) {
-      if (kind == gw::sim::trace::LineKind::kError) continue;
+      if (kind == gw::sim::trace::LineKind::error) continue;
       const auto& fr = rec.frame;
       out.reserve();
       out.put_time_us(rec.timestamp_us);
@@ -263,9 +263,9 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "greenwave-trace decode: --to %g is before --from %g\n", to_s, from_s);
         return 2;
       }
-      dopt.format = format == "csv" ? gw::tools::DecodeFormat::kCsv
-                    : format == "jsonl" ? gw::tools::DecodeFormat::kJsonl
-                                        : gw::tools::DecodeFormat::kText;
+      dopt.format = format == "csv" ? gw::tools::DecodeFormat::csv
+                    : format == "jsonl" ? gw::tools::DecodeFormat::jsonl
+                                        : gw::tools::DecodeFormat::text;
       return gw::tools::decode_trace(logs, dopt);
     }
     if (im->parsed()) return gw::tools::import_asc(asc_in, import_out, prefix, base_s);

@@ -30,9 +30,9 @@ struct Slot {
   std::uint64_t count = 0, count_at_draw = 0;
   double rate_hz = 0;
   gw::fw::E2eReceiver e2e;
-  gw::fw::E2eStatus e2e_last = gw::fw::E2eStatus::kOk;
+  gw::fw::E2eStatus e2e_last = gw::fw::E2eStatus::ok;
   std::uint32_t e2e_faults = 0;
-  gw::dbc::Status decode = gw::dbc::Status::kOk;
+  gw::dbc::Status decode = gw::dbc::Status::ok;
 };
 
 struct Bus {
@@ -110,7 +110,7 @@ int monitor_buses(const MonitorOptions& opt) {
                           kMessages[k].name, s.rate_hz, e2e);
         out.put(std::string_view(line, static_cast<std::size_t>(n)));
         const auto& m = kMessages[k];
-        if (check_frame(m, s.last, raws) != gw::dbc::Status::kOk) {
+        if (check_frame(m, s.last, raws) != gw::dbc::Status::ok) {
           out.put(" ! ");
           out.put(gw::dbc::to_string(check_frame(m, s.last, raws)));
         } else {
@@ -146,7 +146,7 @@ int monitor_buses(const MonitorOptions& opt) {
       hal::CanFrame f;
       // Block briefly on the first bus only, so several buses are polled in turn.
       const std::uint64_t wait_us = i == 0 && !any ? 5000 : 0;
-      while (b.port->receive(f, any ? 0 : wait_us) == hal::Status::kOk) {
+      while (b.port->receive(f, any ? 0 : wait_us) == hal::Status::ok) {
         any = true;
         ++b.frames;
         const int k = f.extended ? -1 : gw::dbc::find_message_index(f.id);
@@ -159,7 +159,7 @@ int monitor_buses(const MonitorOptions& opt) {
         ++s.count;
         if (kMessages[k].has_e2e) {
           s.e2e_last = s.e2e.check(f.data, f.len, static_cast<std::uint32_t>(mono_ms() - start));
-          if (!gw::fw::e2e_usable(s.e2e_last) || s.e2e_last == gw::fw::E2eStatus::kOkSomeLost) ++s.e2e_faults;
+          if (!gw::fw::e2e_usable(s.e2e_last) || s.e2e_last == gw::fw::E2eStatus::ok_some_lost) ++s.e2e_faults;
         }
         if (mono_ms() - last_draw >= static_cast<std::uint64_t>(opt.refresh_ms)) break;
       }

@@ -56,14 +56,14 @@ inline gw::dbc::Status check_frame(const gw::dbc::MessageInfo& m, const hal::Can
   // ISO-TP on a CAN FD message: padded frames of 8 up to its DLC (classic or CAN FD plan
   // transfer); the signals lie in the first 8 bytes. Every other message: exactly its DLC.
   const bool len_ok = m.is_iso_tp && m.is_fd ? f.len >= 8 && f.len <= m.dlc : f.len == m.dlc;
-  if (!len_ok) return gw::dbc::Status::kWrongDlc;
+  if (!len_ok) return gw::dbc::Status::wrong_dlc;
   const std::uint64_t le = load_le64(f);
-  gw::dbc::Status st = gw::dbc::Status::kOk;
+  gw::dbc::Status st = gw::dbc::Status::ok;
   for (std::size_t i = 0; i < m.signal_count; ++i) {
     const auto& s = m.signals[i];
     raws[i] = extract_raw(s, f.data, le);
-    if (raws[i] < s.raw_min || raws[i] > s.raw_max) st = gw::dbc::Status::kOutOfRange;
-    else if (s.has_value_table && value_name(s, raws[i]) == nullptr) st = gw::dbc::Status::kOutOfRange;
+    if (raws[i] < s.raw_min || raws[i] > s.raw_max) st = gw::dbc::Status::out_of_range;
+    else if (s.has_value_table && value_name(s, raws[i]) == nullptr) st = gw::dbc::Status::out_of_range;
   }
   return st;
 }

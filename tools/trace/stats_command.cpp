@@ -101,7 +101,7 @@ int trace_stats(const std::vector<std::string>& paths, const StatsOptions& opt) 
     if (c.frames++ == 0) c.first_us = c.last_us = rec.timestamp_us;
     c.first_us = std::min(c.first_us, rec.timestamp_us);
     c.last_us = std::max(c.last_us, rec.timestamp_us);
-    if (kind == sim::trace::LineKind::kError) {
+    if (kind == sim::trace::LineKind::error) {
       ++c.error_frames;
       continue;
     }

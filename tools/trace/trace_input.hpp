@@ -42,9 +42,9 @@ class TraceInput {
     while (src_) {
       while (src_->next(line, too_long)) {
         const char* why = "line too long";
-        kind = too_long ? sim::trace::LineKind::kBad : sim::trace::parse_trace_line(line, rec, why);
-        if (kind == sim::trace::LineKind::kSkip) continue;
-        if (kind == sim::trace::LineKind::kBad) {
+        kind = too_long ? sim::trace::LineKind::bad : sim::trace::parse_trace_line(line, rec, why);
+        if (kind == sim::trace::LineKind::skip) continue;
+        if (kind == sim::trace::LineKind::bad) {
           bad(why);
           continue;
         }

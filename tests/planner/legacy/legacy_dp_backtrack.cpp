@@ -29,7 +29,7 @@ void TimeClassDpPlanner::backtrack() {
     }
   }
   if (final_state_ < 0) {
-    result_.status = PlanStatus::kInfeasible;
+    result_.status = PlanStatus::infeasible;
     double stop_at = problem_.route_length_m;
     for (int l = 0; l < problem_.light_count; ++l) {
       const double pos = problem_.lights[u(l)].position_m;
@@ -71,7 +71,7 @@ void TimeClassDpPlanner::backtrack() {
   }
   result_.a_mps2[u(steps_)] = 0.0;
   result_.cost = PlanCost{};
-  phase_ = Phase::kEvaluate;
+  phase_ = Phase::evaluate;
 }
 
 // Cost breakdown of the chosen profile, 256 steps per work unit.
@@ -104,9 +104,9 @@ void TimeClassDpPlanner::evaluate_chunk() {
   }
   result_.optimal_cost = result_.cost;
   if (result_.cost.red_arrivals == 0) {
-    result_.status = PlanStatus::kOptimal;
+    result_.status = PlanStatus::optimal;
   } else {
-    result_.status = PlanStatus::kRedUnavoidable;
+    result_.status = PlanStatus::red_unavoidable;
     double stop_at = problem_.route_length_m;
     for (int l = 0; l < problem_.light_count; ++l) {
       const LightPass& pass = result_.lights[u(l)];
@@ -120,8 +120,8 @@ void TimeClassDpPlanner::evaluate_chunk() {
 }
 
 void TimeClassDpPlanner::finish() {
-  phase_ = Phase::kDone;
-  state_ = LegacySolveState::kDone;
+  phase_ = Phase::done;
+  state_ = LegacySolveState::done;
 }
 
 }  // namespace gw::fw::legacy

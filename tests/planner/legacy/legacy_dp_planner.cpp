@@ -19,7 +19,7 @@ unsigned u(int i) { return static_cast<unsigned>(i); }
 
 const PlanResult& TimeClassDpPlanner::solve(const PlanningProblem& problem) {
   start(problem);
-  while (advance(kBigSteps) != LegacySolveState::kDone) {
+  while (advance(kBigSteps) != LegacySolveState::done) {
   }
   return result_;
 }
@@ -30,7 +30,7 @@ void TimeClassDpPlanner::start(const PlanningProblem& problem) {
   problem_.t_min_s = nullptr;
   problem_.t_min_count = 0;
   t_min_count_ = 0;
-  result_.status = PlanStatus::kNone;
+  result_.status = PlanStatus::none;
   result_.point_count = 0;
   result_.cost = PlanCost{};
   result_.optimal_cost = PlanCost{};
@@ -39,14 +39,14 @@ void TimeClassDpPlanner::start(const PlanningProblem& problem) {
   final_state_ = -1;
   final_cost_ = kInf;
   cursor_ = 0;
-  state_ = LegacySolveState::kRunning;
+  state_ = LegacySolveState::running;
   if (!validate() || !latch_t_min(problem)) {
-    result_.status = PlanStatus::kInvalidProblem;
-    phase_ = Phase::kDone;
-    state_ = LegacySolveState::kDone;
+    result_.status = PlanStatus::invalid_problem;
+    phase_ = Phase::done;
+    state_ = LegacySolveState::done;
     return;
   }
-  phase_ = Phase::kTable;
+  phase_ = Phase::table;
 }
 
 bool TimeClassDpPlanner::latch_t_min(const PlanningProblem& problem) {
@@ -109,38 +109,38 @@ int TimeClassDpPlanner::light_at_point(int point) const {
 
 LegacySolveState TimeClassDpPlanner::advance(int max_work_units) {
   int budget = max_work_units;
-  while (budget > 0 && phase_ != Phase::kDone) {
+  while (budget > 0 && phase_ != Phase::done) {
     --budget;
     switch (phase_) {
-      case Phase::kTable:
+      case Phase::table:
         build_table_row(cursor_);
-        if (++cursor_ == nv_) phase_ = Phase::kPrices;
+        if (++cursor_ == nv_) phase_ = Phase::prices;
         break;
-      case Phase::kPrices:
+      case Phase::prices:
         compute_prices();
-        phase_ = Phase::kFirstStep;
+        phase_ = Phase::first_step;
         break;
-      case Phase::kFirstStep:
+      case Phase::first_step:
         first_step();
         cursor_ = kTimeClasses;  // stage 1, class 0 (cursor = stage·classes + class)
-        phase_ = steps_ > 1 ? Phase::kSweep : Phase::kBacktrack;
+        phase_ = steps_ > 1 ? Phase::sweep : Phase::backtrack;
         break;
-      case Phase::kSweep:
+      case Phase::sweep:
         sweep_class(cursor_ / kTimeClasses, cursor_ % kTimeClasses);
-        if (++cursor_ == steps_ * kTimeClasses) phase_ = Phase::kBacktrack;
+        if (++cursor_ == steps_ * kTimeClasses) phase_ = Phase::backtrack;
         break;
-      case Phase::kBacktrack:
+      case Phase::backtrack:
         backtrack();
         cursor_ = 0;
         break;
-      case Phase::kEvaluate:
+      case Phase::evaluate:
         evaluate_chunk();
         break;
-      case Phase::kDone:
+      case Phase::done:
         break;
     }
   }
-  if (phase_ == Phase::kDone) state_ = LegacySolveState::kDone;
+  if (phase_ == Phase::done) state_ = LegacySolveState::done;
   return state_;
 }
 

@@ -35,7 +35,7 @@
 
 namespace gw::fw::legacy {
 
-enum class LegacySolveState : std::uint8_t { kIdle = 0, kRunning = 1, kDone = 2 };
+enum class LegacySolveState : std::uint8_t { idle = 0, running = 1, done = 2 };
 
 class TimeClassDpPlanner {
  public:
@@ -53,7 +53,7 @@ class TimeClassDpPlanner {
   int velocity_points() const { return nv_; }
 
  private:
-  enum class Phase : std::uint8_t { kTable, kPrices, kFirstStep, kSweep, kBacktrack, kEvaluate, kDone };
+  enum class Phase : std::uint8_t { table, prices, first_step, sweep, backtrack, evaluate, done };
 
   bool validate();
   bool latch_t_min(const PlanningProblem& problem);
@@ -72,8 +72,8 @@ class TimeClassDpPlanner {
   double t_min_at(int point) const { return point < t_min_count_ ? t_min_[static_cast<unsigned>(point)] : -1e300; }
 
   PlanningProblem problem_{};
-  LegacySolveState state_ = LegacySolveState::kIdle;
-  Phase phase_ = Phase::kDone;
+  LegacySolveState state_ = LegacySolveState::idle;
+  Phase phase_ = Phase::done;
   int cursor_ = 0;  // row / stage / point cursor of the current phase
   int steps_ = 0;
   int nv_ = 0;
