@@ -1,7 +1,6 @@
 #include "hal/ringbus/ubus.hpp"
 
 #include <fcntl.h>
-#include <sys/file.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -12,11 +11,12 @@
 
 #include "hal/factory/bus_uri.hpp"
 #include "hal/ringbus/ring_port.hpp"
+#include "hal/ringbus/ubus_test_hook.hpp"
 
 namespace gw::hal {
 namespace {
 
-// The mapping and the open file that holds this port's shared flock on the channel: every
+// The mapping and the open file that holds this port's shared lock on the channel: every
 // live port holds one, so "nobody holds a lock" means every user of the file has gone.
 class MappedRing final : public ring::RingMemory {
  public:
@@ -40,7 +40,7 @@ std::string sys_error(const std::string& what, const std::string& path) {
   return "ubus: " + what + " " + path + ": " + std::strerror(errno);
 }
 
-// Closes on every failure path (which drops any flock taken on it); release() hands the
+// Closes on every failure path (which drops any lock taken on it); release() hands the
 // descriptor to the mapping on success.
 struct FdGuard {
   int fd;
@@ -54,7 +54,32 @@ struct FdGuard {
   }
 };
 
+// A whole-file open-file-description lock (fcntl(2) F_OFD_SETLK / F_OFD_SETLKW, Linux ≥ 3.15):
+// like flock(2) it belongs to the open file description, so it lasts as long as the port's
+// descriptor (and any fork of it) and goes when the last one closes, whoever dies how; unlike
+// flock(2), changing its type is atomic (fcntl(2): an existing lock is converted), so an
+// initialiser moving from F_WRLCK to F_RDLCK never leaves the file unlocked in between.
+// `wait`: block until granted (retrying on EINTR); otherwise fail at once with EACCES or
+// EAGAIN when another open file holds a conflicting lock.
+int ofd_lock(int fd, short type, bool wait) {
+  struct flock lock {};
+  lock.l_type = type;
+  lock.l_whence = SEEK_SET;
+  lock.l_start = 0;
+  lock.l_len = 0;  // to the end of the file, however it grows
+  int rc = 0;
+  while ((rc = fcntl(fd, wait ? F_OFD_SETLKW : F_OFD_SETLK, &lock)) != 0 && wait && errno == EINTR) {
+  }
+  return rc;
+}
+
+void (*g_before_downgrade)() = nullptr;
+
 }  // namespace
+
+namespace ubus_test {
+void set_before_downgrade_hook(void (*hook)()) { g_before_downgrade = hook; }
+}  // namespace ubus_test
 
 std::string ubus_path(const std::string& channel) {
   if (!valid_ubus_channel(channel)) return "";
@@ -97,17 +122,18 @@ std::unique_ptr<CanPort> open_ubus_port(const std::string& channel, std::string&
             "): choose another channel name or GREENWAVE_UBUS_DIR";
     return nullptr;
   }
-  // Every live port holds a shared flock on the file. Whoever gets the exclusive lock is
-  // alone on the channel: a fresh file is initialised, and a file left by a run whose
-  // processes have all gone is recognised as stale and initialised again (its nodes, cursor
-  // and frames mean nothing now). Everyone else waits for the shared lock, which the
-  // initialiser takes in turn once the ring is ready, and joins at the current end.
-  bool alone = flock(fd.fd, LOCK_EX | LOCK_NB) == 0;
-  if (!alone && errno != EWOULDBLOCK) {
+  // Every live port holds a shared (read) lock on the whole file. Whoever gets the exclusive
+  // (write) lock is alone on the channel: a fresh file is initialised, and a file left by a
+  // run whose processes have all gone is recognised as stale and initialised again (its
+  // nodes, cursor and frames mean nothing now). Everyone else waits for the shared lock,
+  // which the initialiser's lock becomes, atomically, once the ring is ready (ofd_lock), and
+  // joins at the current end. So exactly one opener initialises a channel nobody is using.
+  bool alone = ofd_lock(fd.fd, F_WRLCK, false) == 0;
+  if (!alone && errno != EACCES && errno != EAGAIN) {
     error = sys_error("cannot lock", path);
     return nullptr;
   }
-  if (!alone && flock(fd.fd, LOCK_SH) != 0) {
+  if (!alone && ofd_lock(fd.fd, F_RDLCK, true) != 0) {
     error = sys_error("cannot lock", path);
     return nullptr;
   }
@@ -135,8 +161,10 @@ std::unique_ptr<CanPort> open_ubus_port(const std::string& channel, std::string&
   auto memory = std::make_shared<MappedRing>(base, bytes, fd.release());
   if (alone) {
     ring::ring_init(base, capacity, true);
-    // Down to the shared lock every live port holds: the openers waiting for it proceed.
-    if (flock(lock_fd, LOCK_SH) != 0) {
+    if (g_before_downgrade != nullptr) g_before_downgrade();
+    // Down to the shared lock every live port holds, in one step (no instant without a lock):
+    // the openers waiting for it proceed.
+    if (ofd_lock(lock_fd, F_RDLCK, false) != 0) {
       error = sys_error("cannot lock", path);
       return nullptr;
     }
@@ -146,7 +174,7 @@ std::unique_ptr<CanPort> open_ubus_port(const std::string& channel, std::string&
     error = "ubus: " + path + ": " + problem;
     return nullptr;
   }
-  return std::make_unique<ring::RingPort>(memory);  // flock released by FdGuard
+  return std::make_unique<ring::RingPort>(memory);  // the lock goes with the mapping's descriptor
 }
 
 }  // namespace gw::hal

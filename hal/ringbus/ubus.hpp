@@ -2,10 +2,12 @@
 // no CONFIG_CAN (docs/spec.md §3.2). Every process that opens the same channel maps the same ring
 // (ring_layout.hpp) from $GREENWAVE_UBUS_DIR (default /dev/shm) as greenwave-ubus-<channel>.
 //
-// Discovery: there is none to do — the file IS the bus. Every open port holds a shared
-// flock() on it. An opener that gets the exclusive lock instead is alone on the channel and
-// (re)initialises the ring: a fresh file, or one left by a run whose processes have all
-// gone (stale: never silently reused). Other openers map it and start reading at the
+// Discovery: there is none to do — the file IS the bus. Every open port holds a shared lock
+// on it (a whole-file open-file-description lock, fcntl(2) F_OFD_SETLK). An opener that gets
+// the exclusive lock instead is alone on the channel and (re)initialises the ring: a fresh
+// file, or one left by a run whose processes have all gone (stale: never silently reused);
+// its lock then turns shared atomically, so no other opener can find the file unlocked in
+// between and initialise it again. Other openers map it and start reading at the
 // current end (a node sees the frames published after it joined, as with vcan). A node that
 // dies just stops reading; its cursor is private, so no one waits for it. A node killed
 // while publishing leaves the robust mutex EOWNERDEAD and an unpublished slot, which the
