@@ -93,6 +93,15 @@ constexpr std::uint8_t write_sf_pci(std::uint8_t sf_dl, std::uint8_t* out) {
   return 2;
 }
 
+// Writes the FC PCI (§9.6.5: byte0 = 0x3S with FlowStatus S, byte1 = BS, byte2 = STmin in its
+// raw §9.6.5.4 encoding) into out[0..3); returns the PCI length, 3.
+constexpr std::uint8_t write_fc_pci(FlowStatus fs, std::uint8_t block_size, std::uint8_t st_min_raw, std::uint8_t* out) {
+  out[0] = static_cast<std::uint8_t>((static_cast<std::uint8_t>(PciType::kFlowControl) << 4) | static_cast<std::uint8_t>(fs));
+  out[1] = block_size;
+  out[2] = st_min_raw;
+  return 3;
+}
+
 struct SingleFrameInfo {
   bool valid = false;
   std::uint8_t sf_dl = 0;

@@ -14,9 +14,9 @@ void Receiver::fail(Result r) {
 
 void Receiver::send_fc(FlowStatus fs, std::uint64_t now_us) {
   (void)now_us;
-  const std::uint8_t pdu[3] = {static_cast<std::uint8_t>(0x30U | static_cast<std::uint8_t>(fs)), cfg_.block_size,
-                               cfg_.st_min_raw};
-  fc_pending_ = port_.send(make_frame(cfg_, pdu, 3)) != hal::Status::kOk;
+  std::uint8_t pdu[3] = {};
+  const std::uint8_t n = write_fc_pci(fs, cfg_.block_size, cfg_.st_min_raw, pdu);
+  fc_pending_ = port_.send(make_frame(cfg_, pdu, n)) != hal::Status::kOk;
   fc_pending_fs_ = fs;
 }
 

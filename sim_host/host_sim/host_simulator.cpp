@@ -1,7 +1,5 @@
 #include "sim_host/host_sim/host_simulator.hpp"
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -11,13 +9,17 @@
 #include <fmt/format.h>
 
 #include "can_dbc/greenwave_dbc.hpp"
-#include "sim_host/host_sim/tick_barrier.hpp"
+#include "hal/posix/posix_clock.hpp"
 #include "sim_host/host_sim/command_watchdog.hpp"
+#include "sim_host/host_sim/ecu_supervisor.hpp"
+#include "sim_host/host_sim/frame_router.hpp"
 #include "sim_host/host_sim/host_channel.hpp"
 #include "sim_host/host_sim/host_frames.hpp"
 #include "sim_host/host_sim/host_result.hpp"
 #include "sim_host/host_sim/host_secoc.hpp"
+#include "sim_host/host_sim/release_pacer.hpp"
 #include "sim_host/host_sim/rt_priority.hpp"
+#include "sim_host/host_sim/tick_barrier.hpp"
 #include "sim_host/host_sim/v2v_relay.hpp"
 #include "sim_host/world/builtin_plant.hpp"
 #include "sim_host/world/world.hpp"
@@ -27,29 +29,11 @@ namespace gw::sim {
 
 namespace {
 
-std::uint64_t mono_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000ULL + static_cast<std::uint64_t>(ts.tv_nsec);
-}
-
-void sleep_until_mono_ns(std::uint64_t t) {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(t / 1'000'000'000ULL);
-  ts.tv_nsec = static_cast<long>(t % 1'000'000'000ULL);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
-  }
-}
-
 // A frame the DBC has the ECU send: what EcuTickDone.FramesSent counts.
 bool sent_by_ecu(const hal::CanFrame& f) {
   const int i = dbc::find_message_index(f.id);
   return !f.extended && i >= 0 && dbc::kMessages[static_cast<std::size_t>(i)].sender == dbc::Node::kEcu;
 }
-
-// Real time: how long a restarted ECU process may take to start and send its first
-// EcuTickDone before the heartbeat check calls it silent (ASan start-up included).
-constexpr double kRestartGraceS = 5.0;
 
 // Wait slices: the host re-checks the stop flag and the ECU processes this often.
 constexpr std::uint64_t kWaitSliceUs = 20'000;
@@ -69,6 +53,12 @@ struct Failure {
 
 }  // namespace
 
+// The run orchestration: the planning phase (Hold ticks until every ECU is ready), the run
+// phase (Run ticks until the route end or t_max), one exchange per tick (the host's frames
+// out, the ECUs' frames in, lockstep or real time) and the outcome. The jobs it hands out:
+// FrameRouter (frames between neighbours), V2vRelay (the radio), World (plants, lights,
+// metrics), EcuSupervisor (restarts, stalls, heartbeats), ReleasePacer (real-time releases),
+// CommandWatchdog (the drivelines' command supervision), HostSecOc, HostTrace.
 struct HostSimulator::Impl {
   const Scenario& s;
   HostConfig cfg;
@@ -81,28 +71,23 @@ struct HostSimulator::Impl {
   World world;
   std::vector<double> commands;
   std::vector<EcuReport> reports;
-  std::vector<std::vector<hal::CanFrame>> isotp_out;  // relayed frames due on each channel next tick
+  FrameRouter router;
   V2vRelay relay;
   HostOutcome out;
   bool released = false;
   long seq = 0;  // SimSyncs sent, hold ticks included
-  std::uint64_t start_ns = 0, rt_epoch_ns = 0, wall_start_us = 0;
-  std::vector<std::uint64_t> last_seen_ns;
+  hal::PosixClock clock;  // CLOCK_MONOTONIC: waits, real-time releases, wall durations
+  ReleasePacer pacer;     // real time: the host's tick releases
+  std::uint64_t start_ns = 0, wall_start_us = 0;
   std::vector<TickBarrier> barrier;  // lockstep: this tick's barrier per channel (reset each tick)
-  double late_sum_us = 0.0;
   FrameFaults* faults = nullptr;     // cfg.faults, or null
+  EcuSupervisor supervisor;          // restarts, stalls, heartbeats of the ECUs
   // Scratch, reserved once: what the fault seam lets through for one frame, host → ECU
   // (down) and ECU → host (up).
   std::vector<hal::CanFrame> wire, wire_up;
   Progress progress;                 // report_progress's, reused
   std::unique_ptr<HostSecOc> secoc;  // SPaT signing and beacon MAC relay (scenario [secoc])
-  std::vector<long> last_cmd_tick;   // run tick of each vehicle's last SpeedCommand (watchdog)
-  long cmd_timeout_ticks = 5;
-  // ECU stall in progress (FrameFaults::stall_due): node (0 = none), when SIGCONT is due.
-  int stalled_node = 0;
-  std::uint64_t stall_start_ns = 0, stall_end_ns = 0;
-  // A node restarted in real time is not "silent" until its first EcuTickDone or this time.
-  std::vector<std::uint64_t> exempt_until_ns;
+  CommandWatchdog watchdog;          // the drivelines' command supervision
 
   Impl(const Scenario& sc, HostConfig c, std::vector<std::unique_ptr<hal::CanPort>> ports, HostHooks h)
       : s(sc),
@@ -114,14 +99,13 @@ struct HostSimulator::Impl {
         world(sc, cfg.plant ? cfg.plant() : std::make_unique<BuiltinPlant>(sc), kBusController),
         commands(sc.platoon.size(), 0.0),
         reports(sc.platoon.size()),
-        isotp_out(sc.platoon.size()),
+        router(sc.platoon.size(), kIsoTpRelayReserve),
         relay(static_cast<int>(sc.platoon.size()), cfg.v2v, sc.rates.control_period_s),
-        last_seen_ns(sc.platoon.size(), 0),
+        pacer(clock, sc.rates.control_period_s),
         barrier(sc.platoon.size()),
         faults(cfg.faults.get()),
-        last_cmd_tick(sc.platoon.size(), 0),
-        cmd_timeout_ticks(std::max(1L, std::lround(kCommandTimeoutS / sc.rates.control_period_s))),
-        exempt_until_ns(sc.platoon.size(), 0) {
+        supervisor(sc.platoon.size(), cfg.clock == ClockMode::realtime, cfg.heartbeat_timeout_s, faults, hooks, clock),
+        watchdog(sc.platoon.size(), sc.rates.control_period_s) {
     if (ports.size() != n) throw std::invalid_argument("HostSimulator: one port per vehicle is required");
     if (!cfg.trace_dir.empty()) {
       std::vector<std::string> paths, ifaces;
@@ -141,7 +125,6 @@ struct HostSimulator::Impl {
       throw std::invalid_argument("HostSimulator: a light program change needs the built-in plant");
     // Everything the run phase appends to is sized here: the tick loop does not allocate
     // (tests/host_sim/host_heap_test.py).
-    for (auto& q : isotp_out) q.reserve(kIsoTpRelayReserve);
     for (auto& r : reports) r.modes.reserve(kModeChangesReserve);
     wire.reserve(kFaultScratchReserve);
     wire_up.reserve(kFaultScratchReserve);
@@ -176,7 +159,7 @@ struct HostSimulator::Impl {
       using M = std::decay_t<decltype(m)>;
       if constexpr (std::is_same_v<M, dbc::SpeedCommand>) {
         commands[k] = m.desired_accel;
-        last_cmd_tick[k] = tick;
+        watchdog.on_command(k, tick);
       } else if constexpr (std::is_same_v<M, dbc::EcuTickDone>) {
         if (m.tick == static_cast<std::uint32_t>(tick) && m.node_id == k + 1) done = m.frames_sent;
         auto& rep = reports[k];
@@ -186,57 +169,13 @@ struct HostSimulator::Impl {
         on_status(k, m, tick);
       }
     });
-    if (!r.accepted) ++out.host_rx_drops;
-    if (r.accepted) relay_platoon_frame(k, f);
-    if (r.accepted && r.iso_tp) {
-      // Plans travel predecessor -> successor: this ECU's 0x602 is the successor's 0x600, and
-      // the successor's flow control 0x601 goes back as the predecessor's 0x603.
-      hal::CanFrame g = f;
-      if (f.id == dbc::IsoTpPlanTx::kId && k + 1 < n) {
-        g.id = dbc::IsoTpPlanRx::kId;
-        isotp_out[k + 1].push_back(g);
-        ++out.isotp_relayed;
-      } else if (f.id == dbc::IsoTpPlanTx::kId && f.len > 0 && (f.data[0] & 0xF0U) == 0x10U) {
-        // The last vehicle has no successor: the host answers its First Frame itself with
-        // FC CTS, BS 0, STmin 0 (ISO 15765-2 §9.6.5), padded 0xCC, so its transfer completes;
-        // in the FF's frame format (classic or CAN FD).
-        hal::CanFrame fc;
-        fc.id = dbc::IsoTpPlanTxFc::kId;
-        fc.fd = f.fd;
-        fc.fd_flags = f.fd_flags;
-        fc.len = 8;
-        const std::uint8_t bytes[8] = {0x30, 0x00, 0x00, 0xCC, 0xCC, 0xCC, 0xCC, 0xCC};
-        for (int b = 0; b < 8; ++b) fc.data[b] = bytes[b];
-        isotp_out[k].push_back(fc);
-      } else if (f.id == dbc::IsoTpPlanRxFc::kId && k > 0) {
-        g.id = dbc::IsoTpPlanTxFc::kId;
-        isotp_out[k - 1].push_back(g);
-        ++out.isotp_relayed;
-      }
+    if (r.accepted) {
+      router.route(k, f, r.iso_tp);
+    } else {
+      ++out.host_rx_drops;
     }
-    if (done) {
-      last_seen_ns[k] = mono_ns();
-      exempt_until_ns[k] = 0;
-      for (auto& st : out.stalls)
-        if (st.node == static_cast<int>(k) + 1 && st.resumed_t_s >= 0.0 && st.back_t_s < 0.0) {
-          st.back_t_s = sim_now(tick);
-          st.missed_ticks = std::lround((st.back_t_s - st.t_s) / tick_s);
-        }
-    }
+    if (done) supervisor.on_tick_done(k, sim_now(tick), tick_s);
     return done;
-  }
-
-  // Platoon-aware leader plan (docs/platoon_leader.md): PlatoonRound goes on to the successor,
-  // PlatoonReport back to the predecessor, bytes unchanged, in order with the plan's ISO-TP.
-  void relay_platoon_frame(std::size_t k, const hal::CanFrame& f) {
-    hal::CanFrame g = f;
-    if (f.id == dbc::PlatoonRoundTx::kId && k + 1 < n) {
-      g.id = dbc::PlatoonRoundRx::kId;
-      isotp_out[k + 1].push_back(g);
-    } else if (f.id == dbc::PlatoonReportTx::kId && k > 0) {
-      g.id = dbc::PlatoonReportRx::kId;
-      isotp_out[k - 1].push_back(g);
-    }
   }
 
   // One frame as it came off channel k: the lockstep barrier counts it as sent; the fault
@@ -273,14 +212,7 @@ struct HostSimulator::Impl {
   void on_status(std::size_t k, const dbc::EcuStatus& m, long tick) {
     auto& rep = reports[k];
     const int mode = static_cast<int>(m.mode);
-    for (auto& r : out.restarts) {
-      if (r.node != static_cast<int>(k) + 1 || !released) continue;
-      if (r.first_status_t_s < 0) r.first_status_t_s = sim_now(tick);
-      const bool controlled = m.mode == dbc::EcuStatusMode::kAcc || m.mode == dbc::EcuStatusMode::kCacc ||
-                              m.mode == dbc::EcuStatusMode::kDpTracking;
-      if (controlled && r.controlled_t_s < 0) r.controlled_t_s = sim_now(tick);
-      if (m.mode == dbc::EcuStatusMode::kDpTracking && r.plan_t_s < 0) r.plan_t_s = sim_now(tick);
-    }
+    if (released) supervisor.on_status(k, m.mode, sim_now(tick));
     if (released && mode != rep.mode) rep.modes.push_back({sim_now(tick), mode});
     rep.mode = mode;
     rep.deadline_misses = m.deadline_misses;
@@ -331,8 +263,8 @@ struct HostSimulator::Impl {
         put(k, b, tick);
         if (secoc && k > 0 && secoc->beacon_auth(k - 1, b, auth)) put(k, auth, tick);
       }
-      for (const auto& f : isotp_out[k]) put(k, f, tick);
-      isotp_out[k].clear();
+      for (const auto& f : router.due(k)) put(k, f, tick);
+      router.clear(k);
       c.send(sync);
     }
     ++seq;
@@ -360,10 +292,10 @@ struct HostSimulator::Impl {
         barrier[k].on_frame();
       }
     };
-    const std::uint64_t deadline = mono_ns() + static_cast<std::uint64_t>(cfg.tick_timeout_s * 1e9);
+    const std::uint64_t deadline = clock.now_ns() + static_cast<std::uint64_t>(cfg.tick_timeout_s * 1e9);
     for (std::size_t k = 0; k < n; ++k) {
       while (!barrier[k].complete()) {
-        const std::uint64_t now = mono_ns();
+        const std::uint64_t now = clock.now_ns();
         if (now >= deadline) break;
         hal::CanFrame f;
         const auto slice = std::min<std::uint64_t>(kWaitSliceUs, (deadline - now) / 1000 + 1);
@@ -372,10 +304,7 @@ struct HostSimulator::Impl {
           continue;
         }
         if (stop_requested()) return Failure{"interrupted (stop requested)", {}};
-        if (hooks.check_nodes) {
-          auto dead = hooks.check_nodes();
-          if (!dead.empty()) return dead_failure(std::move(dead));
-        }
+        if (auto dead = supervisor.dead(); !dead.empty()) return dead_failure(std::move(dead));
       }
     }
     std::vector<NodeFailure> late;
@@ -391,41 +320,22 @@ struct HostSimulator::Impl {
                                      : fmt::format("no EcuTickDone for tick {} within {:.1f} s", tick, cfg.tick_timeout_s)});
     }
     if (late.empty()) return std::nullopt;
-    if (hooks.check_nodes) {  // a late node may in fact be a dead one: say so
-      auto dead = hooks.check_nodes();
-      if (!dead.empty()) return dead_failure(std::move(dead));
-    }
+    // A late node may in fact be a dead one: say so.
+    if (auto dead = supervisor.dead(); !dead.empty()) return dead_failure(std::move(dead));
     return Failure{fmt::format("ECU node(s) {} late: {}", node_list(late), late.front().why), late};
   }
 
   // Real time: sleep to the next absolute release, then take whatever the ECUs have sent.
   std::optional<Failure> gather_realtime(long tick) {
-    const std::uint64_t deadline = rt_epoch_ns + static_cast<std::uint64_t>(seq) * static_cast<std::uint64_t>(tick_s * 1e9);
-    if (mono_ns() > deadline) ++out.release.overruns;
-    sleep_until_mono_ns(deadline);
-    const double late_us = static_cast<double>(mono_ns() - deadline) / 1000.0;
-    auto& rs = out.release;
-    ++rs.ticks;
-    late_sum_us += late_us;
-    rs.max_late_us = std::max(rs.max_late_us, late_us);
-    rs.mean_late_us = late_sum_us / static_cast<double>(rs.ticks);
-    if (late_us > 1000.0) ++rs.late_over_1ms;
+    pacer.wait(seq);
     take_held(tick);
     for (std::size_t k = 0; k < n; ++k) {
       hal::CanFrame f;
       while (ch[k]->receive(f, 0) == hal::Status::kOk) (void)take_frame(k, f, tick);
     }
     if (stop_requested()) return Failure{"interrupted (stop requested)", {}};
-    if (hooks.check_nodes) {
-      auto dead = hooks.check_nodes();
-      if (!dead.empty()) return dead_failure(std::move(dead));
-    }
-    const std::uint64_t now = mono_ns();
-    const auto limit = static_cast<std::uint64_t>(cfg.heartbeat_timeout_s * 1e9);
-    std::vector<NodeFailure> silent;
-    for (std::size_t k = 0; k < n; ++k)
-      if (static_cast<int>(k) + 1 != stalled_node && now >= exempt_until_ns[k] && now - last_seen_ns[k] > limit)
-        silent.push_back({static_cast<int>(k) + 1, fmt::format("no EcuTickDone for {:.1f} s", cfg.heartbeat_timeout_s)});
+    if (auto dead = supervisor.dead(); !dead.empty()) return dead_failure(std::move(dead));
+    auto silent = supervisor.silent();
     if (silent.empty()) return std::nullopt;
     return Failure{fmt::format("ECU node(s) {} silent: {}", node_list(silent), silent.front().why), silent};
   }
@@ -443,8 +353,7 @@ struct HostSimulator::Impl {
 
   std::optional<Failure> exchange(long tick, SyncCommand cmd) {
     if (released && tick == cfg.delay_sync_tick && cfg.delay_sync_s > 0.0) {
-      const std::uint64_t until = mono_ns() + static_cast<std::uint64_t>(cfg.delay_sync_s * 1e9);
-      sleep_until_mono_ns(until);
+      (void)clock.sleep_until_ns(clock.now_ns() + static_cast<std::uint64_t>(cfg.delay_sync_s * 1e9));
     }
     send_tick(tick, cmd);
     return cfg.clock == ClockMode::lockstep ? gather_lockstep(tick) : gather_realtime(tick);
@@ -457,7 +366,7 @@ struct HostSimulator::Impl {
     p.planning = !released;
     p.hold_ticks = hold;
     p.sim_s = sim_s;
-    p.wall_s = static_cast<double>(mono_ns() - start_ns) / 1e9;
+    p.wall_s = static_cast<double>(clock.now_ns() - start_ns) / 1e9;
     p.vehicles = static_cast<int>(n);
     for (const auto& l : s.lights) {
       int c = 0;
@@ -467,54 +376,6 @@ struct HostSimulator::Impl {
     hooks.progress(p);
   }
 
-  // An ECU power cycle the fault seam asks for, between ticks (the node then sees its first
-  // SimSync as a fresh image: Run, mid-route).
-  void restart_if_due(long tick) {
-    const int node = faults->restart_due(sim_now(tick));
-    if (node < 1 || node > static_cast<int>(n) || !hooks.restart_node) return;
-    hooks.restart_node(node);
-    // Real time: the new image needs its start-up time; it is not "silent" meanwhile.
-    if (cfg.clock == ClockMode::realtime)
-      exempt_until_ns[static_cast<std::size_t>(node - 1)] = mono_ns() + static_cast<std::uint64_t>(kRestartGraceS * 1e9);
-    out.restarts.push_back({node, sim_now(tick), reports[static_cast<std::size_t>(node - 1)].mode, -1.0, -1.0, -1.0});
-  }
-
-  // An ECU stall the fault seam asks for (SIGSTOP now), and its end (SIGCONT once its real
-  // time has passed), checked between ticks.
-  void stall_if_due(long tick) {
-    if (stalled_node == 0) {
-      const int node = faults->stall_due(sim_now(tick));
-      if (node < 1 || node > static_cast<int>(n) || !hooks.pause_node) return;
-      hooks.pause_node(node, true);
-      stalled_node = node;
-      stall_start_ns = mono_ns();
-      stall_end_ns = stall_start_ns + static_cast<std::uint64_t>(faults->stall_ms() * 1e6);
-      StallRecord r;
-      r.node = node;
-      r.t_s = sim_now(tick);
-      r.ms = faults->stall_ms();
-      out.stalls.push_back(r);
-      return;
-    }
-    const std::uint64_t now = mono_ns();
-    if (now < stall_end_ns) return;
-    hooks.pause_node(stalled_node, false);
-    auto& r = out.stalls.back();
-    r.stopped_ms = static_cast<double>(now - stall_start_ns) / 1e6;
-    r.resumed_t_s = sim_now(tick);
-    last_seen_ns[static_cast<std::size_t>(stalled_node - 1)] = now;  // a fresh heartbeat window from here
-    stalled_node = 0;
-  }
-
-  // The driveline's command supervision (command_watchdog.hpp), before the plant step.
-  void supervise_commands(long tick) {
-    for (std::size_t k = 0; k < n; ++k)
-      if (tick - last_cmd_tick[k] >= cmd_timeout_ticks) {
-        commands[k] = kCommandLostDecelMps2;
-        ++reports[k].command_lost_ticks;
-      }
-  }
-
   void fail(Failure f) {
     out.ok = false;
     out.error = std::move(f.error);
@@ -522,11 +383,11 @@ struct HostSimulator::Impl {
   }
 
   HostOutcome run() {
-    if (cfg.clock == ClockMode::realtime) out.release.sched_policy = apply_rt_priority(cfg.rt_priority);
-    start_ns = mono_ns();
+    if (cfg.clock == ClockMode::realtime) pacer.stats().sched_policy = apply_rt_priority(cfg.rt_priority);
+    start_ns = clock.now_ns();
     wall_start_us = wall_clock_us();
-    rt_epoch_ns = start_ns;
-    std::fill(last_seen_ns.begin(), last_seen_ns.end(), start_ns);
+    pacer.start(start_ns);
+    supervisor.start();
     out.ok = true;
     // Planning phase: Hold ticks until every ECU reports a mode other than Standby.
     long hold = 0;
@@ -547,10 +408,10 @@ struct HostSimulator::Impl {
       if (hold % 100 == 0) report_progress(hold, 0.0);
     }
     out.hold_ticks = hold;
-    out.planning_wall_s = static_cast<double>(mono_ns() - start_ns) / 1e9;
+    out.planning_wall_s = static_cast<double>(clock.now_ns() - start_ns) / 1e9;
     if (out.ok) {
       released = true;
-      std::fill(last_cmd_tick.begin(), last_cmd_tick.end(), 0L);  // run ticks count from 0
+      watchdog.on_release();
       if (faults) faults->on_release();
       for (auto& r : reports) r.modes.push_back({0.0, r.mode});
       if (hooks.run_phase) hooks.run_phase(true);
@@ -560,10 +421,7 @@ struct HostSimulator::Impl {
           fail({"interrupted (stop requested)", {}});
           break;
         }
-        if (faults) {
-          restart_if_due(k);
-          stall_if_due(k);
-        }
+        supervisor.between_ticks(sim_now(k), reports);
         if (auto t = trace_failure()) {
           fail(std::move(*t));
           break;
@@ -572,7 +430,7 @@ struct HostSimulator::Impl {
           fail(std::move(*f));
           break;
         }
-        supervise_commands(k);
+        watchdog.apply(k, commands, reports);
         world.step(k, commands);
         out.run_ticks = k + 1;
         report_progress(hold, world.result().simulated_s);
@@ -580,11 +438,7 @@ struct HostSimulator::Impl {
       }
       if (hooks.run_phase) hooks.run_phase(false);
     }
-    if (stalled_node != 0) {  // the run ended during a stall: let the process go on to its Stop
-      hooks.pause_node(stalled_node, false);
-      out.stalls.back().stopped_ms = static_cast<double>(mono_ns() - stall_start_ns) / 1e6;
-      stalled_node = 0;
-    }
+    supervisor.finish();
     // Stop every ECU (a dead one simply does not read it) and keep everything recorded.
     begin_trace_tick();
     for (auto& c : ch) c->send(sim_sync_frame(static_cast<std::uint32_t>(out.run_ticks), tick_s, SyncCommand::stop));
@@ -597,12 +451,14 @@ struct HostSimulator::Impl {
     if (!cfg.trace_dir.empty())
       trace::write_trace_clock(cfg.trace_dir, {cfg.clock == ClockMode::lockstep, tick_s, out.hold_ticks, wall_start_us,
                                                wall_clock_us()});
-    if (cfg.clock == ClockMode::realtime && cfg.rt_priority > 0) {
-      const sched_param sp{};  // back to SCHED_OTHER for the result writing that follows
-      (void)sched_setscheduler(0, SCHED_OTHER, &sp);
-    }
-    out.wall_s = static_cast<double>(mono_ns() - start_ns) / 1e9;
+    // Back to SCHED_OTHER for the result writing that follows.
+    if (cfg.clock == ClockMode::realtime && cfg.rt_priority > 0) drop_rt_priority();
+    out.wall_s = static_cast<double>(clock.now_ns() - start_ns) / 1e9;
     out.ecus = reports;
+    out.release = std::move(pacer.stats());
+    out.restarts = std::move(supervisor.restarts());
+    out.stalls = std::move(supervisor.stalls());
+    out.isotp_relayed = router.isotp_relayed();
     out.v2v_sent = relay.sent();
     out.v2v_lost = relay.lost();
     out.v2v_delivered = relay.delivered();

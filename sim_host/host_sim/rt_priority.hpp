@@ -33,6 +33,12 @@ inline std::string apply_rt_priority(int priority) {
   return "SCHED_OTHER (SCHED_FIFO " + std::to_string(priority) + ": " + std::strerror(e) + ")";
 }
 
+// Back to the default policy (SCHED_OTHER), e.g. for the work after a real-time run.
+inline void drop_rt_priority() {
+  const sched_param sp{};
+  (void)sched_setscheduler(0, SCHED_OTHER, &sp);
+}
+
 // Locks the pages mapped now (MCL_CURRENT: code, the static EcuNode, the stack so far) in
 // RAM, as a real-time Linux process does after its initialisation, so that no page fault
 // or page-out delays a release. Not MCL_FUTURE: under an RLIMIT_MEMLOCK it would make later

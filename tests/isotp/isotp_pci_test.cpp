@@ -59,5 +59,22 @@ TEST(IsoTpPci, InvalidFirstFramesAreRecognised) {
   EXPECT_EQ(pci_type(0x40), PciType::kInvalid);
 }
 
+// §9.6.5: FC byte0 = 0x3S (S = FlowStatus: 0 CTS, 1 WAIT, 2 OVFLW), byte1 = BS, byte2 = STmin.
+TEST(IsoTpPci, FlowControl) {
+  std::uint8_t out[3] = {};
+  ASSERT_EQ(write_fc_pci(FlowStatus::kContinueToSend, 0, 0, out), 3);
+  EXPECT_EQ(out[0], 0x30);
+  EXPECT_EQ(out[1], 0x00);
+  EXPECT_EQ(out[2], 0x00);
+  (void)write_fc_pci(FlowStatus::kWait, 8, 0xF5, out);
+  EXPECT_EQ(out[0], 0x31);
+  EXPECT_EQ(out[1], 0x08);
+  EXPECT_EQ(out[2], 0xF5);
+  (void)write_fc_pci(FlowStatus::kOverflow, 0, 0x14, out);
+  EXPECT_EQ(out[0], 0x32);
+  EXPECT_EQ(out[2], 0x14);
+  EXPECT_EQ(pci_type(out[0]), PciType::kFlowControl);
+}
+
 }  // namespace
 }  // namespace gw::fw::isotp
