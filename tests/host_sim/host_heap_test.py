@@ -5,7 +5,7 @@ allocations from the release to the last tick with the same heap guard as the EC
 case, naming the first one (size and backtrace). Cases: the in-process transport (the EcuNodes
 run on the host thread too, so they are counted as well), V2V latency, jitter and loss (the
 relay's in-flight queue reorders beacons), the ubus transport with ECU processes, and a run
-without traces (the other side of the trace writer).
+without traces (the other side of the trace writer), and one drawing the progress line.
   host_heap_test.py --greenwave PATH --ecu-binary PATH --scenario short.toml [--case NAME]
 """
 import argparse
@@ -21,12 +21,14 @@ CASES = {
                    "--seed", "7"],
     "inproc_no_traces": ["--bus", "inproc", "--no-traces"],
     "ubus": ["--bus", "ubus"],
+    "inproc_progress": ["--bus", "inproc", "--progress", "1"],
 }
 
 
 def run_case(name, a, tmp):
     out = os.path.join(tmp, name)
-    cmd = [a.greenwave, "run", "--scenario", a.scenario, "--out", out, "--no-plots", "--progress", "0"] + CASES[name]
+    progress = [] if "--progress" in CASES[name] else ["--progress", "0"]
+    cmd = [a.greenwave, "run", "--scenario", a.scenario, "--out", out, "--no-plots"] + progress + CASES[name]
     if "ubus" in CASES[name]:
         cmd += ["--ecu-binary", a.ecu_binary]
     env = dict(os.environ, GREENWAVE_UBUS_DIR=tmp)
