@@ -26,6 +26,7 @@ void EcuNode::init(const EcuCalibration& cal, hal::CanPort& port, hal::Clock& cl
   encoder_ = FrameEncoder();
   sched_.init(clock);
   state_ = {};
+  input_latency_.clear();
   state_.sent_at_tick_done = port_.sent();
 }
 
@@ -131,6 +132,12 @@ void EcuNode::control_task(const TaskRelease& r) {
   send_speed_command();
   if (r.index % static_cast<std::uint64_t>(opt_.beacon_every_ticks) == 0) send_beacon();
   state_.last_control_exec_ns = sched_.end(span);
+  // Timed at the span's end (the command and beacon are out), outside the measured span.
+  if (state_.in.vehicle_pending) {
+    const std::uint64_t sent_ns = clock_->monotonic_raw_ns();
+    input_latency_.add(sent_ns > state_.in.vehicle_rx_raw_ns ? sent_ns - state_.in.vehicle_rx_raw_ns : 0U);
+    state_.in.vehicle_pending = false;
+  }
 }
 
 void EcuNode::planning_task(const TaskRelease& r) {

@@ -137,6 +137,11 @@ class EcuNode {
   const EcuApp& app() const { return app_; }
   const TaskStats& task_stats(TaskId id) const { return sched_.stats(id); }
   const Scheduler& scheduler() const { return sched_; }
+  // End-to-end latency of the control path on the host clock (monotonic_raw_ns): from the
+  // node reading a VehicleState frame off its port to the end of the Run control release
+  // that sent the SpeedCommand computed from it. When several arrive before one release,
+  // the newest (the one the command used) is timed. Hold releases measure nothing.
+  const ExecHistogram& input_to_command_latency() const { return input_latency_; }
   const FrameDecoder& decoder() const { return decoder_; }
   const EcuNodeCounters& counters() const { return state_.counters; }
   const ControlOutputs& last_outputs() const { return state_.last_out; }
@@ -149,6 +154,8 @@ class EcuNode {
  private:
   struct Latched {
     dbc::VehicleState vehicle{};
+    bool vehicle_pending = false;       // read since the last control release
+    std::uint64_t vehicle_rx_raw_ns = 0;  // when, on clock_->monotonic_raw_ns()
     dbc::Radar radar{};
     bool beacon_valid = false;
     bool beacon_fresh = false;  // arrived since the last tick: stamped with that tick's time
@@ -246,6 +253,7 @@ class EcuNode {
     std::uint32_t sent_table_seq = 0;  // the last EcuApp table sequence sent (platoon rounds)
   };
   State state_{};
+  ExecHistogram input_latency_{};
   secoc::Receiver secoc_rx_;
   secoc::Signer beacon_signer_;
   secoc::FreshnessCounter beacon_fv_{};

@@ -28,6 +28,8 @@ bool EcuNode::decode_frame(const hal::CanFrame& f) {
       is_sync = true;
     } else if constexpr (std::is_same_v<M, dbc::VehicleState>) {
       state_.in.vehicle = m;
+      state_.in.vehicle_pending = true;
+      state_.in.vehicle_rx_raw_ns = clock_->monotonic_raw_ns();
     } else if constexpr (std::is_same_v<M, dbc::Radar>) {
       state_.in.radar = m;
     } else if constexpr (std::is_same_v<M, dbc::V2vBeaconRx>) {
@@ -93,6 +95,7 @@ void EcuNode::send_speed_command() {
 // Before release (Hold): the plant holds anyway; the command says "standstill" without
 // stepping the controller, so its state at release does not depend on how long planning took.
 void EcuNode::hold_command() {
+  state_.in.vehicle_pending = false;  // a standstill command does not use the state
   dbc::SpeedCommand m;
   m.mode = app_.plan_phase() == PlanPhase::failed ? dbc::Mode::safe_stop : dbc::Mode::standby;
   m.target_speed = 0.0;

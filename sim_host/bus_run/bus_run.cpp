@@ -31,6 +31,7 @@
 #include "sim_host/host_sim/host_result.hpp"
 #include "sim_host/host_sim/host_simulator.hpp"
 #include "sim_host/host_sim/progress_line.hpp"
+#include "sim_host/results/histogram_json.hpp"
 #include "sim_host/runner/ecu_config.hpp"
 #include "sim_host/runner/platoon_run.hpp"
 
@@ -462,6 +463,16 @@ void write_bus_report(const BusRunOutcome& r, const BusRunOptions& o, const std:
   if (!r.faults.is_null()) j["faults"] = r.faults;
   j["traces"] = o.traces;
   j["run_phase"] = r.run_phase;
+  // The control path end to end, host clock (sim_host/host_sim/command_latency.hpp).
+  auto& lat = j["latency"]["vehicle_state_to_speed_command_us"] = percentiles_us(h.command_latency);
+  lat["by_node"] = nlohmann::json::array();
+  for (std::size_t k = 0; k < h.command_latency_by_node.size(); ++k) {
+    const auto& x = h.command_latency_by_node[k];
+    lat["by_node"].push_back({{"node", k + 1},
+                              {"p50", x.percentile(0.5) / 1e3},
+                              {"p99", x.percentile(0.99) / 1e3},
+                              {"max", x.max() / 1e3}});
+  }
   auto& rs = j["restarts"] = nlohmann::json::array();
   for (const auto& x : h.restarts)
     rs.push_back({{"node", x.node}, {"t_s", x.t_s},

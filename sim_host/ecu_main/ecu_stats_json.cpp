@@ -2,33 +2,10 @@
 
 #include <cstddef>
 
+#include "sim_host/results/histogram_json.hpp"
+
 namespace gw::sim {
 
-namespace {
-
-// min / p50 / p90 / p99 / p99.9 / max [µs] and count of one histogram (exec_histogram.hpp).
-nlohmann::json percentiles_us(const gw::fw::ExecHistogram& h) {
-  return {{"count", h.count()},
-          {"min", h.min() / 1e3},
-          {"p50", h.percentile(0.50) / 1e3},
-          {"p90", h.percentile(0.90) / 1e3},
-          {"p99", h.percentile(0.99) / 1e3},
-          {"p99_9", h.percentile(0.999) / 1e3},
-          {"max", h.max() / 1e3}};
-}
-
-// Non-empty buckets as [lower edge µs, upper edge µs, count], for the histogram figure.
-nlohmann::json buckets_us(const gw::fw::ExecHistogram& h) {
-  nlohmann::json b = nlohmann::json::array();
-  for (std::size_t k = 0; k < gw::fw::ExecHistogram::kBuckets; ++k) {
-    if (h.bucket_count(k) == 0) continue;
-    b.push_back({gw::fw::ExecHistogram::lower_edge(k) / 1e3,
-                 (gw::fw::ExecHistogram::upper_edge(k) + 1.0) / 1e3, h.bucket_count(k)});
-  }
-  return b;
-}
-
-}  // namespace
 
 nlohmann::json ecu_stats_json(const gw::fw::EcuNode& node, std::uint64_t skipped_releases) {
   using gw::fw::kTaskTable;
@@ -82,6 +59,10 @@ nlohmann::json ecu_stats_json(const gw::fw::EcuNode& node, std::uint64_t skipped
         {"isotp_channel", sizeof(gw::fw::isotp::Channel)},
         {"trajectory_table", sizeof(gw::fw::TrajectoryTable)},
         {"motion_profile", sizeof(gw::fw::MotionProfile)}}},
+      // VehicleState read → its SpeedCommand sent, host clock (EcuNode::input_to_command_latency).
+      {"latency",
+       {{"vehicle_state_to_speed_command_us", percentiles_us(node.input_to_command_latency())},
+        {"hist_us", buckets_us(node.input_to_command_latency())}}},
       {"measured_span_s", span / 1e9},
       {"cpu_load_pct", span > 0 ? 100.0 * static_cast<double>(busy) / static_cast<double>(span) : 0.0},
       {"counters",

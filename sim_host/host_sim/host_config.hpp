@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/scheduler/exec_histogram.hpp"
 #include "sim_host/clock_mode/clock_mode.hpp"
 #include "sim_host/host_sim/frame_faults.hpp"
 #include "sim_host/world/light_change.hpp"
@@ -152,6 +153,9 @@ struct HostOutcome {
   std::uint64_t host_e2e_bad_crc = 0, host_e2e_bad_sequence = 0;
   std::vector<RestartRecord> restarts;
   std::vector<StallRecord> stalls;
+  // Run ticks: VehicleState sent → the ECU's next SpeedCommand received (command_latency.hpp).
+  gw::fw::ExecHistogram command_latency;
+  std::vector<gw::fw::ExecHistogram> command_latency_by_node;
 };
 
 }  // namespace gw::sim

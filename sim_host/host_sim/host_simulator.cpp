@@ -10,6 +10,7 @@
 
 #include "can_dbc/greenwave_dbc.hpp"
 #include "hal/posix/posix_clock.hpp"
+#include "sim_host/host_sim/command_latency.hpp"
 #include "sim_host/host_sim/command_watchdog.hpp"
 #include "sim_host/host_sim/ecu_supervisor.hpp"
 #include "sim_host/host_sim/frame_router.hpp"
@@ -88,6 +89,7 @@ struct HostSimulator::Impl {
   Progress progress;                 // report_progress's, reused
   std::unique_ptr<HostSecOc> secoc;  // SPaT signing and beacon MAC relay (scenario [secoc])
   CommandWatchdog watchdog;          // the drivelines' command supervision
+  CommandLatency latency;            // VehicleState sent → SpeedCommand received, per vehicle
 
   Impl(const Scenario& sc, HostConfig c, std::vector<std::unique_ptr<hal::CanPort>> ports, HostHooks h)
       : s(sc),
@@ -105,7 +107,8 @@ struct HostSimulator::Impl {
         barrier(sc.platoon.size()),
         faults(cfg.faults.get()),
         supervisor(sc.platoon.size(), cfg.clock == ClockMode::realtime, cfg.heartbeat_timeout_s, faults, hooks, clock),
-        watchdog(sc.platoon.size(), sc.rates.control_period_s) {
+        watchdog(sc.platoon.size(), sc.rates.control_period_s),
+        latency(sc.platoon.size()) {
     if (ports.size() != n) throw std::invalid_argument("HostSimulator: one port per vehicle is required");
     if (!cfg.trace_dir.empty()) {
       std::vector<std::string> paths, ifaces;
@@ -160,6 +163,7 @@ struct HostSimulator::Impl {
       if constexpr (std::is_same_v<M, dbc::SpeedCommand>) {
         commands[k] = m.desired_accel;
         watchdog.on_command(k, tick);
+        latency.on_command(k, clock.monotonic_raw_ns());
       } else if constexpr (std::is_same_v<M, dbc::EcuTickDone>) {
         if (m.tick == static_cast<std::uint32_t>(tick) && m.node_id == k + 1) done = m.frames_sent;
         auto& rep = reports[k];
@@ -246,6 +250,7 @@ struct HostSimulator::Impl {
         for (const auto& g : wire) c.send(g);
       }
       put(k, vehicle_state_frame(c.encoder(), world.state(k)), tick);
+      if (cmd == dbc::SimSyncCommand::run) latency.on_state_sent(k, clock.monotonic_raw_ns());
       const RadarReading radar = world.radar(k);
       bool radar_valid = radar.valid;
       double gap = radar.valid ? radar.gap_m : 0.0;
@@ -455,6 +460,8 @@ struct HostSimulator::Impl {
     if (cfg.clock == ClockMode::realtime && cfg.rt_priority > 0) drop_rt_priority();
     out.wall_s = static_cast<double>(clock.now_ns() - start_ns) / 1e9;
     out.ecus = reports;
+    out.command_latency = latency.all();
+    out.command_latency_by_node = latency.by_node();
     out.release = std::move(pacer.stats());
     out.restarts = std::move(supervisor.restarts());
     out.stalls = std::move(supervisor.stalls());

@@ -137,6 +137,47 @@ int profile_command(const std::string& run_dir, std::ostream& out, std::ostream&
   out << fmt::format("control over {} ECUs, not preempted: worst p99 {:.1f} us, worst max {:.1f} us; heap allocations "
                      "after init {:.0f}\n",
                      ecus.size(), np99, npmax, heap_total);
+  // The control path end to end (VehicleState read → SpeedCommand sent) and the CPU load,
+  // each the worst ECU's. Under the lockstep clock both frames are exchanged within one
+  // release, so the latency is the node's own processing; in real time it includes the wait
+  // for the release after the frame.
+  double lat50 = 0, lat99 = 0, latmax = 0, lat_n = 0, load_total = 0;
+  std::vector<double> load_task(gw::fw::kTaskCount, 0.0);
+  for (const auto& e : ecus) {
+    const json l = e.stats.value("latency", json::object()).value("vehicle_state_to_speed_command_us", json::object());
+    lat50 = std::max(lat50, num(l, "p50"));
+    lat99 = std::max(lat99, num(l, "p99"));
+    latmax = std::max(latmax, num(l, "max"));
+    lat_n += num(l, "count");
+    load_total = std::max(load_total, num(e.stats, "cpu_load_pct"));
+    for (std::size_t i = 0; i < gw::fw::kTaskCount; ++i)
+      load_task[i] = std::max(load_task[i], num(e.stats["tasks"], gw::fw::kTaskTable[i].name, "cpu_load_pct"));
+  }
+  out << fmt::format("VehicleState read -> SpeedCommand sent, in the ECUs, over {:.0f} commands: worst p50 {:.1f} us, "
+                     "worst p99 {:.1f} us, worst max {:.1f} us\n",
+                     lat_n, lat50, lat99, latmax);
+  // The host's view of the same path (bus_report.json): VehicleState sent → SpeedCommand received.
+  {
+    std::ifstream in(fs::path(run_dir) / "bus_report.json");
+    json br = in ? json::parse(in, nullptr, false) : json();
+    if (br.is_object() && br.contains("latency")) {
+      const json& h = br["latency"]["vehicle_state_to_speed_command_us"];
+      out << fmt::format("VehicleState sent -> SpeedCommand received, at the host ({} clock), over {:.0f} commands: "
+                         "p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us\n",
+                         br.value("clock", std::string("?")), num(h, "count"), num(h, "p50"), num(h, "p99"),
+                         num(h, "max"));
+      report["latency_host_us"] = h;
+    }
+  }
+  out << "CPU load (worst ECU):";
+  for (std::size_t i = 0; i < gw::fw::kTaskCount; ++i)
+    out << fmt::format(" {} {:.3f} %;", gw::fw::kTaskTable[i].name, load_task[i]);
+  out << fmt::format(" total {:.3f} %\n", load_total);
+  report["latency_vehicle_state_to_speed_command_us"] = {
+      {"commands", lat_n}, {"worst_p50", lat50}, {"worst_p99", lat99}, {"worst_max", latmax}};
+  report["cpu_load_pct_worst"] = {{"total", load_total}};
+  for (std::size_t i = 0; i < gw::fw::kTaskCount; ++i)
+    report["cpu_load_pct_worst"][gw::fw::kTaskTable[i].name] = load_task[i];
   // Static RAM of the linked image by firmware folder (tools/static_ram.py), optional.
   {
     std::ifstream in(fs::path(run_dir) / "static_ram.json");

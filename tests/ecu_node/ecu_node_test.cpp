@@ -92,6 +92,7 @@ TEST(EcuNode, LeaderHoldThenRunMatchesEcuAppAndCountsBadFrames) {
   EXPECT_EQ(node->counters().plan_tx_started, 1U);  // FF sent in the tick it became ready
   EXPECT_GT(node->task_stats(TaskId::dp_slice).count, 0U);
   EXPECT_EQ(node->task_stats(TaskId::control).count, 0U);  // no control task while holding
+  EXPECT_EQ(node->input_to_command_latency().count(), 0U);  // nor a timed state → command
 
   // The reference: the same calibration, planned in one go (slicing is bit-exact).
   auto ref = std::make_unique<EcuApp>();
@@ -169,6 +170,15 @@ TEST(EcuNode, LeaderHoldThenRunMatchesEcuAppAndCountsBadFrames) {
   EXPECT_EQ(node->counters().tick_gaps, 0U);
   EXPECT_EQ(node->task_stats(TaskId::control).count, 130U);
   EXPECT_EQ(node->task_stats(TaskId::planning).count, holds + 13U);  // every Hold tick + ticks 0,10,…,120
+  // One VehicleState → SpeedCommand latency per Run tick (the rejected copies are not timed).
+  EXPECT_EQ(node->input_to_command_latency().count(), 130U);
+  EXPECT_GT(node->input_to_command_latency().max(), 0U);
+  // A Run tick without a new VehicleState times nothing.
+  ch.radar(false, 0.0, 0.0);
+  ch.sync(130, dbc::SimSyncCommand::run);
+  ASSERT_EQ(node->service(), 1);
+  (void)ch.drain();
+  EXPECT_EQ(node->input_to_command_latency().count(), 130U);
   // Nobody answered the FF on 0x602: N_Bs (1 s = 100 ticks) ended the last vehicle's transfer.
   EXPECT_EQ(node->counters().plan_tx_failed, 1U);
   EXPECT_EQ(node->counters().last_plan_tx_result, isotp::Result::timeout_bs);

@@ -1,5 +1,5 @@
 gw_test(host_sim_test SOURCES v2v_relay_test.cpp host_frames_test.cpp host_result_test.cpp tick_barrier_test.cpp host_trace_test.cpp
-  frame_router_test.cpp release_pacer_test.cpp ecu_supervisor_test.cpp command_watchdog_test.cpp
+  frame_router_test.cpp release_pacer_test.cpp ecu_supervisor_test.cpp command_watchdog_test.cpp command_latency_test.cpp
   DEPS gw_host_sim)
 # No host allocation in the run phase of a bus run (bus_report.json run_phase, counted by the
 # heap guard linked into greenwave), per transport and V2V configuration.
