@@ -1,6 +1,7 @@
-// EcuNode: the releases — the task table's rows run by the scheduler, the task bodies, the
-// SimSync state (Hold / Run, tick gaps, late host ticks). Frames in and out are in
-// ecu_node_io.cpp, the ISO-TP plan transfer in plan_transfer.cpp.
+// EcuNode: the releases — the task table's rows run by the scheduler, and the task bodies.
+// The SimSync state (Hold / Run, tick gaps, late host ticks) is the SyncClient's
+// (sync_client.hpp), frames in and out are in ecu_node_io.cpp, the ISO-TP plan transfer in
+// plan_transfer.cpp.
 #include "firmware/ecu_node/ecu_node.hpp"
 
 namespace gw::fw {
@@ -47,35 +48,18 @@ int EcuNode::step(std::uint64_t timeout_us) {
 void EcuNode::drain() {
   hal::CanFrame f;
   while (!state_.stop && port_.receive(f, 0) == hal::Status::ok) {
-    if (handle_frame(f) && state_.in.sync.command == dbc::SimSyncCommand::stop) state_.stop = true;
+    if (handle_frame(f) && state_.sync.stop()) state_.stop = true;
   }
 }
 
 int EcuNode::service_release(const hal::Release& r) {
   drain();
   if (state_.stop) return 0;
-  const bool run = state_.in.sync_seen && state_.in.sync.command == dbc::SimSyncCommand::run;
-  if (run) note_run_sync(state_.in.sync.tick);
-  state_.last_tick = state_.in.sync.tick;
-  run_tick(run, state_.in.sync.tick, r);
+  const SyncClient::ReleaseTick t = state_.sync.on_release();
+  if (t.host_late) sched_.input_deadline_miss(TaskId::control);  // the host sync overrun
+  static_cast<SyncCounters&>(state_.counters) = state_.sync.counters();
+  run_tick(t.run, t.tick, r);
   return 1;
-}
-
-// A Run SimSync whose Tick is not the previous one + 1 is a tick gap. On a free-running
-// clock the ECU releases itself and the host's tick must keep up: a Run release without a new
-// tick means the control task runs on the previous tick's inputs; kLateSyncReleases of them in
-// a row (the host is late by more than a period) is the host sync overrun the ECU reports:
-// counted once per episode in sync_late and as a control deadline miss. (On the lockstep
-// clock every release is a new SimSync, so this never counts there.)
-void EcuNode::note_run_sync(std::uint32_t tick) {
-  const bool fresh = !state_.run_seen || tick != state_.last_tick;
-  if (state_.run_seen && fresh && tick != state_.last_tick + 1U) sat_inc(state_.counters.tick_gaps);
-  state_.run_seen = true;
-  state_.stale_run_releases = fresh ? 0U : state_.stale_run_releases + 1U;
-  if (state_.stale_run_releases == kLateSyncReleases) {
-    sat_inc(state_.counters.sync_late);
-    sched_.input_deadline_miss(TaskId::control);
-  }
 }
 
 void EcuNode::run_tick(bool run, std::uint32_t tick, const hal::Release& release) {
@@ -85,7 +69,7 @@ void EcuNode::run_tick(bool run, std::uint32_t tick, const hal::Release& release
   const std::uint64_t release_index = release.index;
   state_.release_start_us = local_time_us();
   sched_.on_release(release_index, release.time_ns, run);
-  const double now_s = static_cast<double>(tick) * (state_.period_ms / 1000.0);
+  const double now_s = static_cast<double>(tick) * state_.sync.period_s();
   if (state_.in.beacon_fresh) {
     state_.in.beacon_rx_s = now_s;
     state_.in.beacon_fresh = false;
@@ -124,7 +108,7 @@ void EcuNode::control_task(const TaskRelease& r) {
   ci.beacon_received = state_.in.beacon_valid;
   if (state_.in.beacon_valid) {
     // docs/bus_protocol.md "V2V beacon age": sampled one period before its arrival tick.
-    ci.beacon_age_s = now_s - state_.in.beacon_rx_s + state_.period_ms / 1000.0 + opt_.beacon_nominal_latency_s;
+    ci.beacon_age_s = now_s - state_.in.beacon_rx_s + state_.sync.period_s() + opt_.beacon_nominal_latency_s;
     ci.pred_command_mps2 = state_.in.beacon.input;
     ci.pred_accel_mps2 = state_.in.beacon.accel;
   }

@@ -32,6 +32,7 @@
 #include "firmware/ecu_node/plan_transfer.hpp"
 #include "firmware/ecu_node/port_ref.hpp"
 #include "firmware/ecu_node/spat_input.hpp"
+#include "firmware/ecu_node/sync_client.hpp"
 #include "firmware/scheduler/scheduler.hpp"
 #include "firmware/secoc/receiver.hpp"
 #include "firmware/secoc/signer.hpp"
@@ -65,15 +66,11 @@ struct EcuNodeOptions {
 };
 
 // Saturating diagnostic counters of the node (the E2E / decoder drops are in decoder(); the
-// plan transfer's own, PlanTransferCounters, are copied in after each release).
-struct EcuNodeCounters : PlanTransferCounters {
+// plan transfer's and the SimSync client's own are copied in at each release).
+struct EcuNodeCounters : PlanTransferCounters, SyncCounters {
   std::uint32_t ticks = 0;            // serviced ticks, Hold + Run
   std::uint32_t hold_ticks = 0;
   std::uint32_t run_ticks = 0;
-  std::uint32_t tick_gaps = 0;        // Run SimSync whose Tick is not the previous + 1
-  // Real time: the host's Run SimSync overdue by more than one period (kLateSyncReleases
-  // Run releases in a row without a new tick); each is also a control deadline miss.
-  std::uint32_t sync_late = 0;
   std::uint32_t dp_releases = 0;                // releases (ticks) that ran at least one DP slice
   std::uint32_t dp_slices_max_per_release = 0;  // most DP slices in one release
   std::uint32_t beacons_received = 0;
@@ -85,9 +82,6 @@ struct EcuNodeCounters : PlanTransferCounters {
   std::uint32_t platoon_fwd_overflows = 0;  // PlatoonReport frames to pass on beyond the queue
 };
 
-// Real time: this many Run releases in a row without a new SimSync tick = the host's tick is
-// overdue by more than one period (one stale release is ordinary host/ECU phase jitter).
-inline constexpr std::uint32_t kLateSyncReleases = 2;
 // PlatoonReport frames received in one tick and passed on in the next (one per light per
 // follower behind: 32 followers × 8 lights would need more; a tick carries far fewer).
 inline constexpr std::size_t kPlatoonFwdCapacity = 64;
@@ -130,7 +124,7 @@ class EcuNode {
   bool stop_requested() const { return state_.stop; }
   // Own profile ready (EcuStatus.Mode has left Standby).
   bool ready() const { return app_.plan_phase() == PlanPhase::ready; }
-  std::uint32_t last_tick() const { return state_.last_tick; }
+  std::uint32_t last_tick() const { return state_.sync.last_tick(); }
   std::uint32_t frames_received() const { return state_.frames_received; }
 
   // Diagnostics for the profiler and the tests.
@@ -161,8 +155,6 @@ class EcuNode {
     bool beacon_fresh = false;  // arrived since the last tick: stamped with that tick's time
     double beacon_rx_s = 0.0;   // simulated time of the tick in which it arrived
     dbc::V2vBeaconRx beacon{};
-    bool sync_seen = false;
-    dbc::SimSync sync{};
     SpatSample spat[kMaxLights] = {};
     bool spat_fresh = false;
     bool spat_new[kMaxLights] = {};   // arrived since the last tick
@@ -178,7 +170,6 @@ class EcuNode {
   std::uint32_t secoc_anchor() const;
   void send_secured_beacon(const dbc::V2vBeaconTx& m);
   void send_secoc_diag(bool periodic_due);
-  void note_run_sync(std::uint32_t tick);
   // The task entry points (the rows of kTaskTable name them; Scheduler::run_release calls
   // them) are never inlined: each is one symbol, where an instruction counter
   // (tools/callgrind_tasks.py) or a debugger finds the task.
@@ -207,6 +198,7 @@ class EcuNode {
   void platoon_tx();
   void send_platoon_report(const dbc::PlatoonReportRx& m);
   void send_platoon_round(const RoundHeader& h);
+  dbc::Mode current_mode() const;
   void send_speed_command();
   void send_beacon();
   void send_status();
@@ -237,10 +229,7 @@ class EcuNode {
     ControlOutputs last_out{};
     EcuNodeCounters counters{};
     bool stop = false;
-    std::uint8_t period_ms = static_cast<std::uint8_t>(kBasePeriodUs / 1000U);
-    std::uint32_t last_tick = 0;
-    bool run_seen = false;
-    std::uint32_t stale_run_releases = 0;  // free-running clock: Run releases in a row without a new tick
+    SyncClient sync{};  // the host's SimSync: Hold / Run / Stop, tick, period, gaps, late ticks
     std::uint32_t frames_received = 0;
     gw::model::SignalTiming spat_candidate[kMaxLights] = {};  // a change seen, not yet confirmed
     std::uint8_t spat_agree[kMaxLights] = {};                 // samples in a row agreeing on it

@@ -3,6 +3,7 @@
 #include <type_traits>
 
 #include "firmware/ecu_node/ecu_node.hpp"
+#include "firmware/ecu_node/node_mode.hpp"
 #include "firmware/ecu_node/node_signal.hpp"
 
 namespace gw::fw {
@@ -22,9 +23,7 @@ bool EcuNode::decode_frame(const hal::CanFrame& f) {
   const DecodeResult r = decoder_.decode(f, local_time_ms(), [&](const auto& m) {
     using M = std::decay_t<decltype(m)>;
     if constexpr (std::is_same_v<M, dbc::SimSync>) {
-      state_.in.sync = m;
-      state_.in.sync_seen = true;
-      state_.period_ms = m.period_ms;
+      state_.sync.on_sync(m);
       is_sync = true;
     } else if constexpr (std::is_same_v<M, dbc::VehicleState>) {
       state_.in.vehicle = m;
@@ -78,15 +77,8 @@ template void EcuNode::send<dbc::PlatoonReportTx>(const dbc::PlatoonReportTx&);
 
 void EcuNode::send_speed_command() {
   dbc::SpeedCommand m;
-  if (state_.last_out.mode == DriveMode::leader) {
-    m.mode = dbc::Mode::dp_tracking;
-  } else {
-    m.mode = state_.last_out.cacc_mode == CaccMode::acc ? dbc::Mode::acc : dbc::Mode::cacc;
-  }
-  if (app_.plan_phase() != PlanPhase::ready) {
-    m.mode = app_.plan_phase() == PlanPhase::failed ? dbc::Mode::safe_stop
-                                                    : dbc::Mode::standby;
-  }
+  // The mode of the control step that computed the command.
+  m.mode = node_mode(app_.plan_phase(), app_.recovering(), state_.last_out.mode, state_.last_out.cacc_mode);
   m.target_speed = state_.last_out.target_speed_mps;
   m.desired_accel = state_.last_out.command_mps2;
   send(dbc::saturated(m));
@@ -97,21 +89,20 @@ void EcuNode::send_speed_command() {
 void EcuNode::hold_command() {
   state_.in.vehicle_pending = false;  // a standstill command does not use the state
   dbc::SpeedCommand m;
-  m.mode = app_.plan_phase() == PlanPhase::failed ? dbc::Mode::safe_stop : dbc::Mode::standby;
+  m.mode = not_ready_mode(app_.plan_phase());
   m.target_speed = 0.0;
   m.desired_accel = app_.calibration().vehicle.accel_min_mps2;
   send(dbc::saturated(m));
 }
 
+// The role as it stands now (the last control step's CACC mode): EcuStatus and the beacon.
+dbc::Mode EcuNode::current_mode() const {
+  return node_mode(app_.plan_phase(), app_.recovering(), app_.drive_mode(), state_.last_out.cacc_mode);
+}
+
 void EcuNode::send_beacon() {
   dbc::V2vBeaconTx m;
-  if (app_.plan_phase() != PlanPhase::ready) {
-    m.role = dbc::Role::standby;
-  } else if (app_.drive_mode() == DriveMode::leader) {
-    m.role = dbc::Role::leader;
-  } else {
-    m.role = state_.last_out.cacc_mode == CaccMode::acc ? dbc::Role::acc_fallback : dbc::Role::follower;
-  }
+  m.role = beacon_role(current_mode());
   m.plan_id = static_cast<std::uint8_t>(app_.plan_id() & 0x0FU);  // 4-bit plan counter
   m.input = state_.last_out.command_mps2;
   m.accel = state_.in.vehicle.accel;
@@ -122,18 +113,7 @@ void EcuNode::send_beacon() {
 
 void EcuNode::send_status() {
   dbc::EcuStatus m;
-  const PlanPhase phase = app_.plan_phase();
-  if (phase == PlanPhase::failed) {
-    m.mode = dbc::Mode::safe_stop;
-  } else if (phase != PlanPhase::ready && app_.recovering()) {
-    m.mode = dbc::Mode::acc;  // restarted initial leader stopping while it re-plans
-  } else if (phase != PlanPhase::ready) {
-    m.mode = dbc::Mode::standby;
-  } else if (app_.drive_mode() == DriveMode::leader) {
-    m.mode = dbc::Mode::dp_tracking;
-  } else {
-    m.mode = state_.last_out.cacc_mode == CaccMode::acc ? dbc::Mode::acc : dbc::Mode::cacc;
-  }
+  m.mode = current_mode();
   // Paper §3.3: a condition is "met" when following would violate it (the new-leader triggers).
   const RoleDecision& d = app_.decision();
   m.condition1 = d.condition1_ok ? dbc::Condition1::not_met : dbc::Condition1::met;

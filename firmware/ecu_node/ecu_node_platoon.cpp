@@ -83,7 +83,7 @@ void EcuNode::platoon_tx() {
   // Each newly published table once, after its round's header, before release only (a
   // leader's re-plan after release is its own, as in the paper's plan; nobody waits for it).
   const PlanPhase phase = app_.plan_phase();
-  if (!state_.run_seen && state_.counters.restarts_without_plan == 0 && !plan_.busy() &&
+  if (!state_.sync.run_seen() && state_.counters.restarts_without_plan == 0 && !plan_.busy() &&
       (phase == PlanPhase::ready || phase == PlanPhase::round) && app_.table_seq() != state_.sent_table_seq) {
     state_.sent_table_seq = app_.table_seq();
     RoundHeader h;

@@ -14,13 +14,13 @@ T sat(std::uint32_t v, std::uint32_t max) {
 
 // The node's bus time for freshness: the latest SimSync's phase and tick.
 std::uint32_t EcuNode::secoc_anchor() const {
-  return secoc::anchor(state_.in.sync_seen && state_.in.sync.command == dbc::SimSyncCommand::run, state_.in.sync.tick);
+  return secoc::anchor(state_.sync.run(), state_.sync.tick());
 }
 
 bool EcuNode::handle_frame(const hal::CanFrame& f) {
   sat_inc(state_.frames_received);
   hal::CanFrame verified;
-  switch (secoc_rx_.on_frame(f, state_.in.sync_seen, secoc_anchor(), verified)) {
+  switch (secoc_rx_.on_frame(f, state_.sync.seen(), secoc_anchor(), verified)) {
     case secoc::RxVerdict::pass: return decode_frame(f);
     case secoc::RxVerdict::verified: return decode_frame(verified);
     case secoc::RxVerdict::held:

@@ -1,5 +1,5 @@
 # EcuNode against a test host on inproc channels (the test plays the host simulator).
-gw_test(gw_ecu_node_test SOURCES ecu_node_test.cpp ecu_node_plan_test.cpp ecu_node_realtime_test.cpp
+gw_test(gw_ecu_node_test SOURCES ecu_node_test.cpp ecu_node_plan_test.cpp ecu_node_realtime_test.cpp sync_client_test.cpp
   DEPS gw_ecu_node gw_runner gw_scenario gw_hal_inproc gw_hal_posix gw_hal_lockstep)
 
 # greenwave-ecu exit codes and messages (bad arguments → 2, silent host → 3).
