@@ -58,7 +58,7 @@ void EcuApp::leader_after_plan() {
     ps.round = PlatoonRound{};
     ps.round.leader_node = cal_.node_index;
   }
-  ps.report_count = 0;
+  ps.reports.clear();
   ps.reports_complete = false;
   ++ps.rounds_run;
   phase_ = PlanPhase::round;
@@ -115,12 +115,11 @@ bool EcuApp::on_member_report(const MemberReport& part, int light) {
     return true;
   }
   MemberReport* r = nullptr;
-  if (ps.report_count > 0 && ps.reports[static_cast<unsigned>(ps.report_count - 1)].node == part.node) {
-    r = &ps.reports[static_cast<unsigned>(ps.report_count - 1)];
-  } else if (ps.report_count < kMaxPlatoonMembers &&
-             (ps.report_count == 0 || part.node > ps.reports[static_cast<unsigned>(ps.report_count - 1)].node)) {
-    r = &ps.reports[static_cast<unsigned>(ps.report_count++)];
-    *r = part;
+  MemberReport* last = ps.reports.empty() ? nullptr : &ps.reports[ps.reports.size() - 1];
+  if (last != nullptr && last->node == part.node) {
+    r = last;  // another light of the same member
+  } else if ((last == nullptr || part.node > last->node) && ps.reports.push_back(part)) {
+    r = &ps.reports[ps.reports.size() - 1];
   } else {
     ++ps.reports_dropped;
     return true;
@@ -155,18 +154,17 @@ void EcuApp::finish_round(bool plan_ok) {
     in.leader_arrival_s[static_cast<unsigned>(i)] = plan.lights[static_cast<unsigned>(i)].arrival_s;
   in.leader_cost = plan_ok ? route_cost(own_, cal_.weights, plan.cost.energy_wh) : 0.0;
   in.members = ps.reports.data();
-  in.member_count = ps.report_count;
+  in.member_count = static_cast<int>(ps.reports.size());
   in.red_penalty = cal_.weights.red_penalty;
   if (ps.round.round == 0 && plan_ok) {
     ps.paper_leader_cost = in.leader_cost;
-    ps.paper_count = ps.report_count;
-    for (int j = 0; j < ps.report_count; ++j)
-      ps.paper_cost[static_cast<unsigned>(j)] =
-          member_cost_with_red(ps.reports[static_cast<unsigned>(j)], judged.data(), cal_.light_count, in.red_penalty);
+    ps.paper_cost.clear();
+    for (const MemberReport& m : ps.reports)
+      (void)ps.paper_cost.push_back(member_cost_with_red(m, judged.data(), cal_.light_count, in.red_penalty));
   }
   in.paper_leader_cost = ps.paper_leader_cost;
   in.paper_member_cost = ps.paper_cost.data();
-  in.paper_member_count = ps.paper_count;
+  in.paper_member_count = static_cast<int>(ps.paper_cost.size());
   const RoundDecision d = decide_platoon_round(in);
   ps.last = d;
   if (!ps.split_seen && d.why != RoundWhy::all_green && d.why != RoundWhy::tightened) {

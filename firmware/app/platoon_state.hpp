@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "firmware/strategy/platoon_window.hpp"
+#include "firmware/util/fixed_vector.hpp"
 
 namespace gw::fw {
 
@@ -36,12 +37,10 @@ struct PlatoonState {
   bool leading = false;       // plans rounds for followers
   PlatoonRound round{};
   bool announce_pending = false;  // a round table is published: send its header before it
-  std::array<MemberReport, kMaxPlatoonMembers> reports{};
-  int report_count = 0;
+  FixedVector<MemberReport, kMaxPlatoonMembers> reports{};  // in node order
   bool reports_complete = false;
   std::uint32_t reports_dropped = 0;  // stale round, out of order, or beyond kMaxPlatoonMembers
-  std::array<double, kMaxPlatoonMembers> paper_cost{};
-  int paper_count = 0;
+  FixedVector<double, kMaxPlatoonMembers> paper_cost{};  // round 0's J per member, like reports
   double paper_leader_cost = 0.0;
   RoundDecision last{};
   RoundDecision first_split{};  // the decision that split or went back, for the decision line

@@ -38,6 +38,7 @@
 #include "firmware/secoc/signer.hpp"
 #include "firmware/strategy/motion_profile.hpp"
 #include "firmware/traj_cache/trajectory_table.hpp"
+#include "firmware/util/fixed_vector.hpp"
 #include "hal/can_port.hpp"
 #include "hal/clock.hpp"
 #include "hal/task_stacks.hpp"
@@ -237,8 +238,7 @@ class EcuNode {
     std::uint64_t release_start_us = 0;  // local time at the start of the current release
     std::uint32_t diag_countdown = 0;    // Run planning releases since the last EcuDiag
     std::uint32_t secoc_alarms_reported = 0;  // alarm rising edges already sent in SecOcDiag
-    dbc::PlatoonReportRx platoon_fwd[kPlatoonFwdCapacity] = {};  // reports to pass on next release
-    std::size_t platoon_fwd_count = 0;
+    FixedVector<dbc::PlatoonReportRx, kPlatoonFwdCapacity> platoon_fwd{};  // reports to pass on next release
     std::uint32_t sent_table_seq = 0;  // the last EcuApp table sequence sent (platoon rounds)
   };
   State state_{};

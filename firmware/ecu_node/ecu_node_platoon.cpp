@@ -28,11 +28,7 @@ void EcuNode::platoon_report_rx(const dbc::PlatoonReportRx& m) {
   if (m.light < kMaxLights) part.arrival_s[m.light] = m.arrival;
   if (app_.on_member_report(part, m.light)) return;
   // Not for us: on to the predecessor, in the order received.
-  if (state_.platoon_fwd_count < kPlatoonFwdCapacity) {
-    state_.platoon_fwd[state_.platoon_fwd_count++] = m;
-  } else {
-    sat_inc(state_.counters.platoon_fwd_overflows);
-  }
+  if (!state_.platoon_fwd.push_back(m)) sat_inc(state_.counters.platoon_fwd_overflows);
 }
 
 void EcuNode::send_platoon_report(const dbc::PlatoonReportRx& m) {
@@ -76,8 +72,8 @@ void EcuNode::platoon_tx() {
       send_platoon_report(f);
     }
   }
-  for (std::size_t i = 0; i < state_.platoon_fwd_count; ++i) send_platoon_report(state_.platoon_fwd[i]);
-  state_.platoon_fwd_count = 0;
+  for (const dbc::PlatoonReportRx& report : state_.platoon_fwd) send_platoon_report(report);
+  state_.platoon_fwd.clear();
   RoundHeader c;
   if (app_.take_commit(c)) send_platoon_round(c);
   // Each newly published table once, after its round's header, before release only (a

@@ -64,17 +64,12 @@ void PlanTransfer::init(bool free_running_clock, bool fd) {
 }
 
 void PlanTransfer::queue(const hal::CanFrame& f) {
-  if (s_.queued < kIsoTpQueueCapacity) {
-    s_.queue[s_.queued++] = f;
-  } else {
-    sat_inc(s_.counters.isotp_queue_overflows);
-  }
+  if (!s_.queue.push_back(f)) sat_inc(s_.counters.isotp_queue_overflows);
 }
 
 bool PlanTransfer::step(std::uint64_t now, const EcuApp& app, bool auto_send) {
   bool fc_polled = false;
-  for (std::size_t i = 0; i < s_.queued; ++i) {
-    const hal::CanFrame& f = s_.queue[i];
+  for (const hal::CanFrame& f : s_.queue) {
     if (f.id == dbc::IsoTpPlanRx::kId) {
       (void)rx_.on_frame(f, now);
     } else if (f.id == dbc::IsoTpPlanTxFc::kId) {
@@ -82,7 +77,7 @@ bool PlanTransfer::step(std::uint64_t now, const EcuApp& app, bool auto_send) {
       fc_polled = tx_.on_frame(f, now) || fc_polled;
     }
   }
-  s_.queued = 0;
+  s_.queue.clear();
   rx_.receiver().poll(now);
   const isotp::ReceiverStats& rs = rx_.receiver().stats();
   const std::uint32_t aborts = rs.timeouts_cr + rs.wrong_sn + rs.unexpected_pdu + rs.overflows + rs.wft_overruns;

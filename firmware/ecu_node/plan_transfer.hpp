@@ -13,6 +13,7 @@
 #include "firmware/isotp/isotp_channel.hpp"
 #include "firmware/strategy/motion_profile.hpp"
 #include "firmware/traj_cache/trajectory_table.hpp"
+#include "firmware/util/fixed_vector.hpp"
 #include "hal/can_port.hpp"
 
 namespace gw::fw {
@@ -96,8 +97,7 @@ class PlanTransfer {
     bool tx_started = false;
     bool tx_busy = false;
     std::uint32_t rx_abort_total = 0;
-    std::size_t queued = 0;
-    hal::CanFrame queue[kIsoTpQueueCapacity] = {};
+    FixedVector<hal::CanFrame, kIsoTpQueueCapacity> queue{};  // ISO-TP frames of this release
     PlanTransferCounters counters{};
   };
   State s_{};

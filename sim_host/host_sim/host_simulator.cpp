@@ -76,7 +76,7 @@ struct HostSimulator::Impl {
   V2vRelay relay;
   HostOutcome out;
   bool released = false;
-  long seq = 0;  // SimSyncs sent, hold ticks included
+  long syncs_sent = 0;  // SimSyncs sent, Hold ticks included (the V2V relay and trace time count in them)
   hal::PosixClock clock;  // CLOCK_MONOTONIC: waits, real-time releases, wall durations
   ReleasePacer pacer;     // real time: the host's tick releases
   std::uint64_t start_ns = 0, wall_start_us = 0;
@@ -154,7 +154,7 @@ struct HostSimulator::Impl {
     if (f.id == dbc::V2vBeaconTx::kId && f.len == dbc::V2vBeaconTx::kDlc && !f.extended &&
         !(faults && faults->v2v_lost(k, sim_now(tick)))) {
       // The radio carries the bytes as sent; the successor's E2E check judges them.
-      relay.on_transmit(static_cast<int>(k), f, seq, sim_now(tick));
+      relay.on_transmit(static_cast<int>(k), f, syncs_sent, sim_now(tick));
     }
     if (secoc && f.id == dbc::V2vAuthTx::kId) secoc->on_beacon_auth(k, f);
     std::optional<std::uint32_t> done;
@@ -234,7 +234,7 @@ struct HostSimulator::Impl {
   // Lockstep traces carry bus time: SimSync number × period (docs/trace_inspection.md).
   void begin_trace_tick() {
     if (cfg.clock != ClockMode::lockstep) return;
-    const auto us = static_cast<std::uint64_t>(std::llround(static_cast<double>(seq) * tick_s * 1e6));
+    const auto us = static_cast<std::uint64_t>(std::llround(static_cast<double>(syncs_sent) * tick_s * 1e6));
     for (auto& c : ch) c->begin_trace_tick(us);
   }
 
@@ -264,7 +264,7 @@ struct HostSimulator::Impl {
           put(k, spat, tick);
           if (secoc && secoc->spat_auth(k, j, spat, anchor, auth)) put(k, auth, tick);
         }
-      for (const auto& b : relay.due(static_cast<int>(k), seq)) {
+      for (const auto& b : relay.due(static_cast<int>(k), syncs_sent)) {
         put(k, b, tick);
         if (secoc && k > 0 && secoc->beacon_auth(k - 1, b, auth)) put(k, auth, tick);
       }
@@ -272,7 +272,7 @@ struct HostSimulator::Impl {
       router.clear(k);
       c.send(sync);
     }
-    ++seq;
+    ++syncs_sent;
     if (hooks.after_send) hooks.after_send();
   }
 
@@ -332,7 +332,7 @@ struct HostSimulator::Impl {
 
   // Real time: sleep to the next absolute release, then take whatever the ECUs have sent.
   std::optional<Failure> gather_realtime(long tick) {
-    pacer.wait(seq);
+    pacer.wait(syncs_sent);
     take_held(tick);
     for (std::size_t k = 0; k < n; ++k) {
       hal::CanFrame f;

@@ -1,0 +1,1 @@
+gw_test(gw_fixed_vector_test SOURCES fixed_vector_test.cpp)
