@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "hal/factory/bus_uri.hpp"
+#include "hal/ringbus/ring_layout.hpp"
 #include "hal/ringbus/ring_port.hpp"
 #include "hal/ringbus/ubus_test_hook.hpp"
 
@@ -90,6 +91,23 @@ std::string ubus_path(const std::string& channel) {
 bool ubus_remove(const std::string& channel) {
   const std::string path = ubus_path(channel);
   return !path.empty() && unlink(path.c_str()) == 0;
+}
+
+long ubus_ports_opened(const std::string& channel) {
+  const std::string path = ubus_path(channel);
+  if (path.empty()) return -1;
+  FdGuard fd{open(path.c_str(), O_RDONLY | O_CLOEXEC)};
+  struct stat st {};
+  if (fd.fd < 0 || fstat(fd.fd, &st) != 0 || static_cast<std::size_t>(st.st_size) < sizeof(ring::RingHeader)) return -1;
+  void* base = mmap(nullptr, sizeof(ring::RingHeader), PROT_READ, MAP_SHARED, fd.fd, 0);
+  if (base == MAP_FAILED) return -1;
+  const auto* h = static_cast<const ring::RingHeader*>(base);
+  // Node uids start at 1 (ring_init) and every port takes the next one (ring_port.cpp).
+  const long opened = h->magic.load(std::memory_order_acquire) == ring::kMagic
+                          ? static_cast<long>(h->next_node_uid.load(std::memory_order_acquire)) - 1
+                          : -1;
+  munmap(base, sizeof(ring::RingHeader));
+  return opened;
 }
 
 std::unique_ptr<CanPort> open_ubus_port(const std::string& channel, std::string& error) {

@@ -26,5 +26,9 @@ std::unique_ptr<CanPort> open_ubus_port(const std::string& channel, std::string&
 // Path of a channel's segment; "" if the channel name is invalid (allowed: [A-Za-z0-9_.-]{1,64}).
 std::string ubus_path(const std::string& channel);
 bool ubus_remove(const std::string& channel);
+// How many ports have ever opened the channel since its ring was (re)initialised, live or
+// closed (the ring's node-uid counter); -1 if the channel has no file or no initialised ring.
+// A ring its creator has just opened reads 1, and 2 once a second port has joined.
+long ubus_ports_opened(const std::string& channel);
 
 }  // namespace gw::hal

@@ -3,7 +3,6 @@
 #include <fcntl.h>
 #include <sys/file.h>
 #include <signal.h>
-#include <sys/mman.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <time.h>
@@ -24,7 +23,6 @@
 #include "firmware/ecu_node/ecu_node.hpp"
 #include "hal/factory/can_port_factory.hpp"
 #include "hal/posix/posix_clock.hpp"
-#include "hal/ringbus/ring_layout.hpp"
 #include "hal/ringbus/ubus.hpp"
 #include "sim_host/ecu_main/ecu_stats_json.hpp"
 #include "sim_host/host_sim/ecu_processes.hpp"
@@ -109,23 +107,6 @@ class UbusNamespace {
   std::string lock_path_;
   std::vector<std::string> channels_;
 };
-
-// Ports ever opened on a ubus channel, from the ring header's node-uid counter (which starts
-// at 1, ring_layout.cpp); -1 if unreadable. A fresh ring the host created reads 1, 2 once the
-// ECU has joined — from then on it receives everything the host publishes, so nothing needs
-// to be re-sent (traces stay deterministic).
-long ubus_nodes_joined(const std::string& channel) {
-  const std::string path = hal::ubus_path(channel);
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd < 0) return -1;
-  void* p = ::mmap(nullptr, sizeof(hal::ring::RingHeader), PROT_READ, MAP_SHARED, fd, 0);
-  ::close(fd);
-  if (p == MAP_FAILED) return -1;
-  const auto* h = static_cast<const hal::ring::RingHeader*>(p);
-  const long n = static_cast<long>(h->next_node_uid.load(std::memory_order_acquire)) - 1;
-  ::munmap(p, sizeof(hal::ring::RingHeader));
-  return n;
-}
 
 // Receivers registered on a SocketCAN interface (raw and can-isotp sockets), from the
 // kernel's receive lists /proc/net/can/rcvlist_{all,fil,inv,sff,eff,err}; -1 if unreadable.
@@ -315,7 +296,7 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
     hooks.restart_node = [&, ecu_binary](int node) {
       const auto i = static_cast<std::size_t>(node - 1);
       ++restarts_of[i];
-      const long joined_before = scheme == "ubus" ? ubus_nodes_joined(bus_channel(node)) : -1;
+      const long joined_before = scheme == "ubus" ? hal::ubus_ports_opened(bus_channel(node)) : -1;
       std::string err;
       if (!procs.respawn(node, ecu_binary, node_args[i],
                          fmt::format("{}/ecu/{}.restart{}.out", o.out_dir, channel_name(node), restarts_of[i]), err)) {
@@ -324,7 +305,7 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
       }
       if (cfg.clock != ClockMode::lockstep || joined_before < 0) return;
       const auto t0 = std::chrono::steady_clock::now();
-      while (ubus_nodes_joined(bus_channel(node)) <= joined_before &&
+      while (hal::ubus_ports_opened(bus_channel(node)) <= joined_before &&
              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < o.attach_timeout_s) {
         const timespec step{0, 1'000'000};
         nanosleep(&step, nullptr);
@@ -333,12 +314,14 @@ BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
   }
   // Wait for every ECU to join its channel before the first frame is sent (a node that joins
   // later would never see the first SimSync), up to attach_timeout_s. ubus: the ring counts
-  // its nodes; attached (HIL) ECUs may start before or after this host. SocketCAN, spawned:
-  // each interface has a receiver more than before our ECUs started (the kernel's receive
-  // lists). SocketCAN, attached: the host cannot tell who is on an interface, so an absent
-  // ECU shows as a late first tick, named by node.
+  // the ports ever opened on it, 1 for the host's own and 2 once the ECU has joined (from then
+  // on the ECU receives everything the host publishes, so nothing needs to be re-sent and
+  // traces stay deterministic); attached (HIL) ECUs may start before or after this host.
+  // SocketCAN, spawned: each interface has a receiver more than before our ECUs started (the
+  // kernel's receive lists). SocketCAN, attached: the host cannot tell who is on an
+  // interface, so an absent ECU shows as a late first tick, named by node.
   std::function<bool(int)> joined;
-  if (scheme == "ubus") joined = [&](int k) { return ubus_nodes_joined(bus_channel(k)) >= 2; };
+  if (scheme == "ubus") joined = [&](int k) { return hal::ubus_ports_opened(bus_channel(k)) >= 2; };
   if (scheme == "socketcan" && spawn && !rx_before.empty() && rx_before.front() >= 0)
     joined = [&](int k) {
       return socketcan_receivers(fmt::format("{}{}", prefix, k)) > rx_before[static_cast<std::size_t>(k - 1)];

@@ -12,3 +12,4 @@ gw_benchmark(hal_ubus_lockstep_bench SOURCES ubus_lockstep_bench.cpp DEPS gw_hal
 gw_test(hal_wakeup_filter_test SOURCES wakeup_filter_test.cpp DEPS gw_hal_factory gw_hal_ubus fmt::fmt)
 gw_test(hal_ubus_safety_test SOURCES ubus_safety_test.cpp DEPS gw_hal_ubus)
 gw_test(hal_ubus_open_race_test SOURCES ubus_open_race_test.cpp DEPS gw_hal_ubus)
+gw_test(hal_ubus_ports_opened_test SOURCES ubus_ports_opened_test.cpp DEPS gw_hal_ubus)
