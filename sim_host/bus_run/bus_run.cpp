@@ -1,37 +1,34 @@
 #include "sim_host/bus_run/bus_run.hpp"
 
-#include <fcntl.h>
-#include <sys/file.h>
 #include <signal.h>
-#include <sys/socket.h>
-#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "firmware/ecu_node/ecu_node.hpp"
 #include "hal/factory/can_port_factory.hpp"
-#include "hal/posix/posix_clock.hpp"
 #include "hal/ringbus/ubus.hpp"
-#include "sim_host/ecu_main/ecu_stats_json.hpp"
+#include "sim_host/bus_run/bus_transport.hpp"
+#include "sim_host/bus_run/ecu_reports.hpp"
+#include "sim_host/bus_run/ubus_namespace.hpp"
 #include "sim_host/host_sim/ecu_processes.hpp"
-#include "sim_host/host_sim/host_result.hpp"
 #include "sim_host/host_sim/host_simulator.hpp"
 #include "sim_host/host_sim/progress_line.hpp"
 #include "sim_host/results/histogram_json.hpp"
 #include "sim_host/runner/ecu_config.hpp"
-#include "sim_host/runner/platoon_run.hpp"
 
 namespace gw::sim {
 
@@ -56,6 +53,8 @@ class StopSignals {
     sigaction(SIGINT, &old_int_, nullptr);
     sigaction(SIGTERM, &old_term_, nullptr);
   }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
 
  private:
   struct sigaction old_int_ {}, old_term_ {};
@@ -63,90 +62,6 @@ class StopSignals {
 
 // Per-vehicle file names inside the results folder (can/, ecu/): gwNN whatever the bus.
 std::string channel_name(int k) { return fmt::format("gw{:02}", k); }
-
-// The ubus channels of one run: <namespace><NN>, and a lock file held for the whole run so a
-// second run on the same names is refused instead of mixed in. At exit the channels and the
-// lock go (a run killed with SIGKILL leaves them; the next run finds the lock free and the
-// channels unused, so it initialises them again — hal/ringbus/ubus.hpp).
-class UbusNamespace {
- public:
-  ~UbusNamespace() {
-    if (fd_ < 0) return;
-    for (const auto& c : channels_) hal::ubus_remove(c);
-    ::unlink(lock_path_.c_str());
-    ::close(fd_);
-  }
-  // "" on success, else why the namespace cannot be used.
-  std::string claim(const std::string& ns, int n) {
-    for (int k = 1; k <= n; ++k) channels_.push_back(fmt::format("{}{:02}", ns, k));
-    lock_path_ = hal::ubus_path(ns + "lock");
-    if (lock_path_.empty() || hal::ubus_path(channels_.back()).empty())
-      return fmt::format("--bus ubus:{}: invalid channel namespace (letters, digits, _ - ., at most 60)", ns);
-    fd_ = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0600);
-    if (fd_ < 0)
-      return fmt::format("ubus namespace '{}': cannot open its lock {}: {}", ns, lock_path_, std::strerror(errno));
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      char pid[32] = {};
-      const ssize_t got = ::pread(fd_, pid, sizeof pid - 1, 0);
-      ::close(fd_);
-      fd_ = -1;
-      channels_.clear();
-      return fmt::format("ubus namespace '{}' (channels {}01..{}{:02}) is in use by a live run{}; choose another "
-                         "with --bus ubus:NAME",
-                         ns, ns, ns, n, got > 0 ? fmt::format(" (pid {})", std::string(pid, static_cast<std::size_t>(got))) : "");
-    }
-    const std::string me = std::to_string(::getpid());
-    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, me.data(), me.size(), 0) != static_cast<ssize_t>(me.size()))
-      return fmt::format("ubus namespace '{}': cannot write its lock {}: {}", ns, lock_path_, std::strerror(errno));
-    return {};
-  }
-  const std::string& channel(int k) const { return channels_[static_cast<std::size_t>(k - 1)]; }
-
- private:
-  int fd_ = -1;
-  std::string lock_path_;
-  std::vector<std::string> channels_;
-};
-
-// Receivers registered on a SocketCAN interface (raw and can-isotp sockets), from the
-// kernel's receive lists /proc/net/can/rcvlist_{all,fil,inv,sff,eff,err}; -1 if unreadable.
-long socketcan_receivers(const std::string& ifname) {
-  long count = 0;
-  bool any = false;
-  for (const char* list : {"all", "fil", "inv", "sff", "eff", "err"}) {
-    std::ifstream in(fmt::format("/proc/net/can/rcvlist_{}", list));
-    if (!in) continue;
-    any = true;
-    std::string tok;
-    while (in >> tok) count += tok == ifname ? 1 : 0;
-  }
-  return any ? count : -1;
-}
-
-// [bus] plan_transfer = "fd" on SocketCAN: every interface must carry CAN FD frames (MTU 72,
-// CANFD_MTU: `ip link set vcanN mtu 72`); empty string when it does.
-std::string socketcan_fd_missing(const std::string& ifname) {
-  std::ifstream in(fmt::format("/sys/class/net/{}/mtu", ifname));
-  long mtu = 0;
-  if (!(in >> mtu)) return fmt::format("{}: no such network interface (cannot read its MTU)", ifname);
-  if (mtu != 72)
-    return fmt::format("the scenario's [bus] plan_transfer = \"fd\" needs CAN FD interfaces, but {} has MTU {} "
-                       "(classic CAN); make it FD-capable with `ip link set {} mtu 72`, or use plan_transfer = \"classic\"",
-                       ifname, mtu, ifname);
-  return {};
-}
-
-std::string probe_socketcan() {
-  const int fd = ::socket(AF_CAN, SOCK_RAW, 1 /* CAN_RAW */);
-  if (fd >= 0) {
-    ::close(fd);
-    return {};
-  }
-  return fmt::format(
-      "SocketCAN is not available on this kernel: socket(AF_CAN, SOCK_RAW, CAN_RAW) failed: {} "
-      "(the kernel lacks CONFIG_CAN / the can-raw module); use --bus ubus, the user-space bus",
-      std::strerror(errno));
-}
 
 gw::fw::EcuNodeOptions node_options(const Scenario& s, bool deterministic) {
   gw::fw::EcuNodeOptions o;
@@ -156,267 +71,391 @@ gw::fw::EcuNodeOptions node_options(const Scenario& s, bool deterministic) {
   return o;
 }
 
-BusRunOutcome failed(BusRunOutcome r, int code, std::string msg) {
-  r.exit_code = code;
-  r.error = std::move(msg);
-  return r;
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void sleep_ms(long ms) {
+  const timespec step{0, ms * 1'000'000};
+  nanosleep(&step, nullptr);
+}
+
+// One bus run, in the order run() takes its steps. A step that cannot go on sets the
+// outcome's exit code and error and returns false. The members are declared in the order the
+// steps create them, so they go in reverse at the end: the host simulator, the ECUs (nodes
+// freed; processes killed and reaped), the signal handlers, the ports, and last the ubus
+// channels and their lock.
+class BusRun {
+ public:
+  BusRun(const Scenario& s, const BusRunOptions& o)
+      : s_(s), o_(o), n_(static_cast<int>(s.platoon.size())), restarts_of_(static_cast<std::size_t>(n_), 0) {}
+  BusRunOutcome run();
+
+ private:
+  bool fail(int code, std::string msg) {
+    r_.exit_code = code;
+    r_.error = std::move(msg);
+    return false;
+  }
+  bool check_transport();
+  bool claim_ubus_channels();
+  bool find_ecu_binary();
+  void prepare_outputs();
+  bool open_host_ports();
+  void start_inproc_ecus();
+  void boot_inproc_node(int index0);
+  void restart_inproc_node(int node);
+  bool spawn_ecus();
+  std::vector<std::string> ecu_command_line(int k) const;
+  void restart_ecu_process(int node);
+  std::function<bool(int)> join_test();
+  void announce_attach() const;
+  bool wait_for_ecus();
+  bool run_host();
+  void collect_outcome();
+
+  // Vehicle k's channel name (ubus: in this run's namespace), SocketCAN interface, and file
+  // with `suffix` in ecu/.
+  std::string bus_channel(int k) const { return t_.scheme == "ubus" ? ubus_ns_.channel(k) : channel_name(k); }
+  std::string interface(int k) const { return fmt::format("{}{}", t_.prefix, k); }
+  std::string ecu_file(int k, const std::string& suffix) const {
+    return fmt::format("{}/ecu/{}.{}", o_.out_dir, channel_name(k), suffix);
+  }
+
+  const Scenario& s_;
+  const BusRunOptions& o_;
+  const int n_;
+  BusRunOutcome r_;
+  BusTransport t_;
+  bool spawn_ = false;  // this run starts the ECU processes (not inproc, not attached)
+  UbusNamespace ubus_ns_;
+  std::string ecu_binary_;
+  HostConfig cfg_;
+  std::vector<std::unique_ptr<hal::CanPort>> host_ports_, ecu_ports_;  // ecu_ports_: inproc only
+  std::vector<std::string> uris_;
+  std::optional<StopSignals> signals_;
+  EcuProcesses procs_;
+  // In-process ECUs: one EcuNode per vehicle (each holds its DP workspace, ~5 MB, on the heap),
+  // each on its own clock over its channel.
+  std::vector<std::unique_ptr<EcuClock>> clocks_;
+  std::vector<std::unique_ptr<gw::fw::EcuNode>> nodes_;
+  HostHooks hooks_;
+  std::vector<long> rx_before_;  // socketcan, spawned: receivers per interface before the ECUs started
+  std::vector<std::vector<std::string>> node_args_;  // spawned: each node's command line, for a restart
+  std::vector<int> restarts_of_;
+  std::optional<ProgressLine> line_;
+  std::optional<RunPhaseMeter> meter_;
+  std::unique_ptr<HostSimulator> host_;
+};
+
+BusRunOutcome BusRun::run() {
+  r_.transport = o_.bus;
+  if (!check_transport() || !claim_ubus_channels() || !find_ecu_binary()) return std::move(r_);
+  prepare_outputs();
+  if (!open_host_ports()) return std::move(r_);
+  signals_.emplace();
+  cfg_.stop_flag = &g_stop;
+  if (t_.scheme == "inproc")
+    start_inproc_ecus();
+  else if (spawn_ && !spawn_ecus())
+    return std::move(r_);
+  if (!wait_for_ecus() || !run_host()) return std::move(r_);
+  collect_outcome();
+  return std::move(r_);
+}
+
+bool BusRun::check_transport() {
+  t_ = parse_bus_transport(o_.bus, o_.attach, s_.plan_fd, n_);
+  if (t_.exit_code != 0) return fail(t_.exit_code, t_.error);
+  spawn_ = t_.scheme != "inproc" && !o_.attach;
+  return true;
+}
+
+// ubus channel names: --bus ubus:NAME gives NAME01..NAMENN; plain ubus gives this run's
+// own gw<pid>-01.. (spawned) or gw01.. (attached: the names the HIL ECUs are told).
+bool BusRun::claim_ubus_channels() {
+  if (t_.scheme != "ubus") return true;
+  const std::string ns = !t_.prefix.empty() ? t_.prefix
+                         : o_.attach        ? std::string("gw")
+                                            : fmt::format("gw{}-", ::getpid());
+  if (auto e = ubus_ns_.claim(ns, n_); !e.empty()) return fail(2, e);
+  return true;
+}
+
+bool BusRun::find_ecu_binary() {
+  ecu_binary_ = o_.ecu_binary.empty() ? default_ecu_binary() : o_.ecu_binary;
+  if (spawn_ && (ecu_binary_.empty() || ::access(ecu_binary_.c_str(), X_OK) != 0))
+    return fail(2, fmt::format("cannot find the ECU executable{}{} (use --ecu-binary <path>)",
+                               ecu_binary_.empty() ? "" : " ", ecu_binary_));
+  return true;
+}
+
+// The host's configuration (its candump logs in can/) and the results folders.
+void BusRun::prepare_outputs() {
+  cfg_ = o_.host;
+  cfg_.trace_dir = o_.traces ? o_.out_dir + "/can" : std::string();
+  if (o_.traces) std::filesystem::create_directories(cfg_.trace_dir);
+  if (spawn_) std::filesystem::create_directories(o_.out_dir + "/ecu");
+}
+
+// Host ports (and, for ubus spawned runs, fresh channels: an old ring of a previous run would
+// still count its nodes); inproc: each ECU's port on the same channel too.
+bool BusRun::open_host_ports() {
+  for (int k = 1; k <= n_; ++k) {
+    const std::string ch = bus_channel(k);
+    std::string uri =
+        t_.scheme == "socketcan" ? fmt::format("socketcan:{}", interface(k)) : fmt::format("{}:{}", t_.scheme, ch);
+    if (t_.scheme == "ubus" && spawn_) hal::ubus_remove(ch);
+    std::string err;
+    auto port = hal::open_can_port(uri, err);
+    if (!port) return fail(1, fmt::format("cannot open channel {}: {}", uri, err));
+    host_ports_.push_back(std::move(port));
+    if (t_.scheme == "inproc") {
+      auto ep = hal::open_can_port(uri, err);
+      if (!ep) return fail(1, fmt::format("cannot open channel {}: {}", uri, err));
+      ecu_ports_.push_back(std::move(ep));
+    }
+    uris_.push_back(uri);
+  }
+  return true;
+}
+
+void BusRun::start_inproc_ecus() {
+  clocks_.resize(static_cast<std::size_t>(n_));
+  nodes_.resize(static_cast<std::size_t>(n_));
+  for (int i = 0; i < n_; ++i) boot_inproc_node(i);
+  hooks_.restart_node = [this](int node) { restart_inproc_node(node); };
+  if (cfg_.clock == ClockMode::lockstep) {
+    hooks_.after_send = [this] {
+      for (auto& nd : nodes_) nd->service();
+    };
+  } else {
+    // Real time in one process: each node's release follows the host's tick.
+    hooks_.after_send = [this] {
+      for (std::size_t i = 0; i < nodes_.size(); ++i) nodes_[i]->service_release(clocks_[i]->release_now());
+    };
+  }
+}
+
+// A fresh clock over vehicle index0's channel and a fresh node image from init() on it.
+void BusRun::boot_inproc_node(int index0) {
+  const auto i = static_cast<std::size_t>(index0);
+  clocks_[i] = std::make_unique<EcuClock>(cfg_.clock, *ecu_ports_[i]);
+  nodes_[i] = std::make_unique<gw::fw::EcuNode>();
+  auto opt = node_options(s_, o_.deterministic);
+  opt.secoc = secoc_provision(s_.secoc_keys, s_.secoc, index0);
+  nodes_[i]->init(make_ecu_calibration(s_, index0), clocks_[i]->port(), clocks_[i]->clock(), opt);
+}
+
+// A power cycle: the node's RAM is lost (trajectory cache included) and a fresh image
+// starts from init() on its channel; the E2E rejections it counted stay in the outcome.
+void BusRun::restart_inproc_node(int node) {
+  const auto& old = nodes_[static_cast<std::size_t>(node - 1)];
+  r_.ecu_e2e_bad_crc += old->decoder().drops(gw::fw::DropReason::bad_crc);
+  r_.ecu_e2e_bad_sequence += old->decoder().drops(gw::fw::DropReason::bad_sequence);
+  boot_inproc_node(node - 1);
+}
+
+bool BusRun::spawn_ecus() {
+  if (t_.scheme == "socketcan")
+    for (int k = 1; k <= n_; ++k) rx_before_.push_back(socketcan_receivers(interface(k)));
+  node_args_.resize(static_cast<std::size_t>(n_));
+  for (int k = 1; k <= n_; ++k) {
+    std::vector<std::string> args = ecu_command_line(k);
+    std::string err;
+    if (!procs_.spawn(k, ecu_binary_, args, ecu_file(k, "out"), err)) return fail(1, err);
+    node_args_[static_cast<std::size_t>(k - 1)] = std::move(args);
+  }
+  hooks_.check_nodes = [this] { return procs_.poll_exited(); };
+  hooks_.pause_node = [this](int node, bool stop) { (void)procs_.pause(node, stop); };
+  hooks_.restart_node = [this](int node) { restart_ecu_process(node); };
+  return true;
+}
+
+std::vector<std::string> BusRun::ecu_command_line(int k) const {
+  std::vector<std::string> args{"--scenario", o_.scenario_arg, "--node", std::to_string(k), "--bus",
+                                uris_[static_cast<std::size_t>(k - 1)], "--clock", to_string(cfg_.clock)};
+  if (o_.deterministic) args.push_back("--deterministic");
+  args.push_back("--stats-json");
+  args.push_back(ecu_file(k, "json"));
+  if (o_.ecu_traces) {
+    args.push_back("--trace");
+    args.push_back(ecu_file(k, "log"));
+  }
+  return args;
+}
+
+// A power cycle of an ECU process: SIGKILL, and the same node started again (its output
+// goes to ecu/gwNN.restartK.out). In lockstep the host waits until the new process has
+// joined its channel, so it sees the next SimSync; in real time the platoon drives on and
+// the node is back when it is (HostSimulator gives it kRestartGraceS).
+void BusRun::restart_ecu_process(int node) {
+  const auto i = static_cast<std::size_t>(node - 1);
+  ++restarts_of_[i];
+  const long joined_before = t_.scheme == "ubus" ? hal::ubus_ports_opened(bus_channel(node)) : -1;
+  std::string err;
+  if (!procs_.respawn(node, ecu_binary_, node_args_[i], ecu_file(node, fmt::format("restart{}.out", restarts_of_[i])),
+                      err)) {
+    fmt::print(stderr, "greenwave: {}\n", err);  // the host then reports the node dead
+    return;
+  }
+  if (cfg_.clock != ClockMode::lockstep || joined_before < 0) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (hal::ubus_ports_opened(bus_channel(node)) <= joined_before && seconds_since(t0) < o_.attach_timeout_s)
+    sleep_ms(1);
+}
+
+// How the host tells that ECU k has joined its channel; empty when it cannot. ubus: the ring
+// counts the ports ever opened on it, 1 for the host's own and 2 once the ECU has joined (from
+// then on the ECU receives everything the host publishes, so nothing needs to be re-sent and
+// traces stay deterministic); attached (HIL) ECUs may start before or after this host.
+// SocketCAN, spawned: each interface has a receiver more than before our ECUs started (the
+// kernel's receive lists). SocketCAN, attached: the host cannot tell who is on an interface,
+// so an absent ECU shows as a late first tick, named by node.
+std::function<bool(int)> BusRun::join_test() {
+  if (t_.scheme == "ubus") return [this](int k) { return hal::ubus_ports_opened(bus_channel(k)) >= 2; };
+  if (t_.scheme == "socketcan" && spawn_ && !rx_before_.empty() && rx_before_.front() >= 0)
+    return [this](int k) { return socketcan_receivers(interface(k)) > rx_before_[static_cast<std::size_t>(k - 1)]; };
+  return {};
+}
+
+void BusRun::announce_attach() const {
+  const std::string first = bus_channel(1);
+  std::printf("attach: waiting up to %.0f s for the ECUs on ubus:%s..%s (greenwave-ecu --scenario %s --node K "
+              "--bus ubus:%sKK --clock %s)\n",
+              o_.attach_timeout_s, first.c_str(), bus_channel(n_).c_str(), o_.scenario_arg.c_str(),
+              first.substr(0, first.size() - 2).c_str(), to_string(cfg_.clock));
+  std::fflush(stdout);
+}
+
+// Every ECU joins its channel before the first frame is sent (a node that joins later would
+// never see the first SimSync), within attach_timeout_s.
+bool BusRun::wait_for_ecus() {
+  const std::function<bool(int)> joined = join_test();
+  if (!joined) return true;
+  if (o_.attach && t_.scheme == "ubus") announce_attach();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 1; k <= n_; ++k) {
+    while (!joined(k)) {
+      if (auto dead = procs_.poll_exited(); !dead.empty())
+        return fail(1, fmt::format("ECU node {} {} before joining its channel", dead.front().node, dead.front().why));
+      if (g_stop.load()) return fail(1, "interrupted while waiting for the ECUs to attach");
+      if (seconds_since(t0) > o_.attach_timeout_s)
+        return fail(1, fmt::format("ECU node {} did not join channel {} within {:.0f} s", k,
+                                   uris_[static_cast<std::size_t>(k - 1)], o_.attach_timeout_s));
+      sleep_ms(2);
+    }
+  }
+  return true;
+}
+
+// The HostSimulator over the host ports, with the progress line and the run-phase meter.
+bool BusRun::run_host() {
+  std::vector<double> lights;
+  for (const auto& l : s_.lights) lights.push_back(l.position_m);
+  line_.emplace(stderr, o_.progress, std::move(lights));
+  if (o_.progress) hooks_.progress = [this](const Progress& p) { line_->update(p); };
+  std::vector<pid_t> ecu_pids;
+  for (const auto& p : procs_.processes()) ecu_pids.push_back(p.pid);
+  meter_.emplace(o_.heap_probe, std::move(ecu_pids));
+  hooks_.run_phase = [this](bool running) { running ? meter_->begin() : meter_->end(); };
+  try {
+    host_ = std::make_unique<HostSimulator>(s_, cfg_, std::move(host_ports_), hooks_);
+  } catch (const std::exception& e) {  // a trace file that cannot be created
+    return fail(1, e.what());
+  }
+  try {
+    r_.host = host_->run();
+  } catch (const std::exception& e) {  // the plant failed mid-run (a SUMO server gone)
+    return fail(1, e.what());
+  }
+  r_.run_phase = meter_->report(r_.host.run_ticks);
+  line_->finish();
+  return true;
+}
+
+// The ECUs' own reports (spawned processes once reaped) and the run's verdict.
+void BusRun::collect_outcome() {
+  r_.host.result.transport = t_.scheme == "socketcan" ? o_.bus : t_.scheme;
+  if (spawn_) procs_.reap_all(5.0);
+  std::vector<std::string> stats_files;
+  if (spawn_)
+    for (int k = 1; k <= n_; ++k) stats_files.push_back(ecu_file(k, "json"));
+  collect_ecu_reports(r_, s_, nodes_, stats_files);
+  sum_ecu_rejections(r_);
+  if (!r_.host.ok) {
+    r_.exit_code = 1;
+    r_.error = r_.host.error;
+  }
 }
 
 }  // namespace
 
 BusRunOutcome run_bus(const Scenario& s, const BusRunOptions& o) {
-  BusRunOutcome r;
-  const int n = static_cast<int>(s.platoon.size());
-  std::string scheme = o.bus, prefix;
-  if (const auto c = o.bus.find(':'); c != std::string::npos) {
-    scheme = o.bus.substr(0, c);
-    prefix = o.bus.substr(c + 1);
-  }
-  r.transport = o.bus;
-  if (scheme != "ubus" && scheme != "inproc" && scheme != "socketcan")
-    return failed(r, 2, fmt::format("unknown bus '{}' (expected ubus, inproc or socketcan:<prefix>)", o.bus));
-  if (scheme == "socketcan") {
-    if (prefix.empty()) return failed(r, 2, "--bus socketcan:<prefix> needs an interface prefix (e.g. socketcan:vcan)");
-    if (auto e = probe_socketcan(); !e.empty()) return failed(r, 1, e);
-    if (s.plan_fd)
-      for (int k = 1; k <= n; ++k)
-        if (auto e = socketcan_fd_missing(fmt::format("{}{}", prefix, k)); !e.empty()) return failed(r, 2, e);
-  }
-  if (scheme == "inproc" && o.attach) return failed(r, 2, "--attach needs a shared bus (ubus or socketcan)");
-  if (scheme == "inproc" && !prefix.empty()) return failed(r, 2, fmt::format("--bus {}: inproc takes no name", o.bus));
-
-  // ubus channel names: --bus ubus:NAME gives NAME01..NAMENN; plain ubus gives this run's
-  // own gw<pid>-01.. (spawned) or gw01.. (attached: the names the HIL ECUs are told).
-  UbusNamespace ubus_ns;
-  if (scheme == "ubus") {
-    const std::string ns = !prefix.empty() ? prefix : o.attach ? std::string("gw") : fmt::format("gw{}-", ::getpid());
-    if (auto e = ubus_ns.claim(ns, n); !e.empty()) return failed(r, 2, e);
-  }
-  auto bus_channel = [&](int k) { return scheme == "ubus" ? ubus_ns.channel(k) : channel_name(k); };
-
-  const bool spawn = scheme != "inproc" && !o.attach;
-  std::string ecu_binary = o.ecu_binary.empty() ? default_ecu_binary() : o.ecu_binary;
-  if (spawn && (ecu_binary.empty() || ::access(ecu_binary.c_str(), X_OK) != 0))
-    return failed(r, 2, fmt::format("cannot find the ECU executable{}{} (use --ecu-binary <path>)",
-                                    ecu_binary.empty() ? "" : " ", ecu_binary));
-
-  HostConfig cfg = o.host;
-  cfg.trace_dir = o.traces ? o.out_dir + "/can" : std::string();
-  if (o.traces) std::filesystem::create_directories(cfg.trace_dir);
-  if (spawn) std::filesystem::create_directories(o.out_dir + "/ecu");
-
-  // Host ports (and, for ubus spawned runs, fresh channels: an old ring of a previous run would
-  // still count its nodes).
-  std::vector<std::unique_ptr<hal::CanPort>> host_ports, ecu_ports;
-  std::vector<std::string> uris;
-  for (int k = 1; k <= n; ++k) {
-    const std::string ch = bus_channel(k);
-    std::string uri = scheme == "socketcan" ? fmt::format("socketcan:{}{}", prefix, k) : fmt::format("{}:{}", scheme, ch);
-    if (scheme == "ubus" && spawn) hal::ubus_remove(ch);
-    std::string err;
-    auto port = hal::open_can_port(uri, err);
-    if (!port) return failed(r, 1, fmt::format("cannot open channel {}: {}", uri, err));
-    host_ports.push_back(std::move(port));
-    if (scheme == "inproc") {
-      auto ep = hal::open_can_port(uri, err);
-      if (!ep) return failed(r, 1, fmt::format("cannot open channel {}: {}", uri, err));
-      ecu_ports.push_back(std::move(ep));
-    }
-    uris.push_back(uri);
-  }
-
-  StopSignals signals;
-  cfg.stop_flag = &g_stop;
-  EcuProcesses procs;
-  // In-process ECUs: one EcuNode per vehicle (each holds its DP workspace, ~5 MB, on the heap),
-  // each on its own clock over its channel.
-  std::vector<std::unique_ptr<EcuClock>> clocks;
-  std::vector<std::unique_ptr<gw::fw::EcuNode>> nodes;
-  HostHooks hooks;
-  std::vector<long> rx_before;  // socketcan, spawned: receivers per interface before the ECUs started
-  std::vector<std::vector<std::string>> node_args;  // spawned: each node's command line, for a restart
-  std::vector<int> restarts_of(static_cast<std::size_t>(n), 0);
-  if (scheme == "inproc") {
-    const auto opt = node_options(s, o.deterministic);
-    for (int i = 0; i < n; ++i) {
-      clocks.push_back(std::make_unique<EcuClock>(cfg.clock, *ecu_ports[static_cast<std::size_t>(i)]));
-      nodes.push_back(std::make_unique<gw::fw::EcuNode>());
-      auto o_i = opt;
-      o_i.secoc = secoc_provision(s.secoc_keys, s.secoc, i);
-      nodes.back()->init(make_ecu_calibration(s, i), clocks.back()->port(), clocks.back()->clock(), o_i);
-    }
-    // A power cycle: the node's RAM is lost (trajectory cache included) and a fresh image
-    // starts from init() on its channel.
-    hooks.restart_node = [&, opt](int node) {
-      auto& slot = nodes[static_cast<std::size_t>(node - 1)];
-      r.ecu_e2e_bad_crc += slot->decoder().drops(gw::fw::DropReason::bad_crc);
-      r.ecu_e2e_bad_sequence += slot->decoder().drops(gw::fw::DropReason::bad_sequence);
-      auto& clock = clocks[static_cast<std::size_t>(node - 1)];
-      clock = std::make_unique<EcuClock>(cfg.clock, *ecu_ports[static_cast<std::size_t>(node - 1)]);
-      slot = std::make_unique<gw::fw::EcuNode>();
-      auto o_i = opt;
-      o_i.secoc = secoc_provision(s.secoc_keys, s.secoc, node - 1);
-      slot->init(make_ecu_calibration(s, node - 1), clock->port(), clock->clock(), o_i);
-    };
-    if (cfg.clock == ClockMode::lockstep) {
-      hooks.after_send = [&nodes] {
-        for (auto& nd : nodes) nd->service();
-      };
-    } else {
-      // Real time in one process: each node's release follows the host's tick.
-      hooks.after_send = [&nodes, &clocks] {
-        for (std::size_t i = 0; i < nodes.size(); ++i) nodes[i]->service_release(clocks[i]->release_now());
-      };
-    }
-  } else if (spawn) {
-    if (scheme == "socketcan")
-      for (int k = 1; k <= n; ++k) rx_before.push_back(socketcan_receivers(fmt::format("{}{}", prefix, k)));
-    node_args.resize(static_cast<std::size_t>(n));
-    for (int k = 1; k <= n; ++k) {
-      std::vector<std::string> args{"--scenario", o.scenario_arg, "--node", std::to_string(k), "--bus",
-                                    uris[static_cast<std::size_t>(k - 1)], "--clock", to_string(cfg.clock)};
-      if (o.deterministic) args.push_back("--deterministic");
-      args.push_back("--stats-json");
-      args.push_back(fmt::format("{}/ecu/{}.json", o.out_dir, channel_name(k)));
-      if (o.ecu_traces) {
-        args.push_back("--trace");
-        args.push_back(fmt::format("{}/ecu/{}.log", o.out_dir, channel_name(k)));
-      }
-      std::string err;
-      if (!procs.spawn(k, ecu_binary, args, fmt::format("{}/ecu/{}.out", o.out_dir, channel_name(k)), err))
-        return failed(r, 1, err);
-      node_args[static_cast<std::size_t>(k - 1)] = std::move(args);
-    }
-    hooks.check_nodes = [&procs] { return procs.poll_exited(); };
-    hooks.pause_node = [&procs](int node, bool stop) { (void)procs.pause(node, stop); };
-    // A power cycle of an ECU process: SIGKILL, and the same node started again (its output
-    // goes to ecu/gwNN.restartK.out). In lockstep the host waits until the new process has
-    // joined its channel, so it sees the next SimSync; in real time the platoon drives on and
-    // the node is back when it is (HostSimulator gives it kRestartGraceS).
-    hooks.restart_node = [&, ecu_binary](int node) {
-      const auto i = static_cast<std::size_t>(node - 1);
-      ++restarts_of[i];
-      const long joined_before = scheme == "ubus" ? hal::ubus_ports_opened(bus_channel(node)) : -1;
-      std::string err;
-      if (!procs.respawn(node, ecu_binary, node_args[i],
-                         fmt::format("{}/ecu/{}.restart{}.out", o.out_dir, channel_name(node), restarts_of[i]), err)) {
-        fmt::print(stderr, "greenwave: {}\n", err);  // the host then reports the node dead
-        return;
-      }
-      if (cfg.clock != ClockMode::lockstep || joined_before < 0) return;
-      const auto t0 = std::chrono::steady_clock::now();
-      while (hal::ubus_ports_opened(bus_channel(node)) <= joined_before &&
-             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < o.attach_timeout_s) {
-        const timespec step{0, 1'000'000};
-        nanosleep(&step, nullptr);
-      }
-    };
-  }
-  // Wait for every ECU to join its channel before the first frame is sent (a node that joins
-  // later would never see the first SimSync), up to attach_timeout_s. ubus: the ring counts
-  // the ports ever opened on it, 1 for the host's own and 2 once the ECU has joined (from then
-  // on the ECU receives everything the host publishes, so nothing needs to be re-sent and
-  // traces stay deterministic); attached (HIL) ECUs may start before or after this host.
-  // SocketCAN, spawned: each interface has a receiver more than before our ECUs started (the
-  // kernel's receive lists). SocketCAN, attached: the host cannot tell who is on an
-  // interface, so an absent ECU shows as a late first tick, named by node.
-  std::function<bool(int)> joined;
-  if (scheme == "ubus") joined = [&](int k) { return hal::ubus_ports_opened(bus_channel(k)) >= 2; };
-  if (scheme == "socketcan" && spawn && !rx_before.empty() && rx_before.front() >= 0)
-    joined = [&](int k) {
-      return socketcan_receivers(fmt::format("{}{}", prefix, k)) > rx_before[static_cast<std::size_t>(k - 1)];
-    };
-  if (joined) {
-    if (o.attach && scheme == "ubus") {
-      const std::string first = bus_channel(1);
-      std::printf("attach: waiting up to %.0f s for the ECUs on ubus:%s..%s (greenwave-ecu --scenario %s --node K "
-                  "--bus ubus:%sKK --clock %s)\n",
-                  o.attach_timeout_s, first.c_str(), bus_channel(n).c_str(), o.scenario_arg.c_str(),
-                  first.substr(0, first.size() - 2).c_str(), to_string(cfg.clock));
-      std::fflush(stdout);
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int k = 1; k <= n; ++k) {
-      while (!joined(k)) {
-        if (auto dead = procs.poll_exited(); !dead.empty())
-          return failed(r, 1, fmt::format("ECU node {} {} before joining its channel", dead.front().node,
-                                          dead.front().why));
-        if (g_stop.load()) return failed(r, 1, "interrupted while waiting for the ECUs to attach");
-        if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > o.attach_timeout_s)
-          return failed(r, 1, fmt::format("ECU node {} did not join channel {} within {:.0f} s", k,
-                                          uris[static_cast<std::size_t>(k - 1)], o.attach_timeout_s));
-        const timespec step{0, 2'000'000};
-        nanosleep(&step, nullptr);
-      }
-    }
-  }
-  ProgressLine line(stderr, o.progress, [&] {
-    std::vector<double> p;
-    for (const auto& l : s.lights) p.push_back(l.position_m);
-    return p;
-  }());
-  if (o.progress) hooks.progress = [&line](const Progress& p) { line.update(p); };
-
-  std::vector<pid_t> ecu_pids;
-  for (const auto& p : procs.processes()) ecu_pids.push_back(p.pid);
-  RunPhaseMeter meter(o.heap_probe, std::move(ecu_pids));
-  hooks.run_phase = [&meter](bool running) { running ? meter.begin() : meter.end(); };
-  std::unique_ptr<HostSimulator> host;
-  try {
-    host = std::make_unique<HostSimulator>(s, cfg, std::move(host_ports), hooks);
-  } catch (const std::exception& e) {  // a trace file that cannot be created
-    return failed(r, 1, e.what());
-  }
-  try {
-    r.host = host->run();
-  } catch (const std::exception& e) {  // the plant failed mid-run (a SUMO server gone)
-    return failed(r, 1, e.what());
-  }
-  r.run_phase = meter.report(r.host.run_ticks);
-  line.finish();
-  r.host.result.transport = scheme == "socketcan" ? o.bus : scheme;
-  if (spawn) procs.reap_all(5.0);
-  // Each ECU's own statistics and its role decision with the numbers behind it (the in-process
-  // run's describe_decision text): in-process nodes are asked directly, spawned processes wrote
-  // both at exit (--stats-json). Attached ECUs: nothing to ask, the host's EcuStatus reading stays.
-  r.ecu_timing.assign(static_cast<std::size_t>(n), nlohmann::json());
-  auto& vehicles = r.host.result.vehicles;
-  for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k) {
-    auto& t = r.ecu_timing[k];
-    std::string decision;
-    if (scheme == "inproc") {
-      t = ecu_stats_json(*nodes[k], 0);
-      if (nodes[k]->ready()) decision = describe_decision(s, static_cast<int>(k), nodes[k]->app());
-    } else if (spawn) {
-      std::ifstream in(fmt::format("{}/ecu/{}.json", o.out_dir, channel_name(static_cast<int>(k) + 1)));
-      if (in) t = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-      if (t.is_discarded()) t = nlohmann::json();  // a killed ECU wrote none, or half of one
-      if (t.is_object() && t.contains("decision")) {
-        decision = t["decision"].get<std::string>();
-        t.erase("decision");  // it goes to summary.json, with the vehicle
-      }
-    }
-    if (k < vehicles.size()) vehicles[k].decision = with_ecu_decision(decision, vehicles[k].decision);
-  }
-  r.ecu_e2e_known = true;
-  for (const auto& t : r.ecu_timing) {
-    if (!t.is_object() || !t.contains("counters") || !t["counters"].contains("rx_drops_by_reason")) {
-      r.ecu_e2e_known = false;
-      continue;
-    }
-    const auto& d = t["counters"]["rx_drops_by_reason"];
-    r.ecu_e2e_bad_crc += d.value("bad_crc", std::uint64_t{0});
-    r.ecu_e2e_bad_sequence += d.value("bad_sequence", std::uint64_t{0});
-    if (t.contains("secoc"))
-      for (const char* k : {"mac_fail_spat", "mac_fail_beacon", "replay_spat", "replay_beacon", "unpaired", "malformed"})
-        r.ecu_secoc_rejected += t["secoc"].value(k, std::uint64_t{0});
-  }
-  if (!r.host.ok) {
-    r.exit_code = 1;
-    r.error = r.host.error;
-  }
-  return r;
+  BusRun run(s, o);
+  return run.run();
 }
+
+namespace {
+
+nlohmann::json e2e_rejected_json(const BusRunOutcome& r) {
+  const auto& h = r.host;
+  return {{"by_host", {{"bad_crc", h.host_e2e_bad_crc}, {"bad_sequence", h.host_e2e_bad_sequence}}},
+          {"by_ecus", r.ecu_e2e_known ? nlohmann::json{{"bad_crc", r.ecu_e2e_bad_crc},
+                                                       {"bad_sequence", r.ecu_e2e_bad_sequence},
+                                                       {"secoc", r.ecu_secoc_rejected}}
+                                      : nlohmann::json()}};
+}
+
+// The control path end to end, host clock (sim_host/host_sim/command_latency.hpp).
+nlohmann::json command_latency_json(const HostOutcome& h) {
+  auto lat = percentiles_us(h.command_latency);
+  lat["by_node"] = nlohmann::json::array();
+  for (std::size_t k = 0; k < h.command_latency_by_node.size(); ++k) {
+    const auto& x = h.command_latency_by_node[k];
+    lat["by_node"].push_back({{"node", k + 1},
+                              {"p50", x.percentile(0.5) / 1e3},
+                              {"p99", x.percentile(0.99) / 1e3},
+                              {"max", x.max() / 1e3}});
+  }
+  return lat;
+}
+
+nlohmann::json restarts_json(const HostOutcome& h) {
+  auto rs = nlohmann::json::array();
+  for (const auto& x : h.restarts)
+    rs.push_back({{"node", x.node}, {"t_s", x.t_s},
+                  {"mode_before", dbc::to_string(static_cast<dbc::Mode>(x.mode_before))},
+                  {"first_status_t_s", x.first_status_t_s}, {"controlled_t_s", x.controlled_t_s},
+                  {"plan_t_s", x.plan_t_s}});
+  return rs;
+}
+
+nlohmann::json stalls_json(const HostOutcome& h) {
+  auto ss = nlohmann::json::array();
+  for (const auto& x : h.stalls)
+    ss.push_back({{"node", x.node}, {"t_s", x.t_s}, {"ms", x.ms}, {"stopped_ms", x.stopped_ms},
+                  {"resumed_t_s", x.resumed_t_s}, {"back_t_s", x.back_t_s}, {"missed_ticks", x.missed_ticks}});
+  return ss;
+}
+
+// Per ECU: what the host saw of it (EcuStatus, modes) and its own statistics (ecu_timing).
+nlohmann::json ecus_json(const BusRunOutcome& r) {
+  auto es = nlohmann::json::array();
+  for (const auto& e : r.host.ecus) {
+    const auto idx = static_cast<std::size_t>(e.node - 1);
+    auto modes = nlohmann::json::array();
+    for (const auto& m : e.modes) modes.push_back({{"t_s", m.t_s}, {"mode", dbc::to_string(static_cast<dbc::Mode>(m.mode))}});
+    es.push_back({{"node", e.node}, {"ready", e.ready}, {"leader", e.leader}, {"deadline_misses", e.deadline_misses},
+                  {"overruns", e.overruns}, {"max_exec_us", e.max_exec_us}, {"e2e_errors", e.e2e_errors},
+                  {"rx_drops", e.rx_drops}, {"task_load_pct", e.task_load_pct}, {"modes", modes},
+                  {"command_lost_ticks", e.command_lost_ticks},
+                  {"timing", idx < r.ecu_timing.size() ? r.ecu_timing[idx] : nlohmann::json()}});
+  }
+  return es;
+}
+
+}  // namespace
 
 void write_bus_report(const BusRunOutcome& r, const BusRunOptions& o, const std::string& path) {
   const auto& h = r.host;
@@ -438,49 +477,18 @@ void write_bus_report(const BusRunOutcome& r, const BusRunOptions& o, const std:
               {"seed", o.host.v2v.seed}, {"sent", h.v2v_sent}, {"lost", h.v2v_lost}, {"delivered", h.v2v_delivered}};
   j["isotp_frames_relayed"] = h.isotp_relayed;
   j["host_rx_drops"] = h.host_rx_drops;
-  j["e2e_rejected"] = {{"by_host", {{"bad_crc", h.host_e2e_bad_crc}, {"bad_sequence", h.host_e2e_bad_sequence}}},
-                       {"by_ecus", r.ecu_e2e_known ? nlohmann::json{{"bad_crc", r.ecu_e2e_bad_crc},
-                                                                    {"bad_sequence", r.ecu_e2e_bad_sequence},
-                                                                    {"secoc", r.ecu_secoc_rejected}}
-                                                   : nlohmann::json()}};
+  j["e2e_rejected"] = e2e_rejected_json(r);
   if (!r.faults.is_null()) j["faults"] = r.faults;
   j["traces"] = o.traces;
   j["run_phase"] = r.run_phase;
-  // The control path end to end, host clock (sim_host/host_sim/command_latency.hpp).
-  auto& lat = j["latency"]["vehicle_state_to_speed_command_us"] = percentiles_us(h.command_latency);
-  lat["by_node"] = nlohmann::json::array();
-  for (std::size_t k = 0; k < h.command_latency_by_node.size(); ++k) {
-    const auto& x = h.command_latency_by_node[k];
-    lat["by_node"].push_back({{"node", k + 1},
-                              {"p50", x.percentile(0.5) / 1e3},
-                              {"p99", x.percentile(0.99) / 1e3},
-                              {"max", x.max() / 1e3}});
-  }
-  auto& rs = j["restarts"] = nlohmann::json::array();
-  for (const auto& x : h.restarts)
-    rs.push_back({{"node", x.node}, {"t_s", x.t_s},
-                  {"mode_before", dbc::to_string(static_cast<dbc::Mode>(x.mode_before))},
-                  {"first_status_t_s", x.first_status_t_s}, {"controlled_t_s", x.controlled_t_s},
-                  {"plan_t_s", x.plan_t_s}});
-  auto& ss = j["stalls"] = nlohmann::json::array();
-  for (const auto& x : h.stalls)
-    ss.push_back({{"node", x.node}, {"t_s", x.t_s}, {"ms", x.ms}, {"stopped_ms", x.stopped_ms},
-                  {"resumed_t_s", x.resumed_t_s}, {"back_t_s", x.back_t_s}, {"missed_ticks", x.missed_ticks}});
+  j["latency"]["vehicle_state_to_speed_command_us"] = command_latency_json(h);
+  j["restarts"] = restarts_json(h);
+  j["stalls"] = stalls_json(h);
   if (o.host.clock == ClockMode::realtime)
     j["release"] = {{"ticks", h.release.ticks},         {"max_late_us", h.release.max_late_us},
                     {"mean_late_us", h.release.mean_late_us}, {"late_over_1ms", h.release.late_over_1ms},
                     {"host_overruns", h.release.overruns}, {"sched_policy", h.release.sched_policy}};
-  auto& es = j["ecus"] = nlohmann::json::array();
-  for (const auto& e : h.ecus) {
-    const auto idx = static_cast<std::size_t>(e.node - 1);
-    auto modes = nlohmann::json::array();
-    for (const auto& m : e.modes) modes.push_back({{"t_s", m.t_s}, {"mode", dbc::to_string(static_cast<dbc::Mode>(m.mode))}});
-    es.push_back({{"node", e.node}, {"ready", e.ready}, {"leader", e.leader}, {"deadline_misses", e.deadline_misses},
-                  {"overruns", e.overruns}, {"max_exec_us", e.max_exec_us}, {"e2e_errors", e.e2e_errors},
-                  {"rx_drops", e.rx_drops}, {"task_load_pct", e.task_load_pct}, {"modes", modes},
-                  {"command_lost_ticks", e.command_lost_ticks},
-                  {"timing", idx < r.ecu_timing.size() ? r.ecu_timing[idx] : nlohmann::json()}});
-  }
+  j["ecus"] = ecus_json(r);
   std::ofstream f(path);
   f << j.dump(2) << "\n";
   f.flush();

@@ -1,0 +1,29 @@
+// The ubus channels of one run: <namespace><NN>, and a lock file held for the whole run so a
+// second run on the same names is refused instead of mixed in. At exit the channels and the
+// lock go (a run killed with SIGKILL leaves them; the next run finds the lock free and the
+// channels unused, so it initialises them again — hal/ringbus/ubus.hpp).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace gw::sim {
+
+class UbusNamespace {
+ public:
+  UbusNamespace() = default;
+  ~UbusNamespace();
+  UbusNamespace(const UbusNamespace&) = delete;
+  UbusNamespace& operator=(const UbusNamespace&) = delete;
+
+  // "" on success, else why the namespace cannot be used.
+  std::string claim(const std::string& ns, int n);
+  const std::string& channel(int k) const { return channels_[static_cast<std::size_t>(k - 1)]; }
+
+ private:
+  int fd_ = -1;
+  std::string lock_path_;
+  std::vector<std::string> channels_;
+};
+
+}  // namespace gw::sim
