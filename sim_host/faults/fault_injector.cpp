@@ -58,6 +58,11 @@ FaultInjector::FaultInjector(const FaultSpec& spec, int vehicles, std::uint64_t 
     ch_[k].ge_rng = SplitMix64(stream_seed(seed, k, kGe));
     ch_[k].beacon_rng = SplitMix64(stream_seed(seed, k, kBeacon));
     ch_[k].radar_rng = SplitMix64(stream_seed(seed, k, kRadar));
+    // The longest a frame is held: the CAN delay, or a reordered beacon's beacon period + 1.
+    const auto hold_ticks = static_cast<std::size_t>(std::max(spec_.can_delay_ticks, beacon_every_ticks_ + 1)) + 1U;
+    ch_[k].down_held.reserve(kHeldFramesPerTick * hold_ticks);
+    ch_[k].up_held.reserve(kHeldFramesPerTick * hold_ticks);
+    ch_[k].beacons.reserve(kBeaconHistory + 1U);
   }
 }
 
@@ -65,14 +70,14 @@ bool FaultInjector::silenced(std::size_t k, double t_s) const {
   return spec_.silence.contains(t_s) && on_channel(spec_.silence_channel, k);
 }
 
-void FaultInjector::push_held(std::deque<Held>& q, Held h) {
+void FaultInjector::push_held(std::vector<Held>& q, Held h) {
   // Ordered by due tick, first in first out among equals.
   auto it = std::upper_bound(q.begin(), q.end(), h, [](const Held& a, const Held& b) { return a.due_tick < b.due_tick; });
   q.insert(it, h);
 }
 
 void FaultInjector::can_faults(int dir, std::size_t k, const hal::CanFrame& f, long tick, SplitMix64& rng,
-                               std::deque<Held>& held, std::vector<hal::CanFrame>& out) {
+                               std::vector<Held>& held, std::vector<hal::CanFrame>& out) {
   double u[7];
   for (double& x : u) x = rng.uniform();  // always seven draws: rates do not shift the stream
   const CanFaultRates& r = dir == 0 ? spec_.down : spec_.up;
@@ -138,7 +143,7 @@ void FaultInjector::down(std::size_t k, const hal::CanFrame& f, long tick, doubl
   if (f.id == dbc::V2vBeaconRx::kId) {
     const double u_stale = c.beacon_rng.uniform(), u_reorder = c.beacon_rng.uniform();
     c.beacons.push_back(f);
-    if (c.beacons.size() > 16) c.beacons.pop_front();
+    if (c.beacons.size() > kBeaconHistory) c.beacons.erase(c.beacons.begin());
     const auto age = static_cast<std::size_t>(spec_.v2v_stale_age);
     if (u_stale < spec_.v2v_stale && c.beacons.size() > age) {
       g = c.beacons[c.beacons.size() - 1 - age];
@@ -161,7 +166,7 @@ void FaultInjector::down_due(std::size_t k, long tick, double t_s, std::vector<h
     } else {
       out.push_back(q.front().frame);
     }
-    q.pop_front();
+    q.erase(q.begin());
   }
   if (spec_.babble.contains(t_s) && on_channel(spec_.babble_channel, k) && !silenced(k, t_s)) {
     hal::CanFrame b;
@@ -190,7 +195,7 @@ void FaultInjector::up_due(std::size_t k, long tick, std::vector<hal::CanFrame>&
   auto& q = ch_[k].up_held;
   while (!q.empty() && q.front().due_tick <= tick) {
     out.push_back(q.front().frame);
-    q.pop_front();
+    q.erase(q.begin());
   }
 }
 

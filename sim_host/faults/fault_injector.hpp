@@ -6,7 +6,6 @@
 #pragma once
 
 #include <cstdint>
-#include <deque>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -63,15 +62,21 @@ class FaultInjector final : public FrameFaults {
   };
   struct Channel {
     SplitMix64 down_rng{1}, up_rng{1}, ge_rng{1}, beacon_rng{1}, radar_rng{1};
-    std::deque<Held> down_held, up_held;
+    // Sized at construction (kHeldFramesPerTick per tick of the longest hold), so the run
+    // phase does not allocate; ordered by due tick.
+    std::vector<Held> down_held, up_held;
     bool ge_bad = false;
-    std::deque<hal::CanFrame> beacons;  // the last delivered beacons, newest at the back
+    std::vector<hal::CanFrame> beacons;  // the last kBeaconHistory delivered beacons, newest at the back
   };
   // The CAN frame faults of one direction; false = the frame was consumed (dropped / held).
   void can_faults(int dir, std::size_t k, const hal::CanFrame& f, long tick, SplitMix64& rng,
-                  std::deque<Held>& held, std::vector<hal::CanFrame>& out);
+                  std::vector<Held>& held, std::vector<hal::CanFrame>& out);
   bool silenced(std::size_t k, double t_s) const;
-  static void push_held(std::deque<Held>& q, Held h);
+  static void push_held(std::vector<Held>& q, Held h);
+  // Frames one channel carries in one tick, each direction, with room to spare: VehicleState,
+  // Radar, SPaT and its MAC per light, beacons and their MACs, ISO-TP relays, ECU frames.
+  static constexpr std::size_t kHeldFramesPerTick = 64;
+  static constexpr std::size_t kBeaconHistory = 16;  // the stale-beacon fault's longest age
 
   FaultSpec spec_;
   int beacon_every_ticks_;

@@ -5,7 +5,8 @@ allocations from the release to the last tick with the same heap guard as the EC
 case, naming the first one (size and backtrace). Cases: the in-process transport (the EcuNodes
 run on the host thread too, so they are counted as well), V2V latency, jitter and loss (the
 relay's in-flight queue reorders beacons), the ubus transport with ECU processes, and a run
-without traces (the other side of the trace writer), and one drawing the progress line.
+without traces (the other side of the trace writer), one drawing the progress line, and one through the fault seam (held, reordered and stale
+frames).
   host_heap_test.py --greenwave PATH --ecu-binary PATH --scenario short.toml [--case NAME]
 """
 import argparse
@@ -22,6 +23,10 @@ CASES = {
     "inproc_no_traces": ["--bus", "inproc", "--no-traces"],
     "ubus": ["--bus", "ubus"],
     "inproc_progress": ["--bus", "inproc", "--progress", "1"],
+    # Every kind of held, reordered or replayed frame of the fault seam.
+    "inproc_faults": ["--bus", "inproc", "--seed", "3", "--faults",
+                      "can.drop=0.01,can.dup=0.01,can.delay=0.02,can.flip=0.005,v2v.reorder=0.1,"
+                      "v2v.stale=0.1,v2v.ge=0.05:0.2:1,radar.noise_m=0.2,spat.loss=0.1"],
 }
 
 
