@@ -1,5 +1,4 @@
-// Baseline run used before the Eco-CACC strategy existed (issue 2), and kept as the
-// "no planner" reference: every vehicle drives a simple speed profile — accelerate at a
+// The "no planner" reference run: every vehicle drives a simple speed profile — accelerate at a
 // comfortable rate to v_des, keep at least the CACC spacing r + h·v to its predecessor — and
 // ignores the lights. Labelled as such wherever it prints.
 #pragma once

@@ -1,4 +1,4 @@
-// `greenwave run --bus …` end to end (issue 6): the ubus run with one ECU process per vehicle
+// `greenwave run --bus …` end to end: the ubus run with one ECU process per vehicle
 // against the in-process run, trace determinism, and the fault paths. Every run uses its own
 // GREENWAVE_UBUS_DIR, so parallel tests never share a channel.
 #include <signal.h>

@@ -206,7 +206,7 @@ TEST(CaccModes, StaleBeaconsHoldThenAccThenRecover) {
 
 namespace {
 TEST(CaccFootprint, SizesWithinBudget) {
-  // Reported for the RAM table (SPEC §3.1); the static_asserts in the headers enforce it.
+  // Reported for the RAM table (docs/spec.md §3.1); the static_asserts in the headers enforce it.
   std::printf("sizeof(CaccController) = %zu B (budget %zu), sizeof(TrajectoryTracker) = %zu B "
               "(budget %zu)\n", sizeof(gw::fw::CaccController), gw::fw::kCaccControllerBudgetBytes,
               sizeof(gw::fw::TrajectoryTracker), gw::fw::kTrajectoryTrackerBudgetBytes);

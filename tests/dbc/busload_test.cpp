@@ -1,4 +1,4 @@
-// Worst-case channel load (SPEC 3.4): < 50 % at 500 kbit/s with the default rates and with
+// Worst-case channel load (docs/spec.md §3.4): < 50 % at 500 kbit/s with the default rates and with
 // V2V at the control rate. Expected figures are worked out by hand from the DBC.
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Cross-check of greenwave's generated codecs against python3-canmatrix (SPEC section 4:
+"""Cross-check of greenwave's generated codecs against python3-canmatrix (docs/spec.md §4:
 the DBC's decoding of any frame by other tools must equal the project's own).
 
 1. The DBC loads in canmatrix with no warning or error log records, and canmatrix reads the

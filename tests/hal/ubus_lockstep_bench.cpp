@@ -1,5 +1,5 @@
-// Figures for issue 6: how fast can a lockstep host drive 20 ECU processes over ubus?
-// Topology as SPEC 3.4: one channel per vehicle. Per 10 ms tick the host sends each ECU
+// Figures: how fast can a lockstep host drive 20 ECU processes over ubus?
+// Topology as docs/bus_protocol.md: one channel per vehicle. Per 10 ms tick the host sends each ECU
 // vehicle state, radar and the sync frame; each ECU answers with speed command, status and
 // V2V beacon once it has the sync. rt_factor = simulated seconds per wall second.
 #include <benchmark/benchmark.h>
