@@ -4,7 +4,7 @@
 // hal/posix (real time: CLOCK_MONOTONIC, a release every base period) and hal/lockstep (the
 // host's SimSync frame is the release and steps time by one base period). monotonic_raw_ns()
 // and thread_cpu_time_ns() measure execution time on the host whatever the backend
-// (STYLE 10: in lockstep, simulated time hides CPU cost).
+// (in lockstep, simulated time hides CPU cost).
 #pragma once
 
 #include <cstdint>

@@ -43,7 +43,7 @@ class Channel {
   Receiver receiver_;
 };
 
-// A channel with its receive buffer inline: fixed, visible RAM (STYLE 4).
+// A channel with its receive buffer inline: fixed RAM, visible in sizeof.
 template <std::uint32_t kRxCapacity>
 class Endpoint {
  public:
@@ -55,9 +55,11 @@ class Endpoint {
   Channel channel_;
 };
 
-// Budget: a 2500-step paper-route trajectory table is ~20–25 kB, so plan transfers use a
-// 32 KiB receive buffer; the protocol state itself must stay small (it includes one held-off
-// FF of up to 64 bytes, a CAN FD frame).
+// A general endpoint's receive capacity (greenwave-isotp, the ISO-TP tests): 32 KiB holds the
+// largest serialised plan table (kMaxSerializedTableBytes, traj_cache/trajectory_table.hpp)
+// with room to spare; the ECU's plan transfer sizes its own buffers to that table exactly
+// (ecu_node/plan_transfer.hpp). The protocol state itself must stay small (it includes one
+// held-off FF of up to 64 bytes, a CAN FD frame).
 inline constexpr std::uint32_t kPlanRxCapacity = 32768;
 inline constexpr std::size_t kChannelStateBudget = 320;
 static_assert(sizeof(Channel) <= kChannelStateBudget, "ISO-TP channel state over budget");

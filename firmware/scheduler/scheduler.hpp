@@ -3,7 +3,7 @@
 // priority; the DP slice policy below bounds the dp_slice task; every measurement point sits
 // here, so the profiler reads one place.
 //
-// Clocks (STYLE 10): execution time is CLOCK_MONOTONIC_RAW (Clock::monotonic_raw_ns) around
+// Clocks: execution time is CLOCK_MONOTONIC_RAW (Clock::monotonic_raw_ns) around
 // each task body, never simulated time. Release jitter and deadlines are on the scheduler time
 // base Clock::now_ns (CLOCK_MONOTONIC in real time): jitter = actual start − nominal release.
 // Preemption: the thread's involuntary context switches (Clock::involuntary_switches) and its

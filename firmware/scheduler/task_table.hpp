@@ -1,5 +1,5 @@
-// The ECU's task table (STYLE 3): tasks are data — entry point, period, budget, priority,
-// stack — and the scheduler runs them from it (Scheduler::run_release: the rows due at a
+// The ECU's task table: tasks are data, as ArduPilot's SCHED_TASK rows — entry point, period,
+// budget, priority, stack — and the scheduler runs them from it (Scheduler::run_release: the rows due at a
 // release, highest priority first); the profiler reports against this same table. One row
 // per TaskId, in TaskId order.
 //

@@ -99,7 +99,7 @@ std::string table_of(const std::string& out) {
 }
 
 // With --deterministic the ECUs put 0 in the frame fields that carry host-clock measurements
-// (STYLE 10: execution time is measured on CLOCK_MONOTONIC_RAW whatever the clock mode):
+// (execution time is measured on CLOCK_MONOTONIC_RAW whatever the clock mode):
 // EcuTickDone ControlExecTime + Overrun, EcuStatus TaskLoad + DeadlineMisses. Then two
 // lockstep runs must give byte-identical logs, their bus-time timestamps included.
 // First differing line of two logs ("" if equal); gtest's own string diff of multi-MB logs
