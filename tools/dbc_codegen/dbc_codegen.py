@@ -4,7 +4,8 @@
 Usage: dbc_codegen.py --dbc can_dbc/greenwave.dbc --output build/generated/can_dbc/greenwave_dbc.hpp
 
 Emits, in namespace gw::dbc: one struct per message (physical values; integer signals with
-factor 1 / offset 0 as integers, value tables as enums), constexpr ID / DLC / cycle time /
+factor 1 / offset 0 as integers, value tables as enums; a message family, dbc_families.py,
+is one struct template with one set of codecs), constexpr ID / DLC / cycle time /
 E2E layout, pack()/unpack() with range checks, <signal>_is_in_range(), a reflection table
 (kMessages) and generic physical-value access used by trace tools and the canmatrix
 cross-check. Errors in the DBC are printed as `file:line: error: what` and exit with 1.
@@ -22,7 +23,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from dbc_model import Database, DbcError, Message, Signal  # noqa: E402
 from dbc_validate import load  # noqa: E402
 from dbc_names import assign_enum_names, enum_name, value_name, field_type, fnum, int_type, lit, snake  # noqa: E402
-from dbc_families import emit_families  # noqa: E402
+from dbc_families import emit_families, emit_family_struct, find_families, template_name  # noqa: E402
 from dbc_limits import emit_saturated, limit_members  # noqa: E402
 
 
@@ -58,29 +59,36 @@ def emit_enum(out: list[str], name: str, msgs: list[Message], sig: Signal) -> No
     out.append("")
 
 
-def emit_struct(out: list[str], db: Database, msg: Message, index: int) -> None:
+def struct_constants(db: Database, msg: Message, index: int) -> list[tuple[str, str, str, object, str]]:
+    """The constexpr members of a message struct, in order: (C++ type, name, literal, value
+    for arithmetic in a family template or None, trailing comment, with its leading spaces)."""
     cycle = db.attr(msg, "GenMsgCycleTime")
     data_id = db.attr(msg, "GwE2eDataId") or 0
-    if msg.comment:
-        out.append(f"// {msg.comment}")
-    out.append(f"struct {msg.name} {{")
-    out.append(f"  static constexpr std::uint32_t kId = {msg.frame_id:#05x}U;")
-    out.append(f"  static constexpr std::uint8_t kDlc = {msg.dlc};")
-    out.append(f"  static constexpr bool kIsFd = {'true' if msg.is_fd else 'false'};  // VFrameFormat "
-               f"{'StandardCAN_FD' if msg.is_fd else 'StandardCAN'}")
-    out.append(f"  static constexpr std::uint32_t kCycleTimeMs = {cycle}U;  // GenMsgCycleTime, 0 = event")
-    out.append(f"  static constexpr const char* kName = \"{msg.name}\";")
-    out.append(f"  static constexpr Node kSender = Node::{value_name(msg.sender.lower().capitalize())};")
-    out.append(f"  static constexpr std::size_t kIndex = {index};")
-    out.append(f"  static constexpr bool kIsIsoTp = {'true' if db.attr(msg, 'GwIsoTp') else 'false'};")
-    out.append(f"  static constexpr bool kHasE2e = {'true' if data_id else 'false'};")
+    fmt = "StandardCAN_FD" if msg.is_fd else "StandardCAN"
+    c = [("std::uint32_t", "kId", f"{msg.frame_id:#05x}U", msg.frame_id, ""),
+         ("std::uint8_t", "kDlc", f"{msg.dlc}", None, ""),
+         ("bool", "kIsFd", "true" if msg.is_fd else "false", None, f"  // VFrameFormat {fmt}"),
+         ("std::uint32_t", "kCycleTimeMs", f"{cycle}U", None, "  // GenMsgCycleTime, 0 = event"),
+         ("const char*", "kName", f"\"{msg.name}\"", None, ""),
+         ("Node", "kSender", f"Node::{value_name(msg.sender.lower().capitalize())}", None, ""),
+         ("std::size_t", "kIndex", f"{index}", index, ""),
+         ("bool", "kIsIsoTp", "true" if db.attr(msg, "GwIsoTp") else "false", None, ""),
+         ("bool", "kHasE2e", "true" if data_id else "false", None, "")]
     if data_id:
-        out.append(f"  static constexpr std::uint16_t kE2eDataId = {data_id:#06x}U;")
-        out.append("  static constexpr std::uint8_t kE2eCrcByte = 0;        // E2E_CRC: 0|8@1+")
-        out.append("  static constexpr std::uint8_t kE2eCounterBit = 8;     // E2E_Counter: 8|4@1+ (byte 1, low nibble)")
-        out.append(f"  static constexpr std::uint8_t kE2eMaxDeltaCounter = {db.attr(msg, 'GwE2eMaxDeltaCounter')};")
-        out.append(f"  static constexpr std::uint32_t kE2eTimeoutMs = "
-                   f"{cycle * db.attr(msg, 'GwE2eTimeoutCycles')}U;  // GwE2eTimeoutCycles x cycle")
+        c += [("std::uint16_t", "kE2eDataId", f"{data_id:#06x}U", data_id, ""),
+              ("std::uint8_t", "kE2eCrcByte", "0", None, "        // E2E_CRC: 0|8@1+"),
+              ("std::uint8_t", "kE2eCounterBit", "8", None, "     // E2E_Counter: 8|4@1+ (byte 1, low nibble)"),
+              ("std::uint8_t", "kE2eMaxDeltaCounter", f"{db.attr(msg, 'GwE2eMaxDeltaCounter')}", None, ""),
+              ("std::uint32_t", "kE2eTimeoutMs", f"{cycle * db.attr(msg, 'GwE2eTimeoutCycles')}U", None,
+               "  // GwE2eTimeoutCycles x cycle")]
+    return c
+
+
+def _constant_line(ctype: str, name: str, value: str, comment: str) -> str:
+    return f"  static constexpr {ctype} {name} = {value};{comment}"
+
+
+def emit_fields(out: list[str], msg: Message) -> None:
     for sig in msg.signals:
         order = "@0 big-endian" if sig.big_endian else "@1"
         sign = "signed" if sig.signed else "unsigned"
@@ -89,6 +97,15 @@ def emit_struct(out: list[str], db: Database, msg: Message, index: int) -> None:
                    f"{sig.start_bit}|{sig.length}{order} {sign}, x{fnum(sig.factor)} +{fnum(sig.offset)}, "
                    f"[{fnum(sig.minimum)}, {fnum(sig.maximum)}]{unit}")
     out.extend(limit_members(msg))
+
+
+def emit_struct(out: list[str], db: Database, msg: Message, index: int) -> None:
+    if msg.comment:
+        out.append(f"// {msg.comment}")
+    out.append(f"struct {msg.name} {{")
+    for ctype, name, value, _, comment in struct_constants(db, msg, index):
+        out.append(_constant_line(ctype, name, value, comment))
+    emit_fields(out, msg)
     out.append("};")
     out.append("")
 
@@ -110,8 +127,7 @@ def range_check(sig: Signal, value: str) -> str:
             f"{lit(sig.raw_max)}, raw)")
 
 
-def emit_signal_helpers(out: list[str], msg: Message) -> None:
-    ns = snake(msg.name)
+def emit_signal_helpers(out: list[str], msg: Message, ns: str) -> None:
     out.append(f"namespace {ns} {{")
     for sig in msg.signals:
         t = field_type(msg, sig)
@@ -137,9 +153,12 @@ def emit_signal_helpers(out: list[str], msg: Message) -> None:
     out.append("")
 
 
-def emit_pack_unpack(out: list[str], msg: Message) -> None:
-    ns = snake(msg.name)
-    out.append(f"[[nodiscard]] inline Status pack(const {msg.name}& m, std::uint8_t* data) {{")
+def emit_pack_unpack(out: list[str], msg: Message, ns: str, tname: str, template: str) -> None:
+    """pack, unpack, to_physical and from_physical of the struct `tname`; `template` is the
+    template head ("template <std::size_t N>") of a family's shared codecs, or empty."""
+    tmpl = [template] if template else []
+    out.extend(tmpl)
+    out.append(f"[[nodiscard]] inline Status pack(const {tname}& m, std::uint8_t* data) {{")
     out.append("  if (data == nullptr) {")
     out.append("    return Status::null_data;")
     out.append("  }")
@@ -163,14 +182,15 @@ def emit_pack_unpack(out: list[str], msg: Message) -> None:
     out.append("  return Status::ok;")
     out.append("}")
     out.append("")
-    out.append(f"[[nodiscard]] inline Status unpack(const std::uint8_t* data, std::uint8_t len, {msg.name}& m) {{")
+    out.extend(tmpl)
+    out.append(f"[[nodiscard]] inline Status unpack(const std::uint8_t* data, std::uint8_t len, {tname}& m) {{")
     out.append("  if (data == nullptr) {")
     out.append("    return Status::null_data;")
     out.append("  }")
-    out.append(f"  if (len != {msg.name}::kDlc) {{")
+    out.append(f"  if (len != {tname}::kDlc) {{")
     out.append("    return Status::wrong_dlc;")
     out.append("  }")
-    out.append(f"  {msg.name} t{{}};")
+    out.append(f"  {tname} t{{}};")
     out.append("  std::int64_t raw = 0;")
     for sig in msg.signals:
         out.append(f"  raw = {extract_expr(sig)};")
@@ -193,12 +213,14 @@ def emit_pack_unpack(out: list[str], msg: Message) -> None:
     out.append("}")
     out.append("")
     # Generic physical access (values in DBC signal order).
-    out.append(f"inline void to_physical(const {msg.name}& m, double* values) {{")
+    out.extend(tmpl)
+    out.append(f"inline void to_physical(const {tname}& m, double* values) {{")
     for i, sig in enumerate(msg.signals):
         out.append(f"  values[{i}] = static_cast<double>(m.{snake(sig.name)});")
     out.append("}")
-    out.append(f"[[nodiscard]] inline Status from_physical(const double* values, {msg.name}& m) {{")
-    out.append(f"  {msg.name} t{{}};")
+    out.extend(tmpl)
+    out.append(f"[[nodiscard]] inline Status from_physical(const double* values, {tname}& m) {{")
+    out.append(f"  {tname} t{{}};")
     out.append("  std::int64_t raw = 0;")
     for i, sig in enumerate(msg.signals):
         fld = f"t.{snake(sig.name)}"
@@ -289,11 +311,25 @@ def generate(db: Database, dbc_display: str) -> str:
     out.append(HEADER_TOP.format(dbc=dbc_display, bitrate=bitrate, data_bitrate=data_bitrate, nodes=nodes))
     for name, msgs, sig in assign_enum_names(db.messages):
         emit_enum(out, name, msgs, sig)
+    families = find_families(db)
+    family_of = {m.name: base for base, members in families.items() for m in members}
+    index_of = {m.name: i for i, m in enumerate(db.messages)}
+    helpers = {m.name: snake(family_of.get(m.name, m.name)) for m in db.messages}  # signal helper namespace
     for index, msg in enumerate(db.messages):
-        emit_struct(out, db, msg, index)
-        emit_signal_helpers(out, msg)
-        emit_pack_unpack(out, msg)
-        emit_saturated(out, msg)
+        base = family_of.get(msg.name)
+        if base is None:
+            emit_struct(out, db, msg, index)
+            emit_signal_helpers(out, msg, helpers[msg.name])
+            emit_pack_unpack(out, msg, helpers[msg.name], msg.name, "")
+            emit_saturated(out, msg, msg.name, "")
+        elif msg is families[base][0]:  # the family's one layout, where its first member stands
+            members = families[base]
+            constants = [struct_constants(db, m, index_of[m.name]) for m in members]
+            emit_family_struct(out, base, members, constants, emit_fields)
+            tname = f"{template_name(base)}<N>"
+            emit_signal_helpers(out, msg, helpers[msg.name])
+            emit_pack_unpack(out, msg, helpers[msg.name], tname, "template <std::size_t N>")
+            emit_saturated(out, msg, tname, "template <std::size_t N>")
     emit_families(out, db)
     out.append(f"inline constexpr std::size_t kMessageCount = {len(db.messages)};")
     out.append("inline constexpr MessageInfo kMessages[kMessageCount] = {")
@@ -302,7 +338,7 @@ def generate(db: Database, dbc_display: str) -> str:
         receivers = sorted({db.nodes.index(r) for s in msg.signals for r in s.receivers if r in db.nodes})
         mask = sum(1 << r for r in receivers)
         timeout = db.attr(msg, "GenMsgCycleTime") * db.attr(msg, "GwE2eTimeoutCycles") if data_id else 0
-        ns = snake(msg.name)
+        ns = helpers[msg.name]
         out.append(f"    {{{msg.frame_id:#05x}U, \"{msg.name}\", {msg.dlc}, {'true' if msg.is_fd else 'false'}, "
                    f"{db.attr(msg, 'GenMsgCycleTime')}U, "
                    f"Node::{value_name(msg.sender.lower().capitalize())}, {mask:#04x}U, "

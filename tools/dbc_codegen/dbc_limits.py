@@ -38,14 +38,17 @@ def limit_members(msg: Message) -> list[str]:
     return out
 
 
-def emit_saturated(out: list[str], msg: Message) -> None:
-    out.append(f"// {msg.name} with every non-enum signal clamped into its DBC [min|max].")
-    out.append(f"[[nodiscard]] constexpr {msg.name} saturated({msg.name} m) {{")
+def emit_saturated(out: list[str], msg: Message, tname: str, template: str) -> None:
+    """saturated() of the struct `tname` (a family's template when `template` is its head)."""
+    out.append(f"// {tname} with every non-enum signal clamped into its DBC [min|max].")
+    if template:
+        out.append(template)
+    out.append(f"[[nodiscard]] constexpr {tname} saturated({tname} m) {{")
     for sig in msg.signals:
         if sig.values:
             continue
         f = f"m.{snake(sig.name)}"
-        lo, hi = f"{msg.name}::k{sig.name}Min", f"{msg.name}::k{sig.name}Max"
+        lo, hi = f"{tname}::k{sig.name}Min", f"{tname}::k{sig.name}Max"
         t = field_type(msg, sig)
         if t == "double":
             out.append(f"  {f} = {f} < {lo} ? {lo} : ({f} > {hi} ? {hi} : {f});")
