@@ -17,3 +17,9 @@ add_test(NAME dbc.generator_rejects_bad_dbc
 gw_test(gw_busload_test SOURCES busload_test.cpp DEPS gw_busload)
 
 gw_benchmark(gw_dbc_codec_benchmark SOURCES codec_benchmark.cpp DEPS gw_can_codec)
+
+# Message families: one struct template and one set of codecs per family (greenwave.dbc and
+# the fixture families/families.dbc, whose header is compiled with the firmware warnings and run).
+add_test(NAME dbc.generator_families
+  COMMAND ${GREENWAVE_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/families/run_families_test.py
+          ${PROJECT_SOURCE_DIR}/tools/dbc_codegen/dbc_codegen.py ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
