@@ -70,6 +70,13 @@ bool FaultInjector::silenced(std::size_t k, double t_s) const {
   return spec_.silence.contains(t_s) && on_channel(spec_.silence_channel, k);
 }
 
+// Held frames due by `tick`: a prefix of the queue (it is ordered by due tick).
+std::size_t FaultInjector::due_count(const std::vector<Held>& q, long tick) {
+  std::size_t n = 0;
+  while (n < q.size() && q[n].due_tick <= tick) ++n;
+  return n;
+}
+
 void FaultInjector::push_held(std::vector<Held>& q, Held h) {
   // Ordered by due tick, first in first out among equals.
   auto it = std::upper_bound(q.begin(), q.end(), h, [](const Held& a, const Held& b) { return a.due_tick < b.due_tick; });
@@ -160,14 +167,16 @@ void FaultInjector::down(std::size_t k, const hal::CanFrame& f, long tick, doubl
 void FaultInjector::down_due(std::size_t k, long tick, double t_s, std::vector<hal::CanFrame>& out) {
   if (!released_ || k >= ch_.size()) return;
   auto& q = ch_[k].down_held;
-  while (!q.empty() && q.front().due_tick <= tick) {
-    if (silenced(k, t_s)) {
+  const std::size_t due = due_count(q, tick);
+  const bool quiet = silenced(k, t_s);
+  for (std::size_t i = 0; i < due; ++i) {
+    if (quiet) {
       ++counts_.silenced;
     } else {
-      out.push_back(q.front().frame);
+      out.push_back(q[i].frame);
     }
-    q.erase(q.begin());
   }
+  q.erase(q.begin(), q.begin() + static_cast<std::ptrdiff_t>(due));
   if (spec_.babble.contains(t_s) && on_channel(spec_.babble_channel, k) && !silenced(k, t_s)) {
     hal::CanFrame b;
     b.id = spec_.babble_id;
@@ -193,10 +202,9 @@ void FaultInjector::up(std::size_t k, const hal::CanFrame& f, long tick, double 
 void FaultInjector::up_due(std::size_t k, long tick, std::vector<hal::CanFrame>& out) {
   if (!released_ || k >= ch_.size()) return;
   auto& q = ch_[k].up_held;
-  while (!q.empty() && q.front().due_tick <= tick) {
-    out.push_back(q.front().frame);
-    q.erase(q.begin());
-  }
+  const std::size_t due = due_count(q, tick);
+  for (std::size_t i = 0; i < due; ++i) out.push_back(q[i].frame);
+  q.erase(q.begin(), q.begin() + static_cast<std::ptrdiff_t>(due));
 }
 
 bool FaultInjector::v2v_lost(std::size_t k, double t_s) {

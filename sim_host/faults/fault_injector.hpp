@@ -73,6 +73,7 @@ class FaultInjector final : public FrameFaults {
                   std::vector<Held>& held, std::vector<hal::CanFrame>& out);
   bool silenced(std::size_t k, double t_s) const;
   static void push_held(std::vector<Held>& q, Held h);
+  static std::size_t due_count(const std::vector<Held>& q, long tick);
   // Frames one channel carries in one tick, each direction, with room to spare: VehicleState,
   // Radar, SPaT and its MAC per light, beacons and their MACs, ISO-TP relays, ECU frames.
   static constexpr std::size_t kHeldFramesPerTick = 64;

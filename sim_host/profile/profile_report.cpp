@@ -129,21 +129,15 @@ int profile_command(const std::string& run_dir, std::ostream& out, std::ostream&
   }
   // The run's worst control figures over all ECUs, releases not preempted.
   double np99 = 0, npmax = 0, heap_total = 0;
+  // The control path inside the ECUs (VehicleState read → SpeedCommand sent: the node's own
+  // processing, since a node reads its port at the release) and the CPU load, each the worst
+  // ECU's. The host's view below adds the bus and the wait for the release.
+  double lat50 = 0, lat99 = 0, latmax = 0, lat_n = 0, load_total = 0;
+  std::vector<double> load_task(gw::fw::kTaskCount, 0.0);
   for (const auto& e : ecus) {
     np99 = std::max(np99, num(e.stats["tasks"]["control"], "exec_clean_pct_us", "p99"));
     npmax = std::max(npmax, num(e.stats["tasks"]["control"], "exec_clean_pct_us", "max"));
     heap_total += num(e.stats, "heap", "allocs_after_init");
-  }
-  out << fmt::format("control over {} ECUs, not preempted: worst p99 {:.1f} us, worst max {:.1f} us; heap allocations "
-                     "after init {:.0f}\n",
-                     ecus.size(), np99, npmax, heap_total);
-  // The control path end to end (VehicleState read → SpeedCommand sent) and the CPU load,
-  // each the worst ECU's. Under the lockstep clock both frames are exchanged within one
-  // release, so the latency is the node's own processing; in real time it includes the wait
-  // for the release after the frame.
-  double lat50 = 0, lat99 = 0, latmax = 0, lat_n = 0, load_total = 0;
-  std::vector<double> load_task(gw::fw::kTaskCount, 0.0);
-  for (const auto& e : ecus) {
     const json l = e.stats.value("latency", json::object()).value("vehicle_state_to_speed_command_us", json::object());
     lat50 = std::max(lat50, num(l, "p50"));
     lat99 = std::max(lat99, num(l, "p99"));
@@ -153,6 +147,9 @@ int profile_command(const std::string& run_dir, std::ostream& out, std::ostream&
     for (std::size_t i = 0; i < gw::fw::kTaskCount; ++i)
       load_task[i] = std::max(load_task[i], num(e.stats["tasks"], gw::fw::kTaskTable[i].name, "cpu_load_pct"));
   }
+  out << fmt::format("control over {} ECUs, not preempted: worst p99 {:.1f} us, worst max {:.1f} us; heap allocations "
+                     "after init {:.0f}\n",
+                     ecus.size(), np99, npmax, heap_total);
   out << fmt::format("VehicleState read -> SpeedCommand sent, in the ECUs, over {:.0f} commands: worst p50 {:.1f} us, "
                      "worst p99 {:.1f} us, worst max {:.1f} us\n",
                      lat_n, lat50, lat99, latmax);
