@@ -5,8 +5,10 @@
 //   forge-spat    SpatLightK with the phase inverted (green while the light is red, the time
 //                 to change kept), E2E-valid with the next counter, with a SpatAuthK whose MAC it
 //                 cannot compute (random) and a plausible freshness (the last overheard + 1).
-//   replay-spat   records genuine SpatLightK + SpatAuthK pairs for --record-s, then replays them
-//                 oldest first, one pair per period: valid MACs from an earlier cycle.
+//   replay-spat   records the first --record-pairs genuine SpatLightK + SpatAuthK pairs of each
+//                 channel, then replays them oldest first, one pair per period: valid MACs from
+//                 an earlier cycle. Counting pairs, not seconds, keeps the attack inside the run
+//                 whatever its speed (lockstep runs go many times faster than real time).
 //   forge-beacon  V2vBeaconRx claiming hard braking (u = a = −5 m/s²) as the predecessor,
 //                 signed with the key of --sign-as (another vehicle's key: a forged sender).
 //   flood         SpatAuthK and V2vAuthRx with random MACs (and their PDUs), as fast as
@@ -58,14 +60,15 @@ struct Args {
   double period_ms = 5.0;
   double duration_s = 1e9;
   double wait_s = 30.0;
-  double record_s = 2.0;
+  int record_pairs = 20;  // 2 s of SPaT at its 10 Hz cycle
+  bool record_pairs_given = false;
   std::uint64_t seed = 1;
 };
 
 const char* kUsage =
     "usage: greenwave-attack --bus URI [--bus URI ...] --attack forge-spat|replay-spat|forge-beacon|flood\n"
     "       [--light K] [--key-file F --sign-as ecuNN] [--period-ms P] [--duration-s S] [--wait-s W]\n"
-    "       [--record-s R] [--seed N]";
+    "       [--record-pairs N] [--seed N]";
 
 // One channel as the attacker sees it: the last frames overheard and what it recorded.
 struct Channel {
@@ -74,6 +77,7 @@ struct Channel {
   gw::hal::CanFrame last_spat{}, last_spat_auth{}, last_beacon{}, last_beacon_auth{};
   bool have_spat = false, have_spat_auth = false, have_beacon = false, have_beacon_auth = false;
   std::deque<std::pair<gw::hal::CanFrame, gw::hal::CanFrame>> recorded;  // replay: (SpatLightK, SpatAuthK)
+  bool recorded_all = false;  // replay: --record-pairs reached, replaying from now on
   gw::hal::CanFrame pending_spat{};
   bool pending = false;
 };
@@ -105,7 +109,7 @@ int main(int argc, char** argv) {
       else if (v[i] == "--period-ms") a.period_ms = std::stod(val());
       else if (v[i] == "--duration-s") a.duration_s = std::stod(val());
       else if (v[i] == "--wait-s") a.wait_s = std::stod(val());
-      else if (v[i] == "--record-s") a.record_s = std::stod(val());
+      else if (v[i] == "--record-pairs") a.record_pairs = std::stoi(val()), a.record_pairs_given = true;
       else if (v[i] == "--seed") a.seed = std::stoull(val());
       else if (v[i] == "--help" || v[i] == "-h") {
         std::printf("%s\n", kUsage);
@@ -121,6 +125,8 @@ int main(int argc, char** argv) {
   if (a.light < 0 || a.light >= static_cast<int>(gw::dbc::kSpatLightCount))
     return bad(fmt::format("--light {}: lights are 0..{}", a.light, gw::dbc::kSpatLightCount - 1));
   if (!(a.period_ms > 0.0)) return bad("--period-ms must be > 0");
+  if (a.record_pairs < 1) return bad("--record-pairs must be >= 1");
+  if (a.record_pairs_given && a.attack != "replay-spat") return bad("--record-pairs applies to --attack replay-spat only");
   if (!a.sign_as.empty() && a.attack != "forge-beacon") return bad("--sign-as applies to --attack forge-beacon only");
   if (a.sign_as.empty() != a.key_file.empty()) return bad("--key-file and --sign-as go together");
   gw::fw::secoc::Signer insider;
@@ -185,7 +191,6 @@ int main(int argc, char** argv) {
   };
 
   bool running = false;
-  double run_start = 0.0;
   while (!g_stop.load() && mono_s() - start < a.duration_s) {
     // Overhear.
     for (auto& c : ch) {
@@ -195,14 +200,16 @@ int main(int argc, char** argv) {
         if (!running && f.id == gw::dbc::SimSync::kId && gw::dbc::unpack(f.data, f.len, sync) == gw::dbc::Status::ok &&
             sync.command == gw::dbc::SimSyncCommand::run) {
           running = true;
-          run_start = mono_s();
         }
         if (f.id == spat_id) {
           c.last_spat = f, c.have_spat = true;
           c.pending_spat = f, c.pending = true;
         } else if (f.id == spat_auth_id) {
           c.last_spat_auth = f, c.have_spat_auth = true;
-          if (c.pending && a.attack == "replay-spat" && mono_s() - start < a.record_s) c.recorded.emplace_back(c.pending_spat, f);
+          if (c.pending && a.attack == "replay-spat" && !c.recorded_all) {
+            c.recorded.emplace_back(c.pending_spat, f);
+            c.recorded_all = c.recorded.size() >= static_cast<std::size_t>(a.record_pairs);
+          }
           c.pending = false;
         } else if (f.id == gw::dbc::V2vBeaconRx::kId) {
           c.last_beacon = f, c.have_beacon = true;
@@ -233,8 +240,7 @@ int main(int argc, char** argv) {
         (void)gw::fw::e2e_protect(spat_data_id, next_counter(c.last_spat), f.data, f.len);
         send(c, f);
         send(c, auth_frame(spat_auth_id, f, freshness_of(c.last_spat_auth) + 1U));
-      } else if (a.attack == "replay-spat" && now - start >= a.record_s && now - run_start >= 0.0 &&
-                 !c.recorded.empty()) {
+      } else if (a.attack == "replay-spat" && c.recorded_all) {
         const auto pair = c.recorded.front();
         c.recorded.pop_front();
         c.recorded.push_back(pair);  // round and round: every recorded pair again and again

@@ -8,7 +8,7 @@ foreach(_atk forge-spat replay-spat forge-beacon flood)
     # An insider: vehicle 5's own key, signing beacons on the channels of vehicles 2..4.
     set(_extra --channels 2,3,4 -- --key-file ${CMAKE_CURRENT_SOURCE_DIR}/secoc_short.keys --sign-as ecu05 --period-ms 2)
   elseif(_atk STREQUAL "replay-spat")
-    set(_extra -- --record-s 3 --period-ms 2)
+    set(_extra -- --record-pairs 20 --period-ms 2)
   else()
     set(_extra -- --period-ms 2)
   endif()

@@ -37,7 +37,7 @@ set_tests_properties(vm.canfd_candump_interop vm.isotp_fd_kernel_interop PROPERT
 # past the lockstep's 10 s tick deadline (the run then stops, "ECU node(s) late").
 foreach(_atk forge-spat replay-spat)
   if(_atk STREQUAL "replay-spat")
-    set(_extra --record-s 3 --period-ms 20)
+    set(_extra --record-pairs 20 --period-ms 20)
   else()
     set(_extra --period-ms 20)
   endif()
