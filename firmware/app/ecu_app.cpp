@@ -22,13 +22,16 @@ void EcuApp::init(const EcuCalibration& cal) {
   lag_replans_ = 0;
   spat_replans_ = 0;
   spat_guard_ticks_ = 0;
+  gap_guard_ticks_ = 0;
   spat_guarded_ = {};
   spat_guard_until_plan_ = false;
   midrun_plan_ = false;
   radar_seen_ = false;
   radar_was_lost_ = false;
   radar_lost_since_plan_ = false;
+  ahead_accel_.reset();
   t_min_count_ = 0;
+  light_t_min_count_ = 0;
   platoon_ = PlatoonState{};
   table_seq_ = 0;
   window_lag_ = {};
@@ -64,13 +67,22 @@ void EcuApp::start_dp(double s0_m, double v0_mps, double t0_s) {
   p.a_min_mps2 = cal_.vehicle.accel_min_mps2;
   p.a_max_mps2 = cal_.vehicle.accel_max_mps2;
   p.velocity_step_mps = cal_.velocity_step_mps;
-  if (t_min_count_ > 0) {
-    // t_min_ is indexed from the calibrated start s0 (point k at s0 + k·ds); a plan from
-    // further along the route (SPaT change, lag re-plan) starts `off` points into it.
-    const int off = s0_m > cal_.s0_m ? static_cast<int>((s0_m - cal_.s0_m) / cal_.ds_m + 0.5) : 0;
-    if (off < t_min_count_) {
-      p.t_min_s = t_min_.data() + off;
-      p.t_min_count = t_min_count_ - off;
+  if (light_t_min_count_ > 0) {
+    // A new leader's bounds sit at the stop lines of this plan's own grid (point k at
+    // s0 + k·ds), which a plan from further along the route (SPaT change, lag re-plan) shifts.
+    t_min_count_ = 0;
+    for (int i = 0; i < light_t_min_count_; ++i) {
+      const int k = light_point_index(cal_.lights[static_cast<unsigned>(i)].position_m, s0_m, cal_.ds_m);
+      if (k >= 1 && k <= kMaxSteps && k + 1 > t_min_count_) t_min_count_ = k + 1;
+    }
+    for (int k = 0; k < t_min_count_; ++k) t_min_[static_cast<unsigned>(k)] = -1e300;
+    for (int i = 0; i < light_t_min_count_; ++i) {
+      const int k = light_point_index(cal_.lights[static_cast<unsigned>(i)].position_m, s0_m, cal_.ds_m);
+      if (k >= 1 && k <= kMaxSteps) t_min_[static_cast<unsigned>(k)] = light_t_min_[static_cast<unsigned>(i)];
+    }
+    if (t_min_count_ > 0) {
+      p.t_min_s = t_min_.data();
+      p.t_min_count = t_min_count_;
     }
   }
   key_ = make_plan_key(p, cal_.departure_bucket_s);
@@ -147,7 +159,7 @@ bool EcuApp::update_spat(const gw::model::SignalTiming* lights, int count, doubl
 void EcuApp::resume_in_run(double now_s, double position_m, double speed_mps, double accel_mps2) {
   recovering_ = true;
   cacc_.reset(accel_mps2, speed_mps < 0.1);  // ACC headway first, bumpless from the plant's a
-  t_min_count_ = 0;
+  light_t_min_count_ = 0;
   if (cal_.node_index == 1) {
     decision_ = RoleDecision{};
     decision_.leader = true;
@@ -201,15 +213,11 @@ void EcuApp::begin_new_leader(const MotionProfile& predecessor) {
   // metre would only be checked on the DP's labels (price_search.hpp).
   fill_min_arrival_times(predecessor, cal_.predecessor_length_m, cal_.cacc.standstill_m, cal_.cacc.headway_s,
                          cal_.s0_m, cal_.ds_m, kMaxSteps + 1, t_min_.data());
-  t_min_count_ = 0;
-  std::array<bool, kMaxSteps + 1> at_light{};
+  light_t_min_count_ = 0;
   for (int i = 0; i < cal_.light_count; ++i) {
     const int k = light_point_index(cal_.lights[static_cast<unsigned>(i)].position_m, cal_.s0_m, cal_.ds_m);
-    if (k >= 1 && k <= kMaxSteps) at_light[static_cast<unsigned>(k)] = true;
-  }
-  for (int k = 0; k <= kMaxSteps; ++k) {
-    if (at_light[static_cast<unsigned>(k)]) t_min_count_ = k + 1;
-    else t_min_[static_cast<unsigned>(k)] = -1e300;
+    light_t_min_[static_cast<unsigned>(i)] = k >= 1 && k <= kMaxSteps ? t_min_[static_cast<unsigned>(k)] : -1e300;
+    light_t_min_count_ = i + 1;
   }
   window_lag_ = {};
   start_dp(cal_.s0_m, 0.0, 0.0);
@@ -282,41 +290,100 @@ TrackerReference EcuApp::reference_at(double position_m) const {
   return ref;
 }
 
-ControlOutputs EcuApp::control_step(const ControlInputs& in) {
-  ControlOutputs out = control_core(in);
-  if (active_ != nullptr || recovering_) spat_guard(in, out);
+ControlOutputs EcuApp::control_step(const ControlInputs& in_raw) {
+  bool radar_lost = false;
+  const ControlInputs in = with_radar_hold(in_raw, radar_lost);
+  ControlOutputs out = control_core(in, radar_lost);
+  if (active_ != nullptr || recovering_) {
+    spat_guard(in, out);
+    gap_guard(in, out);
+  }
   return out;
+}
+
+void EcuApp::gap_guard(const ControlInputs& in, ControlOutputs& out) {
+  if (!in.radar_valid) return;
+  GapGuardInputs g;
+  g.gap_m = in.gap_m;
+  g.gap_rate_mps = in.gap_rate_mps;
+  g.speed_mps = in.speed_mps;
+  double a = ahead_accel_.accel();
+  if (in.beacon_received && in.beacon_age_s <= cal_.cacc.beacon_timeout_s) {
+    if (in.pred_accel_mps2 < a) a = in.pred_accel_mps2;
+    if (in.pred_command_mps2 < a) a = in.pred_command_mps2;
+  }
+  g.ahead_decel_mps2 = a < 0.0 ? -a : 0.0;
+  g.floor_m = kGapGuardFloorM;
+  g.lag_s = cal_.vehicle.driveline_lag_s + cal_.cacc.period_s;
+  const double limit = -cal_.vehicle.accel_min_mps2;
+  const double b = gap_guard_decel(g, limit > 0.0 ? limit : 1.0);
+  if (b < kGapGuardEngageMps2 || -b >= out.command_mps2) return;
+  out.command_mps2 = -b;
+  out.safety_override = true;
+  if (gap_guard_ticks_ < UINT32_MAX) ++gap_guard_ticks_;
 }
 
 // Time from standstill-or-v to cover d at constant acceleration a > 0 (d = v·t + a·t²/2).
 static double time_to_cover(double d, double v, double a) { return (-v + std::sqrt(v * v + 2.0 * a * d)) / a; }
 
+// The same, with the speed capped at v_max once reached (v_max ≤ 0: no cap).
+static double time_to_cover_capped(double d, double v, double a, double v_max) {
+  if (a <= 0.0) return d / (v > 0.5 ? v : 0.5);
+  if (v_max <= 0.0 || v >= v_max) return v_max > 0.0 ? d / (v > 0.5 ? v : 0.5) : time_to_cover(d, v, a);
+  const double d_up = (v_max * v_max - v * v) / (2.0 * a);
+  return d <= d_up ? time_to_cover(d, v, a) : (v_max - v) / a + (d - d_up) / v_max;
+}
+
 void EcuApp::spat_guard(const ControlInputs& in, ControlOutputs& out) {
   if (spat_guard_until_plan_ && phase_ == PlanPhase::ready && drive_mode() == DriveMode::leader) {
     spat_guard_until_plan_ = false;
     spat_guarded_ = {};
-    return;
   }
+  const double v = in.speed_mps;
   for (int i = 0; i < cal_.light_count; ++i) {
     const auto u = static_cast<unsigned>(i);
-    if (!spat_guarded_[u]) continue;
     const auto& light = cal_.lights[u];
     const double d = light.position_m - in.position_m;  // front bumper to the stop line
     if (d <= 0.0) {
       spat_guarded_[u] = false;  // passed
       continue;
     }
-    // The arrival lies between the earliest (full acceleration) and, near the line, a slow
-    // start at kSpatGuardEngageMps2, elsewhere the current speed held; it must be green over
-    // all of it, with the green margin left at the end.
-    const double v = in.speed_mps;
     const bool near = d <= kSpatGuardHoldM && v <= kSpatGuardHoldSpeedMps;
-    const double a_max = cal_.vehicle.accel_max_mps2 > 0.0 ? cal_.vehicle.accel_max_mps2 : 1.0;
-    const double t_early = in.now_s + time_to_cover(d, v, a_max);
-    const double t_late =
-        in.now_s + (near ? time_to_cover(d, v, kSpatGuardEngageMps2) : d / (v > 0.5 ? v : 0.5));
-    const bool green_arrival =
-        light.is_green(t_early) && light.time_to_change(t_early) >= (t_late - t_early) + cal_.green_margin_s;
+    bool green_arrival = true;
+    if (spat_guarded_[u]) {
+      // A changed light: the arrival lies between the earliest (full acceleration) and, near
+      // the line, a slow start at kSpatGuardEngageMps2, elsewhere the current speed held; it
+      // must be green over all of it, with the green margin left at the end.
+      const double a_max = cal_.vehicle.accel_max_mps2 > 0.0 ? cal_.vehicle.accel_max_mps2 : 1.0;
+      const double t_early = in.now_s + time_to_cover(d, v, a_max);
+      const double t_late =
+          in.now_s + (near ? time_to_cover(d, v, kSpatGuardEngageMps2) : d / (v > 0.5 ? v : 0.5));
+      green_arrival =
+          light.is_green(t_early) && light.time_to_change(t_early) >= (t_late - t_early) + cal_.green_margin_s;
+    } else {
+      // A light the role and the plan were decided for: the expected arrival must be green.
+      // A leader on its plan arrives at the plan's time there plus its lag behind the plan;
+      // a follower (or a leader without a plan) at its current speed; near the line, slow, at
+      // a slow start. The arrival must leave kStopGuardMarginS of the green.
+      double t_arrive = 0.0;
+      if (near) {
+        // Held at the line: released when even a start at full acceleration arrives in green.
+        const double a_max = cal_.vehicle.accel_max_mps2 > 0.0 ? cal_.vehicle.accel_max_mps2 : 1.0;
+        t_arrive = in.now_s + time_to_cover(d, v, a_max);
+      } else if (drive_mode() == DriveMode::leader && active_ != nullptr && !recovering_ && !out.safety_override) {
+        // A leader that is free to follow its plan arrives at the plan's time there plus its
+        // lag behind the plan, but it catches up with a lag: only if even full acceleration
+        // (to the speed limit) arrives in red is the light lost.
+        const TrackerReference here = reference_at(in.position_m);
+        const TrackerReference there = reference_at(light.position_m);
+        const double t_plan = there.time_s + (in.now_s - here.time_s);
+        t_arrive = in.now_s + time_to_cover_capped(d, v, cal_.vehicle.accel_max_mps2, cal_.speed_limit_mps);
+        if (light.is_green(t_plan) && light.time_to_change(t_plan) >= kStopGuardMarginS) t_arrive = t_plan;
+      } else {
+        t_arrive = in.now_s + d / (v > 0.5 ? v : 0.5);
+      }
+      green_arrival = light.is_green(t_arrive) && light.time_to_change(t_arrive) >= kStopGuardMarginS;
+    }
     if (green_arrival) continue;
     double u_stop = 0.0;
     if (near) {
@@ -329,19 +396,25 @@ void EcuApp::spat_guard(const ControlInputs& in, ControlOutputs& out) {
     if (u_stop < out.command_mps2) {
       out.command_mps2 = u_stop;
       out.safety_override = true;
+      // The CACC restarts from the applied command: when the light is green again the
+      // vehicle moves off from here, not with the command its filter wound up meanwhile.
+      cacc_.reset(u_stop);
       if (spat_guard_ticks_ < UINT32_MAX) ++spat_guard_ticks_;
     }
   }
 }
 
-ControlOutputs EcuApp::control_core(const ControlInputs& in_raw) {
-  ControlOutputs out;
+ControlInputs EcuApp::with_radar_hold(const ControlInputs& in_raw, bool& radar_lost) {
   ControlInputs in = in_raw;
   // Radar hold (kRadarHoldS): a vehicle with a predecessor always has a target, so a missing
   // reading is a sensor dropout, not free road.
-  bool radar_lost = false;
+  radar_lost = false;
   if (in.radar_valid) {
-    if (radar_was_lost_) cacc_.reset(in.accel_mps2);  // in ACC headway first, from the plant's a
+    if (radar_was_lost_) {
+      cacc_.reset(in.accel_mps2);  // in ACC headway first, from the plant's a
+      ahead_accel_.reset();
+    }
+    ahead_accel_.update(in.now_s, in.gap_rate_mps, in.accel_mps2, kAheadAccelFilterS);
     radar_was_lost_ = false;
     radar_seen_ = true;
     radar_gap_m_ = in.gap_m;
@@ -359,6 +432,11 @@ ControlOutputs EcuApp::control_core(const ControlInputs& in_raw) {
       radar_lost_since_plan_ = true;
     }
   }
+  return in;
+}
+
+ControlOutputs EcuApp::control_core(const ControlInputs& in, bool radar_lost) {
+  ControlOutputs out;
   // The CACC runs in every mode so that its filter state is always current: a leader's safety
   // limit and a hand-over to following are then bumpless.
   CaccInputs ci;

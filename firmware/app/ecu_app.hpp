@@ -15,6 +15,7 @@
 #include "firmware/app/ecu_calibration.hpp"
 #include "firmware/app/platoon_state.hpp"
 #include "firmware/control/cacc_controller.hpp"
+#include "firmware/control/gap_guard.hpp"
 #include "firmware/control/trajectory_tracker.hpp"
 #include "firmware/model/motor_map.hpp"
 #include "firmware/planner/dp_planner.hpp"
@@ -48,22 +49,46 @@ inline constexpr double kRadarLostDecelMps2 = -1.0;
 // radar loss a new leader held back by its spacing limit keeps its plan, as in the paper.)
 inline constexpr double kReplanLagS = 5.0;
 
-// A light whose timing changed at run time (a confirmed SPaT change, update_spat) is guarded
-// by every vehicle that has not passed it: a follower's place behind its leader, and a
-// leader's plan, were decided for the old timing (the initial leader drops the guard once its
-// re-plan for the new timing is ready). At the guarded light the vehicle estimates its
-// arrival window (earliest: full acceleration; latest: its current speed held, or near the
-// line a slow start); if that window is not all green with the calibration's green margin
-// left, and stopping at the stop line needs at least
-// kSpatGuardEngageMps2, it brakes at the rate that stops it there (its command is only ever
-// lowered). Stopping harder than kSpatGuardMaxMps2 is the dilemma zone: it goes on. Within
+// Stop-line guard (EcuApp::spat_guard), at every light the vehicle has not passed: Condition 1
+// decided each vehicle's place before release, for the fault-free platoon; at run time faults
+// stretch the platoon (V2V loss: ACC at the longer headway, lost frames, radar dropouts) and a
+// follower's arrival can slip past the green. Each period the vehicle estimates its arrival at
+// the stop lines ahead: a leader free to follow its plan at the plan's time there plus its
+// current lag behind the plan, or, if that is red, at full acceleration to the speed limit
+// (it catches up with a lag); a vehicle held at the line at full acceleration from there; any
+// other vehicle at its current speed. The arrival must be green with kStopGuardMarginS of it
+// left. In a fault-free run the guard never acts (paper-I and paper-II are unchanged by it).
+// A light whose timing changed at run time (a confirmed SPaT change, update_spat) is checked
+// harder, since a follower's place behind its leader, and a leader's plan, were decided for the
+// old timing (the initial leader drops this once its re-plan for the new timing is ready):
+// the whole arrival window (earliest: full acceleration; latest: its current speed held, or
+// near the line a slow start) must be green with the calibration's green margin left.
+// Either way, if the arrival is not green and stopping at the stop line needs at least
+// kSpatGuardEngageMps2, the vehicle brakes at the rate that stops it there (its command is only
+// ever lowered). Stopping harder than kSpatGuardMaxMps2 is the dilemma zone: it goes on. Within
 // kSpatGuardHoldM of the line, slow, it holds there until the arrival is green. Named
 // defaults: 3.0 m/s² is the deceleration of the ITE yellow-interval formula (10 ft/s²,
-// Gazis, Herman & Maradudin 1960); 1 m/s² and 2 m/s are ours.
+// Gazis, Herman & Maradudin 1960); 1 m/s², 2 m and 2 m/s are ours; kStopGuardMarginS = 0: the arrival only has to be green.
+inline constexpr double kStopGuardMarginS = 0.0;
 inline constexpr double kSpatGuardEngageMps2 = 1.0;
 inline constexpr double kSpatGuardMaxMps2 = 3.0;
 inline constexpr double kSpatGuardHoldM = 2.0;
 inline constexpr double kSpatGuardHoldSpeedMps = 2.0;
+
+// Gap guard (firmware/control/gap_guard.hpp): below every command of a vehicle whose radar
+// sees (or holds) a target, the braking that keeps the gap at or above kGapGuardFloorM when
+// the vehicle ahead keeps braking as its beacon says. It lowers the command only when that
+// braking is at least kGapGuardEngageMps2 (half the usual −4 m/s² command limit: an emergency
+// brake, not a comfort one), so a controller that keeps its distance is left alone. It is what stops a string safely when its controller does not: the paper's CACC
+// gains correct a spacing error very slowly (k_p = 0.001), and a follower in radar-only ACC
+// behind a vehicle braking to a stop at a light would otherwise close below r. Named
+// defaults: half the paper's standstill distance r = 2 m, and 2 m/s².
+// The braking of the vehicle ahead is its beacon's when one is fresh, else (or if harder) the
+// radar's estimate, filtered over kAheadAccelFilterS (ours: two radar-rate quanta of 0.01 m/s
+// over 0.2 s make 0.05 m/s²).
+inline constexpr double kGapGuardFloorM = 1.0;
+inline constexpr double kGapGuardEngageMps2 = 2.0;
+inline constexpr double kAheadAccelFilterS = 0.2;
 
 // round: the `platoon` leader plan's candidate profile (docs/platoon_leader.md) — published
 // and sent on, but the role is not final until the round's leader commits.
@@ -112,8 +137,10 @@ class EcuApp {
   std::uint32_t lag_replans() const { return lag_replans_; }
   // Re-plans started because a confirmed SPaT change altered the lights the plan was made for.
   std::uint32_t spat_replans() const { return spat_replans_; }
-  // Control periods in which the changed-light guard lowered the command (kSpatGuard*).
+  // Control periods in which the stop-line guard lowered the command (kSpatGuard*).
   std::uint32_t spat_guard_ticks() const { return spat_guard_ticks_; }
+  // Control periods in which the gap guard lowered the command (kGapGuard*).
+  std::uint32_t gap_guard_ticks() const { return gap_guard_ticks_; }
 
   // SPaT received at run time. If it differs from the plan's signal timing, the cache slots
   // planned for the old timing are invalidated and a leader re-plans from its current state
@@ -170,8 +197,12 @@ class EcuApp {
   void start_dp(double s0_m, double v0_mps, double t0_s);
   void publish_profile();
   TrackerReference reference_at(double position_m) const;
-  ControlOutputs control_core(const ControlInputs& in);
+  // The inputs with a missing radar reading extrapolated for kRadarHoldS; radar_lost: a
+  // vehicle with a predecessor has no gap to follow.
+  ControlInputs with_radar_hold(const ControlInputs& in, bool& radar_lost);
+  ControlOutputs control_core(const ControlInputs& in, bool radar_lost);
   void spat_guard(const ControlInputs& in, ControlOutputs& out);
+  void gap_guard(const ControlInputs& in, ControlOutputs& out);
 
   EcuCalibration cal_{};
   gw::model::MotorMap map_{};
@@ -183,7 +214,11 @@ class EcuApp {
   PlanKey key_{};
   const TrajectoryTable* active_ = nullptr;
   TrajectoryTable predicted_table_{};  // a follower's own predicted profile, for its successor
-  // A new leader's earliest arrival per point (behind its predecessor); see min_arrival.hpp.
+  // A new leader's earliest arrival at each stop line (behind its predecessor; see
+  // min_arrival.hpp), and the per-point bounds of the plan being solved, built from them on
+  // that plan's grid.
+  std::array<double, kMaxLights> light_t_min_{};
+  int light_t_min_count_ = 0;
   std::array<double, kMaxSteps + 1> t_min_{};
   int t_min_count_ = 0;
   MotionProfile own_{};
@@ -203,6 +238,7 @@ class EcuApp {
   std::uint32_t lag_replans_ = 0;
   std::uint32_t spat_replans_ = 0;
   std::uint32_t spat_guard_ticks_ = 0;
+  std::uint32_t gap_guard_ticks_ = 0;
   std::array<bool, kMaxLights> spat_guarded_{};  // lights whose timing changed, ahead of the vehicle
   bool spat_guard_until_plan_ = false;            // initial leader re-planning for a SPaT change
   // The DP running is a re-plan of a driving leader (SPaT change, lag, restart): a plan that
@@ -213,6 +249,7 @@ class EcuApp {
   bool radar_was_lost_ = false;  // the CACC restarts bumpless when the radar is back
   bool radar_lost_since_plan_ = false;  // arms the kReplanLagS re-plan
   double radar_gap_m_ = 0.0, radar_rate_mps_ = 0.0, radar_t_s_ = 0.0;
+  AheadAccelEstimator ahead_accel_{};  // the vehicle ahead's acceleration from the radar
 };
 
 inline constexpr std::size_t kEcuAppRamBudget = std::size_t{1} * 1024U * 1024U;

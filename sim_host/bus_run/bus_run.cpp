@@ -449,6 +449,7 @@ nlohmann::json ecus_json(const BusRunOutcome& r) {
     es.push_back({{"node", e.node}, {"ready", e.ready}, {"leader", e.leader}, {"deadline_misses", e.deadline_misses},
                   {"overruns", e.overruns}, {"max_exec_us", e.max_exec_us}, {"e2e_errors", e.e2e_errors},
                   {"rx_drops", e.rx_drops}, {"task_load_pct", e.task_load_pct}, {"modes", modes},
+                  {"modes_not_logged", e.modes_not_logged},
                   {"command_lost_ticks", e.command_lost_ticks},
                   {"timing", idx < r.ecu_timing.size() ? r.ecu_timing[idx] : nlohmann::json()}});
   }

@@ -54,6 +54,8 @@ struct NodeFailure {
   std::string why;
 };
 
+inline constexpr std::size_t kModeLogCapacity = 1024;
+
 struct ModeChange {
   double t_s = 0.0;
   int mode = 0;  // EcuStatus.Mode raw value (dbc::Mode)
@@ -72,7 +74,11 @@ struct EcuReport {
   double task_load_pct = 0.0;
   std::uint32_t overruns = 0;        // EcuTickDone with Overrun set
   std::uint32_t max_exec_us = 0;     // max EcuTickDone.ControlExecTime
-  std::vector<ModeChange> modes;     // every change of EcuStatus.Mode after release
+  // The changes of EcuStatus.Mode after release, the first kModeLogCapacity of them (a
+  // follower whose beacons come and go changes mode thousands of times in a faulted run);
+  // modes_not_logged counts the rest.
+  std::vector<ModeChange> modes;
+  std::uint32_t modes_not_logged = 0;
   // Driveline command supervision (command_watchdog.hpp): run ticks this vehicle spent on the
   // fallback deceleration because no SpeedCommand had arrived for kCommandTimeoutS.
   long command_lost_ticks = 0;

@@ -41,10 +41,9 @@ constexpr std::uint64_t kWaitSliceUs = 20'000;
 
 // Capacities reserved before the run (a vector grows past them only in an unusual run, and
 // then allocates): ISO-TP frames relayed onto one channel in one tick (an ECU sends at most a
-// block of consecutive frames per tick), mode changes per ECU, frames the fault seam returns
+// block of consecutive frames per tick), frames the fault seam returns
 // for one frame (dropped, passed, duplicated, plus the held ones due now).
 constexpr std::size_t kIsoTpRelayReserve = 64;
-constexpr std::size_t kModeChangesReserve = 64;
 constexpr std::size_t kFaultScratchReserve = 256;
 
 struct Failure {
@@ -128,7 +127,7 @@ struct HostSimulator::Impl {
       throw std::invalid_argument("HostSimulator: a light program change needs the built-in plant");
     // Everything the run phase appends to is sized here: the tick loop does not allocate
     // (tests/host_sim/host_heap_test.py).
-    for (auto& r : reports) r.modes.reserve(kModeChangesReserve);
+    for (auto& r : reports) r.modes.reserve(kModeLogCapacity);
     wire.reserve(kFaultScratchReserve);
     wire_up.reserve(kFaultScratchReserve);
     progress.past_light.reserve(s.lights.size());
@@ -217,7 +216,10 @@ struct HostSimulator::Impl {
     auto& rep = reports[k];
     const int mode = static_cast<int>(m.mode);
     if (released) supervisor.on_status(k, m.mode, sim_now(tick));
-    if (released && mode != rep.mode) rep.modes.push_back({sim_now(tick), mode});
+    if (released && mode != rep.mode) {
+      if (rep.modes.size() < kModeLogCapacity) rep.modes.push_back({sim_now(tick), mode});
+      else ++rep.modes_not_logged;
+    }
     rep.mode = mode;
     rep.deadline_misses = m.deadline_misses;
     rep.e2e_errors = m.e2e_errors;

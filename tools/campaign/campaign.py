@@ -32,7 +32,7 @@ BASE_COLUMNS = ["run", "seed", "status", "exit_code", "error", "faults", "min_ga
                 "time_vs_base", "frames_corrupted", "frames_corrupted_to_ecus", "frames_corrupted_to_host",
                 "e2e_rejected_by_ecus", "e2e_rejected_by_host", "frames_dropped", "v2v_lost", "spat_lost",
                 "radar_dropouts", "ecu_restarts", "ecu_restarts_recovered", "spat_changes_detected", "spat_replans",
-                "command_lost_ticks", "wall_s", "replay"]
+                "stop_guard_ticks", "gap_guard_ticks", "command_lost_ticks", "wall_s", "replay"]
 
 
 class SpecError(Exception):

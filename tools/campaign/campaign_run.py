@@ -136,6 +136,9 @@ def _run_one(task):
         counters = [((e.get("timing") or {}).get("counters") or {}) for e in ecus]
         row["spat_changes_detected"] = sum(1 for c in counters if c.get("spat_changes", 0) > 0)
         row["spat_replans"] = sum(int(c.get("spat_replans", 0)) for c in counters)
+        # Periods in which a guard lowered a command: the stop-line guard, the gap guard.
+        row["stop_guard_ticks"] = sum(int(c.get("spat_guard_ticks", 0)) for c in counters)
+        row["gap_guard_ticks"] = sum(int(c.get("gap_guard_ticks", 0)) for c in counters)
         row["command_lost_ticks"] = sum(int(e.get("command_lost_ticks", 0)) for e in ecus)
     except (OSError, ValueError):
         pass
