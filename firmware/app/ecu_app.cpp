@@ -23,6 +23,7 @@ void EcuApp::init(const EcuCalibration& cal) {
   spat_replans_ = 0;
   spat_guard_ticks_ = 0;
   gap_guard_ticks_ = 0;
+  leader_switches_ = 0;
   spat_guarded_ = {};
   spat_guard_until_plan_ = false;
   midrun_plan_ = false;
@@ -43,6 +44,7 @@ void EcuApp::init(const EcuCalibration& cal) {
 }
 
 void EcuApp::start_dp(double s0_m, double v0_mps, double t0_s) {
+  dp_started_s_ = t0_s;
   PlanningProblem& p = problem_;
   p = PlanningProblem{};
   p.route_length_m = cal_.route_length_m;
@@ -294,9 +296,20 @@ ControlOutputs EcuApp::control_step(const ControlInputs& in_raw) {
   bool radar_lost = false;
   const ControlInputs in = with_radar_hold(in_raw, radar_lost);
   ControlOutputs out = control_core(in, radar_lost);
+  stop_guard_acted_ = false;
   if (active_ != nullptr || recovering_) {
     spat_guard(in, out);
     gap_guard(in, out);
+  }
+  if (drive_mode() == DriveMode::leader && midrun_plan_ && !stop_guard_acted_ && active_ != nullptr &&
+      (phase_ == PlanPhase::failed ||
+       (phase_ == PlanPhase::ready && planner_.result().status != PlanStatus::optimal)) &&
+      in.speed_mps < kReplanRetrySpeedMps && in.now_s - dp_started_s_ >= kReplanRetryS &&
+      in.position_m < cal_.route_length_m) {
+    // Standing on a stop-safe fallback (no all-green plan from where the re-plan began), with
+    // the stop-line guard no longer holding it: plan again from here.
+    if (lag_replans_ < UINT32_MAX) ++lag_replans_;
+    start_dp(in.position_m, in.speed_mps, in.now_s);
   }
   return out;
 }
@@ -365,24 +378,32 @@ void EcuApp::spat_guard(const ControlInputs& in, ControlOutputs& out) {
       // A leader on its plan arrives at the plan's time there plus its lag behind the plan;
       // a follower (or a leader without a plan) at its current speed; near the line, slow, at
       // a slow start. The arrival must leave kStopGuardMarginS of the green.
-      double t_arrive = 0.0;
+      auto green_with = [&light](double t, double margin) {
+        return light.is_green(t) && light.time_to_change(t) >= margin;
+      };
       if (near) {
-        // Held at the line: released when even a start at full acceleration arrives in green.
+        // Held at the line: released when even a start at full acceleration, kStopGuardReleaseS
+        // early, arrives in green.
         const double a_max = cal_.vehicle.accel_max_mps2 > 0.0 ? cal_.vehicle.accel_max_mps2 : 1.0;
-        t_arrive = in.now_s + time_to_cover(d, v, a_max);
+        green_arrival = green_with(in.now_s + time_to_cover(d, v, a_max) - kStopGuardReleaseS, kStopGuardMarginS);
       } else if (drive_mode() == DriveMode::leader && active_ != nullptr && !recovering_ && !out.safety_override) {
-        // A leader that is free to follow its plan arrives at the plan's time there plus its
-        // lag behind the plan, but it catches up with a lag: only if even full acceleration
-        // (to the speed limit) arrives in red is the light lost.
+        // A leader free to follow its plan arrives at the plan's time there plus its lag
+        // behind the plan. If that is red it may still catch up: at full acceleration (to the
+        // speed limit) after its driveline lag, with the planner's green margin left.
         const TrackerReference here = reference_at(in.position_m);
         const TrackerReference there = reference_at(light.position_m);
         const double t_plan = there.time_s + (in.now_s - here.time_s);
-        t_arrive = in.now_s + time_to_cover_capped(d, v, cal_.vehicle.accel_max_mps2, cal_.speed_limit_mps);
-        if (light.is_green(t_plan) && light.time_to_change(t_plan) >= kStopGuardMarginS) t_arrive = t_plan;
+        const double lag = cal_.vehicle.driveline_lag_s;
+        const double d_after_lag = d - v * lag;
+        const double t_hurry =
+            in.now_s + lag +
+            (d_after_lag > 0.0
+                 ? time_to_cover_capped(d_after_lag, v, cal_.vehicle.accel_max_mps2, cal_.speed_limit_mps)
+                 : 0.0);
+        green_arrival = green_with(t_plan, kStopGuardMarginS) || green_with(t_hurry, cal_.green_margin_s);
       } else {
-        t_arrive = in.now_s + d / (v > 0.5 ? v : 0.5);
+        green_arrival = green_with(in.now_s + d / (v > 0.5 ? v : 0.5), kStopGuardMarginS);
       }
-      green_arrival = light.is_green(t_arrive) && light.time_to_change(t_arrive) >= kStopGuardMarginS;
     }
     if (green_arrival) continue;
     double u_stop = 0.0;
@@ -394,14 +415,34 @@ void EcuApp::spat_guard(const ControlInputs& in, ControlOutputs& out) {
       u_stop = -a_req;
     }
     if (u_stop < out.command_mps2) {
+      if (!spat_guarded_[u] && drive_mode() == DriveMode::follower && !recovering_) become_leader_at_light(in, i);
       out.command_mps2 = u_stop;
       out.safety_override = true;
+      stop_guard_acted_ = true;
       // The CACC restarts from the applied command: when the light is green again the
       // vehicle moves off from here, not with the command its filter wound up meanwhile.
       cacc_.reset(u_stop);
       if (spat_guard_ticks_ < UINT32_MAX) ++spat_guard_ticks_;
     }
   }
+}
+
+void EcuApp::become_leader_at_light(const ControlInputs& in, int light) {
+  // Condition 1 at run time: following would meet the red, so the vehicle leads from here.
+  // Its plan passes that light in the next green at the earliest (the one it is being stopped
+  // from is lost: a plan that hurried into it would be tracked too late); its predecessor goes
+  // on without a bound on it (the gap guard and the spacing limit keep the distance if they
+  // meet again).
+  decision_.leader = true;
+  decision_.reason = RoleReason::condition1;
+  const auto& l = cal_.lights[static_cast<unsigned>(light)];
+  const double next_green = l.cycle_start(in.now_s) + l.cycle_s();
+  for (int i = 0; i < light; ++i) light_t_min_[static_cast<unsigned>(i)] = -1e300;
+  light_t_min_[static_cast<unsigned>(light)] = next_green;
+  light_t_min_count_ = light + 1;
+  midrun_plan_ = true;
+  if (leader_switches_ < UINT32_MAX) ++leader_switches_;
+  start_dp(in.position_m, in.speed_mps, in.now_s);
 }
 
 ControlInputs EcuApp::with_radar_hold(const ControlInputs& in_raw, bool& radar_lost) {

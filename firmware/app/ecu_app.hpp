@@ -49,13 +49,24 @@ inline constexpr double kRadarLostDecelMps2 = -1.0;
 // radar loss a new leader held back by its spacing limit keeps its plan, as in the paper.)
 inline constexpr double kReplanLagS = 5.0;
 
+// A leader whose mid-run re-plan came out as the planner's stop-safe fallback (no all-green
+// plan from where it began) or failed, and that now stands (below kReplanRetrySpeedMps) with
+// the stop-line guard not holding it, plans again, at most every kReplanRetryS: the fallback
+// stops it before a light, and once that light is green a plan from the line reaches it (a
+// distance-based DP cannot wait at a standstill, so it is not asked to while it is red).
+// Named defaults (ours).
+inline constexpr double kReplanRetryS = 2.0;
+inline constexpr double kReplanRetrySpeedMps = 0.1;
+
 // Stop-line guard (EcuApp::spat_guard), at every light the vehicle has not passed: Condition 1
 // decided each vehicle's place before release, for the fault-free platoon; at run time faults
 // stretch the platoon (V2V loss: ACC at the longer headway, lost frames, radar dropouts) and a
 // follower's arrival can slip past the green. Each period the vehicle estimates its arrival at
 // the stop lines ahead: a leader free to follow its plan at the plan's time there plus its
 // current lag behind the plan, or, if that is red, at full acceleration to the speed limit
-// (it catches up with a lag); a vehicle held at the line at full acceleration from there; any
+// after its driveline lag, with the green margin left (it catches up with a lag, where that is
+// certain); a vehicle held at the line at full acceleration from there,
+// kStopGuardReleaseS early (it never crosses before the green however hard it starts); any
 // other vehicle at its current speed. The arrival must be green with kStopGuardMarginS of it
 // left. In a fault-free run the guard never acts (paper-I and paper-II are unchanged by it).
 // A light whose timing changed at run time (a confirmed SPaT change, update_spat) is checked
@@ -65,11 +76,15 @@ inline constexpr double kReplanLagS = 5.0;
 // near the line a slow start) must be green with the calibration's green margin left.
 // Either way, if the arrival is not green and stopping at the stop line needs at least
 // kSpatGuardEngageMps2, the vehicle brakes at the rate that stops it there (its command is only
-// ever lowered). Stopping harder than kSpatGuardMaxMps2 is the dilemma zone: it goes on. Within
+// ever lowered). A follower stopped so at a light it was to pass behind its predecessor
+// becomes a leader there (Condition 1 at run time) and plans its DP from where it is, passing
+// that light in its next green at the earliest: its platoon goes on without it, and its CACC
+// would not close the distance. Stopping harder than kSpatGuardMaxMps2 is the dilemma zone: it goes on. Within
 // kSpatGuardHoldM of the line, slow, it holds there until the arrival is green. Named
 // defaults: 3.0 m/s² is the deceleration of the ITE yellow-interval formula (10 ft/s²,
 // Gazis, Herman & Maradudin 1960); 1 m/s², 2 m and 2 m/s are ours; kStopGuardMarginS = 0: the arrival only has to be green.
 inline constexpr double kStopGuardMarginS = 0.0;
+inline constexpr double kStopGuardReleaseS = 0.2;  // a held vehicle's start, early by this, must be green
 inline constexpr double kSpatGuardEngageMps2 = 1.0;
 inline constexpr double kSpatGuardMaxMps2 = 3.0;
 inline constexpr double kSpatGuardHoldM = 2.0;
@@ -133,7 +148,8 @@ class EcuApp {
   // s0, v0, t0) and decelerates at kRecoveryDecelMps2 until the plan is ready.
   void resume_in_run(double now_s, double position_m, double speed_mps, double accel_mps2);
   bool recovering() const { return recovering_; }
-  // Re-plans started because the leader fell kReplanLagS behind its schedule.
+  // Re-plans started because the leader fell kReplanLagS behind its schedule, or stood on a
+  // stop-safe fallback for kReplanRetryS.
   std::uint32_t lag_replans() const { return lag_replans_; }
   // Re-plans started because a confirmed SPaT change altered the lights the plan was made for.
   std::uint32_t spat_replans() const { return spat_replans_; }
@@ -141,6 +157,9 @@ class EcuApp {
   std::uint32_t spat_guard_ticks() const { return spat_guard_ticks_; }
   // Control periods in which the gap guard lowered the command (kGapGuard*).
   std::uint32_t gap_guard_ticks() const { return gap_guard_ticks_; }
+  // Followers that the stop-line guard stopped at a light they were to pass behind their
+  // predecessor, and that then became leaders with a plan from there (Condition 1 at run time).
+  std::uint32_t leader_switches() const { return leader_switches_; }
 
   // SPaT received at run time. If it differs from the plan's signal timing, the cache slots
   // planned for the old timing are invalidated and a leader re-plans from its current state
@@ -203,6 +222,7 @@ class EcuApp {
   ControlOutputs control_core(const ControlInputs& in, bool radar_lost);
   void spat_guard(const ControlInputs& in, ControlOutputs& out);
   void gap_guard(const ControlInputs& in, ControlOutputs& out);
+  void become_leader_at_light(const ControlInputs& in, int light);
 
   EcuCalibration cal_{};
   gw::model::MotorMap map_{};
@@ -239,11 +259,14 @@ class EcuApp {
   std::uint32_t spat_replans_ = 0;
   std::uint32_t spat_guard_ticks_ = 0;
   std::uint32_t gap_guard_ticks_ = 0;
+  std::uint32_t leader_switches_ = 0;
   std::array<bool, kMaxLights> spat_guarded_{};  // lights whose timing changed, ahead of the vehicle
   bool spat_guard_until_plan_ = false;            // initial leader re-planning for a SPaT change
   // The DP running is a re-plan of a driving leader (SPaT change, lag, restart): a plan that
   // is not optimal is then the planner's stop-safe fallback and is tracked, not refused.
   bool midrun_plan_ = false;
+  double dp_started_s_ = 0.0;  // t0 of the last DP started
+  bool stop_guard_acted_ = false;  // the stop-line guard lowered this period's command
   // The last valid radar reading (kRadarHoldS extrapolation).
   bool radar_seen_ = false;
   bool radar_was_lost_ = false;  // the CACC restarts bumpless when the radar is back

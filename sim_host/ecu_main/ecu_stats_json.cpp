@@ -87,6 +87,7 @@ nlohmann::json ecu_stats_json(const gw::fw::EcuNode& node, std::uint64_t skipped
         {"spat_replans", node.app().spat_replans()},
         {"spat_guard_ticks", node.app().spat_guard_ticks()},
         {"gap_guard_ticks", node.app().gap_guard_ticks()},
+        {"leader_switches", node.app().leader_switches()},
         {"lag_replans", node.app().lag_replans()}}},
   };
   // SecOC verdicts (docs/secoc.md); spat_changes / beacons_received: what the node acted on.

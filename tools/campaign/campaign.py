@@ -31,8 +31,9 @@ BASE_COLUMNS = ["run", "seed", "status", "exit_code", "error", "faults", "min_ga
                 "red_crossings", "stops", "unfinished", "avg_energy_wh", "avg_travel_time_s", "energy_vs_base",
                 "time_vs_base", "frames_corrupted", "frames_corrupted_to_ecus", "frames_corrupted_to_host",
                 "e2e_rejected_by_ecus", "e2e_rejected_by_host", "frames_dropped", "v2v_lost", "spat_lost",
-                "radar_dropouts", "ecu_restarts", "ecu_restarts_recovered", "spat_changes_detected", "spat_replans",
-                "stop_guard_ticks", "gap_guard_ticks", "command_lost_ticks", "wall_s", "replay"]
+                "radar_dropouts", "ecu_restarts", "ecu_restarts_recovered", "ecu_restarts_after_route", "spat_changes_detected", "spat_replans",
+                "stop_guard_ticks", "gap_guard_ticks", "leader_switches",
+                "command_lost_ticks", "wall_s", "replay"]
 
 
 class SpecError(Exception):

@@ -105,6 +105,7 @@ def write_report(out, c, faults, report, rows, base, interrupted):
                        or _i(r, "e2e_rejected_by_host") < _i(r, "frames_corrupted_to_host")]
     restarts = sum(_i(r, "ecu_restarts") for r in rows)
     recovered = sum(_i(r, "ecu_restarts_recovered") for r in rows if safe(r))
+    after_route = sum(_i(r, "ecu_restarts_after_route") for r in rows)
     gaps = sorted(g for g in (_f(r, "min_gap_m") for r in okrows) if g is not None)
 
     def pct(p):
@@ -126,7 +127,8 @@ def write_report(out, c, faults, report, rows, base, interrupted):
           f"| corrupted E2E-protected frames injected | {corrupted} ({to_ecus} to the ECUs, {to_host} to the host) |",
           f"| E2E rejections (WRONGCRC + REPEATED/WRONGSEQUENCE) | by the ECUs {rej_ecus}, by the host {rej_host} |",
           f"| runs where a receiver rejected fewer frames than were corrupted | {len(undetected_runs)} |",
-          f"| ECU restarts | {restarts}, recovered (back under ACC/CACC/DP control, run safe) {recovered} |",
+          f"| ECU restarts | {restarts}, recovered (back under ACC/CACC/DP control, run safe) {recovered}; "
+          f"after the vehicle reached the route end (no route left: SafeStop) {after_route} |",
           f"| min gap [m] over completed runs | min {pct(0):.2f}, p5 {pct(5):.2f}, median {pct(50):.2f}, "
           f"p95 {pct(95):.2f}, max {pct(100):.2f} |",
           f"| fault-free run | energy {base['avg_energy_wh']:.2f} Wh/veh, time {base['avg_travel_time_s']:.2f} s/veh |", ""]

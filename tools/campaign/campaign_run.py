@@ -103,9 +103,13 @@ def _run_one(task):
             row["error"] = lines[0] if lines else f"exit code {rc}"
         except OSError:
             row["error"] = f"exit code {rc}"
+    finished_at = {}  # vehicle index -> time it reached the route end
     try:
         with open(os.path.join(task["out"], "summary.json")) as f:
-            row.update(_vehicle_metrics(json.load(f)))
+            summary = json.load(f)
+        row.update(_vehicle_metrics(summary))
+        finished_at = {v["index"]: v["travel_time_s"] for v in summary.get("vehicles", [])
+                       if v.get("finished") and v.get("travel_time_s") is not None}
     except (OSError, ValueError, KeyError):
         pass
     try:
@@ -130,6 +134,10 @@ def _run_one(task):
         restarts = rep.get("restarts") or []
         row["ecu_restarts"] = len(restarts)
         row["ecu_restarts_recovered"] = sum(1 for r in restarts if r.get("controlled_t_s", -1) >= 0)
+        # A restart after the vehicle reached the route end has no route left to control: the
+        # ECU comes up in SafeStop (the initial leader has nothing to plan).
+        row["ecu_restarts_after_route"] = sum(
+            1 for r in restarts if r.get("node") in finished_at and r.get("t_s", 0) >= finished_at[r["node"]])
         # SPaT phase change: ECUs that confirmed it, and the re-plans it caused; the drivelines'
         # command supervision: periods braked for want of a SpeedCommand.
         ecus = rep.get("ecus") or []
@@ -139,6 +147,7 @@ def _run_one(task):
         # Periods in which a guard lowered a command: the stop-line guard, the gap guard.
         row["stop_guard_ticks"] = sum(int(c.get("spat_guard_ticks", 0)) for c in counters)
         row["gap_guard_ticks"] = sum(int(c.get("gap_guard_ticks", 0)) for c in counters)
+        row["leader_switches"] = sum(int(c.get("leader_switches", 0)) for c in counters)
         row["command_lost_ticks"] = sum(int(e.get("command_lost_ticks", 0)) for e in ecus)
     except (OSError, ValueError):
         pass
