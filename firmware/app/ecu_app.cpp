@@ -166,6 +166,12 @@ void EcuApp::resume_in_run(double now_s, double position_m, double speed_mps, do
     decision_ = RoleDecision{};
     decision_.leader = true;
     decision_.reason = RoleReason::initial;
+    if (position_m >= cal_.route_length_m) {
+      // Past the route end there is nothing to plan: it stops gently and stands, as while a
+      // re-plan is under way (no DP is started, so none finishes).
+      phase_ = PlanPhase::waiting_for_predecessor;
+      return;
+    }
     midrun_plan_ = true;
     start_dp(position_m, speed_mps, now_s);
     return;

@@ -145,7 +145,8 @@ class EcuApp {
   // and no plan, and the predecessor's table went by before it was there. A vehicle with a
   // predecessor becomes a safe follower at once (CACC, falling back to ACC on radar when no
   // beacon arrives); the initial leader re-plans its DP from its current state (the planner's
-  // s0, v0, t0) and decelerates at kRecoveryDecelMps2 until the plan is ready.
+  // s0, v0, t0) and decelerates at kRecoveryDecelMps2 until the plan is ready (past the route
+  // end it only stops: there is nothing left to plan).
   void resume_in_run(double now_s, double position_m, double speed_mps, double accel_mps2);
   bool recovering() const { return recovering_; }
   // Re-plans started because the leader fell kReplanLagS behind its schedule, or stood on a

@@ -82,6 +82,23 @@ TEST(FaultsRun, RestartedEcusComeBackSafeMidRun) {
   }
 }
 
+// The initial leader power-cycled after it reached the route end (≈ 100 s on the short
+// route): nothing is left to plan, so it comes up stopping (Acc, under control), not in
+// SafeStop for a plan it cannot make.
+TEST(FaultsRun, InitialLeaderRestartedPastTheRouteEndComesUpUnderControl) {
+  const Faulted r = run("restart_end", "ecu.restart=1@150");
+  ASSERT_EQ(r.code, 0) << r.out;
+  ASSERT_EQ(r.report["restarts"].size(), 1U);
+  const auto& x = r.report["restarts"][0];
+  EXPECT_GE(x["controlled_t_s"].get<double>(), x["t_s"].get<double>());
+  EXPECT_LE(x["controlled_t_s"].get<double>(), x["t_s"].get<double>() + 0.2);
+  EXPECT_LT(x["plan_t_s"].get<double>(), 0.0) << "no plan past the route end";
+  EXPECT_LT(r.summary["vehicles"][0]["travel_time_s"].get<double>(), 150.0) << "the leader had finished";
+  for (const auto& m : r.report["ecus"][0]["modes"]) EXPECT_NE(m["mode"].get<std::string>(), "SafeStop");
+  EXPECT_EQ(total(r.summary, "collisions"), 0);
+  cleanup(r);
+}
+
 TEST(FaultsRun, SpatLossAndOutageAndBusFaultsKeepThePlatoonSafe) {
   const Faulted r = run("spat", "spat.loss=0.5,spat.outage=20:60,can.babble=30:40,can.silence=50:51", 5);
   ASSERT_EQ(r.code, 0) << r.out;

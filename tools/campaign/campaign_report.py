@@ -128,8 +128,7 @@ def write_report(out, c, faults, report, rows, base, interrupted):
           f"| E2E rejections (WRONGCRC + REPEATED/WRONGSEQUENCE) | by the ECUs {rej_ecus}, by the host {rej_host} |",
           f"| runs where a receiver rejected fewer frames than were corrupted | {len(undetected_runs)} |",
           f"| ECU restarts | {restarts}, recovered (back under ACC/CACC/DP control, run safe) {recovered}; "
-          f"{after_route} of the {restarts} came after the vehicle had reached the route end (no route left: "
-          f"a restarted initial leader has nothing to plan and reports SafeStop) |",
+          f"{after_route} of the {restarts} came after the vehicle had reached the route end |",
           f"| min gap [m] over completed runs | min {pct(0):.2f}, p5 {pct(5):.2f}, median {pct(50):.2f}, "
           f"p95 {pct(95):.2f}, max {pct(100):.2f} |",
           f"| fault-free run | energy {base['avg_energy_wh']:.2f} Wh/veh, time {base['avg_travel_time_s']:.2f} s/veh |", ""]

@@ -134,8 +134,7 @@ def _run_one(task):
         restarts = rep.get("restarts") or []
         row["ecu_restarts"] = len(restarts)
         row["ecu_restarts_recovered"] = sum(1 for r in restarts if r.get("controlled_t_s", -1) >= 0)
-        # A restart after the vehicle reached the route end has no route left to control: the
-        # ECU comes up in SafeStop (the initial leader has nothing to plan).
+        # Restarts after the vehicle reached the route end: nothing is left to plan or follow.
         row["ecu_restarts_after_route"] = sum(
             1 for r in restarts if r.get("node") in finished_at and r.get("t_s", 0) >= finished_at[r["node"]])
         # SPaT phase change: ECUs that confirmed it, and the re-plans it caused; the drivelines'
