@@ -33,6 +33,8 @@ void EcuApp::init(const EcuCalibration& cal) {
   ahead_accel_.reset();
   t_min_count_ = 0;
   light_t_min_count_ = 0;
+  leader_ref_valid_ = false;
+  plan_light_for_ = nullptr;
   platoon_ = PlatoonState{};
   table_seq_ = 0;
   window_lag_ = {};
@@ -396,9 +398,15 @@ void EcuApp::spat_guard(const ControlInputs& in, ControlOutputs& out) {
         // A leader free to follow its plan arrives at the plan's time there plus its lag
         // behind the plan. If that is red it may still catch up: at full acceleration (to the
         // speed limit) after its driveline lag, with the planner's green margin left.
-        const TrackerReference here = reference_at(in.position_m);
-        const TrackerReference there = reference_at(light.position_m);
-        const double t_plan = there.time_s + (in.now_s - here.time_s);
+        if (plan_light_for_ != active_ || plan_light_id_ != plan_id_) {
+          // The plan's time at each stop line: fixed for a plan, so looked up once per plan.
+          for (int j = 0; j < cal_.light_count; ++j)
+            plan_light_t_[static_cast<unsigned>(j)] = reference_at(cal_.lights[static_cast<unsigned>(j)].position_m).time_s;
+          plan_light_for_ = active_;
+          plan_light_id_ = plan_id_;
+        }
+        const double t_here = leader_ref_valid_ ? leader_ref_.time_s : reference_at(in.position_m).time_s;
+        const double t_plan = plan_light_t_[u] + (in.now_s - t_here);
         const double lag = cal_.vehicle.driveline_lag_s;
         const double d_after_lag = d - v * lag;
         const double t_hurry =
@@ -484,6 +492,7 @@ ControlInputs EcuApp::with_radar_hold(const ControlInputs& in_raw, bool& radar_l
 
 ControlOutputs EcuApp::control_core(const ControlInputs& in, bool radar_lost) {
   ControlOutputs out;
+  leader_ref_valid_ = false;
   // The CACC runs in every mode so that its filter state is always current: a leader's safety
   // limit and a hand-over to following are then bumpless.
   CaccInputs ci;
@@ -527,6 +536,8 @@ ControlOutputs EcuApp::control_core(const ControlInputs& in, bool radar_lost) {
   }
   out.mode = DriveMode::leader;
   const TrackerReference ref = reference_at(in.position_m);
+  leader_ref_ = ref;
+  leader_ref_valid_ = true;
   if (phase_ == PlanPhase::ready && radar_lost_since_plan_ && !radar_lost && in.now_s - ref.time_s > kReplanLagS &&
       in.position_m < cal_.route_length_m) {
     // Far behind schedule: a new plan from here (the old one is tracked until it is ready).

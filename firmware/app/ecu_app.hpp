@@ -268,6 +268,13 @@ class EcuApp {
   bool midrun_plan_ = false;
   double dp_started_s_ = 0.0;  // t0 of the last DP started
   bool stop_guard_acted_ = false;  // the stop-line guard lowered this period's command
+  // The leader's reference at its position this period (control_core), and the active plan's
+  // time at each stop line (spat_guard), looked up once per plan.
+  TrackerReference leader_ref_{};
+  bool leader_ref_valid_ = false;
+  std::array<double, kMaxLights> plan_light_t_{};
+  const TrajectoryTable* plan_light_for_ = nullptr;
+  std::uint32_t plan_light_id_ = 0;
   // The last valid radar reading (kRadarHoldS extrapolation).
   bool radar_seen_ = false;
   bool radar_was_lost_ = false;  // the CACC restarts bumpless when the radar is back
