@@ -161,11 +161,13 @@ RunResult run_platoon(const Scenario& s, std::unique_ptr<Plant> plant) {
       in.position_m = x.s_m;
       in.speed_mps = x.v_mps;
       in.accel_mps2 = x.a_mps2;
+      // The radar sees whatever is ahead, for the leader too (a vehicle that is not in the
+      // platoon); the beacon is the predecessor's.
+      const RadarReading r = world.radar(i);
+      in.radar_valid = r.valid;
+      in.gap_m = r.gap_m;
+      in.gap_rate_mps = r.rel_speed_mps;
       if (i > 0) {
-        const RadarReading r = world.radar(i);
-        in.radar_valid = r.valid;
-        in.gap_m = r.gap_m;
-        in.gap_rate_mps = r.rel_speed_mps;
         const Beacon& b = beacons[i - 1];
         in.beacon_received = b.valid;
         in.beacon_age_s = t - b.sent_s;

@@ -59,4 +59,39 @@ assert s["complete"], s
 for v in s["vehicles"]:
     assert v["collisions"] == 0 and v["red_crossings"] == 0, v
 PY
+# A vehicle that is not in the platoon: a Krauss car limited to 3 m/s, 20 m ahead of the leader
+# on the generated corridor. Every ECU's radar sees whatever is ahead, the leader's too: the
+# leader follows it (later at the light than on the empty road) instead of driving through it,
+# and nobody touches another vehicle or crosses in red, frameless and on the bus.
+mkdir -p "$T/foreign"
+cp "$T/sumo/sumo/corridor.net.xml" "$T/foreign/"
+/usr/bin/python3 - "$T/sumo/sumo" "$T/foreign" <<'PY'
+import re, sys
+start_x = float(re.search(r'id="start" x="([-0-9.]+)"', open(sys.argv[1] + "/corridor.nod.xml").read()).group(1))
+edges = " ".join(re.findall(r'<edge id="([^"]+)"', open(sys.argv[1] + "/corridor.edg.xml").read()))
+depart = -start_x + 20.0 + 4.5  # the car's front: 20 m of gap ahead of the leader's front at s = 0
+open(sys.argv[2] + "/corridor.rou.xml", "w").write(f"""<routes>
+  <vType id="slow" maxSpeed="3" length="4.5" minGap="2"/>
+  <route id="platoon" edges="{edges}"/>
+  <vehicle id="slow1" type="slow" route="platoon" depart="0" departPos="{depart:.1f}" departSpeed="0"/>
+</routes>
+""")
+open(sys.argv[2] + "/corridor.sumocfg", "w").write("""<configuration>
+  <input><net-file value="corridor.net.xml"/><route-files value="corridor.rou.xml"/></input>
+</configuration>
+""")
+PY
+for bus in direct inproc; do
+  "$GW" run --scenario "$SHORT" --bus "$bus" --plant sumo --sumo-cfg "$T/foreign/corridor.sumocfg" --sumo-route platoon \
+    --out "$T/foreign_$bus" --no-plots > "$T/foreign_$bus.txt"
+  /usr/bin/python3 - "$T/sumo/summary.json" "$T/foreign_$bus/summary.json" "$bus" <<'PY'
+import json, sys
+empty, foreign = (json.load(open(p))["vehicles"] for p in sys.argv[1:3])
+bus = sys.argv[3]
+for v in foreign:
+    assert v["collisions"] == 0 and v["red_crossings"] == 0, (bus, v["index"], v["collisions"], v["red_crossings"])
+assert foreign[0]["light_arrival_s"][0] > empty[0]["light_arrival_s"][0] + 5.0, \
+    (bus, "the leader did not slow down for the car ahead", foreign[0]["light_arrival_s"], empty[0]["light_arrival_s"])
+PY
+done
 echo "sumo_cli_test: ok"
