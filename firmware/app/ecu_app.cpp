@@ -382,10 +382,8 @@ void EcuApp::spat_guard(const ControlInputs& in, ControlOutputs& out) {
       green_arrival =
           light.is_green(t_early) && light.time_to_change(t_early) >= (t_late - t_early) + cal_.green_margin_s;
     } else {
-      // A light the role and the plan were decided for: the expected arrival must be green.
-      // A leader on its plan arrives at the plan's time there plus its lag behind the plan;
-      // a follower (or a leader without a plan) at its current speed; near the line, slow, at
-      // a slow start. The arrival must leave kStopGuardMarginS of the green.
+      // A light the role and the plan were decided for: the expected arrival must be green,
+      // with kStopGuardMarginS of it left. How the arrival is estimated depends on the case.
       auto green_with = [&light](double t, double margin) {
         return light.is_green(t) && light.time_to_change(t) >= margin;
       };
@@ -400,8 +398,10 @@ void EcuApp::spat_guard(const ControlInputs& in, ControlOutputs& out) {
         // speed limit) after its driveline lag, with the planner's green margin left.
         if (plan_light_for_ != active_ || plan_light_id_ != plan_id_) {
           // The plan's time at each stop line: fixed for a plan, so looked up once per plan.
-          for (int j = 0; j < cal_.light_count; ++j)
-            plan_light_t_[static_cast<unsigned>(j)] = reference_at(cal_.lights[static_cast<unsigned>(j)].position_m).time_s;
+          for (int j = 0; j < cal_.light_count; ++j) {
+            const auto k = static_cast<unsigned>(j);
+            plan_light_t_[k] = reference_at(cal_.lights[k].position_m).time_s;
+          }
           plan_light_for_ = active_;
           plan_light_id_ = plan_id_;
         }
@@ -416,6 +416,7 @@ void EcuApp::spat_guard(const ControlInputs& in, ControlOutputs& out) {
                  : 0.0);
         green_arrival = green_with(t_plan, kStopGuardMarginS) || green_with(t_hurry, cal_.green_margin_s);
       } else {
+        // A follower, or a leader held back or without a plan: at its current speed.
         green_arrival = green_with(in.now_s + d / (v > 0.5 ? v : 0.5), kStopGuardMarginS);
       }
     }

@@ -38,7 +38,8 @@ inline constexpr double kRecoveryDecelMps2 = -1.0;
 // kRadarHoldS after the last valid reading the gap is extrapolated at the last gap rate
 // (constant relative speed); after that the gap is unknown and a follower decelerates at
 // kRadarLostDecelMps2 (or brakes harder if the predecessor's beacon says it does) until the
-// radar is back; a new leader (a leader with a predecessor) caps its tracking command there. Named defaults: the paper does not treat sensor faults.
+// radar is back; a new leader (a leader with a predecessor) caps its tracking command there.
+// Named defaults: the paper does not treat sensor faults.
 inline constexpr double kRadarHoldS = 0.3;
 inline constexpr double kRadarLostDecelMps2 = -1.0;
 
@@ -79,10 +80,11 @@ inline constexpr double kReplanRetrySpeedMps = 0.1;
 // ever lowered). A follower stopped so at a light it was to pass behind its predecessor
 // becomes a leader there (Condition 1 at run time) and plans its DP from where it is, passing
 // that light in its next green at the earliest: its platoon goes on without it, and its CACC
-// would not close the distance. Stopping harder than kSpatGuardMaxMps2 is the dilemma zone: it goes on. Within
-// kSpatGuardHoldM of the line, slow, it holds there until the arrival is green. Named
-// defaults: 3.0 m/s² is the deceleration of the ITE yellow-interval formula (10 ft/s²,
-// Gazis, Herman & Maradudin 1960); 1 m/s², 2 m and 2 m/s are ours; kStopGuardMarginS = 0: the arrival only has to be green.
+// would not close the distance. Stopping harder than kSpatGuardMaxMps2 is the dilemma zone: it
+// goes on. Within kSpatGuardHoldM of the line, slow, it holds there until the arrival is green.
+// Named defaults: 3.0 m/s² is the deceleration of the ITE yellow-interval formula (10 ft/s²,
+// Gazis, Herman & Maradudin 1960); 1 m/s², 2 m and 2 m/s are ours; kStopGuardMarginS = 0: the
+// arrival only has to be green.
 inline constexpr double kStopGuardMarginS = 0.0;
 inline constexpr double kStopGuardReleaseS = 0.2;  // a held vehicle's start, early by this, must be green
 inline constexpr double kSpatGuardEngageMps2 = 1.0;
@@ -92,15 +94,16 @@ inline constexpr double kSpatGuardHoldSpeedMps = 2.0;
 
 // Gap guard (firmware/control/gap_guard.hpp): below every command of a vehicle whose radar
 // sees (or holds) a target, the braking that keeps the gap at or above kGapGuardFloorM when
-// the vehicle ahead keeps braking as its beacon says. It lowers the command only when that
-// braking is at least kGapGuardEngageMps2 (half the usual −4 m/s² command limit: an emergency
-// brake, not a comfort one), so a controller that keeps its distance is left alone. It is what stops a string safely when its controller does not: the paper's CACC
-// gains correct a spacing error very slowly (k_p = 0.001), and a follower in radar-only ACC
-// behind a vehicle braking to a stop at a light would otherwise close below r. Named
-// defaults: half the paper's standstill distance r = 2 m, and 2 m/s².
-// The braking of the vehicle ahead is its beacon's when one is fresh, else (or if harder) the
-// radar's estimate, filtered over kAheadAccelFilterS (ours: two radar-rate quanta of 0.01 m/s
-// over 0.2 s make 0.05 m/s²).
+// the vehicle ahead keeps braking as it does. It lowers the command only when that braking is
+// at least kGapGuardEngageMps2 (half the usual −4 m/s² command limit: an emergency brake, not
+// a comfort one), so a controller that keeps its distance is left alone. It is what stops a
+// string safely when its controller does not: the paper's CACC gains correct a spacing error
+// very slowly (k_p = 0.001), and a follower in radar-only ACC behind a vehicle braking to a
+// stop at a light would otherwise close below r. The braking of the vehicle ahead is its
+// beacon's when one is fresh, else (or if harder) the radar's estimate, filtered over
+// kAheadAccelFilterS. Named defaults (ours): half the paper's standstill distance r = 2 m,
+// 2 m/s², and 0.2 s (the 0.01 m/s range-rate quantum of the DBC, differentiated over 10 ms,
+// is a 1 m/s² step; the filter takes it down to 0.05 m/s²).
 inline constexpr double kGapGuardFloorM = 1.0;
 inline constexpr double kGapGuardEngageMps2 = 2.0;
 inline constexpr double kAheadAccelFilterS = 0.2;
