@@ -34,7 +34,6 @@ void EcuApp::init(const EcuCalibration& cal) {
   t_min_count_ = 0;
   light_t_min_count_ = 0;
   leader_ref_valid_ = false;
-  plan_light_for_ = nullptr;
   platoon_ = PlatoonState{};
   table_seq_ = 0;
   window_lag_ = {};
@@ -77,12 +76,9 @@ void EcuApp::start_dp(double s0_m, double v0_mps, double t0_s) {
     t_min_count_ = 0;
     for (int i = 0; i < light_t_min_count_; ++i) {
       const int k = light_point_index(cal_.lights[static_cast<unsigned>(i)].position_m, s0_m, cal_.ds_m);
-      if (k >= 1 && k <= kMaxSteps && k + 1 > t_min_count_) t_min_count_ = k + 1;
-    }
-    for (int k = 0; k < t_min_count_; ++k) t_min_[static_cast<unsigned>(k)] = -1e300;
-    for (int i = 0; i < light_t_min_count_; ++i) {
-      const int k = light_point_index(cal_.lights[static_cast<unsigned>(i)].position_m, s0_m, cal_.ds_m);
-      if (k >= 1 && k <= kMaxSteps) t_min_[static_cast<unsigned>(k)] = light_t_min_[static_cast<unsigned>(i)];
+      if (k < 1 || k > kMaxSteps) continue;
+      for (; t_min_count_ <= k; ++t_min_count_) t_min_[static_cast<unsigned>(t_min_count_)] = -1e300;
+      t_min_[static_cast<unsigned>(k)] = light_t_min_[static_cast<unsigned>(i)];
     }
     if (t_min_count_ > 0) {
       p.t_min_s = t_min_.data();
@@ -95,7 +91,7 @@ void EcuApp::start_dp(double s0_m, double v0_mps, double t0_s) {
   bypass_cache_ = false;
   if (hit != nullptr) {
     // Same vehicle, route, SPaT, weights and departure bucket: the stored solution is the answer.
-    active_ = hit;
+    set_active(hit);
     ++plan_id_;
     phase_ = PlanPhase::ready;
     return;
@@ -111,13 +107,22 @@ void EcuApp::publish_profile() {
     TrajectoryTable* slot = cache_.insert(key_);
     slot->assign(own_.s0_m, own_.ds_m, own_.point_count, own_.v_mps.data(), own_.t_s.data(), own_.a_mps2.data(),
                  static_cast<std::uint8_t>(planner_.result().status));
-    active_ = slot;
+    set_active(slot);
   } else {
     predicted_table_.assign(own_.s0_m, own_.ds_m, own_.point_count, own_.v_mps.data(), own_.t_s.data(),
                             own_.a_mps2.data(), 0);
-    active_ = &predicted_table_;
+    set_active(&predicted_table_);
   }
   phase_ = PlanPhase::ready;
+}
+
+void EcuApp::set_active(const TrajectoryTable* table) {
+  active_ = table;
+  // The plan's time at each stop line, for the stop-line guard: fixed for a plan.
+  for (int i = 0; i < cal_.light_count; ++i) {
+    const auto u = static_cast<unsigned>(i);
+    plan_light_t_[u] = reference_at(cal_.lights[u].position_m).time_s;
+  }
 }
 
 bool EcuApp::update_spat(const gw::model::SignalTiming* lights, int count, double now_s, double position_m,
@@ -309,17 +314,22 @@ ControlOutputs EcuApp::control_step(const ControlInputs& in_raw) {
     spat_guard(in, out);
     gap_guard(in, out);
   }
-  if (drive_mode() == DriveMode::leader && midrun_plan_ && !stop_guard_acted_ && active_ != nullptr &&
-      (phase_ == PlanPhase::failed ||
-       (phase_ == PlanPhase::ready && planner_.result().status != PlanStatus::optimal)) &&
-      in.speed_mps < kReplanRetrySpeedMps && in.now_s - dp_started_s_ >= kReplanRetryS &&
-      in.position_m < cal_.route_length_m) {
-    // Standing on a stop-safe fallback (no all-green plan from where the re-plan began), with
-    // the stop-line guard no longer holding it: plan again from here.
-    if (lag_replans_ < UINT32_MAX) ++lag_replans_;
-    start_dp(in.position_m, in.speed_mps, in.now_s);
-  }
+  if (!stop_guard_acted_) retry_fallback_plan(in);
   return out;
+}
+
+void EcuApp::retry_fallback_plan(const ControlInputs& in) {
+  // A leader standing on a stop-safe fallback (no all-green plan from where its re-plan
+  // began), or on a failed re-plan, that the stop-line guard no longer holds: plan again from
+  // here (kReplanRetryS).
+  if (drive_mode() != DriveMode::leader || !midrun_plan_ || active_ == nullptr) return;
+  const bool fallback =
+      phase_ == PlanPhase::failed || (phase_ == PlanPhase::ready && planner_.result().status != PlanStatus::optimal);
+  if (!fallback || in.speed_mps >= kReplanRetrySpeedMps || in.now_s - dp_started_s_ < kReplanRetryS ||
+      in.position_m >= cal_.route_length_m)
+    return;
+  if (lag_replans_ < UINT32_MAX) ++lag_replans_;
+  start_dp(in.position_m, in.speed_mps, in.now_s);
 }
 
 void EcuApp::gap_guard(const ControlInputs& in, ControlOutputs& out) {
@@ -347,10 +357,14 @@ void EcuApp::gap_guard(const ControlInputs& in, ControlOutputs& out) {
 // Time from standstill-or-v to cover d at constant acceleration a > 0 (d = v·t + a·t²/2).
 static double time_to_cover(double d, double v, double a) { return (-v + std::sqrt(v * v + 2.0 * a * d)) / a; }
 
-// The same, with the speed capped at v_max once reached (v_max ≤ 0: no cap).
+// Time to cover d with the current speed held (a crawl counts as 0.5 m/s).
+static double time_at_speed(double d, double v) { return d / (v > 0.5 ? v : 0.5); }
+
+// time_to_cover, with the speed capped at v_max once reached (v_max ≤ 0: no cap).
 static double time_to_cover_capped(double d, double v, double a, double v_max) {
-  if (a <= 0.0) return d / (v > 0.5 ? v : 0.5);
-  if (v_max <= 0.0 || v >= v_max) return v_max > 0.0 ? d / (v > 0.5 ? v : 0.5) : time_to_cover(d, v, a);
+  if (a <= 0.0) return time_at_speed(d, v);
+  if (v_max <= 0.0) return time_to_cover(d, v, a);
+  if (v >= v_max) return time_at_speed(d, v);
   const double d_up = (v_max * v_max - v * v) / (2.0 * a);
   return d <= d_up ? time_to_cover(d, v, a) : (v_max - v) / a + (d - d_up) / v_max;
 }
@@ -361,6 +375,7 @@ void EcuApp::spat_guard(const ControlInputs& in, ControlOutputs& out) {
     spat_guarded_ = {};
   }
   const double v = in.speed_mps;
+  const double a_max = cal_.vehicle.accel_max_mps2 > 0.0 ? cal_.vehicle.accel_max_mps2 : 1.0;
   for (int i = 0; i < cal_.light_count; ++i) {
     const auto u = static_cast<unsigned>(i);
     const auto& light = cal_.lights[u];
@@ -375,10 +390,9 @@ void EcuApp::spat_guard(const ControlInputs& in, ControlOutputs& out) {
       // A changed light: the arrival lies between the earliest (full acceleration) and, near
       // the line, a slow start at kSpatGuardEngageMps2, elsewhere the current speed held; it
       // must be green over all of it, with the green margin left at the end.
-      const double a_max = cal_.vehicle.accel_max_mps2 > 0.0 ? cal_.vehicle.accel_max_mps2 : 1.0;
       const double t_early = in.now_s + time_to_cover(d, v, a_max);
       const double t_late =
-          in.now_s + (near ? time_to_cover(d, v, kSpatGuardEngageMps2) : d / (v > 0.5 ? v : 0.5));
+          in.now_s + (near ? time_to_cover(d, v, kSpatGuardEngageMps2) : time_at_speed(d, v));
       green_arrival =
           light.is_green(t_early) && light.time_to_change(t_early) >= (t_late - t_early) + cal_.green_margin_s;
     } else {
@@ -390,21 +404,11 @@ void EcuApp::spat_guard(const ControlInputs& in, ControlOutputs& out) {
       if (near) {
         // Held at the line: released when even a start at full acceleration, kStopGuardReleaseS
         // early, arrives in green.
-        const double a_max = cal_.vehicle.accel_max_mps2 > 0.0 ? cal_.vehicle.accel_max_mps2 : 1.0;
         green_arrival = green_with(in.now_s + time_to_cover(d, v, a_max) - kStopGuardReleaseS, kStopGuardMarginS);
       } else if (drive_mode() == DriveMode::leader && active_ != nullptr && !recovering_ && !out.safety_override) {
         // A leader free to follow its plan arrives at the plan's time there plus its lag
         // behind the plan. If that is red it may still catch up: at full acceleration (to the
         // speed limit) after its driveline lag, with the planner's green margin left.
-        if (plan_light_for_ != active_ || plan_light_id_ != plan_id_) {
-          // The plan's time at each stop line: fixed for a plan, so looked up once per plan.
-          for (int j = 0; j < cal_.light_count; ++j) {
-            const auto k = static_cast<unsigned>(j);
-            plan_light_t_[k] = reference_at(cal_.lights[k].position_m).time_s;
-          }
-          plan_light_for_ = active_;
-          plan_light_id_ = plan_id_;
-        }
         const double t_here = leader_ref_valid_ ? leader_ref_.time_s : reference_at(in.position_m).time_s;
         const double t_plan = plan_light_t_[u] + (in.now_s - t_here);
         const double lag = cal_.vehicle.driveline_lag_s;
@@ -417,7 +421,7 @@ void EcuApp::spat_guard(const ControlInputs& in, ControlOutputs& out) {
         green_arrival = green_with(t_plan, kStopGuardMarginS) || green_with(t_hurry, cal_.green_margin_s);
       } else {
         // A follower, or a leader held back or without a plan: at its current speed.
-        green_arrival = green_with(in.now_s + d / (v > 0.5 ? v : 0.5), kStopGuardMarginS);
+        green_arrival = green_with(in.now_s + time_at_speed(d, v), kStopGuardMarginS);
       }
     }
     if (green_arrival) continue;

@@ -227,6 +227,9 @@ class EcuApp {
   void spat_guard(const ControlInputs& in, ControlOutputs& out);
   void gap_guard(const ControlInputs& in, ControlOutputs& out);
   void become_leader_at_light(const ControlInputs& in, int light);
+  void retry_fallback_plan(const ControlInputs& in);
+  // The table the control task reads from now on (active_), with its times at the stop lines.
+  void set_active(const TrajectoryTable* table);
 
   EcuCalibration cal_{};
   gw::model::MotorMap map_{};
@@ -272,12 +275,10 @@ class EcuApp {
   double dp_started_s_ = 0.0;  // t0 of the last DP started
   bool stop_guard_acted_ = false;  // the stop-line guard lowered this period's command
   // The leader's reference at its position this period (control_core), and the active plan's
-  // time at each stop line (spat_guard), looked up once per plan.
+  // time at each stop line (set_active), for spat_guard.
   TrackerReference leader_ref_{};
   bool leader_ref_valid_ = false;
   std::array<double, kMaxLights> plan_light_t_{};
-  const TrajectoryTable* plan_light_for_ = nullptr;
-  std::uint32_t plan_light_id_ = 0;
   // The last valid radar reading (kRadarHoldS extrapolation).
   bool radar_seen_ = false;
   bool radar_was_lost_ = false;  // the CACC restarts bumpless when the radar is back

@@ -77,7 +77,6 @@ struct Channel {
   gw::hal::CanFrame last_spat{}, last_spat_auth{}, last_beacon{}, last_beacon_auth{};
   bool have_spat = false, have_spat_auth = false, have_beacon = false, have_beacon_auth = false;
   std::deque<std::pair<gw::hal::CanFrame, gw::hal::CanFrame>> recorded;  // replay: (SpatLightK, SpatAuthK)
-  bool recorded_all = false;  // replay: --record-pairs reached, replaying from now on
   gw::hal::CanFrame pending_spat{};
   bool pending = false;
 };
@@ -126,7 +125,8 @@ int main(int argc, char** argv) {
     return bad(fmt::format("--light {}: lights are 0..{}", a.light, gw::dbc::kSpatLightCount - 1));
   if (!(a.period_ms > 0.0)) return bad("--period-ms must be > 0");
   if (a.record_pairs < 1) return bad("--record-pairs must be >= 1");
-  if (a.record_pairs_given && a.attack != "replay-spat") return bad("--record-pairs applies to --attack replay-spat only");
+  if (a.record_pairs_given && a.attack != "replay-spat")
+    return bad("--record-pairs applies to --attack replay-spat only");
   if (!a.sign_as.empty() && a.attack != "forge-beacon") return bad("--sign-as applies to --attack forge-beacon only");
   if (a.sign_as.empty() != a.key_file.empty()) return bad("--key-file and --sign-as go together");
   gw::fw::secoc::Signer insider;
@@ -190,6 +190,9 @@ int main(int argc, char** argv) {
     return gw::dbc::unpack(auth.data, auth.len, m) == gw::dbc::Status::ok ? m.freshness : 0U;
   };
 
+  // Replay: every channel replays once it holds --record-pairs pairs (replaying rotates the
+  // queue, so it keeps them).
+  auto recorded_all = [&a](const Channel& c) { return c.recorded.size() >= static_cast<std::size_t>(a.record_pairs); };
   bool running = false;
   while (!g_stop.load() && mono_s() - start < a.duration_s) {
     // Overhear.
@@ -206,10 +209,7 @@ int main(int argc, char** argv) {
           c.pending_spat = f, c.pending = true;
         } else if (f.id == spat_auth_id) {
           c.last_spat_auth = f, c.have_spat_auth = true;
-          if (c.pending && a.attack == "replay-spat" && !c.recorded_all) {
-            c.recorded.emplace_back(c.pending_spat, f);
-            c.recorded_all = c.recorded.size() >= static_cast<std::size_t>(a.record_pairs);
-          }
+          if (c.pending && a.attack == "replay-spat" && !recorded_all(c)) c.recorded.emplace_back(c.pending_spat, f);
           c.pending = false;
         } else if (f.id == gw::dbc::V2vBeaconRx::kId) {
           c.last_beacon = f, c.have_beacon = true;
@@ -240,7 +240,7 @@ int main(int argc, char** argv) {
         (void)gw::fw::e2e_protect(spat_data_id, next_counter(c.last_spat), f.data, f.len);
         send(c, f);
         send(c, auth_frame(spat_auth_id, f, freshness_of(c.last_spat_auth) + 1U));
-      } else if (a.attack == "replay-spat" && c.recorded_all) {
+      } else if (a.attack == "replay-spat" && recorded_all(c)) {
         const auto pair = c.recorded.front();
         c.recorded.pop_front();
         c.recorded.push_back(pair);  // round and round: every recorded pair again and again

@@ -177,7 +177,7 @@ void FaultInjector::down_due(std::size_t k, long tick, double t_s, std::vector<h
     }
   }
   q.erase(q.begin(), q.begin() + static_cast<std::ptrdiff_t>(due));
-  if (spec_.babble.contains(t_s) && on_channel(spec_.babble_channel, k) && !silenced(k, t_s)) {
+  if (spec_.babble.contains(t_s) && on_channel(spec_.babble_channel, k) && !quiet) {
     hal::CanFrame b;
     b.id = spec_.babble_id;
     b.len = 8;
