@@ -31,7 +31,7 @@ void EcuApp::init(const EcuCalibration& cal) {
   radar_lost_since_plan_ = false;
   ahead_accel_.reset();
   t_min_count_ = 0;
-  light_t_min_count_ = 0;
+  light_t_min_.clear();
   leader_ref_valid_ = false;
   platoon_ = PlatoonState{};
   table_seq_ = 0;
@@ -54,11 +54,8 @@ void EcuApp::start_dp(double s0_m, double v0_mps, double t0_s) {
   p.t_max_s = cal_.t_max_s;
   // The planner sees each green window shrunk by the margin at both ends, and in platoon
   // rounds also by its tail's lag at the end (platoon_window.hpp; 0 in the paper's plan).
-  for (int i = 0; i < cal_.light_count; ++i) {
-    const auto u = static_cast<unsigned>(i);
-    p.lights[u] = tighten_green(shrink_green(cal_.lights[u], cal_.green_margin_s), window_lag_[u]);
-  }
-  p.light_count = cal_.light_count;
+  for (std::size_t i = 0; i < cal_.lights.size(); ++i)
+    (void)p.lights.push_back(tighten_green(shrink_green(cal_.lights[i], cal_.green_margin_s), window_lag_[i]));
   p.weights = cal_.weights;
   p.vehicle = cal_.vehicle;
   p.motor_map = &map_;
@@ -69,15 +66,15 @@ void EcuApp::start_dp(double s0_m, double v0_mps, double t0_s) {
   p.a_min_mps2 = cal_.vehicle.accel_min_mps2;
   p.a_max_mps2 = cal_.vehicle.accel_max_mps2;
   p.velocity_step_mps = cal_.velocity_step_mps;
-  if (light_t_min_count_ > 0) {
+  if (!light_t_min_.empty()) {
     // A new leader's bounds sit at the stop lines of this plan's own grid (point k at
     // s0 + k·ds), which a plan from further along the route (SPaT change, lag re-plan) shifts.
     t_min_count_ = 0;
-    for (int i = 0; i < light_t_min_count_; ++i) {
-      const int k = light_point_index(cal_.lights[static_cast<unsigned>(i)].position_m, s0_m, cal_.ds_m);
+    for (std::size_t i = 0; i < light_t_min_.size(); ++i) {
+      const int k = light_point_index(cal_.lights[i].position_m, s0_m, cal_.ds_m);
       if (k < 1 || k > kMaxSteps) continue;
       for (; t_min_count_ <= k; ++t_min_count_) t_min_[static_cast<unsigned>(t_min_count_)] = -1e300;
-      t_min_[static_cast<unsigned>(k)] = light_t_min_[static_cast<unsigned>(i)];
+      t_min_[static_cast<unsigned>(k)] = light_t_min_[i];
     }
     if (t_min_count_ > 0) {
       p.t_min_s = t_min_.data();
@@ -118,37 +115,25 @@ void EcuApp::publish_profile() {
 void EcuApp::set_active(const TrajectoryTable* table) {
   active_ = table;
   // The plan's time at each stop line, for the stop-line guard: fixed for a plan.
-  for (int i = 0; i < cal_.light_count; ++i) {
-    const auto u = static_cast<unsigned>(i);
-    plan_light_t_[u] = reference_at(cal_.lights[u].position_m).time_s;
-  }
+  for (std::size_t i = 0; i < cal_.lights.size(); ++i) plan_light_t_[i] = reference_at(cal_.lights[i].position_m).time_s;
 }
 
-bool EcuApp::update_spat(const gw::model::SignalTiming* lights, int count, double now_s, double position_m,
-                         double speed_mps) {
-  bool changed = count != cal_.light_count;
-  for (int i = 0; !changed && i < count; ++i) {
-    const auto& a = lights[i];
-    const auto& b = cal_.lights[static_cast<unsigned>(i)];
-    changed = a.position_m != b.position_m || a.green_s != b.green_s || a.red_s != b.red_s || a.offset_s != b.offset_s;
+bool EcuApp::update_spat(const RouteLights& lights, double now_s, double position_m, double speed_mps) {
+  const auto same = [](const gw::model::SignalTiming& a, const gw::model::SignalTiming& b) {
+    return a.position_m == b.position_m && a.green_s == b.green_s && a.red_s == b.red_s && a.offset_s == b.offset_s;
+  };
+  bool changed = lights.size() != cal_.lights.size();
+  for (std::size_t i = 0; !changed && i < lights.size(); ++i) changed = !same(lights[i], cal_.lights[i]);
+  if (!changed) return false;
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    const bool differs = i >= cal_.lights.size() || !same(lights[i], cal_.lights[i]);
+    if (differs && position_m < lights[i].position_m) spat_guarded_[i] = true;
   }
-  if (!changed || count > kMaxLights) return false;
-  for (int i = 0; i < count; ++i) {
-    const auto u = static_cast<unsigned>(i);
-    const auto& a = lights[i];
-    const auto& b = cal_.lights[u];
-    const bool differs = i >= cal_.light_count || a.position_m != b.position_m || a.green_s != b.green_s ||
-                         a.red_s != b.red_s || a.offset_s != b.offset_s;
-    if (differs && position_m < a.position_m) spat_guarded_[u] = true;
-  }
-  cal_.light_count = count;
-  for (int i = 0; i < count; ++i) cal_.lights[static_cast<unsigned>(i)] = lights[i];
+  cal_.lights = lights;
   PlanningProblem probe = problem_;
-  for (int i = 0; i < count; ++i) {
-    const auto u = static_cast<unsigned>(i);
-    probe.lights[u] = tighten_green(shrink_green(lights[i], cal_.green_margin_s), window_lag_[u]);
-  }
-  probe.light_count = count;
+  probe.lights.clear();
+  for (std::size_t i = 0; i < lights.size(); ++i)
+    (void)probe.lights.push_back(tighten_green(shrink_green(lights[i], cal_.green_margin_s), window_lag_[i]));
   cache_.invalidate_spat(spat_hash(probe));
   // A leader driving on a plan, or re-planning mid-run for the old lights (lag, restart),
   // plans again from here for the new ones.
@@ -167,7 +152,7 @@ bool EcuApp::update_spat(const gw::model::SignalTiming* lights, int count, doubl
 void EcuApp::resume_in_run(double now_s, double position_m, double speed_mps, double accel_mps2) {
   recovering_ = true;
   cacc_.reset(accel_mps2, speed_mps < 0.1);  // ACC headway first, bumpless from the plant's a
-  light_t_min_count_ = 0;
+  light_t_min_.clear();
   if (cal_.node_index == 1) {
     decision_ = RoleDecision{};
     decision_.leader = true;
@@ -189,6 +174,12 @@ void EcuApp::resume_in_run(double now_s, double position_m, double speed_mps, do
   publish_profile();
 }
 
+RouteLights EcuApp::judged_lights() const {
+  RouteLights judged;
+  for (const gw::model::SignalTiming& light : cal_.lights) (void)judged.push_back(shrink_green(light, cal_.green_margin_s));
+  return judged;
+}
+
 bool EcuApp::predict_and_decide(const MotionProfile& predecessor, int work_units) {
   if (!predicting_) {
     PredictionSetup s;
@@ -202,20 +193,14 @@ bool EcuApp::predict_and_decide(const MotionProfile& predecessor, int work_units
     s.route_end_m = cal_.route_length_m;
     s.t_max_s = cal_.t_max_s;
     s.ds_m = cal_.ds_m;
-    s.lights = cal_.lights.data();
-    s.light_count = cal_.light_count;
+    s.lights = &cal_.lights;
     predictor_.begin(s, predecessor, own_);
     predicting_ = true;
   }
   if (!predictor_.advance(work_units * kPredictionPeriodsPerUnit)) return false;
   predicting_ = false;
   prediction_ = predictor_.result();
-  std::array<gw::model::SignalTiming, kMaxLights> judged{};
-  for (int i = 0; i < cal_.light_count; ++i) {
-    const auto u = static_cast<unsigned>(i);
-    judged[u] = shrink_green(cal_.lights[u], cal_.green_margin_s);
-  }
-  decision_ = decide_role(prediction_, judged.data(), cal_.light_count, cal_.condition2_min_avg_motor_eff);
+  decision_ = decide_role(prediction_, judged_lights(), cal_.condition2_min_avg_motor_eff);
   return true;
 }
 
@@ -227,11 +212,10 @@ void EcuApp::begin_new_leader(const MotionProfile& predecessor) {
   // metre would only be checked on the DP's labels (price_search.hpp).
   fill_min_arrival_times(predecessor, cal_.predecessor_length_m, cal_.cacc.standstill_m, cal_.cacc.headway_s,
                          cal_.s0_m, cal_.ds_m, kMaxSteps + 1, t_min_.data());
-  light_t_min_count_ = 0;
-  for (int i = 0; i < cal_.light_count; ++i) {
-    const int k = light_point_index(cal_.lights[static_cast<unsigned>(i)].position_m, cal_.s0_m, cal_.ds_m);
-    light_t_min_[static_cast<unsigned>(i)] = k >= 1 && k <= kMaxSteps ? t_min_[static_cast<unsigned>(k)] : -1e300;
-    light_t_min_count_ = i + 1;
+  light_t_min_.clear();
+  for (const gw::model::SignalTiming& light : cal_.lights) {
+    const int k = light_point_index(light.position_m, cal_.s0_m, cal_.ds_m);
+    (void)light_t_min_.push_back(k >= 1 && k <= kMaxSteps ? t_min_[static_cast<unsigned>(k)] : -1e300);
   }
   window_lag_ = {};
   start_dp(cal_.s0_m, 0.0, 0.0);

@@ -168,7 +168,7 @@ class EcuApp {
   // SPaT received at run time. If it differs from the plan's signal timing, the cache slots
   // planned for the old timing are invalidated and a leader re-plans from its current state
   // (it keeps tracking its old reference until the new plan is ready). Returns true on change.
-  bool update_spat(const gw::model::SignalTiming* lights, int count, double now_s, double position_m,
+  bool update_spat(const RouteLights& lights, double now_s, double position_m,
                    double speed_mps);
 
   PlanPhase plan_phase() const { return phase_; }
@@ -226,7 +226,9 @@ class EcuApp {
   ControlOutputs control_core(const ControlInputs& in, bool radar_lost);
   void spat_guard(const ControlInputs& in, ControlOutputs& out);
   void gap_guard(const ControlInputs& in, ControlOutputs& out);
-  void become_leader_at_light(const ControlInputs& in, int light);
+  void become_leader_at_light(const ControlInputs& in, std::size_t light);
+  // The lights with their green shrunk by the margin at both ends: what Condition 1 judges.
+  RouteLights judged_lights() const;
   void retry_fallback_plan(const ControlInputs& in);
   // The table the control task reads from now on (active_), with its times at the stop lines.
   void set_active(const TrajectoryTable* table);
@@ -244,8 +246,7 @@ class EcuApp {
   // A new leader's earliest arrival at each stop line (behind its predecessor; see
   // min_arrival.hpp), and the per-point bounds of the plan being solved, built from them on
   // that plan's grid.
-  std::array<double, kMaxLights> light_t_min_{};
-  int light_t_min_count_ = 0;
+  LightTimes light_t_min_{};
   std::array<double, kMaxSteps + 1> t_min_{};
   int t_min_count_ = 0;
   MotionProfile own_{};

@@ -66,17 +66,16 @@ void EcuApp::spat_guard(const ControlInputs& in, ControlOutputs& out) {
   }
   const double v = in.speed_mps;
   const double a_max = cal_.vehicle.accel_max_mps2 > 0.0 ? cal_.vehicle.accel_max_mps2 : 1.0;
-  for (int i = 0; i < cal_.light_count; ++i) {
-    const auto u = static_cast<unsigned>(i);
-    const auto& light = cal_.lights[u];
+  for (std::size_t i = 0; i < cal_.lights.size(); ++i) {
+    const auto& light = cal_.lights[i];
     const double d = light.position_m - in.position_m;  // front bumper to the stop line
     if (d <= 0.0) {
-      spat_guarded_[u] = false;  // passed
+      spat_guarded_[i] = false;  // passed
       continue;
     }
     const bool near = d <= kSpatGuardHoldM && v <= kSpatGuardHoldSpeedMps;
     bool green_arrival = true;
-    if (spat_guarded_[u]) {
+    if (spat_guarded_[i]) {
       // A changed light: the arrival lies between the earliest (full acceleration) and, near
       // the line, a slow start at kSpatGuardEngageMps2, elsewhere the current speed held; it
       // must be green over all of it, with the green margin left at the end.
@@ -100,7 +99,7 @@ void EcuApp::spat_guard(const ControlInputs& in, ControlOutputs& out) {
         // behind the plan. If that is red it may still catch up: at full acceleration (to the
         // speed limit) after its driveline lag, with the planner's green margin left.
         const double t_here = leader_ref_valid_ ? leader_ref_.time_s : reference_at(in.position_m).time_s;
-        const double t_plan = plan_light_t_[u] + (in.now_s - t_here);
+        const double t_plan = plan_light_t_[i] + (in.now_s - t_here);
         const double lag = cal_.vehicle.driveline_lag_s;
         const double d_after_lag = d - v * lag;
         const double t_hurry =
@@ -124,7 +123,7 @@ void EcuApp::spat_guard(const ControlInputs& in, ControlOutputs& out) {
       u_stop = -a_req;
     }
     if (u_stop < out.command_mps2) {
-      if (!spat_guarded_[u] && drive_mode() == DriveMode::follower && !recovering_) become_leader_at_light(in, i);
+      if (!spat_guarded_[i] && drive_mode() == DriveMode::follower && !recovering_) become_leader_at_light(in, i);
       out.command_mps2 = u_stop;
       out.safety_override = true;
       stop_guard_acted_ = true;
@@ -136,7 +135,7 @@ void EcuApp::spat_guard(const ControlInputs& in, ControlOutputs& out) {
   }
 }
 
-void EcuApp::become_leader_at_light(const ControlInputs& in, int light) {
+void EcuApp::become_leader_at_light(const ControlInputs& in, std::size_t light) {
   // Condition 1 at run time: following would meet the red, so the vehicle leads from here.
   // Its plan passes that light in the next green at the earliest (the one it is being stopped
   // from is lost: a plan that hurried into it would be tracked too late); its predecessor goes
@@ -144,11 +143,11 @@ void EcuApp::become_leader_at_light(const ControlInputs& in, int light) {
   // meet again).
   decision_.leader = true;
   decision_.reason = RoleReason::condition1;
-  const auto& l = cal_.lights[static_cast<unsigned>(light)];
+  const auto& l = cal_.lights[light];
   const double next_green = l.cycle_start(in.now_s) + l.cycle_s();
-  for (int i = 0; i < light; ++i) light_t_min_[static_cast<unsigned>(i)] = -1e300;
-  light_t_min_[static_cast<unsigned>(light)] = next_green;
-  light_t_min_count_ = light + 1;
+  light_t_min_.clear();
+  for (std::size_t i = 0; i < light; ++i) (void)light_t_min_.push_back(-1e300);
+  (void)light_t_min_.push_back(next_green);
   midrun_plan_ = true;
   if (leader_switches_ < UINT32_MAX) ++leader_switches_;
   start_dp(in.position_m, in.speed_mps, in.now_s);

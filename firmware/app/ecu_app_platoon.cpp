@@ -31,9 +31,8 @@ void EcuApp::member_after_prediction() {
   r = MemberReport{};
   r.node = cal_.node_index;
   r.round = ps.current.round;
-  r.light_count = cal_.light_count;
-  for (int i = 0; i < cal_.light_count; ++i)
-    r.arrival_s[static_cast<unsigned>(i)] = i < prediction_.arrivals ? prediction_.arrival_s[static_cast<unsigned>(i)] : -1.0;
+  for (std::size_t i = 0; i < cal_.lights.size(); ++i)
+    (void)r.arrival_s.push_back(i < prediction_.arrival_s.size() ? prediction_.arrival_s[i] : -1.0);
   r.condition1 = !decision_.condition1_ok;
   r.condition2 = !decision_.condition2_ok;
   r.end = cal_.node_index >= cal_.platoon_size || r.condition2;
@@ -127,9 +126,11 @@ bool EcuApp::on_member_report(const MemberReport& part, int light) {
   r->condition1 = r->condition1 || part.condition1;
   r->condition2 = r->condition2 || part.condition2;
   r->cost = part.cost;
-  r->light_count = part.light_count;
-  if (light >= 0 && light < kMaxLights) r->arrival_s[static_cast<unsigned>(light)] = part.arrival_s[static_cast<unsigned>(light)];
-  if (part.end && light >= part.light_count - 1) {
+  // One frame per light: the report's light count comes with each, its arrival at `light`.
+  (void)r->arrival_s.resize(part.arrival_s.size());
+  const auto l = static_cast<std::size_t>(light);
+  if (light >= 0 && l < r->arrival_s.size()) r->arrival_s[l] = part.arrival_s[l];
+  if (part.end && light + 1 >= static_cast<int>(part.arrival_s.size())) {
     r->end = true;
     ps.reports_complete = true;
     finish_round(true);
@@ -139,32 +140,24 @@ bool EcuApp::on_member_report(const MemberReport& part, int light) {
 
 void EcuApp::finish_round(bool plan_ok) {
   PlatoonState& ps = platoon_;
-  std::array<gw::model::SignalTiming, kMaxLights> judged{};
-  for (int i = 0; i < cal_.light_count; ++i) {
-    const auto u = static_cast<unsigned>(i);
-    judged[u] = shrink_green(cal_.lights[u], cal_.green_margin_s);
-  }
   RoundInputs in;
-  in.judged = judged.data();
-  in.light_count = cal_.light_count;
+  in.judged = judged_lights();
   in.round = ps.round;
   in.plan_ok = plan_ok;
   const PlanResult& plan = planner_.result();
-  for (int i = 0; i < cal_.light_count && i < plan.light_count; ++i)
-    in.leader_arrival_s[static_cast<unsigned>(i)] = plan.lights[static_cast<unsigned>(i)].arrival_s;
+  for (std::size_t i = 0; i < cal_.lights.size() && i < plan.lights.size(); ++i)
+    in.leader_arrival_s[i] = plan.lights[i].arrival_s;
   in.leader_cost = plan_ok ? route_cost(own_, cal_.weights, plan.cost.energy_wh) : 0.0;
-  in.members = ps.reports.data();
-  in.member_count = static_cast<int>(ps.reports.size());
+  in.members = &ps.reports;
   in.red_penalty = cal_.weights.red_penalty;
   if (ps.round.round == 0 && plan_ok) {
     ps.paper_leader_cost = in.leader_cost;
     ps.paper_cost.clear();
     for (const MemberReport& m : ps.reports)
-      (void)ps.paper_cost.push_back(member_cost_with_red(m, judged.data(), cal_.light_count, in.red_penalty));
+      (void)ps.paper_cost.push_back(member_cost_with_red(m, in.judged, in.red_penalty));
   }
   in.paper_leader_cost = ps.paper_leader_cost;
-  in.paper_member_cost = ps.paper_cost.data();
-  in.paper_member_count = static_cast<int>(ps.paper_cost.size());
+  in.paper_member_cost = &ps.paper_cost;
   const RoundDecision d = decide_platoon_round(in);
   ps.last = d;
   if (!ps.split_seen && d.why != RoundWhy::all_green && d.why != RoundWhy::tightened) {

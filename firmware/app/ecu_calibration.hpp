@@ -24,8 +24,7 @@ struct EcuCalibration {
   double speed_limit_mps = 0.0;
   double grade_rad = 0.0;
   double t_max_s = 0.0;
-  std::array<gw::model::SignalTiming, kMaxLights> lights{};
-  int light_count = 0;
+  RouteLights lights{};
   // Planning.
   PlanningWeights weights{};
   double velocity_step_mps = 0.1;

@@ -37,10 +37,10 @@ struct PlatoonState {
   bool leading = false;       // plans rounds for followers
   PlatoonRound round{};
   bool announce_pending = false;  // a round table is published: send its header before it
-  FixedVector<MemberReport, kMaxPlatoonMembers> reports{};  // in node order
+  MemberReports reports{};  // in node order
   bool reports_complete = false;
   std::uint32_t reports_dropped = 0;  // stale round, out of order, or beyond kMaxPlatoonMembers
-  FixedVector<double, kMaxPlatoonMembers> paper_cost{};  // round 0's J per member, like reports
+  MemberCosts paper_cost{};  // round 0's J per member, like reports
   double paper_leader_cost = 0.0;
   RoundDecision last{};
   RoundDecision first_split{};  // the decision that split or went back, for the decision line

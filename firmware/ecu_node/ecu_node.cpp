@@ -146,11 +146,9 @@ void EcuNode::apply_spat(double now_s) {
   if (!state_.in.spat_fresh) return;
   state_.in.spat_fresh = false;
   const EcuCalibration& cal = app_.calibration();
-  gw::model::SignalTiming lights[kMaxLights] = {};
+  RouteLights lights = cal.lights;
   bool changed = false;
-  for (int i = 0; i < cal.light_count && i < kMaxLights; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    lights[k] = cal.lights[k];
+  for (std::size_t k = 0; k < lights.size(); ++k) {
     if (!state_.in.spat[k].valid) continue;
     // Dated when it arrived: the time to change counts from then, not from this task's release.
     const gw::model::SignalTiming t = timing_from_spat(state_.in.spat[k], state_.in.spat_rx_s[k]);
@@ -170,7 +168,7 @@ void EcuNode::apply_spat(double now_s) {
       state_.spat_agree[k] = 0;
     }
   }
-  if (changed && app_.update_spat(lights, cal.light_count, now_s, state_.in.vehicle.position, state_.in.vehicle.speed)) {
+  if (changed && app_.update_spat(lights, now_s, state_.in.vehicle.position, state_.in.vehicle.speed)) {
     sat_inc(state_.counters.spat_changes);
   }
 }

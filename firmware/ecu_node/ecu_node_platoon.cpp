@@ -20,12 +20,13 @@ void EcuNode::platoon_report_rx(const dbc::PlatoonReportRx& m) {
   MemberReport part;
   part.node = m.node_id;
   part.round = m.round;
-  part.light_count = m.light_count;
+  // The report's lights, at most the ECU's kMaxLights; this frame carries the arrival at one.
+  (void)part.arrival_s.resize(m.light_count < kMaxLights ? m.light_count : kMaxLights);
   part.condition1 = m.condition1 != 0;
   part.condition2 = m.condition2 != 0;
   part.end = m.chain_end != 0;
   part.cost = m.cost;
-  if (m.light < kMaxLights) part.arrival_s[m.light] = m.arrival;
+  if (m.light < part.arrival_s.size()) part.arrival_s[m.light] = m.arrival;
   if (app_.on_member_report(part, m.light)) return;
   // Not for us: on to the predecessor, in the order received.
   if (!state_.platoon_fwd.push_back(m)) sat_inc(state_.counters.platoon_fwd_overflows);
@@ -57,17 +58,18 @@ void EcuNode::send_platoon_round(const RoundHeader& h) {
 void EcuNode::platoon_tx() {
   MemberReport r;
   if (app_.take_report(r)) {
-    const int lights = r.light_count > 0 ? r.light_count : 1;
-    for (int i = 0; i < lights; ++i) {
+    // One frame per light; a route without lights still sends one, the chain end's.
+    const std::size_t lights = r.arrival_s.empty() ? 1 : r.arrival_s.size();
+    for (std::size_t i = 0; i < lights; ++i) {
       dbc::PlatoonReportRx f;
       f.node_id = node_id<dbc::PlatoonReportRx>(r.node);
       f.round = static_cast<std::uint8_t>(r.round & 0xFF);
       f.light = static_cast<std::uint8_t>(i);
-      f.light_count = static_cast<std::uint8_t>(r.light_count);
+      f.light_count = static_cast<std::uint8_t>(r.arrival_s.size());
       f.condition1 = r.condition1 ? 1 : 0;
       f.condition2 = r.condition2 ? 1 : 0;
       f.chain_end = r.end && i == lights - 1 ? 1 : 0;
-      f.arrival = r.arrival_s[static_cast<unsigned>(i)];  // saturated into the DBC's range when sent
+      f.arrival = i < r.arrival_s.size() ? r.arrival_s[i] : 0.0;  // saturated into the DBC's range when sent
       f.cost = r.cost;
       send_platoon_report(f);
     }

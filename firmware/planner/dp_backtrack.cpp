@@ -201,12 +201,12 @@ void DpPlanner::evaluate_chunk() {
   cursor_ = end;
   if (cursor_ < steps) return;
   result_.cost.total = plan_cost_;
-  result_.light_count = problem_.light_count;
-  for (int l = 0; l < problem_.light_count; ++l) result_.lights[u(l)] = LightPass{};
+  result_.lights.clear();
+  (void)result_.lights.resize(problem_.lights.size());
   for (int o = 0; o < grid_.light_count; ++o) {
-    const int l = grid_.light_index[u(o)];
-    LightPass& pass = result_.lights[u(l)];
-    const gw::model::SignalTiming& light = problem_.lights[u(l)];
+    const auto l = static_cast<std::size_t>(grid_.light_index[u(o)]);
+    LightPass& pass = result_.lights[l];
+    const gw::model::SignalTiming& light = problem_.lights[l];
     pass.step = grid_.light_point[u(o)];
     pass.arrival_s = result_.t_s[u(pass.step)];
     pass.green = light.is_green(pass.arrival_s);

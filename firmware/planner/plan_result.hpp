@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "firmware/planner/planner_config.hpp"
+#include "firmware/util/fixed_vector.hpp"
 
 namespace gw::fw {
 
@@ -48,8 +49,7 @@ struct PlanResult {
   std::array<double, kMaxSteps + 1> a_mps2{};  // a_k of the step leaving point k; last: 0
   PlanCost cost{};
   PlanCost optimal_cost{};  // the DP optimum's cost, also when a fallback replaced its profile
-  std::array<LightPass, kMaxLights> lights{};
-  int light_count = 0;
+  FixedVector<LightPass, kMaxLights> lights{};  // per light of the problem
 
   double max_speed_mps() const;
   double travel_time_s() const { return point_count > 0 ? t_s[static_cast<unsigned>(point_count - 1)] - t_s[0] : 0.0; }

@@ -9,6 +9,7 @@
 #include "firmware/model/signal_timing.hpp"
 #include "firmware/model/vehicle_params.hpp"
 #include "firmware/planner/planner_config.hpp"
+#include "firmware/planner/route_lights.hpp"
 
 namespace gw::fw {
 
@@ -36,8 +37,7 @@ struct PlanningProblem {
   int zone_count = 0;
   double grade_rad = 0.0;  // one grade for the route (the paper: 0)
   double t_max_s = 0.0;    // arrival at the route end no later than this (absolute time)
-  std::array<gw::model::SignalTiming, kMaxLights> lights{};
-  int light_count = 0;
+  RouteLights lights{};
   PlanningWeights weights{};
   gw::model::VehicleParams vehicle{};
   const gw::model::MotorMap* motor_map = nullptr;  // not owned; must outlive the solve

@@ -22,7 +22,6 @@ bool RouteGrid::build(const PlanningProblem& p, const double* t_min_copy, int t_
   if (!(p.ds_m > 0.0) || !(p.velocity_step_mps > 0.0)) return false;
   if (!(p.a_max_mps2 > 0.0) || !(p.a_min_mps2 < 0.0) || !(p.weights.v_des_mps > 0.0)) return false;
   if (!(p.v0_mps >= 0.0) || !std::isfinite(p.t0_s) || !(p.t_max_s > p.t0_s)) return false;
-  if (p.light_count < 0 || p.light_count > kMaxLights) return false;
   if (p.zone_count < 0 || p.zone_count > kMaxSpeedZones) return false;
   const double span = (p.route_length_m - p.s0_m) / p.ds_m;
   if (!(span > 0.0) || span > kMaxSteps) return false;
@@ -40,8 +39,8 @@ bool RouteGrid::build(const PlanningProblem& p, const double* t_min_copy, int t_
   const double a_abs = std::fmax(p.a_max_mps2, -p.a_min_mps2);
   if (std::sqrt(2.0 * a_abs * p.ds_m) / dv > kMaxSpeedOffset - 1e-9) return false;
   // Lights on the route, sorted by point (insertion sort; at most kMaxLights).
-  for (int l = 0; l < p.light_count; ++l) {
-    const gw::model::SignalTiming& light = p.lights[u(l)];
+  for (std::size_t l = 0; l < p.lights.size(); ++l) {
+    const gw::model::SignalTiming& light = p.lights[l];
     if (!(light.green_s > 0.0) || light.red_s < 0.0 || !std::isfinite(light.offset_s)) return false;
     const int point = light_point_index(light.position_m, p.s0_m, p.ds_m);
     if (!(point >= 1 && point <= steps)) continue;
@@ -52,7 +51,7 @@ bool RouteGrid::build(const PlanningProblem& p, const double* t_min_copy, int t_
       --at;
     }
     light_point[u(at)] = point;
-    light_index[u(at)] = l;
+    light_index[u(at)] = static_cast<int>(l);
   }
   return true;
 }

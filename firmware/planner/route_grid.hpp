@@ -32,7 +32,7 @@ struct RouteGrid {
   // Validates the problem against the capacities and lays out the grid. False: invalid.
   bool build(const PlanningProblem& p, const double* t_min_copy, int t_min_count_in);
 
-  const gw::model::SignalTiming& light(int order) const { return problem->lights[static_cast<unsigned>(light_index[static_cast<unsigned>(order)])]; }
+  const gw::model::SignalTiming& light(int order) const { return problem->lights[static_cast<std::size_t>(light_index[static_cast<unsigned>(order)])]; }
   // Highest grid speed allowed at point k.
   int speed_limit_index(int point) const;
   // Order index of the light at point k, or −1.

@@ -48,7 +48,8 @@ void FollowerPredictor::begin(const PredictionSetup& in, const MotionProfile& pr
   t_ = in.t0_s;
   record(t_, x_, t_, x_);
   next_light_ = 0;
-  while (in.light_count > next_light_ && in.lights[next_light_].position_m <= x_.s_m) ++next_light_;
+  const RouteLights& lights = *in.lights;
+  while (next_light_ < lights.size() && lights[next_light_].position_m <= x_.s_m) ++next_light_;
   done_ = false;
 }
 
@@ -80,10 +81,11 @@ bool FollowerPredictor::advance(int periods) {
                                            in.grade_rad, in.recuperation));
     const double t_next = t_ + period;
     record(t_, x_, t_next, nx);
-    while (next_light_ < in.light_count && nx.s_m >= in.lights[next_light_].position_m) {
+    const RouteLights& lights = *in.lights;
+    while (next_light_ < lights.size() && nx.s_m >= lights[next_light_].position_m) {
       const double span = nx.s_m - x_.s_m;
-      const double f = span > 0.0 ? (in.lights[next_light_].position_m - x_.s_m) / span : 0.0;
-      if (p_.arrivals < kMaxLights) p_.arrival_s[static_cast<unsigned>(p_.arrivals++)] = t_ + f * period;
+      const double f = span > 0.0 ? (lights[next_light_].position_m - x_.s_m) / span : 0.0;
+      (void)p_.arrival_s.push_back(t_ + f * period);
       ++next_light_;
     }
     if (nx.v_mps > p_.max_speed_mps) p_.max_speed_mps = nx.v_mps;

@@ -14,6 +14,7 @@
 #include "firmware/model/energy_model.hpp"
 #include "firmware/model/signal_timing.hpp"
 #include "firmware/planner/planner_config.hpp"
+#include "firmware/planner/route_lights.hpp"
 #include "firmware/strategy/lag_model.hpp"
 #include "firmware/strategy/motion_profile.hpp"
 
@@ -34,16 +35,14 @@ struct PredictionSetup {
   double route_end_m = 0.0;
   double t_max_s = 0.0;
   double ds_m = 1.0;
-  const gw::model::SignalTiming* lights = nullptr;
-  int light_count = 0;
+  const RouteLights* lights = nullptr;  // not owned; must outlive the prediction
 };
 
 struct Prediction {
   bool finished = false;  // reached route_end_m before t_max
   double travel_time_s = 0.0;
   gw::model::EnergyAccount energy{};
-  std::array<double, kMaxLights> arrival_s{};
-  int arrivals = 0;
+  LightTimes arrival_s{};  // at the lights reached, in route order
   double min_gap_m = 1e300;
   double max_speed_mps = 0.0;
 };
@@ -72,7 +71,7 @@ class FollowerPredictor {
   ProfileTimeCursor cursor_{};
   LagState x_{};
   double t_ = 0.0;
-  int next_light_ = 0;
+  std::size_t next_light_ = 0;
   int last_point_ = 0;
   bool done_ = true;
   Prediction p_{};

@@ -7,16 +7,19 @@ namespace {
 // A lag that no window fits: the member does not reach the light in its prediction.
 constexpr double kNoFit = 1e300;
 
-double member_lag(const MemberReport& m, const RoundInputs& in, int light) {
-  const auto u = static_cast<unsigned>(light);
-  if (light >= m.light_count || m.arrival_s[u] < 0.0) return kNoFit;
-  return m.arrival_s[u] - in.leader_arrival_s[u];
+// The member's predicted arrival at a light; < 0 where it does not reach it.
+double arrival_at(const MemberReport& m, std::size_t light) { return light < m.arrival_s.size() ? m.arrival_s[light] : -1.0; }
+
+double member_lag(const MemberReport& m, const RoundInputs& in, std::size_t light) {
+  const double t = arrival_at(m, light);
+  if (t < 0.0) return kNoFit;
+  return t - in.leader_arrival_s[light];
 }
 
 // First light at which the member's lag leaves the leader less than kMinLeaderWindowS; −1: fits.
 int misfit_light(const RoundInputs& in, const std::array<double, kMaxLights>& lag) {
-  for (int i = 0; i < in.light_count; ++i)
-    if (leader_window_s(in.judged[i], lag[static_cast<unsigned>(i)]) < kMinLeaderWindowS) return i;
+  for (std::size_t i = 0; i < in.judged.size(); ++i)
+    if (leader_window_s(in.judged[i], lag[i]) < kMinLeaderWindowS) return static_cast<int>(i);
   return -1;
 }
 
@@ -53,18 +56,17 @@ gw::model::SignalTiming tighten_green(const gw::model::SignalTiming& judged, dou
   return r;
 }
 
-int red_arrivals(const MemberReport& m, const gw::model::SignalTiming* judged, int light_count) {
+int red_arrivals(const MemberReport& m, const RouteLights& judged) {
   int reds = 0;
-  for (int i = 0; i < light_count; ++i) {
-    const double t = i < m.light_count ? m.arrival_s[static_cast<unsigned>(i)] : -1.0;
+  for (std::size_t i = 0; i < judged.size(); ++i) {
+    const double t = arrival_at(m, i);
     if (t < 0.0 || !judged[i].is_green(t)) ++reds;
   }
   return reds;
 }
 
-double member_cost_with_red(const MemberReport& m, const gw::model::SignalTiming* judged, int light_count,
-                            double red_penalty) {
-  return m.cost + red_penalty * red_arrivals(m, judged, light_count);
+double member_cost_with_red(const MemberReport& m, const RouteLights& judged, double red_penalty) {
+  return m.cost + red_penalty * red_arrivals(m, judged);
 }
 
 double route_cost(const MotionProfile& p, const PlanningWeights& w, double energy_wh) {
@@ -87,40 +89,44 @@ RoundDecision decide_platoon_round(const RoundInputs& in) {
   RoundDecision d;
   // The followers this round keeps: up to the round's tail, and never a Condition-2 vehicle
   // (it leads itself: Condition 2 still applies) or anyone behind it.
-  int kept = 0;
-  for (; kept < in.member_count; ++kept) {
-    const MemberReport& m = in.members[kept];
+  static const MemberReports kNoMembers{};
+  static const MemberCosts kNoCosts{};
+  const MemberReports& members = in.members != nullptr ? *in.members : kNoMembers;
+  const MemberCosts& paper_cost = in.paper_member_cost != nullptr ? *in.paper_member_cost : kNoCosts;
+  std::size_t kept = 0;
+  for (; kept < members.size(); ++kept) {
+    const MemberReport& m = members[kept];
     if (m.condition2 || (in.round.tail_node > 0 && m.node > in.round.tail_node)) break;
   }
-  d.tail_node = kept > 0 ? in.members[kept - 1].node : in.round.leader_node;
+  d.tail_node = kept > 0 ? members[kept - 1].node : in.round.leader_node;
   d.cost_keep = in.leader_cost;
   d.cost_paper = in.paper_leader_cost;
-  for (int j = 0; j < kept; ++j) {
-    d.cost_keep += member_cost_with_red(in.members[j], in.judged, in.light_count, in.red_penalty);
-    if (j < in.paper_member_count) d.cost_paper += in.paper_member_cost[j];
+  for (std::size_t j = 0; j < kept; ++j) {
+    d.cost_keep += member_cost_with_red(members[j], in.judged, in.red_penalty);
+    if (j < paper_cost.size()) d.cost_paper += paper_cost[j];
   }
-  int first_c1 = -1;
-  for (int j = 0; j < kept && first_c1 < 0; ++j)
-    if (in.members[j].condition1) first_c1 = j;
+  std::size_t first_c1 = kept;
+  for (std::size_t j = 0; j < kept && first_c1 == kept; ++j)
+    if (members[j].condition1) first_c1 = j;
 
   if (in.round.final_round) {
     // The paper plan: the followers up to the first Condition 1 follow, it leads (paper §3.3).
     d.action = RoundAction::commit;
     d.why = RoundWhy::final_round;
-    if (first_c1 >= 0) {
-      d.tail_node = first_c1 > 0 ? in.members[first_c1 - 1].node : in.round.leader_node;
+    if (first_c1 < kept) {
+      d.tail_node = first_c1 > 0 ? members[first_c1 - 1].node : in.round.leader_node;
       // J of the vehicles the paper plan keeps (both sides: this round is the paper plan).
       d.cost_keep = in.leader_cost;
       d.cost_paper = in.paper_leader_cost;
-      for (int j = 0; j < first_c1; ++j) {
-        d.cost_keep += member_cost_with_red(in.members[j], in.judged, in.light_count, in.red_penalty);
-        if (j < in.paper_member_count) d.cost_paper += in.paper_member_cost[j];
+      for (std::size_t j = 0; j < first_c1; ++j) {
+        d.cost_keep += member_cost_with_red(members[j], in.judged, in.red_penalty);
+        if (j < paper_cost.size()) d.cost_paper += paper_cost[j];
       }
     }
     return d;
   }
   if (!in.plan_ok) return back_to_paper(d, in, RoundWhy::dp_infeasible);
-  if (first_c1 < 0) {
+  if (first_c1 == kept) {
     if (in.round.round > 0 && d.cost_keep > d.cost_paper) return back_to_paper(d, in, RoundWhy::cost);
     d.action = RoundAction::commit;
     d.why = RoundWhy::all_green;
@@ -134,17 +140,16 @@ RoundDecision decide_platoon_round(const RoundInputs& in) {
   d.next.tail_node = d.tail_node;
   // Tighten the lights where a kept follower meets a red, by the tail's lag there plus the slack.
   std::array<double, kMaxLights> lag = in.round.lag_s;
-  for (int i = 0; i < in.light_count; ++i) {
+  for (std::size_t i = 0; i < in.judged.size(); ++i) {
     bool red = false;
-    for (int j = 0; j < kept && !red; ++j) {
-      const double t = i < in.members[j].light_count ? in.members[j].arrival_s[static_cast<unsigned>(i)] : -1.0;
+    for (std::size_t j = 0; j < kept && !red; ++j) {
+      const double t = arrival_at(members[j], i);
       red = t < 0.0 || !in.judged[i].is_green(t);
     }
     if (!red) continue;
-    const double slack = kTailSlackS + kTailSlackPerFollowerS * kept;
-    const double measured = member_lag(in.members[kept - 1], in, i) + slack;
-    const auto u = static_cast<unsigned>(i);
-    lag[u] = measured > lag[u] ? measured : lag[u] + kTailSlackS;
+    const double slack = kTailSlackS + kTailSlackPerFollowerS * static_cast<double>(kept);
+    const double measured = member_lag(members[kept - 1], in, i) + slack;
+    lag[i] = measured > lag[i] ? measured : lag[i] + kTailSlackS;
   }
   const int misfit = misfit_light(in, lag);
   if (misfit < 0) {
@@ -155,15 +160,14 @@ RoundDecision decide_platoon_round(const RoundInputs& in) {
   // Split: the longest prefix of the kept followers whose measured lags fit every window.
   d.why = RoundWhy::split_window;
   d.limiting_light = misfit;
-  for (int j = kept - 2; j >= 0; --j) {
+  for (std::size_t n = kept - 1; n >= 1; --n) {  // keep the first n followers
+    const MemberReport& tail = members[n - 1];
     std::array<double, kMaxLights> lj{};
     // Tightened only where this round tightens (the other lights pass everyone already).
-    for (int i = 0; i < in.light_count; ++i) {
-      const auto u = static_cast<unsigned>(i);
-      if (lag[u] > 0.0) lj[u] = member_lag(in.members[j], in, i) + kTailSlackS + kTailSlackPerFollowerS * (j + 1);
-    }
+    for (std::size_t i = 0; i < in.judged.size(); ++i)
+      if (lag[i] > 0.0) lj[i] = member_lag(tail, in, i) + kTailSlackS + kTailSlackPerFollowerS * static_cast<double>(n);
     if (misfit_light(in, lj) < 0) {
-      d.next.tail_node = in.members[j].node;
+      d.next.tail_node = tail.node;
       d.next.lag_s = lj;
       return d;
     }

@@ -37,6 +37,7 @@
 #include "firmware/model/signal_timing.hpp"
 #include "firmware/planner/planner_config.hpp"
 #include "firmware/planner/planning_problem.hpp"
+#include "firmware/planner/route_lights.hpp"
 #include "firmware/strategy/motion_profile.hpp"
 
 namespace gw::fw {
@@ -67,13 +68,16 @@ enum class LeaderPlan : std::uint8_t { paper = 0, platoon = 1 };
 struct MemberReport {
   int node = 0;
   int round = 0;
-  std::array<double, kMaxLights> arrival_s{};  // predicted arrival at each light; < 0: not reached
-  int light_count = 0;
+  LightTimes arrival_s{};  // predicted arrival at each light of its route; < 0: not reached
   bool condition1 = false;  // following, it reaches a light in red (the margin-shrunk green)
   bool condition2 = false;  // following, Avg(η_tr) below the threshold: it will lead itself
   bool end = false;         // last vehicle of the chain (platoon end, or a Condition-2 vehicle)
   double cost = 0.0;        // route-dependent eq. (6) cost of its predicted profile
 };
+
+// A leader's reports of one round, and a J per reporting member, in node order.
+using MemberReports = FixedVector<MemberReport, kMaxPlatoonMembers>;
+using MemberCosts = FixedVector<double, kMaxPlatoonMembers>;
 
 // The leader's windows for one round.
 struct PlatoonRound {
@@ -108,18 +112,15 @@ struct RoundDecision {
 
 // What the leader knows when a round's reports are complete.
 struct RoundInputs {
-  const gw::model::SignalTiming* judged = nullptr;  // the margin-shrunk lights (what C1 judges)
-  int light_count = 0;
+  RouteLights judged{};  // the margin-shrunk lights (what C1 judges)
   PlatoonRound round{};
   bool plan_ok = true;  // the leader's DP found an all-green plan for the round's windows
   std::array<double, kMaxLights> leader_arrival_s{};
   double leader_cost = 0.0;
-  const MemberReport* members = nullptr;  // in node order from leader_node + 1 to the chain end
-  int member_count = 0;
+  const MemberReports* members = nullptr;  // in node order from leader_node + 1 to the chain end
   // Round 0 (the paper plan): the leader's cost and each member's J (cost + μ·P_red per red).
   double paper_leader_cost = 0.0;
-  const double* paper_member_cost = nullptr;  // indexed like members (node − leader − 1)
-  int paper_member_count = 0;
+  const MemberCosts* paper_member_cost = nullptr;  // indexed like members (node − leader − 1)
   double red_penalty = 0.0;
 };
 
@@ -131,11 +132,10 @@ gw::model::SignalTiming tighten_green(const gw::model::SignalTiming& judged, dou
 inline double leader_window_s(const gw::model::SignalTiming& judged, double lag_s) { return judged.green_s - lag_s; }
 
 // Lights a member's report reaches in red (against the margin-shrunk windows).
-int red_arrivals(const MemberReport& m, const gw::model::SignalTiming* judged, int light_count);
+int red_arrivals(const MemberReport& m, const RouteLights& judged);
 
 // The member's J for the cost rule: its cost plus μ·P_red per light reached in red.
-double member_cost_with_red(const MemberReport& m, const gw::model::SignalTiming* judged, int light_count,
-                            double red_penalty);
+double member_cost_with_red(const MemberReport& m, const RouteLights& judged, double red_penalty);
 
 // The route-dependent eq. (6) cost of a profile: α·energy_wh + β·Σ_{k≥1} M(v_k) + γ·Σ a_k²
 // with M(v) = (ds/(v + 0.01) − ds/v_des)² (the planner's step cost, step_cost.hpp).

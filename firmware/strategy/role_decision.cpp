@@ -2,19 +2,17 @@
 
 namespace gw::fw {
 
-RoleDecision decide_role(const Prediction& p, const gw::model::SignalTiming* lights, int light_count,
-                         double min_avg_motor_eff) {
+RoleDecision decide_role(const Prediction& p, const RouteLights& lights, double min_avg_motor_eff) {
   RoleDecision d;
-  d.light_count = light_count;
+  d.light_count = static_cast<int>(lights.size());
   d.threshold = min_avg_motor_eff;
   d.avg_motor_eff = p.energy.avg_motor_eff();
   d.prediction_finished = p.finished;
-  for (int i = 0; i < light_count && i < kMaxLights; ++i) {
-    const auto u = static_cast<unsigned>(i);
-    const bool reached = i < p.arrivals;
-    d.arrival_s[u] = reached ? p.arrival_s[u] : -1.0;
-    d.arrival_green[u] = reached && lights[i].is_green(p.arrival_s[u]);
-    if (!d.arrival_green[u] && d.first_red_light < 0) d.first_red_light = i;
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    const bool reached = i < p.arrival_s.size();
+    d.arrival_s[i] = reached ? p.arrival_s[i] : -1.0;
+    d.arrival_green[i] = reached && lights[i].is_green(p.arrival_s[i]);
+    if (!d.arrival_green[i] && d.first_red_light < 0) d.first_red_light = static_cast<int>(i);
   }
   d.condition1_ok = p.finished && d.first_red_light < 0;
   d.condition2_ok = d.avg_motor_eff >= min_avg_motor_eff;

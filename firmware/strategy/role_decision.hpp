@@ -34,7 +34,6 @@ struct RoleDecision {
 
 // Condition 1 is checked first (it is the safety-relevant one); the reason names the first
 // failing condition. A prediction that does not reach the route end fails Condition 1.
-RoleDecision decide_role(const Prediction& p, const gw::model::SignalTiming* lights, int light_count,
-                         double min_avg_motor_eff);
+RoleDecision decide_role(const Prediction& p, const RouteLights& lights, double min_avg_motor_eff);
 
 }  // namespace gw::fw

@@ -30,9 +30,8 @@ std::int64_t quantise(double x, double scale) { return static_cast<std::int64_t>
 
 std::uint64_t spat_hash(const PlanningProblem& p) {
   Fnv1a h;
-  h.i64(p.light_count);
-  for (int l = 0; l < p.light_count; ++l) {
-    const gw::model::SignalTiming& s = p.lights[static_cast<std::size_t>(l)];
+  h.i64(static_cast<std::int64_t>(p.lights.size()));
+  for (const gw::model::SignalTiming& s : p.lights) {
     h.f64(s.position_m);
     h.f64(s.green_s);
     h.f64(s.red_s);

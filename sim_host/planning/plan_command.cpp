@@ -31,8 +31,8 @@ void print_plan_summary(const gw::fw::PlanResult& plan, const Scenario& scenario
                      c.energy_wh, c.mobility, c.comfort, c.penalty, c.red_arrivals, c.total);
   out << fmt::format("profile: {} points, travel time {:.2f} s, max speed {:.2f} km/h\n", plan.point_count,
                      plan.travel_time_s(), plan.max_speed_mps() * 3.6);
-  for (int l = 0; l < plan.light_count; ++l) {
-    const gw::fw::LightPass& p = plan.lights[static_cast<std::size_t>(l)];
+  for (std::size_t l = 0; l < plan.lights.size(); ++l) {
+    const gw::fw::LightPass& p = plan.lights[l];
     if (p.step < 0) {
       out << fmt::format("light {}: not on the planned stretch\n", l + 1);
       continue;

@@ -19,10 +19,9 @@ gw::fw::PlanningProblem make_planning_problem(const Scenario& scenario, int vehi
   p.speed_limit_mps = scenario.route.speed_limit_mps;
   p.grade_rad = scenario.route.grade_rad;
   p.t_max_s = scenario.route.t_max_s;
-  p.light_count = static_cast<int>(scenario.lights.size());
   // As on the ECU (EcuApp::start_dp): the plan aims green_margin_s inside each green window.
-  for (std::size_t l = 0; l < scenario.lights.size(); ++l)
-    p.lights[l] = gw::model::shrink_green(scenario.lights[l], scenario.planner.green_margin_s);
+  for (const gw::model::SignalTiming& light : scenario.lights)
+    (void)p.lights.push_back(gw::model::shrink_green(light, scenario.planner.green_margin_s));
   p.weights = gw::fw::PlanningWeights{scenario.weights.alpha, scenario.weights.beta, scenario.weights.gamma,
                                       scenario.weights.red_penalty, scenario.weights.v_des_mps};
   const gw::model::VehicleParams& vehicle = scenario.vehicle(vehicle_index0);

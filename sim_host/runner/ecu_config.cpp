@@ -14,8 +14,7 @@ gw::fw::EcuCalibration make_ecu_calibration(const Scenario& s, int index0) {
   c.speed_limit_mps = s.route.speed_limit_mps;
   c.grade_rad = s.route.grade_rad;
   c.t_max_s = s.route.t_max_s;
-  c.light_count = static_cast<int>(std::min<std::size_t>(s.lights.size(), gw::fw::kMaxLights));
-  for (int i = 0; i < c.light_count; ++i) c.lights[static_cast<std::size_t>(i)] = s.lights[static_cast<std::size_t>(i)];
+  for (const gw::model::SignalTiming& light : s.lights) (void)c.lights.push_back(light);  // ≤ kMaxLights: the loader checks
   c.weights = {s.weights.alpha, s.weights.beta, s.weights.gamma, s.weights.red_penalty, s.weights.v_des_mps};
   c.velocity_step_mps = s.planner.velocity_step_mps;
   c.green_margin_s = s.planner.green_margin_s;

@@ -53,7 +53,7 @@ std::string run_platoon_rounds(std::vector<std::unique_ptr<gw::fw::EcuApp>>& ecu
       gw::fw::MemberReport r;
       if (ecu.take_report(r)) {
         progress = true;
-        const int lights = r.light_count > 0 ? r.light_count : 1;
+        const int lights = r.arrival_s.empty() ? 1 : static_cast<int>(r.arrival_s.size());
         for (int l = 0; l < lights; ++l) {
           gw::fw::MemberReport part = r;
           part.end = r.end && l == lights - 1;

@@ -26,8 +26,7 @@ struct Beacon {
 std::string plan_summary(const gw::fw::EcuApp& ecu) {
   const auto& p = ecu.plan();
   std::string out = "; own DP plan:";
-  for (int i = 0; i < p.light_count; ++i)
-    out += fmt::format(" light {} at {:.2f} s,", i + 1, p.lights[static_cast<std::size_t>(i)].arrival_s);
+  for (std::size_t i = 0; i < p.lights.size(); ++i) out += fmt::format(" light {} at {:.2f} s,", i + 1, p.lights[i].arrival_s);
   return out + fmt::format(" status {}", gw::fw::to_string(p.status));
 }
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "firmware/planner/planner_config.hpp"
 #include "sim_host/scenario/gain_presets.hpp"
 #include "sim_host/scenario/toml_reader.hpp"
 
@@ -37,6 +38,8 @@ void read_route(const TomlTableReader& r, Scenario& s) {
 
 void read_lights(const TomlTableReader& root, Scenario& s) {
   const auto& arr = root.array("lights");
+  if (arr.size() > static_cast<std::size_t>(gw::fw::kMaxLights))
+    root.fail("lights", fmt::format("{} lights, but an ECU holds at most {} (kMaxLights)", arr.size(), gw::fw::kMaxLights));
   for (std::size_t i = 0; i < arr.size(); ++i) {
     const auto* t = arr[i].as_table();
     const std::string key = fmt::format("lights[{}]", i);

@@ -40,7 +40,7 @@ TEST(DpCertificate, BoundBelowBruteForceBelowPlanOnTinyInstances) {
     PlanningProblem p = tiny_problem(rng, 6, trial % 3 != 0);
     std::array<double, 7> t_min{};
     for (double& t : t_min) t = -1e300;
-    if (trial % 3 == 2 && p.light_count == 1) {
+    if (trial % 3 == 2 && static_cast<int>(p.lights.size()) == 1) {
       const int k = light_point_index(p.lights[0].position_m, p.s0_m, p.ds_m);
       t_min[static_cast<std::size_t>(k)] = k * p.ds_m / 1.5;  // no faster than 1.5 m/s on average to the light
       p.t_min_s = t_min.data();
@@ -62,7 +62,7 @@ TEST(DpCertificate, BoundBelowBruteForceBelowPlanOnTinyInstances) {
       if (std::abs(r.cost.total - brute.cost) <= tol(brute.cost)) ++exact;
     }
     PlanningProblem free = p;
-    free.light_count = 0;
+    free.lights.clear();
     if (reference::brute_force_green(free).cost < brute.cost - tol(brute.cost)) ++binding;
   }
   EXPECT_GE(feasible, 16);
@@ -102,7 +102,7 @@ TEST(DpCertificate, BoundIsBelowAHandMadeFeasiblePlan) {
   p.a_max_mps2 = 2.0;
   p.velocity_step_mps = 0.1;
   p.v0_mps = 8.0;
-  p.light_count = 1;
+  (void)p.lights.resize(1);
   p.lights[0] = gw::model::SignalTiming{300.0, 20.0, 40.0, 0.0};  // green [0, 20), [60, 80), …
   p.weights = PlanningWeights{0.0, 1.0, 0.1, 1.0e6, 10.0};
   // Hand-made: 8 m/s for 100 m, −0.1 m/s per metre to 4 m/s, then 3.8 m/s (arrival ≈ 62 s).
@@ -132,7 +132,7 @@ TEST(DpCertificate, BoundIsBelowAHandMadeFeasiblePlan) {
   EXPECT_LE(b.bound, r.cost.total + tol(r.cost.total));
   // The light binds: the bound is well above the free optimum (the relaxation is not trivial).
   PlanningProblem free = p;
-  free.light_count = 0;
+  free.lights.clear();
   EXPECT_GT(b.bound, planner->solve(free).cost.total + 0.1);
   EXPECT_LT(route_dependent_gap(r.cost.total, b.bound, b.fixed_cost), 0.02);
 }
@@ -150,7 +150,7 @@ TEST(DpCertificate, BoundIsMonotoneInTheBranchAndBound) {
   for (const std::size_t i : {std::size_t{13}, std::size_t{24}}) {
     const PlanningProblem& p = all[i].problem;
     PlanningProblem free = p;
-    free.light_count = 0;
+    free.lights.clear();
     free.t_min_s = nullptr;
     free.t_min_count = 0;
     const double root = bound->compute(free, 1e300, nullptr, nullptr).bound;
@@ -179,7 +179,7 @@ TEST(DpCertificate, WindowRoundsFindTheWindowsTheFreeSearchMisses) {
     const PlanResult& r = planner->solve(p);
     ASSERT_EQ(r.status, PlanStatus::optimal) << all[i].name;
     EXPECT_GT(planner->rounds(), 0) << all[i].name;
-    for (int l = 0; l < r.light_count; ++l) EXPECT_TRUE(r.lights[static_cast<unsigned>(l)].green) << all[i].name;
+    for (int l = 0; l < static_cast<int>(r.lights.size()); ++l) EXPECT_TRUE(r.lights[static_cast<unsigned>(l)].green) << all[i].name;
     const std::array<double, kMaxLights> a = planner->light_arrivals();
     const BoundResult& b = bound->compute(p, r.cost.total, planner->multipliers().data(), a.data());
     EXPECT_LE(b.bound, r.cost.total + tol(r.cost.total)) << all[i].name;
@@ -200,7 +200,7 @@ TEST(DpCertificate, DualRoundClosesCoupledLights) {
     const PlanningProblem& p = all[i].problem;
     const PlanResult& r = planner->solve(p);
     ASSERT_EQ(r.status, PlanStatus::optimal) << all[i].name;
-    for (int l = 0; l < r.light_count; ++l) EXPECT_TRUE(r.lights[static_cast<unsigned>(l)].green) << all[i].name;
+    for (int l = 0; l < static_cast<int>(r.lights.size()); ++l) EXPECT_TRUE(r.lights[static_cast<unsigned>(l)].green) << all[i].name;
     const std::array<double, kMaxLights> a = planner->light_arrivals();
     const BoundResult& b = bound->compute(p, r.cost.total, planner->multipliers().data(), a.data());
     EXPECT_LE(b.bound, r.cost.total + tol(r.cost.total)) << all[i].name;

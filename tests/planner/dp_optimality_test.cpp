@@ -46,7 +46,7 @@ TEST(DpOptimality, RedLightInstancesMatchBruteForce) {
     const reference::ReferenceResult brute = reference::brute_force(p);
     const reference::ReferenceResult exact = reference::exact_vt_dp(p, 1e-3);
     PlanningProblem no_light = p;
-    no_light.light_count = 0;
+    no_light.lights.clear();
     if (reference::brute_force(no_light).cost < brute.cost - 1e-9) ++red_relevant;
     ASSERT_TRUE(brute.feasible);
     EXPECT_NEAR(exact.cost, brute.cost, rel_tol(brute.cost)) << "trial " << trial;

@@ -65,7 +65,7 @@ TEST(DpPaperRoute, BothScenariosPassBothLightsOnGreenWithinLimits) {
     EXPECT_EQ(r.point_count, 2501) << name;  // 2500 steps of 1 m
     expect_respects_limits(plan.problem, r);
     EXPECT_LE(r.t_s[2500], plan.problem.t_max_s) << name;
-    ASSERT_EQ(r.light_count, 2);
+    ASSERT_EQ(r.lights.size(), 2u);
     for (int l = 0; l < 2; ++l) {
       const LightPass& pass = r.lights[static_cast<std::size_t>(l)];
       EXPECT_TRUE(pass.green) << name << " light " << l + 1;

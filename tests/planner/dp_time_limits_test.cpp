@@ -153,14 +153,14 @@ TEST(DpTimeLimits, GapToTheBoundIsSmallWhenTheLightBinds) {
   p.a_max_mps2 = 2.0;
   p.velocity_step_mps = 0.1;
   p.v0_mps = 8.0;
-  p.light_count = 1;
+  (void)p.lights.resize(1);
   p.lights[0] = gw::model::SignalTiming{300.0, 20.0, 40.0, 0.0};
   auto planner = std::make_unique<DpPlanner>();
   auto bound = std::make_unique<DualBound>();
   for (const double alpha : {0.0, 2.0}) {
     p.weights = PlanningWeights{alpha, 1.0, 0.1, 1.0e6, 10.0};
     PlanningProblem free = p;
-    free.light_count = 0;
+    free.lights.clear();
     const PlanResult free_plan = planner->solve(free);
     ASSERT_FALSE(p.lights[0].is_green(free_plan.t_s[300])) << "the light must bind, alpha " << alpha;
     const PlanResult& r = planner->solve(p);

@@ -38,7 +38,7 @@ inline std::vector<GeneratedInstance> generated_instances(const gw::sim::Scenari
     const bool heavy = i % 2 == 1;
     const gw::sim::Scenario& s = i % 4 < 2 ? s1 : s2;  // α = 0 / α > 0
     gw::fw::PlanningProblem p = gw::sim::make_planning_problem(s, heavy ? 15 : 0, 0.0, 0.0, 0.0, heavy ? heavy_map : light_map);
-    p.light_count = 1 + static_cast<int>(u(rng) * 4.0);
+    (void)p.lights.resize(static_cast<std::size_t>(1 + static_cast<int>(u(rng) * 4.0)));
     const bool mid = i % 5 >= 3;
     if (mid) {
       p.s0_m = 200.0 + 600.0 * u(rng);
@@ -46,9 +46,9 @@ inline std::vector<GeneratedInstance> generated_instances(const gw::sim::Scenari
       p.t0_s = 20.0 + 60.0 * u(rng);
     }
     std::vector<double> pos;
-    for (int l = 0; l < p.light_count; ++l) pos.push_back(p.s0_m + 100.0 + (p.route_length_m - p.s0_m - 200.0) * u(rng));
+    for (int l = 0; l < static_cast<int>(p.lights.size()); ++l) pos.push_back(p.s0_m + 100.0 + (p.route_length_m - p.s0_m - 200.0) * u(rng));
     std::sort(pos.begin(), pos.end());
-    for (int l = 0; l < p.light_count; ++l) {
+    for (int l = 0; l < static_cast<int>(p.lights.size()); ++l) {
       const double green = 25.0 + 60.0 * u(rng);
       const double red = 25.0 + 70.0 * u(rng);
       const gw::model::SignalTiming raw{pos[static_cast<std::size_t>(l)], green, red, (green + red) * u(rng)};
@@ -61,7 +61,7 @@ inline std::vector<GeneratedInstance> generated_instances(const gw::sim::Scenari
       t.assign(gw::fw::kMaxSteps + 1, -1e300);
       const double v_pred = 6.0 + 6.0 * u(rng);
       int count = 0;
-      for (int l = 0; l < p.light_count; ++l) {
+      for (int l = 0; l < static_cast<int>(p.lights.size()); ++l) {
         const int k = gw::fw::light_point_index(pos[static_cast<std::size_t>(l)], p.s0_m, p.ds_m);
         if (k < 1 || k > gw::fw::kMaxSteps) continue;
         t[static_cast<std::size_t>(k)] = p.t0_s + (pos[static_cast<std::size_t>(l)] - p.s0_m - 30.0) / v_pred + 1.0;
@@ -70,7 +70,7 @@ inline std::vector<GeneratedInstance> generated_instances(const gw::sim::Scenari
       p.t_min_s = t.data();
       p.t_min_count = count;
     }
-    rows.push_back({fmt::format("gen{:02d} {} {} L{}{}", i, heavy ? "HC" : "LC", &s == &s1 ? "a=0" : "a>0", p.light_count, mid ? " mid" : ""), p});
+    rows.push_back({fmt::format("gen{:02d} {} {} L{}{}", i, heavy ? "HC" : "LC", &s == &s1 ? "a=0" : "a>0", static_cast<int>(p.lights.size()), mid ? " mid" : ""), p});
   }
   return rows;
 }

@@ -145,7 +145,7 @@ void print_row(const Row& row, int reps, Stats& st) {
               planner().passes(), planner().spliced() ? " spliced" : "        ", b.bound, b.nodes);
   if (g_detail) {
     std::printf("%-28s s0 %.1f m, v0 %.2f m/s, t0 %.2f s, t_max %.1f s\n", "", p.s0_m, p.v0_mps, p.t0_s, p.t_max_s);
-    for (int l = 0; l < p.light_count; ++l) {
+    for (int l = 0; l < static_cast<int>(p.lights.size()); ++l) {
       const gw::model::SignalTiming& L = p.lights[static_cast<unsigned>(l)];
       const int k = gw::fw::light_point_index(L.position_m, p.s0_m, p.ds_m);
       const double t_min = k >= 1 && k < p.t_min_count ? p.t_min_s[k] : -1e300;

@@ -50,7 +50,7 @@ inline PlanningProblem tiny_problem(std::mt19937& rng, int steps, bool with_ligh
   p.v0_mps = unit(rng) < 0.3 ? 0.0 : 0.3 + 2.4 * unit(rng);
   p.time_class_width_s = 0.5;
   if (with_light) {
-    p.light_count = 1;
+    (void)p.lights.resize(1);
     const int step = 2 + static_cast<int>(unit(rng) * (steps - 2));
     p.lights[0] = gw::model::SignalTiming{step * p.ds_m, 1.0 + 3.0 * unit(rng), 1.0 + 3.0 * unit(rng), 4.0 * unit(rng)};
   }

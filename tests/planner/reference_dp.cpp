@@ -39,7 +39,7 @@ Grid make_grid(const PlanningProblem& p) {
     const int idx = static_cast<int>(std::floor(p.speed_limit_at(p.s0_m + k * p.ds_m) / g.dv + 1e-9));
     g.j_max[static_cast<std::size_t>(k)] = idx > g.nv - 1 ? g.nv - 1 : idx;
   }
-  for (int l = 0; l < p.light_count; ++l) {
+  for (int l = 0; l < static_cast<int>(p.lights.size()); ++l) {
     const double point = std::round((p.lights[static_cast<unsigned>(l)].position_m - p.s0_m) / p.ds_m);
     if (point >= 1.0 && point <= g.steps && g.light_of_point[static_cast<std::size_t>(point)] < 0) {
       g.light_of_point[static_cast<std::size_t>(point)] = l;

@@ -118,7 +118,7 @@ TEST(WindowReachability, WindowsTooCloseInTimeAreEmpty) {
   Built b;
   b.p = testing::tiny_problem(rng, 24, false);
   b.p.t_max_s = 200.0;
-  b.p.light_count = 2;
+  (void)b.p.lights.resize(2);
   b.p.lights[0] = gw::model::SignalTiming{8.0, 50.0, 50.0, 0.0};
   b.p.lights[1] = gw::model::SignalTiming{28.0, 50.0, 50.0, 0.0};
   build(b);

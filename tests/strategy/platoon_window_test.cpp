@@ -22,22 +22,20 @@ SignalTiming judged_light() { return gw::model::shrink_green(SignalTiming{300.0,
 MemberReport member(int node, double arrival, bool c1, double cost = 10.0) {
   MemberReport m;
   m.node = node;
-  m.light_count = 1;
-  m.arrival_s[0] = arrival;
+  m.arrival_s = {arrival};
   m.condition1 = c1;
   m.cost = cost;
   return m;
 }
 
 struct Round {
-  SignalTiming light = judged_light();
-  std::array<MemberReport, 8> members{};
-  int count = 0;
-  std::array<double, 8> paper_cost{};
+  MemberReports members{};
+  MemberCosts paper_cost{};
   RoundInputs in;
   Round(double leader_arrival, int round) {
-    in.judged = &light;
-    in.light_count = 1;
+    in.judged = {judged_light()};
+    in.members = &members;
+    in.paper_member_cost = &paper_cost;
     in.round.leader_node = 1;
     in.round.round = round;
     in.leader_arrival_s[0] = leader_arrival;
@@ -46,13 +44,8 @@ struct Round {
     in.red_penalty = 1e6;
   }
   void add(const MemberReport& m) {
-    members[static_cast<unsigned>(count)] = m;
-    paper_cost[static_cast<unsigned>(count)] = m.cost;
-    ++count;
-    in.members = members.data();
-    in.member_count = count;
-    in.paper_member_cost = paper_cost.data();
-    in.paper_member_count = count;
+    ASSERT_TRUE(members.push_back(m));
+    ASSERT_TRUE(paper_cost.push_back(m.cost));
   }
 };
 

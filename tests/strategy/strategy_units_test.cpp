@@ -90,18 +90,16 @@ namespace {
 Prediction following(double a1, double a2, double eff_mech_wh, double eff_batt_wh) {
   Prediction p;
   p.finished = true;
-  p.arrival_s[0] = a1;
-  p.arrival_s[1] = a2;
-  p.arrivals = 2;
+  p.arrival_s = {a1, a2};
   p.energy.traction_wh = eff_batt_wh;
   p.energy.traction_mech_wh = eff_mech_wh;
   return p;
 }
-const gw::model::SignalTiming kLights[2] = {{600.0, 72.0, 88.0, 0.0}, {2000.0, 75.0, 95.0, 0.0}};
+const gw::fw::RouteLights kLights = {{600.0, 72.0, 88.0, 0.0}, {2000.0, 75.0, 95.0, 0.0}};
 }  // namespace
 
 TEST(RoleDecision, StaysFollowerWhenGreenAndEfficient) {
-  const auto d = decide_role(following(60.0, 200.0, 85.0, 100.0), kLights, 2, 0.82);
+  const auto d = decide_role(following(60.0, 200.0, 85.0, 100.0), kLights, 0.82);
   EXPECT_FALSE(d.leader);
   EXPECT_EQ(d.reason, RoleReason::none);
   EXPECT_NEAR(d.avg_motor_eff, 0.85, 1e-12);
@@ -111,7 +109,7 @@ TEST(RoleDecision, StaysFollowerWhenGreenAndEfficient) {
 
 TEST(RoleDecision, ConditionOneOnRedArrivalAtExactSwitch) {
   // 72.0 s is the first instant of red at light 1 ([t_red, t_green)).
-  const auto d = decide_role(following(72.0, 200.0, 85.0, 100.0), kLights, 2, 0.82);
+  const auto d = decide_role(following(72.0, 200.0, 85.0, 100.0), kLights, 0.82);
   EXPECT_TRUE(d.leader);
   EXPECT_EQ(d.reason, RoleReason::condition1);
   EXPECT_EQ(d.first_red_light, 0);
@@ -119,7 +117,7 @@ TEST(RoleDecision, ConditionOneOnRedArrivalAtExactSwitch) {
 }
 
 TEST(RoleDecision, ConditionTwoOnLowEfficiency) {
-  const auto d = decide_role(following(60.0, 200.0, 79.0, 100.0), kLights, 2, 0.82);
+  const auto d = decide_role(following(60.0, 200.0, 79.0, 100.0), kLights, 0.82);
   EXPECT_TRUE(d.leader);
   EXPECT_EQ(d.reason, RoleReason::condition2);
   EXPECT_TRUE(d.condition1_ok);
@@ -128,10 +126,10 @@ TEST(RoleDecision, ConditionTwoOnLowEfficiency) {
 
 TEST(RoleDecision, ConditionOneWinsAndUnfinishedPredictionFails) {
   auto p = following(100.0, 200.0, 70.0, 100.0);  // red at light 1 AND inefficient
-  EXPECT_EQ(decide_role(p, kLights, 2, 0.82).reason, RoleReason::condition1);
+  EXPECT_EQ(decide_role(p, kLights, 0.82).reason, RoleReason::condition1);
   p = following(60.0, 200.0, 85.0, 100.0);
   p.finished = false;
-  EXPECT_EQ(decide_role(p, kLights, 2, 0.82).reason, RoleReason::condition1);
+  EXPECT_EQ(decide_role(p, kLights, 0.82).reason, RoleReason::condition1);
 }
 
 TEST(SignalTiming, ShrinkGreenKeepsCycle) {
@@ -152,7 +150,7 @@ TEST(FollowerPredictor, SlicedEqualsOneShot) {
   const gw::model::MotorMap& map = gw::fw::testing::light_map();
   MotionProfile lead;
   accelerating_profile(lead, 1.0, 400);  // 0 → 28 m/s over 400 m, then held
-  const gw::model::SignalTiming light{250.0, 20.0, 20.0, 0.0};
+  const gw::fw::RouteLights lights = {{250.0, 20.0, 20.0, 0.0}};
   PredictionSetup setup;
   setup.vehicle = &v;
   setup.motor_map = &map;
@@ -160,8 +158,7 @@ TEST(FollowerPredictor, SlicedEqualsOneShot) {
   setup.s0_m = -8.0;
   setup.route_end_m = 500.0;
   setup.t_max_s = 200.0;
-  setup.lights = &light;
-  setup.light_count = 1;
+  setup.lights = &lights;
   auto one = std::make_unique<MotionProfile>();
   const Prediction a = predict_following(setup, lead, *one);
   auto sliced = std::make_unique<MotionProfile>();
@@ -176,7 +173,7 @@ TEST(FollowerPredictor, SlicedEqualsOneShot) {
   EXPECT_EQ(a.travel_time_s, b.travel_time_s);
   EXPECT_EQ(a.energy.total_wh, b.energy.total_wh);
   EXPECT_EQ(a.energy.avg_motor_eff(), b.energy.avg_motor_eff());
-  EXPECT_EQ(a.arrivals, b.arrivals);
+  EXPECT_EQ(a.arrival_s.size(), b.arrival_s.size());
   EXPECT_EQ(a.arrival_s[0], b.arrival_s[0]);
   EXPECT_EQ(a.min_gap_m, b.min_gap_m);
   ASSERT_EQ(one->point_count, sliced->point_count);

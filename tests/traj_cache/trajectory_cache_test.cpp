@@ -14,7 +14,7 @@ PlanningProblem base_problem() {
   p.route_length_m = 2500.0;
   p.speed_limit_mps = 60.0 / 3.6;
   p.t_max_s = 1000.0;
-  p.light_count = 2;
+  (void)p.lights.resize(2);
   p.lights[0] = gw::model::SignalTiming{600.0, 72.0, 88.0, 0.0};
   p.lights[1] = gw::model::SignalTiming{2000.0, 75.0, 95.0, 0.0};
   p.weights = PlanningWeights{0.0, 1.0, 0.1, 1e6, 50.0 / 3.6};

@@ -14,7 +14,7 @@ constexpr double kWindowAim = 0.03;
 std::array<double, kTimeClasses> class_target_speeds(const PlanningProblem& p, double v_star, double v_top) {
   std::array<double, kMaxCandidates> cand{};
   int n = 0;
-  for (int l = 0; l < p.light_count; ++l) {
+  for (int l = 0; l < static_cast<int>(p.lights.size()); ++l) {
     const gw::model::SignalTiming& light = p.lights[static_cast<unsigned>(l)];
     const double d = light.position_m - p.s0_m;
     if (!(d > 0.0)) continue;

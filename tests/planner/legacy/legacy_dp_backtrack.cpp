@@ -31,7 +31,7 @@ void TimeClassDpPlanner::backtrack() {
   if (final_state_ < 0) {
     result_.status = PlanStatus::infeasible;
     double stop_at = problem_.route_length_m;
-    for (int l = 0; l < problem_.light_count; ++l) {
+    for (int l = 0; l < static_cast<int>(problem_.lights.size()); ++l) {
       const double pos = problem_.lights[u(l)].position_m;
       if (pos > problem_.s0_m && pos < stop_at) stop_at = pos;
     }
@@ -86,8 +86,8 @@ void TimeClassDpPlanner::evaluate_chunk() {
   cursor_ = end;
   if (cursor_ < steps_) return;
   result_.cost.total = final_cost_;
-  result_.light_count = problem_.light_count;
-  for (int l = 0; l < problem_.light_count; ++l) {
+  (void)result_.lights.resize(problem_.lights.size());
+  for (int l = 0; l < static_cast<int>(problem_.lights.size()); ++l) {
     LightPass& pass = result_.lights[u(l)];
     const gw::model::SignalTiming& light = problem_.lights[u(l)];
     pass = LightPass{};
@@ -108,7 +108,7 @@ void TimeClassDpPlanner::evaluate_chunk() {
   } else {
     result_.status = PlanStatus::red_unavoidable;
     double stop_at = problem_.route_length_m;
-    for (int l = 0; l < problem_.light_count; ++l) {
+    for (int l = 0; l < static_cast<int>(problem_.lights.size()); ++l) {
       const LightPass& pass = result_.lights[u(l)];
       if (pass.step >= 0 && !pass.green && problem_.lights[u(l)].position_m < stop_at) {
         stop_at = problem_.lights[u(l)].position_m;

@@ -34,7 +34,7 @@ void TimeClassDpPlanner::start(const PlanningProblem& problem) {
   result_.point_count = 0;
   result_.cost = PlanCost{};
   result_.optimal_cost = PlanCost{};
-  result_.light_count = 0;
+  result_.lights.clear();
   transitions_ = 0;
   final_state_ = -1;
   final_cost_ = kInf;
@@ -66,7 +66,7 @@ bool TimeClassDpPlanner::validate() {
   if (p.motor_map == nullptr) return false;
   if (!(p.ds_m > 0.0) || !(p.velocity_step_mps > 0.0)) return false;
   if (!(p.a_max_mps2 > 0.0) || !(p.a_min_mps2 < 0.0) || !(p.weights.v_des_mps > 0.0)) return false;
-  if (p.v0_mps < 0.0 || p.light_count < 0 || p.light_count > kMaxLights) return false;
+  if (p.v0_mps < 0.0) return false;
   if (p.zone_count < 0 || p.zone_count > kMaxSpeedZones) return false;
   const double span = (p.route_length_m - p.s0_m) / p.ds_m;
   if (!(span > 0.0) || span > kMaxSteps) return false;
@@ -84,7 +84,7 @@ bool TimeClassDpPlanner::validate() {
   // holds offsets up to kMaxSpeedOffset grid points.
   const double a_abs = std::fmax(p.a_max_mps2, -p.a_min_mps2);
   if (std::sqrt(2.0 * a_abs * p.ds_m) / dv_ > kMaxSpeedOffset - 1e-9) return false;
-  for (int l = 0; l < p.light_count; ++l) {
+  for (int l = 0; l < static_cast<int>(p.lights.size()); ++l) {
     const gw::model::SignalTiming& light = p.lights[u(l)];
     if (!(light.green_s > 0.0) || light.red_s < 0.0) return false;
     const double point = std::round((light.position_m - p.s0_m) / p.ds_m);
@@ -101,7 +101,7 @@ int TimeClassDpPlanner::speed_index_limit(int point) const {
 }
 
 int TimeClassDpPlanner::light_at_point(int point) const {
-  for (int l = 0; l < problem_.light_count; ++l) {
+  for (int l = 0; l < static_cast<int>(problem_.lights.size()); ++l) {
     if (light_points_[u(l)] == point) return l;
   }
   return -1;
