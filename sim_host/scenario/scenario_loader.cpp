@@ -39,7 +39,7 @@ void read_route(const TomlTableReader& r, Scenario& s) {
 void read_lights(const TomlTableReader& root, Scenario& s) {
   const auto& arr = root.array("lights");
   if (arr.size() > static_cast<std::size_t>(gw::fw::kMaxLights))
-    root.fail("lights", fmt::format("{} lights, but an ECU holds at most {} (kMaxLights)", arr.size(), gw::fw::kMaxLights));
+    root.fail_at(arr, "lights", fmt::format("{} lights, but an ECU holds at most {} (kMaxLights)", arr.size(), gw::fw::kMaxLights));
   for (std::size_t i = 0; i < arr.size(); ++i) {
     const auto* t = arr[i].as_table();
     const std::string key = fmt::format("lights[{}]", i);

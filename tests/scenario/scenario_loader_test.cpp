@@ -79,6 +79,20 @@ TEST(ScenarioLoader, LightBeyondRouteRejected) {
       << msg;
 }
 
+TEST(ScenarioLoader, MoreLightsThanAnEcuHoldsRejected) {
+  // Nine lights where an ECU holds kMaxLights = 8: refused, not cut to eight.
+  std::string lights;
+  for (int i = 0; i < 9; ++i)
+    lights += fmt::format("[[lights]]\nposition_m = {}.0\ngreen_s = 30.0\nred_s = 30.0\n\n", 100 + 200 * i);
+  const auto first = paper_text().find("[[lights]]");
+  const auto last = paper_text().find("[", paper_text().find("offset_s", paper_text().rfind("[[lights]]")));
+  ASSERT_NE(first, std::string::npos);
+  ASSERT_NE(last, std::string::npos);
+  const std::string text = paper_text().substr(0, first) + lights + paper_text().substr(last);
+  EXPECT_EQ(error_of(text), "bad.toml:" + std::to_string(line_of(text, "[[lights]]")) +
+                                ": lights: 9 lights, but an ECU holds at most 8 (kMaxLights)");
+}
+
 TEST(ScenarioLoader, NegativeDurationRejected) {
   const auto text = replace(paper_text(), "red_s = 88.0", "red_s = -88.0");
   EXPECT_EQ(error_of(text), "bad.toml:" + std::to_string(line_of(text, "-88.0")) +

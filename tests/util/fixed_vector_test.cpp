@@ -1,5 +1,5 @@
 // FixedVector: fills to its capacity, refuses the next element without changing, clears,
-// iterates over exactly the elements held.
+// iterates over exactly the elements held, resizes within its capacity, builds from a list.
 #include <gtest/gtest.h>
 
 #include "firmware/util/fixed_vector.hpp"
@@ -27,6 +27,27 @@ TEST(FixedVector, FillsRefusesWhenFullAndClears) {
   EXPECT_EQ(v.begin(), v.end());
   EXPECT_TRUE(v.push_back(7));
   EXPECT_EQ(v[0], 7);
+}
+
+TEST(FixedVector, ResizesWithinItsCapacityAndBuildsFromAList) {
+  FixedVector<double, 4> v = {1.0, 2.0};
+  EXPECT_EQ(v.size(), 2U);
+  EXPECT_EQ(v.back(), 2.0);
+  EXPECT_TRUE(v.resize(4));  // grows with value-initialised elements
+  EXPECT_EQ(v.size(), 4U);
+  EXPECT_EQ(v[1], 2.0);
+  EXPECT_EQ(v[3], 0.0);
+  EXPECT_FALSE(v.resize(5));  // refused, unchanged
+  EXPECT_EQ(v.size(), 4U);
+  EXPECT_TRUE(v.resize(1));
+  EXPECT_EQ(v.back(), 1.0);
+  v[0] = 9.0;
+  EXPECT_TRUE(v.resize(3));  // the elements past the old size start again from zero
+  EXPECT_EQ(v[0], 9.0);
+  EXPECT_EQ(v[1], 0.0);
+  const FixedVector<int, 2> cut = {1, 2, 3};  // a longer list keeps the first N
+  EXPECT_EQ(cut.size(), 2U);
+  EXPECT_EQ(cut.back(), 2);
 }
 
 }  // namespace
