@@ -1,4 +1,4 @@
-# Bus-run tests (issue 6): ubus processes vs inproc, trace determinism, attach (HIL), faults.
+# Bus-run tests: ubus processes vs inproc, trace determinism, attach (HIL), faults.
 gw_test(bus_run_test SOURCES bus_run_test.cpp DEPS gw_trace fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(bus_run_test PRIVATE GW_GREENWAVE="$<TARGET_FILE:greenwave>"
   GW_ECU_BINARY="$<TARGET_FILE:greenwave-ecu>" GW_SHORT_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/short.toml")

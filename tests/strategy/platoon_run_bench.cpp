@@ -1,5 +1,5 @@
 // Wall time of a whole paper scenario run in-process (20 vehicles, DP leaders, CACC
-// followers, 10 ms control, plant at 1 ms) and its real-time factor. Issue 4's target:
+// followers, 10 ms control, plant at 1 ms) and its real-time factor. Target:
 // ≤ 2 s per run. Figures are printed, never asserted.
 #include <benchmark/benchmark.h>
 
