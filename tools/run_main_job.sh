@@ -27,6 +27,9 @@ for sc in paper-I paper-II; do
 done
 echo
 echo "== Profile of the paper-II ECUs (docs/profiling.md) =="
+# The machine's own noise first: gaps a running thread loses without a context switch or a
+# CPU-time deficit, which the profile's "not preempted" label cannot see.
+./build/release/tools/noise_probe/greenwave-noise-probe --seconds 10 || echo "noise probe: FAIL"
 tools/callgrind_tasks.py --workload ./build/release/tests/profiling/gw_instr_workload \
   --out results/paper-II/instructions.json
 tools/static_ram.py build/release --out results/paper-II/static_ram.json

@@ -23,3 +23,12 @@ add_test(NAME profiling.profile_command
   COMMAND ${GREENWAVE_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/profile_command_test.py
           $<TARGET_FILE:greenwave> ${PROJECT_SOURCE_DIR}/tests/bus_run/short.toml ${PROJECT_SOURCE_DIR}/tools/plot_exec_histogram.py)
 set_tests_properties(profiling.profile_command PROPERTIES TIMEOUT 300)
+# The noise probe runs, pins a thread per CPU and prints both rows (unlabelled, labelled) per
+# CPU; a bad option is refused with exit 2.
+add_test(NAME profiling.noise_probe_runs COMMAND $<TARGET_FILE:greenwave-noise-probe> --seconds 1)
+set_tests_properties(profiling.noise_probe_runs PROPERTIES
+  PASS_REGULAR_EXPRESSION "noise probe: 1 s per CPU.*\n *0 +yes +unlabel\\..*\n *0 +yes +labelled")
+add_test(NAME profiling.noise_probe_refuses_bad_option
+  COMMAND sh -c "\"$1\" --seconds soon 2>&1; echo rc=$?" sh $<TARGET_FILE:greenwave-noise-probe>)
+set_tests_properties(profiling.noise_probe_refuses_bad_option PROPERTIES
+  PASS_REGULAR_EXPRESSION "--seconds: expected a number > 0.*rc=2")
