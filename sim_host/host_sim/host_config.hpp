@@ -79,6 +79,15 @@ struct EcuReport {
   // modes_not_logged counts the rest.
   std::vector<ModeChange> modes;
   std::uint32_t modes_not_logged = 0;
+  // Room for the whole log, before the run: logging then never allocates.
+  void reserve_mode_log() { modes.reserve(kModeLogCapacity); }
+  void log_mode(double t_s, int m) {
+    if (modes.size() < kModeLogCapacity) {
+      modes.push_back({t_s, m});
+    } else if (modes_not_logged < UINT32_MAX) {
+      ++modes_not_logged;
+    }
+  }
   // Driveline command supervision (command_watchdog.hpp): run ticks this vehicle spent on the
   // fallback deceleration because no SpeedCommand had arrived for kCommandTimeoutS.
   long command_lost_ticks = 0;

@@ -127,7 +127,7 @@ struct HostSimulator::Impl {
       throw std::invalid_argument("HostSimulator: a light program change needs the built-in plant");
     // Everything the run phase appends to is sized here: the tick loop does not allocate
     // (tests/host_sim/host_heap_test.py).
-    for (auto& r : reports) r.modes.reserve(kModeLogCapacity);
+    for (auto& r : reports) r.reserve_mode_log();
     wire.reserve(kFaultScratchReserve);
     wire_up.reserve(kFaultScratchReserve);
     progress.past_light.reserve(s.lights.size());
@@ -217,8 +217,7 @@ struct HostSimulator::Impl {
     const int mode = static_cast<int>(m.mode);
     if (released) supervisor.on_status(k, m.mode, sim_now(tick));
     if (released && mode != rep.mode) {
-      if (rep.modes.size() < kModeLogCapacity) rep.modes.push_back({sim_now(tick), mode});
-      else ++rep.modes_not_logged;
+      rep.log_mode(sim_now(tick), mode);
     }
     rep.mode = mode;
     rep.deadline_misses = m.deadline_misses;
@@ -420,7 +419,7 @@ struct HostSimulator::Impl {
       released = true;
       watchdog.on_release();
       if (faults) faults->on_release();
-      for (auto& r : reports) r.modes.push_back({0.0, r.mode});
+      for (auto& r : reports) r.log_mode(0.0, r.mode);
       if (hooks.run_phase) hooks.run_phase(true);
       const auto ticks = static_cast<long>(std::ceil(s.route.t_max_s / tick_s));
       for (long k = 0; k < ticks; ++k) {
