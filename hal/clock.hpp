@@ -57,11 +57,6 @@ class Clock {
   // calling thread's CPU time (CLOCK_THREAD_CPUTIME_ID).
   virtual std::uint64_t monotonic_raw_ns() const = 0;
   virtual std::uint64_t thread_cpu_time_ns() const = 0;
-  // Involuntary context switches of the calling thread so far (POSIX: getrusage
-  // RUSAGE_THREAD, ru_nivcsw), read around each task release so that a release during which
-  // the OS took the CPU away is labelled "preempted". A platform that cannot tell returns 0
-  // (no release is ever labelled preempted).
-  virtual std::uint64_t involuntary_switches() const { return 0; }
 };
 
 }  // namespace gw::hal

@@ -62,13 +62,12 @@ void Scheduler::on_release(std::uint64_t tick, std::uint64_t release_ns, bool de
 }
 
 Scheduler::Span Scheduler::begin(TaskId id) const {
-  if (clock_ == nullptr) return Span{id, 0, 0, 0};
-  // The switch count and CPU time first, the start time last: the reads are outside the span.
-  const std::uint64_t sw = clock_->involuntary_switches();
+  if (clock_ == nullptr) return Span{id, 0, 0};
+  // The CPU time first, the start time last: the read is outside the span.
   const std::uint64_t cpu = clock_->thread_cpu_time_ns();
   const std::uint64_t t0 = clock_->monotonic_raw_ns();
   if (first_begin_raw_ns_ == 0) first_begin_raw_ns_ = t0;
-  return Span{id, t0, sw, cpu};
+  return Span{id, t0, cpu};
 }
 
 std::uint64_t Scheduler::end(const Span& sp) {
@@ -79,21 +78,18 @@ std::uint64_t Scheduler::end(const Span& sp) {
   // within it cannot exceed its CPU time (>= 0) by more. The read is a system call on a
   // POSIX host (CLOCK_THREAD_CPUTIME_ID has no vDSO path), so it is left out when it cannot
   // change the label.
-  bool stolen = false;
+  bool preempted = false;
   if (exec > kStolenTimeThresholdNs) {
     const std::uint64_t cpu_end = clock_->thread_cpu_time_ns();
     const std::uint64_t cpu = cpu_end > sp.start_cpu_ns ? cpu_end - sp.start_cpu_ns : 0;
-    stolen = exec > cpu + kStolenTimeThresholdNs;
+    preempted = exec > cpu + kStolenTimeThresholdNs;
   }
-  const bool switched = clock_->involuntary_switches() != sp.start_switches;
-  const bool preempted = switched || stolen;
   last_end_raw_ns_ = now_raw;
   const auto i = static_cast<std::size_t>(sp.id);
   TaskStats& s = stats_[i];
   s.hist.add(exec);
   if (preempted) {
     if (s.preempted < UINT32_MAX) ++s.preempted;
-    if (switched && s.preempted_by_switch < UINT32_MAX) ++s.preempted_by_switch;
   } else {
     s.hist_clean.add(exec);
   }

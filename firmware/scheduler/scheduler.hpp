@@ -6,13 +6,15 @@
 // Clocks: execution time is CLOCK_MONOTONIC_RAW (Clock::monotonic_raw_ns) around
 // each task body, never simulated time. Release jitter and deadlines are on the scheduler time
 // base Clock::now_ns (CLOCK_MONOTONIC in real time): jitter = actual start − nominal release.
-// Preemption: the thread's involuntary context switches (Clock::involuntary_switches) and its
-// CPU time (Clock::thread_cpu_time_ns) are read just outside each measured span. A release is
-// "preempted" — its time includes work that is not this task's — when the switch count moved
-// (the OS ran another thread) or when the span's host time exceeds the thread's CPU time over
-// it by more than kStolenTimeThresholdNs (interrupts, or a hypervisor running another guest:
-// no context switch of the thread, but the time was not spent on it). Preempted releases are
+// Preemption: the thread's CPU time (Clock::thread_cpu_time_ns) is read just outside each
+// measured span. A release is "preempted" — its time includes time that was not this task's —
+// when the span's host time exceeds the thread's CPU time over it by more than
+// kStolenTimeThresholdNs: the OS ran another thread (a context switch stops the thread's CPU
+// clock), or took the time for work it does not charge to the thread. Preempted releases are
 // kept out of the "clean" histogram, so the code's own worst case is told from the machine's.
+// Time the kernel does charge to the thread without running its code (interrupts handled on
+// its CPU time, a hypervisor holding the vCPU where the guest sees no steal time) cannot be
+// told; greenwave-noise-probe measures how much of it a machine has (docs/profiling.md).
 // No OS, no heap: a test injects a fake Clock.
 #pragma once
 
@@ -34,8 +36,7 @@ struct TaskStats {
   std::uint64_t total_ns = 0;        // for the mean; 2^64 ns ≈ 584 years, no overflow
   std::uint32_t overruns = 0;        // executions longer than the task's budget
   std::uint32_t overruns_preempted = 0;  // of those, preempted (overruns − this = the code's own)
-  std::uint32_t preempted = 0;       // executions during which the thread was switched out or lost time
-  std::uint32_t preempted_by_switch = 0;  // of those, with an involuntary context switch
+  std::uint32_t preempted = 0;       // executions during which the thread lost CPU time (switched out)
   std::uint32_t deadline_misses = 0; // real time: finished after the next release
   // Why (deadline_misses = late_start + long_exec + input_late), so that a miss caused by
   // the platform is told from one caused by the task's own code:
@@ -72,7 +73,6 @@ class Scheduler {
   struct Span {
     TaskId id = TaskId::control;
     std::uint64_t start_raw_ns = 0;
-    std::uint64_t start_switches = 0;  // Clock::involuntary_switches() before the start
     std::uint64_t start_cpu_ns = 0;    // Clock::thread_cpu_time_ns() before the start
   };
 

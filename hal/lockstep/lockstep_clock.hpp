@@ -45,7 +45,6 @@ class LockstepClock final : public Clock {
   bool free_running() const override { return false; }
   std::uint64_t monotonic_raw_ns() const override { return host_->monotonic_raw_ns(); }
   std::uint64_t thread_cpu_time_ns() const override { return host_->thread_cpu_time_ns(); }
-  std::uint64_t involuntary_switches() const override { return host_->involuntary_switches(); }
 
   std::uint64_t releases() const { return releases_; }  // SimSyncs delivered
 

@@ -1,6 +1,5 @@
 #include "hal/posix/posix_clock.hpp"
 
-#include <sys/resource.h>
 #include <time.h>
 
 #include <cerrno>
@@ -18,12 +17,6 @@ std::uint64_t read_clock(clockid_t id) {
 
 std::uint64_t monotonic_raw_now_ns() { return read_clock(CLOCK_MONOTONIC_RAW); }
 std::uint64_t thread_cpu_now_ns() { return read_clock(CLOCK_THREAD_CPUTIME_ID); }
-
-std::uint64_t thread_involuntary_switches() {
-  rusage ru{};
-  if (getrusage(RUSAGE_THREAD, &ru) != 0) return 0;
-  return static_cast<std::uint64_t>(ru.ru_nivcsw);
-}
 
 std::uint64_t PosixClock::now_ns() const { return read_clock(CLOCK_MONOTONIC); }
 

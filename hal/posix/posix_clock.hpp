@@ -10,7 +10,6 @@ namespace gw::hal {
 
 std::uint64_t monotonic_raw_now_ns();   // CLOCK_MONOTONIC_RAW
 std::uint64_t thread_cpu_now_ns();      // CLOCK_THREAD_CPUTIME_ID
-std::uint64_t thread_involuntary_switches();  // getrusage(RUSAGE_THREAD).ru_nivcsw
 
 // now_ns() is CLOCK_MONOTONIC; sleep_until_ns() is clock_nanosleep(TIMER_ABSTIME), so a
 // periodic task released at k·T does not accumulate drift (retried on EINTR).
@@ -30,7 +29,6 @@ class PosixClock final : public Clock {
   bool free_running() const override { return true; }
   std::uint64_t monotonic_raw_ns() const override { return monotonic_raw_now_ns(); }
   std::uint64_t thread_cpu_time_ns() const override { return thread_cpu_now_ns(); }
-  std::uint64_t involuntary_switches() const override { return thread_involuntary_switches(); }
 
   // Real time in one process beside the host (inproc runs): a release now, numbered after
   // the previous one, outside any schedule.

@@ -23,7 +23,6 @@ nlohmann::json ecu_stats_json(const gw::fw::EcuNode& node, std::uint64_t skipped
         {"overruns", t.overruns},
         {"overruns_preempted", t.overruns_preempted},
         {"preempted", t.preempted},
-        {"preempted_by_switch", t.preempted_by_switch},
         {"exec_pct_us", percentiles_us(t.hist)},
         {"exec_clean_pct_us", percentiles_us(t.hist_clean)},
         {"hist_us", buckets_us(t.hist)},

@@ -13,8 +13,8 @@
 namespace gw::fw {
 namespace {
 
-// Raw time moves by `tick_ns` at every read (a busy-wait loop makes progress); switches are
-// set by the test.
+// Raw time moves by `tick_ns` at every read (a busy-wait loop makes progress); the time the
+// thread's CPU clock misses (switched out, stolen) is set by the test.
 class FakeClock final : public hal::Clock {
  public:
   bool free_running() const override { return running; }
@@ -27,11 +27,9 @@ class FakeClock final : public hal::Clock {
   }
   // CPU time follows the raw clock less what the test says was stolen.
   std::uint64_t thread_cpu_time_ns() const override { return raw - stolen; }
-  std::uint64_t involuntary_switches() const override { return switches; }
   mutable std::uint64_t raw = 1'000'000;
   std::uint64_t stolen = 0;
   std::uint64_t tick_ns = 0;
-  std::uint64_t switches = 0;
 };
 
 // The host's measurement clocks on a stepped time base (as the lockstep clock has them).
@@ -122,8 +120,8 @@ TEST(ExecProfile, PreemptedReleasesAreLabelledAndKeptOutOfTheCleanHistogram) {
     s.on_release(static_cast<std::uint64_t>(rel), 0);
     const auto sp = s.begin(TaskId::control);
     if (rel % 25 == 3) {
-      clk.raw += 5'000'000;  // the OS ran someone else for 5 ms
-      ++clk.switches;
+      clk.raw += 5'000'000;  // the OS ran someone else for 5 ms: the thread's CPU clock stood
+      clk.stolen += 5'000'000 - 2'000;  // still for all but the 2 µs of its own work
     } else {
       clk.raw += 2'000;
     }
@@ -131,15 +129,15 @@ TEST(ExecProfile, PreemptedReleasesAreLabelledAndKeptOutOfTheCleanHistogram) {
   }
   const TaskStats& st = s.stats(TaskId::control);
   EXPECT_EQ(st.preempted, 4U);
-  EXPECT_EQ(st.preempted_by_switch, 4U);
   EXPECT_EQ(st.overruns, 4U);
   EXPECT_EQ(st.overruns_preempted, 4U);
   EXPECT_EQ(st.overruns_clean(), 0U);
   EXPECT_EQ(st.hist.max(), 5'000'000U);
   EXPECT_EQ(st.hist_clean.count(), 96U);
   EXPECT_EQ(st.hist_clean.max(), 2'000U);
-  // The switch count is read outside the span: a switch between two releases labels neither.
-  ++clk.switches;
+  // The CPU clock is read outside the span: time lost between two releases labels neither.
+  clk.raw += 1'000'000;
+  clk.stolen += 1'000'000;
   s.on_release(100, 0);
   const auto sp = s.begin(TaskId::control);
   clk.raw += 2'000;
@@ -147,7 +145,7 @@ TEST(ExecProfile, PreemptedReleasesAreLabelledAndKeptOutOfTheCleanHistogram) {
   EXPECT_EQ(s.stats(TaskId::control).preempted, 4U);
 }
 
-TEST(ExecProfile, TimeStolenWithoutAContextSwitchIsLabelledPreempted) {
+TEST(ExecProfile, TimeStolenFromTheThreadIsLabelledPreemptedAboveTheThreshold) {
   FakeClock clk;
   Scheduler s;
   clk.running = false;
@@ -163,7 +161,6 @@ TEST(ExecProfile, TimeStolenWithoutAContextSwitchIsLabelledPreempted) {
   run(9'000, kStolenTimeThresholdNs);  // at the threshold: the code's own
   const TaskStats& st = s.stats(TaskId::control);
   EXPECT_EQ(st.preempted, 1U);
-  EXPECT_EQ(st.preempted_by_switch, 0U);
   EXPECT_EQ(st.hist_clean.count(), 2U);
   EXPECT_EQ(st.hist_clean.max(), 9'000U);
   EXPECT_EQ(st.hist.max(), 40'000U);

@@ -2,18 +2,16 @@
 // the thread being able to tell? One thread per CPU, pinned, reads CLOCK_MONOTONIC_RAW in a
 // tight loop for SECONDS (the hwlatdetect / sysjitter method). Every step between two reads
 // longer than --threshold-us is a gap: the thread did not run its code for that long. Each
-// gap gets the label the ECU's task profiler gives a release (Scheduler::end): "switched"
-// if the thread's involuntary context switches (getrusage RUSAGE_THREAD) rose, "stolen" if
-// its CPU time (CLOCK_THREAD_CPUTIME_ID) fell behind the host clock by more than
-// kStolenTimeThresholdNs. A gap with neither label is time the guest kernel accounts to the
-// thread although the thread's code did not run: interrupts, and the hypervisor holding the
-// vCPU (this VM reports no steal time). A task release that overlaps such a gap is measured
+// gap gets the label the ECU's task profiler gives a release (Scheduler::end): "labelled"
+// (preempted) if the thread's CPU time (CLOCK_THREAD_CPUTIME_ID) fell behind the host clock
+// by more than kStolenTimeThresholdNs, as it does while the thread is switched out. A gap
+// without the label is time the guest kernel charges to the thread although its code did not
+// run: interrupts, and the hypervisor holding the vCPU (a VM that reports no steal time). A task release that overlaps such a gap is measured
 // that much longer and is not labelled preempted: the probe's figure is the floor under the
 // profile's "max, not preempted" on the same machine. Prints figures, asserts nothing.
 //   greenwave-noise-probe [--seconds S] [--threshold-us T]
 #include <pthread.h>
 #include <sched.h>
-#include <sys/resource.h>
 #include <time.h>
 
 #include <algorithm>
@@ -33,11 +31,6 @@ std::uint64_t read_ns(clockid_t c) {
   timespec ts{};
   clock_gettime(c, &ts);
   return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000ULL + static_cast<std::uint64_t>(ts.tv_nsec);
-}
-std::uint64_t nivcsw() {
-  rusage ru{};
-  getrusage(RUSAGE_THREAD, &ru);
-  return static_cast<std::uint64_t>(ru.ru_nivcsw);
 }
 
 // Gap lengths are counted in these bins (µs, lower edges).
@@ -69,7 +62,6 @@ void probe(CpuResult& r, double seconds, std::uint64_t threshold_ns) {
   CPU_SET(r.cpu, &set);
   r.pinned = pthread_setaffinity_np(pthread_self(), sizeof set, &set) == 0;
   const std::uint64_t end = read_ns(CLOCK_MONOTONIC_RAW) + static_cast<std::uint64_t>(seconds * 1e9);
-  std::uint64_t last_sw = nivcsw();
   std::uint64_t last_cpu = read_ns(CLOCK_THREAD_CPUTIME_ID);
   std::uint64_t last_wall = read_ns(CLOCK_MONOTONIC_RAW);
   std::uint64_t prev = last_wall;
@@ -79,13 +71,12 @@ void probe(CpuResult& r, double seconds, std::uint64_t threshold_ns) {
     const std::uint64_t gap = now - prev;
     if (gap > threshold_ns) {
       ++r.gaps;
-      const std::uint64_t sw = nivcsw();
       const std::uint64_t cpu = read_ns(CLOCK_THREAD_CPUTIME_ID);
       const std::uint64_t wall = read_ns(CLOCK_MONOTONIC_RAW);
       // Since the previous check the thread only spun: wall time it did not get as CPU time
       // was taken from it where the kernel could see it.
       const std::uint64_t off_cpu = (wall - last_wall) > (cpu - last_cpu) ? (wall - last_wall) - (cpu - last_cpu) : 0;
-      const bool labelled = sw != last_sw || off_cpu > gw::fw::kStolenTimeThresholdNs;
+      const bool labelled = off_cpu > gw::fw::kStolenTimeThresholdNs;
       if (labelled) {
         bin(r.labelled, gap);
         r.labelled_max_ns = std::max(r.labelled_max_ns, gap);
@@ -94,7 +85,6 @@ void probe(CpuResult& r, double seconds, std::uint64_t threshold_ns) {
         r.unlabelled_max_ns = std::max(r.unlabelled_max_ns, gap);
         r.unlabelled_total_ns += gap;
       }
-      last_sw = sw;
       last_cpu = cpu;
       last_wall = wall;
       prev = read_ns(CLOCK_MONOTONIC_RAW);
@@ -144,7 +134,7 @@ int main(int argc, char** argv) {
   (void)getloadavg(load, 3);
   std::printf("noise probe: %.0f s per CPU, %u CPU(s), gaps > %.0f us between two clock reads (load at the end %.2f)\n",
               seconds, cpus, threshold_us, load[0]);
-  std::printf("unlabelled = neither an involuntary switch nor CPU time behind the clock: invisible to the task profiler\n");
+  std::printf("unlabelled = the thread's CPU time kept up with the clock: invisible to the task profiler's preemption label\n");
   std::printf("%4s %7s %9s |", "cpu", "pinned", "gaps");
   for (std::uint64_t b : kBinsUs) std::printf(" %8s", (">=" + std::to_string(b) + "us").c_str());
   std::printf(" | %12s %14s %14s\n", "max [us]", "per minute", "time lost [%]");
