@@ -53,6 +53,11 @@ int baseline_command(const BaselineOptions& o, std::ostream& out, std::ostream& 
     fmt::print(err, "greenwave: scenario error: {}\n", e.what());
     return 2;
   }
+  if (s.traffic.any()) {
+    fmt::print(err, "greenwave: {}: [traffic] applies to greenwave run --plant sumo; the baseline drives the platoon on "
+                    "the empty corridor\n", s.source_path);
+    return 2;
+  }
   if (!o.against.empty())
     if (const std::string e = check_comparable(o.against, s.name); !e.empty()) {
       fmt::print(err, "greenwave: --against {}: {} (give the results folder of a complete greenwave run of {})\n",

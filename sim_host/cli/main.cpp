@@ -113,6 +113,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--sumo-route", run.sumo_route, "route the platoon drives in the SUMO network (default: platoon)");
   run_cmd->add_flag("--sumo-gui", run.sumo_gui, "with --plant sumo: run sumo-gui (through libtraci) instead of embedded SUMO");
   run_cmd->add_option("--sumo-screenshot", run.sumo_screenshot, "with --sumo-gui: save the view to this image at the end");
+  run_cmd->add_option("--sumo-screenshot-at", run.sumo_screenshot_at_s,
+                      "with --sumo-screenshot: take it at this time [s], the view on the platoon's middle vehicle");
   run_cmd->add_flag("--ecu-traces", run.ecu_traces, "every ECU process also writes its own candump log");
   run_cmd->add_flag("!--no-traces", run.traces, "do not write the host's candump log per channel (<out>/can/)");
   run_cmd->add_flag("--allow-unstable", run.allow_unstable,

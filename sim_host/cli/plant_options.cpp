@@ -35,7 +35,7 @@ std::string validate_plant_options(const RunOptions& o) {
   if (traci && !parse_traci(o.plant, host, port))
     return fmt::format("--plant {}: expected traci:HOST:PORT with a port in 1..65535", o.plant);
   if (o.plant == "builtin") {
-    for (const char* opt : {"--sumo-cfg", "--sumo-route", "--sumo-gui", "--sumo-screenshot"})
+    for (const char* opt : {"--sumo-cfg", "--sumo-route", "--sumo-gui", "--sumo-screenshot", "--sumo-screenshot-at"})
       if (given(o, opt)) return fmt::format("{} applies only to a SUMO plant (--plant sumo or traci:HOST:PORT)", opt);
     return {};
   }
@@ -49,12 +49,30 @@ std::string validate_plant_options(const RunOptions& o) {
                        "(start sumo-gui yourself with --remote-port {}, or use --plant sumo --sumo-gui)",
                        o.plant, port);
   if (given(o, "--sumo-screenshot") && !o.sumo_gui) return "--sumo-screenshot needs --sumo-gui";
+  if (given(o, "--sumo-screenshot-at") && !given(o, "--sumo-screenshot")) return "--sumo-screenshot-at needs --sumo-screenshot";
+  if (given(o, "--sumo-screenshot-at") && !(o.sumo_screenshot_at_s >= 0.0))
+    return "--sumo-screenshot-at must be a time ≥ 0 s";
   if (o.sumo_route.empty()) return "--sumo-route: empty route name";
   if (!o.sumo_cfg.empty()) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(o.sumo_cfg, ec))
       return fmt::format("--sumo-cfg {}: no such file", o.sumo_cfg);
   }
+  return {};
+}
+
+std::string validate_traffic(const RunOptions& o, const Scenario& s) {
+  if (!s.traffic.any()) return {};
+  const std::string what = fmt::format("{}: [traffic] (vehicles outside the platoon, on SUMO's generated corridor)",
+                                       s.source_path);
+  if (o.controller == "baseline") return fmt::format("{} does not apply to --controller baseline", what);
+  if (o.plant == "builtin") return fmt::format("{} needs --plant sumo (the built-in plant drives an empty road)", what);
+  if (o.plant.rfind("traci:", 0) == 0)
+    return fmt::format("{} does not apply to --plant {}: the SUMO server has its network and traffic loaded already "
+                       "(use --plant sumo, with --sumo-gui to watch)",
+                       what, o.plant);
+  if (!o.sumo_cfg.empty())
+    return fmt::format("{} does not apply to --sumo-cfg: bring the traffic in your own network's route files", what);
   return {};
 }
 
@@ -71,6 +89,7 @@ std::function<std::unique_ptr<Plant>()> plant_factory(const RunOptions& o, const
   p.route = o.sumo_route;
   p.work_dir = o.out_dir + "/sumo";
   if (!o.sumo_screenshot.empty()) p.screenshot = std::filesystem::absolute(o.sumo_screenshot).string();
+  p.screenshot_at_s = o.sumo_screenshot_at_s;
   return [p, &s] { return make_sumo_plant(s, p); };
 }
 

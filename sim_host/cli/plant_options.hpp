@@ -16,6 +16,11 @@ namespace gw::sim {
 // message (exit 2).
 std::string validate_plant_options(const RunOptions& o);
 
+// "" when the scenario's [traffic] fits the run, else the message (exit 2): traffic needs the
+// generated corridor of --plant sumo (embedded or sumo-gui), not the built-in plant, a TraCI
+// server or --sumo-cfg.
+std::string validate_traffic(const RunOptions& o, const Scenario& s);
+
 // The plant factory of a run: null for the built-in plant; else one that starts (or connects
 // to) SUMO and throws SumoError when it cannot. `s` must outlive it.
 std::function<std::unique_ptr<Plant>()> plant_factory(const RunOptions& o, const Scenario& s);

@@ -329,6 +329,7 @@ int run_on_bus(const RunOptions& opt, const Scenario& s, std::ostream& out, std:
   for (const auto& v : o.host.result.vehicles) fmt::print(out, "{}\n", v.decision);
   print_summary(o.host.result, out);
   if (opt.plant != "builtin") fmt::print(out, "SUMO collision reports (vehicles colliding, summed over steps): {}\n", o.host.result.plant_collisions);
+  for (const auto& line : o.host.result.plant_report) fmt::print(out, "{}\n", line);
   const double run_wall = o.host.wall_s - o.host.planning_wall_s;
   fmt::print(out, "transport {} ({}): {} hold + {} run ticks, planning {:.2f} s, run {:.2f} s wall, x{:.1f} real time\n",
              o.host.result.transport, opt.clock, o.host.hold_ticks, o.host.run_ticks, o.host.planning_wall_s, run_wall,
@@ -452,6 +453,10 @@ int run_command(const RunOptions& opt, std::ostream& out, std::ostream& err) {
                s.source_path, opt.controller == "baseline" ? "--controller baseline" : "--bus direct");
     return 2;
   }
+  if (const std::string e = validate_traffic(opt, s); !e.empty()) {
+    fmt::print(err, "greenwave: {}\n", e);
+    return 2;
+  }
   if (opt.plant != "builtin") fmt::print(out, "plant: {}{}\n", opt.plant, opt.sumo_gui ? " (sumo-gui)" : "");
   RunResult r;
   if (opt.controller == "baseline") {
@@ -479,6 +484,7 @@ int run_command(const RunOptions& opt, std::ostream& out, std::ostream& err) {
   }
   print_summary(r, out);
   if (opt.plant != "builtin") fmt::print(out, "SUMO collision reports (vehicles colliding, summed over steps): {}\n", r.plant_collisions);
+  for (const auto& line : r.plant_report) fmt::print(out, "{}\n", line);
   fmt::print(out, "results: {}/summary.json, summary.txt, timeseries/\n", opt.out_dir);
   return plot(opt, err);
 }

@@ -44,7 +44,10 @@ struct RunOptions {
   std::string sumo_cfg;
   std::string sumo_route = "platoon";
   bool sumo_gui = false;
-  std::string sumo_screenshot;               // live progress line on stderr: -1 auto (isatty), 0 off, 1 on
+  std::string sumo_screenshot;
+  // --sumo-screenshot-at: greenwave time of the screenshot, the view centred on the platoon's
+  // middle vehicle (< 0: at the end, the whole network in view).
+  double sumo_screenshot_at_s = -1.0;
   // The options given on the command line ("--v2v-loss", ...): one that does not apply to the
   // chosen controller/transport is refused rather than ignored.
   std::set<std::string> given;

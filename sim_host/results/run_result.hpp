@@ -27,6 +27,9 @@ struct RunResult {
   // Collisions the plant itself detected (SUMO: with any vehicle, platoon or not; the built-in
   // plant detects none), beside the platoon collisions of the per-vehicle metrics.
   int plant_collisions = 0;
+  // The plant's report lines (Plant::report: what SUMO's background traffic did), printed
+  // after the table; empty without traffic.
+  std::vector<std::string> plant_report;
   double route_length_m = 0.0;
   std::vector<gw::model::SignalTiming> lights;  // for figures and reports
   std::vector<VehicleResult> vehicles;

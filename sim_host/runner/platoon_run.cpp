@@ -149,6 +149,9 @@ RunResult run_platoon(const Scenario& s, std::unique_ptr<Plant> plant) {
   const std::size_t n = s.platoon.size();
   std::vector<Beacon> beacons(n);
   std::vector<double> commands(n, 0.0);
+  // Control periods each ECU drove on its radar alone: a follower in ACC (no usable beacon), a
+  // leader held below its plan by its spacing limit (reported with [traffic]).
+  std::vector<long> acc_ticks(n, 0), limit_ticks(n, 0);
   const long beacon_every = std::max(1L, std::lround(1.0 / (s.rates.v2v_hz * tick)));
   const auto ticks = static_cast<long>(std::ceil(s.route.t_max_s / tick));
   for (long k = 0; k < ticks; ++k) {
@@ -174,7 +177,10 @@ RunResult run_platoon(const Scenario& s, std::unique_ptr<Plant> plant) {
         in.pred_command_mps2 = b.command;
         in.pred_accel_mps2 = b.accel;
       }
-      commands[i] = plan.ecus[i]->control_step(in).command_mps2;
+      const gw::fw::ControlOutputs out = plan.ecus[i]->control_step(in);
+      commands[i] = out.command_mps2;
+      if (out.mode == gw::fw::DriveMode::follower && out.cacc_mode == gw::fw::CaccMode::acc) ++acc_ticks[i];
+      if (out.mode == gw::fw::DriveMode::leader && out.safety_override) ++limit_ticks[i];
     }
     if (k % beacon_every == 0)
       for (std::size_t i = 0; i < n; ++i) beacons[i] = {true, t, commands[i], world.state(i).a_mps2};
@@ -193,6 +199,12 @@ RunResult run_platoon(const Scenario& s, std::unique_ptr<Plant> plant) {
     v.decision = plan.decisions[i];
     world.finish(i, v);
     out.vehicles.push_back(v);
+    if (s.traffic.any())
+      out.plant_report.push_back(fmt::format(
+          "traffic ecu vehicle {}: ACC {:.2f} s, leader spacing limit {:.2f} s, gap guard {:.2f} s, stop-line guard "
+          "{:.2f} s, leader switches {}, lag re-plans {}",
+          i + 1, static_cast<double>(acc_ticks[i]) * tick, static_cast<double>(limit_ticks[i]) * tick,
+          ecu.gap_guard_ticks() * tick, ecu.spat_guard_ticks() * tick, ecu.leader_switches(), ecu.lag_replans()));
   }
   return out;
 }

@@ -10,6 +10,7 @@
 #include "firmware/model/signal_timing.hpp"
 #include "firmware/model/vehicle_params.hpp"
 #include "sim_host/scenario/secoc_keys.hpp"
+#include "sim_host/scenario/traffic.hpp"
 
 namespace gw::sim {
 
@@ -92,6 +93,9 @@ struct Scenario {
   // section, which applies only to runs on a bus (refused by `greenwave run --bus direct`).
   bool plan_fd = false;
   bool bus_section = false;
+  // [traffic]: vehicles that are not in the platoon, on a SUMO plant's generated corridor
+  // (traffic.hpp; refused with the built-in plant and with a network of one's own).
+  TrafficConfig traffic;
 
   const gw::model::VehicleParams& vehicle(int index0) const {
     return classes[static_cast<std::size_t>(platoon[static_cast<std::size_t>(index0)])].params;

@@ -10,6 +10,7 @@
 
 #include "sim_host/scenario/gain_presets.hpp"
 #include "sim_host/scenario/toml_reader.hpp"
+#include "sim_host/scenario/traffic_loader.hpp"
 
 #ifndef GREENWAVE_DEFAULT_SCENARIO_DIR
 #define GREENWAVE_DEFAULT_SCENARIO_DIR "sim_host/scenarios"
@@ -260,6 +261,7 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& source_
     s.bus_section = true;
     r.reject_unknown_keys();
   }
+  read_traffic(root, s);
   // The key file after the scenario's own values: their errors are reported first.
   if (root.has("secoc")) {
     const auto r = root.sub("secoc");

@@ -11,6 +11,6 @@ if(NOT GW_SUMO_INCLUDE_DIR OR NOT GW_LIBSUMOCPP OR NOT GW_LIBTRACICPP)
   message(FATAL_ERROR "SUMO's C++ libraries (libsumocpp, libtracicpp, libsumo/*.h) are missing: run tools/bootstrap "
                       "(Debian package sumo)")
 endif()
-gw_host_library(gw_world_sumo SOURCES sumo_plant.cpp sumo_corridor.cpp sumo_plant_libsumo.cpp sumo_plant_libtraci.cpp
+gw_host_library(gw_world_sumo SOURCES sumo_plant.cpp sumo_corridor.cpp sumo_side_streets.cpp sumo_plant_libsumo.cpp sumo_plant_libtraci.cpp
   DEPS gw_world gw_model fmt::fmt ${GW_LIBSUMOCPP} ${GW_LIBTRACICPP})
 target_include_directories(gw_world_sumo SYSTEM PUBLIC ${GW_SUMO_INCLUDE_DIR})

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "firmware/model/energy_model.hpp"
 #include "firmware/model/signal_timing.hpp"
@@ -58,6 +59,9 @@ class Plant {
   // that does not detect them;
   // the World's metrics count platoon collisions from the gaps in any case).
   virtual int plant_collisions() const { return 0; }
+  // Lines the plant reports after a run (SUMO's background traffic: what it did); none for a
+  // plant without traffic.
+  virtual std::vector<std::string> report() const { return {}; }
   // "built-in", "sumo", "traci:HOST:PORT".
   virtual std::string name() const = 0;
 };

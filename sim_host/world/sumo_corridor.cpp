@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "sim_host/world/platoon_layout.hpp"
+#include "sim_host/world/sumo_side_streets.hpp"
 #include "sim_host/world/sumo_plant.hpp"
 
 namespace gw::sim {
@@ -49,26 +50,35 @@ std::string write_sumo_corridor(const Scenario& s, const std::string& dir, doubl
   for (std::size_t k = 0; k < xs.size(); ++k)
     nod += fmt::format("  <node id=\"{}\" x=\"{:.3f}\" y=\"0\"{}/>\n", node_id(k), xs[k],
                        k > 0 && k <= lights ? fmt::format(" type=\"traffic_light\" tl=\"{}\"", node_id(k)) : "");
+  const bool side = s.traffic.side_streets.enabled;
+  if (side) nod += side_street_nodes(s);
   nod += "</nodes>\n";
   // Edge lengths are given exactly, so SUMO's odometer is greenwave's s (no junction trimming).
+  // The platoon drives lane 0; a cut-in's corridor has a second lane, lane 1, on its left.
+  const int lanes = s.traffic.main_lanes();
   std::string edg = "<edges>\n", con = "<connections>\n", route;
   for (std::size_t k = 0; k + 1 < xs.size(); ++k) {
-    edg += fmt::format("  <edge id=\"e{}\" from=\"{}\" to=\"{}\" numLanes=\"1\" speed=\"{:.4f}\" length=\"{:.3f}\"/>\n", k,
-                       node_id(k), node_id(k + 1), s.route.speed_limit_mps, xs[k + 1] - xs[k]);
-    if (k + 2 < xs.size()) con += fmt::format("  <connection from=\"e{}\" to=\"e{}\" fromLane=\"0\" toLane=\"0\"/>\n", k, k + 1);
+    edg += fmt::format("  <edge id=\"e{}\" from=\"{}\" to=\"{}\" numLanes=\"{}\" speed=\"{:.4f}\" length=\"{:.3f}\"/>\n", k,
+                       node_id(k), node_id(k + 1), lanes, s.route.speed_limit_mps, xs[k + 1] - xs[k]);
+    for (int lane = 0; lane < lanes && k + 2 < xs.size(); ++lane)
+      con += fmt::format("  <connection from=\"e{}\" to=\"e{}\" fromLane=\"{}\" toLane=\"{}\"/>\n", k, k + 1, lane, lane);
+    if (side && k + 2 < xs.size()) con += side_street_connections(s, k, false);
     route += fmt::format("{}e{}", k ? " " : "", k);
   }
+  if (side) edg += side_street_edges(s);
   edg += "</edges>\n";
   con += "</connections>\n";
   // SUMO's offset is the time its program starts in the green phase (as the scenario's).
   std::string tll = "<tlLogics>\n";
   for (std::size_t j = 0; j < lights; ++j) {
     const auto& l = s.lights[j];
-    tll += fmt::format(
-        "  <tlLogic id=\"L{0}\" type=\"static\" programID=\"greenwave\" offset=\"{1:.3f}\">\n"
-        "    <phase duration=\"{2:.3f}\" state=\"G\"/>\n    <phase duration=\"{3:.3f}\" state=\"r\"/>\n  </tlLogic>\n"
-        "  <connection from=\"e{4}\" to=\"e{0}\" fromLane=\"0\" toLane=\"0\" tl=\"L{0}\" linkIndex=\"0\"/>\n",
-        j + 1, l.offset_s + insert_delay_s, l.green_s, l.red_s, j);
+    tll += fmt::format("  <tlLogic id=\"L{0}\" type=\"static\" programID=\"greenwave\" offset=\"{1:.3f}\">\n{2}  </tlLogic>\n",
+                       j + 1, l.offset_s + insert_delay_s, light_phases(s, j));
+    for (int lane = 0; lane < lanes; ++lane)
+      tll += fmt::format(
+          "  <connection from=\"e{1}\" to=\"e{0}\" fromLane=\"{2}\" toLane=\"{2}\" tl=\"L{0}\" linkIndex=\"{2}\"/>\n", j + 1,
+          j, lane);
+    if (side) tll += side_street_connections(s, j, true);
   }
   tll += "</tlLogics>\n";
   const std::string base = dir + "/corridor";
@@ -83,7 +93,8 @@ std::string write_sumo_corridor(const Scenario& s, const std::string& dir, doubl
   if (std::system(cmd.c_str()) != 0)
     throw SumoError(fmt::format("netconvert failed building the corridor network (is Debian's sumo installed? "
                                 "tools/bootstrap installs it); its output: {}.netconvert.log", base));
-  write_file(base + ".rou.xml", fmt::format("<routes>\n  <route id=\"platoon\" edges=\"{}\"/>\n</routes>\n", route));
+  write_file(base + ".rou.xml", fmt::format("<routes>\n  <route id=\"platoon\" edges=\"{}\"/>\n{}</routes>\n", route,
+                                            side ? side_street_flows(s) : std::string()));
   write_file(base + ".sumocfg",
              "<configuration>\n  <input>\n    <net-file value=\"corridor.net.xml\"/>\n"
              "    <route-files value=\"corridor.rou.xml\"/>\n  </input>\n</configuration>\n");

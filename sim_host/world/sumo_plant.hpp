@@ -36,6 +36,7 @@ struct SumoPlantOptions {
   std::string route = "platoon";  // the route the platoon drives (the corridor's is "platoon")
   std::string work_dir;           // generated corridor files, SUMO's own log
   std::string screenshot;         // gui: a screenshot of the view is saved here at the end ("" = none)
+  double screenshot_at_s = -1.0;  // ≥ 0: taken then instead, the view on the platoon's middle vehicle
 };
 
 // What went wrong starting or driving SUMO, in words (the run then fails, exit 1, or exit 2
@@ -47,6 +48,14 @@ struct SumoError : std::runtime_error {
 // Starts or connects to SUMO, inserts the platoon at its release positions and checks the
 // route's lights against the scenario. Throws SumoError.
 std::unique_ptr<Plant> make_sumo_plant(const Scenario& s, const SumoPlantOptions& o);
+
+// sumo-gui's window (--window-size), so a screenshot's size does not depend on the desktop.
+inline constexpr int kSumoGuiWindowWidth = 1280;
+inline constexpr int kSumoGuiWindowHeight = 720;
+// sumo-gui's colour scheme: "real world" draws vehicle shapes in their colours on grey roads.
+inline constexpr const char* kSumoGuiSchema = "real world";
+// A timed screenshot's view: this many metres of road across the window's width.
+inline constexpr double kSumoScreenshotViewM = 160.0;
 
 // Route-start margin: the last vehicle's front is inserted this far behind its own length
 // from the start of the route, so its whole body is on the network.

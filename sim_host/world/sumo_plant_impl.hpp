@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "sim_host/world/platoon_layout.hpp"
 #include "sim_host/world/sumo_corridor.hpp"
 #include "sim_host/world/sumo_plant.hpp"
+#include "sim_host/world/sumo_traffic_impl.hpp"
 
 namespace gw::sim::sumo_detail {
 
@@ -61,7 +63,7 @@ class SumoPlantT final : public Plant {
   }
   ~SumoPlantT() override {
     if constexpr (Api::kRemote) {
-      if (!o_.screenshot.empty() && o_.link == SumoPlantOptions::Link::gui && open_) {
+      if (!o_.screenshot.empty() && o_.link == SumoPlantOptions::Link::gui && open_ && !shot_) {
         try {
           Api::GUI::screenshot("View #0", o_.screenshot);
           Api::Simulation::step();  // the screenshot is taken at the end of the next step
@@ -79,6 +81,7 @@ class SumoPlantT final : public Plant {
   gw::model::SignalTiming light(std::size_t j, double) const override { return timing_[j]; }
   std::size_t light_count() const override { return links_.size(); }
   int plant_collisions() const override { return collisions_; }
+  std::vector<std::string> report() const override { return traffic_ ? traffic_->report() : std::vector<std::string>{}; }
   std::string name() const override {
     switch (o_.link) {
       case SumoPlantOptions::Link::libsumo: return "sumo";
@@ -108,10 +111,13 @@ class SumoPlantT final : public Plant {
     }
     before_ = x_;
     try {
+      if (traffic_) traffic_->before_step(t_, x_, ids_);
       Api::Simulation::step();
       collisions_ += static_cast<int>(Api::Simulation::getCollidingVehiclesNumber());
       read_state();
       read_lights();
+      if (traffic_) traffic_->after_step(t_, dt_, foreign_, foreign_gap_m_, timing_);
+      if constexpr (Api::kRemote) timed_screenshot();
     } catch (const std::exception& e) {
       throw SumoError(fmt::format("SUMO ({}) at t = {:.2f} s: {}", name(), t_, e.what()));
     }
@@ -125,6 +131,20 @@ class SumoPlantT final : public Plant {
   }
 
  private:
+  // --sumo-screenshot-at: the view centred on the platoon's middle vehicle, kSumoScreenshotViewM
+  // across (at the window's aspect ratio), saved at the end of the next step.
+  void timed_screenshot() {
+    if constexpr (Api::kRemote) {
+      if (shot_ || o_.screenshot.empty() || o_.screenshot_at_s < 0.0 || t_ < o_.screenshot_at_s) return;
+      const auto p = Api::Vehicle::getPosition(ids_[ids_.size() / 2]);
+      const double half_w = 0.5 * kSumoScreenshotViewM;
+      const double half_h = half_w * kSumoGuiWindowHeight / kSumoGuiWindowWidth;
+      Api::GUI::setBoundary("View #0", p.x - half_w, p.y - half_h, p.x + half_w, p.y + half_h);
+      Api::GUI::screenshot("View #0", o_.screenshot);
+      shot_ = true;
+    }
+  }
+
   void close() {
     if (!open_) return;
     open_ = false;
@@ -150,8 +170,12 @@ class SumoPlantT final : public Plant {
       if (o_.link == SumoPlantOptions::Link::gui) {
         args.push_back("--start");
         args.push_back("--quit-on-end");
+        args.push_back("--window-size");
+        args.push_back(fmt::format("{},{}", kSumoGuiWindowWidth, kSumoGuiWindowHeight));
       }
       Api::Simulation::start(args);
+      if constexpr (Api::kRemote)
+        if (o_.link == SumoPlantOptions::Link::gui) Api::GUI::setSchema("View #0", kSumoGuiSchema);
     } else if constexpr (Api::kRemote) {
       Api::Simulation::init(o_.port, 10, o_.host);
       const double server_dt = Api::Simulation::getDeltaT();
@@ -204,6 +228,10 @@ class SumoPlantT final : public Plant {
       Api::Vehicle::setLaneChangeMode(ids_.back(), 0);
       maps_.emplace_back(cls.params.motor);
     }
+    if (s_.traffic.any()) {
+      traffic_ = std::make_unique<SumoTrafficT<Api>>(s_);
+      traffic_->insert(pos, start_s, o_.route);
+    }
     Api::Simulation::step();
     const auto present = Api::Vehicle::getIDList();
     for (std::size_t i = 0; i < n; ++i)
@@ -212,10 +240,13 @@ class SumoPlantT final : public Plant {
                                     "is shorter than the queued platoon)",
                                     i + 1, depart_s_[i], o_.route));
     t0_ = Api::Simulation::getTime();
+    if (traffic_) traffic_->inserted();
     x_.resize(n);
     lag_a_.assign(n, 0.0);
     energy_.resize(n);
     radar_.resize(n);
+    foreign_.assign(n, false);
+    foreign_gap_m_.assign(n, 0.0);
     present_.assign(n, true);
     s0_.resize(n);
     for (std::size_t i = 0; i < n; ++i) s0_[i] = pos[i] - Api::Vehicle::getDistance(ids_[i]);
@@ -320,6 +351,7 @@ class SumoPlantT final : public Plant {
     }
     for (std::size_t i = 0; i < n; ++i) {
       radar_[i] = {};
+      foreign_[i] = false;
       if (!present_[i]) continue;
       const auto [who, dist] = Api::Vehicle::getLeader(ids_[i], kRadarLookaheadM);
       if (who.empty()) continue;
@@ -327,6 +359,8 @@ class SumoPlantT final : public Plant {
       const double v_lead = it != ids_.end() ? x_[static_cast<std::size_t>(it - ids_.begin())].v_mps : Api::Vehicle::getSpeed(who);
       // getLeader's distance is from the follower's front plus its minGap to the leader's rear.
       radar_[i] = {true, dist + Api::Vehicle::getMinGap(ids_[i]), v_lead - x_[i].v_mps};
+      foreign_[i] = it == ids_.end();
+      foreign_gap_m_[i] = radar_[i].gap_m;
     }
   }
 
@@ -343,10 +377,14 @@ class SumoPlantT final : public Plant {
   std::vector<double> lag_a_;
   std::vector<gw::model::EnergyAccount> energy_;
   std::vector<RadarReading> radar_;
+  std::vector<bool> foreign_;           // vehicle i's radar target is not a platoon vehicle
+  std::vector<double> foreign_gap_m_;   // and its gap
+  std::unique_ptr<SumoTrafficT<Api>> traffic_;  // [traffic] on the generated corridor, else null
   std::vector<bool> present_;
   std::vector<LinkProgram> links_;
   std::vector<gw::model::SignalTiming> timing_;
   int collisions_ = 0;
+  bool shot_ = false;  // the timed screenshot was taken
 };
 
 }  // namespace gw::sim::sumo_detail

@@ -12,6 +12,7 @@ struct LibsumoApi {
   using VehicleType = libsumo::VehicleType;
   using Route = libsumo::Route;
   using TrafficLight = libsumo::TrafficLight;
+  using Edge = libsumo::Edge;
 };
 
 std::unique_ptr<Plant> make_libsumo_plant(const Scenario& s, const SumoPlantOptions& o) {

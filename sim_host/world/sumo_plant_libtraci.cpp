@@ -12,6 +12,7 @@ struct LibtraciApi {
   using VehicleType = libtraci::VehicleType;
   using Route = libtraci::Route;
   using TrafficLight = libtraci::TrafficLight;
+  using Edge = libtraci::Edge;
   using GUI = libtraci::GUI;
 };
 

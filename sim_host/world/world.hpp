@@ -55,6 +55,7 @@ class World {
   RunResult& result() { return out_; }
   RunResult take_result() {
     out_.plant_collisions = plant_->plant_collisions();
+    out_.plant_report = plant_->report();
     return std::move(out_);
   }
 
