@@ -30,6 +30,7 @@ void EcuApp::init(const EcuCalibration& cal) {
   radar_was_lost_ = false;
   radar_lost_since_plan_ = false;
   ahead_accel_.reset();
+  partner_.reset();
   t_min_count_ = 0;
   light_t_min_count_ = 0;
   leader_ref_valid_ = false;
@@ -307,6 +308,17 @@ TrackerReference EcuApp::reference_at(double position_m) const {
 ControlOutputs EcuApp::control_step(const ControlInputs& in_raw) {
   bool radar_lost = false;
   const ControlInputs in = with_radar_hold(in_raw, radar_lost);
+  RadarPartnerInputs pi;
+  pi.now_s = in.now_s;
+  pi.own_position_m = in.position_m;
+  pi.radar_valid = in.radar_valid;
+  pi.radar_gap_m = in.gap_m;
+  pi.beacon_valid = in.beacon_received && in.pred_position_valid && in.beacon_age_s <= cal_.cacc.beacon_timeout_s;
+  pi.beacon_age_s = in.beacon_age_s;
+  pi.pred_position_m = in.pred_position_m;
+  pi.pred_speed_mps = in.pred_speed_mps;
+  pi.pred_length_m = cal_.predecessor_length_m;
+  (void)partner_.update(pi);
   ControlOutputs out = control_core(in, radar_lost);
   stop_guard_acted_ = false;
   if (active_ != nullptr || recovering_) {
@@ -358,7 +370,8 @@ ControlOutputs EcuApp::control_core(const ControlInputs& in, bool radar_lost) {
   ci.gap_rate_mps = in.radar_valid ? in.gap_rate_mps : 0.0;
   ci.speed_mps = in.speed_mps;
   ci.accel_mps2 = in.accel_mps2;
-  ci.beacon_received = in.beacon_received;
+  // Behind another vehicle than the beacon's sender the beacon is not the target's: ACC.
+  ci.beacon_received = in.beacon_received && !partner_.foreign();
   ci.beacon_age_s = in.beacon_age_s;
   ci.pred_command_mps2 = in.pred_command_mps2;
   ci.pred_accel_mps2 = in.pred_accel_mps2;

@@ -16,6 +16,7 @@
 #include "firmware/app/platoon_state.hpp"
 #include "firmware/control/cacc_controller.hpp"
 #include "firmware/control/gap_guard.hpp"
+#include "firmware/control/radar_partner.hpp"
 #include "firmware/control/trajectory_tracker.hpp"
 #include "firmware/model/motor_map.hpp"
 #include "firmware/planner/dp_planner.hpp"
@@ -124,6 +125,11 @@ struct ControlInputs {
   double beacon_age_s = 0.0;
   double pred_command_mps2 = 0.0;
   double pred_accel_mps2 = 0.0;
+  // The beacon's position (front bumper, when it was sampled) and speed: compared with the
+  // radar gap to tell whether the radar sees the beacon's sender (radar_partner.hpp).
+  bool pred_position_valid = false;
+  double pred_position_m = 0.0;
+  double pred_speed_mps = 0.0;
 };
 
 struct ControlOutputs {
@@ -164,6 +170,9 @@ class EcuApp {
   // Followers that the stop-line guard stopped at a light they were to pass behind their
   // predecessor, and that then became leaders with a plan from there (Condition 1 at run time).
   std::uint32_t leader_switches() const { return leader_switches_; }
+  // The radar sees another vehicle than the predecessor whose beacon arrives (a cut-in): the
+  // CACC follows it in ACC mode, without the beacon's feed-forward.
+  bool radar_target_foreign() const { return partner_.foreign(); }
 
   // SPaT received at run time. If it differs from the plan's signal timing, the cache slots
   // planned for the old timing are invalidated and a leader re-plans from its current state
@@ -285,6 +294,8 @@ class EcuApp {
   bool radar_lost_since_plan_ = false;  // arms the kReplanLagS re-plan
   double radar_gap_m_ = 0.0, radar_rate_mps_ = 0.0, radar_t_s_ = 0.0;
   AheadAccelEstimator ahead_accel_{};  // the vehicle ahead's acceleration from the radar
+  // Whether the radar target is the beacon's sender; when it is not, the CACC runs as ACC.
+  RadarPartnerCheck partner_{};
 };
 
 inline constexpr std::size_t kEcuAppRamBudget = std::size_t{1} * 1024U * 1024U;

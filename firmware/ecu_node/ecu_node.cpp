@@ -111,6 +111,9 @@ void EcuNode::control_task(const TaskRelease& r) {
     ci.beacon_age_s = now_s - state_.in.beacon_rx_s + state_.sync.period_s() + opt_.beacon_nominal_latency_s;
     ci.pred_command_mps2 = state_.in.beacon.input;
     ci.pred_accel_mps2 = state_.in.beacon.accel;
+    ci.pred_position_valid = true;
+    ci.pred_position_m = state_.in.beacon.position;
+    ci.pred_speed_mps = state_.in.beacon.speed;
   }
   state_.last_out = app_.control_step(ci);
   send_speed_command();

@@ -20,6 +20,8 @@ struct Beacon {
   double sent_s = 0.0;
   double command = 0.0;
   double accel = 0.0;
+  double position_m = 0.0;  // front bumper when sent
+  double speed_mps = 0.0;
 };
 
 // "; own DP plan: light 1 at 61.20 s, light 2 at 199.80 s, status optimal"
@@ -176,6 +178,9 @@ RunResult run_platoon(const Scenario& s, std::unique_ptr<Plant> plant) {
         in.beacon_age_s = t - b.sent_s;
         in.pred_command_mps2 = b.command;
         in.pred_accel_mps2 = b.accel;
+        in.pred_position_valid = b.valid;
+        in.pred_position_m = b.position_m;
+        in.pred_speed_mps = b.speed_mps;
       }
       const gw::fw::ControlOutputs out = plan.ecus[i]->control_step(in);
       commands[i] = out.command_mps2;
@@ -183,7 +188,7 @@ RunResult run_platoon(const Scenario& s, std::unique_ptr<Plant> plant) {
       if (out.mode == gw::fw::DriveMode::leader && out.safety_override) ++limit_ticks[i];
     }
     if (k % beacon_every == 0)
-      for (std::size_t i = 0; i < n; ++i) beacons[i] = {true, t, commands[i], world.state(i).a_mps2};
+      for (std::size_t i = 0; i < n; ++i) beacons[i] = {true, t, commands[i], world.state(i).a_mps2, world.state(i).s_m, world.state(i).v_mps};
     world.step(k, commands);
     if (world.all_finished()) break;
   }

@@ -48,6 +48,7 @@ inline constexpr double kHaltingSpeedMps = 0.1;
 struct ForeignRadarStats {
   double time_s = 0.0;
   double min_gap_m = 1e9;
+  double min_gap_t_s = 0.0;  // when
   int contacts = 0;  // onsets of a gap ≤ 0 to a vehicle outside the platoon
   bool in_contact = false;
 };
@@ -140,7 +141,7 @@ class SumoTrafficT {
         continue;
       }
       st.time_s += dt;
-      st.min_gap_m = std::min(st.min_gap_m, gap_m[i]);
+      if (gap_m[i] < st.min_gap_m) st.min_gap_m = gap_m[i], st.min_gap_t_s = t;
       if (gap_m[i] <= 0.0 && !st.in_contact) ++st.contacts;
       st.in_contact = gap_m[i] <= 0.0;
     }
@@ -185,9 +186,9 @@ class SumoTrafficT {
     }
     for (std::size_t i = 0; i < stats_.size(); ++i)
       if (stats_[i].time_s > 0.0)
-        out.push_back(fmt::format("traffic radar vehicle {}: behind a non-platoon vehicle {:.1f} s, min gap {:.2f} m, "
-                                  "contacts {}",
-                                  i + 1, stats_[i].time_s, stats_[i].min_gap_m, stats_[i].contacts));
+        out.push_back(fmt::format("traffic radar vehicle {}: behind a non-platoon vehicle {:.1f} s, min gap {:.2f} m "
+                                  "(t = {:.2f} s), contacts {}",
+                                  i + 1, stats_[i].time_s, stats_[i].min_gap_m, stats_[i].min_gap_t_s, stats_[i].contacts));
     return out;
   }
 

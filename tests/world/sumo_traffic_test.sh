@@ -7,8 +7,9 @@
 #                 platoon's run is the empty corridor's to the last digit (SPaT unchanged)
 #   slow_vehicle  the leader follows a 10 km/h car: it passes the light more than 10 s later
 #                 than on the empty road (frameless and on the in-process bus)
-#   cut_in        the cut-in car was in the platoon's lane between members 2 and 3, and
-#                 member 3's radar saw it (a faster variant of the scenario, roomy())
+#   cut_in        the cut-in car was in the platoon's lane between members 2 and 3, member 3's
+#                 radar saw it and its ECU followed it in ACC (a faster variant of the
+#                 scenario, roomy(); frameless and on the in-process bus)
 #   refused       [traffic] with a plant or option it does not apply to, and bad values: exit 2
 # Offline: Debian's sumo and netconvert.
 set -euo pipefail
@@ -92,12 +93,20 @@ PY
 cut_in)
   scenario "$T/cut.toml" "[traffic.cut_in]" "after_vehicle = 2" "time_s = 15.0"
   roomy "$T/cut.toml"
-  run cut "$T/cut.toml" --bus direct
-  safe "$T/cut"
-  grep -q "traffic cut_in: in lane 0 at t = 15.0[0-9] s between vehicles 2 and 3" "$T/cut.txt" ||
-    fail "no cut-in between vehicles 2 and 3: $(grep 'traffic cut_in' "$T/cut.txt")"
-  grep -q "traffic radar vehicle 3: behind a non-platoon vehicle" "$T/cut.txt" || fail "vehicle 3's radar never saw the cut-in car"
-  grep -q 'numLanes="2"' "$T/cut/sumo/corridor.edg.xml" || fail "the corridor has one lane"
+  for bus in direct inproc; do
+    run "cut_$bus" "$T/cut.toml" --bus "$bus"
+    safe "$T/cut_$bus"
+    grep -q "traffic cut_in: in lane 0 at t = 15.0[0-9] s between vehicles 2 and 3" "$T/cut_$bus.txt" ||
+      fail "no cut-in between vehicles 2 and 3 ($bus): $(grep 'traffic cut_in' "$T/cut_$bus.txt")"
+    grep -q "traffic radar vehicle 3: behind a non-platoon vehicle" "$T/cut_$bus.txt" || fail "vehicle 3's radar never saw the cut-in car ($bus)"
+  done
+  # Vehicle 3 sees another vehicle than its beacon's sender: it follows it in ACC mode (no
+  # feed-forward), for most of the ~75 s the cut-in car stays ahead of it; the others do not.
+  acc=$(sed -n 's/^traffic ecu vehicle 3: ACC \([0-9.]*\) s.*/\1/p' "$T/cut_direct.txt")
+  /usr/bin/python3 -c "import sys; sys.exit(0 if float('$acc') > 50.0 else 1)" || fail "vehicle 3 in ACC for only ${acc:-?} s behind the cut-in car"
+  other=$(sed -n 's/^traffic ecu vehicle 4: ACC \([0-9.]*\) s.*/\1/p' "$T/cut_direct.txt")
+  /usr/bin/python3 -c "import sys; sys.exit(0 if float('$other') < 1.0 else 1)" || fail "vehicle 4 in ACC for ${other:-?} s"
+  grep -q 'numLanes="2"' "$T/cut_direct/sumo/corridor.edg.xml" || fail "the corridor has one lane"
   ;;
 refused)
   scenario "$T/side.toml" "[traffic.side_streets]"
