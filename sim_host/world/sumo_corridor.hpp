@@ -1,8 +1,9 @@
 // The scenario's straight corridor as a SUMO network: plain XML (nodes, edges, connections,
-// traffic-light programs) converted by netconvert, one lane, the route "platoon" from behind
-// the queued platoon to past the route end, a signal at each light's stop line with the
-// scenario's green and red (no yellow: the paper's lights have none), and the config that
-// loads it.
+// traffic-light programs) converted by netconvert, one lane (two with [traffic.cut_in]), the
+// route "platoon" from behind the queued platoon to past the route end, a signal at each
+// light's stop line with the scenario's green and red (no yellow: the paper's lights have
+// none), the side streets and their flows with [traffic.side_streets] (sumo_side_streets.hpp),
+// and the config that loads it.
 #pragma once
 
 #include <string>
