@@ -40,6 +40,9 @@ inline constexpr int kCutInRequestLaneMode = 256;
 inline constexpr double kCutInMinGapM = 1.0;
 // How long the lane-change request holds; a cut-in not done by then is reported as missed.
 inline constexpr double kCutInRequestS = 5.0;
+// How far ahead the cut-in check looks for each vehicle's leader (the two members and the car
+// are within a gap of each other).
+inline constexpr double kCutInCheckLookaheadM = 500.0;
 // A vehicle is queued when it is slower than this (SUMO's own "halting" speed, 0.1 m/s).
 inline constexpr double kHaltingSpeedMps = 0.1;
 
@@ -74,7 +77,8 @@ class SumoTrafficT {
       Api::VehicleType::setLength("gw_cutin", t_.cut_in.length_m);
       Api::VehicleType::setMinGap("gw_cutin", kCutInMinGapM);
       Api::VehicleType::setColor("gw_cutin", traffic_colour());
-      depart_cut_ = cut_in_target(pos);
+      const auto k = static_cast<std::size_t>(t_.cut_in.after_vehicle);
+      depart_cut_ = cut_in_target(pos[k - 1], pos[k]);
       Api::Vehicle::add(kCutInVehicleId, route, "gw_cutin", "now", "1", fmt::format("{:.3f}", depart_cut_ - start_s), "0");
       Api::Vehicle::setLaneChangeMode(kCutInVehicleId, kCutInHoldLaneMode);
     }
@@ -110,8 +114,9 @@ class SumoTrafficT {
       const double s_cut = cut_front();
       gap_ahead_m_ = x[static_cast<std::size_t>(k - 1)].s_m - s_.vehicle(k - 1).length_m - s_cut;
       gap_behind_m_ = s_cut - t_.cut_in.length_m - x[static_cast<std::size_t>(k)].s_m;
-      const auto [who, dist] = Api::Vehicle::getLeader(ids[static_cast<std::size_t>(k)], 5000.0);
-      between_ = who == kCutInVehicleId && Api::Vehicle::getLeader(kCutInVehicleId, 5000.0).first == ids[static_cast<std::size_t>(k - 1)];
+      const auto behind = Api::Vehicle::getLeader(ids[static_cast<std::size_t>(k)], kCutInCheckLookaheadM);
+      const auto ahead = Api::Vehicle::getLeader(kCutInVehicleId, kCutInCheckLookaheadM);
+      between_ = behind.first == kCutInVehicleId && ahead.first == ids[static_cast<std::size_t>(k - 1)];
       Api::Vehicle::setSpeed(kCutInVehicleId, -1.0);
       cut_phase_ = CutPhase::done;
       return;
@@ -122,9 +127,7 @@ class SumoTrafficT {
       return;
     }
     // Beside the middle of the gap between members k and k + 1.
-    std::vector<double> fronts(x.size());
-    for (std::size_t i = 0; i < x.size(); ++i) fronts[i] = x[i].s_m;
-    const double err = cut_in_target(fronts) - cut_front();
+    const double err = cut_in_target(x[static_cast<std::size_t>(k - 1)].s_m, x[static_cast<std::size_t>(k)].s_m) - cut_front();
     const double v = std::max(0.0, x[static_cast<std::size_t>(k)].v_mps + kCutInTrackGainPerS * err);
     Api::Vehicle::setSpeed(kCutInVehicleId, v);
   }
@@ -195,11 +198,11 @@ class SumoTrafficT {
  private:
   enum class CutPhase { holding, requested, done };
 
-  // Front position (s axis) that puts the cut-in vehicle's middle at the middle of the gap.
-  double cut_in_target(const std::vector<double>& fronts) const {
-    const int k = t_.cut_in.after_vehicle;
-    const double rear_k = fronts[static_cast<std::size_t>(k - 1)] - s_.vehicle(k - 1).length_m;
-    return 0.5 * (rear_k + fronts[static_cast<std::size_t>(k)]) + 0.5 * t_.cut_in.length_m;
+  // Front position (s axis) that puts the cut-in vehicle's middle at the middle of the gap
+  // between member k (front front_k) and member k + 1 (front front_k1).
+  double cut_in_target(double front_k, double front_k1) const {
+    const double rear_k = front_k - s_.vehicle(t_.cut_in.after_vehicle - 1).length_m;
+    return 0.5 * (rear_k + front_k1) + 0.5 * t_.cut_in.length_m;
   }
   // The cut-in vehicle's front on the s axis (its odometer from where it was inserted).
   double cut_front() const { return s0_cut_ + Api::Vehicle::getDistance(kCutInVehicleId); }
