@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "firmware/app/profile_table.hpp"
+#include "firmware/scheduler/task_table.hpp"
 #include "sim_host/runner/ecu_config.hpp"
 #include "sim_host/runner/platoon_rounds.hpp"
 #include "sim_host/world/world.hpp"
@@ -23,6 +24,15 @@ struct Beacon {
   double position_m = 0.0;  // front bumper when sent
   double speed_mps = 0.0;
 };
+
+// A DP started during the run (Condition 1 at run time, the retry of a stop-safe fallback, a
+// re-plan behind schedule) advances as the ECU node's dp_slice task advances it in lockstep:
+// after the control step, at most max_slices slices of work_units DP units per control period.
+void run_plan_slices(gw::fw::EcuApp& ecu) {
+  const gw::fw::TaskSpec& t = gw::fw::task_spec(gw::fw::TaskId::dp_slice);
+  for (int n = 0; n < static_cast<int>(t.max_slices) && ecu.plan_phase() == gw::fw::PlanPhase::planning; ++n)
+    (void)ecu.plan_step(nullptr, static_cast<int>(t.work_units));
+}
 
 // "; own DP plan: light 1 at 61.20 s, light 2 at 199.80 s, status optimal"
 std::string plan_summary(const gw::fw::EcuApp& ecu) {
@@ -186,6 +196,7 @@ RunResult run_platoon(const Scenario& s, std::unique_ptr<Plant> plant) {
       commands[i] = out.command_mps2;
       if (out.mode == gw::fw::DriveMode::follower && out.cacc_mode == gw::fw::CaccMode::acc) ++acc_ticks[i];
       if (out.mode == gw::fw::DriveMode::leader && out.safety_override) ++limit_ticks[i];
+      run_plan_slices(*plan.ecus[i]);
     }
     if (k % beacon_every == 0)
       for (std::size_t i = 0; i < n; ++i) beacons[i] = {true, t, commands[i], world.state(i).a_mps2, world.state(i).s_m, world.state(i).v_mps};
