@@ -12,8 +12,9 @@
 // on SUMO's trajectory, at each step's midpoint.
 //
 // The network is the scenario's corridor, written as plain XML and built with netconvert
-// (sumo_corridor.hpp), or the user's SUMO config; either way the traffic lights along the
-// platoon's route must be the scenario's (the ECUs plan with those), which is checked at start.
+// (sumo_corridor.hpp), with the scenario's background traffic on it (sumo_traffic_impl.hpp),
+// or the user's SUMO config; either way the traffic lights along the platoon's route must be
+// the scenario's (the ECUs plan with those), which is checked at start.
 #pragma once
 
 #include <memory>
