@@ -4,7 +4,7 @@ gw_test(sumo_plant_test SOURCES sumo_plant_test.cpp DEPS gw_world_sumo gw_runner
 add_test(NAME sumo_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sumo_cli_test.sh $<TARGET_FILE:greenwave>)
 set_tests_properties(sumo_cli_test PROPERTIES ENVIRONMENT "GREENWAVE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 # Background traffic on the generated corridor ([traffic]), one test per kind.
-foreach(kind side_streets slow_vehicle cut_in refused)
+foreach(kind side_streets slow_vehicle cut_in paper_cut_in refused)
   add_test(NAME sumo_traffic_${kind} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sumo_traffic_test.sh $<TARGET_FILE:greenwave> ${kind})
   set_tests_properties(sumo_traffic_${kind} PROPERTIES ENVIRONMENT "GREENWAVE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -10,6 +10,8 @@
 #   cut_in        the cut-in car was in the platoon's lane between members 2 and 3, member 3's
 #                 radar saw it and its ECU followed it in ACC (a faster variant of the
 #                 scenario, roomy(); frameless and on the in-process bus)
+#   paper_cut_in  paper-II with a cut-in: ACC behind the car, a leader switch at light 1 and
+#                 nobody stopping twice
 #   refused       [traffic] with a plant or option it does not apply to, and bad values: exit 2
 # Offline: Debian's sumo and netconvert.
 set -euo pipefail
@@ -107,6 +109,26 @@ cut_in)
   other=$(sed -n 's/^traffic ecu vehicle 4: ACC \([0-9.]*\) s.*/\1/p' "$T/cut_direct.txt")
   /usr/bin/python3 -c "import sys; sys.exit(0 if float('$other') < 1.0 else 1)" || fail "vehicle 4 in ACC for ${other:-?} s"
   grep -q 'numLanes="2"' "$T/cut_direct/sumo/corridor.edg.xml" || fail "the corridor has one lane"
+  ;;
+paper_cut_in)
+  # paper-II with a cut-in between 5 and 6 at 40 s: vehicle 6 follows the car in ACC; the
+  # string behind falls back and one of its vehicles, stopped at light 1's red, becomes a leader
+  # there (Condition 1 at run time) and passes light 2 in its next green on the plan it makes
+  # from the line: no vehicle stops twice (the frameless run advances a DP started mid-run).
+  PAPER="$GREENWAVE_SOURCE_DIR/sim_host/scenarios/paper-II.toml"
+  cp "$GREENWAVE_SOURCE_DIR/sim_host/scenarios/paper-II.keys" "$T/"
+  { cat "$PAPER"; echo; printf '%s\n' "[traffic.cut_in]" "after_vehicle = 5" "time_s = 40.0"; } > "$T/paper-cut.toml"
+  run paper_cut "$T/paper-cut.toml" --bus direct
+  safe "$T/paper_cut"
+  grep -q "traffic cut_in: in lane 0 at t = 40.0[0-9] s between vehicles 5 and 6" "$T/paper_cut.txt" || fail "no cut-in between 5 and 6"
+  acc=$(sed -n 's/^traffic ecu vehicle 6: ACC \([0-9.]*\) s.*/\1/p' "$T/paper_cut.txt")
+  /usr/bin/python3 -c "import sys; sys.exit(0 if float('$acc') > 300.0 else 1)" || fail "vehicle 6 in ACC for only ${acc:-?} s"
+  grep -q "leader switches 1" "$T/paper_cut.txt" || fail "no leader switch at run time: $(grep 'leader switches' "$T/paper_cut.txt" | head -3)"
+  /usr/bin/python3 - "$T/paper_cut/summary.json" <<'PY'
+import json, sys
+for v in json.load(open(sys.argv[1]))["vehicles"]:
+    assert v["stops"] <= 1, ("vehicle stopped twice", v["index"], v["stops"], v["light_arrival_s"])
+PY
   ;;
 refused)
   scenario "$T/side.toml" "[traffic.side_streets]"
