@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "firmware/app/profile_table.hpp"
+#include "firmware/scheduler/task_table.hpp"
 #include "sim_host/runner/ecu_config.hpp"
 #include "sim_host/runner/platoon_rounds.hpp"
 #include "sim_host/world/world.hpp"
@@ -20,7 +21,18 @@ struct Beacon {
   double sent_s = 0.0;
   double command = 0.0;
   double accel = 0.0;
+  double position_m = 0.0;  // front bumper when sent
+  double speed_mps = 0.0;
 };
+
+// A DP started during the run (Condition 1 at run time, the retry of a stop-safe fallback, a
+// re-plan behind schedule) advances as the ECU node's dp_slice task advances it in lockstep:
+// after the control step, at most max_slices slices of work_units DP units per control period.
+void run_plan_slices(gw::fw::EcuApp& ecu) {
+  const gw::fw::TaskSpec& t = gw::fw::task_spec(gw::fw::TaskId::dp_slice);
+  for (int n = 0; n < static_cast<int>(t.max_slices) && ecu.plan_phase() == gw::fw::PlanPhase::planning; ++n)
+    (void)ecu.plan_step(nullptr, static_cast<int>(t.work_units));
+}
 
 // "; own DP plan: light 1 at 61.20 s, light 2 at 199.80 s, status optimal"
 std::string plan_summary(const gw::fw::EcuApp& ecu) {
@@ -148,6 +160,9 @@ RunResult run_platoon(const Scenario& s, std::unique_ptr<Plant> plant) {
   const std::size_t n = s.platoon.size();
   std::vector<Beacon> beacons(n);
   std::vector<double> commands(n, 0.0);
+  // Control periods each ECU drove on its radar alone: a follower in ACC (no usable beacon), a
+  // leader held below its plan by its spacing limit (reported with [traffic]).
+  std::vector<long> acc_ticks(n, 0), limit_ticks(n, 0);
   const long beacon_every = std::max(1L, std::lround(1.0 / (s.rates.v2v_hz * tick)));
   const auto ticks = static_cast<long>(std::ceil(s.route.t_max_s / tick));
   for (long k = 0; k < ticks; ++k) {
@@ -172,11 +187,18 @@ RunResult run_platoon(const Scenario& s, std::unique_ptr<Plant> plant) {
         in.beacon_age_s = t - b.sent_s;
         in.pred_command_mps2 = b.command;
         in.pred_accel_mps2 = b.accel;
+        in.pred_position_valid = b.valid;
+        in.pred_position_m = b.position_m;
+        in.pred_speed_mps = b.speed_mps;
       }
-      commands[i] = plan.ecus[i]->control_step(in).command_mps2;
+      const gw::fw::ControlOutputs out = plan.ecus[i]->control_step(in);
+      commands[i] = out.command_mps2;
+      if (out.mode == gw::fw::DriveMode::follower && out.cacc_mode == gw::fw::CaccMode::acc) ++acc_ticks[i];
+      if (out.mode == gw::fw::DriveMode::leader && out.safety_override) ++limit_ticks[i];
+      run_plan_slices(*plan.ecus[i]);
     }
     if (k % beacon_every == 0)
-      for (std::size_t i = 0; i < n; ++i) beacons[i] = {true, t, commands[i], world.state(i).a_mps2};
+      for (std::size_t i = 0; i < n; ++i) beacons[i] = {true, t, commands[i], world.state(i).a_mps2, world.state(i).s_m, world.state(i).v_mps};
     world.step(k, commands);
     if (world.all_finished()) break;
   }
@@ -192,6 +214,12 @@ RunResult run_platoon(const Scenario& s, std::unique_ptr<Plant> plant) {
     v.decision = plan.decisions[i];
     world.finish(i, v);
     out.vehicles.push_back(v);
+    if (s.traffic.any())
+      out.plant_report.push_back(fmt::format(
+          "traffic ecu vehicle {}: ACC {:.2f} s, leader spacing limit {:.2f} s, gap guard {:.2f} s, stop-line guard "
+          "{:.2f} s, leader switches {}, lag re-plans {}",
+          i + 1, static_cast<double>(acc_ticks[i]) * tick, static_cast<double>(limit_ticks[i]) * tick,
+          ecu.gap_guard_ticks() * tick, ecu.spat_guard_ticks() * tick, ecu.leader_switches(), ecu.lag_replans()));
   }
   return out;
 }
