@@ -88,12 +88,27 @@ bool PlanTransfer::step(std::uint64_t now, const EcuApp& app, bool auto_send) {
   const bool replaced = rx_.receiver().has_message() && on_received(now, app);
   if (auto_send && !s_.tx_started && app.plan_phase() == PlanPhase::ready) start_tx(now, app);
   if (!fc_polled) tx_.sender().poll(now);
-  if (s_.tx_busy && !tx_.sender().busy()) {
-    s_.tx_busy = false;
-    s_.counters.last_plan_tx_result = tx_.sender().result();
-    sat_inc(s_.counters.last_plan_tx_result == isotp::Result::ok ? s_.counters.plan_tx_ok : s_.counters.plan_tx_failed);
+  if (s_.tx_busy && !tx_.sender().busy()) on_tx_end(now);
+  if (s_.tx_retry.take_due(now)) {
+    sat_inc(s_.counters.plan_tx_retries);
+    if (tx_.sender().start(tx_buf_, s_.tx_size, now)) {
+      s_.tx_busy = true;
+    } else {
+      sat_inc(s_.counters.plan_tx_failed);
+    }
   }
   return replaced;
+}
+
+void PlanTransfer::on_tx_end(std::uint64_t now) {
+  s_.tx_busy = false;
+  const isotp::Result r = tx_.sender().result();
+  s_.counters.last_plan_tx_result = r;
+  switch (s_.tx_retry.on_end(r, now, kPlanTxRetry)) {
+    case isotp::TransferRetry::Verdict::done: sat_inc(s_.counters.plan_tx_ok); return;
+    case isotp::TransferRetry::Verdict::retry: return;  // restarted by step() after the back-off
+    case isotp::TransferRetry::Verdict::give_up: sat_inc(s_.counters.plan_tx_failed); return;
+  }
 }
 
 // The predecessor's table: CRC-checked by deserialize. A bad one is counted and dropped; the
@@ -136,7 +151,9 @@ void PlanTransfer::start_tx(std::uint64_t now, const EcuApp& app) {
     sat_inc(s_.counters.plan_tx_failed);
     return;
   }
-  if (tx_.sender().start(tx_buf_, static_cast<std::uint32_t>(written), now)) {
+  s_.tx_size = static_cast<std::uint32_t>(written);
+  s_.tx_retry.begin();
+  if (tx_.sender().start(tx_buf_, s_.tx_size, now)) {
     s_.tx_busy = true;
     sat_inc(s_.counters.plan_tx_started);
   } else {

@@ -11,6 +11,7 @@
 #include "can_dbc/greenwave_dbc.hpp"
 #include "firmware/app/ecu_app.hpp"
 #include "firmware/isotp/isotp_channel.hpp"
+#include "firmware/isotp/isotp_retry.hpp"
 #include "firmware/strategy/motion_profile.hpp"
 #include "firmware/traj_cache/trajectory_table.hpp"
 #include "firmware/util/fixed_vector.hpp"
@@ -34,15 +35,27 @@ inline constexpr std::uint8_t kPlanTxDlFd = dbc::IsoTpPlanTx::kDlc;
 static_assert(dbc::IsoTpPlanTx::kIsFd && dbc::IsoTpPlanRx::kIsFd && dbc::IsoTpPlanRx::kDlc == kPlanTxDlFd,
               "the DBC's plan-transfer messages are CAN FD, both of the same length");
 inline constexpr std::size_t kIsoTpQueueCapacity = 32;
+// Plan-transfer restarts (firmware/isotp/isotp_retry.hpp: N_TIMEOUT_A, N_TIMEOUT_Bs and
+// N_WFT_OVRN are transient; the table is sent again from its First Frame). Our choice, not the
+// standard's: 3 restarts after the first attempt, each 100 ms (10 control periods) after the
+// failed attempt ended, so a hop that loses its FF or FC gives up after 4 × N_Bs + 3 × 100 ms
+// = 4.3 s, well inside the host's planning-phase limit. The back-off lets a receiver that did
+// not run catch up (its N_Cr ends the half reception, or the new FF does).
+inline constexpr std::uint8_t kPlanTxMaxRetries = 3;
+inline constexpr std::uint32_t kPlanTxRetryBackoffUs = 100'000;
+inline constexpr isotp::RetryRule kPlanTxRetry{kPlanTxMaxRetries, kPlanTxRetryBackoffUs};
 
 // Saturating counters of the transfer (EcuNodeCounters carries them on).
 struct PlanTransferCounters {
   std::uint32_t plan_rx_ok = 0;       // predecessor tables received, CRC-checked and handed over
   std::uint32_t plan_rx_bad = 0;      // received but failed deserialize (CRC, magic, length)
-  std::uint32_t plan_rx_isotp_errors = 0;  // ISO-TP receptions aborted (N_Cr, wrong SN, ...)
-  std::uint32_t plan_tx_started = 0;
+  // ISO-TP receptions aborted: N_Cr, wrong SN, overflow, N_WFT_OVRN, and a half-received
+  // table dropped for a new First Frame (the sender's restart).
+  std::uint32_t plan_rx_isotp_errors = 0;
+  std::uint32_t plan_tx_started = 0;  // tables started (a restart is not a new table)
   std::uint32_t plan_tx_ok = 0;
-  std::uint32_t plan_tx_failed = 0;   // N_Bs timeout (nobody answered), N_As, overflow, ...
+  std::uint32_t plan_tx_retries = 0;  // restarts after a transient failure (kPlanTxRetry)
+  std::uint32_t plan_tx_failed = 0;   // tables given up: final result, or transient after the last restart
   std::uint32_t isotp_queue_overflows = 0;
   TableError last_table_error = TableError::ok;
   isotp::Result last_plan_tx_result = isotp::Result::ok;
@@ -76,6 +89,8 @@ class PlanTransfer {
   // A node restarted mid-run: its successor planned long ago, no table to send.
   void skip_tx() { s_.tx_started = true; }
 
+  // A transfer runs (frames to pace between releases); a restart waiting for its back-off is
+  // not busy: it starts in a release's step().
   bool busy() const { return s_.tx_busy; }
   // The predecessor's profile (the first good table), or null while none came.
   const MotionProfile* predecessor() const { return s_.have_pred ? &s_.pred_profile : nullptr; }
@@ -85,6 +100,8 @@ class PlanTransfer {
   // Returns true when the table replaced an earlier predecessor profile.
   bool on_received(std::uint64_t now_us, const EcuApp& app);
   void start_tx(std::uint64_t now_us, const EcuApp& app);
+  // The sender's attempt ended: counted, and restarted per kPlanTxRetry.
+  void on_tx_end(std::uint64_t now_us);
 
   hal::CanPort* port_;
   isotp::Channel rx_;
@@ -96,6 +113,8 @@ class PlanTransfer {
     bool have_pred = false;
     bool tx_started = false;
     bool tx_busy = false;
+    std::uint32_t tx_size = 0;  // the serialised table in tx_buf_, for a restart
+    isotp::TransferRetry tx_retry{};
     std::uint32_t rx_abort_total = 0;
     FixedVector<hal::CanFrame, kIsoTpQueueCapacity> queue{};  // ISO-TP frames of this release
     PlanTransferCounters counters{};

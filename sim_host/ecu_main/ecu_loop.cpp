@@ -54,7 +54,7 @@ std::string stats_summary(const gw::fw::EcuNode& node, const LoopResult& r) {
       "greenwave-ecu node {}: ticks {} (hold {}, run {}), control exec min/mean/max {:.1f}/{:.1f}/{:.1f} us, "
       "control p50/p90/p99/p99.9 {:.1f}/{:.1f}/{:.1f}/{:.1f} us of {}, not preempted p99/max {:.1f}/{:.1f} us ({} preempted), "
       "overruns {} ({} preempted), deadline misses {} (late start {}, long execution {}, host sync late {}), skipped releases {}, jitter mean/max {:.1f}/{:.1f} us, planning max {:.1f} us, "
-      "dp slices {} in {} releases (max {} per release, mean/max {:.1f}/{:.1f} us), E2E drops {}, rx drops {}, plan rx ok {} bad {}, plan tx ok {} failed {}, "
+      "dp slices {} in {} releases (max {} per release, mean/max {:.1f}/{:.1f} us), E2E drops {}, rx drops {}, plan rx ok {} bad {}, plan tx ok {} retries {} failed {}, "
       "spat changes {}",
       node.app().calibration().node_index, k.ticks, k.hold_ticks, k.run_ticks, c.count ? c.min_ns / 1e3 : 0.0,
       c.mean_ns() / 1e3, c.max_ns / 1e3, c.hist.percentile(0.5) / 1e3, c.hist.percentile(0.9) / 1e3,
@@ -63,7 +63,7 @@ std::string stats_summary(const gw::fw::EcuNode& node, const LoopResult& r) {
       c.overruns_preempted + p.overruns_preempted + d.overruns_preempted, misses, late_start, long_exec, k.sync_late,
       r.skipped_releases, c.jitter_mean_ns() / 1e3, c.jitter_max_ns / 1e3, p.max_ns / 1e3, d.count, k.dp_releases, k.dp_slices_max_per_release, d.mean_ns() / 1e3, d.max_ns / 1e3,
       node.decoder().drops(gw::fw::DropReason::bad_crc) + node.decoder().drops(gw::fw::DropReason::bad_sequence),
-      node.decoder().total_drops(), k.plan_rx_ok, k.plan_rx_bad, k.plan_tx_ok, k.plan_tx_failed,
+      node.decoder().total_drops(), k.plan_rx_ok, k.plan_rx_bad, k.plan_tx_ok, k.plan_tx_retries, k.plan_tx_failed,
       k.spat_changes);
 }
 

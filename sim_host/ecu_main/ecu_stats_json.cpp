@@ -76,6 +76,7 @@ nlohmann::json ecu_stats_json(const gw::fw::EcuNode& node, std::uint64_t skipped
         {"plan_rx_ok", k.plan_rx_ok},
         {"plan_rx_bad", k.plan_rx_bad},
         {"plan_tx_ok", k.plan_tx_ok},
+        {"plan_tx_retries", k.plan_tx_retries},
         {"plan_tx_failed", k.plan_tx_failed},
         {"plan_rx_isotp_errors", k.plan_rx_isotp_errors},
         {"last_plan_tx_result", gw::fw::isotp::to_string(k.last_plan_tx_result)},

@@ -44,6 +44,10 @@ struct TwoNodes {
   std::vector<hal::CanFrame> to1, to2;  // relayed frames due on the next tick
   int iso_frames_1to2 = 0;
   int max_iso_per_tick = 0;
+  // Faults of the relay: the next this many First Frames 1 → 2 / flow controls 2 → 1 are lost.
+  int drop_ff_1to2 = 0;
+  int drop_fc_2to1 = 0;
+  int ff_1to2 = 0;  // First Frames relayed 1 → 2
 
   TwoNodes() {
     n1->init(cal1, ch1.ecu_port(), ch1.ecu_clock());
@@ -67,6 +71,12 @@ struct TwoNodes {
     int iso = 0;
     for (const auto& f : ch1.drain()) {
       if (f.id == dbc::IsoTpPlanTx::kId) {
+        const bool ff = (f.data[0] & 0xF0U) == 0x10U;
+        if (ff && drop_ff_1to2 > 0) {
+          --drop_ff_1to2;
+          continue;
+        }
+        ff_1to2 += ff ? 1 : 0;
         to2.push_back(with_id(f, dbc::IsoTpPlanRx::kId));
         ++iso;
       }
@@ -74,7 +84,13 @@ struct TwoNodes {
     iso_frames_1to2 += iso;
     if (iso > max_iso_per_tick) max_iso_per_tick = iso;
     for (const auto& f : ch2.drain()) {
-      if (f.id == dbc::IsoTpPlanRxFc::kId) to1.push_back(with_id(f, dbc::IsoTpPlanTxFc::kId));
+      if (f.id == dbc::IsoTpPlanRxFc::kId) {
+        if (drop_fc_2to1 > 0) {
+          --drop_fc_2to1;
+          continue;
+        }
+        to1.push_back(with_id(f, dbc::IsoTpPlanTxFc::kId));
+      }
       // Node 2 is the last vehicle here: the host answers its FF itself (CTS, BS 0, STmin 0).
       if (f.id == dbc::IsoTpPlanTx::kId && (f.data[0] & 0xF0U) == 0x10U) {
         hal::CanFrame fc;
@@ -158,6 +174,65 @@ TEST(EcuNodePlan, TwoNodesTransferThePlanAndTheFollowerDecides) {
   EXPECT_EQ(mode_at_45, CaccMode::cacc);  // beacon of tick 40, age 0.06 s ≤ hold 0.3 s
   EXPECT_EQ(t.n2->last_outputs().cacc_mode, CaccMode::acc);  // age at tick 199: 1.6 s > 1.0 s
   EXPECT_EQ(cmd_mode_last, dbc::Mode::acc);
+}
+
+// The plan transfer's restart (kPlanTxRetry): node 2's flow control to the first FF is lost,
+// so node 1's sender ends with N_TIMEOUT_Bs after 1 s (100 Hold ticks) while node 2 waits for
+// CFs; 100 ms later node 1 sends the table again from its FF, node 2 (its half reception
+// ended by N_Cr meanwhile) takes the new one, and the table arrives intact, once.
+TEST(EcuNodePlan, LostFlowControlIsRetriedAndTheTableArrivesIntact) {
+  TwoNodes t;
+  t.drop_fc_2to1 = 1;
+  std::uint32_t h = 0;
+  for (; h < 3000 && !(t.n1->ready() && t.n2->ready() && t.n2->counters().plan_tx_ok == 1U); ++h) t.hold_tick(h);
+  ASSERT_TRUE(t.n2->ready());
+  EXPECT_EQ(t.drop_fc_2to1, 0);
+  EXPECT_EQ(t.ff_1to2, 2);
+  const PlanTransferCounters& tx = t.n1->counters();
+  EXPECT_EQ(tx.plan_tx_started, 1U);
+  EXPECT_EQ(tx.plan_tx_retries, 1U);
+  EXPECT_EQ(tx.plan_tx_ok, 1U);
+  EXPECT_EQ(tx.plan_tx_failed, 0U);
+  EXPECT_EQ(t.n2->counters().plan_rx_ok, 1U);
+  EXPECT_EQ(t.n2->counters().plan_rx_bad, 0U);
+  EXPECT_EQ(t.n2->counters().plan_rx_isotp_errors, 1U);  // the half reception's N_Cr
+  const MotionProfile& own1 = t.n1->app().own_profile();
+  const MotionProfile& got = t.n2->predecessor_profile();
+  ASSERT_EQ(got.point_count, own1.point_count);
+  auto quantised = std::make_unique<MotionProfile>();
+  profile_from_table(*t.n1->app().active_table(), *quantised);
+  for (int k = 0; k < got.point_count; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    ASSERT_EQ(got.t_s[i], quantised->t_s[i]) << k;
+    ASSERT_EQ(got.v_mps[i], quantised->v_mps[i]) << k;
+  }
+}
+
+// Three lost First Frames: three restarts, the fourth attempt goes through. A fifth loss in a
+// row would have been given up (kPlanTxMaxRetries = 3).
+TEST(EcuNodePlan, LostFirstFramesAreRetriedUpToTheLimit) {
+  TwoNodes t;
+  t.drop_ff_1to2 = static_cast<int>(kPlanTxMaxRetries);
+  std::uint32_t h = 0;
+  for (; h < 3000 && !(t.n1->ready() && t.n2->ready() && t.n2->counters().plan_tx_ok == 1U); ++h) t.hold_tick(h);
+  ASSERT_TRUE(t.n2->ready());
+  EXPECT_EQ(t.n1->counters().plan_tx_retries, kPlanTxMaxRetries);
+  EXPECT_EQ(t.n1->counters().plan_tx_ok, 1U);
+  EXPECT_EQ(t.n1->counters().plan_tx_failed, 0U);
+  EXPECT_EQ(t.n2->counters().plan_rx_ok, 1U);
+  EXPECT_EQ(t.n2->counters().plan_rx_isotp_errors, 0U);  // node 2 never saw the lost ones
+}
+
+TEST(EcuNodePlan, LostFirstFramesBeyondTheLimitAreGivenUp) {
+  TwoNodes t;
+  t.drop_ff_1to2 = 1000;
+  for (std::uint32_t h = 0; h < 1200; ++h) t.hold_tick(h);
+  EXPECT_EQ(t.n1->counters().plan_tx_retries, kPlanTxMaxRetries);
+  EXPECT_EQ(t.n1->counters().plan_tx_failed, 1U);
+  EXPECT_EQ(t.n1->counters().plan_tx_ok, 0U);
+  EXPECT_EQ(t.n1->counters().last_plan_tx_result, isotp::Result::timeout_bs);
+  EXPECT_EQ(t.drop_ff_1to2, 1000 - 1 - static_cast<int>(kPlanTxMaxRetries));
+  EXPECT_FALSE(t.n2->has_predecessor_profile());
 }
 
 TEST(EcuNodePlan, CorruptTableIsCountedAndTheNodeKeepsWaiting) {

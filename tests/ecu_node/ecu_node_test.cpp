@@ -179,9 +179,13 @@ TEST(EcuNode, LeaderHoldThenRunMatchesEcuAppAndCountsBadFrames) {
   ASSERT_EQ(node->service(), 1);
   (void)ch.drain();
   EXPECT_EQ(node->input_to_command_latency().count(), 130U);
-  // Nobody answered the FF on 0x602: N_Bs (1 s = 100 ticks) ended the last vehicle's transfer.
-  EXPECT_EQ(node->counters().plan_tx_failed, 1U);
+  // Nobody answered the FF on 0x602: N_Bs (1 s = 100 ticks) ended the first attempt, and the
+  // table was started again kPlanTxRetryBackoffUs (10 ticks) later; that restart's N_Bs falls
+  // after tick 130, so the table is not given up yet.
   EXPECT_EQ(node->counters().last_plan_tx_result, isotp::Result::timeout_bs);
+  EXPECT_EQ(node->counters().plan_tx_retries, 1U);
+  EXPECT_EQ(node->counters().plan_tx_failed, 0U);
+  EXPECT_EQ(node->counters().plan_tx_started, 1U);
 }
 
 TEST(EcuNode, StopEndsWithoutATick) {
