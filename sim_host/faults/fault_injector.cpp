@@ -6,6 +6,7 @@
 
 #include "can_dbc/greenwave_dbc.hpp"
 #include "firmware/e2e/e2e_profile.hpp"
+#include "firmware/isotp/isotp_pci.hpp"
 
 namespace gw::sim {
 
@@ -47,7 +48,9 @@ nlohmann::json to_json(const FaultCounts& c) {
           {"radar_dropouts", c.radar_dropouts},
           {"radar_noisy", c.radar_noisy},
           {"restarts", c.restarts},
-          {"stalls", c.stalls}};
+          {"stalls", c.stalls},
+          {"plan_ff_dropped", c.plan_ff_dropped},
+          {"plan_fc_dropped", c.plan_fc_dropped}};
 }
 
 FaultInjector::FaultInjector(const FaultSpec& spec, int vehicles, std::uint64_t seed, int beacon_every_ticks)
@@ -187,7 +190,24 @@ void FaultInjector::down_due(std::size_t k, long tick, double t_s, std::vector<h
   }
 }
 
+bool FaultInjector::plan_frame_lost(std::size_t k, const hal::CanFrame& f) {
+  if (!on_channel(spec_.can_channel, k) || f.len == 0) return false;
+  const auto pci = gw::fw::isotp::pci_type(f.data[0]);
+  if (f.id == dbc::IsoTpPlanTx::kId && pci == gw::fw::isotp::PciType::first &&
+      counts_.plan_ff_dropped < static_cast<std::uint64_t>(spec_.plan_drop_ff)) {
+    ++counts_.plan_ff_dropped;
+    return true;
+  }
+  if (f.id == dbc::IsoTpPlanRxFc::kId && pci == gw::fw::isotp::PciType::flow_control &&
+      counts_.plan_fc_dropped < static_cast<std::uint64_t>(spec_.plan_drop_fc)) {
+    ++counts_.plan_fc_dropped;
+    return true;
+  }
+  return false;
+}
+
 void FaultInjector::up(std::size_t k, const hal::CanFrame& f, long tick, double t_s, std::vector<hal::CanFrame>& out) {
+  if (k < ch_.size() && plan_frame_lost(k, f)) return;
   if (!released_ || is_lockstep(f) || k >= ch_.size()) {
     out.push_back(f);
     return;

@@ -27,6 +27,7 @@ struct FaultCounts {
   std::uint64_t radar_dropouts = 0, radar_noisy = 0;
   std::uint64_t restarts = 0;
   std::uint64_t stalls = 0;
+  std::uint64_t plan_ff_dropped = 0, plan_fc_dropped = 0;  // FaultSpec::plan_drop_ff / _fc
   std::uint64_t corrupted(int dir) const { return bit_flips[dir] + bad_crc[dir] + bad_counter[dir]; }
   // Frames a receiver's E2E check must reject: every corrupted one and every duplicate
   // (REPEATED), reordered and stale beacon (out of sequence).
@@ -72,6 +73,8 @@ class FaultInjector final : public FrameFaults {
   void can_faults(int dir, std::size_t k, const hal::CanFrame& f, long tick, SplitMix64& rng,
                   std::vector<Held>& held, std::vector<hal::CanFrame>& out);
   bool silenced(std::size_t k, double t_s) const;
+  // The plan-transfer frame faults (FaultSpec::plan_drop_ff / _fc): true = f is lost.
+  bool plan_frame_lost(std::size_t k, const hal::CanFrame& f);
   static void push_held(std::vector<Held>& q, Held h);
   static std::size_t due_count(const std::vector<Held>& q, long tick);
   // Frames one channel carries in one tick, each direction, with room to spare: VehicleState,

@@ -220,6 +220,8 @@ const std::vector<Key>& keys() {
          s.stall_ms = d;
          return {};
        }},
+      {"plan.drop_ff", integer([](FaultSpec& s) -> int& { return s.plan_drop_ff; }, 0, 1000)},
+      {"plan.drop_fc", integer([](FaultSpec& s) -> int& { return s.plan_drop_fc; }, 0, 1000)},
   };
   return k;
 }
@@ -332,6 +334,8 @@ std::string to_text(const FaultSpec& s) {
     items.push_back(fmt::format("ecu.stall={}@{}", s.stall_node, s.stall_t_s));
     num("ecu.stall_ms", s.stall_ms, d.stall_ms);
   }
+  inum("plan.drop_ff", s.plan_drop_ff, 0);
+  inum("plan.drop_fc", s.plan_drop_fc, 0);
   std::string r;
   for (const auto& i : items) r += fmt::format("{}{}", r.empty() ? "" : ",", i);
   return r;

@@ -82,6 +82,13 @@ struct FaultSpec {
   int stall_node = 0;
   double stall_t_s = 0.0;
   double stall_ms = 500.0;
+  // Plan transfer (the ISO-TP hops before release): the first plan_drop_ff First Frames the
+  // ECUs send on IsoTpPlanTx (0x602) and the first plan_drop_fc flow controls on
+  // IsoTpPlanRxFc (0x601), counted over the channels can_channel selects, are lost on the way
+  // to the host, so the senders' N_Bs runs out and their restart rule acts
+  // (firmware/ecu_node/plan_transfer.hpp). Counts, not probabilities: no random draw.
+  int plan_drop_ff = 0;
+  int plan_drop_fc = 0;
 
   bool any_can() const { return down.any() || up.any() || babble.active() || silence.active(); }
 };

@@ -121,4 +121,35 @@ TEST(FaultsRun, OptionsThatDoNotApplyAreRefused) {
   expect_refused("channel", "radar.channel=9", "radar.channel: node 9 is outside the platoon (1..5)");
 }
 
+// Lost plan-transfer frames before release: the first First Frame and the first flow control
+// the host sees are dropped, both of vehicle 1's hop (its table is the first sent). Its first
+// attempt loses the FF, its second the FC that vehicle 2 sent; each time N_Bs (1 s) runs out
+// and vehicle 1 sends its table again 100 ms later (plan_transfer.hpp). The third attempt
+// goes through, and the run is the fault-free one after a longer planning phase.
+TEST(FaultsRun, LostPlanFramesAreRetriedAndTheRunIsTheFaultFreeOne) {
+  const Faulted clean = run("plan_clean", "");
+  const Faulted r = run("plan_lost", "plan.drop_fc=1,plan.drop_ff=1");
+  ASSERT_EQ(clean.code, 0) << clean.out;
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto& inj = r.report["faults"]["injected"];
+  EXPECT_EQ(inj["plan_fc_dropped"].get<int>(), 1);
+  EXPECT_EQ(inj["plan_ff_dropped"].get<int>(), 1);
+  int retries = 0, failed = 0, isotp_errors = 0;
+  for (const auto& e : r.report["ecus"]) {
+    const auto& c = e["timing"]["counters"];
+    retries += c["plan_tx_retries"].get<int>();
+    failed += c["plan_tx_failed"].get<int>();
+    isotp_errors += c["plan_rx_isotp_errors"].get<int>();
+  }
+  EXPECT_EQ(r.report["ecus"][0]["timing"]["counters"]["plan_tx_retries"].get<int>(), 2);
+  EXPECT_EQ(retries, 2);
+  EXPECT_EQ(failed, 0);
+  EXPECT_EQ(isotp_errors, 1);  // vehicle 2's reception whose FC was lost: ended by N_Cr
+  // Two lost attempts: 2 × (N_Bs 100 ticks + back-off 10 ticks) more Hold ticks.
+  EXPECT_GE(r.report["hold_ticks"].get<long>(), clean.report["hold_ticks"].get<long>() + 200);
+  EXPECT_EQ(r.summary["vehicles"], clean.summary["vehicles"]);
+  cleanup(clean);
+  cleanup(r);
+}
+
 }  // namespace
