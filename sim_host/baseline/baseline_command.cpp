@@ -53,6 +53,10 @@ int baseline_command(const BaselineOptions& o, std::ostream& out, std::ostream& 
     fmt::print(err, "greenwave: scenario error: {}\n", e.what());
     return 2;
   }
+  if (const std::string e = bus_section_refusal(s, "greenwave baseline (SUMO's drivers, no ECUs, no bus)"); !e.empty()) {
+    fmt::print(err, "greenwave: {}\n", e);
+    return 2;
+  }
   if (!o.against.empty())
     if (const std::string e = check_comparable(o.against, s.name); !e.empty()) {
       fmt::print(err, "greenwave: --against {}: {} (give the results folder of a complete greenwave run of {})\n",

@@ -37,6 +37,11 @@ int plan_main(const std::string& scenario, int vehicle, const std::string& out_c
     fmt::print(stderr, "greenwave: scenario error: {}\n", e.what());
     return 2;
   }
+  if (const std::string e = gw::sim::bus_section_refusal(s, "greenwave plan (one vehicle's DP plan, computed here without a bus)");
+      !e.empty()) {
+    fmt::print(stderr, "greenwave: {}\n", e);
+    return 2;
+  }
   if (vehicle < 1 || vehicle > static_cast<int>(s.platoon.size())) {
     fmt::print(stderr, "greenwave: --vehicle {} is outside the platoon (1..{})\n", vehicle, s.platoon.size());
     return 2;

@@ -447,11 +447,12 @@ int run_command(const RunOptions& opt, std::ostream& out, std::ostream& err) {
                opt.controller == "baseline" ? "--controller baseline" : "--bus direct");
     return 2;
   }
-  if (s.bus_section && (opt.controller == "baseline" || opt.bus == "direct")) {
-    fmt::print(err, "greenwave: {}: [bus] plan_transfer chooses the frames of the plan hops on a bus; it does not apply to {}\n",
-               s.source_path, opt.controller == "baseline" ? "--controller baseline" : "--bus direct");
-    return 2;
-  }
+  if (opt.controller == "baseline" || opt.bus == "direct")
+    if (const std::string e = bus_section_refusal(s, opt.controller == "baseline" ? "--controller baseline" : "--bus direct");
+        !e.empty()) {
+      fmt::print(err, "greenwave: {}\n", e);
+      return 2;
+    }
   if (opt.plant != "builtin") fmt::print(out, "plant: {}{}\n", opt.plant, opt.sumo_gui ? " (sumo-gui)" : "");
   RunResult r;
   if (opt.controller == "baseline") {

@@ -311,4 +311,10 @@ Scenario load_scenario(const std::string& name_or_path) {
   return parse_scenario(text.str(), path.string());
 }
 
+std::string bus_section_refusal(const Scenario& s, const std::string& where) {
+  if (!s.bus_section) return {};
+  return fmt::format("{}: [bus] plan_transfer chooses the frames of the plan hops on a bus; it does not apply to {}",
+                     s.source_path, where);
+}
+
 }  // namespace gw::sim

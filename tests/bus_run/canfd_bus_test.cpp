@@ -49,16 +49,25 @@ fs::path scenario_with_bus(const std::string& name, const std::string& bus_secti
   return p;
 }
 
-RunOut run(const std::string& name, const fs::path& scenario, const std::vector<std::string>& extra) {
+// `greenwave <command> --scenario S` with `extra`; `out_option`: how the command names its
+// output ("--out DIR" for run and baseline, the CSV file for plan).
+RunOut run_command(const std::string& command, const std::string& name, const fs::path& scenario,
+                   const std::vector<std::string>& extra, const std::string& out_option) {
   const fs::path dir = work_dir() / name;
   fs::remove_all(dir);
   fs::create_directories(dir / "ubus");
-  std::string cmd = fmt::format("GREENWAVE_UBUS_DIR='{}' '{}' run --scenario '{}' --out '{}' --no-plots", (dir / "ubus").string(),
-                                GW_GREENWAVE, scenario.string(), (dir / "out").string());
+  std::string cmd = fmt::format("GREENWAVE_UBUS_DIR='{}' '{}' {} --scenario '{}' {}", (dir / "ubus").string(), GW_GREENWAVE,
+                                command, scenario.string(), out_option.empty() ? "--out '" + (dir / "out").string() + "'" : out_option);
   for (const auto& a : extra) cmd += " " + a;
   cmd += fmt::format(" > '{}' 2> '{}'", (dir / "stdout").string(), (dir / "stderr").string());
   const int st = std::system(cmd.c_str());
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(dir / "stdout"), slurp(dir / "stderr"), dir / "out"};
+}
+
+RunOut run(const std::string& name, const fs::path& scenario, const std::vector<std::string>& extra) {
+  std::vector<std::string> args{"--no-plots"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return run_command("run", name, scenario, args, "");
 }
 
 nlohmann::json json_of(const fs::path& p) { return nlohmann::json::parse(slurp(p)); }
@@ -147,6 +156,32 @@ TEST(CanFdBus, PlanTransferIsRefusedWhereItDoesNotApplyAndBadValuesAreNamed) {
   const RunOut e = run("extra", extra, {"--bus", "inproc"});
   EXPECT_EQ(e.code, 2);
   EXPECT_NE(e.err.find("tx_dl"), std::string::npos) << e.err;
+}
+
+// Every command that reads a scenario but runs no bus refuses a [bus] section, whatever its
+// value, and says which option and why; the same scenario without it is taken.
+TEST(CanFdBus, CommandsWithoutABusRefuseTheBusSection) {
+  const std::string why = "[bus] plan_transfer chooses the frames of the plan hops on a bus; it does not apply to ";
+  for (const char* value : {"fd", "classic"}) {
+    const fs::path sc = scenario_with_bus(fmt::format("nobus_{}", value), fmt::format("plan_transfer = \"{}\"", value));
+    const std::string csv = "--out '" + (work_dir() / "plan.csv").string() + "'";
+    const RunOut p = run_command("plan", fmt::format("plan_{}", value), sc, {"--vehicle", "1"}, csv);
+    EXPECT_EQ(p.code, 2) << value;
+    EXPECT_NE(p.err.find(why + "greenwave plan (one vehicle's DP plan, computed here without a bus)"), std::string::npos)
+        << p.err;
+    EXPECT_FALSE(fs::exists(work_dir() / "plan.csv"));
+    const RunOut b = run_command("baseline", fmt::format("baseline_{}", value), sc, {"--no-plots"}, "");
+    EXPECT_EQ(b.code, 2) << value;
+    EXPECT_NE(b.err.find(why + "greenwave baseline (SUMO's drivers, no ECUs, no bus)"), std::string::npos) << b.err;
+    EXPECT_FALSE(fs::exists(b.dir / "summary.json"));
+    const RunOut c = run(fmt::format("controller_baseline_{}", value), sc, {"--controller", "baseline"});
+    EXPECT_EQ(c.code, 2) << value;
+    EXPECT_NE(c.err.find(why + "--controller baseline"), std::string::npos) << c.err;
+  }
+  const std::string csv = "--out '" + (work_dir() / "plan_ok.csv").string() + "'";
+  const RunOut ok = run_command("plan", "plan_without_bus", GW_SHORT_SCENARIO, {"--vehicle", "1"}, csv);
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  EXPECT_TRUE(fs::exists(work_dir() / "plan_ok.csv"));
 }
 
 }  // namespace
