@@ -29,12 +29,12 @@ candump -L vcan0 > "$out/candump.log" &
 cd_pid=$!
 wait_for_receiver vcan0 "$before"
 
-# greenwave's receiver announces BS 0 to the kernel: with BS > 0 Linux 6.1's can-isotp loses a
-# race on vcan, where frames take no time on the wire. It moves to "wait for FC" only when the
-# echo of the block's last CF reaches its own socket, and ignores an FC that comes before; a
-# receiver that answers within microseconds (on another CPU) sometimes does, and the kernel's
-# sender then stalls for N_Bs (seen once in 76 FCs). The kernel's receivers announce BS 8, so
-# greenwave's sender still waits for FCs within a transfer.
+# Every receiver announces BS 8, so both senders wait for FCs within a transfer. The kernel's
+# can-isotp sender enters "wait for FC" only in the handler of its own CF echo and drops an FC
+# that arrives before (net/can/isotp.c); greenwave-isotp subscribes to its rx ID alone and starts
+# before the kernel's sender binds, so on this vcan the sender's echo handler gets each CF
+# before greenwave does, and greenwave's FC cannot overtake it (docs/canfd.md "can-isotp drops
+# an FC that overtakes its echo").
 # One transfer per line: sender receiver bytes TX_DL BRS expectation. Each uses its own ID pair
 # (data on 0x700 + 2k, FC on 0x701 + 2k) so the checker can tell the transfers apart in one
 # candump. Expectation: ok (the receiver prints the payload), ovfl-greenwave (beyond our
@@ -49,7 +49,7 @@ while read -r from to n txdl brs expect; do
   [ -f "$out/p$n.hex" ] || /usr/bin/python3 -c "import sys; n = int(sys.argv[1]); print(' '.join(f'{(i * 7 + 3) % 256:02X}' for i in range(n)))" "$n" > "$out/p$n.hex"
   before=$(can_receivers vcan0)
   case "$to" in
-    greenwave) "$tool" recv --fd --bus socketcan:vcan0 --tx 0x$f --rx 0x$d --block-size 0 --stmin 3 --timeout 120 \
+    greenwave) "$tool" recv --fd --bus socketcan:vcan0 --tx 0x$f --rx 0x$d --block-size 8 --stmin 3 --timeout 120 \
                  > "$out/$name.hex" 2> "$out/$name.err" & ;;
     isotprecv) isotprecv -L 72:64:0 -s $f -d $d -b 8 -m 3 vcan0 > "$out/$name.hex" 2> "$out/$name.err" & ;;
     kernel)    $ksock recv vcan0 $f $d 72:64:0 8 3 > "$out/$name.hex" 2> "$out/$name.err" & ;;

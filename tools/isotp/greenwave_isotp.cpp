@@ -108,6 +108,16 @@ int main(int argc, char** argv) {
     std::cerr << "greenwave-isotp: " << error << '\n';
     return 1;
   }
+  // Only the frames of our rx ID: one exact-ID filter (ID, standard frames only, no RTR). On
+  // SocketCAN that puts our socket in the kernel's single-ID receive list rather than its
+  // all-frames list, so a frame from a can-isotp sender that bound after us reaches that
+  // sender's echo handler before it reaches us: our FC can then never arrive before the sender
+  // waits for it (docs/canfd.md "can-isotp drops an FC that overtakes its echo").
+  const gw::hal::CanFilter only_rx{rx, gw::hal::kCanSffMask | gw::hal::kCanEffFlag | gw::hal::kCanRtrFlag};
+  if (rx > gw::hal::kCanSffMask || port->set_filters(&only_rx, 1) != gw::hal::Status::ok) {
+    std::cerr << "greenwave-isotp: --rx 0x" << std::hex << rx << ": not an 11-bit CAN ID, or the filter was refused\n";
+    return 2;
+  }
   auto ep = std::make_unique<gw::fw::isotp::Endpoint<gw::fw::isotp::kPlanRxCapacity>>(cfg, *port);
   auto& ch = ep->channel();
   if (app.got_subcommand("send")) {
