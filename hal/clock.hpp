@@ -17,6 +17,13 @@ struct Release {
   std::uint64_t time_ns = 0;  // nominal release time on the now_ns() time base
 };
 
+// A checkpoint of the measurement clocks: the host time and the calling thread's CPU time,
+// read together at one moment (Clock::cpu_mark).
+struct CpuMark {
+  std::uint64_t raw_ns = 0;  // monotonic_raw_ns()
+  std::uint64_t cpu_ns = 0;  // thread_cpu_time_ns()
+};
+
 // What wait_release() woke up for.
 enum class Wake : std::uint8_t {
   none,     // the timeout passed: nothing to do (the caller checks its stop flag and retries)
@@ -57,6 +64,17 @@ class Clock {
   // calling thread's CPU time (CLOCK_THREAD_CPUTIME_ID).
   virtual std::uint64_t monotonic_raw_ns() const = 0;
   virtual std::uint64_t thread_cpu_time_ns() const = 0;
+  // The checkpoint a measured span's lost time is counted from (docs/profiling.md
+  // "Preemption label"): the host time and the thread's CPU time at a moment no later than
+  // now on the calling thread. The thread lost time between the checkpoint and a later
+  // moment t when (t − raw_ns) exceeds (CPU time at t − cpu_ns). Here: both clocks, now. A
+  // platform may return an earlier checkpoint it holds for the thread (hal/posix
+  // CpuWindow), which spares the CPU-time read; the label is then never missed, and a span
+  // can be labelled for time lost after the checkpoint but before the span began.
+  virtual CpuMark cpu_mark() const {
+    const std::uint64_t cpu = thread_cpu_time_ns();  // first: the read is outside what follows
+    return CpuMark{monotonic_raw_ns(), cpu};
+  }
 };
 
 }  // namespace gw::hal

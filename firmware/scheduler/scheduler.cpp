@@ -62,27 +62,28 @@ void Scheduler::on_release(std::uint64_t tick, std::uint64_t release_ns, bool de
 }
 
 Scheduler::Span Scheduler::begin(TaskId id) const {
-  if (clock_ == nullptr) return Span{id, 0, 0};
-  // The CPU time first, the start time last: the read is outside the span.
-  const std::uint64_t cpu = clock_->thread_cpu_time_ns();
+  if (clock_ == nullptr) return Span{id, 0, {}};
+  // The checkpoint first, the start time last: its read is outside the span.
+  const hal::CpuMark mark = clock_->cpu_mark();
   const std::uint64_t t0 = clock_->monotonic_raw_ns();
   if (first_begin_raw_ns_ == 0) first_begin_raw_ns_ = t0;
-  return Span{id, t0, cpu};
+  return Span{id, t0, mark};
 }
 
 std::uint64_t Scheduler::end(const Span& sp) {
   if (clock_ == nullptr) return 0;
   const std::uint64_t now_raw = clock_->monotonic_raw_ns();
   const std::uint64_t exec = now_raw > sp.start_raw_ns ? now_raw - sp.start_raw_ns : 0;
-  // Stolen time needs the CPU time only when the span is longer than the threshold: a span
-  // within it cannot exceed its CPU time (>= 0) by more. The read is a system call on a
+  // Lost time needs the CPU time only when the span is longer than the threshold: a span
+  // within it cannot have lost more than its own length. The read is a system call on a
   // POSIX host (CLOCK_THREAD_CPUTIME_ID has no vDSO path), so it is left out when it cannot
   // change the label.
   bool preempted = false;
   if (exec > kStolenTimeThresholdNs) {
     const std::uint64_t cpu_end = clock_->thread_cpu_time_ns();
-    const std::uint64_t cpu = cpu_end > sp.start_cpu_ns ? cpu_end - sp.start_cpu_ns : 0;
-    preempted = exec > cpu + kStolenTimeThresholdNs;
+    const std::uint64_t host = now_raw > sp.mark.raw_ns ? now_raw - sp.mark.raw_ns : 0;
+    const std::uint64_t cpu = cpu_end > sp.mark.cpu_ns ? cpu_end - sp.mark.cpu_ns : 0;
+    preempted = host > cpu + kStolenTimeThresholdNs;
   }
   last_end_raw_ns_ = now_raw;
   const auto i = static_cast<std::size_t>(sp.id);

@@ -6,11 +6,13 @@
 // Clocks: execution time is CLOCK_MONOTONIC_RAW (Clock::monotonic_raw_ns) around
 // each task body, never simulated time. Release jitter and deadlines are on the scheduler time
 // base Clock::now_ns (CLOCK_MONOTONIC in real time): jitter = actual start − nominal release.
-// Preemption: the thread's CPU time (Clock::thread_cpu_time_ns) is read just outside each
-// measured span. A release is "preempted" — its time includes time that was not this task's —
-// when the span's host time exceeds the thread's CPU time over it by more than
-// kStolenTimeThresholdNs: the OS ran another thread (a context switch stops the thread's CPU
-// clock), or took the time for work it does not charge to the thread. Preempted releases are
+// Preemption: a release is "preempted" — its time includes time that was not this task's —
+// when the thread lost more than kStolenTimeThresholdNs of host time over it, host time
+// beyond the thread's CPU time (Clock::thread_cpu_time_ns): the OS ran another thread (a
+// context switch stops the thread's CPU clock), or took the time for work it does not charge
+// to the thread. It is counted from the checkpoint the clock gives at the span's start
+// (Clock::cpu_mark: the clocks read just outside the span, or a platform's earlier one) to
+// the span's end, where the CPU time is read only if the span is longer than the threshold. Preempted releases are
 // kept out of the "clean" histogram, so the code's own worst case is told from the machine's.
 // Time the kernel does charge to the thread without running its code (interrupts handled on
 // its CPU time, a hypervisor holding the vCPU where the guest sees no steal time) cannot be
@@ -73,7 +75,7 @@ class Scheduler {
   struct Span {
     TaskId id = TaskId::control;
     std::uint64_t start_raw_ns = 0;
-    std::uint64_t start_cpu_ns = 0;    // Clock::thread_cpu_time_ns() before the start
+    hal::CpuMark mark;                  // Clock::cpu_mark() before the start
   };
 
   // The policies below follow the clock: on a free-running clock (hal::Clock::free_running,

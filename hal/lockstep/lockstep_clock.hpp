@@ -45,6 +45,7 @@ class LockstepClock final : public Clock {
   bool free_running() const override { return false; }
   std::uint64_t monotonic_raw_ns() const override { return host_->monotonic_raw_ns(); }
   std::uint64_t thread_cpu_time_ns() const override { return host_->thread_cpu_time_ns(); }
+  CpuMark cpu_mark() const override { return host_->cpu_mark(); }
 
   std::uint64_t releases() const { return releases_; }  // SimSyncs delivered
 

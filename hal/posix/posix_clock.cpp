@@ -13,10 +13,39 @@ std::uint64_t read_clock(clockid_t id) {
   return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000ULL + static_cast<std::uint64_t>(ts.tv_nsec);
 }
 
+// The calling thread's open CpuWindow.
+struct ThreadWindow {
+  bool open = false;
+  CpuMark mark;
+};
+thread_local ThreadWindow t_window;
+
 }  // namespace
 
 std::uint64_t monotonic_raw_now_ns() { return read_clock(CLOCK_MONOTONIC_RAW); }
 std::uint64_t thread_cpu_now_ns() { return read_clock(CLOCK_THREAD_CPUTIME_ID); }
+
+std::uint64_t PosixClock::thread_cpu_time_ns() const {
+  const std::uint64_t cpu = thread_cpu_now_ns();
+  if (t_window.open) t_window.mark = CpuMark{monotonic_raw_now_ns(), cpu};
+  return cpu;
+}
+
+CpuMark PosixClock::cpu_mark() const {
+  if (t_window.open) return t_window.mark;
+  return Clock::cpu_mark();
+}
+
+CpuWindow::CpuWindow() : was_open_(t_window.open), was_(t_window.mark) {
+  const std::uint64_t cpu = thread_cpu_now_ns();
+  t_window.mark = CpuMark{monotonic_raw_now_ns(), cpu};
+  t_window.open = true;
+}
+
+CpuWindow::~CpuWindow() {
+  t_window.open = was_open_;
+  t_window.mark = was_;
+}
 
 std::uint64_t PosixClock::now_ns() const { return read_clock(CLOCK_MONOTONIC); }
 

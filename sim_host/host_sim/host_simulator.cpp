@@ -38,6 +38,8 @@ bool sent_by_ecu(const hal::CanFrame& f) {
 
 // Wait slices: the host re-checks the stop flag and the ECU processes this often.
 constexpr std::uint64_t kWaitSliceUs = 20'000;
+// Frames the lockstep gather polls off a channel between two looks at its deadline.
+constexpr unsigned kPollsPerCheck = 64;
 
 // Capacities reserved before the run (a vector grows past them only in an unusual run, and
 // then allocates): ISO-TP frames relayed onto one channel in one tick (an ECU sends at most a
@@ -300,10 +302,18 @@ struct HostSimulator::Impl {
     };
     const std::uint64_t deadline = clock.now_ns() + static_cast<std::uint64_t>(cfg.tick_timeout_s * 1e9);
     for (std::size_t k = 0; k < n; ++k) {
+      unsigned polled = 0;
       while (!barrier[k].complete()) {
+        hal::CanFrame f;
+        // What is already on the channel first: a poll reads no clock. The deadline and the
+        // stop flag are still looked at every kPollsPerCheck frames, so that a node flooding
+        // the channel cannot hold the host here.
+        if (++polled % kPollsPerCheck != 0 && ch[k]->receive(f, 0) == hal::Status::ok) {
+          take(k, f);
+          continue;
+        }
         const std::uint64_t now = clock.now_ns();
         if (now >= deadline) break;
-        hal::CanFrame f;
         const auto slice = std::min<std::uint64_t>(kWaitSliceUs, (deadline - now) / 1000 + 1);
         if (ch[k]->receive(f, slice) == hal::Status::ok) {
           take(k, f);

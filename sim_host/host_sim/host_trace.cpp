@@ -46,8 +46,13 @@ void HostTrace::wake_writer() {
 
 void HostTrace::record(std::size_t k, std::uint64_t ts_us, const hal::CanFrame& f) {
   const std::uint64_t h = head_.load(std::memory_order_relaxed);
-  while (h - tail_.load(std::memory_order_acquire) >= kRingRecords) {  // the writer is a ring behind
-    wake_writer();
+  // The writer's position is read again only when the ring looks full from the last one
+  // read: tail_ is the writer's cache line, and reading it per record would pull that line
+  // across cores every time the writer moves it.
+  while (h - tail_seen_ >= kRingRecords) {
+    tail_seen_ = tail_.load(std::memory_order_acquire);
+    if (h - tail_seen_ < kRingRecords) break;
+    wake_writer();  // the writer is a whole ring behind
     const timespec ts{0, kFullRingWaitNs};
     nanosleep(&ts, nullptr);
   }
@@ -55,13 +60,18 @@ void HostTrace::record(std::size_t k, std::uint64_t ts_us, const hal::CanFrame& 
   r.ts_us = ts_us;
   r.channel = static_cast<std::uint32_t>(k);
   r.frame = f;
-  head_.store(h + 1, std::memory_order_seq_cst);
-  // Dekker pairing with writer_loop: head_ is stored before writer_asleep_ is read, and the
-  // writer stores writer_asleep_ before it reads head_ (both seq_cst): a writer going to
-  // sleep either sees this record or is seen asleep here.
-  if (writer_asleep_.load(std::memory_order_seq_cst) &&
-      h + 1 - tail_.load(std::memory_order_relaxed) >= kRingRecords / 4)
-    wake_writer();
+  head_.store(h + 1, std::memory_order_release);
+  // Every kWakeCheckRecords records: wake a sleeping writer once a quarter of the ring is
+  // waiting. Dekker pairing with writer_loop: head_ is stored before the fence and
+  // writer_asleep_ read after it; the writer stores writer_asleep_ before it reads head_
+  // (both seq_cst). A writer going to sleep either sees the records or is seen asleep here.
+  if (((h + 1) & (kWakeCheckRecords - 1)) == 0) {
+    std::atomic_thread_fence(std::memory_order_seq_cst);
+    if (writer_asleep_.load(std::memory_order_relaxed)) {
+      tail_seen_ = tail_.load(std::memory_order_relaxed);
+      if (h + 1 - tail_seen_ >= kRingRecords / 4) wake_writer();
+    }
+  }
 }
 
 void HostTrace::writer_loop() {

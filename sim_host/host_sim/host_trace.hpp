@@ -4,7 +4,7 @@
 // channels' CandumpWriters (text formatted in place, written in 64 KiB chunks). The host
 // thread neither formats nor calls write(2), and allocates nothing per frame; it wakes the
 // writer only when the ring is a quarter full (not once per frame or tick), and waits only if
-// the writer has fallen a whole ring behind. Lines stay in each channel's order, since one
+// the writer has fallen a whole ring behind; it reads the writer's position only then. Lines stay in each channel's order, since one
 // thread produces them all. A write that fails (a full disk) is reported by failed()/error()
 // at the host's next check, with the log cut back to whole lines (CandumpWriter).
 #pragma once
@@ -27,6 +27,9 @@ class HostTrace {
   // Records in the ring: at 20 channels and ~16 frames per channel and tick, a quarter of it
   // is ~25 ticks of frames.
   static constexpr std::size_t kRingRecords = std::size_t{1} << 15;
+  // The host looks whether to wake the writer once per this many records (a power of two,
+  // well below a quarter of the ring).
+  static constexpr std::size_t kWakeCheckRecords = 256;
 
   // Opens (truncates) paths[k] for channel k, with ifaces[k] in its lines. On a file that
   // cannot be opened, failed() is true and error() names it.
@@ -60,6 +63,7 @@ class HostTrace {
   std::unique_ptr<Record[]> ring_;
   alignas(64) std::atomic<std::uint64_t> head_{0};  // next record the host writes
   alignas(64) std::atomic<std::uint64_t> tail_{0};  // next record the writer reads
+  alignas(64) std::uint64_t tail_seen_ = 0;          // host thread: tail_ when it last read it
   alignas(64) std::atomic<std::uint32_t> wake_word_{0};  // futex the writer sleeps on
   std::atomic<bool> writer_asleep_{false};
   std::atomic<bool> stop_{false};

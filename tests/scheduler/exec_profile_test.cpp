@@ -1,10 +1,14 @@
 // Execution-time profile of the scheduler: the log-scale histogram and its percentiles, the
-// preemption label (involuntary context switches read around each span), overruns split into
-// preempted and the code's own — on a fake clock — and a task that really busy-waits past its
-// budget on the host clock (a lower bound: it cannot pass by chance).
+// preemption label (time the thread lost, from the clock's CPU-time checkpoint to the span's
+// end), overruns split into preempted and the code's own — on a fake clock — a task that really
+// busy-waits past its budget on the host clock (a lower bound: it cannot pass by chance), and
+// the host's CPU-time window (hal::CpuWindow) around real spans.
 #include <gtest/gtest.h>
 
+#include <time.h>
+
 #include <cstdint>
+#include <optional>
 
 #include "firmware/scheduler/exec_histogram.hpp"
 #include "firmware/scheduler/scheduler.hpp"
@@ -27,9 +31,12 @@ class FakeClock final : public hal::Clock {
   }
   // CPU time follows the raw clock less what the test says was stolen.
   std::uint64_t thread_cpu_time_ns() const override { return raw - stolen; }
+  // A platform's earlier checkpoint (hal::CpuWindow); unset: both clocks now.
+  hal::CpuMark cpu_mark() const override { return mark ? *mark : hal::Clock::cpu_mark(); }
   mutable std::uint64_t raw = 1'000'000;
   std::uint64_t stolen = 0;
   std::uint64_t tick_ns = 0;
+  std::optional<hal::CpuMark> mark;
 };
 
 // The host's measurement clocks on a stepped time base (as the lockstep clock has them).
@@ -164,6 +171,80 @@ TEST(ExecProfile, TimeStolenFromTheThreadIsLabelledPreemptedAboveTheThreshold) {
   EXPECT_EQ(st.hist_clean.count(), 2U);
   EXPECT_EQ(st.hist_clean.max(), 9'000U);
   EXPECT_EQ(st.hist.max(), 40'000U);
+}
+
+// Lost time counts from the checkpoint the clock gives: a span that lost time is labelled
+// whatever the checkpoint; from an earlier checkpoint a long span is also labelled for time
+// lost before it began, a short one never.
+TEST(ExecProfile, LostTimeCountsFromTheClocksCheckpoint) {
+  FakeClock clk;
+  Scheduler s;
+  clk.running = false;
+  s.init(clk);
+  clk.mark = hal::CpuMark{clk.raw, clk.raw - clk.stolen};
+  clk.raw += 1'000'000;  // lost between the checkpoint and the spans: 1 ms
+  clk.stolen += 1'000'000;
+  auto run = [&](std::uint64_t exec_ns, std::uint64_t stolen_ns) {
+    const auto sp = s.begin(TaskId::control);
+    clk.raw += exec_ns;
+    clk.stolen += stolen_ns;
+    (void)s.end(sp);
+  };
+  run(3'000, 0);  // short: it cannot have lost more than its length
+  EXPECT_EQ(s.stats(TaskId::control).preempted, 0U);
+  run(9'000, 0);  // long: labelled for the loss before it
+  EXPECT_EQ(s.stats(TaskId::control).preempted, 1U);
+  clk.mark = hal::CpuMark{clk.raw, clk.raw - clk.stolen};  // the checkpoint moves past the loss
+  run(9'000, 0);
+  EXPECT_EQ(s.stats(TaskId::control).preempted, 1U);
+  run(40'000, 38'000);  // lost inside the span: labelled from any checkpoint
+  EXPECT_EQ(s.stats(TaskId::control).preempted, 2U);
+}
+
+// The same on the host's clocks. A sleep loses time (the CPU clock stands still), so the
+// window's checkpoint before a sleep labels the first long span after it; that span's
+// CPU-time read moves the checkpoint, so the next long span is the code's own again. A real
+// preemption can label a busy-wait too, rarely: the unlabelled cases take the best of tries.
+TEST(ExecProfile, CpuWindowLabelsTheFirstLongSpanAfterALossAndThenMoves) {
+  const hal::PosixClock host;
+  auto busy = [&](std::uint64_t ns) {
+    const std::uint64_t until = host.monotonic_raw_ns() + ns;
+    while (host.monotonic_raw_ns() < until) {
+    }
+  };
+  auto sleep_ms = [] {
+    const timespec ts{0, 2'000'000};
+    nanosleep(&ts, nullptr);
+  };
+  // One try: sleep, then a short span, then two long ones; the label count of each.
+  auto once = [&](bool window, std::uint32_t out[3]) {
+    Scheduler s;
+    s.init(host);
+    std::optional<hal::CpuWindow> w;
+    if (window) w.emplace();
+    sleep_ms();
+    std::uint32_t before = 0;
+    for (int i = 0; i < 3; ++i) {
+      const auto sp = s.begin(TaskId::control);
+      busy(i == 0 ? 1'000 : 60'000);
+      (void)s.end(sp);
+      out[i] = s.stats(TaskId::control).preempted - before;
+      before = s.stats(TaskId::control).preempted;
+    }
+  };
+  bool clean_after = false, clean_without = false;
+  for (int t = 0; t < 5 && !(clean_after && clean_without); ++t) {
+    std::uint32_t in[3] = {}, out[3] = {};
+    once(true, in);
+    EXPECT_EQ(in[0], 0U) << "a 1 µs span cannot have lost 5 µs";
+    EXPECT_EQ(in[1], 1U) << "the sleep before it, counted from the window's checkpoint";
+    clean_after = clean_after || in[2] == 0;
+    once(false, out);
+    EXPECT_EQ(out[0], 0U);
+    clean_without = clean_without || (out[1] == 0 && out[2] == 0);
+  }
+  EXPECT_TRUE(clean_after) << "the checkpoint did not move past the sleep";
+  EXPECT_TRUE(clean_without) << "without a window the sleep before a span labelled it";
 }
 
 TEST(ExecProfile, RealBusyWaitOnTheHostClockIsReportedAsOverrun) {
