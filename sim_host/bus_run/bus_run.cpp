@@ -4,7 +4,6 @@
 #include <time.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -21,10 +20,10 @@
 
 #include "firmware/ecu_node/ecu_node.hpp"
 #include "hal/factory/can_port_factory.hpp"
+#include "hal/posix/posix_clock.hpp"
 #include "hal/ringbus/ubus.hpp"
 #include "sim_host/bus_run/bus_transport.hpp"
 #include "sim_host/bus_run/ecu_reports.hpp"
-#include "sim_host/bus_run/node_pool.hpp"
 #include "sim_host/bus_run/ubus_namespace.hpp"
 #include "sim_host/host_sim/ecu_processes.hpp"
 #include "sim_host/host_sim/host_simulator.hpp"
@@ -120,9 +119,6 @@ class BusRun {
   // with `suffix` in ecu/.
   std::string bus_channel(int k) const { return t_.scheme == "ubus" ? ubus_ns_.channel(k) : channel_name(k); }
   std::string interface(int k) const { return fmt::format("{}{}", t_.prefix, k); }
-  // Threads that service the in-process nodes: --node-threads (default 1), at most one per
-  // vehicle.
-  int node_threads() const { return std::clamp(o_.node_threads > 0 ? o_.node_threads : 1, 1, n_); }
   std::string ecu_file(int k, const std::string& suffix) const {
     return fmt::format("{}/ecu/{}.{}", o_.out_dir, channel_name(k), suffix);
   }
@@ -144,7 +140,6 @@ class BusRun {
   // each on its own clock over its channel.
   std::vector<std::unique_ptr<EcuClock>> clocks_;
   std::vector<std::unique_ptr<gw::fw::EcuNode>> nodes_;
-  std::unique_ptr<NodePool> pool_;  // inproc lockstep: the threads that service nodes_ each tick
   HostHooks hooks_;
   std::vector<long> rx_before_;  // socketcan, spawned: receivers per interface before the ECUs started
   std::vector<std::vector<std::string>> node_args_;  // spawned: each node's command line, for a restart
@@ -232,10 +227,11 @@ void BusRun::start_inproc_ecus() {
   for (int i = 0; i < n_; ++i) boot_inproc_node(i);
   hooks_.restart_node = [this](int node) { restart_inproc_node(node); };
   if (cfg_.clock == ClockMode::lockstep) {
-    pool_ = std::make_unique<NodePool>(static_cast<std::size_t>(node_threads() - 1));
+    // The nodes run back to back on this thread without sleeping: one CPU-time checkpoint
+    // for all of them (hal::CpuWindow) instead of a CPU-time read per measured span.
     hooks_.after_send = [this] {
-      pool_->run(nodes_.size(), [](void* self, std::size_t i) { static_cast<BusRun*>(self)->nodes_[i]->service(); },
-                 this);
+      const hal::CpuWindow window;
+      for (auto& nd : nodes_) nd->service();
     };
   } else {
     // Real time in one process: each node's release follows the host's tick.
@@ -366,14 +362,7 @@ bool BusRun::run_host() {
   std::vector<pid_t> ecu_pids;
   for (const auto& p : procs_.processes()) ecu_pids.push_back(p.pid);
   meter_.emplace(o_.heap_probe, std::move(ecu_pids));
-  hooks_.run_phase = [this](bool running) {
-    running ? meter_->begin() : meter_->end();
-    // The node threads allocate in the run phase no more than the host thread may.
-    if (pool_ && o_.heap_probe != nullptr)
-      pool_->on_each_worker(running ? [](void* p, std::size_t) { static_cast<HeapProbe*>(p)->arm(); }
-                                    : [](void* p, std::size_t) { static_cast<HeapProbe*>(p)->disarm(); },
-                            o_.heap_probe);
-  };
+  hooks_.run_phase = [this](bool running) { running ? meter_->begin() : meter_->end(); };
   try {
     host_ = std::make_unique<HostSimulator>(s_, cfg_, std::move(host_ports_), hooks_);
   } catch (const std::exception& e) {  // a trace file that cannot be created

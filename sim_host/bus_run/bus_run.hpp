@@ -33,7 +33,6 @@ struct BusRunOptions {
   bool ecu_traces = false;    // also let every ECU write its own candump log (--trace)
   bool deterministic = false; // ECUs send 0 for host-clock measurements (greenwave-ecu --deterministic)
   bool traces = true;         // the host's candump log per channel (<out>/can/gwNN.log)
-  int node_threads = 1;       // inproc lockstep: threads servicing the nodes (at most one per vehicle)
   HeapProbe* heap_probe = nullptr;  // counts the host's run-phase allocations (null = not counted)
 };
 

@@ -122,11 +122,6 @@ int main(int argc, char** argv) {
                       "with --sumo-screenshot: take it at this time [s], the view on the platoon's middle vehicle");
   run_cmd->add_flag("--ecu-traces", run.ecu_traces, "every ECU process also writes its own candump log");
   run_cmd->add_flag("!--no-traces", run.traces, "do not write the host's candump log per channel (<out>/can/)");
-  run_cmd->add_option("--node-threads", run.node_threads,
-                      "--bus inproc, lockstep: threads that service the ECU nodes each tick (default 1; at most one "
-                      "per vehicle; the results are the same for any count; more pays only with idle cores, since "
-                      "the threads spin between ticks)")
-      ->check(CLI::Range(1, 64));
   run_cmd->add_flag("--allow-unstable", run.allow_unstable,
                     "run even when the scenario's CACC gains are not internally stable (greenwave stability)");
   run_cmd->add_flag("--deterministic", run.deterministic,

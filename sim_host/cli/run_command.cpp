@@ -80,7 +80,7 @@ const char* first_given(const RunOptions& o, std::initializer_list<const char*> 
 constexpr std::initializer_list<const char*> kBusOptions = {
     "--clock",    "--attach",     "--attach-timeout-s", "--ecu-binary",     "--v2v-latency-ms",
     "--v2v-jitter-ms", "--v2v-loss", "--seed",          "--v2v-outage",     "--delay-sync",
-    "--tick-timeout-s", "--ecu-traces", "--deterministic", "--progress", "--no-traces", "--node-threads"};
+    "--tick-timeout-s", "--ecu-traces", "--deterministic", "--progress", "--no-traces"};
 
 }  // namespace
 
@@ -221,7 +221,6 @@ int run_on_bus(const RunOptions& opt, const Scenario& s, std::ostream& out, std:
   b.out_dir = opt.out_dir;
   b.ecu_traces = opt.ecu_traces;
   b.traces = opt.traces;
-  b.node_threads = opt.node_threads;
   b.heap_probe = opt.heap_probe;
   b.deterministic = opt.deterministic;
   b.progress = opt.progress < 0 ? ::isatty(STDERR_FILENO) != 0 : opt.progress > 0;
@@ -391,12 +390,6 @@ std::string validate_run_options(const RunOptions& o) {
   if (scheme == "inproc")
     if (const char* opt = first_given(o, {"--attach", "--attach-timeout-s", "--ecu-binary", "--ecu-traces"}))
       return fmt::format("{} does not apply to --bus inproc (the ECUs run inside this process)", opt);
-  if (given(o, "--node-threads") && scheme != "inproc")
-    return fmt::format("--node-threads applies only to --bus inproc (the ECU nodes run in this process), not to "
-                       "--bus {}",
-                       o.bus);
-  if (given(o, "--node-threads") && o.clock == "realtime")
-    return "--node-threads applies only to --clock lockstep (in real time the nodes follow the host's releases in turn)";
   if (o.attach && given(o, "--ecu-binary")) return "--ecu-binary does not apply with --attach (no ECU is started)";
   if (o.attach && given(o, "--ecu-traces")) return "--ecu-traces does not apply with --attach (no ECU is started)";
   if (scheme == "socketcan" && o.attach && given(o, "--attach-timeout-s"))

@@ -33,7 +33,6 @@ struct RunOptions {
   double tick_timeout_s = 10.0;    // lockstep wait for EcuTickDone before naming late ECUs
   bool ecu_traces = false;         // every ECU process also writes its own candump log
   bool traces = true;              // the host's candump log per channel (--no-traces: none)
-  int node_threads = 1;            // inproc lockstep: threads servicing the ECU nodes (--node-threads)
   HeapProbe* heap_probe = nullptr; // the program's allocation counter (bus_report.json run_phase)
   bool deterministic = false;      // ECUs send 0 for host-clock measurements (byte-identical traces)
   bool allow_unstable = false;     // run even if the scenario's CACC gains are not internally stable

@@ -13,5 +13,3 @@ gw_test(canfd_bus_test SOURCES canfd_bus_test.cpp DEPS fmt::fmt nlohmann_json::n
 target_compile_definitions(canfd_bus_test PRIVATE GW_GREENWAVE="$<TARGET_FILE:greenwave>"
   GW_ECU_BINARY="$<TARGET_FILE:greenwave-ecu>" GW_SHORT_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/short.toml")
 add_dependencies(canfd_bus_test greenwave greenwave-ecu)
-# The threads that service an inproc run's nodes (sim_host/bus_run/node_pool.hpp).
-gw_test(node_pool_test SOURCES node_pool_test.cpp DEPS gw_bus_run)

@@ -196,48 +196,6 @@ TEST(BusRun, LockstepUbusProcessesGiveExactlyTheInprocResultsAndTraces) {
   cleanup(ub);
 }
 
-// The nodes of an inproc run serviced by several threads (--node-threads): the same results
-// and frames as one thread servicing them in turn, with faults and V2V jitter drawing from
-// the host's seeded generator.
-TEST(BusRun, InprocNodeThreadsGiveTheOneThreadResultsAndTraces) {
-  const std::vector<std::string> common{"--bus", "inproc", "--deterministic", "--v2v-jitter-ms", "30", "--seed", "5"};
-  auto with = [&](const std::string& threads) {
-    auto a = common;
-    a.insert(a.end(), {"--node-threads", threads});
-    return a;
-  };
-  const RunOut one = run("threads_1", with("1"));
-  const RunOut three = run("threads_3", with("3"));
-  ASSERT_EQ(one.code, 0) << one.err;
-  ASSERT_EQ(three.code, 0) << three.err;
-  EXPECT_EQ(table_of(one.out), table_of(three.out));
-  EXPECT_EQ(summary(one.dir), summary(three.dir));
-  for (int k = 1; k <= kVehicles; ++k) {
-    const auto name = fmt::format("can/gw{:02}.log", k);
-    const std::string la = slurp(one.dir / name), lb = slurp(three.dir / name);
-    EXPECT_GT(la.size(), 1000U) << name;
-    EXPECT_EQ(first_difference(la, lb), "") << name;
-  }
-  // Every node ran every tick on one of the threads.
-  for (const auto* rep : {&one.dir, &three.dir})
-    for (const auto& e : report(*rep)["ecus"])
-      EXPECT_EQ(e["timing"]["counters"]["run_ticks"], e["timing"]["tasks"]["control"]["count"]) << e;
-  cleanup(one);
-  cleanup(three);
-}
-
-TEST(BusRun, NodeThreadsOutsideAnInprocLockstepRunAreRefused) {
-  for (const auto& [args, says] : std::vector<std::pair<std::vector<std::string>, std::string>>{
-           {{"--bus", "ubus", "--node-threads", "2"}, "--node-threads applies only to --bus inproc"},
-           {{"--bus", "inproc", "--clock", "realtime", "--node-threads", "2"}, "applies only to --clock lockstep"},
-           {{"--bus", "inproc", "--node-threads", "0"}, "--node-threads"}}) {
-    const RunOut r = run("threads_refused", args);
-    EXPECT_EQ(r.code, 2) << r.err;
-    EXPECT_NE(r.err.find(says), std::string::npos) << r.err;
-    cleanup(r);
-  }
-}
-
 TEST(BusRun, SameUbusRunTwiceGivesByteIdenticalTraces) {
   const std::vector<std::string> args{"--bus", "ubus", "--v2v-loss", "0.2", "--v2v-jitter-ms", "30", "--seed", "7",
                                       "--deterministic"};

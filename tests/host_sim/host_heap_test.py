@@ -5,8 +5,7 @@ allocations from the release to the last tick with the same heap guard as the EC
 case, naming the first one (size and backtrace). Cases: the in-process transport (the EcuNodes
 run on the host thread too, so they are counted as well), V2V latency, jitter and loss (the
 relay's in-flight queue reorders beacons), the ubus transport with ECU processes, and a run
-without traces (the other side of the trace writer), one with the nodes on two threads (the
-worker's allocations are counted as the host thread's are), one drawing the progress line, and one through the fault seam (held, reordered and stale
+without traces (the other side of the trace writer), one drawing the progress line, and one through the fault seam (held, reordered and stale
 frames).
   host_heap_test.py --greenwave PATH --ecu-binary PATH --scenario short.toml [--case NAME]
 """
@@ -22,8 +21,6 @@ CASES = {
     "inproc_v2v": ["--bus", "inproc", "--v2v-latency-ms", "20", "--v2v-jitter-ms", "30", "--v2v-loss", "0.1",
                    "--seed", "7"],
     "inproc_no_traces": ["--bus", "inproc", "--no-traces"],
-    # The nodes on two threads: the worker thread is counted too.
-    "inproc_node_threads": ["--bus", "inproc", "--node-threads", "2"],
     "ubus": ["--bus", "ubus"],
     "inproc_progress": ["--bus", "inproc", "--progress", "1"],
     # Every kind of held, reordered or replayed frame of the fault seam.
