@@ -7,14 +7,16 @@
 //      in their host-clock measurement fields, so two runs may be compared at all);
 //   3. a scaling table: real-time factor and CPU per tick against the number of vehicles
 //      (--scale 5,10,20,40,80) on ubus and inproc, on a scenario whose platoon is repeated
-//      to that length (--scale-scenario, default tests/bus_run/short.toml).
+//      to that length (--scale-scenario, default tests/bus_run/short.toml);
+//   4. the machine's floor for the same N: N processes woken once per tick that do nothing,
+//      one wake per process or one for all (wake_floor.hpp).
 // Prints figures; asserts nothing (speed is measured, never a test verdict). Every figure
 // comes from one run on a shared machine: the load average is printed beside each, and CPU
 // time (from wait4's rusage: the greenwave process and every ECU process it reaped,
 // planning included) is the steadier measure.
 //   bench_bus_run [--scenario paper-II] [--old-dir DIR] [--greenwave path] [--ecu-binary path]
 //                 [--scale 5,10,20,40,80 | --scale none] [--scale-scenario path]
-//                 [--no-identity | --identity-buses inproc,ubus] [--parts 1,2,3]
+//                 [--no-identity | --identity-buses inproc,ubus] [--parts 1,2,3,4]
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -32,6 +34,8 @@
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+
+#include "wake_floor.hpp"
 
 namespace {
 
@@ -197,7 +201,7 @@ int main(int argc, char** argv) {
   std::string old_dir, scale = "5,10,20,40,80", scale_scenario = std::string(GREENWAVE_SOURCE_DIR) + "/tests/bus_run/short.toml";
   bool identity = true;
   std::string identity_buses = "inproc,ubus";
-  std::string parts = "1,2,3";
+  std::string parts = "1,2,3,4";
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     if (k == "--no-identity") {
@@ -324,6 +328,27 @@ int main(int argc, char** argv) {
                    f.load);
         std::fflush(stdout);
       }
+    }
+  }
+  // 4. The floor.
+  if (scale != "none" && parts.find('4') != std::string::npos) {
+    constexpr long kFloorTicks = 20'000;
+    fmt::print("\n4. the floor: N processes woken once per tick doing nothing, {} ticks; wall and CPU (all processes) per tick\n",
+               kFloorTicks);
+    fmt::print("{:>4} {:>22} {:>22} {:>5}\n", "N", "one wake each [us/t]", "one wake for all [us/t]", "load");
+    std::stringstream ss(scale);
+    std::string tok;
+    while (std::getline(ss, tok, ',')) {
+      const int n = std::atoi(tok.c_str());
+      if (n < 1) continue;
+      const double load = load_average();
+      const WakeFloor each = measure_wake_floor(n, kFloorTicks, false);
+      const WakeFloor all = measure_wake_floor(n, kFloorTicks, true);
+      auto cell = [](const WakeFloor& w) {
+        return w.ok ? fmt::format("{:.1f} wall {:.1f} cpu", w.wall_us_per_tick, w.cpu_us_per_tick) : std::string("failed");
+      };
+      fmt::print("{:>4} {:>22} {:>22} {:>5.1f}\n", n, cell(each), cell(all), load);
+      std::fflush(stdout);
     }
   }
   fmt::print("\n(outputs in {})\n", base.string());
