@@ -88,6 +88,15 @@ class CanPort {
   bool has_wakeup_filter() const { return has_wake_filter_; }
   const CanFilter& wakeup_filter() const { return wake_filter_; }
 
+  // Deferred wake-ups, for a writer that sends a burst to many sleeping readers at once (the
+  // lockstep host: one SimSync per channel). While on, a backend that can (a ring port on a
+  // wake group, hal/ringbus/wake_group.hpp) does not wake each reader as its wake frame is
+  // published but rings all of them with one call in flush_wakes(); turning it off flushes.
+  // Frames are published at send() either way: only the moment readers wake changes. Other
+  // backends wake at once, and both calls do nothing.
+  virtual void defer_wakes(bool on) { (void)on; }
+  virtual void flush_wakes() {}
+
   // CAN_RAW_RECV_OWN_MSGS: default off, a node does not see its own frames.
   void set_receive_own(bool on) {
     receive_own_ = on;

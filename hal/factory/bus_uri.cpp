@@ -51,14 +51,52 @@ bool valid_ubus_channel(std::string_view c) {
   return true;
 }
 
+namespace {
+
+// "?wake=<group>" after a ring-bus channel name: false with `error` when malformed.
+bool parse_ring_options(std::string_view uri, std::string_view channel, std::string_view options, BusUri& u,
+                        std::string& error) {
+  constexpr std::string_view kWake = "wake=";
+  if (options.substr(0, kWake.size()) != kWake) {
+    error = "bus URI " + quoted(uri) + ": unknown option " + quoted(options.substr(0, options.find('='))) +
+            " (the only option is ?wake=<group>)";
+    return false;
+  }
+  const std::string_view group = options.substr(kWake.size());
+  if (group.empty()) {
+    error = "bus URI " + quoted(uri) + ": missing wake group name after ?wake= (e.g. ?wake=gw-wake)";
+    return false;
+  }
+  if (!valid_ubus_channel(group)) {
+    error = "bus URI " + quoted(uri) + ": invalid wake group name " + quoted(group) +
+            " (allowed: letters, digits, _ - ., at most 64)";
+    return false;
+  }
+  if (group == channel) {
+    error = "bus URI " + quoted(uri) + ": the wake group " + quoted(group) + " cannot be the channel itself";
+    return false;
+  }
+  u.wake_group = std::string(group);
+  return true;
+}
+
+}  // namespace
+
 bool parse_bus_uri(std::string_view uri, BusUri& out, std::string& error) {
   const auto colon = uri.find(':');
   if (colon == std::string_view::npos) {
     error = "bus URI " + quoted(uri) + " has no scheme (expected socketcan:<if>, ubus:<channel> or inproc:<channel>)";
     return false;
   }
-  const std::string_view scheme = uri.substr(0, colon), name = uri.substr(colon + 1);
+  const std::string_view scheme = uri.substr(0, colon);
+  std::string_view name = uri.substr(colon + 1);
   BusUri u;
+  if (scheme == "ubus" || scheme == "inproc") {
+    if (const auto q = name.find('?'); q != std::string_view::npos) {
+      if (!parse_ring_options(uri, name.substr(0, q), name.substr(q + 1), u, error)) return false;
+      name = name.substr(0, q);
+    }
+  }
   if (scheme == "socketcan") {
     u.scheme = BusScheme::socket_can;
     if (!valid_ifname(name)) {
@@ -91,6 +129,8 @@ bool parse_bus_uri(std::string_view uri, BusUri& out, std::string& error) {
   return true;
 }
 
-std::string format_bus_uri(const BusUri& u) { return std::string(to_string(u.scheme)) + ":" + u.name; }
+std::string format_bus_uri(const BusUri& u) {
+  return std::string(to_string(u.scheme)) + ":" + u.name + (u.wake_group.empty() ? "" : "?wake=" + u.wake_group);
+}
 
 }  // namespace gw::hal

@@ -12,8 +12,8 @@ std::unique_ptr<CanPort> open_can_port(const std::string& uri, std::string& erro
   if (!parse_bus_uri(uri, u, error)) return nullptr;
   switch (u.scheme) {
     case BusScheme::socket_can: return open_socketcan_port(u.name, error);
-    case BusScheme::ubus: return open_ubus_port(u.name, error);
-    case BusScheme::inproc: return open_inproc_port(u.name, error);
+    case BusScheme::ubus: return open_ubus_port(u.name, u.wake_group, error);
+    case BusScheme::inproc: return open_inproc_port(u.name, u.wake_group, error);
   }
   return nullptr;
 }

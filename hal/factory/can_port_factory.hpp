@@ -2,6 +2,7 @@
 //   socketcan:<ifname>   raw SocketCAN (vcan0, can0)
 //   ubus:<channel>       user-space bus over shared memory (embedded default, multi-process)
 //   inproc:<channel>     in-process bus for tests
+// (ubus and inproc take ?wake=<group>, bus_uri.hpp)
 // Returns nullptr and a message naming the URI on failure.
 #pragma once
 

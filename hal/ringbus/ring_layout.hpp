@@ -21,7 +21,7 @@
 namespace gw::hal::ring {
 
 inline constexpr std::uint32_t kMagic = 0x47574231;  // "GWB1"
-inline constexpr std::uint32_t kVersion = 2;  // 2: wake-up slots (WakeSlot)
+inline constexpr std::uint32_t kVersion = 3;  // 2: wake-up slots (WakeSlot); 3: WakeSlot::group
 inline constexpr std::uint32_t kDefaultCapacity = 4096;  // frames; 4096 × 88 B ≈ 360 KiB
 inline constexpr std::uint64_t kSlotWriting = ~std::uint64_t{0};
 // Readers with a wake-up filter (CanPort::set_wakeup_filter) per channel; a port that finds
@@ -33,13 +33,16 @@ static_assert(std::atomic<std::uint64_t>::is_always_lock_free, "ring needs lock-
 // One reader's wake-up filter. The reader sets `sleeping`, snapshots `futex_word`, re-checks
 // the ring for a matching frame and sleeps on `futex_word`; a writer that publishes a
 // matching frame while `sleeping` is set bumps `futex_word` and wakes it. Only that reader
-// wakes: the frames before it stay unread until the one it waits for arrives.
+// wakes: the frames before it stay unread until the one it waits for arrives. A reader on a
+// wake group (wake_group.hpp) also sleeps on the group's word and says so in `group`, so that
+// a writer deferring its wakes on the same group rings the group instead (once per flush).
 struct alignas(64) WakeSlot {
   std::atomic<std::uint32_t> owner;  // node uid of the port using the slot, 0 = free
   std::atomic<std::uint32_t> sleeping;
   std::atomic<std::uint32_t> id;     // CanFilter on raw_can_id (EFF/RTR flag bits included)
   std::atomic<std::uint32_t> mask;
   std::atomic<std::uint32_t> futex_word;
+  std::atomic<std::uint32_t> group;  // token of the WakeGroup the reader also sleeps on, 0 = none
 };
 
 struct alignas(64) RingHeader {

@@ -27,6 +27,42 @@ long futex(std::atomic<std::uint32_t>* word, int op, std::uint32_t value, const 
   return syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(word), op, value, timeout, nullptr, 0);
 }
 
+// futex_waitv(2) on two 32-bit words until an absolute CLOCK_MONOTONIC deadline: returns when
+// either is woken, at once if either no longer holds its expected value (EAGAIN), or at the
+// deadline (ETIMEDOUT).
+long futex_wait_two(std::atomic<std::uint32_t>* a, std::uint32_t va, std::atomic<std::uint32_t>* b, std::uint32_t vb,
+                    bool process_shared, std::uint64_t deadline_ns) {
+#ifdef SYS_futex_waitv
+  const std::uint32_t flags = FUTEX_32 | (process_shared ? 0U : static_cast<std::uint32_t>(FUTEX_PRIVATE_FLAG));
+  futex_waitv w[2] = {};
+  w[0].val = va;
+  w[0].uaddr = reinterpret_cast<std::uintptr_t>(a);
+  w[0].flags = flags;
+  w[1].val = vb;
+  w[1].uaddr = reinterpret_cast<std::uintptr_t>(b);
+  w[1].flags = flags;
+  timespec abs{};
+  abs.tv_sec = static_cast<time_t>(deadline_ns / 1'000'000'000ULL);
+  abs.tv_nsec = static_cast<long>(deadline_ns % 1'000'000'000ULL);
+  return syscall(SYS_futex_waitv, w, 2U, 0U, &abs, CLOCK_MONOTONIC);
+#else
+  (void)a, (void)va, (void)b, (void)vb, (void)process_shared, (void)deadline_ns;
+  errno = ENOSYS;
+  return -1;
+#endif
+}
+
+// Whether this kernel has futex_waitv (Linux ≥ 5.16): an empty vector is refused with EINVAL
+// there, ENOSYS elsewhere. Asked once per process.
+bool have_futex_waitv() {
+#ifdef SYS_futex_waitv
+  static const bool have = syscall(SYS_futex_waitv, nullptr, 0U, 0U, nullptr, CLOCK_MONOTONIC) != 0 && errno != ENOSYS;
+  return have;
+#else
+  return false;
+#endif
+}
+
 class MutexGuard {
  public:
   explicit MutexGuard(pthread_mutex_t* m) : m_(m) {
@@ -70,14 +106,27 @@ void unpack_words(const std::uint64_t* words, std::size_t len, std::uint8_t* dat
 
 }  // namespace
 
-RingPort::RingPort(std::shared_ptr<RingMemory> memory)
+RingPort::RingPort(std::shared_ptr<RingMemory> memory, std::shared_ptr<WakeGroup> group)
     : memory_(std::move(memory)),
+      group_(std::move(group)),
       header_(memory_->header()),
       slots_(memory_->slots()),
       uid_(header_->next_node_uid.fetch_add(1)),
       cursor_(header_->write_seq.load(std::memory_order_acquire)) {}
 
-RingPort::~RingPort() { release_wake_slot(); }
+RingPort::~RingPort() {
+  flush_wakes();  // no reader stays asleep on a wake this port deferred
+  release_wake_slot();
+}
+
+void RingPort::defer_wakes(bool on) {
+  deferring_ = on;
+  if (!on) flush_wakes();
+}
+
+void RingPort::flush_wakes() {
+  if (group_) group_->flush();
+}
 
 void RingPort::release_wake_slot() {
   if (wake_slot_ < 0) return;
@@ -101,6 +150,7 @@ void RingPort::apply_wakeup_filter() {
   WakeSlot& w = header_->wake[wake_slot_];
   w.id.store(wakeup_filter().id, std::memory_order_relaxed);
   w.mask.store(wakeup_filter().mask, std::memory_order_relaxed);
+  w.group.store(group_ && have_futex_waitv() ? group_->token() : 0U, std::memory_order_relaxed);
   w.sleeping.store(0, std::memory_order_seq_cst);
 }
 
@@ -141,6 +191,10 @@ void RingPort::wake_filtered(const CanFrame& frame) {
     if (owner == 0 || (owner == uid_ && !receive_own()) || w.sleeping.load(std::memory_order_seq_cst) == 0) continue;
     const std::uint32_t mask = w.mask.load(std::memory_order_relaxed);
     if ((raw & mask) != (w.id.load(std::memory_order_relaxed) & mask)) continue;
+    if (deferring_ && group_ && w.group.load(std::memory_order_relaxed) == group_->token()) {
+      group_->mark_pending();  // the reader sleeps on the group's word too: the flush wakes it
+      continue;
+    }
     w.futex_word.fetch_add(1, std::memory_order_seq_cst);
     const int op = memory_->process_shared() ? FUTEX_WAKE : FUTEX_WAKE_PRIVATE;
     futex(&w.futex_word, op, INT_MAX, nullptr);
@@ -218,27 +272,50 @@ bool RingPort::next_published(CanFrame& frame, std::uint32_t& sender) {
   }
 }
 
-void RingPort::wait_for_publish(std::uint64_t timeout_ns) {
+bool RingPort::sleep_on_wake_slot(WakeSlot& w, std::uint32_t seen_slot, std::uint32_t seen_group,
+                                  std::uint64_t timeout_ns, std::uint64_t deadline_ns) {
+  if (w.group.load(std::memory_order_relaxed) != 0)
+    return !(futex_wait_two(&w.futex_word, seen_slot, &group_->header()->word, seen_group, memory_->process_shared(),
+                            deadline_ns) < 0 &&
+             errno == ETIMEDOUT);
   timespec ts{};
   ts.tv_sec = static_cast<time_t>(timeout_ns / 1'000'000'000ULL);
   ts.tv_nsec = static_cast<long>(timeout_ns % 1'000'000'000ULL);
+  const int op = memory_->process_shared() ? FUTEX_WAIT : FUTEX_WAIT_PRIVATE;
+  return !(futex(&w.futex_word, op, seen_slot, &ts) != 0 && errno == ETIMEDOUT);
+}
+
+void RingPort::wait_for_publish(std::uint64_t timeout_ns, std::uint64_t deadline_ns) {
   if (wake_slot_ >= 0) {
     // The same protocol on this port's WakeSlot: announce, snapshot, re-check, sleep. The
     // re-check scans the unread frames for one that passes the filter, so a wake frame
-    // published before `sleeping` was visible is never slept through.
+    // published before `sleeping` was visible is never slept through. A writer publishes
+    // before it reads `filtered_sleepers` and `sleeping` (all seq_cst), so either it sees
+    // us asleep or our re-check sees its frame. Having seen us, it either bumps the slot's
+    // word and wakes it, or (deferring on our group) marks the group pending, and its flush
+    // bumps the group's word before it reads the group's `sleepers`, which we raised before
+    // our snapshot of that word: so the flush either finds us counted and wakes the group,
+    // or our snapshot is already stale and the wait returns at once.
     WakeSlot& w = header_->wake[wake_slot_];
+    const bool grouped = w.group.load(std::memory_order_relaxed) != 0;
     w.sleeping.store(1, std::memory_order_seq_cst);
     header_->filtered_sleepers.fetch_add(1, std::memory_order_seq_cst);
-    const std::uint32_t seen = w.futex_word.load(std::memory_order_seq_cst);
+    if (grouped) group_->header()->sleepers.fetch_add(1, std::memory_order_seq_cst);
+    const std::uint32_t seen_slot = w.futex_word.load(std::memory_order_seq_cst);
+    const std::uint32_t seen_group = grouped ? group_->header()->word.load(std::memory_order_seq_cst) : 0U;
     if (!wake_frame_unread()) {
-      const int op = memory_->process_shared() ? FUTEX_WAIT : FUTEX_WAIT_PRIVATE;
       sleeps_.fetch_add(1, std::memory_order_relaxed);
-      if (futex(&w.futex_word, op, seen, &ts) != 0 && errno == ETIMEDOUT) wait_timeouts_.fetch_add(1, std::memory_order_relaxed);
+      if (!sleep_on_wake_slot(w, seen_slot, seen_group, timeout_ns, deadline_ns))
+        wait_timeouts_.fetch_add(1, std::memory_order_relaxed);
     }
+    if (grouped) group_->header()->sleepers.fetch_sub(1, std::memory_order_seq_cst);
     header_->filtered_sleepers.fetch_sub(1, std::memory_order_seq_cst);
     w.sleeping.store(0, std::memory_order_seq_cst);
     return;
   }
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(timeout_ns / 1'000'000'000ULL);
+  ts.tv_nsec = static_cast<long>(timeout_ns % 1'000'000'000ULL);
   // Order matters: announce the sleeper, snapshot the futex word, then re-check the ring.
   // A writer publishes before it reads `sleepers`, so either it sees us and wakes us, or
   // we see its frame (or a changed futex word, and FUTEX_WAIT returns at once).
@@ -267,7 +344,7 @@ Status RingPort::receive(CanFrame& frame, std::uint64_t timeout_us) {
     if (timeout_us == 0) return Status::timeout;
     const std::uint64_t now = monotonic_ns();
     if (now >= deadline) return Status::timeout;
-    wait_for_publish(deadline - now);
+    wait_for_publish(deadline - now, deadline);
   }
 }
 

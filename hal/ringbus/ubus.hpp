@@ -13,6 +13,11 @@
 // while publishing leaves the robust mutex EOWNERDEAD and an unpublished slot, which the
 // next writer recovers. Files are created 0600 and refused when another user owns them;
 // ubus_remove() deletes one (greenwave run removes its channels at exit). No root is needed.
+// (The file handling is shm_segment.hpp's, shared with the wake groups.)
+//
+// Wake group: a port opened with one (its name follows the channel-name rule) maps the
+// group's file, ubus_path(<group>), by the same rules, and sleeps on and rings it as
+// wake_group.hpp describes; ubus_remove(<group>) deletes it.
 #pragma once
 
 #include <memory>
@@ -23,7 +28,9 @@
 namespace gw::hal {
 
 std::unique_ptr<CanPort> open_ubus_port(const std::string& channel, std::string& error);
-// Path of a channel's segment; "" if the channel name is invalid (allowed: [A-Za-z0-9_.-]{1,64}).
+// The same on wake group `wake_group` ("" = none).
+std::unique_ptr<CanPort> open_ubus_port(const std::string& channel, const std::string& wake_group, std::string& error);
+// Path of a channel's (or wake group's) segment; "" if the channel name is invalid (allowed: [A-Za-z0-9_.-]{1,64}).
 std::string ubus_path(const std::string& channel);
 bool ubus_remove(const std::string& channel);
 // How many ports have ever opened the channel since its ring was (re)initialised, live or

@@ -13,3 +13,4 @@ gw_test(hal_wakeup_filter_test SOURCES wakeup_filter_test.cpp DEPS gw_hal_factor
 gw_test(hal_ubus_safety_test SOURCES ubus_safety_test.cpp DEPS gw_hal_ubus)
 gw_test(hal_ubus_open_race_test SOURCES ubus_open_race_test.cpp DEPS gw_hal_ubus)
 gw_test(hal_ubus_ports_opened_test SOURCES ubus_ports_opened_test.cpp DEPS gw_hal_ubus)
+gw_test(hal_wake_group_test SOURCES wake_group_test.cpp DEPS gw_hal_factory gw_hal_ubus fmt::fmt)
