@@ -132,7 +132,8 @@ class BusRun {
   std::string ecu_binary_;
   HostConfig cfg_;
   std::vector<std::unique_ptr<hal::CanPort>> host_ports_, ecu_ports_;  // ecu_ports_: inproc only
-  std::vector<std::string> uris_;
+  std::vector<std::string> uris_;  // each channel's URI without options
+  std::string wake_option_;        // ring buses: "?wake=<the run's wake group>", else ""
   std::optional<StopSignals> signals_;
   EcuProcesses procs_;
   // In-process ECUs: one EcuNode per vehicle (each holds its DP workspace, ~5 MB, on the heap),
@@ -198,20 +199,25 @@ void BusRun::prepare_outputs() {
   if (spawn_) std::filesystem::create_directories(o_.out_dir + "/ecu");
 }
 
-// Host ports (and, for ubus spawned runs, fresh channels: an old ring of a previous run would
-// still count its nodes); inproc: each ECU's port on the same channel too.
+// Host ports (and, for ubus spawned runs, fresh channels and wake group: an old ring of a
+// previous run would still count its nodes); inproc: each ECU's port on the same channel too.
 bool BusRun::open_host_ports() {
+  // The ring buses: the host's ports and every ECU's on one wake group, so the host's flush
+  // at the end of a lockstep tick wakes all ECUs with one call.
+  const std::string group = t_.scheme == "ubus" ? ubus_ns_.wake_group() : t_.scheme == "inproc" ? "gwwake" : "";
+  if (!group.empty()) wake_option_ = "?wake=" + group;
+  if (t_.scheme == "ubus" && spawn_) hal::ubus_remove(group);
   for (int k = 1; k <= n_; ++k) {
     const std::string ch = bus_channel(k);
     std::string uri =
         t_.scheme == "socketcan" ? fmt::format("socketcan:{}", interface(k)) : fmt::format("{}:{}", t_.scheme, ch);
     if (t_.scheme == "ubus" && spawn_) hal::ubus_remove(ch);
     std::string err;
-    auto port = hal::open_can_port(uri, err);
+    auto port = hal::open_can_port(uri + wake_option_, err);
     if (!port) return fail(1, fmt::format("cannot open channel {}: {}", uri, err));
     host_ports_.push_back(std::move(port));
     if (t_.scheme == "inproc") {
-      auto ep = hal::open_can_port(uri, err);
+      auto ep = hal::open_can_port(uri + wake_option_, err);
       if (!ep) return fail(1, fmt::format("cannot open channel {}: {}", uri, err));
       ecu_ports_.push_back(std::move(ep));
     }
@@ -274,7 +280,7 @@ bool BusRun::spawn_ecus() {
 
 std::vector<std::string> BusRun::ecu_command_line(int k) const {
   std::vector<std::string> args{"--scenario", o_.scenario_arg, "--node", std::to_string(k), "--bus",
-                                uris_[static_cast<std::size_t>(k - 1)], "--clock", to_string(cfg_.clock)};
+                                uris_[static_cast<std::size_t>(k - 1)] + wake_option_, "--clock", to_string(cfg_.clock)};
   if (o_.deterministic) args.push_back("--deterministic");
   args.push_back("--stats-json");
   args.push_back(ecu_file(k, "json"));

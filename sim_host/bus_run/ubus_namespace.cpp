@@ -16,6 +16,7 @@ namespace gw::sim {
 UbusNamespace::~UbusNamespace() {
   if (fd_ < 0) return;
   for (const auto& c : channels_) hal::ubus_remove(c);
+  hal::ubus_remove(wake_group_);
   ::unlink(lock_path_.c_str());
   ::close(fd_);
 }
@@ -23,6 +24,7 @@ UbusNamespace::~UbusNamespace() {
 std::string UbusNamespace::claim(const std::string& ns, int n) {
   for (int k = 1; k <= n; ++k) channels_.push_back(fmt::format("{}{:02}", ns, k));
   lock_path_ = hal::ubus_path(ns + "lock");
+  wake_group_ = ns + "wake";
   if (lock_path_.empty() || hal::ubus_path(channels_.back()).empty())
     return fmt::format("--bus ubus:{}: invalid channel namespace (letters, digits, _ - ., at most 60)", ns);
   fd_ = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0600);
@@ -34,6 +36,7 @@ std::string UbusNamespace::claim(const std::string& ns, int n) {
     ::close(fd_);
     fd_ = -1;
     channels_.clear();
+    wake_group_.clear();
     return fmt::format("ubus namespace '{}' (channels {}01..{}{:02}) is in use by a live run{}; choose another "
                        "with --bus ubus:NAME",
                        ns, ns, ns, n, got > 0 ? fmt::format(" (pid {})", std::string(pid, static_cast<std::size_t>(got))) : "");

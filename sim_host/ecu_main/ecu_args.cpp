@@ -11,7 +11,8 @@ ArgsResult parse_ecu_args(const std::vector<std::string>& argv) {
   app.add_option("--scenario", a.scenario, "scenario name (bundled) or .toml file")->required();
   app.add_option("--node", a.node, "1-based index of this vehicle in the platoon")->required()->check(
       CLI::PositiveNumber);
-  app.add_option("--bus", a.bus, "bus URI: ubus:gw01 | inproc:gw01 | socketcan:vcan1")->required();
+  app.add_option("--bus", a.bus, "bus URI: ubus:gw01[?wake=<group>] | inproc:gw01[?wake=<group>] | socketcan:vcan1")
+      ->required();
   app.add_option("--clock", clock, "lockstep (host SimSync releases ticks) or realtime (CLOCK_MONOTONIC)")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--trace", a.trace_path, "candump log of every frame sent and received");

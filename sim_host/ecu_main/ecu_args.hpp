@@ -16,7 +16,7 @@ namespace gw::sim {
 struct EcuArgs {
   std::string scenario;
   int node = 0;                    // 1-based platoon index
-  std::string bus;                 // ubus:gw01 | inproc:gw01 | socketcan:vcan1
+  std::string bus;                 // ubus:gw01 | inproc:gw01 | socketcan:vcan1, ring buses [?wake=<group>]
   ClockMode clock = ClockMode::lockstep;
   std::string trace_path;          // empty: no trace
   std::string stats_json_path;     // empty: no JSON statistics file at exit

@@ -82,9 +82,10 @@ int main(int argc, char** argv) {
   if (!backend) return fail(fmt::format("--bus {}: {}", a.bus, err));
   std::unique_ptr<gw::sim::trace::CandumpWriter> writer;
   if (!a.trace_path.empty()) {
+    // The log's interface column: the channel, without the scheme or a ?wake= option.
     const auto colon = a.bus.find(':');
-    writer = std::make_unique<gw::sim::trace::CandumpWriter>(
-        a.trace_path, colon == std::string::npos ? a.bus : a.bus.substr(colon + 1));
+    const std::string channel = colon == std::string::npos ? a.bus : a.bus.substr(colon + 1);
+    writer = std::make_unique<gw::sim::trace::CandumpWriter>(a.trace_path, channel.substr(0, channel.find('?')));
     if (!writer->ok()) return fail(fmt::format("--trace {}: {}", a.trace_path, writer->error()));
   }
   // Lockstep: the ECU sleeps until its SimSync (the tick release); the host's earlier frames

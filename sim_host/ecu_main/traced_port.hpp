@@ -20,6 +20,8 @@ class TracedPort final : public hal::CanPort {
   hal::Status send(const hal::CanFrame& f) override;
   hal::Status receive(hal::CanFrame& f, std::uint64_t timeout_us) override;
   hal::CanErrorState error_state() const override { return inner_->error_state(); }
+  void defer_wakes(bool on) override { inner_->defer_wakes(on); }
+  void flush_wakes() override { inner_->flush_wakes(); }
 
   // Blocks up to timeout_us for a frame; true if one is waiting (it is not consumed).
   bool wait_for_frame(std::uint64_t timeout_us);

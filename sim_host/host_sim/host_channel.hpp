@@ -25,6 +25,10 @@ class HostChannel {
   int node() const { return node_; }
   // Sends and logs one frame; false if the port refused it (counted).
   bool send(const hal::CanFrame& f);
+  // Lockstep: the port's wakes of sleeping ECUs wait for flush_wakes(), so that one call at
+  // the end of the tick wakes every ECU of a wake group (hal::CanPort::defer_wakes).
+  void defer_wakes(bool on) { port_->defer_wakes(on); }
+  void flush_wakes() { port_->flush_wakes(); }
   // Receives one frame (timeout 0 = poll) and logs it.
   hal::Status receive(hal::CanFrame& f, std::uint64_t timeout_us);
   // Lockstep: the log's timestamps become bus time, `tick_start_us` for the tick's first

@@ -120,6 +120,8 @@ struct HostSimulator::Impl {
     }
     for (std::size_t k = 0; k < n; ++k) {
       ch.push_back(std::make_unique<HostChannel>(static_cast<int>(k) + 1, std::move(ports[k]), trace.get(), k));
+      // Lockstep: the ECUs wake once per tick, all together, at flush_wakes().
+      if (cfg.clock == ClockMode::lockstep) ch.back()->defer_wakes(true);
       reports[k].node = static_cast<int>(k) + 1;
     }
     if (s.secoc) secoc = std::make_unique<HostSecOc>(s.secoc_keys.keys.at("spat"), n);
@@ -273,8 +275,16 @@ struct HostSimulator::Impl {
       router.clear(k);
       c.send(sync);
     }
+    flush_wakes();
     ++syncs_sent;
     if (hooks.after_send) hooks.after_send();
+  }
+
+  // Lockstep: every ECU whose SimSync went out since the last flush is woken now — one
+  // system call for all channels on one wake group (the first flush rings it, the others
+  // find nothing pending). Real time: the ports woke each ECU at send, nothing to do.
+  void flush_wakes() {
+    for (auto& c : ch) c->flush_wakes();
   }
 
   bool stop_requested() const { return cfg.stop_flag && cfg.stop_flag->load(); }
@@ -448,6 +458,7 @@ struct HostSimulator::Impl {
     // Stop every ECU (a dead one simply does not read it) and keep everything recorded.
     begin_trace_tick();
     for (auto& c : ch) c->send(sim_sync_frame(static_cast<std::uint32_t>(out.run_ticks), tick_s, dbc::SimSyncCommand::stop));
+    flush_wakes();
     if (hooks.after_send) hooks.after_send();
     if (trace) {
       trace->finish();
