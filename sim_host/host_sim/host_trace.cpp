@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <climits>
+#include <cstring>
 
 namespace gw::sim {
 
@@ -46,46 +47,82 @@ void HostTrace::wake_writer() {
 
 void HostTrace::record(std::size_t k, std::uint64_t ts_us, const hal::CanFrame& f) {
   const std::uint64_t h = head_.load(std::memory_order_relaxed);
+  const std::size_t len = f.len <= hal::CanFrame::kMaxFdLen ? f.len : hal::CanFrame::kMaxFdLen;
+  const std::size_t count = records_for(len);
   // The writer's position is read again only when the ring looks full from the last one
   // read: tail_ is the writer's cache line, and reading it per record would pull that line
   // across cores every time the writer moves it.
-  while (h - tail_seen_ >= kRingRecords) {
+  while (h + count - tail_seen_ > kRingRecords) {
     tail_seen_ = tail_.load(std::memory_order_acquire);
-    if (h - tail_seen_ < kRingRecords) break;
+    if (h + count - tail_seen_ <= kRingRecords) break;
     wake_writer();  // the writer is a whole ring behind
     const timespec ts{0, kFullRingWaitNs};
     nanosleep(&ts, nullptr);
   }
   Record& r = ring_[h % kRingRecords];
   r.ts_us = ts_us;
-  r.channel = static_cast<std::uint32_t>(k);
-  r.frame = f;
-  head_.store(h + 1, std::memory_order_release);
-  // Every kWakeCheckRecords records: wake a sleeping writer once a quarter of the ring is
+  r.id = f.id;
+  r.channel = static_cast<std::uint16_t>(k);
+  r.len = static_cast<std::uint8_t>(len);
+  r.flags = static_cast<std::uint8_t>((f.extended ? kExtended : 0) | (f.rtr ? kRtr : 0) | (f.fd ? kFd : 0));
+  r.fd_flags = f.fd_flags;
+  std::memcpy(r.data, f.data, len < kHeadBytes ? len : kHeadBytes);
+  for (std::size_t c = 1, at = kHeadBytes; c < count; ++c, at += kRecordBytes) {
+    auto* cont = reinterpret_cast<std::uint8_t*>(&ring_[(h + c) % kRingRecords]);
+    std::memcpy(cont, f.data + at, len - at < kRecordBytes ? len - at : kRecordBytes);
+  }
+  const std::uint64_t next = h + count;
+  head_.store(next, std::memory_order_release);
+  // Once per kWakeCheckRecords records: wake a sleeping writer once a quarter of the ring is
   // waiting. Dekker pairing with writer_loop: head_ is stored before the fence and
   // writer_asleep_ read after it; the writer stores writer_asleep_ before it reads head_
   // (both seq_cst). A writer going to sleep either sees the records or is seen asleep here.
-  if (((h + 1) & (kWakeCheckRecords - 1)) == 0) {
+  if ((h & ~(kWakeCheckRecords - 1)) != (next & ~(kWakeCheckRecords - 1))) {
     std::atomic_thread_fence(std::memory_order_seq_cst);
     if (writer_asleep_.load(std::memory_order_relaxed)) {
       tail_seen_ = tail_.load(std::memory_order_relaxed);
-      if (h + 1 - tail_seen_ >= kRingRecords / 4) wake_writer();
+      if (next - tail_seen_ >= kRingRecords / 4) wake_writer();
     }
   }
+}
+
+std::size_t HostTrace::unpack(std::uint64_t t, std::uint64_t& ts_us, std::size_t& channel, hal::CanFrame& f) const {
+  const Record& r = ring_[t % kRingRecords];
+  ts_us = r.ts_us;
+  channel = r.channel;
+  f.id = r.id;
+  f.len = r.len;
+  f.extended = (r.flags & kExtended) != 0;
+  f.rtr = (r.flags & kRtr) != 0;
+  f.fd = (r.flags & kFd) != 0;
+  f.fd_flags = r.fd_flags;
+  std::memcpy(f.data, r.data, r.len < kHeadBytes ? r.len : kHeadBytes);
+  const std::size_t count = records_for(r.len);
+  for (std::size_t c = 1, at = kHeadBytes; c < count; ++c, at += kRecordBytes) {
+    const auto* cont = reinterpret_cast<const std::uint8_t*>(&ring_[(t + c) % kRingRecords]);
+    std::memcpy(f.data + at, cont, r.len - at < kRecordBytes ? r.len - at : kRecordBytes);
+  }
+  return count;
 }
 
 void HostTrace::writer_loop() {
   for (;;) {
     std::uint64_t t = tail_.load(std::memory_order_relaxed);
     const std::uint64_t h = head_.load(std::memory_order_acquire);
-    for (; t != h; ++t) {
-      const Record& r = ring_[t % kRingRecords];
-      auto& w = *writers_[r.channel];
+    for (std::uint64_t room = t + 256; t != h;) {
+      std::uint64_t ts_us = 0;
+      std::size_t channel = 0;
+      hal::CanFrame f;
+      t += unpack(t, ts_us, channel, f);
+      auto& w = *writers_[channel];
       if (w.ok()) {
-        w.record(r.ts_us, r.frame);
+        w.record(ts_us, f);
         if (!w.ok()) fail(w.error());
       }
-      if ((t & 255U) == 255U) tail_.store(t + 1, std::memory_order_release);  // room for the host early
+      if (t >= room) {  // room for the host early
+        tail_.store(t, std::memory_order_release);
+        room = t + 256;
+      }
     }
     tail_.store(t, std::memory_order_release);
     if (stop_.load(std::memory_order_acquire) && head_.load(std::memory_order_acquire) == t) break;

@@ -1,6 +1,6 @@
 // The host's candump logs, one per channel, written off the lockstep's critical path: the host
-// thread appends each frame it sends or receives as a fixed-size binary record to a
-// single-producer / single-consumer ring, and a writer thread drains the ring into the
+// thread appends each frame it sends or receives as one to three 32-byte binary records (a
+// classic frame takes one) to a single-producer / single-consumer ring, and a writer thread drains the ring into the
 // channels' CandumpWriters (text formatted in place, written in 64 KiB chunks). The host
 // thread neither formats nor calls write(2), and allocates nothing per frame; it wakes the
 // writer only when the ring is a quarter full (not once per frame or tick), and waits only if
@@ -24,8 +24,8 @@ namespace gw::sim {
 
 class HostTrace {
  public:
-  // Records in the ring: at 20 channels and ~16 frames per channel and tick, a quarter of it
-  // is ~25 ticks of frames.
+  // Records in the ring (1 MiB): at 20 channels and ~16 frames per channel and tick, a
+  // quarter of it is ~25 ticks of frames.
   static constexpr std::size_t kRingRecords = std::size_t{1} << 15;
   // The host looks whether to wake the writer once per this many records (a power of two,
   // well below a quarter of the ring).
@@ -50,11 +50,30 @@ class HostTrace {
   std::uint64_t writer_wakeups() const { return wakeups_.load(std::memory_order_relaxed); }
 
  private:
-  struct Record {
+  // One frame: a head record with the first kHeadBytes of the payload, then as many
+  // continuation records (kRecordBytes of payload each) as the rest needs — none for a
+  // classic frame, two for a 64-byte FD frame. Half a cache line each: the host writes and
+  // the writer reads a third of the memory a whole CanFrame per record would take, and on a
+  // virtual machine every line that crosses between the two CPUs costs both.
+  static constexpr std::size_t kRecordBytes = 32;
+  static constexpr std::size_t kHeadBytes = 15;
+  struct alignas(kRecordBytes) Record {
     std::uint64_t ts_us;
-    std::uint32_t channel;
-    hal::CanFrame frame;
+    std::uint32_t id;
+    std::uint16_t channel;
+    std::uint8_t len;
+    std::uint8_t flags;     // kExtended | kRtr | kFd
+    std::uint8_t fd_flags;
+    std::uint8_t data[kHeadBytes];
   };
+  static_assert(sizeof(Record) == kRecordBytes);
+  static constexpr std::uint8_t kExtended = 1, kRtr = 2, kFd = 4;
+  // Records a frame of len bytes takes.
+  static constexpr std::size_t records_for(std::size_t len) {
+    return len <= kHeadBytes ? 1 : 1 + (len - kHeadBytes + kRecordBytes - 1) / kRecordBytes;
+  }
+  // Writer side: the frame whose head record is at ring index t; returns its record count.
+  std::size_t unpack(std::uint64_t t, std::uint64_t& ts_us, std::size_t& channel, hal::CanFrame& f) const;
   void writer_loop();
   void wake_writer();
   void fail(std::string e);
