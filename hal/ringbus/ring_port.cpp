@@ -330,7 +330,9 @@ void RingPort::wait_for_publish(std::uint64_t timeout_ns, std::uint64_t deadline
 }
 
 Status RingPort::receive(CanFrame& frame, std::uint64_t timeout_us) {
-  const std::uint64_t deadline = timeout_us == 0 ? 0 : monotonic_ns() + timeout_us * 1000ULL;
+  // The deadline is taken when the ring first has nothing to give: a receive that finds its
+  // frame waiting (most of them, in lockstep) reads no clock.
+  std::uint64_t deadline = 0;
   for (;;) {
     std::uint32_t sender = 0;
     while (next_published(frame, sender)) {
@@ -343,7 +345,11 @@ Status RingPort::receive(CanFrame& frame, std::uint64_t timeout_us) {
     }
     if (timeout_us == 0) return Status::timeout;
     const std::uint64_t now = monotonic_ns();
-    if (now >= deadline) return Status::timeout;
+    if (deadline == 0) {
+      deadline = now + timeout_us * 1000ULL;
+    } else if (now >= deadline) {
+      return Status::timeout;
+    }
     wait_for_publish(deadline - now, deadline);
   }
 }

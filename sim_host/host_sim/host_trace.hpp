@@ -24,9 +24,11 @@ namespace gw::sim {
 
 class HostTrace {
  public:
-  // Records in the ring (1 MiB): at 20 channels and ~16 frames per channel and tick, a
-  // quarter of it is ~25 ticks of frames.
-  static constexpr std::size_t kRingRecords = std::size_t{1} << 15;
+  // Records in the ring (4 MiB): at 20 vehicles (≈ 300 frames a tick) a quarter of it is
+  // ≈ 110 ticks of frames. Each wake-up of the writer costs the host a system call and sets
+  // the writer's burst of work beside it; paper-II inproc ran x251, x262, x273 and x274 with
+  // rings of 2^14 to 2^17 records, the same from there on.
+  static constexpr std::size_t kRingRecords = std::size_t{1} << 17;
   // The host looks whether to wake the writer once per this many records (a power of two,
   // well below a quarter of the ring).
   static constexpr std::size_t kWakeCheckRecords = 256;
