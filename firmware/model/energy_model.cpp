@@ -16,21 +16,36 @@ double grade_resistance_n(const VehicleParams& p, double grade_rad) {
   return p.mass_kg * kGravity * std::sin(grade_rad);
 }
 
+GradeLoad grade_load(const VehicleParams& p, double grade_rad) {
+  return GradeLoad{rolling_resistance_n(p, grade_rad), grade_resistance_n(p, grade_rad)};
+}
+
+double resistance_n(const VehicleParams& p, double v_mps, const GradeLoad& g) {
+  return aero_drag_n(p, v_mps) + g.rolling_n + g.grade_n;
+}
+
 double resistance_n(const VehicleParams& p, double v_mps, double grade_rad) {
-  return aero_drag_n(p, v_mps) + rolling_resistance_n(p, grade_rad) + grade_resistance_n(p, grade_rad);
+  return resistance_n(p, v_mps, grade_load(p, grade_rad));
+}
+
+double motor_torque_nm(const VehicleParams& p, double v_mps, double a_mps2, const GradeLoad& g) {
+  return p.wheel_radius_m / (p.gear_ratio * p.driveline_eff) * (resistance_n(p, v_mps, g) + p.mass_kg * a_mps2);
 }
 
 double motor_torque_nm(const VehicleParams& p, double v_mps, double a_mps2, double grade_rad) {
-  return p.wheel_radius_m / (p.gear_ratio * p.driveline_eff) *
-         (resistance_n(p, v_mps, grade_rad) + p.mass_kg * a_mps2);
+  return motor_torque_nm(p, v_mps, a_mps2, grade_load(p, grade_rad));
 }
 
 double motor_speed_radps(const VehicleParams& p, double v_mps) {
   return v_mps * p.gear_ratio / p.wheel_radius_m;
 }
 
+double wheel_power_w(const VehicleParams& p, double v_mps, double a_mps2, const GradeLoad& g) {
+  return (p.mass_kg * a_mps2 + resistance_n(p, v_mps, g)) * v_mps;
+}
+
 double wheel_power_w(const VehicleParams& p, double v_mps, double a_mps2, double grade_rad) {
-  return (p.mass_kg * a_mps2 + resistance_n(p, v_mps, grade_rad)) * v_mps;
+  return wheel_power_w(p, v_mps, a_mps2, grade_load(p, grade_rad));
 }
 
 double recuperation_efficiency(double a_mps2) {
@@ -40,11 +55,16 @@ double recuperation_efficiency(double a_mps2) {
 
 StepEnergy step_energy(const VehicleParams& p, const MotorMap& map, double v_mps, double a_mps2,
                        double dt_s, double grade_rad, RecuperationModel recup) {
+  return step_energy(p, map, v_mps, a_mps2, dt_s, grade_load(p, grade_rad), recup);
+}
+
+StepEnergy step_energy(const VehicleParams& p, const MotorMap& map, double v_mps, double a_mps2,
+                       double dt_s, const GradeLoad& g, RecuperationModel recup) {
   StepEnergy e;
-  const double power = wheel_power_w(p, v_mps, a_mps2, grade_rad);
+  const double power = wheel_power_w(p, v_mps, a_mps2, g);
   e.mechanical_wh = power * dt_s / 3600.0;
   if (power > 0.0) {
-    e.motor_eff = map.efficiency(motor_torque_nm(p, v_mps, a_mps2, grade_rad), motor_speed_radps(p, v_mps));
+    e.motor_eff = map.efficiency(motor_torque_nm(p, v_mps, a_mps2, g), motor_speed_radps(p, v_mps));
     e.battery_wh = e.mechanical_wh / e.motor_eff;
   } else if (power < 0.0) {
     const double eta_re = recuperation_efficiency(a_mps2);

@@ -23,14 +23,26 @@ double aero_drag_n(const VehicleParams& p, double v_mps);
 double rolling_resistance_n(const VehicleParams& p, double grade_rad);
 // Paper eq. (2): F_g = m·g·sinθ.
 double grade_resistance_n(const VehicleParams& p, double grade_rad);
+// The grade's part of eq. (2), F_rl and F_g: it depends on the grade alone, so a caller whose
+// grade is fixed (a plant, a road segment) computes it once instead of a cosine and a sine
+// per step. The overloads below that take it give the same result, to the bit, as those
+// that take the grade.
+struct GradeLoad {
+  double rolling_n = 0.0;  // F_rl = μ·m·g·cosθ
+  double grade_n = 0.0;    // F_g = m·g·sinθ
+};
+GradeLoad grade_load(const VehicleParams& p, double grade_rad);
 // Paper eq. (2): f = F_a + F_rl + F_g.
 double resistance_n(const VehicleParams& p, double v_mps, double grade_rad);
+double resistance_n(const VehicleParams& p, double v_mps, const GradeLoad& g);
 // Paper eq. (3): T = r/(ε0·η_d)·(f + m·a)   [N·m, motor side].
 double motor_torque_nm(const VehicleParams& p, double v_mps, double a_mps2, double grade_rad);
+double motor_torque_nm(const VehicleParams& p, double v_mps, double a_mps2, const GradeLoad& g);
 // Paper eq. (3): ω = v·ε0/r   [rad/s].
 double motor_speed_radps(const VehicleParams& p, double v_mps);
 // Paper eq. (4): P = (m·a + μ·m·g·cosθ + ½·C_d·ρ·A·v² + m·g·sinθ)·v   [W].
 double wheel_power_w(const VehicleParams& p, double v_mps, double a_mps2, double grade_rad);
+double wheel_power_w(const VehicleParams& p, double v_mps, double a_mps2, const GradeLoad& g);
 // Fiori et al. 2016 (VT-CPEM, Applied Energy 168), eq. (11): η_rb = exp(−0.0411/|a|) for
 // a < 0; 0 when not decelerating (nothing to recover).
 double recuperation_efficiency(double a_mps2);
@@ -45,6 +57,8 @@ struct StepEnergy {
 };
 StepEnergy step_energy(const VehicleParams& p, const MotorMap& map, double v_mps, double a_mps2,
                        double dt_s, double grade_rad, RecuperationModel recup);
+StepEnergy step_energy(const VehicleParams& p, const MotorMap& map, double v_mps, double a_mps2,
+                       double dt_s, const GradeLoad& g, RecuperationModel recup);
 
 // Running account of a trajectory's energy and its average motor efficiency.
 // Avg(η_tr) (paper §3.3, Condition 2) is the energy-weighted mean over traction steps,

@@ -42,7 +42,7 @@ class VehiclePlant {
   gw::model::MotorMap map_;
   gw::model::RecuperationModel recup_;
   double dt_;
-  double grade_;
+  gw::model::GradeLoad grade_;  // the grade is fixed: its road load is computed once
   Eigen::Matrix3d phi_;
   Eigen::Vector3d gamma_;
   PlantState x_;

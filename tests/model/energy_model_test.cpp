@@ -95,3 +95,31 @@ TEST(EnergyModel, CruiseOneKilometreBothClasses) {
   // 57.52 Wh at the wheels / 0.9096 = 63.24 Wh from the battery.
   EXPECT_NEAR(57.52 / light_map.efficiency(207.072 * 0.282 / 3.724, 139.0071), 63.24, 0.32);
 }
+
+// A grade's road load computed once (GradeLoad) gives every quantity to the bit what the
+// grade gives, over speeds, accelerations and grades in and past the model's range.
+TEST(EnergyModel, GradeLoadGivesTheGradeResultsToTheBit) {
+  const MotorMap light_map(kLight.motor), heavy_map(kHeavy.motor);
+  for (const auto* p : {&kLight, &kHeavy}) {
+    const MotorMap& map = p == &kLight ? light_map : heavy_map;
+    for (double grade : {0.0, std::atan(0.02), -std::atan(0.05), 0.3}) {
+      const GradeLoad g = grade_load(*p, grade);
+      EXPECT_EQ(g.rolling_n, rolling_resistance_n(*p, grade));
+      EXPECT_EQ(g.grade_n, grade_resistance_n(*p, grade));
+      for (double v = 0.0; v < 40.0; v += 0.37) {
+        for (double a = -4.0; a < 3.0; a += 0.29) {
+          EXPECT_EQ(resistance_n(*p, v, g), resistance_n(*p, v, grade));
+          EXPECT_EQ(motor_torque_nm(*p, v, a, g), motor_torque_nm(*p, v, a, grade));
+          EXPECT_EQ(wheel_power_w(*p, v, a, g), wheel_power_w(*p, v, a, grade));
+          for (auto recup : {RecuperationModel::fiori2016, RecuperationModel::paper_literal}) {
+            const StepEnergy x = step_energy(*p, map, v, a, 0.01, g, recup);
+            const StepEnergy y = step_energy(*p, map, v, a, 0.01, grade, recup);
+            ASSERT_EQ(x.battery_wh, y.battery_wh) << v << " " << a << " " << grade;
+            ASSERT_EQ(x.mechanical_wh, y.mechanical_wh);
+            ASSERT_EQ(x.motor_eff, y.motor_eff);
+          }
+        }
+      }
+    }
+  }
+}
