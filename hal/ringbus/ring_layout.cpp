@@ -16,13 +16,13 @@ bool ring_init(void* memory, std::uint32_t capacity, bool process_shared) {
   if (process_shared) {
     pthread_mutexattr_setpshared(&attr, PTHREAD_PROCESS_SHARED);
     // Robust: a node killed while publishing must not wedge the channel for everyone else.
-    // (In one process no writer can die alone, so the in-process ring keeps the plain,
-    // cheaper mutex.)
+    // (The in-process ring takes write_lock instead.)
     pthread_mutexattr_setrobust(&attr, PTHREAD_MUTEX_ROBUST);
   }
   const int rc = pthread_mutex_init(&h->write_mutex, &attr);
   pthread_mutexattr_destroy(&attr);
   if (rc != 0) return false;
+  h->write_lock.store(0);
   h->write_seq.store(0);
   h->next_node_uid.store(1);
   h->futex_seq.store(0);

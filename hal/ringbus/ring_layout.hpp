@@ -21,7 +21,7 @@
 namespace gw::hal::ring {
 
 inline constexpr std::uint32_t kMagic = 0x47574231;  // "GWB1"
-inline constexpr std::uint32_t kVersion = 3;  // 2: wake-up slots (WakeSlot); 3: WakeSlot::group
+inline constexpr std::uint32_t kVersion = 4;  // 2: wake-up slots (WakeSlot); 3: WakeSlot::group; 4: write_lock
 inline constexpr std::uint32_t kDefaultCapacity = 4096;  // frames; 4096 × 88 B ≈ 360 KiB
 inline constexpr std::uint64_t kSlotWriting = ~std::uint64_t{0};
 // Readers with a wake-up filter (CanPort::set_wakeup_filter) per channel; a port that finds
@@ -50,7 +50,11 @@ struct alignas(64) RingHeader {
   std::uint32_t version;
   std::uint32_t capacity;
   std::uint32_t slot_size;
-  pthread_mutex_t write_mutex;  // ubus: PTHREAD_PROCESS_SHARED + PTHREAD_MUTEX_ROBUST; inproc: plain
+  pthread_mutex_t write_mutex;  // ubus: PTHREAD_PROCESS_SHARED + PTHREAD_MUTEX_ROBUST
+  // inproc: a spin lock instead of write_mutex (one atomic exchange to take it, a store to
+  // give it back). No writer can die alone in one process, and the critical section is a
+  // slot copy, shorter than a mutex's two atomic operations and calls.
+  std::atomic<std::uint32_t> write_lock;
   std::atomic<std::uint64_t> write_seq;  // number of frames ever published
   std::atomic<std::uint32_t> next_node_uid;
   alignas(64) std::atomic<std::uint32_t> futex_seq;  // low 32 bits of write_seq; readers sleep on it

@@ -1,6 +1,7 @@
 #include "hal/ringbus/ring_port.hpp"
 
 #include <linux/futex.h>
+#include <sched.h>
 #include <sys/syscall.h>
 #include <time.h>
 #include <unistd.h>
@@ -63,19 +64,35 @@ bool have_futex_waitv() {
 #endif
 }
 
-class MutexGuard {
+// The ring's write lock: the robust process-shared mutex of a ubus ring, the spin lock of an
+// in-process one (ring_layout.hpp).
+class WriteGuard {
  public:
-  explicit MutexGuard(pthread_mutex_t* m) : m_(m) {
-    // EOWNERDEAD: the previous writer died inside the critical section. Its slot was never
-    // published (write_seq is advanced last), so the ring is consistent; mark it so.
-    if (pthread_mutex_lock(m_) == EOWNERDEAD) pthread_mutex_consistent(m_);
+  WriteGuard(RingHeader* h, bool process_shared) : h_(h), shared_(process_shared) {
+    if (shared_) {
+      // EOWNERDEAD: the previous writer died inside the critical section. Its slot was never
+      // published (write_seq is advanced last), so the ring is consistent; mark it so.
+      if (pthread_mutex_lock(&h_->write_mutex) == EOWNERDEAD) pthread_mutex_consistent(&h_->write_mutex);
+      return;
+    }
+    for (unsigned spins = 0; h_->write_lock.exchange(1, std::memory_order_acquire) != 0;) {
+      while (h_->write_lock.load(std::memory_order_relaxed) != 0)
+        if (++spins % 128 == 0) sched_yield();  // the holder may be switched out
+    }
   }
-  ~MutexGuard() { pthread_mutex_unlock(m_); }
-  MutexGuard(const MutexGuard&) = delete;
-  MutexGuard& operator=(const MutexGuard&) = delete;
+  ~WriteGuard() {
+    if (shared_) {
+      pthread_mutex_unlock(&h_->write_mutex);
+    } else {
+      h_->write_lock.store(0, std::memory_order_release);
+    }
+  }
+  WriteGuard(const WriteGuard&) = delete;
+  WriteGuard& operator=(const WriteGuard&) = delete;
 
  private:
-  pthread_mutex_t* m_;
+  RingHeader* h_;
+  bool shared_;
 };
 
 std::uint64_t pack_header(const CanFrame& f) {
@@ -161,7 +178,7 @@ Status RingPort::send(const CanFrame& frame) {
   }
   const std::size_t words = (frame.len + 7U) / 8U;
   {
-    MutexGuard lock(&header_->write_mutex);
+    WriteGuard lock(header_, memory_->process_shared());
     const std::uint64_t seq = header_->write_seq.load(std::memory_order_relaxed);
     RingSlot& slot = slots_[seq % header_->capacity];
     // Seqlock write (Boehm, "Can seqlocks get along with programming language memory
@@ -172,8 +189,12 @@ Status RingPort::send(const CanFrame& frame) {
     slot.sender.store(uid_, std::memory_order_relaxed);
     for (std::size_t w = 0; w < words; ++w) slot.data[w].store(pack_word(frame, w), std::memory_order_relaxed);
     slot.seq.store(seq + 1, std::memory_order_release);
+    // The publication: seq_cst, so that it comes before the loads of the sleeper counts
+    // below in the single total order that the readers' announce-then-recheck is in. The
+    // futex word only has to change before the wake-up call (futex(2): the kernel orders
+    // its read of the word against the wake), so it needs no fence of its own.
     header_->write_seq.store(seq + 1, std::memory_order_seq_cst);
-    header_->futex_seq.store(static_cast<std::uint32_t>(seq + 1), std::memory_order_seq_cst);
+    header_->futex_seq.store(static_cast<std::uint32_t>(seq + 1), std::memory_order_relaxed);
   }
   if (header_->sleepers.load(std::memory_order_seq_cst) != 0) {
     const int op = memory_->process_shared() ? FUTEX_WAKE : FUTEX_WAKE_PRIVATE;
