@@ -2,7 +2,10 @@
 // process; the multi-process case is in ubus_multiprocess_test.cpp).
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "tests/hal/ring_bus_fixture.hpp"
 
@@ -35,6 +38,49 @@ TEST_P(BusSemantics, EveryOtherNodeGetsEachFrameInOrderSenderDoesNot) {
   ASSERT_EQ(a->receive(f, 0), Status::ok);  // a sees b's frame, not its own five
   EXPECT_EQ(f.id, 0x200U);
   EXPECT_EQ(a->receive(f, 1000), Status::timeout);
+}
+
+// Writers on several threads at once take turns on the ring's write lock: a reader gets
+// every frame once, whole, in each sender's order (fewer frames than the ring holds, so
+// none is overwritten before it is read).
+TEST_P(BusSemantics, ConcurrentWritersNeitherLoseNorTearFrames) {
+  constexpr int kWriters = 4;
+  constexpr std::uint32_t kEach = 900;  // 3 600 < the ring's 4 096 slots
+  auto rx = open();
+  std::vector<std::unique_ptr<CanPort>> tx;
+  for (int w = 0; w < kWriters; ++w) tx.push_back(open());
+  std::vector<std::thread> threads;
+  std::atomic<int> ready{0};
+  for (int w = 0; w < kWriters; ++w)
+    threads.emplace_back([&, w] {
+      ready.fetch_add(1);
+      while (ready.load() < kWriters) {  // all start together
+      }
+      for (std::uint32_t i = 0; i < kEach; ++i) {
+        CanFrame f;
+        f.id = 0x100 + static_cast<std::uint32_t>(w);
+        f.len = 8;
+        for (int b = 0; b < 4; ++b) f.data[b] = f.data[b + 4] = static_cast<std::uint8_t>(i >> (8 * b));
+        while (tx[static_cast<std::size_t>(w)]->send(f) != Status::ok) {
+        }
+      }
+    });
+  for (auto& t : threads) t.join();
+  std::uint32_t next[kWriters] = {};
+  CanFrame f;
+  for (std::uint32_t n = 0; n < kWriters * kEach; ++n) {
+    ASSERT_EQ(rx->receive(f, 0), Status::ok) << n;
+    ASSERT_GE(f.id, 0x100U);
+    ASSERT_LT(f.id, 0x100U + kWriters);
+    std::uint32_t i = 0, j = 0;
+    for (int b = 0; b < 4; ++b) {
+      i |= std::uint32_t{f.data[b]} << (8 * b);
+      j |= std::uint32_t{f.data[b + 4]} << (8 * b);
+    }
+    EXPECT_EQ(i, j) << "torn frame";
+    EXPECT_EQ(i, next[f.id - 0x100]++) << "sender order";
+  }
+  EXPECT_EQ(rx->receive(f, 0), Status::timeout);
 }
 
 TEST_P(BusSemantics, ReceiveOwnFiltersAndLateJoin) {
