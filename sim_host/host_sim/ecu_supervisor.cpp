@@ -74,7 +74,8 @@ void EcuSupervisor::finish() {
 }
 
 void EcuSupervisor::on_tick_done(std::size_t k, double t_s, double period_s) {
-  last_seen_ns_[k] = clock_.now_ns();
+  // The heartbeat is watched in real time only (silent()); a lockstep tick reads no clock.
+  if (realtime_) last_seen_ns_[k] = clock_.now_ns();
   exempt_until_ns_[k] = 0;
   for (auto& st : stalls_)
     if (st.node == static_cast<int>(k) + 1 && st.resumed_t_s >= 0.0 && st.back_t_s < 0.0) {

@@ -38,8 +38,9 @@ class VehiclePlant {
   double last_command() const { return u_; }
 
  private:
+  // What step() reads and writes every tick comes first, in a few neighbouring cache lines;
+  // the motor map's table (tens of KiB, four entries read per step) last.
   gw::model::VehicleParams params_;
-  gw::model::MotorMap map_;
   gw::model::RecuperationModel recup_;
   double dt_;
   gw::model::GradeLoad grade_;  // the grade is fixed: its road load is computed once
@@ -48,6 +49,7 @@ class VehiclePlant {
   PlantState x_;
   double u_ = 0.0;
   gw::model::EnergyAccount energy_;
+  gw::model::MotorMap map_;
 };
 
 // Exact ZOH pair (Φ, Γ) of the (s, v, a) lag model for step dt and lag tau.
