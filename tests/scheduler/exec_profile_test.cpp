@@ -216,8 +216,13 @@ TEST(ExecProfile, CpuWindowLabelsTheFirstLongSpanAfterALossAndThenMoves) {
     const timespec ts{0, 2'000'000};
     nanosleep(&ts, nullptr);
   };
-  // One try: sleep, then a short span, then two long ones; the label count of each.
-  auto once = [&](bool window, std::uint32_t out[3]) {
+  // One try: sleep, then a short span, then two long ones; the label and exec time of each.
+  struct Try {
+    std::uint32_t label[3] = {};
+    std::uint64_t exec[3] = {};
+  };
+  auto once = [&](bool window) {
+    Try r;
     Scheduler s;
     s.init(host);
     std::optional<hal::CpuWindow> w;
@@ -227,21 +232,28 @@ TEST(ExecProfile, CpuWindowLabelsTheFirstLongSpanAfterALossAndThenMoves) {
     for (int i = 0; i < 3; ++i) {
       const auto sp = s.begin(TaskId::control);
       busy(i == 0 ? 1'000 : 60'000);
-      (void)s.end(sp);
-      out[i] = s.stats(TaskId::control).preempted - before;
+      r.exec[i] = s.end(sp);
+      r.label[i] = s.stats(TaskId::control).preempted - before;
       before = s.stats(TaskId::control).preempted;
     }
+    return r;
   };
   bool clean_after = false, clean_without = false;
   for (int t = 0; t < 5 && !(clean_after && clean_without); ++t) {
-    std::uint32_t in[3] = {}, out[3] = {};
-    once(true, in);
-    EXPECT_EQ(in[0], 0U) << "a 1 µs span cannot have lost 5 µs";
-    EXPECT_EQ(in[1], 1U) << "the sleep before it, counted from the window's checkpoint";
-    clean_after = clean_after || in[2] == 0;
-    once(false, out);
-    EXPECT_EQ(out[0], 0U);
-    clean_without = clean_without || (out[1] == 0 && out[2] == 0);
+    const Try in = once(true), out = once(false);
+    // A span that took no longer than the threshold is never labelled (a preemption that
+    // makes the 1 µs busy-wait longer makes it a long span).
+    for (const Try* r : {&in, &out})
+      if (r->exec[0] <= kStolenTimeThresholdNs) {
+        EXPECT_EQ(r->label[0], 0U) << r->exec[0];
+      }
+    // The sleep is before it, counted from the window's checkpoint (unless the first span
+    // was long and its CPU-time read moved the checkpoint already).
+    if (in.exec[0] <= kStolenTimeThresholdNs) {
+      EXPECT_EQ(in.label[1], 1U) << "the sleep before it";
+    }
+    clean_after = clean_after || in.label[2] == 0;
+    clean_without = clean_without || (out.label[1] == 0 && out.label[2] == 0);
   }
   EXPECT_TRUE(clean_after) << "the checkpoint did not move past the sleep";
   EXPECT_TRUE(clean_without) << "without a window the sleep before a span labelled it";
