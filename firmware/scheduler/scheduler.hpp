@@ -12,8 +12,9 @@
 // context switch stops the thread's CPU clock), or took the time for work it does not charge
 // to the thread. It is counted from the checkpoint the clock gives at the span's start
 // (Clock::cpu_mark: the clocks read just outside the span, or a platform's earlier one) to
-// the span's end, where the CPU time is read only if the span is longer than the threshold. Preempted releases are
-// kept out of the "clean" histogram, so the code's own worst case is told from the machine's.
+// the span's end, where the CPU time is read only if the span is longer than the threshold.
+// Preempted releases are kept out of the "clean" histogram, so the code's own worst case is
+// told from the machine's.
 // Time the kernel does charge to the thread without running its code (interrupts handled on
 // its CPU time, a hypervisor holding the vCPU where the guest sees no steal time) cannot be
 // told; greenwave-noise-probe measures how much of it a machine has (docs/profiling.md).

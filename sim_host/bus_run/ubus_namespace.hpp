@@ -1,8 +1,9 @@
 // The ubus channels of one run: <namespace><NN>, the run's wake group <namespace>wake (the
 // host wakes every ECU of a tick with one call: hal/ringbus/wake_group.hpp), and a lock file
 // held for the whole run so a second run on the same names is refused instead of mixed in.
-// At exit the channels, the wake group and the lock go (a run killed with SIGKILL leaves them; the next run finds the lock free and the
-// channels unused, so it initialises them again — hal/ringbus/ubus.hpp).
+// At exit the channels, the wake group and the lock go (a run killed with SIGKILL leaves
+// them; the next run finds the lock free and the channels unused, so it initialises them
+// again — hal/ringbus/ubus.hpp).
 #pragma once
 
 #include <string>

@@ -13,6 +13,7 @@
 #include "sim_host/host_sim/command_latency.hpp"
 #include "sim_host/host_sim/command_watchdog.hpp"
 #include "sim_host/host_sim/ecu_supervisor.hpp"
+#include "sim_host/host_sim/host_failure.hpp"
 #include "sim_host/host_sim/frame_router.hpp"
 #include "sim_host/host_sim/host_channel.hpp"
 #include "sim_host/host_sim/host_frames.hpp"
@@ -47,11 +48,6 @@ constexpr unsigned kPollsPerCheck = 64;
 // for one frame (dropped, passed, duplicated, plus the held ones due now).
 constexpr std::size_t kIsoTpRelayReserve = 64;
 constexpr std::size_t kFaultScratchReserve = 256;
-
-struct Failure {
-  std::string error;
-  std::vector<NodeFailure> nodes;
-};
 
 }  // namespace
 
@@ -364,17 +360,6 @@ struct HostSimulator::Impl {
     auto silent = supervisor.silent();
     if (silent.empty()) return std::nullopt;
     return Failure{fmt::format("ECU node(s) {} silent: {}", node_list(silent), silent.front().why), silent};
-  }
-
-  static std::string node_list(const std::vector<NodeFailure>& v) {
-    std::string r;
-    for (const auto& f : v) r += fmt::format("{}{}", r.empty() ? "" : ", ", f.node);
-    return r;
-  }
-  static Failure dead_failure(std::vector<NodeFailure> dead) {
-    std::string msg = fmt::format("ECU node(s) {} stopped: ", node_list(dead));
-    for (std::size_t i = 0; i < dead.size(); ++i) msg += fmt::format("{}node {} {}", i ? "; " : "", dead[i].node, dead[i].why);
-    return Failure{msg, std::move(dead)};
   }
 
   std::optional<Failure> exchange(long tick, dbc::SimSyncCommand cmd) {

@@ -6,10 +6,11 @@
 // One tick n (period T): for every channel, VehicleState + Radar at n·T, SPaT every
 // 1/(spat_hz·T) ticks, the due V2V beacons and relayed ISO-TP frames, then SimSync(n); in
 // lockstep the ports defer the ECUs' wake-ups and wake them all at once when every channel
-// has its SimSync (CanPort::defer_wakes / flush_wakes). Then the host gathers every ECU's frames up to EcuTickDone(n) (lockstep) or until the next
-// absolute deadline (real time), applies the SpeedCommands, steps the plants to (n+1)·T in
-// plant_substeps exact-ZOH steps and records the metrics — the same arithmetic as the
-// in-process platoon run (sim_host/runner/platoon_run.cpp).
+// has its SimSync (CanPort::defer_wakes / flush_wakes). Then the host gathers every ECU's
+// frames up to EcuTickDone(n) (lockstep) or until the next absolute deadline (real time),
+// applies the SpeedCommands, steps the plants to (n+1)·T in plant_substeps exact-ZOH steps
+// and records the metrics — the same arithmetic as the in-process platoon run
+// (sim_host/runner/platoon_run.cpp).
 #pragma once
 
 #include <memory>

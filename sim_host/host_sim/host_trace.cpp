@@ -66,11 +66,9 @@ void HostTrace::record(std::size_t k, std::uint64_t ts_us, const hal::CanFrame& 
   r.len = static_cast<std::uint8_t>(len);
   r.flags = static_cast<std::uint8_t>((f.extended ? kExtended : 0) | (f.rtr ? kRtr : 0) | (f.fd ? kFd : 0));
   r.fd_flags = f.fd_flags;
-  std::memcpy(r.data, f.data, len < kHeadBytes ? len : kHeadBytes);
-  for (std::size_t c = 1, at = kHeadBytes; c < count; ++c, at += kRecordBytes) {
-    auto* cont = reinterpret_cast<std::uint8_t*>(&ring_[(h + c) % kRingRecords]);
-    std::memcpy(cont, f.data + at, len - at < kRecordBytes ? len - at : kRecordBytes);
-  }
+  std::memcpy(r.data, f.data, payload_in(len, 0));
+  for (std::size_t c = 1; c < count; ++c)
+    std::memcpy(&ring_[(h + c) % kRingRecords], f.data + payload_at(c), payload_in(len, c));
   const std::uint64_t next = h + count;
   head_.store(next, std::memory_order_release);
   // Once per kWakeCheckRecords records: wake a sleeping writer once a quarter of the ring is
@@ -96,12 +94,10 @@ std::size_t HostTrace::unpack(std::uint64_t t, std::uint64_t& ts_us, std::size_t
   f.rtr = (r.flags & kRtr) != 0;
   f.fd = (r.flags & kFd) != 0;
   f.fd_flags = r.fd_flags;
-  std::memcpy(f.data, r.data, r.len < kHeadBytes ? r.len : kHeadBytes);
+  std::memcpy(f.data, r.data, payload_in(r.len, 0));
   const std::size_t count = records_for(r.len);
-  for (std::size_t c = 1, at = kHeadBytes; c < count; ++c, at += kRecordBytes) {
-    const auto* cont = reinterpret_cast<const std::uint8_t*>(&ring_[(t + c) % kRingRecords]);
-    std::memcpy(f.data + at, cont, r.len - at < kRecordBytes ? r.len - at : kRecordBytes);
-  }
+  for (std::size_t c = 1; c < count; ++c)
+    std::memcpy(f.data + payload_at(c), &ring_[(t + c) % kRingRecords], payload_in(r.len, c));
   return count;
 }
 
@@ -109,7 +105,7 @@ void HostTrace::writer_loop() {
   for (;;) {
     std::uint64_t t = tail_.load(std::memory_order_relaxed);
     const std::uint64_t h = head_.load(std::memory_order_acquire);
-    for (std::uint64_t room = t + 256; t != h;) {
+    for (std::uint64_t room = t + kTailPublishRecords; t != h;) {
       std::uint64_t ts_us = 0;
       std::size_t channel = 0;
       hal::CanFrame f;
@@ -121,7 +117,7 @@ void HostTrace::writer_loop() {
       }
       if (t >= room) {  // room for the host early
         tail_.store(t, std::memory_order_release);
-        room = t + 256;
+        room = t + kTailPublishRecords;
       }
     }
     tail_.store(t, std::memory_order_release);

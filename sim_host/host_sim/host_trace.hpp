@@ -1,12 +1,13 @@
 // The host's candump logs, one per channel, written off the lockstep's critical path: the host
 // thread appends each frame it sends or receives as one to three 32-byte binary records (a
-// classic frame takes one) to a single-producer / single-consumer ring, and a writer thread drains the ring into the
-// channels' CandumpWriters (text formatted in place, written in 64 KiB chunks). The host
-// thread neither formats nor calls write(2), and allocates nothing per frame; it wakes the
-// writer only when the ring is a quarter full (not once per frame or tick), and waits only if
-// the writer has fallen a whole ring behind; it reads the writer's position only then. Lines stay in each channel's order, since one
-// thread produces them all. A write that fails (a full disk) is reported by failed()/error()
-// at the host's next check, with the log cut back to whole lines (CandumpWriter).
+// classic frame takes one) to a single-producer / single-consumer ring, and a writer thread
+// drains the ring into the channels' CandumpWriters (text formatted in place, written in
+// 64 KiB chunks). The host thread neither formats nor calls write(2), and allocates nothing
+// per frame; it wakes the writer only when the ring is a quarter full (not once per frame or
+// tick), and waits only if the writer has fallen a whole ring behind; it reads the writer's
+// position only then. Lines stay in each channel's order, since one thread produces them all.
+// A write that fails (a full disk) is reported by failed()/error() at the host's next check,
+// with the log cut back to whole lines (CandumpWriter).
 #pragma once
 
 #include <atomic>
@@ -74,6 +75,15 @@ class HostTrace {
   static constexpr std::size_t records_for(std::size_t len) {
     return len <= kHeadBytes ? 1 : 1 + (len - kHeadBytes + kRecordBytes - 1) / kRecordBytes;
   }
+  // Where record c of a frame (0 = the head) starts in its payload, and how many of a
+  // len-byte payload's bytes it holds.
+  static constexpr std::size_t payload_at(std::size_t c) { return c == 0 ? 0 : kHeadBytes + (c - 1) * kRecordBytes; }
+  static constexpr std::size_t payload_in(std::size_t len, std::size_t c) {
+    const std::size_t most = c == 0 ? kHeadBytes : kRecordBytes;
+    return len - payload_at(c) < most ? len - payload_at(c) : most;
+  }
+  // The writer gives the host back room once per this many records drained.
+  static constexpr std::size_t kTailPublishRecords = 256;
   // Writer side: the frame whose head record is at ring index t; returns its record count.
   std::size_t unpack(std::uint64_t t, std::uint64_t& ts_us, std::size_t& channel, hal::CanFrame& f) const;
   void writer_loop();

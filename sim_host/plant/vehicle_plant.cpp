@@ -20,7 +20,12 @@ void zoh_discretise(double tau_s, double dt_s, Eigen::Matrix3d& phi, Eigen::Vect
 
 VehiclePlant::VehiclePlant(const gw::model::VehicleParams& params, gw::model::RecuperationModel recup, double dt_s,
                            double grade_rad, PlantState initial)
-    : params_(params), recup_(recup), dt_(dt_s), grade_(gw::model::grade_load(params, grade_rad)), x_(initial), map_(params.motor) {
+    : params_(params),
+      recup_(recup),
+      dt_(dt_s),
+      grade_(gw::model::grade_load(params, grade_rad)),
+      x_(initial),
+      map_(params.motor) {
   zoh_discretise(params.driveline_lag_s, dt_s, phi_, gamma_);
 }
 

@@ -97,26 +97,45 @@ TEST(EnergyModel, CruiseOneKilometreBothClasses) {
 }
 
 // A grade's road load computed once (GradeLoad) gives every quantity to the bit what the
-// grade gives, over speeds, accelerations and grades in and past the model's range.
+// grade gives. The grade overloads delegate to the GradeLoad ones, so both are checked
+// against eqs. (2)–(5) written out here in the order the model evaluates them (the form the
+// results of every run were produced with before GradeLoad existed), over speeds,
+// accelerations and grades in and past the model's range.
 TEST(EnergyModel, GradeLoadGivesTheGradeResultsToTheBit) {
   const MotorMap light_map(kLight.motor), heavy_map(kHeavy.motor);
   for (const auto* p : {&kLight, &kHeavy}) {
     const MotorMap& map = p == &kLight ? light_map : heavy_map;
     for (double grade : {0.0, std::atan(0.02), -std::atan(0.05), 0.3}) {
       const GradeLoad g = grade_load(*p, grade);
-      EXPECT_EQ(g.rolling_n, rolling_resistance_n(*p, grade));
-      EXPECT_EQ(g.grade_n, grade_resistance_n(*p, grade));
+      const double rolling = p->rolling_coeff * p->mass_kg * kGravity * std::cos(grade);
+      const double slope = p->mass_kg * kGravity * std::sin(grade);
+      EXPECT_EQ(g.rolling_n, rolling);
+      EXPECT_EQ(g.grade_n, slope);
       for (double v = 0.0; v < 40.0; v += 0.37) {
+        const double f = 0.5 * p->drag_coefficient * p->frontal_area_m2 * p->air_density * v * v + rolling + slope;
         for (double a = -4.0; a < 3.0; a += 0.29) {
-          EXPECT_EQ(resistance_n(*p, v, g), resistance_n(*p, v, grade));
-          EXPECT_EQ(motor_torque_nm(*p, v, a, g), motor_torque_nm(*p, v, a, grade));
-          EXPECT_EQ(wheel_power_w(*p, v, a, g), wheel_power_w(*p, v, a, grade));
+          const double torque = p->wheel_radius_m / (p->gear_ratio * p->driveline_eff) * (f + p->mass_kg * a);
+          const double power = (p->mass_kg * a + f) * v;
+          for (const double r : {resistance_n(*p, v, g), resistance_n(*p, v, grade)}) ASSERT_EQ(r, f) << v;
+          for (const double t : {motor_torque_nm(*p, v, a, g), motor_torque_nm(*p, v, a, grade)}) ASSERT_EQ(t, torque);
+          for (const double w : {wheel_power_w(*p, v, a, g), wheel_power_w(*p, v, a, grade)}) ASSERT_EQ(w, power);
+          const double mech = power * 0.01 / 3600.0;
+          const double eff = power > 0.0 ? map.efficiency(torque, motor_speed_radps(*p, v)) : 0.0;
           for (auto recup : {RecuperationModel::fiori2016, RecuperationModel::paper_literal}) {
-            const StepEnergy x = step_energy(*p, map, v, a, 0.01, g, recup);
-            const StepEnergy y = step_energy(*p, map, v, a, 0.01, grade, recup);
-            ASSERT_EQ(x.battery_wh, y.battery_wh) << v << " " << a << " " << grade;
-            ASSERT_EQ(x.mechanical_wh, y.mechanical_wh);
-            ASSERT_EQ(x.motor_eff, y.motor_eff);
+            double battery = 0.0;
+            if (power > 0.0) {
+              battery = mech / eff;
+            } else if (power < 0.0) {
+              const double eta = recuperation_efficiency(a);
+              battery = recup == RecuperationModel::fiori2016 ? mech * eta : (eta > 1e-6 ? mech / eta : 0.0);
+            }
+            const StepEnergy by_load = step_energy(*p, map, v, a, 0.01, g, recup);
+            const StepEnergy by_grade = step_energy(*p, map, v, a, 0.01, grade, recup);
+            for (const StepEnergy& x : {by_load, by_grade}) {
+              ASSERT_EQ(x.battery_wh, battery) << v << " " << a << " " << grade;
+              ASSERT_EQ(x.mechanical_wh, mech);
+              ASSERT_EQ(x.motor_eff, eff);
+            }
           }
         }
       }
