@@ -14,6 +14,13 @@ option(GREENWAVE_FUZZ "clang build of the libFuzzer targets only (tests/fuzz)" O
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(GreenwaveTargets)
 
+if(CMAKE_CROSSCOMPILING)
+  # The ECU image for a microcontroller (the `cortex-m7` preset): the firmware, the HAL
+  # interfaces it runs on and the board's support, nothing of the host (docs/target.md).
+  include(GreenwaveTargetImage)
+  return()
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
@@ -34,6 +41,10 @@ endif()
 if(GREENWAVE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
+
+# SecOC's AES-128 CMAC: Debian's libmbedcrypto on the host (the target image builds its own
+# from Debian's source package, cmake/GreenwaveTargetImage.cmake).
+find_library(GW_MBEDCRYPTO mbedcrypto REQUIRED)
 
 # Layers, bottom up. Each directory owns its CMakeLists.txt.
 add_subdirectory(can_dbc)

@@ -11,6 +11,7 @@
 #include "sim_host/cli/cli_checks.hpp"
 #include "sim_host/cli/compare_command.hpp"
 #include "sim_host/cli/run_command.hpp"
+#include "sim_host/cli/target_command.hpp"
 #include "sim_host/planning/plan_command.hpp"
 #include "sim_host/profile/profile_report.hpp"
 #include "sim_host/scenario/gain_presets.hpp"
@@ -138,6 +139,16 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--vehicle", plan_vehicle, "1-based platoon index")->required();
   plan_cmd->add_option("--out", plan_csv, "CSV file (s_m,v_mps,t_s,a_mps2)")->required();
 
+  std::string tcal_scenario, tcal_out;
+  int tcal_vehicle = 1;
+  bool tcal_deterministic = false;
+  auto* tcal_cmd = app.add_subcommand("target-calibration",
+                                      "write one vehicle's calibration sector for the target ECU image (docs/target.md)");
+  tcal_cmd->add_option("--scenario", tcal_scenario, "scenario name or .toml path")->required();
+  tcal_cmd->add_option("--vehicle", tcal_vehicle, "1-based platoon index")->required();
+  tcal_cmd->add_option("--out", tcal_out, "calibration file (QEMU: -device loader,file=F,addr=0x00200000)")->required();
+  tcal_cmd->add_flag("--deterministic", tcal_deterministic, "the image sends 0 in its measurement fields");
+
   std::string preset = "paper", stab_csv;
   double kp = 0.0, kd = 0.0, ka = 0.0, h = 0.7, tau = 0.1, delay = 0.0, acc_h = 0.0;
   auto* stab_cmd = app.add_subcommand("stability", "internal and string stability of a CACC gain set");
@@ -195,6 +206,7 @@ int main(int argc, char** argv) {
   if (*cmp_cmd) return gw::sim::compare_command(cmp_ref, cmp_other, std::cout, std::cerr);
   if (*prof_cmd) return gw::sim::profile_command(prof_dir, std::cout, std::cerr);
   if (*plan_cmd) return plan_main(plan_scenario, plan_vehicle, plan_csv);
+  if (*tcal_cmd) return gw::sim::target_calibration_command(tcal_scenario, tcal_vehicle, tcal_out, tcal_deterministic, std::cerr);
   if (*stab_cmd)
     return stability_main(preset, static_cast<int>((kp_opt->count() > 0) + (kd_opt->count() > 0) + (ka_opt->count() > 0)), kp, kd, ka, h, tau, delay,
                           acc_h, stab_csv);
