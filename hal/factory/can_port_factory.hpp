@@ -2,7 +2,9 @@
 //   socketcan:<ifname>   raw SocketCAN (vcan0, can0)
 //   ubus:<channel>       user-space bus over shared memory (embedded default, multi-process)
 //   inproc:<channel>     in-process bus for tests
-// (ubus and inproc take ?wake=<group>, bus_uri.hpp)
+//   slcan:<path>         SLCAN (Lawicel serial-line CAN) on a tty, pty or UNIX socket, as the
+//                        PC side (the initiator: C, S<n>, O at open, C at close; hal/slcan/)
+// (ubus and inproc take ?wake=<group>, slcan ?baud=<n>&bitrate=<n>: bus_uri.hpp)
 // Returns nullptr and a message naming the URI on failure.
 #pragma once
 

@@ -14,3 +14,8 @@ gw_test(hal_ubus_safety_test SOURCES ubus_safety_test.cpp DEPS gw_hal_ubus)
 gw_test(hal_ubus_open_race_test SOURCES ubus_open_race_test.cpp DEPS gw_hal_ubus)
 gw_test(hal_ubus_ports_opened_test SOURCES ubus_ports_opened_test.cpp DEPS gw_hal_ubus)
 gw_test(hal_wake_group_test SOURCES wake_group_test.cpp DEPS gw_hal_factory gw_hal_ubus fmt::fmt)
+# SLCAN: the codec and the port against an in-memory stream, the host stream on a pty and a
+# UNIX socket, and the slcan: URI.
+gw_test(hal_slcan_codec_test SOURCES slcan_codec_test.cpp DEPS gw_hal_slcan)
+gw_test(hal_slcan_port_test SOURCES slcan_port_test.cpp DEPS gw_hal_slcan)
+gw_test(hal_slcan_host_test SOURCES slcan_host_test.cpp DEPS gw_hal_factory gw_hal_slcan_host)
