@@ -16,9 +16,11 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
+// The log's interface column: the URI without its scheme and options (?wake=, ?baud=).
 std::string channel_of(const std::string& uri) {
   const auto colon = uri.find(':');
-  return colon == std::string::npos ? uri : uri.substr(colon + 1);
+  const std::string rest = colon == std::string::npos ? uri : uri.substr(colon + 1);
+  return rest.substr(0, rest.find('?'));
 }
 
 std::uint64_t wall_us() {
@@ -32,7 +34,7 @@ int record_bus(const std::string& uri, const std::string& log_path, std::uint64_
   auto port = gw::hal::open_can_port(uri, error);
   if (!port) {
     std::cerr << "greenwave-trace: " << error << '\n';
-    return 1;
+    return 2;
   }
   gw::sim::trace::CandumpWriter writer(log_path, channel_of(uri));
   if (!writer.ok()) {
@@ -43,17 +45,24 @@ int record_bus(const std::string& uri, const std::string& log_path, std::uint64_
   std::signal(SIGTERM, on_signal);
   const auto start = std::chrono::steady_clock::now();
   std::uint64_t n = 0;
+  gw::hal::Status lost = gw::hal::Status::ok;  // closed / I/O error: the bus went away
   while (!g_stop && (max_frames == 0 || n < max_frames)) {
     if (seconds > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= seconds) break;
     gw::hal::CanFrame f;
-    if (port->receive(f, 100000) == gw::hal::Status::ok) {
+    const gw::hal::Status s = port->receive(f, 100000);
+    if (s == gw::hal::Status::ok) {
       writer.record(wall_us(), f);
       ++n;
+    } else if (s == gw::hal::Status::closed || s == gw::hal::Status::io_error) {
+      lost = s;
+      break;
     }
   }
   writer.close();
-  std::cerr << "greenwave-trace: recorded " << n << " frame(s) from " << uri << '\n';
-  return 0;
+  std::cerr << "greenwave-trace: recorded " << n << " frame(s) from " << uri;
+  if (lost != gw::hal::Status::ok) std::cerr << ", then the bus was lost (" << gw::hal::to_string(lost) << ")";
+  std::cerr << '\n';
+  return lost == gw::hal::Status::ok ? 0 : 1;
 }
 
 int replay_log(const std::string& log_path, const std::string& uri, bool as_fast_as_possible) {
@@ -66,7 +75,7 @@ int replay_log(const std::string& log_path, const std::string& uri, bool as_fast
   auto port = gw::hal::open_can_port(uri, error);
   if (!port) {
     std::cerr << "greenwave-trace: " << error << '\n';
-    return 1;
+    return 2;
   }
   gw::sim::trace::CandumpReader reader(in);
   gw::sim::trace::CandumpRecord rec;

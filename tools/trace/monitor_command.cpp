@@ -136,7 +136,9 @@ int monitor_buses(const MonitorOptions& opt) {
     out.flush();
   };
   draw(start);
-  while (!g_stop) {
+  const Bus* lost = nullptr;  // a bus whose port closed (an SLCAN peer gone, an interface removed)
+  hal::Status lost_status = hal::Status::ok;
+  while (!g_stop && lost == nullptr) {
     const std::uint64_t now = mono_ms();
     if (opt.seconds > 0 && static_cast<double>(now - start) >= opt.seconds * 1000.0) break;
     if (now - last_draw >= static_cast<std::uint64_t>(opt.refresh_ms)) draw(now);
@@ -146,7 +148,8 @@ int monitor_buses(const MonitorOptions& opt) {
       hal::CanFrame f;
       // Block briefly on the first bus only, so several buses are polled in turn.
       const std::uint64_t wait_us = i == 0 && !any ? 5000 : 0;
-      while (b.port->receive(f, any ? 0 : wait_us) == hal::Status::ok) {
+      hal::Status st;
+      while ((st = b.port->receive(f, any ? 0 : wait_us)) == hal::Status::ok) {
         any = true;
         ++b.frames;
         const int k = f.extended ? -1 : gw::dbc::find_message_index(f.id);
@@ -163,9 +166,18 @@ int monitor_buses(const MonitorOptions& opt) {
         }
         if (mono_ms() - last_draw >= static_cast<std::uint64_t>(opt.refresh_ms)) break;
       }
+      if ((st == hal::Status::closed || st == hal::Status::io_error) && lost == nullptr) {
+        lost = &b;
+        lost_status = st;
+      }
     }
   }
   draw(mono_ms());
+  if (lost != nullptr) {
+    std::fprintf(stderr, "greenwave-trace monitor: %s: the bus was lost (%s)\n", lost->uri.c_str(),
+                 hal::to_string(lost_status));
+    return 1;
+  }
   return 0;
 }
 
