@@ -4,6 +4,7 @@ gw_firmware_library(gw_hal)
 if(CMAKE_CROSSCOMPILING)
   # The target image: the firmware-rules backends and the board; the host backends need an OS.
   add_subdirectory(lockstep)
+  add_subdirectory(slcan)
   add_subdirectory(board)
 else()
   gw_add_subdirectories()

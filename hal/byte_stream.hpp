@@ -1,6 +1,6 @@
-// A byte pipe under a serial-line protocol (a UART, a tty, a socket): what SLCAN runs on
-// (hal/slcan). Firmware-visible, no OS header: the MCU's UART and the host's tty/socket both
-// implement it.
+// A byte pipe under a serial-line protocol (SLCAN, hal/slcan/): a UART on the target, a tty,
+// a pty or a UNIX socket on the host (hal/slcan/posix_byte_stream.hpp). Firmware-visible:
+// no OS header, no allocation.
 #pragma once
 
 #include <cstddef>
@@ -8,6 +8,7 @@
 
 namespace gw::hal {
 
+// A byte pipe under a serial-line protocol (a UART, a tty, a socket).
 class ByteStream {
  public:
   virtual ~ByteStream() = default;
