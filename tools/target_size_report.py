@@ -50,6 +50,8 @@ def sections(size_tool: str, elf: str) -> dict[str, int]:
 def folder_of(path: str, root: str) -> str:
     if not path:
         return "toolchain (newlib, libstdc++, libgcc)"
+    if not os.path.isabs(path):  # newlib's and libgcc's debug info names their build tree
+        return "toolchain (newlib, libstdc++, libgcc)"
     path = os.path.normpath(path)
     if "mbedtls" in path:
         return "mbedTLS (Debian source package)"
@@ -58,7 +60,7 @@ def folder_of(path: str, root: str) -> str:
     rel = os.path.relpath(path, root) if os.path.isabs(path) else path
     if rel.startswith("build"):
         parts = rel.split(os.sep)
-        return "can_dbc (generated)" if "generated" in parts else "build"
+        return "can_dbc (generated)" if "generated" in parts else "toolchain (newlib, libstdc++, libgcc)"
     parts = rel.split(os.sep)
     if parts[0] == "hal" and len(parts) > 2 and parts[1] == "board":
         return "/".join(parts[:3])

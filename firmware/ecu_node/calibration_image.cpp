@@ -10,6 +10,12 @@ namespace {
 
 constexpr std::uint8_t kMagic[4] = {'G', 'W', 'C', 'L'};
 
+// A tripwire for visit_fields(): a member added to the calibration or the node options
+// changes these sizes (the same on the x86-64 host and the Cortex-M7), and must be added to
+// the field list below (and kCalibrationFormat raised) before this compiles again.
+static_assert(sizeof(EcuCalibration) == 736, "EcuCalibration changed: update visit_fields() and kCalibrationFormat");
+static_assert(sizeof(EcuNodeOptions) == (sizeof(void*) == 8 ? 80U : 72U), "EcuNodeOptions changed: update visit_fields() and kCalibrationFormat");
+
 // Little-endian field writer into a bounded buffer; a write past the end sets `full`.
 class Writer {
  public:
@@ -171,6 +177,12 @@ void visit_fields(Io& io, Img& img) {
   io.f64(v.accel_min_mps2);
   io.f64(v.length_m);
   io.f64(v.driveline_lag_s);
+  io.f64(v.motor.copper_k_c);
+  io.f64(v.motor.iron_k_i);
+  io.f64(v.motor.windage_k_w);
+  io.f64(v.motor.constant_c_w);
+  io.f64(v.motor.torque_max_nm);
+  io.f64(v.motor.speed_max_radps);
   io.f64(c.predecessor_length_m);
   io.f64(c.route_length_m);
   io.f64(c.ds_m);

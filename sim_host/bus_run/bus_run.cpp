@@ -8,7 +8,9 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <memory>
 #include <optional>
 
@@ -26,6 +28,8 @@
 #include "sim_host/host_sim/host_simulator.hpp"
 #include "sim_host/host_sim/progress_line.hpp"
 #include "sim_host/runner/ecu_config.hpp"
+#include "sim_host/target/target_image.hpp"
+#include "sim_host/target/target_report.hpp"
 
 namespace gw::sim {
 
@@ -103,6 +107,8 @@ class BusRun {
   void boot_inproc_node(int index0);
   void restart_inproc_node(int node);
   bool spawn_ecus();
+  bool start_target(int k, std::string& uri);
+  void write_target_report(int k) const;
   std::vector<std::string> ecu_command_line(int k) const;
   void restart_ecu_process(int node);
   std::function<bool(int)> join_test();
@@ -115,6 +121,8 @@ class BusRun {
   // with `suffix` in ecu/.
   std::string bus_channel(int k) const { return t_.scheme == "ubus" ? ubus_ns_.channel(k) : channel_name(k); }
   std::string interface(int k) const { return fmt::format("{}{}", t_.prefix, k); }
+  bool is_target(int k) const { return o_.target_node == k; }
+  std::string target_socket(int k) const { return fmt::format("/tmp/gw{}-target-{:02}.sock", ::getpid(), k); }
   std::string ecu_file(int k, const std::string& suffix) const {
     return fmt::format("{}/ecu/{}.{}", o_.out_dir, channel_name(k), suffix);
   }
@@ -210,7 +218,8 @@ bool BusRun::open_host_ports() {
         t_.scheme == "socketcan" ? fmt::format("socketcan:{}", interface(k)) : fmt::format("{}:{}", t_.scheme, ch);
     if (t_.scheme == "ubus" && spawn_) hal::ubus_remove(ch);
     std::string err;
-    auto port = hal::open_can_port(uri + wake_option_, err);
+    if (is_target(k) && !start_target(k, uri)) return false;
+    auto port = hal::open_can_port(is_target(k) ? uri : uri + wake_option_, err);
     if (!port) return fail(1, fmt::format("cannot open channel {}: {}", uri, err));
     host_ports_.push_back(std::move(port));
     if (t_.scheme == "inproc") {
@@ -267,6 +276,7 @@ bool BusRun::spawn_ecus() {
     for (int k = 1; k <= n_; ++k) rx_before_.push_back(socketcan_receivers(interface(k)));
   node_args_.resize(static_cast<std::size_t>(n_));
   for (int k = 1; k <= n_; ++k) {
+    if (is_target(k)) continue;  // started with its channel (start_target)
     std::vector<std::string> args = ecu_command_line(k);
     std::string err;
     if (!procs_.spawn(k, ecu_binary_, args, ecu_file(k, "out"), err)) return fail(1, err);
@@ -319,7 +329,10 @@ void BusRun::restart_ecu_process(int node) {
 // kernel's receive lists). SocketCAN, attached: the host cannot tell who is on an interface,
 // so an absent ECU shows as a late first tick, named by node.
 std::function<bool(int)> BusRun::join_test() {
-  if (t_.scheme == "ubus") return [this](int k) { return hal::ubus_ports_opened(bus_channel(k)) >= 2; };
+  // The target's UART is connected once its port opened: QEMU holds what the host sends
+  // until the image reads it, so the target sees every frame from the first.
+  if (t_.scheme == "ubus")
+    return [this](int k) { return is_target(k) || hal::ubus_ports_opened(bus_channel(k)) >= 2; };
   if (t_.scheme == "socketcan" && spawn_ && !rx_before_.empty() && rx_before_.front() >= 0)
     return [this](int k) { return socketcan_receivers(interface(k)) > rx_before_[static_cast<std::size_t>(k - 1)]; };
   return {};
@@ -380,10 +393,59 @@ bool BusRun::run_host() {
   return true;
 }
 
+// Vehicle k's ECU as the target image under QEMU: its calibration sector in ecu/gwKK.cal, QEMU
+// listening on a UNIX socket for UART0, the console in ecu/gwKK.out; `uri` becomes the SLCAN
+// link the host opens once QEMU is up.
+bool BusRun::start_target(int k, std::string& uri) {
+  std::string err;
+  const auto cal = target_calibration(s_, k - 1, o_.deterministic, err);
+  std::filesystem::create_directories(o_.out_dir + "/ecu");
+  if (cal.empty() || !write_target_calibration(ecu_file(k, "cal"), cal, err)) return fail(1, err);
+  const std::string sock = target_socket(k);
+  std::filesystem::remove(sock);
+  QemuTarget t;
+  t.qemu = o_.qemu;
+  t.elf = o_.target_image;
+  t.calibration = ecu_file(k, "cal");
+  t.can_socket = sock;
+  t.icount_shift = o_.target_icount_shift;
+  std::vector<std::string> argv = qemu_command(t);
+  argv.erase(argv.begin());
+  if (!procs_.spawn(k, o_.qemu, argv, ecu_file(k, "out"), err)) return fail(1, err);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!std::filesystem::exists(sock)) {
+    if (auto dead = procs_.poll_exited(); !dead.empty())
+      return fail(1, fmt::format("the target ECU of vehicle {} (QEMU) {} before listening on {} (see {})", k,
+                                 dead.front().why, sock, ecu_file(k, "out")));
+    if (seconds_since(t0) > o_.attach_timeout_s)
+      return fail(1, fmt::format("the target ECU of vehicle {} (QEMU) did not open {} within {:.0f} s", k, sock,
+                                 o_.attach_timeout_s));
+    sleep_ms(5);
+  }
+  uri = "slcan:" + sock;
+  return true;
+}
+
+// The target's console report as ecu/gwKK.json, the schema of a greenwave-ecu --stats-json.
+void BusRun::write_target_report(int k) const {
+  std::filesystem::remove(target_socket(k));
+  std::ifstream in(ecu_file(k, "out"));
+  const std::string console((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string why;
+  const nlohmann::json j = target_stats_json(console, o_.target_icount_shift, why);
+  if (j.is_null()) {
+    fmt::print(stderr, "greenwave: target ECU of vehicle {}: {} ({})\n", k, why, ecu_file(k, "out"));
+    return;
+  }
+  std::ofstream out(ecu_file(k, "json"));
+  out << j.dump(2) << "\n";
+}
+
 // The ECUs' own reports (spawned processes once reaped) and the run's verdict.
 void BusRun::collect_outcome() {
   r_.host.result.transport = t_.scheme == "socketcan" ? o_.bus : t_.scheme;
   if (spawn_) procs_.reap_all(5.0);
+  if (o_.target_node > 0) write_target_report(o_.target_node);
   std::vector<std::string> stats_files;
   if (spawn_)
     for (int k = 1; k <= n_; ++k) stats_files.push_back(ecu_file(k, "json"));

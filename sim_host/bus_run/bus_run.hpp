@@ -34,6 +34,12 @@ struct BusRunOptions {
   bool deterministic = false; // ECUs send 0 for host-clock measurements (greenwave-ecu --deterministic)
   bool traces = true;         // the host's candump log per channel (<out>/can/gwNN.log)
   HeapProbe* heap_probe = nullptr;  // counts the host's run-phase allocations (null = not counted)
+  // --ecu-target qemu:K (docs/target.md): vehicle K's ECU is the Cortex-M7 image under QEMU,
+  // on an SLCAN link (its UART) instead of a ubus channel; 0 = none.
+  int target_node = 0;
+  std::string target_image;  // greenwave-ecu-m7.elf
+  std::string qemu;          // qemu-system-arm, a full path
+  int target_icount_shift = 0;
 };
 
 struct BusRunOutcome {

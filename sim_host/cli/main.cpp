@@ -98,6 +98,9 @@ int main(int argc, char** argv) {
                       "ubus: wait this long for every ECU to join its channel (spawned or attached)")
       ->check(finite_number(Bound::positive));
   run_cmd->add_option("--ecu-binary", run.ecu_binary, "the ECU executable to start (default: greenwave-ecu next to greenwave)");
+  run_cmd->add_option("--ecu-target", run.ecu_target,
+                      "qemu:K: vehicle K's ECU is the Cortex-M7 image (cortex-m7 preset) under QEMU's mps2-an500, on "
+                      "SLCAN, beside greenwave-ecu processes on ubus (docs/target.md)");
   run_cmd->add_option("--v2v-latency-ms", run.v2v_latency_ms, "V2V relay latency beyond the one-tick minimum [ms]")
       ->check(finite_number(Bound::non_negative));
   run_cmd->add_option("--v2v-jitter-ms", run.v2v_jitter_ms, "uniform V2V jitter on top of the latency [ms]")

@@ -1,4 +1,5 @@
 #include "sim_host/cli/run_command.hpp"
+#include "sim_host/cli/ecu_target_option.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -80,7 +81,7 @@ const char* first_given(const RunOptions& o, std::initializer_list<const char*> 
 constexpr std::initializer_list<const char*> kBusOptions = {
     "--clock",    "--attach",     "--attach-timeout-s", "--ecu-binary",     "--v2v-latency-ms",
     "--v2v-jitter-ms", "--v2v-loss", "--seed",          "--v2v-outage",     "--delay-sync",
-    "--tick-timeout-s", "--ecu-traces", "--deterministic", "--progress", "--no-traces"};
+    "--tick-timeout-s", "--ecu-traces", "--deterministic", "--progress", "--no-traces", "--ecu-target"};
 
 }  // namespace
 
@@ -211,8 +212,11 @@ bool prepare_faults(const RunOptions& opt, const Scenario& s, BusRunOptions& b, 
 
 // The platoon as ECUs on a bus (sim_host/bus_run/bus_run.hpp). Whatever happens, the results
 // and traces recorded so far are written before returning.
-int run_on_bus(const RunOptions& opt, const Scenario& s, std::ostream& out, std::ostream& err) {
+int run_on_bus(const RunOptions& opt, const Scenario& s, const EcuTarget& target, std::ostream& out, std::ostream& err) {
   BusRunOptions b;
+  b.target_node = target.node;
+  b.target_image = target.image;
+  b.qemu = target.qemu;
   b.bus = opt.bus;
   b.attach = opt.attach;
   b.attach_timeout_s = opt.attach_timeout_s;
@@ -458,6 +462,12 @@ int run_command(const RunOptions& opt, std::ostream& out, std::ostream& err) {
     fmt::print(err, "greenwave: {}\n", e);
     return 2;
   }
+  EcuTarget target;
+  if (!opt.ecu_target.empty())
+    if (const std::string e = check_ecu_target(opt, s, target); !e.empty()) {
+      fmt::print(err, "greenwave: {}\n", e);
+      return 2;
+    }
   if (opt.plant != "builtin") fmt::print(out, "plant: {}{}\n", opt.plant, opt.sumo_gui ? " (sumo-gui)" : "");
   RunResult r;
   if (opt.controller == "baseline") {
@@ -477,7 +487,7 @@ int run_command(const RunOptions& opt, std::ostream& out, std::ostream& err) {
     r.transport = "direct";
     for (const auto& v : r.vehicles) fmt::print(out, "{}\n", v.decision);
   } else {
-    return run_on_bus(opt, s, out, err);
+    return run_on_bus(opt, s, target, out, err);
   }
   if (const std::string e = write_results(r, opt.out_dir); !e.empty()) {
     fmt::print(err, "greenwave: the run completed but its results could not be written: {}\n", e);

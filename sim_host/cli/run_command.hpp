@@ -23,6 +23,7 @@ struct RunOptions {
   bool attach = false;             // ECUs are started by someone else (HIL)
   double attach_timeout_s = 60.0;  // how long to wait for every ECU to join (ubus)
   std::string ecu_binary;          // default: greenwave-ecu next to greenwave
+  std::string ecu_target;          // "qemu:K": vehicle K's ECU on the emulated Cortex-M7 (docs/target.md)
   double v2v_latency_ms = 0.0;
   double v2v_jitter_ms = 0.0;
   double v2v_loss = 0.0;

@@ -18,6 +18,10 @@ MEMORY
 /* The main stack (reset, interrupts, the idle loop); the tasks run on their own stacks. */
 __main_stack_size = 8K;
 
+/* The calibration sector: symbols only, no section, so the ELF loads nothing there. */
+__calibration_start = ORIGIN(CALIB);
+__calibration_end = ORIGIN(CALIB) + LENGTH(CALIB);
+
 ENTRY(gw_reset_handler)
 
 SECTIONS
@@ -46,13 +50,6 @@ SECTIONS
     KEEP(*(.init_array))
     __init_array_end = .;
   } > FLASH
-
-  .calibration (NOLOAD) :
-  {
-    __calibration_start = .;
-    . = . + LENGTH(CALIB);
-    __calibration_end = .;
-  } > CALIB
 
   .data : ALIGN(8)
   {
