@@ -17,7 +17,7 @@ set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 # plans are checked against the host's to 1e-9).
 set(GW_TARGET_CPU_FLAGS "-mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb")
 set(CMAKE_C_FLAGS_INIT "${GW_TARGET_CPU_FLAGS} -ffunction-sections -fdata-sections -ffp-contract=off")
-set(CMAKE_CXX_FLAGS_INIT "${GW_TARGET_CPU_FLAGS} -ffunction-sections -fdata-sections -ffp-contract=off -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit")
+set(CMAKE_CXX_FLAGS_INIT "${GW_TARGET_CPU_FLAGS} -ffunction-sections -fdata-sections -ffp-contract=off -fstack-usage -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit")
 set(CMAKE_ASM_FLAGS_INIT "${GW_TARGET_CPU_FLAGS}")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "${GW_TARGET_CPU_FLAGS} -nostartfiles -specs=nano.specs -Wl,--gc-sections")
 

@@ -4,14 +4,18 @@
 Usage: target_size_report.py --elf IMAGE.elf --nm arm-none-eabi-nm --size arm-none-eabi-size
                              --source-root REPO [--out IMAGE.size.json]
                              [--ram-budget BYTES] [--flash-budget BYTES]
+                             [--stack-usage-dir BUILD_DIR] [--max-frame BYTES]
 
 Flash and RAM per section (`size -A`), and per source folder (firmware/planner, hal/board/…,
 mbedTLS, the C library) from every defined symbol (`nm -S -l`: its size, its kind and the
 source file its debug information names). Flash = code, read-only data, the vector table, the
 init array and the load image of .data; RAM = .data + .bss (the EcuNode, every task stack, the
 crypto pool, …) + the main stack. Heap: the image must define no allocator (malloc, _sbrk,
-operator new); a defined one is reported and fails the check. Exit 1 when RAM, flash or heap
-is over its budget, 2 on bad input.
+operator new); a defined one is reported and fails the check. Stack frames: GCC's
+-fstack-usage files (*.su) under --stack-usage-dir; a function whose frame exceeds --max-frame
+(default 4096 B, half the 8 KiB main stack: init runs there) fails the check, since its frame
+alone would overrun a task's or the main stack. Exit 1 when RAM, flash, heap or a frame is over
+its budget, 2 on bad input.
 """
 
 from __future__ import annotations
@@ -87,6 +91,8 @@ def main() -> int:
     ap.add_argument("--out")
     ap.add_argument("--ram-budget", type=int, default=MIB)
     ap.add_argument("--flash-budget", type=int, default=2 * MIB)
+    ap.add_argument("--stack-usage-dir")
+    ap.add_argument("--max-frame", type=int, default=4096)
     a = ap.parse_args()
     if not os.path.isfile(a.elf):
         print(f"target_size_report: --elf {a.elf}: no such file", file=sys.stderr)
@@ -113,6 +119,18 @@ def main() -> int:
         if k in "bd":
             biggest.append((size, name, folder))
     biggest.sort(reverse=True)
+    frames = []
+    if a.stack_usage_dir:
+        for dirpath, _, files in os.walk(a.stack_usage_dir):
+            for f in files:
+                if not f.endswith(".su"):
+                    continue
+                with open(os.path.join(dirpath, f)) as fh:
+                    for line in fh:
+                        parts = line.rstrip("\n").split("\t")
+                        if len(parts) >= 3 and parts[1].isdigit():
+                            frames.append((int(parts[1]), re.sub(r"^.*?:\d+:\d+:", "", parts[0]), parts[2]))
+        frames.sort(reverse=True)
     report = {
         "elf": os.path.basename(a.elf),
         "sections": sec,
@@ -125,6 +143,8 @@ def main() -> int:
         "heap_symbols": sorted(heap),
         "per_folder": dict(sorted(per.items())),
         "largest_ram_objects": [{"name": n, "bytes": s, "folder": f} for s, n, f in biggest[:8]],
+        "largest_stack_frames": [{"function": n, "bytes": b, "kind": k} for b, n, k in frames[:8]],
+        "max_frame_budget_bytes": a.max_frame,
     }
     print(f"{report['elf']}: flash {flash} B of {a.flash_budget} ({100.0 * flash / a.flash_budget:.1f} %), "
           f"RAM {ram} B of {a.ram_budget} ({100.0 * ram / a.ram_budget:.1f} %, main stack "
@@ -143,6 +163,11 @@ def main() -> int:
         bad.append(f"RAM {ram} B > {a.ram_budget} B")
     if flash > a.flash_budget:
         bad.append(f"flash {flash} B > {a.flash_budget} B")
+    over = [f"{n} ({b} B)" for b, n, _ in frames if b > a.max_frame]
+    if over:
+        bad.append(f"stack frame over {a.max_frame} B: " + ", ".join(over))
+    if frames:
+        print(f"  largest stack frame: {frames[0][1]} {frames[0][0]} B (budget {a.max_frame} B per frame)")
     if heap:
         bad.append(f"a heap allocator is linked ({', '.join(sorted(heap))})")
     if bad:

@@ -60,7 +60,11 @@ void PlanTransfer::init(bool free_running_clock, bool fd) {
   new (&rx_) isotp::Channel(rx_config(free_running_clock, fd), *port_, rx_buf_, sizeof(rx_buf_));  // init-only placement, no heap
   tx_.~Channel();
   new (&tx_) isotp::Channel(tx_config(fd), *port_, tx_fc_buf_, sizeof(tx_fc_buf_));  // init-only placement, no heap
-  s_ = {};
+  // The state (≈ 89 KB: a trajectory table and a profile) is value-initialised in place:
+  // `s_ = {}` would build the zeroed State as a temporary on the caller's stack first, which
+  // an MCU's 8 KiB main stack does not hold.
+  s_.~State();
+  new (&s_) State{};
 }
 
 void PlanTransfer::queue(const hal::CanFrame& f) {

@@ -27,6 +27,7 @@ function(gw_target_image name)
     COMMAND ${GREENWAVE_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/tools/target_size_report.py
             --elf $<TARGET_FILE:${name}> --nm ${CMAKE_NM} --size ${CMAKE_SIZE}
             --source-root ${PROJECT_SOURCE_DIR} --out $<TARGET_FILE_DIR:${name}>/${name}.size.json
+            --stack-usage-dir ${PROJECT_BINARY_DIR}
     VERBATIM)
 endfunction()
 

@@ -16,6 +16,9 @@ CmsdkUart& can_uart();
 // The calibration sector's bytes (mps2_an500.ld CALIB).
 const std::uint8_t* calibration_sector();
 std::size_t calibration_sector_size();
+// The main stack (reset, init, interrupts): its size and its deepest use so far [bytes].
+std::size_t main_stack_size();
+std::size_t main_stack_high_water();
 
 }  // namespace gw::board
 

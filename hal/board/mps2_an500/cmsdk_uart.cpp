@@ -18,6 +18,9 @@ void CmsdkUart::start(bool rx_irq, unsigned irq) {
 
 void CmsdkUart::on_rx_interrupt() {
   const std::uint64_t t0 = isr_enter();
+  // The interrupt is cleared before the register is drained: a byte that arrives after the
+  // last read raises it again (cleared after, it would sit in the register unannounced).
+  reg(base_ + kUartIntStatus) = kUartIntRx;
   const std::uint32_t state = reg(base_ + kUartState);
   if ((state & kUartStateRxOverrun) != 0U) {
     overruns_ = overruns_ + 1U;
@@ -34,7 +37,6 @@ void CmsdkUart::on_rx_interrupt() {
       head_ = next;
     }
   }
-  reg(base_ + kUartIntStatus) = kUartIntRx;
   isr_leave(t0);
 }
 

@@ -61,6 +61,8 @@ void report() {
       .text(" mac_fail_beacon ").dec(sc.mac_fail_beacon).text(" replay_spat ").dec(sc.replay_spat)
       .text(" replay_beacon ").dec(sc.replay_beacon).text(" unpaired ").dec(sc.unpaired)
       .text(" no_reference ").dec(sc.no_reference).text(" malformed ").dec(sc.malformed).end();
+  console().text("main_stack hwm ").dec(gw::board::main_stack_high_water()).text(" bytes ")
+      .dec(gw::board::main_stack_size()).end();
   for (std::size_t i = 0; i < gw::fw::kTaskCount; ++i) {
     report_task(gw::fw::kTaskTable[i].name, g_node.task_stats(static_cast<gw::fw::TaskId>(i)), g_stacks.high_water(i),
                 g_stacks.size(i));

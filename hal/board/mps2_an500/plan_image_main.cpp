@@ -53,6 +53,8 @@ int gw_image_main() {
     console().text("plan light ").dec(i).text(" step ").sdec(r.lights[i].step).text(" arrival_s ")
         .bits(r.lights[i].arrival_s).text(" green ").dec(r.lights[i].green ? 1U : 0U).end();
   }
+  console().text("main_stack hwm ").dec(gw::board::main_stack_high_water()).text(" bytes ")
+      .dec(gw::board::main_stack_size()).end();
   console().text("plan done").end();
   return 0;
 }

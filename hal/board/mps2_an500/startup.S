@@ -1,5 +1,5 @@
 /* Reset entry of the ECU image (Armv7-M): main stack, FPU access, .data copied from flash,
- * .bss zeroed, then gw_board_start (vectors.cpp: static constructors, the image's main).
+ * .bss zeroed, the main stack painted, then gw_board_start (vectors.cpp: static constructors, the image's main).
  * Written in assembly so that no compiler-generated code runs before the FPU is enabled
  * (CPACR, Armv7-M Architecture Reference Manual B3.2.20) or before .data/.bss exist. */
   .syntax unified
@@ -35,6 +35,16 @@ gw_reset_handler:
   str r3, [r0], #4
   b 3b
 4:
+  ldr r0, =__main_stack_limit     /* paint the main stack below its top 64 bytes: */
+  ldr r1, =__main_stack_top       /* its high-water mark is the deepest word changed */
+  sub r1, r1, #64
+  ldr r3, =0xA5A5A5A5
+6:
+  cmp r0, r1
+  bhs 7f
+  str r3, [r0], #4
+  b 6b
+7:
   bl gw_board_start
 5:
   b 5b

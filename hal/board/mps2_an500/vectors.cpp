@@ -11,6 +11,7 @@ extern "C" {
 void gw_reset_handler();
 void gw_systick_handler();
 extern std::uint32_t __main_stack_top;
+extern std::uint32_t __main_stack_limit;
 extern std::uint8_t __calibration_start;
 extern std::uint8_t __calibration_end;
 using InitFn = void (*)();
@@ -55,6 +56,15 @@ CmsdkUart& can_uart() { return g_uart0; }
 const std::uint8_t* calibration_sector() { return &__calibration_start; }
 std::size_t calibration_sector_size() {
   return static_cast<std::size_t>(&__calibration_end - &__calibration_start);
+}
+
+std::size_t main_stack_size() {
+  return static_cast<std::size_t>(&__main_stack_top - &__main_stack_limit) * sizeof(std::uint32_t);
+}
+std::size_t main_stack_high_water() {
+  const std::uint32_t* w = &__main_stack_limit;
+  while (w < &__main_stack_top && *w == 0xA5A5A5A5U) ++w;
+  return static_cast<std::size_t>(&__main_stack_top - w) * sizeof(std::uint32_t);
 }
 
 }  // namespace gw::board
