@@ -54,3 +54,10 @@ foreach(_atk forge-spat replay-spat forge-beacon flood)
             ${_channels} -- ${_extra})
   set_tests_properties(vm.secoc_attack_${_atk}_vcan PROPERTIES LABELS "vm;secoc" SKIP_RETURN_CODE 3 TIMEOUT 900 RESOURCE_LOCK vm)
 endforeach()
+# SLCAN against the Linux slcan driver: slcand on one pty of a pair, greenwave-trace's slcan:
+# on the other, cansend -> record and replay -> candump (tests/slcan/pty_relay.py joins them).
+add_test(NAME vm.slcan_kernel_interop
+  COMMAND ${GW_VM} --timeout 600 --out ${CMAKE_CURRENT_BINARY_DIR}/slcan_kernel_interop -- /bin/sh
+          ${CMAKE_CURRENT_SOURCE_DIR}/slcan_kernel_interop.sh $<TARGET_FILE:greenwave-trace>
+          ${CMAKE_CURRENT_SOURCE_DIR}/slcan_reference.log ${CMAKE_CURRENT_BINARY_DIR}/slcan_kernel_interop)
+set_tests_properties(vm.slcan_kernel_interop PROPERTIES LABELS "vm;slcan" SKIP_RETURN_CODE 3 TIMEOUT 900 RESOURCE_LOCK vm)
