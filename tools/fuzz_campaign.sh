@@ -13,11 +13,12 @@ while getopts "r:t:b:" o; do
 done
 shift $((OPTIND - 1))
 targets=("$@")
-((${#targets[@]})) || targets=(frame_decoder e2e_receiver isotp_receiver traj_table candump_line scenario_toml bus_uri)
+((${#targets[@]})) || targets=(frame_decoder e2e_receiver isotp_receiver traj_table candump_line scenario_toml bus_uri slcan_parser)
 # Input size caps: enough for every structure the target parses (a full ISO-TP transfer of a
 # short table, a scenario file), small enough to keep the execution rate up.
 declare -A maxlen=([frame_decoder]=1024 [e2e_receiver]=1024 [isotp_receiver]=2200 [traj_table]=4096
-                   [candump_line]=256 [scenario_toml]=8192 [bus_uri]=128)
+                   [candump_line]=256 [scenario_toml]=8192 [bus_uri]=128
+                   [slcan_parser]=512)
 out="$here/build/fuzz-campaign"
 mkdir -p "$out"
 printf '%-16s %12s %8s %9s %6s %7s %s\n' target execs wall_s exec/s cov ft crashes

@@ -8,12 +8,6 @@ using slcan::LineError;
 using slcan::LineKind;
 using slcan::Reply;
 
-SlcanPort::SlcanPort(ByteStream& stream, const SlcanConfig& config)
-    : stream_(stream),
-      config_(config),
-      open_(config.role == SlcanRole::device && config.open_at_start),
-      bitrate_code_(config.bitrate_code) {}
-
 void SlcanPort::finish() {
   if (config_.role == SlcanRole::initiator && open_) (void)close();
 }

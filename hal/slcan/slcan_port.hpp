@@ -88,7 +88,14 @@ class SlcanPort final : public CanPort, private slcan::LineSink {
   static constexpr std::size_t kReadChunk = 64;      // bytes taken from the stream per read
 
   // The stream must outlive the port. The channel starts closed (device: unless open_at_start).
-  SlcanPort(ByteStream& stream, const SlcanConfig& config);
+  // Inline, with the destructor and every virtual: the class has no key function and its vtable
+  // is emitted only where a port is made, so host code built with RTTI (UBSan's vptr check)
+  // gets its type info although this library is built without.
+  SlcanPort(ByteStream& stream, const SlcanConfig& config)
+      : stream_(stream),
+        config_(config),
+        open_(config.role == SlcanRole::device && config.open_at_start),
+        bitrate_code_(config.bitrate_code) {}
   // An open initiator writes C on the way out, like close().
   ~SlcanPort() override { finish(); }
   SlcanPort(const SlcanPort&) = delete;
@@ -101,9 +108,7 @@ class SlcanPort final : public CanPort, private slcan::LineSink {
   // Device: Status::invalid_argument.
   Status close();
 
-  // Every virtual is inline, forwarding to the .cpp: the class has no key function, so host
-  // code built with RTTI (UBSan's vptr check) gets its type info although this library is
-  // built without.
+  // The virtuals forward to the .cpp (see the constructor).
   Status send(const CanFrame& frame) override { return send_frame(frame); }
   Status receive(CanFrame& frame, std::uint64_t timeout_us) override { return receive_frame(frame, timeout_us); }
   // dropped = bad lines other than invalid commands + dropped_closed + fd_refused +

@@ -3,7 +3,7 @@
 #     the fuzz_* executables, everything instrumented with ASan + UBSan + coverage;
 #   * the normal (GCC) build with tests: builds that clang tree as an external project in
 #     <build>/fuzz and runs each target for a short fixed budget on its committed corpus.
-set(GW_FUZZ_TARGETS frame_decoder e2e_receiver isotp_receiver traj_table candump_line scenario_toml bus_uri)
+set(GW_FUZZ_TARGETS frame_decoder e2e_receiver isotp_receiver traj_table candump_line scenario_toml bus_uri slcan_parser)
 
 if(GREENWAVE_FUZZ)
   set(_deps_frame_decoder gw_can_codec)
@@ -13,6 +13,7 @@ if(GREENWAVE_FUZZ)
   set(_deps_candump_line gw_trace)
   set(_deps_scenario_toml gw_scenario)
   set(_deps_bus_uri gw_bus_uri)
+  set(_deps_slcan_parser gw_hal_slcan)
   add_custom_target(gw_fuzz_targets)
   foreach(t ${GW_FUZZ_TARGETS})
     gw_executable(fuzz_${t} SOURCES fuzz_${t}.cpp DEPS ${_deps_${t}})
