@@ -32,6 +32,8 @@ REQUIRED = [
     "CLI: unknown flag", "CLI: missing value", "CLI: conflicting pair",
     "bus URI: unknown scheme", "bus URI: missing interface", "bus URI: no permission",
     "bus URI: ubus channel owned by another user",
+    "bus URI: slcan: no device path", "bus URI: slcan: bit rate without an S code", "bus URI: slcan: no such device",
+    "bus URI: slcan: line speed on a UNIX socket",
     "output: directory not writable", "output: disk full", "output: the source tree",
 ]
 
