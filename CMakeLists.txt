@@ -14,6 +14,12 @@ option(GREENWAVE_FUZZ "clang build of the libFuzzer targets only (tests/fuzz)" O
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(GreenwaveTargets)
 
+# The DP's slicing per 10 ms period (firmware/scheduler/task_table.hpp): units per slice and
+# slices per period, sized so that a slice fits its budget on the core the image runs on. The
+# host's: 20 × 5 (firmware/planner/README.md "Slices"); the cross build sets its own.
+set(GREENWAVE_DP_UNITS_PER_SLICE 20 CACHE STRING "DP work units per dp_slice")
+set(GREENWAVE_DP_SLICES_PER_PERIOD 5 CACHE STRING "dp_slice slices per 10 ms period")
+
 if(CMAKE_CROSSCOMPILING)
   # The ECU image for a microcontroller (the `cortex-m7` preset): the firmware, the HAL
   # interfaces it runs on and the board's support, nothing of the host (docs/target.md).
@@ -45,6 +51,9 @@ endif()
 # SecOC's AES-128 CMAC: Debian's libmbedcrypto on the host (the target image builds its own
 # from Debian's source package, cmake/GreenwaveTargetImage.cmake).
 find_library(GW_MBEDCRYPTO mbedcrypto REQUIRED)
+
+add_compile_definitions(GW_DP_UNITS_PER_SLICE=${GREENWAVE_DP_UNITS_PER_SLICE}
+                        GW_DP_SLICES_PER_PERIOD=${GREENWAVE_DP_SLICES_PER_PERIOD})
 
 # Layers, bottom up. Each directory owns its CMakeLists.txt.
 add_subdirectory(can_dbc)

@@ -37,6 +37,14 @@ target_compile_definitions(gw_mbedcrypto_target PUBLIC MBEDTLS_CONFIG_FILE="gw_m
 target_compile_options(gw_mbedcrypto_target PRIVATE -O2)
 set(GW_MBEDCRYPTO gw_mbedcrypto_target)
 
+# A dp_slice on the Cortex-M7: 4 DP units (paper-route units cost up to ≈ 133 000 instructions,
+# so 4 are ≤ 600 µs at 600 MHz), 8 per period (8 × 600 µs with control and planning in 10 ms);
+# docs/target.md "Slices".
+set(GREENWAVE_DP_UNITS_PER_SLICE 4 CACHE STRING "DP work units per dp_slice" FORCE)
+set(GREENWAVE_DP_SLICES_PER_PERIOD 8 CACHE STRING "dp_slice slices per 10 ms period" FORCE)
+add_compile_definitions(GW_DP_UNITS_PER_SLICE=${GREENWAVE_DP_UNITS_PER_SLICE}
+                        GW_DP_SLICES_PER_PERIOD=${GREENWAVE_DP_SLICES_PER_PERIOD})
+
 add_subdirectory(can_dbc)
 add_subdirectory(firmware)
 add_subdirectory(hal)

@@ -69,13 +69,18 @@ inline constexpr TaskSpec kPlanningTask{.id = TaskId::planning, .name = "plannin
                                         .period_us = 10 * kBasePeriodUs, .budget_us = 3'000, .priority = 2,
                                         .stack_bytes = 16 * 1024, .every_hold_release = true,
                                         .work_units = 0, .max_slices = 0};
-// 5 slices × 20 units = kPlannerUnitsPerSlice DP units per 10 ms, the planner's measured
-// figure; how many periods a solve takes, and the cost of a unit, are in
-// firmware/planner/README.md ("Slices").
+// The DP's slicing is the platform's, set by the build (GREENWAVE_DP_UNITS_PER_SLICE and
+// GREENWAVE_DP_SLICES_PER_PERIOD in CMake): a slice must fit its 600 µs budget on the core the
+// image runs on. The host: 5 slices × 20 units = kPlannerUnitsPerSlice DP units per 10 ms, the
+// planner's measured figure (firmware/planner/README.md "Slices"). The Cortex-M7 image (the
+// cortex-m7 preset): 8 slices × 4 units, measured on the target ISA (docs/target.md "Slices").
+// Either way the plan is the same; only how many periods it takes differs.
+inline constexpr std::uint16_t kDpUnitsPerSlice = GW_DP_UNITS_PER_SLICE;
+inline constexpr std::uint16_t kDpSlicesPerPeriod = GW_DP_SLICES_PER_PERIOD;
 inline constexpr TaskSpec kDpSliceTask{.id = TaskId::dp_slice, .name = "dp_slice", .entry = &TaskBodies::dp_slices,
                                        .period_us = kBasePeriodUs, .budget_us = 600, .priority = 1,
                                        .stack_bytes = 16 * 1024, .every_hold_release = true,
-                                       .work_units = kPlannerUnitsPerSlice / 5, .max_slices = 5};
+                                       .work_units = kDpUnitsPerSlice, .max_slices = kDpSlicesPerPeriod};
 
 inline constexpr std::array<TaskSpec, kTaskCount> kTaskTable = {kControlTask, kPlanningTask, kDpSliceTask};
 
@@ -119,7 +124,7 @@ constexpr bool task_table_ok() {
   return worst_us < kBasePeriodUs;
 }
 static_assert(task_table_ok(), "task table inconsistent or over-committed");
-static_assert(kDpSliceTask.work_units * kDpSliceTask.max_slices == kPlannerUnitsPerSlice,
-              "DP work per period must be the planner's measured kPlannerUnitsPerSlice");
+static_assert(kDpSliceTask.work_units * kDpSliceTask.max_slices <= kPlannerUnitsPerSlice,
+              "DP work per period must be at most the planner's measured kPlannerUnitsPerSlice");
 
 }  // namespace gw::fw
