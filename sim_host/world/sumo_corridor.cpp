@@ -34,7 +34,12 @@ double sumo_route_start_s(const Scenario& s) {
   return pos.back() - s.vehicle(static_cast<int>(pos.size()) - 1).length_m - kSumoRouteTailMarginM;
 }
 
-std::string write_sumo_corridor(const Scenario& s, const std::string& dir, double insert_delay_s) {
+std::string write_sumo_corridor(const Scenario& s, const std::string& dir, double insert_delay_s,
+                                double main_yellow_s) {
+  for (std::size_t j = 0; j < s.lights.size(); ++j)
+    if (!(main_yellow_s >= 0.0 && main_yellow_s < s.lights[j].green_s))
+      throw SumoError(fmt::format("a {} s yellow does not fit into light {}'s {} s green", main_yellow_s, j + 1,
+                                  s.lights[j].green_s));
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw SumoError(fmt::format("cannot create {}: {}", dir, ec.message()));
@@ -73,7 +78,7 @@ std::string write_sumo_corridor(const Scenario& s, const std::string& dir, doubl
   for (std::size_t j = 0; j < lights; ++j) {
     const auto& l = s.lights[j];
     tll += fmt::format("  <tlLogic id=\"L{0}\" type=\"static\" programID=\"greenwave\" offset=\"{1:.3f}\">\n{2}  </tlLogic>\n",
-                       j + 1, l.offset_s + insert_delay_s, light_phases(s, j));
+                       j + 1, l.offset_s + insert_delay_s, light_phases(s, j, main_yellow_s));
     for (int lane = 0; lane < lanes; ++lane)
       tll += fmt::format(
           "  <connection from=\"e{1}\" to=\"e{0}\" fromLane=\"{2}\" toLane=\"{2}\" tl=\"L{0}\" linkIndex=\"{2}\"/>\n", j + 1,

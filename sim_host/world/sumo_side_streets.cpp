@@ -54,19 +54,24 @@ std::string side_street_connections(const Scenario& s, std::size_t j, bool tl) {
   return out;
 }
 
-std::string light_phases(const Scenario& s, std::size_t j) {
+std::string light_phases(const Scenario& s, std::size_t j, double main_yellow_s) {
   const auto& l = s.lights[j];
   const int lanes = s.traffic.main_lanes();
   auto phase = [](double d, const std::string& state) {
     return fmt::format("    <phase duration=\"{:.3f}\" state=\"{}\"/>\n", d, state);
   };
-  if (!s.traffic.side_streets.enabled) return phase(l.green_s, repeat('G', lanes)) + phase(l.red_s, repeat('r', lanes));
-  // A cross-street yellow or all-red of 0 s is no phase at all.
+  // A yellow or all-red of 0 s is no phase at all.
   auto phase_if = [&](double d, const std::string& state) { return d > 0.0 ? phase(d, state) : std::string(); };
+  const bool side = s.traffic.side_streets.enabled;
+  const std::string cross_red = side ? "rr" : "";
+  // The main road's green, its yellow as the last main_yellow_s of it.
+  const std::string main_go = phase(l.green_s - main_yellow_s, repeat('G', lanes) + cross_red) +
+                              phase_if(main_yellow_s, repeat('y', lanes) + cross_red);
+  if (!side) return main_go + phase(l.red_s, repeat('r', lanes));
   const auto& t = s.traffic.side_streets;
   const std::string main_red = repeat('r', lanes);
-  return phase(l.green_s, repeat('G', lanes) + "rr") + phase(l.red_s - t.yellow_s - t.all_red_s, main_red + "GG") +
-         phase_if(t.yellow_s, main_red + "yy") + phase_if(t.all_red_s, main_red + "rr");
+  return main_go + phase(l.red_s - t.yellow_s - t.all_red_s, main_red + "GG") + phase_if(t.yellow_s, main_red + "yy") +
+         phase_if(t.all_red_s, main_red + "rr");
 }
 
 std::string side_street_flows(const Scenario& s) {

@@ -21,8 +21,9 @@ std::string side_street_edges(const Scenario& s);
 std::string side_street_connections(const Scenario& s, std::size_t j, bool tl);
 // Light j's phases, main road first: green_s with the main lanes green and the cross street
 // red, then inside red_s the cross street green, yellow (yellow_s) and red (all_red_s).
-// Without side streets: the main lanes green, then red.
-std::string light_phases(const Scenario& s, std::size_t j);
+// Without side streets: the main lanes green, then red. A main_yellow_s > 0 (< green_s) is
+// the main lanes' yellow, the last main_yellow_s of their green.
+std::string light_phases(const Scenario& s, std::size_t j, double main_yellow_s = 0.0);
 // <vType/>, <route/> and <flow/> lines of the side-street traffic (route-file body).
 std::string side_street_flows(const Scenario& s);
 
