@@ -4,7 +4,9 @@
 Reads <dir>/summary.json and <dir>/timeseries/vehicle_NN.csv and writes
   <dir>/fig_position_time.png  position over time, red phases drawn at each light (Fig. 3/5 top)
   <dir>/fig_speed.png          speed over time (Fig. 3/5 middle)
-  <dir>/fig_acceleration.png   acceleration over time (Fig. 3/5 bottom)
+  <dir>/fig_acceleration.png   acceleration over time (Fig. 3/5 bottom); the curves are the 10 Hz
+                               samples of timeseries/, the box names the max |a| of summary.txt
+                               (every control period) and any peak that falls between samples
   <dir>/fig_energy.png         energy per vehicle, leaders marked (Fig. 4/6)
 Usage: /usr/bin/python3 tools/plot_results.py <results dir>
 Exit 2 on a missing or malformed results folder (message names the file).
@@ -50,6 +52,33 @@ def load(dir_):
     return summary, series
 
 
+# A vehicle's max |a| (summary.json, every control period) this far above its largest plotted
+# sample is named in the acceleration figure: sampling a smooth curve at 10 Hz hides less
+# (<= 0.21 m/s^2 on the paper runs and their SUMO baselines); a one-step speed jump such as
+# SUMO's emergency stop hides far more.
+UNSAMPLED_PEAK_MPS2 = 1.0
+
+
+def acceleration_box(ax, vehicles, series):
+    """Writes what the table says about |a| into the figure, so the two agree: the platoon's
+    max |a| over every control period, and each peak the 10 Hz samples do not show."""
+    if not vehicles:
+        return []
+    top = max(vehicles, key=lambda v: v.get("max_abs_accel_mps2", 0.0))
+    lines = [f"max |a| over every control period (summary.txt): {top['max_abs_accel_mps2']:.2f} m/s² "
+             f"(vehicle {top['index']}); curves: 10 Hz samples"]
+    for v, s in zip(vehicles, series):
+        shown = max((abs(a) for a in s["a_mps2"]), default=0.0)
+        peak = v.get("max_abs_accel_mps2", 0.0)
+        if peak > shown + UNSAMPLED_PEAK_MPS2:
+            note = v.get("note", "")
+            lines.append(f"vehicle {v['index']}: {peak:.2f} m/s² between the samples (largest sample {shown:.2f})"
+                         + (f" — {note}" if note else ""))
+    ax.text(0.01, 0.99, "\n".join(lines), transform=ax.transAxes, va="top", ha="left", fontsize=7, wrap=True,
+            bbox={"boxstyle": "round", "facecolor": "white", "alpha": 0.85})
+    return lines[1:]
+
+
 def label(v):
     role = "F" if v["role"] == "follower" else ("HC" if v["class"] == "heavy" else "L")
     return f"{v['index']} {role}"
@@ -81,6 +110,9 @@ def main():
         for v, s in zip(vehicles, series):
             leader = v["role"] == "leader"
             ax.plot(s["t_s"], [x * scale for x in s[key]], lw=1.6 if leader else 0.8, label=label(v))
+        if key == "a_mps2":
+            for line in acceleration_box(ax, vehicles, series):
+                print(f"fig_acceleration.png: {line}")
         if key == "s_m":
             draw_lights(ax, summary, t_end)
             ax.set_ylim(bottom=min(min(s["s_m"]) for s in series if s["s_m"]), top=summary.get("route_length_m", None))

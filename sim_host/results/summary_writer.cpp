@@ -1,5 +1,6 @@
 #include "sim_host/results/summary_writer.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -78,7 +79,8 @@ void write_summary_json(const RunResult& r, const std::string& path) {
                   {"red_crossings", v.red_crossings},
                   {"collisions", v.collisions},
                   {"light_arrival_s", v.light_arrival_s},
-                  {"decision", v.decision}});
+                  {"decision", v.decision},
+                  {"note", v.note}});
   }
   j["platoon"] = {{"avg_energy_wh", r.avg_energy_wh()}, {"avg_travel_time_s", r.avg_travel_time_s()}};
   // Written beside and renamed over: summary.json is either the previous file or a whole new
@@ -115,19 +117,21 @@ void write_timeseries_csv(const RunResult& r, const std::string& dir) {
 
 void print_summary(const RunResult& r, std::ostream& out) {
   fmt::print(out, "scenario {} — {} (transport: {})\n", r.scenario, r.controller, r.transport);
-  fmt::print(out, "{:>3} {:>5} {:>4} {:>10} {:>7} {:>9} {:>9} {:>7} {:>8} {:>7} {:>7} {:>8} {:>5} {:>4} {:>4}\n", "#",
+  // The note column only when some vehicle has a note (what the plant did beyond its limits).
+  const bool notes = std::any_of(r.vehicles.begin(), r.vehicles.end(), [](const auto& v) { return !v.note.empty(); });
+  fmt::print(out, "{:>3} {:>5} {:>4} {:>10} {:>7} {:>9} {:>9} {:>7} {:>8} {:>7} {:>7} {:>8} {:>5} {:>4} {:>4}{}\n", "#",
              "class", "role", "reason", "follows", "energy_Wh", "time_s", "avg_eta", "vmax_kmh", "max|a|",
-             "min_gap", "min_tgap", "stops", "red", "coll");
+             "min_gap", "min_tgap", "stops", "red", "coll", notes ? " note" : "");
   for (const auto& v : r.vehicles) {
     // The paper's labels: F follower, L leader, HC the heavy vehicle as a new leader.
     const char* role = v.role == gw::fw::DriveMode::follower ? "F" : (v.vehicle_class == "heavy" ? "HC" : "L");
-    fmt::print(out, "{:>3} {:>5} {:>4} {:>10} {:>7} {:>9.2f} {:>9} {:>7.3f} {:>8.2f} {:>7.2f} {:>7} {:>8} {:>5} {:>4} {:>4}\n",
+    fmt::print(out, "{:>3} {:>5} {:>4} {:>10} {:>7} {:>9.2f} {:>9} {:>7.3f} {:>8.2f} {:>7.2f} {:>7} {:>8} {:>5} {:>4} {:>4}{}\n",
                v.index, v.vehicle_class, role, to_string(v.reason), v.follows, v.energy_wh,
                v.finished ? fmt::format("{:.2f}", v.travel_time_s) : std::string("DNF"), v.avg_motor_eff,
                v.max_speed_kmh, v.max_abs_accel_mps2,
                std::isfinite(v.min_gap_m) ? fmt::format("{:.2f}", v.min_gap_m) : std::string("-"),
                std::isfinite(v.min_time_gap_s) ? fmt::format("{:.2f}", v.min_time_gap_s) : std::string("-"), v.stops,
-               v.red_crossings, v.collisions);
+               v.red_crossings, v.collisions, v.note.empty() ? std::string() : " " + v.note);
   }
   fmt::print(out, "platoon: average energy {:.2f} Wh/veh, average travel time {:.2f} s/veh\n", r.avg_energy_wh(),
              r.avg_travel_time_s());

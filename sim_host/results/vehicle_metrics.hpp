@@ -35,6 +35,9 @@ struct VehicleResult {
   int collisions = 0;
   std::vector<double> light_arrival_s;  // time the front crossed each light
   std::string decision;                 // human-readable reason with its numbers
+  // What the plant did to the vehicle beyond its driver's limits ("" when nothing): the
+  // baseline's SUMO emergency stops and braking beyond the class's deceleration.
+  std::string note;
 };
 
 // Speed below which a vehicle that has moved counts as stopped (and above which it is
