@@ -8,6 +8,7 @@
 
 #include "sim_host/baseline/baseline_compare.hpp"
 #include "sim_host/baseline/sumo_baseline.hpp"
+#include "sim_host/baseline/sumo_yellow.hpp"
 #include "sim_host/cli/run_command.hpp"
 #include "sim_host/results/summary_writer.hpp"
 #include "sim_host/scenario/scenario_loader.hpp"
@@ -59,6 +60,10 @@ int baseline_command(const BaselineOptions& o, std::ostream& out, std::ostream& 
     return 2;
   }
   if (const std::string e = bus_section_refusal(s, "greenwave baseline (SUMO's drivers, no ECUs, no bus)"); !e.empty()) {
+    fmt::print(err, "greenwave: {}\n", e);
+    return 2;
+  }
+  if (const std::string e = yellow_refusal(s, baseline_yellow_s(s, {})); !e.empty()) {
     fmt::print(err, "greenwave: {}\n", e);
     return 2;
   }

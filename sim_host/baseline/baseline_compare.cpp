@@ -16,10 +16,10 @@ namespace gw::sim {
 namespace {
 
 struct Vehicle {
-  std::string cls;
+  std::string cls, note;
   double energy_wh = 0.0, time_s = 0.0, max_abs_a = 0.0;
   bool finished = false;
-  int stops = 0, red = 0, collisions = 0;
+  int index = 0, stops = 0, red = 0, collisions = 0;
 };
 
 struct Run {
@@ -45,6 +45,7 @@ bool load(const std::string& dir, Run& r, std::ostream& err) {
     r.controller = j.at("controller").get<std::string>();
     for (const auto& v : j.at("vehicles")) {
       Vehicle x;
+      x.index = v.value("index", static_cast<int>(r.vehicles.size()) + 1);
       x.cls = v.at("class").get<std::string>();
       x.energy_wh = v.at("energy_wh").get<double>();
       x.finished = v.at("finished").get<bool>();
@@ -53,6 +54,7 @@ bool load(const std::string& dir, Run& r, std::ostream& err) {
       x.stops = v.at("stops").get<int>();
       x.red = v.at("red_crossings").get<int>();
       x.collisions = v.at("collisions").get<int>();
+      x.note = v.value("note", std::string());  // summaries written before the note have none
       r.vehicles.push_back(x);
     }
   } catch (const nlohmann::json::exception& e) {
@@ -143,6 +145,11 @@ int print_baseline_comparison(const std::string& greenwave_dir, const std::strin
   }
   fmt::print(out, "(energy and time: means per vehicle; stops, red crossings, collisions: totals; max |a|: the "
                   "largest of the class; change = baseline against greenwave)\n");
+  // The vehicles' notes: what the plant did beyond their drivers' limits (the baseline's SUMO
+  // emergency stops and emergency braking), which the max |a| column includes.
+  for (const auto& [name, run] : {std::pair<const char*, const Run*>{"greenwave", &g}, {"baseline", &b}})
+    for (const auto& v : run->vehicles)
+      if (!v.note.empty()) fmt::print(out, "note: {} vehicle {} ({}): {}\n", name, v.index, v.cls, v.note);
   return 0;
 }
 

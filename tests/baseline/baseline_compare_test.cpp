@@ -23,6 +23,7 @@ struct V {
   const char* cls;
   double energy, time, max_a;
   int stops, red;
+  const char* note = nullptr;  // none: the key is left out, as in a summary written before notes
 };
 
 std::string write_run(const std::string& tag, const std::string& scenario, std::initializer_list<V> vs,
@@ -34,10 +35,12 @@ std::string write_run(const std::string& tag, const std::string& scenario, std::
   j["scenario"] = scenario;
   j["controller"] = tag;
   j["vehicles"] = nlohmann::json::array();
-  for (const auto& v : vs)
+  for (const auto& v : vs) {
     j["vehicles"].push_back({{"class", v.cls}, {"energy_wh", v.energy}, {"finished", true}, {"travel_time_s", v.time},
                              {"max_abs_accel_mps2", v.max_a}, {"stops", v.stops}, {"red_crossings", v.red},
                              {"collisions", 0}});
+    if (v.note) j["vehicles"].back()["note"] = v.note;
+  }
   std::ofstream(dir / "summary.json") << j.dump();
   return dir.string();
 }
@@ -69,6 +72,19 @@ TEST(BaselineCompare, MeansTotalsAndChangesPerClass) {
   EXPECT_EQ(line_of(out.str(), "all"),
             "all         3 |     206.67     310.00  +50.0% |   220.00   223.33   +1.5% |    0    4 |    0    1 |    0    0 "
             "|  3.00  9.00");
+}
+
+// A vehicle's note (what SUMO did beyond its driver's limits) is printed under the table with
+// the run, vehicle and class it belongs to; an empty note prints nothing.
+TEST(BaselineCompare, NamesEachVehicleNote) {
+  const auto g = write_run("gw-notes", "paper-X", {{"light", 100, 200, 2.0, 0, 0, ""}, {"light", 100, 200, 2.0, 0, 0}});
+  const auto b = write_run("bl-notes", "paper-X", {{"light", 150, 180, 4.0, 1, 0, ""},
+                                                   {"light", 180, 190, 1192.5, 2, 1, "SUMO emergency stop at 72.39 s"}});
+  std::ostringstream out, err;
+  ASSERT_EQ(print_baseline_comparison(g, b, out, err), 0) << err.str();
+  EXPECT_EQ(line_of(out.str(), "note:"), "note: baseline vehicle 2 (light): SUMO emergency stop at 72.39 s");
+  EXPECT_EQ(out.str().find("note: greenwave"), std::string::npos);
+  EXPECT_EQ(out.str().find("vehicle 1 (light)"), std::string::npos);
 }
 
 TEST(BaselineCompare, RefusesRunsThatAreNotComparable) {
