@@ -48,12 +48,11 @@ if(GREENWAVE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
 
+gw_generate_platform_config()
+
 # SecOC's AES-128 CMAC: Debian's libmbedcrypto on the host (the target image builds its own
 # from Debian's source package, cmake/GreenwaveTargetImage.cmake).
 find_library(GW_MBEDCRYPTO mbedcrypto REQUIRED)
-
-add_compile_definitions(GW_DP_UNITS_PER_SLICE=${GREENWAVE_DP_UNITS_PER_SLICE}
-                        GW_DP_SLICES_PER_PERIOD=${GREENWAVE_DP_SLICES_PER_PERIOD})
 
 # Layers, bottom up. Each directory owns its CMakeLists.txt.
 add_subdirectory(can_dbc)

@@ -42,8 +42,7 @@ set(GW_MBEDCRYPTO gw_mbedcrypto_target)
 # docs/target.md "Slices".
 set(GREENWAVE_DP_UNITS_PER_SLICE 4 CACHE STRING "DP work units per dp_slice" FORCE)
 set(GREENWAVE_DP_SLICES_PER_PERIOD 8 CACHE STRING "dp_slice slices per 10 ms period" FORCE)
-add_compile_definitions(GW_DP_UNITS_PER_SLICE=${GREENWAVE_DP_UNITS_PER_SLICE}
-                        GW_DP_SLICES_PER_PERIOD=${GREENWAVE_DP_SLICES_PER_PERIOD})
+gw_generate_platform_config()
 
 add_subdirectory(can_dbc)
 add_subdirectory(firmware)

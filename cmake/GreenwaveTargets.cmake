@@ -36,6 +36,13 @@ foreach(_gw_layer firmware hal can_dbc)
   file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${_gw_layer} ${GW_FIRMWARE_INCLUDE_ROOT}/${_gw_layer} SYMBOLIC)
 endforeach()
 
+# The platform's DP slicing as a generated header (firmware/scheduler/task_table.hpp), so that
+# a change rebuilds only what includes it.
+function(gw_generate_platform_config)
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/templates/dp_slicing.hpp.in
+                 ${PROJECT_BINARY_DIR}/generated/firmware_config/dp_slicing.hpp @ONLY)
+endfunction()
+
 function(_gw_common target)
   target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
   target_compile_options(${target} PRIVATE ${GW_COMMON_WARNINGS})

@@ -23,6 +23,7 @@
 #include <cstdint>
 
 #include "firmware/planner/planner_config.hpp"
+#include "firmware_config/dp_slicing.hpp"
 
 namespace gw::fw {
 
@@ -75,8 +76,8 @@ inline constexpr TaskSpec kPlanningTask{.id = TaskId::planning, .name = "plannin
 // planner's measured figure (firmware/planner/README.md "Slices"). The Cortex-M7 image (the
 // cortex-m7 preset): 8 slices × 4 units, measured on the target ISA (docs/target.md "Slices").
 // Either way the plan is the same; only how many periods it takes differs.
-inline constexpr std::uint16_t kDpUnitsPerSlice = GW_DP_UNITS_PER_SLICE;
-inline constexpr std::uint16_t kDpSlicesPerPeriod = GW_DP_SLICES_PER_PERIOD;
+inline constexpr std::uint16_t kDpUnitsPerSlice = platform::kDpUnitsPerSlice;
+inline constexpr std::uint16_t kDpSlicesPerPeriod = platform::kDpSlicesPerPeriod;
 inline constexpr TaskSpec kDpSliceTask{.id = TaskId::dp_slice, .name = "dp_slice", .entry = &TaskBodies::dp_slices,
                                        .period_us = kBasePeriodUs, .budget_us = 600, .priority = 1,
                                        .stack_bytes = 16 * 1024, .every_hold_release = true,
