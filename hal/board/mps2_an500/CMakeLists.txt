@@ -7,7 +7,7 @@
 gw_firmware_library(gw_board_mps2_an500 SOURCES
   startup.S call_on_stack.S vectors.cpp systick_clock.cpp cmsdk_uart.cpp console.cpp semihosting.cpp
   task_stacks.cpp crypto_pool.cpp
-  DEPS gw_hal gw_scheduler)
+  DEPS gw_hal gw_scheduler gw_ecu_node)
 
 set(GW_BOARD_LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an500.ld)
 

@@ -4,6 +4,7 @@
 // semihosting. Fault handlers print the fault's registers on the console and exit with 3.
 #pragma once
 
+#include "firmware/ecu_node/calibration_image.hpp"
 #include "hal/board/mps2_an500/cmsdk_uart.hpp"
 #include "hal/board/mps2_an500/console.hpp"
 #include "hal/board/mps2_an500/systick_clock.hpp"
@@ -16,6 +17,9 @@ CmsdkUart& can_uart();
 // The calibration sector's bytes (mps2_an500.ld CALIB).
 const std::uint8_t* calibration_sector();
 std::size_t calibration_sector_size();
+// Reads the calibration sector into image; false (the reason printed on the console as
+// "error calibration <why>") when no valid calibration is flashed.
+bool read_calibration(fw::CalibrationImage& image);
 // The main stack (reset, init, interrupts): its size and its deepest use so far [bytes].
 std::size_t main_stack_size();
 std::size_t main_stack_high_water();

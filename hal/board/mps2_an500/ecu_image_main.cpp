@@ -73,11 +73,7 @@ void report() {
 
 int gw_image_main() {
   using gw::board::console;
-  gw::fw::CalibrationError err{};
-  if (!gw::fw::decode_calibration(gw::board::calibration_sector(), gw::board::calibration_sector_size(), g_image, err)) {
-    console().text("error calibration ").text(gw::fw::to_string(err)).end();
-    return 2;
-  }
+  if (!gw::board::read_calibration(g_image)) return 2;
   static gw::hal::SlcanPort port(gw::board::can_uart(), gw::hal::SlcanConfig{.role = gw::hal::SlcanRole::device});
   static gw::hal::LockstepClock clock(port, gw::board::clock(), std::uint64_t{gw::fw::kBasePeriodUs} * 1000U);
   g_stacks.paint();

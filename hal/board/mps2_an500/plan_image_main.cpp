@@ -19,11 +19,7 @@ gw::fw::CalibrationImage g_image;
 
 int gw_image_main() {
   using gw::board::console;
-  gw::fw::CalibrationError err{};
-  if (!gw::fw::decode_calibration(gw::board::calibration_sector(), gw::board::calibration_sector_size(), g_image, err)) {
-    console().text("error calibration ").text(gw::fw::to_string(err)).end();
-    return 2;
-  }
+  if (!gw::board::read_calibration(g_image)) return 2;
   console().text("plan-image node ").dec(static_cast<std::uint64_t>(g_image.cal.node_index)).end();
   const std::uint64_t t0 = gw::board::SysTickClock::cycles();
   g_app.init(g_image.cal);

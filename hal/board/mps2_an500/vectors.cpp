@@ -58,6 +58,13 @@ std::size_t calibration_sector_size() {
   return static_cast<std::size_t>(&__calibration_end - &__calibration_start);
 }
 
+bool read_calibration(fw::CalibrationImage& image) {
+  fw::CalibrationError err{};
+  if (fw::decode_calibration(calibration_sector(), calibration_sector_size(), image, err)) return true;
+  console().text("error calibration ").text(fw::to_string(err)).end();
+  return false;
+}
+
 std::size_t main_stack_size() {
   return static_cast<std::size_t>(&__main_stack_top - &__main_stack_limit) * sizeof(std::uint32_t);
 }
