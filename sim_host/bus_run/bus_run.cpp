@@ -64,14 +64,6 @@ class StopSignals {
 // Per-vehicle file names inside the results folder (can/, ecu/): gwNN whatever the bus.
 std::string channel_name(int k) { return fmt::format("gw{:02}", k); }
 
-gw::fw::EcuNodeOptions node_options(const Scenario& s, bool deterministic) {
-  gw::fw::EcuNodeOptions o;
-  o.measured_fields_on_bus = !deterministic;
-  o.plan_fd = s.plan_fd;  // [bus] plan_transfer
-  o.beacon_every_ticks = static_cast<int>(std::max(1L, std::lround(1.0 / (s.rates.v2v_hz * s.rates.control_period_s))));
-  return o;
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -257,8 +249,7 @@ void BusRun::boot_inproc_node(int index0) {
   const auto i = static_cast<std::size_t>(index0);
   clocks_[i] = std::make_unique<EcuClock>(cfg_.clock, *ecu_ports_[i]);
   nodes_[i] = std::make_unique<gw::fw::EcuNode>();
-  auto opt = node_options(s_, o_.deterministic);
-  opt.secoc = secoc_provision(s_.secoc_keys, s_.secoc, index0);
+  const auto opt = make_ecu_node_options(s_, index0, o_.deterministic);
   nodes_[i]->init(make_ecu_calibration(s_, index0), clocks_[i]->port(), clocks_[i]->clock(), opt);
 }
 

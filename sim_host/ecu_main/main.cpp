@@ -95,14 +95,9 @@ int main(int argc, char** argv) {
                                                                             gw::hal::kCanRtrFlag});
   gw::sim::TracedPort port(std::move(backend), writer.get());
 
-  gw::fw::EcuNodeOptions opt;
-  const double beacon_period = 1.0 / (scen.rates.v2v_hz * scen.rates.control_period_s);
-  opt.beacon_every_ticks = beacon_period < 1.0 ? 1 : static_cast<int>(beacon_period + 0.5);
-  opt.measured_fields_on_bus = !a.deterministic;
+  gw::fw::EcuNodeOptions opt = gw::sim::make_ecu_node_options(scen, a.node - 1, a.deterministic);
   gw::sim::FcontextTaskStacks stacks(g_task_stacks);
   opt.stacks = &stacks;
-  opt.secoc = gw::sim::secoc_provision(scen.secoc_keys, scen.secoc, a.node - 1);  // this image's keys only
-  opt.plan_fd = scen.plan_fd;  // [bus] plan_transfer
   gw::sim::EcuClock clock(a.clock, port);
   g_node.init(gw::sim::make_ecu_calibration(scen, a.node - 1), clock.port(), clock.clock(), opt);
 

@@ -1,5 +1,9 @@
 #include "sim_host/runner/ecu_config.hpp"
 
+#include <algorithm>
+#include <cmath>
+
+#include "sim_host/scenario/secoc_keys.hpp"
 #include "sim_host/world/platoon_layout.hpp"
 
 namespace gw::sim {
@@ -34,6 +38,15 @@ gw::fw::EcuCalibration make_ecu_calibration(const Scenario& s, int index0) {
   c.leader_plan = s.strategy.platoon_leader ? gw::fw::LeaderPlan::platoon : gw::fw::LeaderPlan::paper;
   c.platoon_size = static_cast<int>(s.platoon.size());
   return c;
+}
+
+gw::fw::EcuNodeOptions make_ecu_node_options(const Scenario& s, int index0, bool deterministic) {
+  gw::fw::EcuNodeOptions o;
+  o.measured_fields_on_bus = !deterministic;
+  o.plan_fd = s.plan_fd;  // [bus] plan_transfer
+  o.beacon_every_ticks = static_cast<int>(std::max(1L, std::lround(1.0 / (s.rates.v2v_hz * s.rates.control_period_s))));
+  o.secoc = secoc_provision(s.secoc_keys, s.secoc, index0);  // this image's keys only
+  return o;
 }
 
 }  // namespace gw::sim

@@ -11,23 +11,13 @@
 
 #include "firmware/ecu_node/calibration_image.hpp"
 #include "sim_host/runner/ecu_config.hpp"
-#include "sim_host/scenario/secoc_keys.hpp"
 
 namespace gw::sim {
-
-gw::fw::EcuNodeOptions ecu_node_options(const Scenario& s, int index0, bool deterministic) {
-  gw::fw::EcuNodeOptions o;
-  o.measured_fields_on_bus = !deterministic;
-  o.plan_fd = s.plan_fd;  // [bus] plan_transfer
-  o.beacon_every_ticks = static_cast<int>(std::max(1L, std::lround(1.0 / (s.rates.v2v_hz * s.rates.control_period_s))));
-  o.secoc = secoc_provision(s.secoc_keys, s.secoc, index0);
-  return o;
-}
 
 std::vector<std::uint8_t> target_calibration(const Scenario& s, int index0, bool deterministic, std::string& error) {
   gw::fw::CalibrationImage img;
   img.cal = make_ecu_calibration(s, index0);
-  img.options = ecu_node_options(s, index0, deterministic);
+  img.options = make_ecu_node_options(s, index0, deterministic);
   std::vector<std::uint8_t> out(gw::fw::kCalibrationMaxBytes);
   gw::fw::CalibrationError e{};
   const std::size_t n = gw::fw::encode_calibration(img, out.data(), out.size(), e);

@@ -13,9 +13,6 @@
 
 namespace gw::sim {
 
-// The node options a vehicle's ECU runs with (beacon rate, SecOC keys, plan transport).
-gw::fw::EcuNodeOptions ecu_node_options(const Scenario& s, int index0, bool deterministic);
-
 // The calibration sector of vehicle index0 (0-based); empty and `error` set on failure.
 std::vector<std::uint8_t> target_calibration(const Scenario& s, int index0, bool deterministic, std::string& error);
 // Writes it to `path` (a temporary file renamed into place); false and `error` on failure.
