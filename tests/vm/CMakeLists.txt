@@ -54,3 +54,9 @@ foreach(_atk forge-spat replay-spat forge-beacon flood)
             ${_channels} -- ${_extra})
   set_tests_properties(vm.secoc_attack_${_atk}_vcan PROPERTIES LABELS "vm;secoc" SKIP_RETURN_CODE 3 TIMEOUT 900 RESOURCE_LOCK vm)
 endforeach()
+# The runner's accelerator: KVM only where it runs a guest, else TCG with a notice. The probe
+# cases need no VM; the boot case acts out a KVM whose guest hangs before init.
+add_test(NAME vm.accel_probe COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/accel_fallback.sh probe)
+add_test(NAME vm.accel_kvm_boot_fallback COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/accel_fallback.sh boot)
+set_tests_properties(vm.accel_probe PROPERTIES LABELS vm TIMEOUT 120)
+set_tests_properties(vm.accel_kvm_boot_fallback PROPERTIES LABELS vm SKIP_RETURN_CODE 3 TIMEOUT 600 RESOURCE_LOCK vm)

@@ -5,25 +5,67 @@
 # host's root file system is shared read-only over virtio-9p and the command runs chrooted in
 # it, so it sees the same binaries, libraries and repository paths as the host. The host's /tmp
 # is shared read-write (a checkout or build there stays visible, and tests can write temp
-# files), and so is an output folder, at the same path. KVM is used when /dev/kvm exists, TCG otherwise.
+# files), and so is an output folder, at the same path.
 #
 #   tools/vm/run_in_vm.sh [--timeout SECONDS] [--out DIR] -- COMMAND...
+#   tools/vm/run_in_vm.sh --probe      prints the accelerator it would use ("accel kvm|tcg"), exits 0
 #
 # The command runs with cwd = the current directory, in /bin/sh -c. Its exit code becomes this
 # script's; 124 on timeout; 3 when the VM itself could not start (message names what is missing).
+#
+# Accelerator: KVM only where it runs a guest, TCG emulation otherwise, with one line on stderr
+# saying why. KVM must pass, in order: the device is readable and writable; the CPU flags show
+# vmx or svm; tools/vm/kvm_probe.py runs a one-instruction guest through the KVM API (within
+# 10 s); and the VM's own boot reaches its init within GREENWAVE_VM_KVM_BOOT_S (default 60 s;
+# under KVM it takes 1-2 s, under TCG ≈ 8 s). A KVM boot that does not is stopped and the VM
+# boots again under TCG, in what is left of --timeout. Environment:
+#   GREENWAVE_VM_ACCEL       auto (default) | tcg (never KVM) | kvm (no probes, the boot check stays)
+#   GREENWAVE_VM_KVM_DEVICE  the device probed (default /dev/kvm)
+#   GREENWAVE_VM_CPUINFO     the CPU flags read (default /proc/cpuinfo)
+#   GREENWAVE_VM_KVM_BOOT_S  how long a KVM boot may take to reach init
+#   GREENWAVE_VM_KVM_ACCEL   qemu's -accel value for the KVM attempt (default kvm; the tests set
+#                            tcg to act out a KVM whose guest does not boot in time)
 set -euo pipefail
 
+here=$(cd "$(dirname "$0")" && pwd)
 timeout_s=600
 out_dir=""
+probe_only=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --timeout) timeout_s=$2; shift 2 ;;
     --out) out_dir=$2; shift 2 ;;
+    --probe) probe_only=1; shift ;;
     --) shift; break ;;
     *) echo "run_in_vm: unknown option $1" >&2; exit 2 ;;
   esac
 done
-[[ $# -gt 0 ]] || { echo "run_in_vm: no command given" >&2; exit 2; }
+[[ $probe_only -eq 1 || $# -gt 0 ]] || { echo "run_in_vm: no command given" >&2; exit 2; }
+[[ $timeout_s =~ ^[0-9]+$ && $timeout_s -gt 0 ]] || { echo "run_in_vm: --timeout must be a whole number of seconds > 0, not '$timeout_s'" >&2; exit 2; }
+kvm_boot_s=${GREENWAVE_VM_KVM_BOOT_S:-60}
+[[ $kvm_boot_s =~ ^[0-9]+$ && $kvm_boot_s -gt 0 ]] || { echo "run_in_vm: GREENWAVE_VM_KVM_BOOT_S must be a whole number of seconds > 0, not '$kvm_boot_s'" >&2; exit 2; }
+
+# "" when KVM may be tried, else why not (one line).
+kvm_refusal() {
+  local dev=${GREENWAVE_VM_KVM_DEVICE:-/dev/kvm} cpuinfo=${GREENWAVE_VM_CPUINFO:-/proc/cpuinfo} why
+  [[ -e $dev ]] || { echo "$dev is absent"; return; }
+  [[ -r $dev && -w $dev ]] || { echo "$dev is not readable and writable by this user"; return; }
+  grep -qwE 'vmx|svm' "$cpuinfo" 2>/dev/null || { echo "$dev exists, but $cpuinfo shows neither vmx nor svm"; return; }
+  why=$(timeout 10 /usr/bin/python3 "$here/kvm_probe.py" "$dev" 2>&1) && return
+  echo "${why:-$dev: the KVM probe guest did not halt within 10 s}"
+}
+
+case ${GREENWAVE_VM_ACCEL:-auto} in
+  tcg) accel=tcg; accel_why="GREENWAVE_VM_ACCEL=tcg" ;;
+  kvm) accel=kvm; accel_why="" ;;
+  auto) accel_why=$(kvm_refusal); [[ -z $accel_why ]] && accel=kvm || accel=tcg ;;
+  *) echo "run_in_vm: GREENWAVE_VM_ACCEL must be auto, kvm or tcg, not '${GREENWAVE_VM_ACCEL}'" >&2; exit 2 ;;
+esac
+[[ $accel == tcg ]] && echo "run_in_vm: using TCG emulation, not KVM: $accel_why" >&2
+if [[ $probe_only -eq 1 ]]; then
+  echo "accel $accel"
+  exit 0
+fi
 
 kernel=$(ls /boot/vmlinuz-* 2>/dev/null | sort -V | tail -n 1 || true)
 [[ -n "$kernel" ]] || { echo "run_in_vm: no kernel in /boot (install linux-image-amd64: GREENWAVE_WITH_VM=1 tools/bootstrap)" >&2; exit 3; }
@@ -98,18 +140,64 @@ INIT
 chmod +x "$root/init"
 (cd "$root" && find . | cpio -o -H newc --quiet | gzip -1) > "$work/initramfs.gz"
 
-accel="-accel tcg,thread=multi"
-[[ -w /dev/kvm ]] && accel="-accel kvm"
+# Boots the VM with qemu's -accel $1, at most $2 s, its console in $3; streams the command's
+# output (from the ready marker on) to stdout. With $4 > 0 it gives up when the guest has not
+# reached its init after $4 s (status 200) or qemu ended before that (201): the KVM attempt.
+boot() {
+  local accel_opt=$1 limit=$2 clog=$3 ready_s=$4 qpid tpid t0 rc
+  : > "$clog"
+  timeout "$limit" qemu-system-x86_64 -accel "$accel_opt" -m 2048 -smp 2 -nographic -no-reboot \
+    -kernel "$kernel" -initrd "$work/initramfs.gz" \
+    -append "console=ttyS0 quiet panic=-1 loglevel=3" \
+    -virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap \
+    -virtfs local,path=/tmp,mount_tag=hosttmp,security_model=none,multidevs=remap \
+    -virtfs local,path="$out_dir",mount_tag=outdir,security_model=none \
+    -nic none < /dev/null > "$clog" 2>&1 &
+  qpid=$!
+  tail -n +1 -f --pid="$qpid" "$clog" | awk '/GW_VM_READY/ && !on {on = 1; $0 = substr($0, index($0, "GW_VM_READY"))} on && !/^GW_VM_EXIT=/ {sub(/\r$/, ""); print; fflush()}' &
+  tpid=$!
+  if (( ready_s > 0 )); then
+    t0=$SECONDS
+    while ! grep -q GW_VM_READY "$clog"; do
+      if ! kill -0 "$qpid" 2>/dev/null; then
+        wait "$qpid"; rc=$?; wait "$tpid"
+        grep -q GW_VM_READY "$clog" && return "$rc"  # it booted, ran the command and ended
+        return 201
+      fi
+      if (( SECONDS - t0 >= ready_s )); then
+        kill "$qpid" 2>/dev/null; wait "$qpid"; wait "$tpid"
+        return 200
+      fi
+      sleep 0.2
+    done
+  fi
+  wait "$qpid"; rc=$?
+  wait "$tpid"
+  return "$rc"
+}
+
 log=$work/console.log
+t_start=$SECONDS
 set +e
-timeout "$timeout_s" qemu-system-x86_64 $accel -m 2048 -smp 2 -nographic -no-reboot \
-  -kernel "$kernel" -initrd "$work/initramfs.gz" \
-  -append "console=ttyS0 quiet panic=-1 loglevel=3" \
-  -virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap \
-  -virtfs local,path=/tmp,mount_tag=hosttmp,security_model=none,multidevs=remap \
-  -virtfs local,path="$out_dir",mount_tag=outdir,security_model=none \
-  -nic none < /dev/null 2>&1 | tee "$log" | awk '/GW_VM_READY/ && !on {on = 1; $0 = substr($0, index($0, "GW_VM_READY"))} on && !/^GW_VM_EXIT=/ {sub(/\r$/, ""); print; fflush()}'
-qrc=${PIPESTATUS[0]}
+qrc=200
+if [[ $accel == kvm ]]; then
+  boot "${GREENWAVE_VM_KVM_ACCEL:-kvm}" "$timeout_s" "$work/console-kvm.log" "$kvm_boot_s"
+  qrc=$?
+  if [[ $qrc -eq 200 || $qrc -eq 201 ]]; then
+    last=$(tr -d '\r' < "$work/console-kvm.log" | grep -v '^[[:space:]]*$' | tail -n 1 | cut -c1-120)
+    [[ $qrc -eq 200 ]] && what="the guest did not reach its init within ${kvm_boot_s} s" || what="qemu ended before the guest reached its init"
+    echo "run_in_vm: under KVM $what${last:+ (last console line: $last)}; booting again with TCG emulation" >&2
+    qrc=200
+  else
+    log=$work/console-kvm.log
+  fi
+fi
+if [[ $qrc -eq 200 ]]; then
+  left=$(( timeout_s - (SECONDS - t_start) ))
+  (( left > 0 )) || left=1
+  boot tcg,thread=multi "$left" "$log" 0
+  qrc=$?
+fi
 set -e
 [[ $qrc -eq 124 ]] && { echo "run_in_vm: timed out after ${timeout_s}s" >&2; exit 124; }
 rc=$(sed -n 's/^GW_VM_EXIT=\([0-9]*\).*/\1/p' "$log" | tail -n 1)
