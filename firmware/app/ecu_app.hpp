@@ -4,8 +4,8 @@
 //                    and the own profile is ready (DP work bounded per call);
 //   - control_step() from the 10 ms control task: CACC as a follower, DP-reference tracking
 //                    as a leader.
-// All memory is inside the object (≈ 4.4 MB, dominated by the DP workspace); the host keeps one
-// per simulated ECU, the ECU image one static instance.
+// All memory is inside the object (≈ 740 KB, of which the DP workspace is 522 KB); the host
+// keeps one per simulated ECU, the ECU image one static instance.
 #pragma once
 
 #include <array>

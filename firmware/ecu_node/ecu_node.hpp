@@ -248,7 +248,8 @@ class EcuNode {
   secoc::FreshnessCounter beacon_fv_{};
 };
 
-// EcuApp (≈ 4.4 MB, DP workspace) + 2 × 16 kB plan buffers + tables and profiles.
+// EcuApp (≈ 740 KB, of which the DP workspace is 522 KB) + 2 × 16 kB plan buffers + tables and
+// profiles: ≈ 945 KB.
 inline constexpr std::size_t kEcuNodeRamBudget = std::size_t{1} * 1024U * 1024U;
 static_assert(sizeof(EcuNode) <= kEcuNodeRamBudget, "EcuNode exceeds the ECU RAM budget");
 

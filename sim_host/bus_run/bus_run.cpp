@@ -133,8 +133,8 @@ class BusRun {
   std::string wake_option_;        // ring buses: "?wake=<the run's wake group>", else ""
   std::optional<StopSignals> signals_;
   EcuProcesses procs_;
-  // In-process ECUs: one EcuNode per vehicle (each holds its DP workspace, ~5 MB, on the heap),
-  // each on its own clock over its channel.
+  // In-process ECUs: one EcuNode per vehicle (≈ 945 KB each with its DP workspace, on the
+  // heap), each on its own clock over its channel.
   std::vector<std::unique_ptr<EcuClock>> clocks_;
   std::vector<std::unique_ptr<gw::fw::EcuNode>> nodes_;
   HostHooks hooks_;

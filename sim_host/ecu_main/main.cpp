@@ -33,7 +33,7 @@
 
 namespace {
 
-// The ECU image's one node: static, as on the target (≈ 4.5 MB, mostly the DP workspace).
+// The ECU image's one node: static, as on the target (≈ 945 KB, over half of it the DP workspace).
 gw::fw::EcuNode g_node;
 // Each task's own stack, static; painted at start, its high-water mark read at the end.
 alignas(64) std::uint8_t g_task_stacks[gw::fw::kTaskCount][gw::sim::kPhysicalStackBytes];

@@ -15,3 +15,6 @@ add_dependencies(gw_ecu_process_test greenwave-ecu)
 # Per-task execution times on a real scenario (figures printed, not a test).
 gw_executable(gw_ecu_node_profile SOURCES ecu_node_profile.cpp
   DEPS gw_ecu_node gw_runner gw_scenario gw_hal_inproc gw_hal_posix gw_hal_lockstep)
+
+# The size comments of the ECU image (EcuApp, EcuNode) against sizeof.
+gw_test(gw_memory_claims_test SOURCES memory_claims_test.cpp DEPS gw_ecu_node)

@@ -40,7 +40,7 @@ TEST(EcuNodeRealtime, HostTickOverdueByMoreThanAPeriodIsOneDeadlineMiss) {
   const gw::sim::Scenario scen = gw::sim::load_scenario(scenario_path());
   test::TestChannel ch("rt_sync_late");
   FakeClock clk;
-  static EcuNode node;  // ≈ 4.5 MB: static, as in the ECU image
+  static EcuNode node;  // ≈ 945 KB: static, as in the ECU image
   EcuNodeOptions opt;
   node.init(gw::sim::make_ecu_calibration(scen, 1), *ch.node, clk, opt);
   std::uint64_t release = 0;
