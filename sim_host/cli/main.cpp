@@ -19,10 +19,10 @@
 namespace {
 
 // The host's run-phase allocations in bus_report.json come from the heap guard linked here
-// (the same counter as the ECU image's).
+// (the same counter as the ECU image's). The first one is reported there, not on stderr.
 class HeapGuardProbe final : public gw::sim::HeapProbe {
  public:
-  void arm() override { gw::sim::heap_guard::arm(); }
+  void arm() override { gw::sim::heap_guard::arm(false); }
   void disarm() override { gw::sim::heap_guard::disarm(); }
   std::uint64_t allocations() const override { return gw::sim::heap_guard::allocations(); }
   std::uint64_t bytes() const override { return gw::sim::heap_guard::bytes(); }

@@ -76,6 +76,7 @@ void resolve() {
 #endif  // !GW_HEAP_GUARD_SANITIZED
 
 thread_local bool t_armed = false;
+thread_local bool t_report = true;    // the first counted allocation also goes to stderr
 thread_local bool t_in_hook = false;  // backtrace() itself may allocate: not counted
 std::atomic<std::uint64_t> g_allocs{0};
 std::atomic<std::uint64_t> g_bytes{0};
@@ -98,11 +99,13 @@ void count(const char* what, std::size_t n) {
     g_first_depth = backtrace(g_first_frames, 32);
     g_first_ready.store(true);
     // Also at once on stderr, without allocating: the process may not live to report it.
-    static const char head[] = "heap_guard: allocation after init: ";
-    (void)!write(2, head, sizeof(head) - 1);
-    (void)!write(2, g_first_what, std::strlen(g_first_what));
-    (void)!write(2, "\n", 1);
-    backtrace_symbols_fd(g_first_frames, g_first_depth, 2);
+    if (t_report) {
+      static const char head[] = "heap_guard: allocation after init: ";
+      (void)!write(2, head, sizeof(head) - 1);
+      (void)!write(2, g_first_what, std::strlen(g_first_what));
+      (void)!write(2, "\n", 1);
+      backtrace_symbols_fd(g_first_frames, g_first_depth, 2);
+    }
   }
   t_in_hook = false;
 }
@@ -168,10 +171,11 @@ void* new_aligned_impl(std::size_t n, std::align_val_t al, const char* what) {
 
 namespace gw::sim::heap_guard {
 
-void arm() {
+void arm(bool report_on_stderr) {
   // backtrace() loads libgcc's unwinder on first use (an allocation): do it now, unarmed.
   void* frames[2];
   (void)backtrace(frames, 2);
+  t_report = report_on_stderr;
   t_armed = true;
 }
 void disarm() { t_armed = false; }

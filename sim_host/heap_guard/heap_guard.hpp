@@ -16,8 +16,12 @@
 
 namespace gw::sim::heap_guard {
 
-// Starts counting allocations made by the calling thread (e.g. after the ECU's init).
-void arm();
+// Starts counting allocations made by the calling thread (e.g. after the ECU's init). The
+// first counted one is also written to stderr at once, with its backtrace, unless
+// `report_on_stderr` is false: for a caller that reports it itself (the host, in
+// bus_report.json), where the allocation of a failure that ends the run (its message) must not
+// print a backtrace that reads like a crash.
+void arm(bool report_on_stderr = true);
 // Stops counting on the calling thread (e.g. around host-side work in a test).
 void disarm();
 bool armed();

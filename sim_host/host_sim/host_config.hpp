@@ -116,7 +116,8 @@ struct HostHooks {
   // (FrameFaults::stall_due); unset = the transport has no ECU processes.
   std::function<void(int node, bool stop)> pause_node;
   // Called with true at the release (before the first run tick) and with false after the
-  // last one, before the Stop SimSync: the run phase, which the caller may measure.
+  // last one, before the Stop SimSync — or as soon as a stop request is seen (it may then be
+  // called with false twice): the run phase, which the caller may measure.
   std::function<void(bool running)> run_phase;
 };
 

@@ -285,7 +285,14 @@ struct HostSimulator::Impl {
     for (auto& c : ch) c->flush_wakes();
   }
 
-  bool stop_requested() const { return cfg.stop_flag && cfg.stop_flag->load(); }
+  // A stop request (SIGINT, SIGTERM) ends the run phase where it is seen: what follows — the
+  // failure's text, the stop frames, the results — is shutdown, which allocates, not the
+  // measured run phase (the heap guard would report it as a run-phase allocation).
+  bool stop_requested() {
+    if (!cfg.stop_flag || !cfg.stop_flag->load()) return false;
+    if (released && hooks.run_phase) hooks.run_phase(false);
+    return true;
+  }
 
   // A candump log that can no longer be written (full disk): the run stops, since a run
   // whose trace silently ends is not a run one can inspect.

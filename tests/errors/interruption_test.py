@@ -5,7 +5,9 @@ every trace frame written so far and a valid summary.json marked "complete": fal
 
 Per case: exit code 1; summary.json parses as JSON with complete == false and a reason;
 every can/gwNN.log parses to its last line with greenwave-trace stats (exit 0, nothing
-malformed) and ends with a newline; the run's ubus channel files are gone.
+malformed) and ends with a newline; the run's ubus channel files are gone; no heap_guard
+backtrace on stderr (a stop request ends the run phase; the host reports its run-phase
+allocations in bus_report.json, not on stderr).
 Usage: interruption_test.py --bin-dir <build dir> [--case NAME]
 """
 
@@ -124,6 +126,8 @@ def run_case(name, bins, tmp):
                 "disk_full": "No space left on device"}[name]
         if want not in err:
             problems.append(f"stderr lacks '{want}': {err[-600:]}")
+        if "heap_guard" in err:
+            problems.append("stderr has a heap_guard report: " + err[err.index("heap_guard"):][:300])
         frames = check_results(trace_tool, out, ubus, problems, expect_traces=name != "disk_full")
     finally:
         if mounted:
