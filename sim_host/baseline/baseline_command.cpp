@@ -9,6 +9,7 @@
 #include "sim_host/baseline/baseline_compare.hpp"
 #include "sim_host/baseline/sumo_baseline.hpp"
 #include "sim_host/cli/run_command.hpp"
+#include "sim_host/results/staged_folder.hpp"
 #include "sim_host/results/summary_writer.hpp"
 #include "sim_host/scenario/scenario_loader.hpp"
 #include "sim_host/world/sumo_plant.hpp"
@@ -68,33 +69,43 @@ int baseline_command(const BaselineOptions& o, std::ostream& out, std::ostream& 
                  o.against, e, s.name);
       return 2;
     }
-  if (const std::string e = prepare_out_dir(o.out_dir); !e.empty()) {
+  if (const std::string e = check_out_dir(o.out_dir); !e.empty()) {
     fmt::print(err, "greenwave: {}\n", e);
+    return 2;
+  }
+  // Written beside --out and moved into place at the end (sim_host/results/staged_folder.hpp).
+  StagedFolder folder;
+  if (const std::string e = folder.open(o.out_dir); !e.empty()) {
+    fmt::print(err, "greenwave: --out {}: {}\n", o.out_dir, e);
     return 2;
   }
   RunResult r;
   try {
-    r = run_sumo_baseline(s, {o.out_dir + "/sumo"});
+    r = run_sumo_baseline(s, {folder.path() + "/sumo"});
   } catch (const SumoError& e) {
     fmt::print(err, "greenwave: baseline failed: {}\n", e.what());
-    return 1;
+    return keep_failed_run(folder, "SUMO's files (sumo/) are", err);
   }
   try {
-    write_summary_json(r, o.out_dir + "/summary.json");
-    write_timeseries_csv(r, o.out_dir + "/timeseries");
-    write_summary_txt(r, o.out_dir + "/summary.txt");
+    write_summary_json(r, folder.path() + "/summary.json");
+    write_timeseries_csv(r, folder.path() + "/timeseries");
+    write_summary_txt(r, folder.path() + "/summary.txt");
   } catch (const std::exception& e) {
     fmt::print(err, "greenwave: the baseline completed but its results could not be written: {}\n", e.what());
-    return 1;
+    return keep_failed_run(folder, "what was written is", err);
   }
   for (const auto& v : r.vehicles) fmt::print(out, "{}\n", v.decision);
   print_summary(r, out);
   fmt::print(out, "SUMO collision reports (vehicles colliding, summed over steps): {}\n", r.plant_collisions);
-  fmt::print(out, "results: {}/summary.json, summary.txt, timeseries/, sumo/\n", o.out_dir);
   if (!r.complete) {
     fmt::print(err, "greenwave: baseline incomplete: {}\n", r.incomplete_reason);
+    return keep_failed_run(folder, "its results (summary.json \"complete\": false), timeseries/ and sumo/ are", err);
+  }
+  if (const std::string e = folder.commit(); !e.empty()) {
+    fmt::print(err, "greenwave: the baseline completed but its results could not be moved into place: {}\n", e);
     return 1;
   }
+  fmt::print(out, "results: {}/summary.json, summary.txt, timeseries/, sumo/\n", o.out_dir);
   int rc = 0;
   if (!o.against.empty()) {
     fmt::print(out, "\n");

@@ -17,6 +17,7 @@
 
 #include "sim_host/analysis/stability_analysis.hpp"
 #include "sim_host/faults/fault_injector.hpp"
+#include "sim_host/results/staged_folder.hpp"
 #include "sim_host/results/summary_writer.hpp"
 #include "sim_host/runner/baseline_run.hpp"
 #include "sim_host/bus_run/bus_run.hpp"
@@ -84,13 +85,11 @@ constexpr std::initializer_list<const char*> kBusOptions = {
 
 }  // namespace
 
-std::string prepare_out_dir(const std::string& dir) {
+std::string check_out_dir(const std::string& dir) {
   namespace fs = std::filesystem;
   if (dir.empty()) return "--out: empty path";
   std::error_code ec;
   const fs::path out(dir);
-  if (fs::exists(out, ec) && !fs::is_directory(out, ec))
-    return fmt::format("--out {}: exists and is not a directory", dir);
   const fs::path src = fs::weakly_canonical(GREENWAVE_SOURCE_DIR, ec);
   const fs::path target = fs::weakly_canonical(fs::absolute(out, ec), ec);
   if (!src.empty() && !target.empty()) {
@@ -104,16 +103,7 @@ std::string prepare_out_dir(const std::string& dir) {
                          "e.g. results/NAME",
                          dir, src.string());
   }
-  fs::create_directories(out, ec);
-  if (ec) return fmt::format("--out {}: cannot create the directory: {}", dir, ec.message());
-  const fs::path probe = out / ".greenwave-write-test";
-  {
-    std::ofstream f(probe);
-    f << "x";
-    f.flush();
-    if (!f) return fmt::format("--out {}: directory is not writable: {}", dir, std::strerror(errno));
-  }
-  fs::remove(probe, ec);
+  if (std::string e = StagedFolder::check(dir); !e.empty()) return fmt::format("--out {}: {}", dir, e);
   return {};
 }
 
@@ -209,8 +199,37 @@ bool prepare_faults(const RunOptions& opt, const Scenario& s, BusRunOptions& b, 
   return true;
 }
 
-// The platoon as ECUs on a bus (sim_host/bus_run/bus_run.hpp). Whatever happens, the results
-// and traces recorded so far are written before returning.
+}  // namespace
+
+int keep_failed_run(StagedFolder& folder, const std::string& what, std::ostream& err) {
+  std::string move_error;
+  const std::string kept = folder.keep_incomplete(move_error);
+  if (kept.empty())
+    fmt::print(err, "greenwave: {} in {} ({}); {} is left as it was\n", what, folder.path(), move_error,
+               folder.final_path());
+  else
+    fmt::print(err, "greenwave: {} in {}; {} is left as it was\n", what, kept, folder.final_path());
+  return 1;
+}
+
+namespace {
+
+// A run that failed before it had results: SUMO's work files, if SUMO ran, are kept as
+// above; an empty staging folder is removed. Returns 1.
+int drop_or_keep(StagedFolder& folder, std::ostream& err) {
+  if (folder.path().empty()) return 1;
+  std::error_code ec;
+  if (std::filesystem::is_empty(folder.path(), ec)) {
+    folder.discard();
+    return 1;
+  }
+  return keep_failed_run(folder, "what it wrote (sumo/) is", err);
+}
+
+// The platoon as ECUs on a bus (sim_host/bus_run/bus_run.hpp). It writes into the staging
+// folder beside --out (the ECU processes too: ecu/); a finished run moves it into place, a
+// failed or interrupted one keeps it as <out>.incomplete with the results and traces recorded
+// so far, and a run refused by the bus (exit 2) removes it.
 int run_on_bus(const RunOptions& opt, const Scenario& s, std::ostream& out, std::ostream& err) {
   BusRunOptions b;
   b.bus = opt.bus;
@@ -218,7 +237,6 @@ int run_on_bus(const RunOptions& opt, const Scenario& s, std::ostream& out, std:
   b.attach_timeout_s = opt.attach_timeout_s;
   b.ecu_binary = opt.ecu_binary;
   b.scenario_arg = opt.scenario;
-  b.out_dir = opt.out_dir;
   b.ecu_traces = opt.ecu_traces;
   b.traces = opt.traces;
   b.heap_probe = opt.heap_probe;
@@ -230,7 +248,6 @@ int run_on_bus(const RunOptions& opt, const Scenario& s, std::ostream& out, std:
   b.host.v2v.loss = opt.v2v_loss;
   b.host.v2v.seed = opt.seed;
   b.host.tick_timeout_s = opt.tick_timeout_s;
-  b.host.plant = plant_factory(opt, s);
   if (!opt.v2v_outage.empty())
     (void)parse_pair(opt.v2v_outage, b.host.v2v.loss_window_start_s, b.host.v2v.loss_window_end_s);
   if (!opt.delay_sync.empty()) {
@@ -240,9 +257,26 @@ int run_on_bus(const RunOptions& opt, const Scenario& s, std::ostream& out, std:
     b.host.delay_sync_tick = tick;
     b.host.delay_sync_s = std::stod(opt.delay_sync.substr(c + 1)) / 1000.0;
   }
+  std::shared_ptr<FaultInjector> injector;
+  if (!opt.faults.empty()) {
+    std::string ferr;
+    if (!prepare_faults(opt, s, b, injector, ferr)) {
+      fmt::print(err, "greenwave: {}\n", ferr);
+      return 2;
+    }
+  }
+  StagedFolder folder;
+  if (const std::string e = folder.open(opt.out_dir); !e.empty()) {
+    fmt::print(err, "greenwave: --out {}: {}\n", opt.out_dir, e);
+    return 2;
+  }
+  RunOptions staged = opt;
+  staged.out_dir = folder.path();
+  b.out_dir = folder.path();
+  b.host.plant = plant_factory(staged, s);
   {
     // A summary that says "not complete" from the start: if the host itself dies (SIGKILL,
-    // OOM) or the disk fills before the end, this is what the results folder shows.
+    // OOM) before the end, this is what its staging folder shows.
     RunResult pending;
     pending.scenario = s.name;
     pending.controller = "Eco-CACC (DP leaders, PID-CACC followers)";
@@ -252,21 +286,15 @@ int run_on_bus(const RunOptions& opt, const Scenario& s, std::ostream& out, std:
     pending.complete = false;
     pending.incomplete_reason = "the run is in progress, or its host process was killed before writing the results";
     try {
-      write_summary_json(pending, opt.out_dir + "/summary.json");
+      write_summary_json(pending, folder.path() + "/summary.json");
     } catch (const std::exception& e) {
       fmt::print(err, "greenwave: {}\n", e.what());
+      folder.discard();
       return 1;
     }
   }
-  std::shared_ptr<FaultInjector> injector;
-  if (!opt.faults.empty()) {
-    std::string ferr;
-    if (!prepare_faults(opt, s, b, injector, ferr)) {
-      fmt::print(err, "greenwave: {}\n", ferr);
-      return 2;
-    }
+  if (injector)
     fmt::print(out, "faults: {} (seed {})\nreplay: {}\n", to_text(injector->spec()), opt.seed, replay_command(opt, injector->spec()));
-  }
   BusRunOutcome o = run_bus(s, b);
   if (injector) {
     o.faults = {{"spec", to_text(injector->spec())}, {"seed", opt.seed}, {"replay", replay_command(opt, injector->spec())},
@@ -296,6 +324,7 @@ int run_on_bus(const RunOptions& opt, const Scenario& s, std::ostream& out, std:
                c.e2e_must_reject(0), o.host.host_e2e_bad_crc + o.host.host_e2e_bad_sequence, c.e2e_must_reject(1));
   }
   if (o.exit_code == 2) {
+    folder.discard();
     fmt::print(err, "greenwave: {}\n", o.error);
     return 2;
   }
@@ -304,10 +333,10 @@ int run_on_bus(const RunOptions& opt, const Scenario& s, std::ostream& out, std:
   if (ran) {
     o.host.result.complete = o.exit_code == 0;
     o.host.result.incomplete_reason = o.error;
-    write_error = write_results(o.host.result, opt.out_dir);
+    write_error = write_results(o.host.result, folder.path());
     if (write_error.empty()) {
       try {
-        write_bus_report(o, b, opt.out_dir + "/bus_report.json");
+        write_bus_report(o, b, folder.path() + "/bus_report.json");
       } catch (const std::exception& e) {
         write_error = e.what();
       }
@@ -315,15 +344,21 @@ int run_on_bus(const RunOptions& opt, const Scenario& s, std::ostream& out, std:
   }
   if (o.exit_code != 0) {
     fmt::print(err, "greenwave: run failed: {}\n", o.error);
-    if (ran && write_error.empty())
-      fmt::print(err, "greenwave: results up to t = {:.2f} s (summary.json \"complete\": false) and the candump "
-                      "traces are in {}\n",
-                 o.host.result.simulated_s, opt.out_dir);
     if (!write_error.empty()) fmt::print(err, "greenwave: {}\n", write_error);
-    return 1;
+    return keep_failed_run(folder,
+                       ran && write_error.empty()
+                           ? fmt::format("results up to t = {:.2f} s (summary.json \"complete\": false) and the candump "
+                                         "traces are",
+                                         o.host.result.simulated_s)
+                           : std::string("what the run wrote (summary.json \"complete\": false, the ECUs' output) is"),
+                       err);
   }
   if (!write_error.empty()) {
     fmt::print(err, "greenwave: the run completed but its results could not be written: {}\n", write_error);
+    return keep_failed_run(folder, "what was written is", err);
+  }
+  if (const std::string e = folder.commit(); !e.empty()) {
+    fmt::print(err, "greenwave: the run completed but its results could not be moved into place: {}\n", e);
     return 1;
   }
   for (const auto& v : o.host.result.vehicles) fmt::print(out, "{}\n", v.decision);
@@ -422,8 +457,7 @@ std::string validate_run_options(const RunOptions& o) {
   if (!std::isfinite(o.attach_timeout_s) || o.attach_timeout_s <= 0.0) return "--attach-timeout-s must be > 0";
   if (!std::isfinite(o.tick_timeout_s) || o.tick_timeout_s <= 0.0) return "--tick-timeout-s must be > 0";
   if (o.progress < -1 || o.progress > 1) return "--progress must be -1 (auto), 0 or 1";
-  if (std::string e = validate_plant_options(o); !e.empty()) return e;
-  return prepare_out_dir(o.out_dir);
+  return validate_plant_options(o);
 }
 
 int run_command(const RunOptions& opt, std::ostream& out, std::ostream& err) {
@@ -458,29 +492,50 @@ int run_command(const RunOptions& opt, std::ostream& out, std::ostream& err) {
     fmt::print(err, "greenwave: {}\n", e);
     return 2;
   }
+  if (const std::string e = check_out_dir(opt.out_dir); !e.empty()) {
+    fmt::print(err, "greenwave: {}\n", e);
+    return 2;
+  }
   if (opt.plant != "builtin") fmt::print(out, "plant: {}{}\n", opt.plant, opt.sumo_gui ? " (sumo-gui)" : "");
+  if (opt.controller != "baseline" && opt.bus != "direct") return run_on_bus(opt, s, out, err);
+  // Without a bus the run is computed in memory and written at the end: the staging folder is
+  // created then, or from the start when SUMO works in it (<out>/sumo).
+  StagedFolder folder;
+  RunOptions staged = opt;
+  auto open_folder = [&] {
+    if (const std::string e = folder.open(opt.out_dir); !e.empty()) {
+      fmt::print(err, "greenwave: --out {}: {}\n", opt.out_dir, e);
+      return false;
+    }
+    staged.out_dir = folder.path();
+    return true;
+  };
+  if (opt.plant != "builtin" && !open_folder()) return 2;
   RunResult r;
   if (opt.controller == "baseline") {
     r = run_baseline(s, s.route.t_max_s);
     r.transport = "direct";
-  } else if (opt.bus == "direct") {
+  } else {
     try {
-      const auto plant = plant_factory(opt, s);
+      const auto plant = plant_factory(staged, s);
       r = run_platoon(s, plant ? plant() : nullptr);
     } catch (const SumoError& e) {
       fmt::print(err, "greenwave: {}\n", e.what());
-      return 1;
+      return drop_or_keep(folder, err);
     } catch (const std::runtime_error& e) {
       fmt::print(err, "greenwave: run failed: {}\n", e.what());
-      return 1;
+      return drop_or_keep(folder, err);
     }
     r.transport = "direct";
     for (const auto& v : r.vehicles) fmt::print(out, "{}\n", v.decision);
-  } else {
-    return run_on_bus(opt, s, out, err);
   }
-  if (const std::string e = write_results(r, opt.out_dir); !e.empty()) {
+  if (folder.path().empty() && !open_folder()) return 2;
+  if (const std::string e = write_results(r, folder.path()); !e.empty()) {
     fmt::print(err, "greenwave: the run completed but its results could not be written: {}\n", e);
+    return keep_failed_run(folder, "what was written is", err);
+  }
+  if (const std::string e = folder.commit(); !e.empty()) {
+    fmt::print(err, "greenwave: the run completed but its results could not be moved into place: {}\n", e);
     return 1;
   }
   print_summary(r, out);

@@ -53,17 +53,25 @@ struct RunOptions {
   std::set<std::string> given;
 };
 
-// Checks the options against each other and the output folder (created here); "" when the
-// run may start, else the message (exit 2).
+// Checks the options against each other; "" when they fit, else the message (exit 2).
 std::string validate_run_options(const RunOptions& opt);
+
 // "" when the scenario's CACC gains are internally stable for every vehicle class of the
 // platoon (sim_host/analysis, as `greenwave stability` computes it), else the message.
 struct Scenario;
 std::string unstable_gains(const Scenario& s);
 
-// The output folder: created if needed, must be a writable directory, and not the source
-// tree (or a folder of it) — results are written over whatever is there. "" or the message.
-std::string prepare_out_dir(const std::string& dir);
+// The output folder, checked before anything is written: not the source tree (or a folder of
+// it), and replaceable by a staged folder (sim_host/results/staged_folder.hpp: a directory or
+// absent, empty or a results folder, its parent writable). Nothing is written into it: a
+// command writes beside it and renames its folder into place when it has finished.
+// "" or the message "--out DIR: …".
+std::string check_out_dir(const std::string& dir);
+
+class StagedFolder;
+// A run that failed or was interrupted: what it wrote moves to <out>.incomplete and --out stays
+// as it was; prints where, naming the contents with `what` ("… are", "… is"). Returns 1.
+int keep_failed_run(StagedFolder& folder, const std::string& what, std::ostream& err);
 
 // Returns the process exit code (0 ok, 1 run failed, 2 bad input).
 int run_command(const RunOptions& opt, std::ostream& out, std::ostream& err);

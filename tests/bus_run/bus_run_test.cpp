@@ -79,10 +79,13 @@ pid_t start(const fs::path& dir, const std::vector<std::string>& extra) {
   return spawn(std::move(a), dir / "stdout", dir / "stderr");
 }
 
+// RunOut::dir is where the run's results are: --out when it finished, out.incomplete when it
+// failed or was interrupted (greenwave leaves --out as it was then).
 RunOut finish(pid_t pid, const fs::path& dir) {
   int st = 0;
   ::waitpid(pid, &st, 0);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st), slurp(dir / "stdout"), slurp(dir / "stderr"), dir / "out"};
+  const int code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  return {code, slurp(dir / "stdout"), slurp(dir / "stderr"), code == 1 ? dir / "out.incomplete" : dir / "out"};
 }
 
 RunOut run(const std::string& name, const std::vector<std::string>& extra) {

@@ -1,13 +1,15 @@
 #!/usr/bin/python3
 """Nothing lost: a `greenwave run` on ubus (host + one greenwave-ecu process per vehicle)
 stopped by SIGINT, by SIGTERM, by the crash of one ECU (SIGKILL) or by a full disk keeps
-every trace frame written so far and a valid summary.json marked "complete": false.
+every trace frame written so far and a valid summary.json marked "complete": false, in
+OUT.incomplete (the run wrote beside OUT; OUT itself is never touched by a failed run:
+results_folder_test.py).
 
-Per case: exit code 1; summary.json parses as JSON with complete == false and a reason;
-every can/gwNN.log parses to its last line with greenwave-trace stats (exit 0, nothing
-malformed) and ends with a newline; the run's ubus channel files are gone; no heap_guard
-backtrace on stderr (a stop request ends the run phase; the host reports its run-phase
-allocations in bus_report.json, not on stderr).
+Per case: exit code 1; OUT.incomplete/summary.json parses as JSON with complete == false and
+a reason; every can/gwNN.log parses to its last line with greenwave-trace stats (exit 0,
+nothing malformed) and ends with a newline; the run's ubus channel files are gone; no
+heap_guard backtrace on stderr (a stop request ends the run phase; the host reports its
+run-phase allocations in bus_report.json, not on stderr).
 Usage: interruption_test.py --bin-dir <build dir> [--case NAME]
 """
 
@@ -25,20 +27,20 @@ SRC = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))
 SCENARIO = os.path.join(SRC, "tests", "bus_run", "short.toml")
 
 
-def start(gw, out, ubus, extra=()):
+def start(gw, out, ubus, err_path, extra=()):
     env = dict(os.environ, GREENWAVE_UBUS_DIR=ubus)
-    err = open(out + ".stderr", "w")
+    err = open(err_path, "w")
     p = subprocess.Popen([gw, "run", "--scenario", SCENARIO, "--out", out, "--bus", "ubus", "--progress", "1",
                           "--no-plots", *extra], stdout=subprocess.DEVNULL, stderr=err, env=env)
     return p
 
 
-def wait_for_run_phase(p, out, timeout=240):
+def wait_for_run_phase(p, err_path, timeout=240):
     t0 = time.time()
     while time.time() - t0 < timeout:
         if p.poll() is not None:
             return False
-        text = open(out + ".stderr", errors="replace").read()
+        text = open(err_path, errors="replace").read()
         # "t = 2.3 s" on the progress line: released, vehicles moving, frames on every channel
         if "t = " in text and any(float(x.split()[0]) >= 2.0 for x in text.split("t = ")[1:] if x[:1].isdigit()):
             return True
@@ -92,23 +94,27 @@ def check_results(trace_tool, out, ubus, problems, expect_traces=True):
 def run_case(name, bins, tmp):
     gw, trace_tool = bins
     out = os.path.join(tmp, name)
+    err_path = os.path.join(tmp, name + ".stderr")
     ubus = os.path.join(tmp, name + "-ubus")
     os.makedirs(ubus)
     problems = []
     mounted = False
     if name == "disk_full":
-        os.makedirs(out)
-        mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=300k", "tmpfs", out],
+        # The run writes beside --out: the small file system holds both.
+        fs = os.path.join(tmp, name + "-fs")
+        os.makedirs(fs)
+        out = os.path.join(fs, "o")
+        mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=300k", "tmpfs", fs],
                                  capture_output=True).returncode == 0
         if not mounted:
             print(f"FAIL {name}: cannot mount a small tmpfs here (needs root / CAP_SYS_ADMIN)")
             return False
     try:
-        p = start(gw, out, ubus)
+        p = start(gw, out, ubus, err_path)
         if name in ("sigint", "sigterm", "ecu_crash"):
-            if not wait_for_run_phase(p, out):
+            if not wait_for_run_phase(p, err_path):
                 p.kill()
-                print(f"FAIL {name}: the run phase never started:\n" + open(out + ".stderr").read()[-2000:])
+                print(f"FAIL {name}: the run phase never started:\n" + open(err_path).read()[-2000:])
                 return False
             if name == "ecu_crash":
                 kids = ecu_children(p.pid)
@@ -121,17 +127,19 @@ def run_case(name, bins, tmp):
         rc = p.wait(timeout=300)
         if rc != 1:
             problems.append(f"exit {rc}, expected 1")
-        err = open(out + ".stderr", errors="replace").read()
+        err = open(err_path, errors="replace").read()
         want = {"sigint": "interrupted", "sigterm": "interrupted", "ecu_crash": "ECU node",
                 "disk_full": "No space left on device"}[name]
         if want not in err:
             problems.append(f"stderr lacks '{want}': {err[-600:]}")
         if "heap_guard" in err:
             problems.append("stderr has a heap_guard report: " + err[err.index("heap_guard"):][:300])
-        frames = check_results(trace_tool, out, ubus, problems, expect_traces=name != "disk_full")
+        if out + ".incomplete" not in err:
+            problems.append(f"stderr does not name {out}.incomplete: {err[-600:]}")
+        frames = check_results(trace_tool, out + ".incomplete", ubus, problems, expect_traces=name != "disk_full")
     finally:
         if mounted:
-            subprocess.run(["umount", out])
+            subprocess.run(["umount", os.path.dirname(out)])
     ok = not problems
     print(("ok   " if ok else "FAIL ") + f"{name}: {frames} frames kept" + "".join("\n     " + x for x in problems))
     return ok

@@ -38,11 +38,13 @@ inline fs::path faulted_dir(const std::string& name) {
   return fs::temp_directory_path() / fmt::format("gw_faults_{}_{}", name, ::getpid());
 }
 
+// The run's results: in out when it finished, in out.incomplete when it failed or was
+// interrupted (greenwave leaves --out as it was then).
 inline void read_results(Faulted& r) {
   r.out = slurp(r.dir / "log");
-  if (fs::exists(r.dir / "out" / "summary.json")) r.summary = nlohmann::json::parse(slurp(r.dir / "out" / "summary.json"));
-  if (fs::exists(r.dir / "out" / "bus_report.json"))
-    r.report = nlohmann::json::parse(slurp(r.dir / "out" / "bus_report.json"));
+  const fs::path d = fs::exists(r.dir / "out.incomplete") ? r.dir / "out.incomplete" : r.dir / "out";
+  if (fs::exists(d / "summary.json")) r.summary = nlohmann::json::parse(slurp(d / "summary.json"));
+  if (fs::exists(d / "bus_report.json")) r.report = nlohmann::json::parse(slurp(d / "bus_report.json"));
 }
 
 // `extra`: further options, e.g. "--clock realtime"; no faults: a fault-free run (no --seed).

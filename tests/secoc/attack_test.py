@@ -56,10 +56,11 @@ def main():
     # The attacker joins the running bus: one that joined before the ECUs would be counted as a
     # node by the host's wait for its ECUs (ubus counts a channel's nodes), and the ECU joining
     # after it would miss the first SimSync. So: channels there, ECUs joined, then the attacker.
-    # An ECU prints its first line after it opened its port (ecu/gwNN.out).
+    # An ECU prints its first line after it opened its port (ecu/gwNN.out, in the folder the
+    # run writes beside --out until it finishes).
     def joined(k):
         try:
-            return "greenwave-ecu node" in open(os.path.join(out, "ecu", f"gw{k:02}.out")).read()
+            return "greenwave-ecu node" in open(os.path.join(f"{out}.partial-{run.pid}", "ecu", f"gw{k:02}.out")).read()
         except OSError:
             return False
     deadline = time.time() + 120

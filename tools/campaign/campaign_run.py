@@ -4,6 +4,7 @@ the faults and seed it is given and turns the results folder into one CSV row. T
 (local pool, Dask workers) call run_one(); it only needs the greenwave binary at the same
 path on every worker (docs/campaigns.md "Engines")."""
 
+import glob
 import json
 import os
 import shlex
@@ -63,10 +64,29 @@ def run_one(task):
                 "exit_code": -1, "error": f"campaign: {e}", "wall_s": 0.0, "replay": replay_command(task)}
 
 
+def _collect_output(out, log_path):
+    """greenwave writes beside OUT and moves its folder into place only when the run finishes; a
+    failed run leaves it in OUT.incomplete, a killed one in OUT.partial-<pid>. The campaign's row
+    folder is OUT whatever happened (the row says how the run ended): whatever the run wrote
+    goes there, with its log as run.log."""
+    for left in [out + ".incomplete"] + sorted(glob.glob(glob.escape(out) + ".partial-*")):
+        if os.path.isdir(left):
+            shutil.rmtree(out, ignore_errors=True)
+            os.rename(left, out)
+            break
+    os.makedirs(out, exist_ok=True)
+    os.replace(log_path, os.path.join(out, "run.log"))
+
+
 def _run_one(task):
     row = {"run": task["run"], "seed": task["seed"], "faults": task["faults"], "status": "ok", "exit_code": 0,
            "error": "", "wall_s": 0.0, "replay": replay_command(task)}
-    os.makedirs(task["out"], exist_ok=True)
+    # The row's folder is the campaign's own: a run not in the CSV (again after --resume) starts
+    # from nothing.
+    shutil.rmtree(task["out"], ignore_errors=True)
+    os.makedirs(os.path.dirname(task["out"]), exist_ok=True)
+    # The log goes beside OUT while the run writes its folder (greenwave replaces OUT whole).
+    log_path = task["out"] + ".log"
     cmd = [task["greenwave"], "run", "--scenario", task["scenario"], "--out", task["out"], "--bus", task["transport"],
            "--no-plots", "--progress", "0"]
     if task.get("clock", "lockstep") != "lockstep":
@@ -78,7 +98,7 @@ def _run_one(task):
         env["GREENWAVE_UBUS_DIR"] = task["ubus_dir"]
         os.makedirs(task["ubus_dir"], exist_ok=True)
     t0 = time.monotonic()
-    with open(os.path.join(task["out"], "run.log"), "w") as log:
+    with open(log_path, "w") as log:
         # Its own process group: a timeout ends the run and every ECU process it started.
         p = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
         RUNNING.add(p)
@@ -90,6 +110,7 @@ def _run_one(task):
             rc = None
         finally:
             RUNNING.discard(p)
+    _collect_output(task["out"], log_path)
     row["wall_s"] = round(time.monotonic() - t0, 3)
     if rc is None:
         row.update(status="timeout", exit_code=-1, error=f"no result within {task['timeout_s']} s")
