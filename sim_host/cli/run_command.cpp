@@ -30,6 +30,10 @@ namespace gw::sim {
 
 namespace {
 
+// The longest --attach-timeout-s and --tick-timeout-s, one day (ours): a wait that long is a
+// hang; it also keeps the deadline, counted in nanoseconds, far from overflowing.
+constexpr double kMaxWaitS = 86400.0;
+
 int plot(const RunOptions& opt, std::ostream& err) {
   if (!opt.plots) return 0;
   // Figures are drawn by matplotlib (Debian's python3-matplotlib, for /usr/bin/python3).
@@ -186,6 +190,15 @@ bool prepare_faults(const RunOptions& opt, const Scenario& s, BusRunOptions& b, 
       !both("v2v.jitter_ms", spec->v2v_jitter_ms.has_value(), opt.v2v_jitter_ms > 0) ||
       !both("v2v.outage", spec->v2v_outage.has_value(), !opt.v2v_outage.empty()))
     return false;
+  if (spec->v2v_latency_ms || spec->v2v_jitter_ms) {
+    const double ms = spec->v2v_latency_ms.value_or(opt.v2v_latency_ms) + spec->v2v_jitter_ms.value_or(opt.v2v_jitter_ms);
+    if (ms > s.route.t_max_s * 1000.0) {
+      error = fmt::format("--faults v2v.latency_ms + v2v.jitter_ms = {} ms: a beacon delayed longer than the whole run "
+                          "({} ms: route.t_max_s = {} s of {}) is never delivered",
+                          ms, s.route.t_max_s * 1000.0, s.route.t_max_s, s.source_path);
+      return false;
+    }
+  }
   if (spec->v2v_loss) b.host.v2v.loss = *spec->v2v_loss;
   if (spec->v2v_latency_ms) b.host.v2v.latency_s = *spec->v2v_latency_ms / 1000.0;
   if (spec->v2v_jitter_ms) b.host.v2v.jitter_s = *spec->v2v_jitter_ms / 1000.0;
@@ -411,6 +424,9 @@ std::string validate_run_options(const RunOptions& o) {
     return fmt::format("--bus must be ubus, ubus:NAME, inproc, socketcan:<prefix> or direct, not '{}'", o.bus);
   if ((scheme == "direct" || scheme == "inproc") && o.bus.find(':') != std::string::npos)
     return fmt::format("--bus {}: {} takes no name", o.bus, scheme);
+  if (scheme == "ubus" && o.bus.find(':') != std::string::npos && name.empty())
+    return "--bus ubus: the name after the colon is empty; give ubus:NAME (channels NAME01..NAMENN) or plain ubus "
+           "(this run's own gw<pid>-NN)";
   if (o.controller == "baseline" && given(o, "--bus") && scheme != "direct")
     return fmt::format("--controller baseline runs without frames: --bus {} does not apply (omit it or use direct)", o.bus);
   const bool frames = o.controller == "eco-cacc" && scheme != "direct";
@@ -456,8 +472,45 @@ std::string validate_run_options(const RunOptions& o) {
   }
   if (!std::isfinite(o.attach_timeout_s) || o.attach_timeout_s <= 0.0) return "--attach-timeout-s must be > 0";
   if (!std::isfinite(o.tick_timeout_s) || o.tick_timeout_s <= 0.0) return "--tick-timeout-s must be > 0";
+  for (const auto& [flag, v] : {std::pair{"--attach-timeout-s", o.attach_timeout_s}, std::pair{"--tick-timeout-s", o.tick_timeout_s}})
+    if (v > kMaxWaitS)
+      return fmt::format("{} {}: at most {:.0f} s (a day): a wait that long is a hang, not a timeout", flag, v, kMaxWaitS);
   if (o.progress < -1 || o.progress > 1) return "--progress must be -1 (auto), 0 or 1";
   return validate_plant_options(o);
+}
+
+std::string validate_run_for_scenario(const RunOptions& o, const Scenario& s) {
+  // The host runs ceil(t_max / control period) run ticks at most (HostSimulator::run).
+  const double tick_s = s.rates.control_period_s;
+  const long ticks = static_cast<long>(std::ceil(s.route.t_max_s / tick_s));
+  const double run_ms = s.route.t_max_s * 1000.0;
+  const std::string run = fmt::format("route.t_max_s = {} s of {}", s.route.t_max_s, s.source_path);
+  if (!o.delay_sync.empty()) {
+    long tick = 0;
+    double tick_d = 0.0, ms = 0.0;
+    (void)parse_unsigned(o.delay_sync.substr(0, o.delay_sync.find(':')), tick);
+    (void)parse_pair(o.delay_sync, tick_d, ms);
+    if (tick >= ticks)
+      return fmt::format("--delay-sync {}: tick {} is past the run's last tick, {} (the run has at most {} ticks of {} ms: "
+                         "{})",
+                         o.delay_sync, tick, ticks - 1, ticks, tick_s * 1000.0, run);
+    if (ms > run_ms)
+      return fmt::format("--delay-sync {}: a hold of {} ms is longer than the whole run ({} ms: {})", o.delay_sync, ms,
+                         run_ms, run);
+  }
+  if (o.v2v_latency_ms + o.v2v_jitter_ms > run_ms)
+    return fmt::format("{} {} ms: a beacon delayed longer than the whole run ({} ms: {}) is never delivered; give at "
+                       "most {} ms (--v2v-loss 1 loses every beacon)",
+                       o.v2v_jitter_ms > 0.0 ? "--v2v-latency-ms + --v2v-jitter-ms =" : "--v2v-latency-ms",
+                       o.v2v_latency_ms + o.v2v_jitter_ms, run_ms, run, run_ms);
+  if (!o.v2v_outage.empty()) {
+    double a = 0.0, b = 0.0;
+    (void)parse_pair(o.v2v_outage, a, b);
+    if (a >= s.route.t_max_s)
+      return fmt::format("--v2v-outage {}: starts at or after the end of the run ({}), so no beacon would be lost",
+                         o.v2v_outage, run);
+  }
+  return {};
 }
 
 int run_command(const RunOptions& opt, std::ostream& out, std::ostream& err) {
@@ -489,6 +542,10 @@ int run_command(const RunOptions& opt, std::ostream& out, std::ostream& err) {
       return 2;
     }
   if (const std::string e = validate_traffic(opt, s); !e.empty()) {
+    fmt::print(err, "greenwave: {}\n", e);
+    return 2;
+  }
+  if (const std::string e = validate_run_for_scenario(opt, s); !e.empty()) {
     fmt::print(err, "greenwave: {}\n", e);
     return 2;
   }

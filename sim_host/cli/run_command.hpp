@@ -55,10 +55,13 @@ struct RunOptions {
 
 // Checks the options against each other; "" when they fit, else the message (exit 2).
 std::string validate_run_options(const RunOptions& opt);
-
+struct Scenario;
+// Checks the options against the scenario: --delay-sync's tick within the run's ticks and its
+// hold, --v2v-latency-ms + --v2v-jitter-ms, and --v2v-outage's start within the run's
+// duration (route.t_max_s). "" or the message (exit 2).
+std::string validate_run_for_scenario(const RunOptions& opt, const Scenario& s);
 // "" when the scenario's CACC gains are internally stable for every vehicle class of the
 // platoon (sim_host/analysis, as `greenwave stability` computes it), else the message.
-struct Scenario;
 std::string unstable_gains(const Scenario& s);
 
 // The output folder, checked before anything is written: not the source tree (or a folder of
