@@ -188,6 +188,8 @@ class EcuApp {
   const Prediction& prediction() const { return prediction_; }
   const MotionProfile& own_profile() const { return own_; }
   const PlanResult& plan() const { return planner_.result(); }
+  // The planner behind plan() (its multipliers and light arrivals certify the plan).
+  const DpPlanner& planner() const { return planner_; }
   // The last planning problem this ECU started (its t_min points into this EcuApp).
   const PlanningProblem& planning_problem() const { return problem_; }
   std::uint32_t plan_id() const { return plan_id_; }

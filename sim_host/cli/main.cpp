@@ -29,7 +29,7 @@ class HeapGuardProbe final : public gw::sim::HeapProbe {
   std::string first_allocation() const override { return gw::sim::heap_guard::first_allocation(); }
 };
 
-int plan_main(const std::string& scenario, int vehicle, const std::string& out_csv) {
+int plan_main(const std::string& scenario, int vehicle, const std::string& out_csv, bool in_platoon) {
   gw::sim::Scenario s;
   try {
     s = gw::sim::load_scenario(scenario);
@@ -37,7 +37,9 @@ int plan_main(const std::string& scenario, int vehicle, const std::string& out_c
     fmt::print(stderr, "greenwave: scenario error: {}\n", e.what());
     return 2;
   }
-  if (const std::string e = gw::sim::bus_section_refusal(s, "greenwave plan (one vehicle's DP plan, computed here without a bus)");
+  if (const std::string e = gw::sim::bus_section_refusal(
+          s, in_platoon ? "greenwave plan --in-platoon (the platoon's planning, computed here without a bus)"
+                        : "greenwave plan (one vehicle's DP plan, computed here without a bus)");
       !e.empty()) {
     fmt::print(stderr, "greenwave: {}\n", e);
     return 2;
@@ -46,7 +48,8 @@ int plan_main(const std::string& scenario, int vehicle, const std::string& out_c
     fmt::print(stderr, "greenwave: --vehicle {} is outside the platoon (1..{})\n", vehicle, s.platoon.size());
     return 2;
   }
-  return gw::sim::run_plan_command(s, vehicle, out_csv, std::cout);
+  return in_platoon ? gw::sim::run_platoon_plan_command(s, vehicle, out_csv, std::cout)
+                    : gw::sim::run_plan_command(s, vehicle, out_csv, std::cout);
 }
 
 int stability_main(const std::string& preset, int gains_given, double kp, double kd, double ka, double h, double tau,
@@ -137,6 +140,10 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--scenario", plan_scenario, "scenario name or .toml path")->required();
   plan_cmd->add_option("--vehicle", plan_vehicle, "1-based platoon index")->required();
   plan_cmd->add_option("--out", plan_csv, "CSV file (s_m,v_mps,t_s,a_mps2)")->required();
+  bool plan_in_platoon = false;
+  plan_cmd->add_flag("--in-platoon", plan_in_platoon,
+                     "the vehicle's part of its platoon's planning, as a run makes it (behind its predecessor), "
+                     "instead of its plan alone");
 
   std::string preset = "paper", stab_csv;
   double kp = 0.0, kd = 0.0, ka = 0.0, h = 0.7, tau = 0.1, delay = 0.0, acc_h = 0.0;
@@ -194,7 +201,7 @@ int main(int argc, char** argv) {
   }
   if (*cmp_cmd) return gw::sim::compare_command(cmp_ref, cmp_other, std::cout, std::cerr);
   if (*prof_cmd) return gw::sim::profile_command(prof_dir, std::cout, std::cerr);
-  if (*plan_cmd) return plan_main(plan_scenario, plan_vehicle, plan_csv);
+  if (*plan_cmd) return plan_main(plan_scenario, plan_vehicle, plan_csv, plan_in_platoon);
   if (*stab_cmd)
     return stability_main(preset, static_cast<int>((kp_opt->count() > 0) + (kd_opt->count() > 0) + (ka_opt->count() > 0)), kp, kd, ka, h, tau, delay,
                           acc_h, stab_csv);

@@ -11,3 +11,4 @@ gw_test(planner_time_limits_test SOURCES dp_time_limits_test.cpp DEPS gw_planner
 gw_test(planner_dual_ascent_test SOURCES dual_ascent_test.cpp DEPS gw_planner gw_planning gw_scenario)
 gw_test(planner_certificate_test SOURCES dp_certificate_test.cpp DEPS gw_planner_reference gw_planning gw_scenario gw_runner fmt::fmt)
 gw_test(planner_window_reachability_test SOURCES window_reachability_test.cpp DEPS gw_planner)
+gw_test(plan_command_test SOURCES plan_command_test.cpp DEPS gw_planning gw_scenario fmt::fmt)
