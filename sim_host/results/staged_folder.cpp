@@ -71,7 +71,9 @@ std::string StagedFolder::check(const std::string& final_dir) {
   if (::mkdir(probe.c_str(), 0777) == 0) {
     ::rmdir(probe.c_str());
   } else if (errno != EEXIST) {
-    return fmt::format("cannot create the directory: {}", os_error());
+    return fmt::format("cannot create the directory: {} (a run writes its folder beside --out, in {}, and renames "
+                       "it into place)",
+                       os_error(), parent.string());
   }
   return {};
 }

@@ -121,7 +121,8 @@ TEST_F(StagedFolderTest, RefusesWhatItMustNotReplace) {
             std::string::npos);
   EXPECT_EQ(get(root_ / "mine" / "notes.txt"), "keep me");
   EXPECT_NE(StagedFolder::check("/proc").find("is a mount point"), std::string::npos);
-  EXPECT_EQ(StagedFolder::check("/proc/x"), "cannot create the directory: No such file or directory");
+  EXPECT_EQ(StagedFolder::check("/proc/x"), "cannot create the directory: No such file or directory (a run writes its "
+                                            "folder beside --out, in /proc, and renames it into place)");
   EXPECT_EQ(StagedFolder::check(""), "empty path");
   // An empty folder and an earlier results folder may be replaced; a trailing slash is the same.
   fs::create_directories(root_ / "empty");
