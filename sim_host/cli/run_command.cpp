@@ -1,14 +1,11 @@
 #include "sim_host/cli/run_command.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
 #include <memory>
 #include <iostream>
 #include <filesystem>
-#include <fstream>
 
 #include <unistd.h>
 
