@@ -4,8 +4,8 @@
 //                    and the own profile is ready (DP work bounded per call);
 //   - control_step() from the 10 ms control task: CACC as a follower, DP-reference tracking
 //                    as a leader.
-// All memory is inside the object (≈ 4.4 MB, dominated by the DP workspace); the host keeps one
-// per simulated ECU, the ECU image one static instance.
+// All memory is inside the object (≈ 740 KB, of which the DP workspace is 522 KB); the host
+// keeps one per simulated ECU, the ECU image one static instance.
 #pragma once
 
 #include <array>
@@ -188,6 +188,8 @@ class EcuApp {
   const Prediction& prediction() const { return prediction_; }
   const MotionProfile& own_profile() const { return own_; }
   const PlanResult& plan() const { return planner_.result(); }
+  // The planner behind plan() (its multipliers and light arrivals certify the plan).
+  const DpPlanner& planner() const { return planner_; }
   // The last planning problem this ECU started (its t_min points into this EcuApp).
   const PlanningProblem& planning_problem() const { return problem_; }
   std::uint32_t plan_id() const { return plan_id_; }

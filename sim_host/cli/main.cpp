@@ -20,17 +20,17 @@
 namespace {
 
 // The host's run-phase allocations in bus_report.json come from the heap guard linked here
-// (the same counter as the ECU image's).
+// (the same counter as the ECU image's). The first one is reported there, not on stderr.
 class HeapGuardProbe final : public gw::sim::HeapProbe {
  public:
-  void arm() override { gw::sim::heap_guard::arm(); }
+  void arm() override { gw::sim::heap_guard::arm(false); }
   void disarm() override { gw::sim::heap_guard::disarm(); }
   std::uint64_t allocations() const override { return gw::sim::heap_guard::allocations(); }
   std::uint64_t bytes() const override { return gw::sim::heap_guard::bytes(); }
   std::string first_allocation() const override { return gw::sim::heap_guard::first_allocation(); }
 };
 
-int plan_main(const std::string& scenario, int vehicle, const std::string& out_csv) {
+int plan_main(const std::string& scenario, int vehicle, const std::string& out_csv, bool in_platoon) {
   gw::sim::Scenario s;
   try {
     s = gw::sim::load_scenario(scenario);
@@ -38,7 +38,9 @@ int plan_main(const std::string& scenario, int vehicle, const std::string& out_c
     fmt::print(stderr, "greenwave: scenario error: {}\n", e.what());
     return 2;
   }
-  if (const std::string e = gw::sim::bus_section_refusal(s, "greenwave plan (one vehicle's DP plan, computed here without a bus)");
+  if (const std::string e = gw::sim::bus_section_refusal(
+          s, in_platoon ? "greenwave plan --in-platoon (the platoon's planning, computed here without a bus)"
+                        : "greenwave plan (one vehicle's DP plan, computed here without a bus)");
       !e.empty()) {
     fmt::print(stderr, "greenwave: {}\n", e);
     return 2;
@@ -47,7 +49,8 @@ int plan_main(const std::string& scenario, int vehicle, const std::string& out_c
     fmt::print(stderr, "greenwave: --vehicle {} is outside the platoon (1..{})\n", vehicle, s.platoon.size());
     return 2;
   }
-  return gw::sim::run_plan_command(s, vehicle, out_csv, std::cout);
+  return in_platoon ? gw::sim::run_platoon_plan_command(s, vehicle, out_csv, std::cout)
+                    : gw::sim::run_plan_command(s, vehicle, out_csv, std::cout);
 }
 
 int stability_main(const std::string& preset, int gains_given, double kp, double kd, double ka, double h, double tau,
@@ -141,6 +144,10 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--scenario", plan_scenario, "scenario name or .toml path")->required();
   plan_cmd->add_option("--vehicle", plan_vehicle, "1-based platoon index")->required();
   plan_cmd->add_option("--out", plan_csv, "CSV file (s_m,v_mps,t_s,a_mps2)")->required();
+  bool plan_in_platoon = false;
+  plan_cmd->add_flag("--in-platoon", plan_in_platoon,
+                     "the vehicle's part of its platoon's planning, as a run makes it (behind its predecessor), "
+                     "instead of its plan alone");
 
   std::string tcal_scenario, tcal_out;
   int tcal_vehicle = 1;
@@ -208,7 +215,7 @@ int main(int argc, char** argv) {
   }
   if (*cmp_cmd) return gw::sim::compare_command(cmp_ref, cmp_other, std::cout, std::cerr);
   if (*prof_cmd) return gw::sim::profile_command(prof_dir, std::cout, std::cerr);
-  if (*plan_cmd) return plan_main(plan_scenario, plan_vehicle, plan_csv);
+  if (*plan_cmd) return plan_main(plan_scenario, plan_vehicle, plan_csv, plan_in_platoon);
   if (*tcal_cmd) return gw::sim::target_calibration_command(tcal_scenario, tcal_vehicle, tcal_out, tcal_deterministic, std::cerr);
   if (*stab_cmd)
     return stability_main(preset, static_cast<int>((kp_opt->count() > 0) + (kd_opt->count() > 0) + (ka_opt->count() > 0)), kp, kd, ka, h, tau, delay,

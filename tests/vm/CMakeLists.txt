@@ -61,3 +61,9 @@ add_test(NAME vm.slcan_kernel_interop
           ${CMAKE_CURRENT_SOURCE_DIR}/slcan_kernel_interop.sh $<TARGET_FILE:greenwave-trace>
           ${CMAKE_CURRENT_SOURCE_DIR}/slcan_reference.log ${CMAKE_CURRENT_BINARY_DIR}/slcan_kernel_interop)
 set_tests_properties(vm.slcan_kernel_interop PROPERTIES LABELS "vm;slcan" SKIP_RETURN_CODE 3 TIMEOUT 900 RESOURCE_LOCK vm)
+# The runner's accelerator: KVM only where it runs a guest, else TCG with a notice. The probe
+# cases need no VM; the boot case acts out a KVM whose guest hangs before init.
+add_test(NAME vm.accel_probe COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/accel_fallback.sh probe)
+add_test(NAME vm.accel_kvm_boot_fallback COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/accel_fallback.sh boot)
+set_tests_properties(vm.accel_probe PROPERTIES LABELS vm TIMEOUT 120)
+set_tests_properties(vm.accel_kvm_boot_fallback PROPERTIES LABELS vm SKIP_RETURN_CODE 3 TIMEOUT 600 RESOURCE_LOCK vm)
