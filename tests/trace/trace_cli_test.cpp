@@ -1,5 +1,6 @@
 // greenwave-trace end to end on small synthetic logs: stats against GenMsgCycleTime,
-// filter's ID syntax, and the errors a user meets first.
+// filter's ID syntax, and the errors a user meets first. Export of several logs and the
+// command-line errors are in trace_cli_export_test.cpp and trace_cli_errors_test.cpp.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -50,7 +51,7 @@ TEST_F(TraceCli, StatsAgainstTheDbcCycleTimes) {
   // 100 frames over 1 s; periods: 98 of 10 ms, one of 20 ms (a missing frame), one of 12
   // and one of 8 ms (the late frame): mean 10.101 ms; maximum deviation 2 ms.
   EXPECT_NE(out.find("100   VehicleState           100    10.1010        10"), std::string::npos) << out;
-  EXPECT_NE(out.find("2.0000        1      1 1700000000.510000  1700000000.702000"), std::string::npos) << out;
+  EXPECT_NE(out.find("2.0000        1      1      0      0 1700000000.510000  1700000000.702000"), std::string::npos) << out;
   EXPECT_NE(out.find("500   EcuStatus               11   100.0000       100"), std::string::npos) << out;
   EXPECT_NE(out.find("7AB   ?                        2   300.0000         -  (ID not in the DBC, first at 1700000000.300000)"),
             std::string::npos)
@@ -121,6 +122,52 @@ TEST_F(TraceCli, CsvAndPcapExport) {
   run(std::string(GW_TRACE_CLI) + " export --pcap " + pcap + " " + log_ + " 2>/dev/null", status);
   std::ifstream p(pcap, std::ios::binary | std::ios::ate);
   EXPECT_EQ(static_cast<long>(p.tellg()), 24 + 113 * 32);  // 113 classic frames, 16 + 16 bytes each
+}
+
+// Early and duplicate frames against the DBC cycle (docs/trace_inspection.md, stats): a
+// SpeedCommand (10 ms) sent twice, 1 µs apart, with the same bytes (a duplicate), and EcuStatus
+// (100 ms) sent again 10 ms after each regular frame with the same bytes (early: re-sent, well
+// outside the 1 ms duplicate window), a 47.9 ms mean period.
+TEST(TraceCliStats, EarlyAndDuplicateFramesAreCounted) {
+  const std::string log = ::testing::TempDir() + "gw_cli_early_" + std::to_string(getpid()) + ".log";
+  {
+    std::ofstream out(log);
+    char b[96];
+    for (int i = 0; i <= 100; ++i) {
+      const long us = i * 10000L;
+      std::snprintf(b, sizeof b, "(%ld.%06ld) gw01 200#%02X00000000000000\n", us / 1000000, us % 1000000, i % 256);
+      out << b;
+      if (i == 40) {  // the same frame again, 1 µs later
+        std::snprintf(b, sizeof b, "(%ld.%06ld) gw01 200#%02X00000000000000\n", (us + 1) / 1000000, (us + 1) % 1000000, i);
+        out << b;
+      }
+      if (i % 10 == 0 && i < 100) {
+        std::snprintf(b, sizeof b, "(%ld.%06ld) gw01 500#0100000000000000\n", (us + 2) / 1000000, (us + 2) % 1000000);
+        out << b;
+        std::snprintf(b, sizeof b, "(%ld.%06ld) gw01 500#0100000000000000\n", (us + 10002) / 1000000, (us + 10002) % 1000000);
+        out << b;
+      }
+    }
+  }
+  int status = 0;
+  const std::string out = run(std::string(GW_TRACE_CLI) + " stats " + log + " 2>&1", status);
+  EXPECT_EQ(status, 0) << out;
+  // SpeedCommand: periods 99 x 10 ms, 1 µs (the duplicate), 9.999 ms: mean 9.9010 ms, standard
+  // deviation 0.9949 ms, maxdev 9.999 ms, one duplicate.
+  EXPECT_NE(out.find("200   SpeedCommand           102     9.9010        10     0.9949     9.9990        0      0      0      1 -                  -                  -                  0.400001"),
+            std::string::npos)
+      << out;
+  // EcuStatus: 20 frames, 19 periods of 10 ms and 90 ms in turn (mean 47.8947 ms): the ten 10 ms
+  // ones early; maxdev |10 - 100| = 90 ms.
+  EXPECT_NE(out.find("500   EcuStatus               20    47.8947       100    41.0391    90.0000"), std::string::npos) << out;
+  EXPECT_NE(out.find("0      0     10      0 -                  -                  0.010002           -"), std::string::npos) << out;
+  // --early-fraction 0.05: a 10 ms period is no longer early; the 1 µs duplicate still is one.
+  const std::string narrow = run(std::string(GW_TRACE_CLI) + " stats --early-fraction 0.05 " + log + " 2>&1", status);
+  EXPECT_NE(narrow.find("0      0      0      0 -                  -                  -                  -\n"), std::string::npos) << narrow;
+  EXPECT_NE(narrow.find("0      0      0      1 -                  -                  -                  0.400001"), std::string::npos) << narrow;
+  // --duplicate-window-ms 20: EcuStatus's repeat 10 ms later now counts as a duplicate.
+  const std::string wide = run(std::string(GW_TRACE_CLI) + " stats --duplicate-window-ms 20 " + log + " 2>&1", status);
+  EXPECT_NE(wide.find("0      0      0     10 -                  -                  -                  0.010002\n"), std::string::npos) << wide;
 }
 
 }  // namespace

@@ -4,7 +4,8 @@
   - stats: every periodic message at its GenMsgCycleTime in bus time, nothing missing;
   - decode equals python3-canmatrix on every frame of a channel (all messages, every signal,
     VAL_ names), in text, CSV and JSON lines, from a file, stdin and .gz;
-  - export --asc equals can-utils log2asc byte for byte;
+  - export --asc equals can-utils log2asc byte for byte; the export of all channel logs is one
+    timeline (tshark reads the pcapng with each channel's interface; python-can the ASC);
   - the generated Wireshark dissector (tshark -X lua_script:... -V) equals decode on >= 1000 frames;
   - e2e finds exactly the faults planted in a copy (CRC, repeat, drop) and none in the original;
   - malformed lines are reported with their line numbers, the rest decodes the same.
@@ -61,11 +62,12 @@ class BusLogTest(unittest.TestCase):
         self.assertEqual(clock["timestamps"], "simulated")
         self.assertAlmostEqual(clock["period_s"], 0.01)
         # The run phase: SpaT is sent on the run's tick numbers, which restart at release,
-        # and EcuStatus also on mode changes during planning.
+        # and EcuStatus every tick during the Hold ticks of planning.
         out = trace("stats", "--from", str(clock["release_offset_s"] + 0.001), LOG, check_rc=0).stdout.decode()
         rows = {}
         for line in out.splitlines():
-            m = re.match(r"^\s+([0-9A-F]{3})\s+(\w+)\s+(\d+)\s+([\d.]+)\s+(\d+|event)\s+([\d.]+)\s+([\d.]+)\s+(\d+)\s+(\d+)", line)
+            m = re.match(r"^\s+([0-9A-F]{3})\s+(\w+)\s+(\d+)\s+([\d.]+)\s+(\d+|event)\s+([\d.]+)\s+([\d.]+)\s+(\d+)\s+(\d+)"
+                         r"\s+(\d+)\s+(\d+)", line)
             if m:
                 rows[m[2]] = m
         # The host's and the ECU's periodic messages: mean period = cycle, jitter and max
@@ -76,9 +78,67 @@ class BusLogTest(unittest.TestCase):
             cycle = float(r[5])
             self.assertAlmostEqual(float(r[4]), cycle, delta=0.01, msg=out)
             self.assertLess(float(r[7]), 0.05, msg=out)  # max deviation < 50 µs
-            self.assertEqual(r[8], "0", msg=out)
+            self.assertEqual((r[8], r[9], r[10], r[11]), ("0", "0", "0", "0"), msg=out)  # missing, late, early, dup
         load = re.search(r"bus load ([\d.]+) % worst case, ([\d.]+) % exact", out)
         self.assertTrue(0 < float(load[2]) <= float(load[1]) < 100, out)
+
+    def test_stats_counts_early_and_duplicate_frames(self):
+        # Over the whole log: EcuStatus goes out every tick (10 ms) during the Hold ticks of
+        # planning, the same bytes 10x its 100 ms cycle: early (re-sent), none a duplicate.
+        out = trace("stats", LOG, check_rc=0).stdout.decode()
+        row = re.search(r"^\s+500\s+EcuStatus\s+\d+\s+([\d.]+)\s+100\s+[\d.]+\s+[\d.]+\s+(\d+)\s+(\d+)\s+(\d+)\s+(\d+)",
+                        out, re.M)
+        self.assertTrue(row, out)
+        self.assertLess(float(row[1]), 90.0, out)
+        with open(os.path.join(RUN, "can", "clock.json")) as f:
+            hold = json.load(f)["hold_ticks"]
+        self.assertGreaterEqual(int(row[4]), hold - 10, out)
+        self.assertEqual(row[5], "0", out)
+        speed = re.search(r"^\s+200\s+SpeedCommand\s.*?(\d+)\s+(\d+)\s+(\d+)\s+(\d+)\s+(-|\d+\.\d+)\s", out, re.M)
+        self.assertTrue(speed, out)
+        self.assertEqual(speed.group(4), "0", out)  # no duplicate
+        # A SpeedCommand sent twice (the same line again, 1 µs later): one duplicate, at its time.
+        with open(LOG) as f:
+            lines = f.read().splitlines()
+        sc = [i for i, l in enumerate(lines) if " 200#" in l][500]
+        t = int(lines[sc][1:lines[sc].index(".")]) * 1000000 + int(lines[sc][lines[sc].index(".") + 1:lines[sc].index(")")]) + 1
+        dup = "(%d.%06d)%s" % (t // 1000000, t % 1000000, lines[sc][lines[sc].index(")") + 1:])
+        path = os.path.join(WORK, "dup.log")
+        with open(path, "w") as f:
+            f.write("\n".join(lines[:sc + 1] + [dup] + lines[sc + 1:]) + "\n")
+        out = trace("stats", path, check_rc=0).stdout.decode()
+        speed = re.search(r"^\s+200\s+SpeedCommand\s.*?(\d+)\s+(\d+)\s+(\d+)\s+(\d+)\s+(-|\d+\.\d+)\s+(-|\d+\.\d+)\s+"
+                          r"(-|\d+\.\d+)\s+(-|\d+\.\d+)$", out, re.M)
+        self.assertTrue(speed, out)
+        self.assertEqual(speed.group(4), "1", out)
+        self.assertEqual(speed.group(8), "%d.%06d" % (t // 1000000, t % 1000000), out)
+
+    def test_export_of_every_channel_is_one_timeline(self):
+        logs = sorted(os.path.join(RUN, "can", f) for f in os.listdir(os.path.join(RUN, "can")) if f.endswith(".log"))
+        self.assertEqual(len(logs), 5)
+        frames = {os.path.basename(l)[:-4]: len(candump_frames(l)) for l in logs}
+        pcap = os.path.join(WORK, "all.pcap")
+        trace("export", "--pcap", pcap, *logs, check_rc=0)
+        p = subprocess.run(["tshark", "-r", pcap, "-T", "fields", "-e", "frame.interface_name", "-e", "frame.time_epoch"],
+                           capture_output=True, env=dict(os.environ, HOME=WORK))
+        self.assertEqual(p.returncode, 0, p.stderr.decode()[-2000:])
+        rows = [l.split("\t") for l in p.stdout.decode().splitlines()]
+        self.assertEqual(len(rows), sum(frames.values()))
+        self.assertEqual({n: sum(1 for r in rows if r[0] == n) for n in frames}, frames)
+        times = [Decimal(r[1]) for r in rows]
+        self.assertTrue(all(a <= b for a, b in zip(times, times[1:])), "time runs back")
+        # ASC: python-can reads the channels (0-based) and times in order.
+        import can
+        asc = os.path.join(WORK, "all.asc")
+        trace("export", "--asc", asc, *logs, check_rc=0)
+        msgs = list(can.ASCReader(asc, relative_timestamp=True))
+        self.assertEqual(len(msgs), sum(frames.values()))
+        self.assertTrue(all(a.timestamp <= b.timestamp for a, b in zip(msgs, msgs[1:])))
+        with open(asc) as f:
+            names = re.findall(r"^// CAN channel (\d+): (\S+)$", f.read(), re.M)
+        self.assertEqual(sorted(n for _, n in names), sorted(frames))
+        number = {n: int(k) - 1 for k, n in names}
+        self.assertEqual({n: sum(1 for m in msgs if m.channel == number[n]) for n in frames}, frames)
 
     def test_decode_equals_canmatrix_on_every_frame(self):
         import canmatrix

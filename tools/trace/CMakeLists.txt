@@ -1,5 +1,5 @@
 gw_executable(greenwave-trace SOURCES main.cpp decode_command.cpp stats_command.cpp e2e_command.cpp isotp_command.cpp monitor_command.cpp asc_commands.cpp signal_decode.cpp id_list.cpp
-  bus_commands.cpp
+  bus_commands.cpp export_commands.cpp filter_check.cpp plot_command.cpp
   DEPS gw_trace gw_dbc gw_e2e gw_isotp gw_traj_cache gw_hal_factory)
 
 # The Wireshark Lua dissector, generated from the DBC with the trace tool

@@ -7,6 +7,7 @@
 
 #include "sim_host/trace/line_source.hpp"
 #include "sim_host/trace/trace_line.hpp"
+#include "tools/trace/merged_input.hpp"
 #include "tools/trace/out_buffer.hpp"
 #include "tools/trace/trace_input.hpp"
 
@@ -29,7 +30,7 @@ unsigned fd_len(unsigned dlc) {
 }  // namespace
 
 int export_asc(const std::vector<std::string>& logs, const std::string& out_path, const std::vector<std::string>& channels) {
-  TraceInput in(logs);
+  MergedTraceInput in(logs);
   if (!in.ok()) {
     std::fprintf(stderr, "greenwave-trace: %s\n", in.error().c_str());
     return 2;
@@ -39,17 +40,23 @@ int export_asc(const std::vector<std::string>& logs, const std::string& out_path
     std::fprintf(stderr, "greenwave-trace: %s: cannot open for writing\n", out_path.c_str());
     return 2;
   }
+  // Channel numbers: --channels in its order; otherwise the order in which the merged timeline
+  // first shows each channel (for several logs, the channel each log starts with is numbered
+  // before the first line, so the header can list it).
   std::map<std::string, int, std::less<>> devno;
-  for (std::size_t i = 0; i < channels.size(); ++i) devno.emplace(channels[i], static_cast<int>(i) + 1);
   const bool fixed = !channels.empty();
+  const bool several = logs.size() > 1;
+  std::vector<std::string> known = fixed ? channels : several ? in.pending_channels() : std::vector<std::string>{};
+  for (const auto& c : known) devno.emplace(c, static_cast<int>(devno.size()) + 1);
   bool ok = true, banner = true;
   std::uint64_t start_us = 0;
   {
     OutBuffer out(f);
     sim::trace::TraceLine rec;
     sim::trace::LineKind kind;
+    std::size_t source = 0;
     char line[512];
-    while (in.next(rec, kind)) {
+    while (in.next(rec, kind, source)) {
       if (banner) {
         banner = false;
         start_us = rec.timestamp_us;
@@ -57,11 +64,23 @@ int export_asc(const std::vector<std::string>& logs, const std::string& out_path
         out.put("date ");
         out.put(std::ctime(&t));  // as log2asc: local time, with its own '\n'
         out.put("base hex  timestamps absolute\nno internal events logged\n");
+        // log2asc writes no channel names; with several logs the numbers need them.
+        if (several)
+          for (const auto& c : known) {
+            const int n = std::snprintf(line, sizeof line, "// CAN channel %d: %s\n", devno.find(c)->second, c.c_str());
+            out.put(std::string_view(line, static_cast<std::size_t>(n)));
+          }
       }
       auto it = devno.find(rec.iface);
       if (it == devno.end()) {
         if (fixed) continue;
         it = devno.emplace(std::string(rec.iface), static_cast<int>(devno.size()) + 1).first;
+        if (several) {
+          const int n = std::snprintf(line, sizeof line, "// CAN channel %d: %.*s\n", it->second,
+                                      static_cast<int>(rec.iface.size()), rec.iface.data());
+          out.reserve();
+          out.put(std::string_view(line, static_cast<std::size_t>(n)));
+        }
       }
       const int dev = it->second;
       const std::uint64_t rel = rec.timestamp_us >= start_us ? rec.timestamp_us - start_us : 0;

@@ -4,7 +4,9 @@
 //     timestamp>", "base hex  timestamps absolute", "no internal events logged"), times
 //     relative to the first line, channel numbers 1.. in the order given by --channels (or
 //     of first appearance), classic lines "<ch> <id> Rx d <dlc> <bytes>", "r <dlc>" for
-//     remote frames, "ErrorFrame", and CANFD lines for FD frames.
+//     remote frames, "ErrorFrame", and CANFD lines for FD frames. Several logs are merged into
+//     one timeline (tools/trace/merged_input.hpp), each channel keeps its number, and comment
+//     lines "// CAN channel N: NAME" after the header name them (log2asc names none).
 //   import: an ASC file (classic "d"/"r" lines, CANFD lines, ErrorFrame; headers, comments,
 //     "Begin/End TriggerBlock" and events skipped) back into candump -l lines, channel N
 //     named <prefix><N-1> as asc2log does, timestamps = --base + the ASC time.

@@ -32,12 +32,12 @@ int record_bus(const std::string& uri, const std::string& log_path, std::uint64_
   auto port = gw::hal::open_can_port(uri, error);
   if (!port) {
     std::cerr << "greenwave-trace: " << error << '\n';
-    return 1;
+    return 2;
   }
   gw::sim::trace::CandumpWriter writer(log_path, channel_of(uri));
   if (!writer.ok()) {
     std::cerr << "greenwave-trace: " << writer.error() << '\n';
-    return 1;
+    return 2;
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -60,13 +60,13 @@ int replay_log(const std::string& log_path, const std::string& uri, bool as_fast
   std::ifstream in(log_path);
   if (!in) {
     std::cerr << "greenwave-trace: " << log_path << ": cannot open\n";
-    return 1;
+    return 2;
   }
   std::string error;
   auto port = gw::hal::open_can_port(uri, error);
   if (!port) {
     std::cerr << "greenwave-trace: " << error << '\n';
-    return 1;
+    return 2;
   }
   gw::sim::trace::CandumpReader reader(in);
   gw::sim::trace::CandumpRecord rec;

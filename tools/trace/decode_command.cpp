@@ -4,11 +4,13 @@
 #include <stdlib.h>
 #include <strings.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
 
 #include "can_dbc/greenwave_dbc.hpp"
+#include "tools/trace/filter_check.hpp"
 #include "tools/trace/out_buffer.hpp"
 #include "tools/trace/signal_decode.hpp"
 #include "tools/trace/trace_input.hpp"
@@ -19,6 +21,8 @@ namespace {
 
 using gw::dbc::kMessageCount;
 using gw::dbc::kMessages;
+
+constexpr std::size_t kNoticeChannels = 8;  // channels named in the "matches none" notice
 
 const char* node_name(gw::dbc::Node n) {
   switch (n) {
@@ -83,6 +87,11 @@ bool filter_matches_message(const FrameFilter& f, int index) {
 }
 
 int decode_trace(const std::vector<std::string>& paths, const DecodeOptions& opt, std::FILE* out_file) {
+  const std::string name_error = check_filter_names(opt.filter);
+  if (!name_error.empty()) {
+    std::fprintf(stderr, "greenwave-trace: %s\n", name_error.c_str());
+    return 2;
+  }
   TraceInput in(paths);
   if (!in.ok()) {
     std::fprintf(stderr, "greenwave-trace: %s\n", in.error().c_str());
@@ -129,13 +138,20 @@ int decode_trace(const std::vector<std::string>& paths, const DecodeOptions& opt
   sim::trace::LineKind kind;
   std::string last_iface;
   bool iface_ok = true;
+  std::uint64_t read = 0, channel_passed = 0;
+  std::vector<std::string> other_channels;  // channels --channel left out (the first few), for the notice
   while (in.next(rec, kind)) {
+    ++read;
     if (!f.channels.empty()) {
       if (rec.iface != last_iface) {
         last_iface.assign(rec.iface);
         iface_ok = glob_any(f.channels, last_iface.c_str());
+        if (!iface_ok && other_channels.size() < kNoticeChannels &&
+            std::find(other_channels.begin(), other_channels.end(), last_iface) == other_channels.end())
+          other_channels.push_back(last_iface);
       }
       if (!iface_ok) continue;
+      ++channel_passed;
     }
     if (rec.timestamp_us < from_us || rec.timestamp_us > to_us) continue;
     const auto& fr = rec.frame;
@@ -289,51 +305,25 @@ int decode_trace(const std::vector<std::string>& paths, const DecodeOptions& opt
   }
   if (error_frames != 0) std::fprintf(stderr, "%llu error frame(s)\n", static_cast<unsigned long long>(error_frames));
   std::fprintf(stderr, "%llu frame(s) decoded\n", static_cast<unsigned long long>(decoded));
+  // Valid filters that keep nothing of this trace: say which part left everything out.
+  if (decoded == 0 && failed == 0 && error_frames == 0 && read > 0) {
+    if (!f.channels.empty() && channel_passed == 0) {
+      std::string globs, seen;
+      for (const auto& g : f.channels) globs += (globs.empty() ? "'" : ", '") + g + "'";
+      for (const auto& c : other_channels) seen += (seen.empty() ? "" : ", ") + c;
+      std::fprintf(stderr, "no frame passed the filters: --channel %s matches none of the trace's channels (%s%s)\n",
+                   globs.c_str(), seen.c_str(), other_channels.size() == kNoticeChannels ? ", ..." : "");
+    } else {
+      std::fprintf(stderr, "no frame passed the filters: %llu frame(s) read, none of the selected channels, IDs, "
+                           "messages and time window\n",
+                   static_cast<unsigned long long>(read));
+    }
+  }
   if (!flushed) {
     std::fprintf(stderr, "greenwave-trace: write error on the output\n");
     return 2;
   }
   return parsed && failed == 0 ? 0 : 1;
-}
-
-}  // namespace gw::tools
-
-namespace gw::tools {
-
-int plot_signals(const std::vector<std::string>& paths, DecodeOptions opt, const std::string& out, const std::string& title) {
-  if (!(out.size() > 4 && (out.compare(out.size() - 4, 4, ".png") == 0 || out.compare(out.size() - 4, 4, ".svg") == 0))) {
-    std::fprintf(stderr, "greenwave-trace plot: -o %s: the output must end in .png or .svg\n", out.c_str());
-    return 2;
-  }
-  char tmpl[] = "/tmp/greenwave-plot-XXXXXX";
-  const int fd = mkstemp(tmpl);
-  std::FILE* f = fd >= 0 ? fdopen(fd, "w") : nullptr;
-  if (f == nullptr) {
-    std::fprintf(stderr, "greenwave-trace plot: cannot create a temporary file\n");
-    return 2;
-  }
-  opt.format = DecodeFormat::csv;
-  opt.show_unknown = false;
-  const int rc = decode_trace(paths, opt, f);
-  std::fclose(f);
-  if (rc == 2) {
-    std::remove(tmpl);
-    return 2;
-  }
-  auto quote = [](const std::string& s) {
-    std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-  };
-  const std::string cmd = std::string("/usr/bin/python3 ") + GW_PLOT_SCRIPT + " " + quote(tmpl) + " " + quote(out) +
-                          (title.empty() ? "" : " --title " + quote(title));
-  const int st = std::system(cmd.c_str());
-  std::remove(tmpl);
-  if (st != 0) {
-    std::fprintf(stderr, "greenwave-trace plot: the plot script failed\n");
-    return 2;
-  }
-  return rc;
 }
 
 }  // namespace gw::tools

@@ -33,10 +33,6 @@ struct DecodeOptions {
 // skipped or some frame failed to decode (each counted on stderr), 2 on an I/O error.
 int decode_trace(const std::vector<std::string>& paths, const DecodeOptions& opt, std::FILE* out = stdout);
 
-// Decodes into a temporary CSV and draws it with tools/trace/plot_signals.py (matplotlib,
-// /usr/bin/python3). Returns the decode's status, or 2 if the plot failed.
-int plot_signals(const std::vector<std::string>& paths, DecodeOptions opt, const std::string& out, const std::string& title);
-
 // True when the channel/message/node/ID/time part of the filter lets the frame through;
 // message_index is -1 for an unknown ID.
 bool filter_matches_message(const FrameFilter& f, int message_index);

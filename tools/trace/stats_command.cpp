@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <string>
@@ -27,12 +28,26 @@ struct Series {
   double mean = 0.0, m2 = 0.0;
   std::uint64_t periods = 0;
   double max_dev_us = 0.0;  // max |period − cycle| over the periods without missing frames
-  std::uint64_t missing = 0, late = 0;
-  std::uint64_t first_missing_us = 0, first_late_us = 0;
+  std::uint64_t missing = 0, late = 0, early = 0, duplicate = 0;
+  std::uint64_t first_missing_us = 0, first_late_us = 0, first_early_us = 0, first_duplicate_us = 0;
+  // The previous frame's payload, for the duplicate test.
+  std::uint8_t last_len = 0;
+  bool last_rtr = false;
+  std::uint8_t last_data[64] = {};
 
-  void add(std::uint64_t t, double cycle_us, double tol) {
+  bool same_payload(const hal::CanFrame& f) const {
+    return f.len == last_len && f.rtr == last_rtr && (f.rtr || std::memcmp(f.data, last_data, f.len) == 0);
+  }
+  void remember(const hal::CanFrame& f) {
+    last_len = f.len;
+    last_rtr = f.rtr;
+    std::memcpy(last_data, f.data, f.len);
+  }
+  // `f` = nullptr for series without a cycle time (IDs the DBC lacks).
+  void add(std::uint64_t t, double cycle_us, const StatsOptions& opt, const hal::CanFrame* f) {
     if (frames++ == 0) {
       first_us = last_us = t;
+      if (f != nullptr) remember(*f);
       return;
     }
     const double p = t >= last_us ? static_cast<double>(t - last_us) : -static_cast<double>(last_us - t);
@@ -41,18 +56,27 @@ struct Series {
     const double d = p - mean;
     mean += d / static_cast<double>(periods);
     m2 += d * (p - mean);
-    if (cycle_us <= 0) return;
+    if (cycle_us <= 0 || f == nullptr) return;
     const double k = std::floor(p / cycle_us + 0.5) - 1.0;  // frames that should lie between
     if (k >= 1.0) {
       if (missing == 0) first_missing_us = t;
       missing += static_cast<std::uint64_t>(k);
-      return;
+    } else {
+      max_dev_us = std::max(max_dev_us, std::fabs(p - cycle_us));
+      if (p > (1.0 + opt.late_tolerance) * cycle_us) {
+        if (late == 0) first_late_us = t;
+        ++late;
+      } else if (p < opt.early_fraction * cycle_us) {
+        if (p < opt.duplicate_window_ms * 1000.0 && same_payload(*f)) {
+          if (duplicate == 0) first_duplicate_us = t;
+          ++duplicate;
+        } else {
+          if (early == 0) first_early_us = t;
+          ++early;
+        }
+      }
     }
-    max_dev_us = std::max(max_dev_us, std::fabs(p - cycle_us));
-    if (p > (1.0 + tol) * cycle_us) {
-      if (late == 0) first_late_us = t;
-      ++late;
-    }
+    remember(*f);
   }
   double jitter_us() const { return periods > 1 ? std::sqrt(m2 / static_cast<double>(periods - 1)) : 0.0; }
 };
@@ -88,8 +112,12 @@ int trace_stats(const std::vector<std::string>& paths, const StatsOptions& opt) 
   sim::trace::LineKind kind;
   const std::uint64_t from_us = opt.from_s >= 0 ? static_cast<std::uint64_t>(opt.from_s * 1e6 + 0.5) : 0;
   const std::uint64_t to_us = opt.to_s >= 0 ? static_cast<std::uint64_t>(opt.to_s * 1e6 + 0.5) : UINT64_MAX;
+  std::uint64_t outside = 0;  // frames before --from or after --to
   while (in.next(rec, kind)) {
-    if (rec.timestamp_us < from_us || rec.timestamp_us > to_us) continue;
+    if (rec.timestamp_us < from_us || rec.timestamp_us > to_us) {
+      ++outside;
+      continue;
+    }
     if (cur == nullptr || rec.iface != cur_name) {
       cur_name.assign(rec.iface);
       auto& slot = channels[cur_name];
@@ -118,10 +146,10 @@ int trace_stats(const std::vector<std::string>& paths, const StatsOptions& opt) 
     }
     const int index = f.extended ? -1 : gw::dbc::find_message_index(f.id);
     if (index < 0) {
-      c.unknown[{f.extended, f.id}].add(rec.timestamp_us, 0, 0);
+      c.unknown[{f.extended, f.id}].add(rec.timestamp_us, 0, opt, nullptr);
       continue;
     }
-    c.msg[index].add(rec.timestamp_us, kMessages[index].cycle_time_ms * 1000.0, opt.late_tolerance);
+    c.msg[index].add(rec.timestamp_us, kMessages[index].cycle_time_ms * 1000.0, opt, &f);
   }
   if (in.untimed() != 0)
     std::fprintf(stderr, "%s: %llu frame(s) have no timestamp: periods and load are meaningless for them\n",
@@ -144,8 +172,9 @@ int trace_stats(const std::vector<std::string>& paths, const StatsOptions& opt) 
     if (c.fd_frames)
       std::printf("  %llu CAN FD frame(s): counted with the CAN FD worst case in both loads, data phase at %.0f bit/s with BRS\n",
                   static_cast<unsigned long long>(c.fd_frames), opt.data_bitrate);
-    std::printf("  %-5s %-16s %9s %10s %9s %10s %10s %8s %6s %-18s %-18s\n", "id", "message", "frames", "period_ms",
-                "cycle_ms", "jitter_ms", "maxdev_ms", "missing", "late", "first_missing", "first_late");
+    std::printf("  %-5s %-16s %9s %10s %9s %10s %10s %8s %6s %6s %6s %-18s %-18s %-18s %s\n", "id", "message", "frames",
+                "period_ms", "cycle_ms", "jitter_ms", "maxdev_ms", "missing", "late", "early", "dup", "first_missing",
+                "first_late", "first_early", "first_dup");
     for (std::size_t k = 0; k < kMessageCount; ++k) {
       const Series& s = c.msg[k];
       if (s.frames == 0) continue;
@@ -153,11 +182,13 @@ int trace_stats(const std::vector<std::string>& paths, const StatsOptions& opt) 
       char cyc[16];
       if (m.cycle_time_ms) std::snprintf(cyc, sizeof cyc, "%u", m.cycle_time_ms);
       else std::snprintf(cyc, sizeof cyc, "event");
-      std::printf("  %03X   %-16s %9llu %10.4f %9s %10.4f %10.4f %8llu %6llu %-18s %-18s\n", m.id, m.name,
-                  static_cast<unsigned long long>(s.frames), s.mean / 1000.0, cyc, s.jitter_us() / 1000.0,
+      std::printf("  %03X   %-16s %9llu %10.4f %9s %10.4f %10.4f %8llu %6llu %6llu %6llu %-18s %-18s %-18s %s\n", m.id,
+                  m.name, static_cast<unsigned long long>(s.frames), s.mean / 1000.0, cyc, s.jitter_us() / 1000.0,
                   m.cycle_time_ms ? s.max_dev_us / 1000.0 : 0.0, static_cast<unsigned long long>(s.missing),
-                  static_cast<unsigned long long>(s.late), s.missing ? ts(s.first_missing_us).c_str() : "-",
-                  s.late ? ts(s.first_late_us).c_str() : "-");
+                  static_cast<unsigned long long>(s.late), static_cast<unsigned long long>(s.early),
+                  static_cast<unsigned long long>(s.duplicate), s.missing ? ts(s.first_missing_us).c_str() : "-",
+                  s.late ? ts(s.first_late_us).c_str() : "-", s.early ? ts(s.first_early_us).c_str() : "-",
+                  s.duplicate ? ts(s.first_duplicate_us).c_str() : "-");
     }
     for (const auto& [key, s] : c.unknown) {
       char id[16];
@@ -169,7 +200,11 @@ int trace_stats(const std::vector<std::string>& paths, const StatsOptions& opt) 
   std::printf("total %llu frames on %zu channel(s)\n", static_cast<unsigned long long>(total), channels.size());
   const bool ok = in.finish();
   if (total == 0 && in.malformed() == 0) {
-    std::fprintf(stderr, "greenwave-trace stats: no frames\n");
+    if (outside != 0)
+      std::fprintf(stderr, "greenwave-trace stats: no frames inside --from/--to (%llu frame(s) outside it)\n",
+                   static_cast<unsigned long long>(outside));
+    else
+      std::fprintf(stderr, "greenwave-trace stats: no frames\n");
     return 1;
   }
   return ok ? 0 : 1;

@@ -34,6 +34,8 @@ class TraceInput {
   bool ok() const { return error_.empty(); }
   const std::string& error() const { return error_; }
   const std::string& name() const { return name_; }
+  // The line number reached in the input being read (0 before the first line, after the last input).
+  std::uint64_t line_number() const { return src_ ? src_->line_number() : 0; }
 
   // Next frame or error frame; false at the end of the last input.
   bool next(sim::trace::TraceLine& rec, sim::trace::LineKind& kind) {
@@ -67,8 +69,13 @@ class TraceInput {
       std::fprintf(stderr, "%llu malformed line(s) skipped\n", static_cast<unsigned long long>(malformed_));
     return malformed_ == 0 && !read_failed_ && ok();
   }
+  // As finish(), without printing: for a caller that sums several inputs itself.
+  bool whole() const { return malformed_ == 0 && !read_failed_ && ok(); }
   std::uint64_t malformed() const { return malformed_; }
   std::uint64_t untimed() const { return untimed_; }
+  // Malformed lines up to this line number of the first input are counted, not printed: a
+  // second pass over an input whose first pass already reported them.
+  void quiet_through(std::uint64_t line) { quiet_through_ = line; }
 
  private:
   void open_next() {
@@ -84,6 +91,10 @@ class TraceInput {
     }
   }
   void bad(const char* why) {
+    if (next_file_ == 1 && src_->line_number() <= quiet_through_) {
+      ++malformed_;
+      return;
+    }
     if (++malformed_ <= kMaxReported)
       std::fprintf(stderr, "%s:%llu: %s\n", name_.c_str(), static_cast<unsigned long long>(src_->line_number()), why);
   }
@@ -93,6 +104,7 @@ class TraceInput {
   std::unique_ptr<sim::trace::LineSource> src_;
   std::uint64_t malformed_ = 0;
   std::uint64_t untimed_ = 0;
+  std::uint64_t quiet_through_ = 0;
   bool read_failed_ = false;
 };
 
