@@ -3,7 +3,8 @@
 
 Reads two results folders (summary.json and timeseries/, as tools/plot_results.py) of the same
 scenario, a greenwave run and its `greenwave baseline`, and draws them side by side on the same
-axes, the lights' red phases marked at each stop line.
+axes, the lights' red phases marked at each stop line, in plot_results.py's styles (one colour
+and dash per vehicle, leaders marked).
 Usage: /usr/bin/python3 tools/plot_baseline.py <greenwave dir> <baseline dir> <out.png>
 Exit 2 on a missing or malformed folder (message names the file) or two different scenarios.
 """
@@ -12,7 +13,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plot_results  # noqa: E402  (its loader and light drawing; it sets the Agg backend)
-from plot_results import draw_lights, fail, label, load, plt  # noqa: E402
+from plot_results import draw_lights, draw_vehicles, fail, load, plt  # noqa: E402
 
 
 def main():
@@ -23,10 +24,9 @@ def main():
         fail(f"{sys.argv[1]} is {runs[0][0]['scenario']}, {sys.argv[2]} is {runs[1][0]['scenario']}: not the same scenario")
     t_end = max(s["t_s"][-1] for _, series in runs for s in series if s["t_s"])
     s_min = min(min(s["s_m"]) for _, series in runs for s in series if s["s_m"])
-    fig, axes = plt.subplots(1, 2, figsize=(15, 6), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(16, 6), sharey=True)
     for ax, (summary, series), name in zip(axes, runs, ["greenwave", "baseline (SUMO Krauss + CACC)"]):
-        for v, s in zip(summary["vehicles"], series):
-            ax.plot(s["t_s"], s["s_m"], lw=1.6 if v["role"] == "leader" else 0.8, label=label(v))
+        draw_vehicles(ax, summary["vehicles"], series, "s_m")
         draw_lights(ax, summary, t_end)
         ax.set_xlim(0, t_end)
         ax.set_ylim(bottom=s_min, top=summary.get("route_length_m", None))
@@ -37,7 +37,7 @@ def main():
         ax.set_xlabel("time [s]")
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("position [m]")
-    axes[0].legend(ncol=4, fontsize=6, loc="upper left")
+    axes[1].legend(ncol=2, fontsize=6, loc="upper left", bbox_to_anchor=(1.005, 1.0), borderaxespad=0.0)
     fig.tight_layout()
     fig.savefig(sys.argv[3], dpi=110)
     plt.close(fig)

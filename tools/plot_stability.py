@@ -3,19 +3,22 @@
 `greenwave stability --csv FILE` (sim_host/analysis/stability_report.hpp, write_gamma_csv).
 
 CSV columns: label,kp,kd,ka,h_s,tau_s,delay_s,mode,omega_radps,gamma_abs — one curve per
-label; several files may be given. ‖Γ‖∞ ≤ 1 (the dashed line) means string stable.
+label; several files may be given. ‖Γ‖∞ ≤ 1 (the dotted line) means string stable.
 
 Usage: /usr/bin/python3 tools/plot_stability.py gamma.csv [more.csv ...] -o gamma.png
 """
 import argparse
 import csv
+import os
 import sys
 from collections import OrderedDict
 
-import matplotlib
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")  # headless: files only
 import matplotlib.pyplot as plt  # noqa: E402
+from plot_style import line_style  # noqa: E402
 
 
 def read_curves(paths):
@@ -46,15 +49,15 @@ def main(argv=None):
         print("plot_stability: no data rows", file=sys.stderr)
         return 1
     fig, ax = plt.subplots(figsize=(8, 4.8))
-    for label, c in curves.items():
+    for i, (label, c) in enumerate(curves.items()):
         m = c["meta"]
         peak = max(c["g"])
         w_peak = c["w"][c["g"].index(peak)]
         legend = (f"{label}: K=[{m['kp']} {m['kd']} {m['ka']}], h={m['h_s']} s, "
                   f"θ={m['delay_s']} s, ‖Γ‖∞={peak:.4f} @ {w_peak:.3g} rad/s")
         pts = [(w, g) for w, g in zip(c["w"], c["g"]) if w >= args.wmin]
-        ax.semilogx([p[0] for p in pts], [p[1] for p in pts], label=legend)
-    ax.axhline(1.0, color="k", linestyle="--", linewidth=0.8)
+        ax.semilogx([p[0] for p in pts], [p[1] for p in pts], label=legend, **line_style(i))
+    ax.axhline(1.0, color="k", linestyle=":", linewidth=0.8)
     ax.set_xlabel("ω [rad/s]")
     ax.set_ylabel("|Γ(jω)|")
     ax.set_title(args.title, fontsize=10)

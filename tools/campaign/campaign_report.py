@@ -3,6 +3,9 @@
 
 import math
 import os
+import sys
+
+sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))  # tools/plot_style.py
 
 
 def _f(r, k):
@@ -41,6 +44,46 @@ def _axis_value(r, key):
         return 0.0
 
 
+def figure_objects(rows, axes, plt):
+    """{file name: figure}: min gap against each V2V fault, and the safe map of two axes. Safe
+    and unsafe runs differ in marker shape and colour (tools/plot_style.py), not by red/green."""
+    from plot_style import OUTCOME
+    made = {}
+    ok = [r for r in rows if _f(r, "min_gap_m") is not None]
+    v2v = [k for k in ("v2v.loss", "v2v.latency_ms") if any(f"fault:{k}" in r for r in rows)]
+    if ok and v2v:
+        fig, axs = plt.subplots(1, len(v2v), figsize=(6 * len(v2v), 4.2), squeeze=False)
+        for ax, k in zip(axs[0], v2v):
+            for flag, lab in ((True, "safe"), (False, "collision / red crossing / failed")):
+                sel = [r for r in ok if safe(r) == flag]
+                colour, marker = OUTCOME[flag]
+                ax.scatter([_axis_value(r, k) for r in sel], [_f(r, "min_gap_m") for r in sel], c=colour, marker=marker,
+                           s=22, label=f"{lab} ({len(sel)})")
+            ax.axhline(0.0, color="k", lw=0.8)
+            ax.set_xlabel(k + (" [-]" if k == "v2v.loss" else " [ms]"))
+            ax.set_ylabel("min bumper gap in the platoon [m]")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
+        axs[0][0].set_title("min gap per run", fontsize=9, loc="left")
+        fig.tight_layout()
+        made["fig_min_gap_vs_v2v.png"] = fig
+    if len(axes) == 2:
+        fig, ax = plt.subplots(figsize=(6.4, 5))
+        for flag, lab in ((True, "safe"), (False, "unsafe / failed")):
+            sel = [r for r in rows if safe(r) == flag]
+            colour, marker = OUTCOME[flag]
+            ax.scatter([_axis_value(r, axes[0]) for r in sel], [_axis_value(r, axes[1]) for r in sel], c=colour,
+                       marker=marker, s=28, label=f"{lab} ({len(sel)})")
+        ax.set_xlabel(axes[0])
+        ax.set_ylabel(axes[1])
+        ax.set_title("safe = run completed, no collision, no red crossing", fontsize=9)
+        ax.legend()
+        ax.grid(alpha=0.3)
+        fig.tight_layout()
+        made["fig_safe_map.png"] = fig
+    return made
+
+
 def figures(out, rows, axes):
     try:
         import matplotlib
@@ -49,40 +92,10 @@ def figures(out, rows, axes):
     except ImportError:
         return []
     made = []
-    ok = [r for r in rows if _f(r, "min_gap_m") is not None]
-    v2v = [k for k in ("v2v.loss", "v2v.latency_ms") if any(f"fault:{k}" in r for r in rows)]
-    if ok and v2v:
-        fig, axs = plt.subplots(1, len(v2v), figsize=(6 * len(v2v), 4.2), squeeze=False)
-        for ax, k in zip(axs[0], v2v):
-            xs = [_axis_value(r, k) for r in ok]
-            ys = [_f(r, "min_gap_m") for r in ok]
-            cs = ["tab:green" if safe(r) else "tab:red" for r in ok]
-            ax.scatter(xs, ys, c=cs, s=18)
-            ax.axhline(0.0, color="k", lw=0.8)
-            ax.set_xlabel(k + (" [-]" if k == "v2v.loss" else " [ms]"))
-            ax.set_ylabel("min bumper gap in the platoon [m]")
-            ax.grid(alpha=0.3)
-        axs[0][0].set_title("min gap per run (green: safe, red: collision / red crossing / failed)", fontsize=9,
-                            loc="left")
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, "fig_min_gap_vs_v2v.png"), dpi=120)
+    for name, fig in figure_objects(rows, axes, plt).items():
+        fig.savefig(os.path.join(out, name), dpi=120)
         plt.close(fig)
-        made.append("fig_min_gap_vs_v2v.png")
-    if len(axes) == 2:
-        fig, ax = plt.subplots(figsize=(6.4, 5))
-        for flag, col, lab in ((True, "tab:green", "safe"), (False, "tab:red", "unsafe / failed")):
-            sel = [r for r in rows if safe(r) == flag]
-            ax.scatter([_axis_value(r, axes[0]) for r in sel], [_axis_value(r, axes[1]) for r in sel], c=col, s=22,
-                       label=f"{lab} ({len(sel)})")
-        ax.set_xlabel(axes[0])
-        ax.set_ylabel(axes[1])
-        ax.set_title("safe = run completed, no collision, no red crossing", fontsize=9)
-        ax.legend()
-        ax.grid(alpha=0.3)
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, "fig_safe_map.png"), dpi=120)
-        plt.close(fig)
-        made.append("fig_safe_map.png")
+        made.append(name)
     return made
 
 
