@@ -37,7 +37,11 @@ def main():
         ax.set_xlabel("time [s]")
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("position [m]")
-    axes[1].legend(ncol=2, fontsize=6, loc="upper left", bbox_to_anchor=(1.005, 1.0), borderaxespad=0.0)
+    # One legend for both panels: the colours and dashes are the vehicles', the roles greenwave's
+    # (the baseline's are vehicle 1 leading, every other following).
+    handles, labels = axes[0].get_legend_handles_labels()
+    axes[1].legend(handles, labels, ncol=2, fontsize=6, loc="upper left", bbox_to_anchor=(1.005, 1.0), borderaxespad=0.0,
+                   title="vehicle, greenwave role", title_fontsize=7)
     fig.tight_layout()
     fig.savefig(sys.argv[3], dpi=110)
     plt.close(fig)
