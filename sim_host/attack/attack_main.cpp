@@ -3,25 +3,39 @@
 // counter, the frames it overhears — and, with --key-file/--sign-as, one vehicle's own key (an
 // insider). Attacks:
 //   forge-spat    SpatLightK with the phase inverted (green while the light is red, the time
-//                 to change kept), E2E-valid with the next counter, with a SpatAuthK whose MAC it
-//                 cannot compute (random) and a plausible freshness (the last overheard + 1).
+//                 to change that of the last genuine one counted down by the Run ticks since:
+//                 one consistent shifted plan), E2E-valid: its counter continues from the last genuine one
+//                 overheard, frame by frame, so that a receiver without SecOC takes every forged
+//                 frame in sequence and reads the next genuine one as out of sequence; with a
+//                 SpatAuthK whose MAC it cannot compute (random) and a plausible freshness (the
+//                 last overheard + 1).
 //   replay-spat   records the first --record-pairs genuine SpatLightK + SpatAuthK pairs of each
 //                 channel, then replays them oldest first, one pair per period: valid MACs from
 //                 an earlier cycle. Counting pairs, not seconds, keeps the attack inside the run
 //                 whatever its speed (lockstep runs go many times faster than real time).
-//   forge-beacon  V2vBeaconRx claiming hard braking (u = a = −5 m/s²) as the predecessor,
-//                 signed with the key of --sign-as (another vehicle's key: a forged sender).
-//   flood         SpatAuthK and V2vAuthRx with random MACs (and their PDUs), as fast as
-//                 --period-ms allows.
-// It waits for the channels to exist (--wait-s) and attacks from the first Run SimSync it
-// overhears (the platoon is moving; recording for replay starts at once), for --duration-s or
-// until SIGTERM,
-// and prints what it sent as one line: `attack <name>: sent N forged frames on C channel(s)`.
+//   forge-beacon  V2vBeaconRx claiming hard braking (u = a = −5 m/s²) as the predecessor, its
+//                 counter continued as for forge-spat, signed with the key of --sign-as
+//                 (another vehicle's key: a forged sender).
+//   flood         SpatAuthK and V2vAuthRx with random MACs (and their PDUs), at every due
+//                 time of the pace.
+// Pace: --every-ticks N (the default, N = 1) attacks each channel once every N Run ticks it
+// overhears there (bus time, run_clock.hpp): the same attack per simulated second whatever the
+// wall speed of a lockstep run. --period-ms P attacks every P ms of wall time instead.
+// It waits for each channel (--wait-s): for the file to exist and, on ubus, for the run's own
+// two nodes (host and ECU) to have joined it — a node that joined before the ECU would be taken
+// for it by the host's wait for its ECUs — then joins at once, during the planning phase. It
+// attacks each channel from the first Run SimSync it overhears there (recording for replay
+// starts at once), for --duration-s or until SIGTERM, and prints two lines:
+//   attack <name>: sent N forged frames on C channel(s)
+//   attack <name>: release heard on R of C channel(s) (H hold SimSyncs before it on the first); forged frames at run ticks A..B
+// (the release is heard on a channel that carried Hold SimSyncs and then Run tick 0: the attack
+// covers the whole run phase there; a channel that missed it is named with its first Run tick).
 // Exit 0; 2 on bad arguments or a bus that cannot be opened.
 #include <signal.h>
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <cstdio>
@@ -38,6 +52,7 @@
 #include "firmware/secoc/signer.hpp"
 #include "hal/factory/can_port_factory.hpp"
 #include "hal/ringbus/ubus.hpp"
+#include "sim_host/attack/run_clock.hpp"
 #include "sim_host/scenario/scenario_loader.hpp"
 #include "sim_host/scenario/secoc_keys.hpp"
 
@@ -57,7 +72,9 @@ struct Args {
   std::string attack;
   int light = 0;
   std::string key_file, sign_as;
-  double period_ms = 5.0;
+  double period_ms = 0.0;      // > 0: wall-time pace (--period-ms)
+  std::uint32_t every_ticks = 1;  // bus-time pace (--every-ticks), the default
+  bool every_ticks_given = false;
   double duration_s = 1e9;
   double wait_s = 30.0;
   int record_pairs = 20;  // 2 s of SPaT at its 10 Hz cycle
@@ -67,22 +84,34 @@ struct Args {
 
 const char* kUsage =
     "usage: greenwave-attack --bus URI [--bus URI ...] --attack forge-spat|replay-spat|forge-beacon|flood\n"
-    "       [--light K] [--key-file F --sign-as ecuNN] [--period-ms P] [--duration-s S] [--wait-s W]\n"
+    "       [--light K] [--key-file F --sign-as ecuNN] [--every-ticks N | --period-ms P] [--duration-s S] [--wait-s W]\n"
     "       [--record-pairs N] [--seed N]";
 
 // One channel as the attacker sees it: the last frames overheard and what it recorded.
 struct Channel {
+  explicit Channel(std::uint32_t every_ticks) : clock(every_ticks) {}
   std::unique_ptr<gw::hal::CanPort> port;
   std::string uri;
+  gw::sim::RunClock clock;
   gw::hal::CanFrame last_spat{}, last_spat_auth{}, last_beacon{}, last_beacon_auth{};
   bool have_spat = false, have_spat_auth = false, have_beacon = false, have_beacon_auth = false;
+  std::uint8_t spat_counter = 0, beacon_counter = 0;  // E2E counter of the next forged frame
+  std::uint32_t spat_tick = 0;  // the Run tick of last_spat (the host sends it before that tick's SimSync)
   std::deque<std::pair<gw::hal::CanFrame, gw::hal::CanFrame>> recorded;  // replay: (SpatLightK, SpatAuthK)
   gw::hal::CanFrame pending_spat{};
   bool pending = false;
+  bool due = false;  // attack this channel in this round
 };
 
-std::uint8_t next_counter(const gw::hal::CanFrame& f) {
-  return static_cast<std::uint8_t>((gw::fw::e2e_counter_of(f.data) + 1U) % gw::fw::kE2eCounterModulo);
+std::uint8_t next_counter(std::uint8_t counter) {
+  return static_cast<std::uint8_t>((counter + 1U) % gw::fw::kE2eCounterModulo);
+}
+
+// A ubus channel is there to join once its ring exists and the run's host and ECU have opened
+// it; any other bus URI once it opens.
+bool ready_to_join(const std::string& uri) {
+  if (uri.rfind("ubus:", 0) != 0) return true;
+  return gw::hal::ubus_ports_opened(uri.substr(5)) >= 2;
 }
 
 }  // namespace
@@ -106,6 +135,11 @@ int main(int argc, char** argv) {
       else if (v[i] == "--key-file") a.key_file = val();
       else if (v[i] == "--sign-as") a.sign_as = val();
       else if (v[i] == "--period-ms") a.period_ms = std::stod(val());
+      else if (v[i] == "--every-ticks") {
+        const long n = std::stol(val());
+        if (n < 1 || n > 1000000) throw std::invalid_argument("--every-ticks must be 1..1000000");
+        a.every_ticks = static_cast<std::uint32_t>(n), a.every_ticks_given = true;
+      }
       else if (v[i] == "--duration-s") a.duration_s = std::stod(val());
       else if (v[i] == "--wait-s") a.wait_s = std::stod(val());
       else if (v[i] == "--record-pairs") a.record_pairs = std::stoi(val()), a.record_pairs_given = true;
@@ -123,7 +157,9 @@ int main(int argc, char** argv) {
     return bad(fmt::format("--attack '{}': expected forge-spat, replay-spat, forge-beacon or flood", a.attack));
   if (a.light < 0 || a.light >= static_cast<int>(gw::dbc::kSpatLightCount))
     return bad(fmt::format("--light {}: lights are 0..{}", a.light, gw::dbc::kSpatLightCount - 1));
-  if (!(a.period_ms > 0.0)) return bad("--period-ms must be > 0");
+  const bool wall_pace = std::find(v.begin(), v.end(), "--period-ms") != v.end();
+  if (wall_pace && !(a.period_ms > 0.0)) return bad("--period-ms must be > 0");
+  if (wall_pace && a.every_ticks_given) return bad("--every-ticks and --period-ms are two paces: give one");
   if (a.record_pairs < 1) return bad("--record-pairs must be >= 1");
   if (a.record_pairs_given && a.attack != "replay-spat")
     return bad("--record-pairs applies to --attack replay-spat only");
@@ -146,20 +182,26 @@ int main(int argc, char** argv) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
-  // ubus channels exist once the run created them: wait, then join (as a late vcan listener).
+  // ubus channels exist once the run created them and its ECU joined: wait, then join (as a
+  // late vcan listener), polling every millisecond so as to be there well before the release.
   std::vector<Channel> ch;
   const double t0 = mono_s();
   for (const auto& uri : a.buses) {
-    Channel c;
+    Channel c(a.every_ticks);
     c.uri = uri;
     std::string err;
+    bool exists = false;
     for (;;) {
-      const bool exists = uri.rfind("ubus:", 0) != 0 || access(gw::hal::ubus_path(uri.substr(5)).c_str(), F_OK) == 0;
-      if (exists) c.port = gw::hal::open_can_port(uri, err);
+      exists = uri.rfind("ubus:", 0) != 0 || access(gw::hal::ubus_path(uri.substr(5)).c_str(), F_OK) == 0;
+      if (exists && ready_to_join(uri)) c.port = gw::hal::open_can_port(uri, err);
       if (c.port || mono_s() - t0 > a.wait_s || g_stop.load()) break;
-      usleep(20000);
+      usleep(1000);
     }
-    if (!c.port) return bad(fmt::format("--bus {}: {}", uri, err.empty() ? "channel did not appear" : err));
+    if (!c.port)
+      return bad(fmt::format("--bus {}: {}", uri,
+                             !err.empty() ? err
+                             : exists     ? "the run's host and ECU did not join the channel"
+                                          : "channel did not appear"));
     ch.push_back(std::move(c));
   }
 
@@ -169,10 +211,17 @@ int main(int argc, char** argv) {
   const std::uint16_t spat_data_id = gw::dbc::kMessages[gw::dbc::kSpatLightIndices[static_cast<std::size_t>(a.light)]].e2e_data_id;
   gw::fw::secoc::FreshnessCounter insider_fv;
   std::uint64_t sent = 0;
+  bool sent_any = false;
+  std::uint32_t first_tick = 0, last_tick = 0;  // run ticks of the first and the last forged frame
   const double start = mono_s();
   double next_send = start;
   auto send = [&](Channel& c, const gw::hal::CanFrame& f) {
-    if (c.port->send(f) == gw::hal::Status::ok) ++sent;
+    if (c.port->send(f) != gw::hal::Status::ok) return;
+    ++sent;
+    const std::uint32_t t = c.clock.tick();
+    if (!sent_any || t < first_tick) first_tick = t;
+    if (!sent_any || t > last_tick) last_tick = t;
+    sent_any = true;
   };
   auto auth_frame = [&](std::uint32_t id, const gw::hal::CanFrame& pdu, std::uint32_t freshness) {
     gw::dbc::V2vAuthRx m;  // every cryptographic PDU has this layout
@@ -193,19 +242,18 @@ int main(int argc, char** argv) {
   // Replay: every channel replays once it holds --record-pairs pairs (replaying rotates the
   // queue, so it keeps them).
   auto recorded_all = [&a](const Channel& c) { return c.recorded.size() >= static_cast<std::size_t>(a.record_pairs); };
-  bool running = false;
   while (!g_stop.load() && mono_s() - start < a.duration_s) {
     // Overhear.
     for (auto& c : ch) {
       gw::hal::CanFrame f;
       while (c.port->receive(f, 0) == gw::hal::Status::ok) {
         gw::dbc::SimSync sync;
-        if (!running && f.id == gw::dbc::SimSync::kId && gw::dbc::unpack(f.data, f.len, sync) == gw::dbc::Status::ok &&
-            sync.command == gw::dbc::SimSyncCommand::run) {
-          running = true;
-        }
+        if (f.id == gw::dbc::SimSync::kId && gw::dbc::unpack(f.data, f.len, sync) == gw::dbc::Status::ok)
+          c.clock.on_sync(sync);
         if (f.id == spat_id) {
           c.last_spat = f, c.have_spat = true;
+          c.spat_counter = next_counter(gw::fw::e2e_counter_of(f.data));
+          c.spat_tick = c.clock.running() ? c.clock.tick() + 1U : 0U;
           c.pending_spat = f, c.pending = true;
         } else if (f.id == spat_auth_id) {
           c.last_spat_auth = f, c.have_spat_auth = true;
@@ -213,19 +261,30 @@ int main(int argc, char** argv) {
           c.pending = false;
         } else if (f.id == gw::dbc::V2vBeaconRx::kId) {
           c.last_beacon = f, c.have_beacon = true;
+          c.beacon_counter = next_counter(gw::fw::e2e_counter_of(f.data));
         } else if (f.id == gw::dbc::V2vAuthRx::kId) {
           c.last_beacon_auth = f, c.have_beacon_auth = true;
         }
       }
     }
-    const double now = mono_s();
-    if (!running) next_send = now;
-    if (!running || now < next_send) {
+    // Which channels are due: each by its own Run ticks, or all together by the wall clock
+    // (from the first channel's release on).
+    bool any_due = false;
+    if (wall_pace) {
+      const double now = mono_s();
+      if (!ch.front().clock.running()) next_send = now;
+      any_due = ch.front().clock.running() && now >= next_send;
+      if (any_due) next_send += a.period_ms / 1000.0;
+      for (auto& c : ch) c.due = any_due && c.clock.running();
+    } else {
+      for (auto& c : ch) any_due = (c.due = c.clock.take_due()) || any_due;
+    }
+    if (!any_due) {
       usleep(200);
       continue;
     }
-    next_send += a.period_ms / 1000.0;
     for (auto& c : ch) {
+      if (!c.due) continue;
       if (a.attack == "forge-spat" && c.have_spat) {
         gw::dbc::SpatLight0 m;
         gw::hal::CanFrame f = c.last_spat;
@@ -235,9 +294,15 @@ int main(int argc, char** argv) {
         // receiver would confirm sample after sample.
         m.phase = m.phase == gw::dbc::Phase::red ? gw::dbc::Phase::green
                                                             : gw::dbc::Phase::red;
+        // Dated as the ECU will date it: it reads this frame in the tick after the one just
+        // overheard. A phase change due by then waits for the next genuine SPaT.
+        const double elapsed_s = static_cast<double>(c.clock.tick() + 1U - c.spat_tick) * c.clock.period_s();
+        if (m.time_to_change < elapsed_s) continue;
+        m.time_to_change -= elapsed_s;
         f.id = spat_id;
         if (gw::dbc::pack(m, f.data) != gw::dbc::Status::ok) continue;
-        (void)gw::fw::e2e_protect(spat_data_id, next_counter(c.last_spat), f.data, f.len);
+        (void)gw::fw::e2e_protect(spat_data_id, c.spat_counter, f.data, f.len);
+        c.spat_counter = next_counter(c.spat_counter);
         send(c, f);
         send(c, auth_frame(spat_auth_id, f, freshness_of(c.last_spat_auth) + 1U));
       } else if (a.attack == "replay-spat" && recorded_all(c)) {
@@ -253,7 +318,8 @@ int main(int argc, char** argv) {
         m.input = -5.0;  // "I am braking as hard as I can"
         m.accel = -5.0;
         if (gw::dbc::pack(m, f.data) != gw::dbc::Status::ok) continue;
-        (void)gw::fw::e2e_protect(gw::dbc::V2vBeaconRx::kE2eDataId, next_counter(c.last_beacon), f.data, f.len);
+        (void)gw::fw::e2e_protect(gw::dbc::V2vBeaconRx::kE2eDataId, c.beacon_counter, f.data, f.len);
+        c.beacon_counter = next_counter(c.beacon_counter);
         const std::uint32_t fresh = freshness_of(c.last_beacon_auth) + 1U;
         gw::hal::CanFrame auth = auth_frame(gw::dbc::V2vAuthRx::kId, f, fresh);
         if (insider.ready()) {
@@ -278,5 +344,21 @@ int main(int argc, char** argv) {
   }
   std::printf("attack %s: sent %llu forged frames on %zu channel(s)\n", a.attack.c_str(),
               static_cast<unsigned long long>(sent), ch.size());
+  std::size_t heard = 0;
+  std::string missed;
+  for (const auto& c : ch) {
+    if (c.clock.heard_release()) {
+      ++heard;
+    } else {
+      missed += fmt::format("; release missed on {} ({})", c.uri,
+                            c.clock.running() ? fmt::format("first Run tick heard {}", c.clock.first_run_tick())
+                                              : std::string("no Run tick heard"));
+    }
+  }
+  std::printf("attack %s: release heard on %zu of %zu channel(s) (%llu hold SimSyncs before it on the first); %s%s\n",
+              a.attack.c_str(), heard, ch.size(), static_cast<unsigned long long>(ch.front().clock.hold_syncs()),
+              sent_any ? fmt::format("forged frames at run ticks {}..{}", first_tick, last_tick).c_str()
+                       : "no forged frame sent",
+              missed.c_str());
   return 0;
 }

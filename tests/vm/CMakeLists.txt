@@ -33,19 +33,19 @@ set_tests_properties(vm.canfd_candump_interop vm.isotp_fd_kernel_interop PROPERT
   LABELS vm SKIP_RETURN_CODE 3 TIMEOUT 900 RESOURCE_LOCK vm)
 # SecOC attack tests on real SocketCAN: the platoon run and the attacker on vcan1..vcan5, the
 # four attacks of tests/secoc (the forged beacon sender as there: vehicle 5's own key, on the
-# channels of vehicles 2..4). The attacker sends every 20 ms (5 forged SPaT per genuine one at
-# 10 Hz), not every 2 ms as on ubus: under TCG emulation with ASan, 1 000 frames/s per channel
-# starve the 5 ECU processes past the lockstep's 10 s tick deadline (the run then stops, "ECU
-# node(s) late").
+# channels of vehicles 2..4). The attacker is paced in bus time, every 2nd Run tick (5 forged
+# SPaT per genuine one at 10 Hz), not every tick as on ubus: its frames per simulated second are
+# then the same whatever the emulation's speed, and few enough that under TCG with ASan the 5 ECU
+# processes keep within the lockstep's 10 s tick deadline.
 foreach(_atk forge-spat replay-spat forge-beacon flood)
   set(_channels)
   if(_atk STREQUAL "replay-spat")
-    set(_extra --record-pairs 20 --period-ms 20)
+    set(_extra --record-pairs 20 --every-ticks 2)
   elseif(_atk STREQUAL "forge-beacon")
     set(_channels --channels 2,3,4)
-    set(_extra --key-file ${PROJECT_SOURCE_DIR}/tests/secoc/secoc_short.keys --sign-as ecu05 --period-ms 20)
+    set(_extra --key-file ${PROJECT_SOURCE_DIR}/tests/secoc/secoc_short.keys --sign-as ecu05 --every-ticks 2)
   else()
-    set(_extra --period-ms 20)
+    set(_extra --every-ticks 2)
   endif()
   add_test(NAME vm.secoc_attack_${_atk}_vcan
     COMMAND ${GW_VM} --timeout 800 --out ${CMAKE_CURRENT_BINARY_DIR}/secoc_attack_${_atk} -- /bin/sh
