@@ -89,15 +89,23 @@ bool PcapngWriter::write(std::uint64_t timestamp_us, std::string_view channel, c
   const std::uint32_t ifc = interface_of(channel);
   const std::vector<std::uint8_t> p = socketcan_packet(f);  // 16 or 72 bytes: already 32-bit aligned
   const auto len = static_cast<std::uint32_t>(p.size());
-  put32(kEnhancedPacket);
-  put32(32 + len);
-  put32(ifc);
-  put32(static_cast<std::uint32_t>(timestamp_us >> 32));  // units of if_tsresol: µs, the default
-  put32(static_cast<std::uint32_t>(timestamp_us));
-  put32(len);
-  put32(len);
-  put(p.data(), p.size());
-  put32(32 + len);
+  // The whole block in one buffer, one fwrite: a capture has millions of them.
+  std::uint8_t block[32 + 72];
+  std::size_t n = 0;
+  auto le32 = [&](std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) block[n++] = static_cast<std::uint8_t>(v >> (8 * i));
+  };
+  le32(kEnhancedPacket);
+  le32(32 + len);
+  le32(ifc);
+  le32(static_cast<std::uint32_t>(timestamp_us >> 32));  // units of if_tsresol: µs, the default
+  le32(static_cast<std::uint32_t>(timestamp_us));
+  le32(len);
+  le32(len);
+  std::memcpy(block + n, p.data(), p.size());
+  n += p.size();
+  le32(32 + len);
+  put(block, n);
   return !failed_;
 }
 

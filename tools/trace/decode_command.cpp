@@ -138,10 +138,9 @@ int decode_trace(const std::vector<std::string>& paths, const DecodeOptions& opt
   sim::trace::LineKind kind;
   std::string last_iface;
   bool iface_ok = true;
-  std::uint64_t read = 0, channel_passed = 0;
+  std::uint64_t channel_passed = 0;
   std::vector<std::string> other_channels;  // channels --channel left out (the first few), for the notice
   while (in.next(rec, kind)) {
-    ++read;
     if (!f.channels.empty()) {
       if (rec.iface != last_iface) {
         last_iface.assign(rec.iface);
@@ -306,7 +305,7 @@ int decode_trace(const std::vector<std::string>& paths, const DecodeOptions& opt
   if (error_frames != 0) std::fprintf(stderr, "%llu error frame(s)\n", static_cast<unsigned long long>(error_frames));
   std::fprintf(stderr, "%llu frame(s) decoded\n", static_cast<unsigned long long>(decoded));
   // Valid filters that keep nothing of this trace: say which part left everything out.
-  if (decoded == 0 && failed == 0 && error_frames == 0 && read > 0) {
+  if (decoded == 0 && failed == 0 && error_frames == 0 && in.frames() > 0) {
     if (!f.channels.empty() && channel_passed == 0) {
       std::string globs, seen;
       for (const auto& g : f.channels) globs += (globs.empty() ? "'" : ", '") + g + "'";
@@ -316,7 +315,7 @@ int decode_trace(const std::vector<std::string>& paths, const DecodeOptions& opt
     } else {
       std::fprintf(stderr, "no frame passed the filters: %llu frame(s) read, none of the selected channels, IDs, "
                            "messages and time window\n",
-                   static_cast<unsigned long long>(read));
+                   static_cast<unsigned long long>(in.frames()));
     }
   }
   if (!flushed) {

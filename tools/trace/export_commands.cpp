@@ -138,7 +138,7 @@ int export_csv(const std::vector<std::string>& logs, const std::string& path) {
       out.put((fr.fd_flags & 1) ? ",1" : ",0");
       out.put((fr.fd_flags & 2) ? ",1," : ",0,");
       out.put_uint(fr.len);
-      out.put(',');
+      out.put(std::string_view(","));  // not put(char): GCC 12 -O3 cannot bound put_uint's end (-Wstringop-overflow)
       if (!fr.rtr)
         for (std::uint8_t i = 0; i < fr.len; ++i) out.put_hex(fr.data[i], 2);
       out.put('\n');

@@ -51,6 +51,7 @@ class TraceInput {
           continue;
         }
         if (!rec.has_timestamp) ++untimed_;
+        ++frames_;
         return true;
       }
       if (!src_->ok()) {
@@ -73,6 +74,7 @@ class TraceInput {
   bool whole() const { return malformed_ == 0 && !read_failed_ && ok(); }
   std::uint64_t malformed() const { return malformed_; }
   std::uint64_t untimed() const { return untimed_; }
+  std::uint64_t frames() const { return frames_; }  // frames and error frames returned so far
   // Malformed lines up to this line number of the first input are counted, not printed: a
   // second pass over an input whose first pass already reported them.
   void quiet_through(std::uint64_t line) { quiet_through_ = line; }
@@ -104,6 +106,7 @@ class TraceInput {
   std::unique_ptr<sim::trace::LineSource> src_;
   std::uint64_t malformed_ = 0;
   std::uint64_t untimed_ = 0;
+  std::uint64_t frames_ = 0;
   std::uint64_t quiet_through_ = 0;
   bool read_failed_ = false;
 };
