@@ -103,7 +103,9 @@ int export_pcap(const std::vector<std::string>& logs, const std::string& path) {
                  channel.c_str(), second.c_str());
     return 2;
   }
-  std::fprintf(stderr, "greenwave-trace export: %s holds more than one channel (%s, %s): %s is written as pcapng, one interface per channel\n",
+  std::fprintf(stderr,
+               "greenwave-trace export: %s holds more than one channel (%s, %s): %s is written as pcapng, one "
+               "interface per channel\n",
                log.c_str(), channel.c_str(), second.c_str(), path.c_str());
   return export_pcapng(logs, path, second_at_line);
 }

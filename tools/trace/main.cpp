@@ -72,7 +72,8 @@ int main(int argc, char** argv) {
   const std::string log_help = "traces: candump text (-l/-L or stdout form), '-' for stdin, .gz accepted; several are read in turn";
 
   gw::tools::StatsOptions so;
-  auto* st = app.add_subcommand("stats", "per channel and message: periods vs GenMsgCycleTime, jitter, missing/late/early/duplicate, bus load");
+  auto* st = app.add_subcommand(
+      "stats", "per channel and message: periods vs GenMsgCycleTime, jitter, missing/late/early/duplicate, bus load");
   st->add_option("--bitrate", so.bitrate, "nominal bit rate in bit/s")->capture_default_str()->check(finite_number(Bound::positive));
   so.data_bitrate = gw::dbc::kDataBitrate;  // the DBC's GwDataBitrate
   st->add_option("--data-bitrate", so.data_bitrate, "CAN FD data-phase bit rate (frames with BRS) in bit/s")
@@ -176,7 +177,8 @@ int main(int argc, char** argv) {
   // A first word that is no subcommand: named, with the closest one (CLI11 would only say
   // that a subcommand is required).
   const auto commands = app.get_subcommands([](const CLI::App*) { return true; });
-  const bool known = argc > 1 && std::any_of(commands.begin(), commands.end(), [&](const CLI::App* c) { return c->get_name() == argv[1]; });
+  const bool known = argc > 1 && std::any_of(commands.begin(), commands.end(),
+                                             [&](const CLI::App* c) { return c->get_name() == argv[1]; });
   if (argc > 1 && argv[1][0] != '-' && !known) {
     std::string names, best;
     std::size_t best_d = SIZE_MAX;
