@@ -28,6 +28,7 @@ class MergedTraceInput {
         return;
       }
     }
+    if (inputs_.size() == 1) return;  // one input is read straight through (next() below)
     heads_.resize(inputs_.size());
     for (std::size_t i = 0; i < inputs_.size(); ++i) advance(i);
   }
@@ -40,7 +41,8 @@ class MergedTraceInput {
   }
   std::uint64_t line_number(std::size_t input) const { return inputs_[input]->line_number(); }
   // The channels of the inputs' pending frames, in the order next() will return those frames,
-  // each once: before the first next(), the channel each log starts with.
+  // each once: before the first next(), the channel each log starts with (several inputs only:
+  // one is not read ahead).
   std::vector<std::string> pending_channels() const {
     std::vector<std::size_t> order = heap_;
     std::sort(order.begin(), order.end(), [this](std::size_t a, std::size_t b) { return Later{heads_}(b, a); });
@@ -55,6 +57,10 @@ class MergedTraceInput {
   // The pending frame or error frame with the earliest timestamp; false when every input is
   // at its end. `rec.iface` stays valid until the next call. `source` = the input's index.
   bool next(sim::trace::TraceLine& rec, sim::trace::LineKind& kind, std::size_t& source) {
+    if (inputs_.size() == 1) {
+      source = 0;
+      return inputs_[0]->next(rec, kind);
+    }
     if (returned_ != kNone) {
       advance(returned_);
       returned_ = kNone;
