@@ -103,7 +103,9 @@ int export_pcap(const std::vector<std::string>& logs, const std::string& path) {
                  channel.c_str(), second.c_str());
     return 2;
   }
-  std::fprintf(stderr, "greenwave-trace export: %s holds more than one channel (%s, %s): %s is written as pcapng, one interface per channel\n",
+  std::fprintf(stderr,
+               "greenwave-trace export: %s holds more than one channel (%s, %s): %s is written as pcapng, one "
+               "interface per channel\n",
                log.c_str(), channel.c_str(), second.c_str(), path.c_str());
   return export_pcapng(logs, path, second_at_line);
 }
@@ -138,7 +140,7 @@ int export_csv(const std::vector<std::string>& logs, const std::string& path) {
       out.put((fr.fd_flags & 1) ? ",1" : ",0");
       out.put((fr.fd_flags & 2) ? ",1," : ",0,");
       out.put_uint(fr.len);
-      out.put(',');
+      out.put(std::string_view(","));  // not put(char): GCC 12 -O3 cannot bound put_uint's end (-Wstringop-overflow)
       if (!fr.rtr)
         for (std::uint8_t i = 0; i < fr.len; ++i) out.put_hex(fr.data[i], 2);
       out.put('\n');
