@@ -72,8 +72,8 @@ UNSAMPLED_PEAK_MPS2 = 1.0
 def acceleration_box(ax, vehicles, series):
     """Writes what the table says about |a| into the figure, so the two agree: the platoon's
     max |a| over every control period, and each peak the 10 Hz samples do not show."""
-    if not vehicles:
-        return []
+    if not any("max_abs_accel_mps2" in v for v in vehicles):
+        return []  # a summary without the table's max |a| (hand-made in tests): no box
     top = max(vehicles, key=lambda v: v.get("max_abs_accel_mps2", 0.0))
     lines = [f"max |a| over every control period (summary.txt): {top['max_abs_accel_mps2']:.2f} m/s² "
              f"(vehicle {top['index']}); curves: 10 Hz samples"]
