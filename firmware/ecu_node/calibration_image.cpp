@@ -16,6 +16,15 @@ constexpr std::uint8_t kMagic[4] = {'G', 'W', 'C', 'L'};
 static_assert(sizeof(EcuCalibration) == 736, "EcuCalibration changed: update visit_fields() and kCalibrationFormat");
 static_assert(sizeof(EcuNodeOptions) == (sizeof(void*) == 8 ? 80U : 72U), "EcuNodeOptions changed: update visit_fields() and kCalibrationFormat");
 
+void put_u32(std::uint8_t* p, std::uint32_t v) {
+  for (unsigned i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(v >> (8U * i));
+}
+std::uint32_t get_u32(const std::uint8_t* p) {
+  std::uint32_t v = 0;
+  for (unsigned i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(p[i]) << (8U * i);
+  return v;
+}
+
 // Little-endian field writer into a bounded buffer; a write past the end sets `full`.
 class Writer {
  public:
@@ -39,9 +48,8 @@ class Writer {
     u64(u);
   }
   void i32(int v) {
-    const auto u = static_cast<std::uint32_t>(v);
     std::uint8_t b[4];
-    for (unsigned i = 0; i < 4; ++i) b[i] = static_cast<std::uint8_t>(u >> (8U * i));
+    put_u32(b, static_cast<std::uint32_t>(v));
     bytes(b, 4);
   }
   void u8(std::uint8_t v) { bytes(&v, 1); }
@@ -83,9 +91,7 @@ class Reader {
   int i32() {
     std::uint8_t b[4];
     bytes(b, 4);
-    std::uint32_t v = 0;
-    for (unsigned i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(b[i]) << (8U * i);
-    return static_cast<int>(v);
+    return static_cast<int>(get_u32(b));
   }
   std::uint8_t u8() {
     std::uint8_t v = 0;
@@ -236,15 +242,6 @@ void visit_fields(Io& io, Img& img) {
   io.key(o.secoc.predecessor);
   io.flag(o.secoc.has_predecessor);
   io.flag(o.plan_fd);
-}
-
-void put_u32(std::uint8_t* p, std::uint32_t v) {
-  for (unsigned i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(v >> (8U * i));
-}
-std::uint32_t get_u32(const std::uint8_t* p) {
-  std::uint32_t v = 0;
-  for (unsigned i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(p[i]) << (8U * i);
-  return v;
 }
 
 }  // namespace

@@ -11,7 +11,6 @@
 #include <chrono>
 #include <cstdint>
 #include <cstring>
-#include <sstream>
 
 extern char** environ;
 
@@ -64,34 +63,6 @@ CapturedRun run_captured(const std::vector<std::string>& argv, double timeout_s)
   }
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   return r;
-}
-
-std::string console_field(const std::string& output, const std::string& prefix, const std::string& key) {
-  std::istringstream in(output);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind(prefix + " ", 0) != 0) continue;
-    std::istringstream words(line.substr(prefix.size()));
-    std::string w;
-    while (words >> w) {
-      if (w == key && (words >> w)) return w;
-    }
-    return "";
-  }
-  return "";
-}
-
-bool parse_double_bits(const std::string& text, double& out) {
-  if (text.size() != 18 || text.rfind("0x", 0) != 0) return false;
-  std::uint64_t u = 0;
-  for (std::size_t i = 2; i < text.size(); ++i) {
-    const char c = text[i];
-    const int d = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : -1;
-    if (d < 0) return false;
-    u = (u << 4U) | static_cast<std::uint64_t>(d);
-  }
-  std::memcpy(&out, &u, sizeof out);
-  return true;
 }
 
 }  // namespace gw::sim

@@ -17,10 +17,4 @@ struct CapturedRun {
 
 CapturedRun run_captured(const std::vector<std::string>& argv, double timeout_s);
 
-// The value after `key` on the first console line that starts with `prefix` ("" if none):
-// console_field(out, "plan cost", "total") for "plan cost total 0x… energy_wh …".
-std::string console_field(const std::string& output, const std::string& prefix, const std::string& key);
-// A double printed as its bits ("0x" + 16 hex digits, hal/board/mps2_an500/console.hpp).
-bool parse_double_bits(const std::string& text, double& out);
-
 }  // namespace gw::sim

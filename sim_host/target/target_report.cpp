@@ -2,29 +2,15 @@
 
 #include <cstdint>
 #include <map>
-#include <sstream>
 
 #include "firmware/scheduler/task_table.hpp"
+#include "sim_host/target/console_lines.hpp"
 
 namespace gw::sim {
 
 namespace {
 
 using Fields = std::map<std::string, std::string>;
-
-// "<prefix> k1 v1 k2 v2 …" → {k: v} for the first line with that prefix.
-bool line_fields(const std::string& console, const std::string& prefix, Fields& out) {
-  std::istringstream in(console);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind(prefix + " ", 0) != 0) continue;
-    std::istringstream w(line.substr(prefix.size()));
-    std::string k, v;
-    while (w >> k >> v) out[k] = v;
-    return true;
-  }
-  return false;
-}
 
 std::uint64_t num(const Fields& f, const char* key) {
   const auto it = f.find(key);
@@ -45,8 +31,8 @@ nlohmann::json target_stats_json(const std::string& console, int icount_shift, s
   nlohmann::json tasks = nlohmann::json::object();
   nlohmann::json instr = nlohmann::json::object();
   for (const auto& spec : gw::fw::kTaskTable) {
-    Fields t;
-    if (!line_fields(console, std::string("task ") + spec.name, t)) continue;
+    const Fields t = console_pairs(console, std::string("task ") + spec.name);
+    if (t.empty()) continue;
     auto us = [&](const char* k) { return static_cast<double>(num(t, k)) / 1e3; };
     auto ins = [&](const char* k) { return static_cast<double>(num(t, k)) / ns_per_instr; };
     tasks[spec.name] = {
@@ -67,12 +53,14 @@ nlohmann::json target_stats_json(const std::string& console, int icount_shift, s
                         {"p99_us_at_target_clock", ins("p99_ns") * us_at_target},
                         {"budget_us", spec.budget_us}};
   }
-  Fields c, d, s, ram, plan;
-  line_fields(console, "counters", c);
-  line_fields(console, "drops", d);
-  line_fields(console, "secoc", s);
-  line_fields(console, "ecu-image node", ram);
-  line_fields(console, "plan", plan);
+  const Fields c = console_pairs(console, "counters");
+  const Fields d = console_pairs(console, "drops");
+  const Fields s = console_pairs(console, "secoc");
+  // "ecu-image node K ram ecu_node N ecu_node_budget N ecu_app N": the node number first.
+  auto ram = [&](const char* key) {
+    const std::string v = console_field(console, "ecu-image node", key);
+    return v.empty() ? std::uint64_t{0} : std::stoull(v);
+  };
   nlohmann::json counters = nlohmann::json::object();
   for (const auto& [k, v] : c) counters[k] = std::stoull(v);
   nlohmann::json by_reason = nlohmann::json::object();
@@ -85,7 +73,7 @@ nlohmann::json target_stats_json(const std::string& console, int icount_shift, s
       {"tasks", tasks},
       {"counters", counters},
       {"secoc", secoc},
-      {"ram", {{"ecu_node", num(ram, "ecu_node")}, {"ecu_node_budget", num(ram, "ecu_node_budget")}, {"ecu_app", num(ram, "ecu_app")}}},
+      {"ram", {{"ecu_node", ram("ecu_node")}, {"ecu_node_budget", ram("ecu_node_budget")}, {"ecu_app", ram("ecu_app")}}},
       {"target",
        {{"board", "mps2-an500 (Cortex-M7), QEMU"},
         {"icount_shift", icount_shift},

@@ -17,6 +17,7 @@
 #include "firmware/scheduler/task_table.hpp"
 #include "sim_host/runner/ecu_config.hpp"
 #include "sim_host/scenario/scenario_loader.hpp"
+#include "sim_host/target/console_lines.hpp"
 #include "sim_host/target/qemu_run.hpp"
 #include "sim_host/target/target_image.hpp"
 

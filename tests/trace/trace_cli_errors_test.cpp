@@ -10,16 +10,11 @@
 #include <fstream>
 #include <string>
 
+#include "tests/support/run_shell.hpp"
+
 namespace {
 
-std::string run(const std::string& cmd, int& status) {
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (p != nullptr && std::fgets(buf.data(), buf.size(), p) != nullptr) out += buf.data();
-  status = p != nullptr ? WEXITSTATUS(pclose(p)) : -1;
-  return out;
-}
+using gw::test::run_shell;
 
 class TraceCliErrors : public ::testing::Test {
  protected:
@@ -32,7 +27,7 @@ class TraceCliErrors : public ::testing::Test {
   // a record or monitor that takes a bad value as "forever" must fail the test, not hang it.
   void expect_bad(const std::string& args, const std::string& message) {
     int status = 0;
-    const std::string out = run("timeout 30 " + std::string(GW_TRACE_CLI) + " " + args + " 2>&1", status);
+    const std::string out = run_shell("timeout 30 " + std::string(GW_TRACE_CLI) + " " + args + " 2>&1", status);
     EXPECT_EQ(status, 2) << args << "\n" << out;
     EXPECT_NE(out.find(message), std::string::npos) << args << "\n" << out;
     EXPECT_EQ(out.find("179769"), std::string::npos) << args << ": CLI11's range text\n" << out;
@@ -61,7 +56,7 @@ TEST_F(TraceCliErrors, OptionValuesAndSubcommandsExitTwo) {
   expect_bad("export --asc - --channels gw01,gw01 " + log_, "--channels names gw01 twice");
   expect_bad("replay --bus ubus:x /nonexistent.log", "/nonexistent.log: cannot open");
   int status = 0;
-  run(std::string(GW_TRACE_CLI) + " --help > /dev/null", status);
+  run_shell(std::string(GW_TRACE_CLI) + " --help > /dev/null", status);
   EXPECT_EQ(status, 0);
 }
 
@@ -87,11 +82,11 @@ TEST_F(TraceCliErrors, NamesTheDbcLacksAreRefusedWithTheClosest) {
 // A valid glob that keeps nothing of this trace: rc 0, and the output says why it is empty.
 TEST_F(TraceCliErrors, AValidFilterThatKeepsNothingSaysSo) {
   int status = 0;
-  const std::string ch = run(std::string(GW_TRACE_CLI) + " decode --channel 'gw9*' " + log_ + " 2>&1", status);
+  const std::string ch = run_shell(std::string(GW_TRACE_CLI) + " decode --channel 'gw9*' " + log_ + " 2>&1", status);
   EXPECT_EQ(status, 0) << ch;
   EXPECT_NE(ch.find("no frame passed the filters: --channel 'gw9*' matches none of the trace's channels (gw01)"), std::string::npos)
       << ch;
-  const std::string msg = run(std::string(GW_TRACE_CLI) + " decode --message SpatLight0 " + log_ + " 2>&1", status);
+  const std::string msg = run_shell(std::string(GW_TRACE_CLI) + " decode --message SpatLight0 " + log_ + " 2>&1", status);
   EXPECT_EQ(status, 0) << msg;
   EXPECT_NE(msg.find("no frame passed the filters: 2 frame(s) read"), std::string::npos) << msg;
 }
@@ -100,17 +95,17 @@ TEST_F(TraceCliErrors, AValidFilterThatKeepsNothingSaysSo) {
 // any decoding, exit 2; no Python traceback.
 TEST_F(TraceCliErrors, PlotChecksItsOutputFirst) {
   int status = 0;
-  const std::string out = run(std::string(GW_TRACE_CLI) + " plot --signal Speed -o /proc/x.png " + log_ + " 2>&1", status);
+  const std::string out = run_shell(std::string(GW_TRACE_CLI) + " plot --signal Speed -o /proc/x.png " + log_ + " 2>&1", status);
   EXPECT_EQ(status, 2) << out;
   EXPECT_EQ(out, "greenwave-trace plot: -o /proc/x.png: cannot write: No such file or directory\n");
   const std::string folder = ::testing::TempDir() + "gw_cli_plot_dir.png";
   mkdir(folder.c_str(), 0755);
-  const std::string d = run(std::string(GW_TRACE_CLI) + " plot --signal Speed -o " + folder + " " + log_ + " 2>&1", status);
+  const std::string d = run_shell(std::string(GW_TRACE_CLI) + " plot --signal Speed -o " + folder + " " + log_ + " 2>&1", status);
   EXPECT_EQ(status, 2) << d;
   EXPECT_EQ(d, "greenwave-trace plot: -o " + folder + ": is a directory\n");
   // Nothing to draw: exit 1, one line, and no empty PNG left behind.
   const std::string png = ::testing::TempDir() + "gw_cli_nothing_" + std::to_string(getpid()) + ".png";
-  const std::string none = run(std::string(GW_TRACE_CLI) + " plot --signal Phase -o " + png + " " + log_ + " 2>&1", status);
+  const std::string none = run_shell(std::string(GW_TRACE_CLI) + " plot --signal Phase -o " + png + " " + log_ + " 2>&1", status);
   EXPECT_EQ(status, 1) << none;
   EXPECT_EQ(none.find("Traceback"), std::string::npos) << none;
   EXPECT_NE(access(png.c_str(), F_OK), 0) << png;

@@ -13,16 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/run_shell.hpp"
+
 namespace {
 
-std::string run(const std::string& cmd, int& status) {
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (p != nullptr && std::fgets(buf.data(), buf.size(), p) != nullptr) out += buf.data();
-  status = p != nullptr ? WEXITSTATUS(pclose(p)) : -1;
-  return out;
-}
+using gw::test::run_shell;
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> v;
@@ -71,10 +66,10 @@ class TraceCliExport : public ::testing::Test {
 TEST_F(TraceCliExport, PcapOfSeveralLogsIsOneTimelineWithAnInterfacePerChannel) {
   int status = 0;
   const std::string pcap = dir_ + "two.pcap";
-  run(cli() + " export --pcap " + pcap + " " + a_ + " " + b_ + " 2>&1", status);
+  run_shell(cli() + " export --pcap " + pcap + " " + a_ + " " + b_ + " 2>&1", status);
   ASSERT_EQ(status, 0);
   // tshark reads it: frame by frame the interface name and the time, in order.
-  const std::string out = run("HOME=" + dir_ + " tshark -r " + pcap + " -T fields -e frame.interface_name -e frame.time_epoch "
+  const std::string out = run_shell("HOME=" + dir_ + " tshark -r " + pcap + " -T fields -e frame.interface_name -e frame.time_epoch "
                                                                       "-e frame.interface_id 2>/dev/null",
                               status);
   ASSERT_EQ(status, 0) << out;
@@ -91,13 +86,13 @@ TEST_F(TraceCliExport, PcapOfSeveralLogsIsOneTimelineWithAnInterfacePerChannel) 
     EXPECT_EQ(ifc, want_[i].channel == "gw01" ? 0 : want_[i].channel == "gw02" ? 1 : 2) << got[i];
   }
   // The IDB: LINKTYPE_CAN_SOCKETCAN, so the CAN dissector decodes the ID.
-  const std::string ids = run("HOME=" + dir_ + " tshark -r " + pcap + " -T fields -e can.id 2>/dev/null", status);
+  const std::string ids = run_shell("HOME=" + dir_ + " tshark -r " + pcap + " -T fields -e can.id 2>/dev/null", status);
   EXPECT_EQ(lines(ids).front(), "256") << ids;  // 0x100
 }
 
 TEST_F(TraceCliExport, AscOfSeveralLogsNumbersAndNamesEachChannel) {
   int status = 0;
-  const std::string asc = run(cli() + " export --asc - " + a_ + " " + b_ + " 2>/dev/null", status);
+  const std::string asc = run_shell(cli() + " export --asc - " + a_ + " " + b_ + " 2>/dev/null", status);
   ASSERT_EQ(status, 0);
   const auto l = lines(asc);
   ASSERT_GE(l.size(), 3u + 2u + want_.size() + 1u);
@@ -123,7 +118,7 @@ TEST_F(TraceCliExport, AscOfSeveralLogsNumbersAndNamesEachChannel) {
   // python-can reads it: the channels (0-based) and times in order.
   const std::string path = dir_ + "two.asc";
   std::ofstream(path) << asc;
-  const std::string py = run(std::string(GW_SYSTEM_PYTHON) +
+  const std::string py = run_shell(std::string(GW_SYSTEM_PYTHON) +
                                  " -c 'import can,sys; print(\" \".join(\"%d:%.3f\" % (m.channel, m.timestamp) for m in "
                                  "can.ASCReader(sys.argv[1], relative_timestamp=True)))' " +
                                  path + " 2>&1",
@@ -141,7 +136,7 @@ TEST_F(TraceCliExport, AscOfSeveralLogsNumbersAndNamesEachChannel) {
 TEST_F(TraceCliExport, CsvOfSeveralLogsIsInTimeOrder) {
   int status = 0;
   const std::string csv = dir_ + "two.csv";
-  run(cli() + " export --csv " + csv + " " + a_ + " " + b_ + " 2>&1", status);
+  run_shell(cli() + " export --csv " + csv + " " + a_ + " " + b_ + " 2>&1", status);
   ASSERT_EQ(status, 0);
   std::ifstream in(csv);
   std::string header, row;
@@ -160,7 +155,7 @@ TEST_F(TraceCliExport, CsvOfSeveralLogsIsInTimeOrder) {
 TEST_F(TraceCliExport, OneLogOfOneChannelStaysClassicPcapOneLogOfTwoBecomesPcapng) {
   int status = 0;
   const std::string classic = dir_ + "one.pcap";
-  run(cli() + " export --pcap " + classic + " " + a_ + " 2>&1", status);
+  run_shell(cli() + " export --pcap " + classic + " " + a_ + " 2>&1", status);
   ASSERT_EQ(status, 0);
   std::ifstream c(classic, std::ios::binary);
   std::array<unsigned char, 4> magic{};
@@ -168,10 +163,10 @@ TEST_F(TraceCliExport, OneLogOfOneChannelStaysClassicPcapOneLogOfTwoBecomesPcapn
   EXPECT_EQ(magic, (std::array<unsigned char, 4>{0xD4, 0xC3, 0xB2, 0xA1}));  // pcap, µs, little-endian
   // A log that holds gw02 and gw03: one classic pcap interface cannot tell them apart.
   const std::string ng = dir_ + "mixed.pcap";
-  const std::string note = run(cli() + " export --pcap " + ng + " " + b_ + " 2>&1", status);
+  const std::string note = run_shell(cli() + " export --pcap " + ng + " " + b_ + " 2>&1", status);
   ASSERT_EQ(status, 0) << note;
   EXPECT_NE(note.find("holds more than one channel (gw02, gw03): " + ng + " is written as pcapng"), std::string::npos) << note;
-  const std::string names = run("HOME=" + dir_ + " tshark -r " + ng + " -T fields -e frame.interface_name 2>/dev/null", status);
+  const std::string names = run_shell("HOME=" + dir_ + " tshark -r " + ng + " -T fields -e frame.interface_name 2>/dev/null", status);
   ASSERT_EQ(status, 0) << names;
   EXPECT_EQ(lines(names).size(), 12u);
   EXPECT_EQ(lines(names)[5], "gw03");
@@ -183,18 +178,18 @@ TEST_F(TraceCliExport, OneLogOfOneChannelStaysClassicPcapOneLogOfTwoBecomesPcapn
     std::string l;
     for (int n = 1; std::getline(in, l); ++n) out << (n == 2 ? "(0.015000) gw02 100#ZZ" : l) << "\n";
   }
-  const std::string twice = run(cli() + " export --pcap " + dir_ + "bad_mixed.pcap " + bad + " 2>&1", status);
+  const std::string twice = run_shell(cli() + " export --pcap " + dir_ + "bad_mixed.pcap " + bad + " 2>&1", status);
   EXPECT_EQ(status, 1) << twice;
   EXPECT_EQ(twice.find(bad + ":2: "), twice.rfind(bad + ":2: ")) << twice;
   EXPECT_NE(twice.find(bad + ":2: data is not hex"), std::string::npos) << twice;
   EXPECT_NE(twice.find("1 malformed line(s) skipped"), std::string::npos) << twice;
   // From stdin it cannot be read twice: refused, and no partial file is left.
   const std::string piped = dir_ + "piped.pcap";
-  const std::string err = run(cli() + " export --pcap " + piped + " - < " + b_ + " 2>&1", status);
+  const std::string err = run_shell(cli() + " export --pcap " + piped + " - < " + b_ + " 2>&1", status);
   EXPECT_EQ(status, 2) << err;
   EXPECT_NE(err.find("name the output *.pcapng"), std::string::npos) << err;
   EXPECT_NE(access(piped.c_str(), F_OK), 0);
-  run(cli() + " export --pcap " + dir_ + "piped.pcapng - < " + b_ + " 2>&1", status);
+  run_shell(cli() + " export --pcap " + dir_ + "piped.pcapng - < " + b_ + " 2>&1", status);
   EXPECT_EQ(status, 0);
 }
 

@@ -11,16 +11,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/support/run_shell.hpp"
+
 namespace {
 
-std::string run(const std::string& cmd, int& status) {
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (p != nullptr && std::fgets(buf.data(), buf.size(), p) != nullptr) out += buf.data();
-  status = p != nullptr ? WEXITSTATUS(pclose(p)) : -1;
-  return out;
-}
+using gw::test::run_shell;
 
 class TraceCli : public ::testing::Test {
  protected:
@@ -46,7 +41,7 @@ class TraceCli : public ::testing::Test {
 
 TEST_F(TraceCli, StatsAgainstTheDbcCycleTimes) {
   int status = 0;
-  const std::string out = run(std::string(GW_TRACE_CLI) + " stats " + log_ + " 2>&1", status);
+  const std::string out = run_shell(std::string(GW_TRACE_CLI) + " stats " + log_ + " 2>&1", status);
   EXPECT_EQ(status, 1) << out;  // one malformed line
   // 100 frames over 1 s; periods: 98 of 10 ms, one of 20 ms (a missing frame), one of 12
   // and one of 8 ms (the late frame): mean 10.101 ms; maximum deviation 2 ms.
@@ -72,46 +67,46 @@ TEST(TraceCliFd, StatsCountsCanFdFramesWithTheBitRateSwitch) {
     out << "(1700000001.000000) gw01 602##1" << std::string(128, 'A') << "\n";
   }
   int status = 0;
-  const std::string out = run(std::string(GW_TRACE_CLI) + " stats " + log + " 2>&1", status);
+  const std::string out = run_shell(std::string(GW_TRACE_CLI) + " stats " + log + " 2>&1", status);
   EXPECT_EQ(status, 0) << out;
   EXPECT_NE(out.find("bus load 0.068 % worst case"), std::string::npos) << out;
   EXPECT_NE(out.find("1 CAN FD frame(s): counted with the CAN FD worst case in both loads, data phase at 2000000 bit/s"),
             std::string::npos)
       << out;
   // At a 4 Mbit/s data phase: 168 / 500 000 + 679 / 4 000 000 = 0.00050575 s -> 0.051 %.
-  const std::string slow = run(std::string(GW_TRACE_CLI) + " stats --data-bitrate 4000000 " + log + " 2>&1", status);
+  const std::string slow = run_shell(std::string(GW_TRACE_CLI) + " stats --data-bitrate 4000000 " + log + " 2>&1", status);
   EXPECT_NE(slow.find("bus load 0.051 % worst case"), std::string::npos) << slow;
 }
 
 TEST_F(TraceCli, FilterTakesIdsAsStatsPrintsThem) {
   int status = 0;
-  const std::string a = run(std::string(GW_TRACE_CLI) + " filter --id 500 " + log_ + " 2>/dev/null", status);
+  const std::string a = run_shell(std::string(GW_TRACE_CLI) + " filter --id 500 " + log_ + " 2>/dev/null", status);
   EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 11);
   EXPECT_EQ(a.substr(0, 46), "(1700000000.000001) gw01 500#0000000000000000\n");
-  EXPECT_EQ(run(std::string(GW_TRACE_CLI) + " filter --id 0x500 " + log_ + " 2>/dev/null", status), a);
-  const std::string bad = run(std::string(GW_TRACE_CLI) + " filter --id zz " + log_ + " 2>&1", status);
+  EXPECT_EQ(run_shell(std::string(GW_TRACE_CLI) + " filter --id 0x500 " + log_ + " 2>/dev/null", status), a);
+  const std::string bad = run_shell(std::string(GW_TRACE_CLI) + " filter --id zz " + log_ + " 2>&1", status);
   EXPECT_EQ(status, 2);
   EXPECT_NE(bad.find("'zz' is not a CAN ID"), std::string::npos) << bad;
 }
 
 TEST_F(TraceCli, FoldersAndMissingFilesAreErrors) {
   int status = 0;
-  const std::string dir = run(std::string(GW_TRACE_CLI) + " stats " + ::testing::TempDir() + " 2>&1", status);
+  const std::string dir = run_shell(std::string(GW_TRACE_CLI) + " stats " + ::testing::TempDir() + " 2>&1", status);
   EXPECT_EQ(status, 2);
   EXPECT_NE(dir.find("is a directory"), std::string::npos) << dir;
-  const std::string missing = run(std::string(GW_TRACE_CLI) + " decode /nonexistent.log 2>&1", status);
+  const std::string missing = run_shell(std::string(GW_TRACE_CLI) + " decode /nonexistent.log 2>&1", status);
   EXPECT_EQ(status, 2);
   EXPECT_NE(missing.find("/nonexistent.log: cannot open"), std::string::npos) << missing;
   const std::string empty = ::testing::TempDir() + "gw_cli_empty.log";
   std::ofstream(empty).close();
-  run(std::string(GW_TRACE_CLI) + " stats " + empty + " 2>&1", status);
+  run_shell(std::string(GW_TRACE_CLI) + " stats " + empty + " 2>&1", status);
   EXPECT_EQ(status, 1);  // no frames is not a clean result
 }
 
 TEST_F(TraceCli, CsvAndPcapExport) {
   int status = 0;
   const std::string csv = log_ + ".csv";
-  run(std::string(GW_TRACE_CLI) + " export --csv " + csv + " " + log_ + " 2>/dev/null", status);
+  run_shell(std::string(GW_TRACE_CLI) + " export --csv " + csv + " " + log_ + " 2>/dev/null", status);
   std::ifstream in(csv);
   std::string header, first;
   std::getline(in, header);
@@ -119,7 +114,7 @@ TEST_F(TraceCli, CsvAndPcapExport) {
   EXPECT_EQ(header, "timestamp,iface,id,extended,rtr,fd,brs,esi,len,data");
   EXPECT_EQ(first, "1700000000.000000,gw01,0x100,0,0,0,0,0,8,0102030405060708");
   const std::string pcap = log_ + ".pcap";
-  run(std::string(GW_TRACE_CLI) + " export --pcap " + pcap + " " + log_ + " 2>/dev/null", status);
+  run_shell(std::string(GW_TRACE_CLI) + " export --pcap " + pcap + " " + log_ + " 2>/dev/null", status);
   std::ifstream p(pcap, std::ios::binary | std::ios::ate);
   EXPECT_EQ(static_cast<long>(p.tellg()), 24 + 113 * 32);  // 113 classic frames, 16 + 16 bytes each
 }
@@ -150,7 +145,7 @@ TEST(TraceCliStats, EarlyAndDuplicateFramesAreCounted) {
     }
   }
   int status = 0;
-  const std::string out = run(std::string(GW_TRACE_CLI) + " stats " + log + " 2>&1", status);
+  const std::string out = run_shell(std::string(GW_TRACE_CLI) + " stats " + log + " 2>&1", status);
   EXPECT_EQ(status, 0) << out;
   // SpeedCommand: periods 99 x 10 ms, 1 µs (the duplicate), 9.999 ms: mean 9.9010 ms, standard
   // deviation 0.9949 ms, maxdev 9.999 ms, one duplicate.
@@ -162,11 +157,11 @@ TEST(TraceCliStats, EarlyAndDuplicateFramesAreCounted) {
   EXPECT_NE(out.find("500   EcuStatus               20    47.8947       100    41.0391    90.0000"), std::string::npos) << out;
   EXPECT_NE(out.find("0      0     10      0 -                  -                  0.010002           -"), std::string::npos) << out;
   // --early-fraction 0.05: a 10 ms period is no longer early; the 1 µs duplicate still is one.
-  const std::string narrow = run(std::string(GW_TRACE_CLI) + " stats --early-fraction 0.05 " + log + " 2>&1", status);
+  const std::string narrow = run_shell(std::string(GW_TRACE_CLI) + " stats --early-fraction 0.05 " + log + " 2>&1", status);
   EXPECT_NE(narrow.find("0      0      0      0 -                  -                  -                  -\n"), std::string::npos) << narrow;
   EXPECT_NE(narrow.find("0      0      0      1 -                  -                  -                  0.400001"), std::string::npos) << narrow;
   // --duplicate-window-ms 20: EcuStatus's repeat 10 ms later now counts as a duplicate.
-  const std::string wide = run(std::string(GW_TRACE_CLI) + " stats --duplicate-window-ms 20 " + log + " 2>&1", status);
+  const std::string wide = run_shell(std::string(GW_TRACE_CLI) + " stats --duplicate-window-ms 20 " + log + " 2>&1", status);
   EXPECT_NE(wide.find("0      0      0     10 -                  -                  -                  0.010002\n"), std::string::npos) << wide;
 }
 
